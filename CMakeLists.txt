@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(glassfuse VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(GLASSFUSE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GLASSFUSE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GLASSFUSE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+if(GLASSFUSE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings are errors for the project's own code; generated code gets none of these flags.
+set(GLASSFUSE_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+function(glassfuse_strict target)
+  target_compile_options(${target} PRIVATE ${GLASSFUSE_WARNINGS})
+endfunction()
+
+# Where the shipped config (qos.xml, presets, scenarios) lives, so tools run from the build tree.
+set(GLASSFUSE_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
+
+add_subdirectory(idl)
+add_subdirectory(src)
+add_subdirectory(components)
+
+if(GLASSFUSE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(test)
+endif()

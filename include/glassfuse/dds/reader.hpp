@@ -1,0 +1,81 @@
+#pragma once
+// A typed DataReader made from a QoS profile. Samples are handed to a callback on the middleware's
+// listener thread: keep the callback short (copy or move the sample out, wake a worker).
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <string>
+#include <thread>
+
+#include "glassfuse/dds/participant.hpp"
+
+namespace glassfuse::dds {
+
+template <class Message, class PubSubType>
+class Reader : private eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Callback = std::function<void(Message&&)>;
+
+  Reader(Participant& participant, const std::string& topic_name, const std::string& profile,
+         Callback on_message, std::function<void()> on_deadline_missed = {})
+      : participant_(participant),
+        on_message_(std::move(on_message)),
+        on_deadline_missed_(std::move(on_deadline_missed)) {
+    auto* topic = participant.topic<PubSubType>(topic_name);
+    reader_ = participant.subscriber()->create_datareader(topic, participant.reader_qos(profile), this,
+                                                          eprosima::fastdds::dds::StatusMask::all());
+    if (reader_ == nullptr) throw DdsError("cannot create reader on '" + topic_name + "' with profile '" + profile + "'");
+  }
+  ~Reader() override {
+    reader_->set_listener(nullptr);
+    participant_.subscriber()->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int matched() const { return matched_.load(); }
+  unsigned long long lost() const { return lost_.load(); }  // samples the middleware reports lost
+
+  bool wait_for_writers(int count, std::chrono::milliseconds timeout) const {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (matched_.load() < count) {
+      if (std::chrono::steady_clock::now() >= until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+
+ private:
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data && on_message_) on_message_(std::move(scratch_));
+    }
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    matched_.store(status.current_count);
+  }
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
+    if (on_deadline_missed_) on_deadline_missed_();
+  }
+  void on_sample_lost(eprosima::fastdds::dds::DataReader*,
+                      const eprosima::fastdds::dds::SampleLostStatus& status) override {
+    lost_.store(static_cast<unsigned long long>(status.total_count));
+  }
+
+  Participant& participant_;
+  Callback on_message_;
+  std::function<void()> on_deadline_missed_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  Message scratch_;
+  std::atomic<int> matched_{0};
+  std::atomic<unsigned long long> lost_{0};
+};
+
+}  // namespace glassfuse::dds

@@ -1,0 +1,9 @@
+#pragma once
+// Each `glassfuse` subcommand registers itself on the app and runs when selected.
+#include <CLI/CLI.hpp>
+
+namespace glassfuse::cli {
+
+void add_demo_command(CLI::App& app);
+
+}  // namespace glassfuse::cli

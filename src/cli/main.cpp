@@ -1,0 +1,20 @@
+// glassfuse: one executable, one subcommand per job. Exit codes: 0 ok, 1 failure, 2 usage.
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"glassfuse: ToF + sonar glass detection for small drones"};
+  app.require_subcommand(1);
+  glassfuse::cli::add_demo_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::cerr << "glassfuse: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,130 @@
+#include "glassfuse/dds/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <set>
+
+namespace glassfuse::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastdds::rtps;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+std::string default_qos_file() { return GLASSFUSE_DEFAULT_QOS_FILE; }
+
+void load_qos_file(const std::string& path) {
+  static std::mutex mutex;
+  static std::set<std::string> loaded;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (loaded.count(path) != 0) return;
+  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot load QoS profiles from '" + path + "' (missing file or invalid Fast DDS XML)");
+  }
+  loaded.insert(path);
+}
+
+namespace {
+
+Locator_t loopback_locator() {
+  Locator_t locator;
+  IPLocator::setIPv4(locator, 127, 0, 0, 1);
+  return locator;
+}
+
+std::shared_ptr<rtps::SharedMemTransportDescriptor> shm_transport() {
+  auto shm = std::make_shared<rtps::SharedMemTransportDescriptor>();
+  shm->segment_size(kShmSegmentBytes);
+  return shm;
+}
+
+std::shared_ptr<rtps::UDPv4TransportDescriptor> loopback_udp_transport() {
+  auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  udp->sendBufferSize = kUdpSocketBufferBytes;
+  udp->receiveBufferSize = kUdpSocketBufferBytes;
+  // Unicast discovery probes participant ids 0..3 by default; a node, replay and tools run more.
+  udp->maxInitialPeersRange = 32;
+  return udp;
+}
+
+// Only this machine: no builtin transports, discovery by unicast to 127.0.0.1, so nothing is
+// multicast and no socket is bound to an external interface.
+void restrict_to_this_host(fdds::DomainParticipantQos& qos, TransportMode mode) {
+  auto& transport = qos.transport();
+  transport.use_builtin_transports = false;
+  transport.user_transports.clear();
+  if (mode != TransportMode::kUdpLoopbackOnly) transport.user_transports.push_back(shm_transport());
+  if (mode != TransportMode::kShmOnly) transport.user_transports.push_back(loopback_udp_transport());
+  // SHM-only discovers over its own default SHM locators; otherwise discovery is unicast on lo.
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.initialPeersList.clear();
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficMulticastLocatorList.clear();
+  if (mode != TransportMode::kShmOnly) {
+    builtin.initialPeersList.push_back(loopback_locator());
+    builtin.metatrafficUnicastLocatorList.push_back(loopback_locator());
+  }
+}
+
+}  // namespace
+
+Participant::Participant(const TransportOptions& options) : options_(options) {
+  if (options_.qos_file.empty()) options_.qos_file = default_qos_file();
+  load_qos_file(options_.qos_file);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options_.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("no participant profile '" + options_.participant_profile + "' in '" + options_.qos_file + "'");
+  }
+  qos.name(options_.name);
+  if (options_.mode != TransportMode::kProfile) restrict_to_this_host(qos, options_.mode);
+  participant_ = factory->create_participant(options_.domain_id, qos);
+  if (participant_ == nullptr) {
+    throw DdsError("cannot create a participant on domain " + std::to_string(options_.domain_id));
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) throw DdsError("cannot create publisher/subscriber");
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::topic_for(const std::string& name, fdds::TypeSupport& type) {
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  auto found = topics_.find(name);
+  if (found != topics_.end()) return found->second;
+  if (participant_->find_type(type.get_type_name()).empty() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot register type " + type.get_type_name());
+  }
+  auto* topic = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw DdsError("cannot create topic '" + name + "'");
+  topics_.emplace(name, topic);
+  return topic;
+}
+
+fdds::DataWriterQos Participant::writer_qos(const std::string& profile) const {
+  fdds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("no data_writer profile '" + profile + "' in '" + options_.qos_file + "'");
+  }
+  return qos;
+}
+
+fdds::DataReaderQos Participant::reader_qos(const std::string& profile) const {
+  fdds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("no data_reader profile '" + profile + "' in '" + options_.qos_file + "'");
+  }
+  return qos;
+}
+
+}  // namespace glassfuse::dds

@@ -1,0 +1,14 @@
+include(GoogleTest)
+
+function(glassfuse_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest)
+  glassfuse_strict(${name})
+  # Tests run from the build tree but read the shipped config.
+  target_compile_definitions(${name} PRIVATE GLASSFUSE_CONFIG_DIR="${GLASSFUSE_CONFIG_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+endfunction()
+
+glassfuse_test(test_dds_roundtrip SOURCES dds/test_roundtrip.cpp LIBS glassfuse_dds GTest::gtest_main)
+glassfuse_test(test_dds_transports SOURCES dds/test_transports.cpp LIBS glassfuse_dds)
