@@ -1,2 +1,21 @@
+# The algorithm: OpenCV and Eigen only. No DDS, no file I/O, no globals.
+add_library(glassfuse_core STATIC
+  depth_image.cpp
+  sonar_filter.cpp
+  roi.cpp
+  speckle_detector.cpp
+  circularity.cpp
+  empty_space.cpp
+  tracker.cpp
+  empty_regions.cpp
+  reprojection.cpp
+  pipeline_parameters.cpp
+  parameter_table.cpp
+  pipeline.cpp)
+target_include_directories(glassfuse_core PUBLIC "${PROJECT_SOURCE_DIR}/include")
+target_link_libraries(glassfuse_core PUBLIC opencv_core opencv_imgproc Eigen3::Eigen)
+glassfuse_strict(glassfuse_core)
+
+add_subdirectory(io)
 add_subdirectory(dds)
 add_subdirectory(cli)

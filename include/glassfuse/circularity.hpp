@@ -1,0 +1,38 @@
+#pragma once
+// Stage 4: a speckle is a round blob. Segments the depth patch around a candidate and measures
+// C = 4 pi Area / Perimeter^2 of its outer contour (paper, Circularity Check).
+#include <vector>
+#include <opencv2/core.hpp>
+
+namespace glassfuse {
+
+struct CircularityParams {
+  double threshold = 0.5;     // preset 3: 0.5, preset 2: 0.56
+  double depth_band_m = 0.15; // blob pixels lie within this of the blob's depth
+  int patch_radius = 42;      // half size of the patch searched, pixels (2 r_out)
+};
+
+struct SpeckleBlob {
+  cv::Rect bbox;              // image coordinates
+  cv::Point2f centroid;
+  float depth_m = 0;          // mean depth of the blob's returns
+  float area_px = 0;          // area inside the outer contour (saturated core included)
+  float circularity = 0;
+  bool found = false;         // false: no blob around the candidate
+};
+
+class CircularityCheck {
+ public:
+  explicit CircularityCheck(const CircularityParams& params = {}) : params_(params) {}
+
+  // `metric` is the filtered depth (CV_32FC1, metres, 0 = none).
+  SpeckleBlob measure(const cv::Mat& metric, cv::Point2f candidate);
+  bool passes(const SpeckleBlob& blob) const { return blob.found && blob.circularity >= params_.threshold; }
+
+ private:
+  CircularityParams params_;
+  cv::Mat binary_, filled_;
+  std::vector<std::vector<cv::Point>> contours_;
+};
+
+}  // namespace glassfuse

@@ -1,0 +1,38 @@
+#pragma once
+// Stage 7: the empty regions of the filtered depth, merged by non-maximum suppression, and the one
+// that holds a confirmed speckle (paper, Transparent Plane Reprojection).
+#include <vector>
+#include <opencv2/core.hpp>
+
+namespace glassfuse {
+
+struct EmptyRegionParams {
+  int min_area_px = 400;     // smaller empty components are noise, not panes
+  double nms_overlap = 0.5;  // boxes overlapping by this much of the smaller one are one region
+  int probe_gap_px = 3;      // the region is read this far outside the speckle's bbox
+};
+
+class EmptyRegionSegmenter {
+ public:
+  explicit EmptyRegionSegmenter(const EmptyRegionParams& params = {}) : params_(params) {}
+
+  // Labels the empty (0) pixels of `valid` (CV_8UC1, 0/1) and merges redundant regions.
+  void segment(const cv::Mat& valid);
+  // The merged region around `speckle_bbox`; -1 if the speckle borders no large empty region.
+  int region_around(const cv::Rect& speckle_bbox) const;
+  // True where a pixel belongs to merged region `region`.
+  bool in_region(int label, int region) const { return label > 0 && group_[label] == region; }
+  const cv::Mat& labels() const { return labels_; }  // CV_32SC1
+  cv::Rect region_box(int region) const { return group_box_[region]; }
+  int region_count() const { return static_cast<int>(group_box_.size()); }
+
+ private:
+  int find(int label) const;
+  EmptyRegionParams params_;
+  cv::Mat empty_, labels_, stats_, centroids_;
+  std::vector<int> parent_;      // union-find over labels
+  std::vector<int> group_;       // label -> merged region index, -1 = too small
+  std::vector<cv::Rect> group_box_;
+};
+
+}  // namespace glassfuse

@@ -1,0 +1,96 @@
+#pragma once
+// The paper's pipeline, stage by stage, over one depth frame and an optional sonar reading.
+// Owns every buffer it uses: in steady state a frame costs no heap allocation on our side.
+#include <cstdint>
+#include <optional>
+#include <vector>
+#include <opencv2/core.hpp>
+
+#include "glassfuse/depth_image.hpp"
+#include "glassfuse/pipeline_parameters.hpp"
+
+namespace glassfuse {
+
+struct GlassDetection {
+  cv::Point2f pixel;       // speckle centroid
+  float depth_m = 0;       // speckle depth along the optical axis
+  PanePlane plane;
+  uint32_t track_id = 0;
+  uint32_t hits = 0;
+  cv::Rect region;         // bounding box of the filled pixels
+  uint32_t filled_pixels = 0;
+  float circularity = 0;
+  float empty_ratio = 0;
+};
+
+// What became of each candidate; tests and tools read this to see why one was dropped.
+enum class CandidateOutcome { kNoBlob, kNotCircular, kNotEmpty, kTentative, kConfirmed, kNoRegion };
+const char* candidate_outcome_name(CandidateOutcome outcome);
+
+struct CandidateRecord {
+  cv::Point2f pixel;
+  float disk_score = 0, ring_score = 0;
+  SpeckleBlob blob;
+  float empty_ratio = 1;
+  CandidateOutcome outcome = CandidateOutcome::kNoBlob;
+};
+
+struct StageTimings {
+  double convert_us = 0, sonar_us = 0, speckle_us = 0, verify_us = 0, regions_us = 0, fill_us = 0, total_us = 0;
+};
+
+struct PipelineResult {
+  cv::Mat fused;           // the input's encoding: raw depth with glass filled in
+  cv::Mat mask;            // CV_8UC1, 255 = glass
+  std::vector<GlassDetection> detections;
+  std::vector<CandidateRecord> candidates;
+  SonarStatus sonar = SonarStatus::kMissing;
+  double sonar_range_m = 0;   // when sonar == kUsed
+  double sonar_cutoff_m = 0;
+  int filtered_pixels = 0;    // removed by the sonar filter
+  bool valid_pixels = false;  // false: the frame had no return at all
+  bool tracker_reset = false; // the stamp went backwards: tracks were cleared
+  StageTimings timings;
+};
+
+class Pipeline {
+ public:
+  // Throws ParameterError if `params` is not a valid set.
+  explicit Pipeline(const PipelineParameters& params = {});
+
+  // Throws InputError for a frame it cannot read (empty, wrong type, bad intrinsics). The result
+  // stays valid until the next call.
+  const PipelineResult& process(const DepthFrameView& frame, const std::optional<SonarReading>& sonar);
+
+  // Takes effect from the next frame; tracks survive. Throws ParameterError, keeping the old set.
+  void set_parameters(const PipelineParameters& params);
+  const PipelineParameters& parameters() const { return params_; }
+  void reset();  // forget tracks and the previous stamp
+
+ private:
+  void check_input(const DepthFrameView& frame) const;
+  void convert_to_metres(const cv::Mat& depth);
+  double speckle_offset_x(const CameraIntrinsics& intrinsics) const;
+  void fill_region(const GlassDetection& detection, int region, const CameraIntrinsics& intrinsics,
+                   GlassDetection& out);
+  void write_fused(const cv::Mat& raw);
+
+  PipelineParameters params_;
+  SpeckleDetector detector_;
+  CircularityCheck circularity_;
+  EmptySpaceCheck empty_space_;
+  SpeckleTracker tracker_;
+  EmptyRegionSegmenter regions_;
+
+  cv::Mat metric_;     // CV_32FC1 metres, 0 = none, sonar-filtered
+  cv::Mat valid_;      // CV_8UC1 0/1 of metric_
+  cv::Mat fill_;       // CV_32FC1 fill depth where mask_ is set
+  std::vector<TrackObservation> observations_;
+  std::vector<int> observation_candidate_;
+  std::optional<int64_t> last_stamp_ns_;
+  std::optional<double> last_speckle_x_;  // normalised x of the last confirmed speckle
+  int64_t last_speckle_stamp_ns_ = 0;
+  PipelineResult result_;
+};
+
+}  // namespace glassfuse

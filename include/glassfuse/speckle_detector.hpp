@@ -1,0 +1,65 @@
+#pragma once
+// Stage 3: speckle candidates from a bright-disk and a dark-ring kernel (paper, K_B and K_R).
+#include <vector>
+#include <opencv2/core.hpp>
+
+namespace glassfuse {
+
+struct SpeckleParams {
+  int r_bright = 21;         // r_B
+  int r_in = 11;             // r_in of the ring
+  int r_out = 21;            // r_out of the ring
+  double score_min = 0.3;    // a peak's score must lie in [score_min, score_max]
+  double score_max = 0.9;
+  int peak_radius = 5;       // a peak is the maximum of its (2 * peak_radius + 1)^2 window
+  int max_candidates = 16;   // strongest pairs kept per frame
+};
+
+struct SpeckleCandidate {
+  cv::Point2f pixel;         // the disk peak, image coordinates
+  float disk_score = 0;
+  float ring_score = 0;
+  cv::Point2f ring_pixel;
+};
+
+// The discrete kernels of the paper, normalised by their sums (for reference and tests).
+cv::Mat bright_disk_kernel(int r_bright);
+cv::Mat dark_ring_kernel(int r_in, int r_out);
+
+// Computes both response maps exactly (equal to cv::filter2D of the 0/1 image with the normalised
+// kernels, zero outside the image) with per-row prefix sums: O(r) per pixel instead of O(r^2).
+class SpeckleDetector {
+ public:
+  explicit SpeckleDetector(const SpeckleParams& params = {});
+
+  // `valid` is CV_8UC1, 1 where the filtered depth has a return. Responses are computed in `roi`.
+  const std::vector<SpeckleCandidate>& detect(const cv::Mat& valid, const cv::Rect& roi);
+
+  // The last response maps (CV_32FC1, the size of the last ROI).
+  const cv::Mat& disk_response() const { return disk_response_; }
+  const cv::Mat& ring_response() const { return ring_response_; }
+
+  // Response maps only, for tests and benchmarks.
+  void compute_responses(const cv::Mat& valid, const cv::Rect& roi);
+
+ private:
+  struct Peak {
+    float score;
+    int x, y;
+  };
+  void disk_sums(int which, cv::Mat& sums) const;  // which: 0 r_bright, 1 r_in, 2 r_out
+  void find_peaks(const cv::Mat& response, std::vector<Peak>& peaks);
+  cv::Point2f plateau_centre(const Peak& peak) const;
+
+  SpeckleParams params_;
+  std::vector<int> half_widths_[3];  // per |dy|, for r_bright, r_in, r_out
+  int pad_ = 0;
+  cv::Rect roi_;
+  cv::Mat prefix_;                   // CV_32SC1 row prefix sums of the padded ROI
+  cv::Mat sums_a_, sums_b_, sums_c_; // CV_32SC1 disk sums
+  cv::Mat disk_response_, ring_response_, dilated_;
+  std::vector<Peak> disk_peaks_, ring_peaks_;
+  std::vector<SpeckleCandidate> candidates_;
+};
+
+}  // namespace glassfuse

@@ -1,0 +1,51 @@
+#pragma once
+// Stage 6: tracking by detection. A speckle is confirmed once its track's hits exceed
+// required_count; a track not seen for max_age is dropped (paper, Temporal Consistency).
+#include <cstdint>
+#include <vector>
+#include <opencv2/core.hpp>
+
+namespace glassfuse {
+
+struct TrackerParams {
+  int required_count = 1;   // confirmed when hits > required_count (paper: 1-3)
+  double max_age_s = 0.5;   // 5 frames at 10 Hz
+  double gate_px = 40.0;    // a detection joins a track whose speckle is this close
+  double gate_depth_m = 0.3;
+  int max_tracks = 32;
+};
+
+struct Track {
+  uint32_t id = 0;
+  cv::Point2f pixel;
+  float depth_m = 0;
+  uint32_t hits = 0;
+  int64_t last_seen_ns = 0;
+  bool confirmed = false;
+};
+
+struct TrackObservation {
+  cv::Point2f pixel;
+  float depth_m;
+};
+
+class SpeckleTracker {
+ public:
+  explicit SpeckleTracker(const TrackerParams& params = {});
+
+  // Ages out stale tracks, then associates each observation (greedy, nearest first) with a track or
+  // starts one. Returns, per observation, the index of its track in tracks().
+  const std::vector<int>& update(const std::vector<TrackObservation>& observations, int64_t stamp_ns);
+  const std::vector<Track>& tracks() const { return tracks_; }
+  void reset();
+  void set_params(const TrackerParams& params) { params_ = params; }
+
+ private:
+  TrackerParams params_;
+  std::vector<Track> tracks_;
+  std::vector<int> assignment_;
+  std::vector<char> track_taken_;
+  uint32_t next_id_ = 1;
+};
+
+}  // namespace glassfuse

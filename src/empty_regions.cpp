@@ -1,0 +1,94 @@
+#include "glassfuse/empty_regions.hpp"
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+
+namespace glassfuse {
+
+int EmptyRegionSegmenter::find(int label) const {
+  while (parent_[static_cast<size_t>(label)] != label) label = parent_[static_cast<size_t>(label)];
+  return label;
+}
+
+void EmptyRegionSegmenter::segment(const cv::Mat& valid) {
+  CV_Assert(valid.type() == CV_8UC1);
+  // Empty = no return; 4-connectivity so that a pane does not leak through a diagonal gap.
+  empty_.create(valid.size(), CV_8UC1);
+  cv::compare(valid, 0, empty_, cv::CMP_EQ);
+  const int count = cv::connectedComponentsWithStats(empty_, labels_, stats_, centroids_, 4, CV_32S);
+
+  // Non-maximum suppression on the components' boxes: boxes that overlap by nms_overlap of the
+  // smaller box describe one region (e.g. a pane split by a noisy row) and are merged.
+  parent_.resize(static_cast<size_t>(count));
+  for (int i = 0; i < count; ++i) parent_[static_cast<size_t>(i)] = i;
+  auto box = [&](int i) {
+    return cv::Rect(stats_.at<int>(i, cv::CC_STAT_LEFT), stats_.at<int>(i, cv::CC_STAT_TOP),
+                    stats_.at<int>(i, cv::CC_STAT_WIDTH), stats_.at<int>(i, cv::CC_STAT_HEIGHT));
+  };
+  auto large = [&](int i) { return stats_.at<int>(i, cv::CC_STAT_AREA) >= params_.min_area_px; };
+  for (int i = 1; i < count; ++i) {
+    if (!large(i)) continue;
+    const cv::Rect a = box(i);
+    for (int j = i + 1; j < count; ++j) {
+      if (!large(j)) continue;
+      const cv::Rect b = box(j);
+      const double overlap = (a & b).area();
+      if (overlap >= params_.nms_overlap * std::min(a.area(), b.area())) {
+        parent_[static_cast<size_t>(find(j))] = find(i);
+      }
+    }
+  }
+  group_.assign(static_cast<size_t>(count), -1);
+  group_box_.clear();
+  for (int i = 1; i < count; ++i) {
+    if (!large(i)) continue;
+    const int root = find(i);
+    if (group_[static_cast<size_t>(root)] < 0) {
+      group_[static_cast<size_t>(root)] = static_cast<int>(group_box_.size());
+      group_box_.push_back(box(i));
+    }
+    const int g = group_[static_cast<size_t>(root)];
+    group_[static_cast<size_t>(i)] = g;
+    group_box_[static_cast<size_t>(g)] |= box(i);
+  }
+}
+
+int EmptyRegionSegmenter::region_around(const cv::Rect& speckle_bbox) const {
+  // Vote over the ring of pixels just outside the speckle: the pane surrounds its speckle.
+  const cv::Rect image(0, 0, labels_.cols, labels_.rows);
+  const int g = params_.probe_gap_px;
+  const cv::Rect probe(speckle_bbox.x - g, speckle_bbox.y - g, speckle_bbox.width + 2 * g, speckle_bbox.height + 2 * g);
+  int votes[8] = {0};
+  int regions[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+  auto vote = [&](int x, int y) {
+    if (!image.contains(cv::Point(x, y))) return;
+    const int label = labels_.at<int>(y, x);
+    const int region = label > 0 ? group_[static_cast<size_t>(label)] : -1;
+    if (region < 0) return;
+    for (int k = 0; k < 8; ++k) {
+      if (regions[k] == region || regions[k] < 0) {
+        regions[k] = region;
+        ++votes[k];
+        return;
+      }
+    }
+  };
+  for (int x = probe.x; x < probe.br().x; ++x) {
+    vote(x, probe.y);
+    vote(x, probe.br().y - 1);
+  }
+  for (int y = probe.y + 1; y < probe.br().y - 1; ++y) {
+    vote(probe.x, y);
+    vote(probe.br().x - 1, y);
+  }
+  int best = -1, best_votes = 0;
+  for (int k = 0; k < 8; ++k) {
+    if (regions[k] >= 0 && votes[k] > best_votes) {
+      best_votes = votes[k];
+      best = regions[k];
+    }
+  }
+  return best;
+}
+
+}  // namespace glassfuse

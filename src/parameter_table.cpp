@@ -1,0 +1,249 @@
+#include "glassfuse/parameter_table.hpp"
+
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+#include "glassfuse/errors.hpp"
+
+namespace glassfuse {
+
+namespace {
+
+struct Entry {
+  ParameterDescriptor descriptor;
+  std::function<ParameterValue(const PipelineParameters&)> get;
+  std::function<void(PipelineParameters&, const ParameterValue&)> set;  // value already checked
+};
+
+template <class Field>
+constexpr ParameterType type_of() {
+  if constexpr (std::is_same_v<Field, bool>) return ParameterType::kBool;
+  else if constexpr (std::is_same_v<Field, int>) return ParameterType::kInteger;
+  else return ParameterType::kDouble;
+}
+
+template <class Group, class Field>
+Entry field(const std::string& name, Group PipelineParameters::*group, Field Group::*member, double min, double max,
+            const std::string& description) {
+  Entry entry;
+  entry.descriptor.name = name;
+  entry.descriptor.type = type_of<Field>();
+  entry.descriptor.description = description;
+  entry.descriptor.has_range = !std::is_same_v<Field, bool>;
+  entry.descriptor.min = min;
+  entry.descriptor.max = max;
+  entry.descriptor.step = std::is_same_v<Field, int> ? 1 : 0;
+  entry.get = [group, member](const PipelineParameters& p) -> ParameterValue {
+    const Field value = p.*group.*member;
+    if constexpr (std::is_same_v<Field, bool>) return value;
+    else if constexpr (std::is_same_v<Field, int>) return static_cast<int64_t>(value);
+    else return static_cast<double>(value);
+  };
+  entry.set = [group, member](PipelineParameters& p, const ParameterValue& v) {
+    if constexpr (std::is_same_v<Field, bool>) p.*group.*member = std::get<bool>(v);
+    else if constexpr (std::is_same_v<Field, int>) p.*group.*member = static_cast<int>(std::get<int64_t>(v));
+    else p.*group.*member = std::get<double>(v);
+  };
+  return entry;
+}
+
+std::vector<Entry> build_table() {
+  using P = PipelineParameters;
+  std::vector<Entry> t;
+  {
+    Entry preset;
+    preset.descriptor = {"preset", ParameterType::kString,
+                         "The paper's preset the other values start from; setting it resets them", false, false,
+                         0, 0, 0, {"preset1", "preset2", "preset3"}};
+    preset.get = [](const P& p) -> ParameterValue { return p.preset; };
+    preset.set = [](P& p, const ParameterValue& v) { p = make_preset(std::get<std::string>(v)); };
+    t.push_back(preset);
+  }
+  t.push_back(field("sonar.enabled", &P::sonar, &SonarFilterParams::enabled, 0, 1,
+                    "Remove pixels deeper than the sonar range plus margin"));
+  t.push_back(field("sonar.margin_m", &P::sonar, &SonarFilterParams::margin_m, 0.0, 2.0,
+                    "Depth kept beyond the sonar range, m (paper: 0.1)"));
+  t.push_back(field("sonar.angle_gain", &P::sonar, &SonarFilterParams::angle_gain, 0.0, 10.0,
+                    "Extra margin per unit of the last speckle's horizontal offset x = (u - cx)/fx, times the "
+                    "range (0 = the paper's constant margin)"));
+  t.push_back(field("sonar.max_age_s", &P::sonar, &SonarFilterParams::max_age_s, 0.001, 10.0,
+                    "A sonar reading further than this from the frame stamp is not used, s"));
+  t.push_back(field("roi.width", &P::roi, &RoiParams::width, 16, 4096, "Width of the centred speckle ROI, px"));
+  t.push_back(field("roi.height", &P::roi, &RoiParams::height, 16, 4096, "Height of the centred speckle ROI, px"));
+  t.push_back(field("speckle.r_bright", &P::speckle, &SpeckleParams::r_bright, 1, 64,
+                    "Radius of the bright-disk kernel K_B, px (paper: 21)"));
+  t.push_back(field("speckle.r_in", &P::speckle, &SpeckleParams::r_in, 1, 63,
+                    "Inner radius of the dark-ring kernel K_R, px (paper: 11)"));
+  t.push_back(field("speckle.r_out", &P::speckle, &SpeckleParams::r_out, 2, 64,
+                    "Outer radius of the dark-ring kernel K_R, px (paper: 21)"));
+  t.push_back(field("speckle.score_min", &P::speckle, &SpeckleParams::score_min, 0.0, 1.0,
+                    "Lowest response of a peak (paper: 0.3)"));
+  t.push_back(field("speckle.score_max", &P::speckle, &SpeckleParams::score_max, 0.0, 1.0,
+                    "Highest response of a peak (paper: 0.9)"));
+  t.push_back(field("speckle.peak_radius", &P::speckle, &SpeckleParams::peak_radius, 1, 32,
+                    "A peak is the maximum of a window of this half size, px"));
+  t.push_back(field("speckle.max_candidates", &P::speckle, &SpeckleParams::max_candidates, 1, 256,
+                    "Strongest disk/ring pairs verified per frame"));
+  t.push_back(field("circularity.threshold", &P::circularity, &CircularityParams::threshold, 0.0, 1.0,
+                    "Lowest 4 pi A / P^2 of a speckle (preset 3: 0.5, preset 2: 0.56)"));
+  t.push_back(field("circularity.depth_band_m", &P::circularity, &CircularityParams::depth_band_m, 0.01, 2.0,
+                    "Returns within this of the speckle depth belong to its blob, m"));
+  t.push_back(field("circularity.patch_radius", &P::circularity, &CircularityParams::patch_radius, 4, 128,
+                    "Half size of the patch segmented around a candidate, px"));
+  t.push_back(field("empty_space.threshold", &P::empty_space, &EmptySpaceParams::threshold, 0.0, 1.0,
+                    "Highest filled ratio of the 8 rectangles around a speckle (preset 3: 0.3, preset 2: 0.07)"));
+  t.push_back(field("empty_space.cell_scale", &P::empty_space, &EmptySpaceParams::cell_scale, 0.25, 8.0,
+                    "Size of each rectangle relative to the speckle's bounding box"));
+  t.push_back(field("empty_space.gap_px", &P::empty_space, &EmptySpaceParams::gap_px, 0, 32,
+                    "Gap between the bounding box and the rectangles, px"));
+  t.push_back(field("tracker.required_count", &P::tracker, &TrackerParams::required_count, 0, 10,
+                    "A track is confirmed when its hits exceed this (paper: 1-3)"));
+  t.push_back(field("tracker.max_age_s", &P::tracker, &TrackerParams::max_age_s, 0.0, 10.0,
+                    "A track not seen for this long is dropped, s"));
+  t.push_back(field("tracker.gate_px", &P::tracker, &TrackerParams::gate_px, 1.0, 640.0,
+                    "Largest pixel distance between a detection and its track"));
+  t.push_back(field("tracker.gate_depth_m", &P::tracker, &TrackerParams::gate_depth_m, 0.01, 10.0,
+                    "Largest depth difference between a detection and its track, m"));
+  t.push_back(field("tracker.max_tracks", &P::tracker, &TrackerParams::max_tracks, 1, 256, "Tracks kept at once"));
+  t.push_back(field("regions.min_area_px", &P::regions, &EmptyRegionParams::min_area_px, 1, 1 << 24,
+                    "Smallest empty region that can be a pane, px"));
+  t.push_back(field("regions.nms_overlap", &P::regions, &EmptyRegionParams::nms_overlap, 0.0, 1.0,
+                    "Empty regions whose boxes overlap by this fraction of the smaller are merged"));
+  t.push_back(field("regions.probe_gap_px", &P::regions, &EmptyRegionParams::probe_gap_px, 1, 64,
+                    "The pane region is read this far outside the speckle's bounding box, px"));
+  {
+    Entry mode;
+    mode.descriptor = {"reprojection.mode", ParameterType::kString,
+                       "paper: speckle depth + horizontal gradient; plane: exact ray-plane depth", false, false, 0,
+                       0, 0, {"paper", "plane"}};
+    mode.get = [](const P& p) -> ParameterValue { return std::string(fill_mode_name(p.reprojection.mode)); };
+    mode.set = [](P& p, const ParameterValue& v) { p.reprojection.mode = *parse_fill_mode(std::get<std::string>(v)); };
+    t.push_back(mode);
+  }
+  t.push_back(field("reprojection.gradient_gain", &P::reprojection, &ReprojectionParams::gradient_gain, 0.0, 10.0,
+                    "paper mode: slope of the horizontal gradient relative to the plane's first-order slope"));
+  t.push_back(field("reprojection.max_depth_m", &P::reprojection, &ReprojectionParams::max_depth_m, 0.1, 65.0,
+                    "Fill depths beyond this are left empty, m"));
+  return t;
+}
+
+const std::vector<Entry>& table() {
+  static const std::vector<Entry> entries = build_table();
+  return entries;
+}
+
+const Entry* find_entry(const std::string& name) {
+  for (const Entry& e : table()) {
+    if (e.descriptor.name == name) return &e;
+  }
+  return nullptr;
+}
+
+std::string format_number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+}  // namespace
+
+const char* parameter_type_name(ParameterType type) {
+  switch (type) {
+    case ParameterType::kBool: return "bool";
+    case ParameterType::kInteger: return "integer";
+    case ParameterType::kDouble: return "double";
+    case ParameterType::kString: return "string";
+  }
+  return "unknown";
+}
+
+std::string to_string(const ParameterValue& value) {
+  if (std::holds_alternative<bool>(value)) return std::get<bool>(value) ? "true" : "false";
+  if (std::holds_alternative<int64_t>(value)) return std::to_string(std::get<int64_t>(value));
+  if (std::holds_alternative<double>(value)) return format_number(std::get<double>(value));
+  return std::get<std::string>(value);
+}
+
+const std::vector<ParameterDescriptor>& pipeline_parameter_descriptors() {
+  static const std::vector<ParameterDescriptor> descriptors = [] {
+    std::vector<ParameterDescriptor> out;
+    for (const Entry& e : table()) out.push_back(e.descriptor);
+    return out;
+  }();
+  return descriptors;
+}
+
+const ParameterDescriptor* find_pipeline_parameter(const std::string& name) {
+  const Entry* entry = find_entry(name);
+  return entry ? &entry->descriptor : nullptr;
+}
+
+ParameterValue get_parameter(const PipelineParameters& params, const std::string& name) {
+  const Entry* entry = find_entry(name);
+  if (entry == nullptr) throw ParameterError(name, "no such parameter");
+  return entry->get(params);
+}
+
+ParameterValue check_value(const ParameterDescriptor& d, const ParameterValue& value) {
+  const std::string shown = to_string(value);
+  auto wrong_type = [&] {
+    return ParameterError(d.name, "'" + shown + "' is not a " + parameter_type_name(d.type));
+  };
+  switch (d.type) {
+    case ParameterType::kBool:
+      if (!std::holds_alternative<bool>(value)) throw wrong_type();
+      return value;
+    case ParameterType::kString: {
+      if (!std::holds_alternative<std::string>(value)) throw wrong_type();
+      if (!d.choices.empty()) {
+        bool allowed = false;
+        std::string list;
+        for (const auto& c : d.choices) {
+          allowed = allowed || c == shown;
+          list += (list.empty() ? "" : ", ") + c;
+        }
+        if (!allowed) throw ParameterError(d.name, "'" + shown + "' is not one of: " + list);
+      }
+      return value;
+    }
+    case ParameterType::kInteger:
+    case ParameterType::kDouble: {
+      double number;
+      ParameterValue out;
+      if (std::holds_alternative<int64_t>(value)) {
+        number = static_cast<double>(std::get<int64_t>(value));
+        out = d.type == ParameterType::kInteger ? value : ParameterValue(number);
+      } else if (std::holds_alternative<double>(value) && d.type == ParameterType::kDouble) {
+        number = std::get<double>(value);
+        out = value;
+      } else {
+        throw wrong_type();
+      }
+      if (!std::isfinite(number) || (d.has_range && (number < d.min || number > d.max))) {
+        throw ParameterError(d.name, shown + " is outside [" + format_number(d.min) + ", " + format_number(d.max) + "]");
+      }
+      return out;
+    }
+  }
+  throw wrong_type();
+}
+
+PipelineParameters apply_parameters(const PipelineParameters& base, const std::vector<ParameterAssignment>& batch) {
+  PipelineParameters out = base;
+  // The preset first: it replaces everything, the rest of the batch then adjusts it.
+  for (const auto& a : batch) {
+    if (a.name == "preset") find_entry("preset")->set(out, check_value(find_entry("preset")->descriptor, a.value));
+  }
+  for (const auto& a : batch) {
+    if (a.name == "preset") continue;
+    const Entry* entry = find_entry(a.name);
+    if (entry == nullptr) throw ParameterError(a.name, "no such parameter");
+    if (entry->descriptor.read_only) throw ParameterError(a.name, "is read-only");
+    entry->set(out, check_value(entry->descriptor, a.value));
+  }
+  validate(out);
+  return out;
+}
+
+}  // namespace glassfuse

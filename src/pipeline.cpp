@@ -1,0 +1,263 @@
+#include "glassfuse/pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "glassfuse/errors.hpp"
+#include "glassfuse/roi.hpp"
+
+namespace glassfuse {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double micros_since(Clock::time_point& mark) {
+  const auto now = Clock::now();
+  const double us = std::chrono::duration<double, std::micro>(now - mark).count();
+  mark = now;
+  return us;
+}
+
+template <class T>
+void to_metres(const cv::Mat& raw, cv::Mat& metric) {
+  for (int y = 0; y < raw.rows; ++y) {
+    const T* in = raw.ptr<T>(y);
+    float* out = metric.ptr<float>(y);
+    for (int x = 0; x < raw.cols; ++x) out[x] = DepthTraits<T>::to_metres(in[x]);
+  }
+}
+
+template <class T>
+void write_filled(const cv::Mat& mask, const cv::Mat& fill, cv::Mat& fused) {
+  for (int y = 0; y < fused.rows; ++y) {
+    const uint8_t* m = mask.ptr<uint8_t>(y);
+    const float* f = fill.ptr<float>(y);
+    T* out = fused.ptr<T>(y);
+    for (int x = 0; x < fused.cols; ++x) {
+      if (m[x] != 0) out[x] = DepthTraits<T>::from_metres(f[x]);
+    }
+  }
+}
+
+}  // namespace
+
+const char* candidate_outcome_name(CandidateOutcome outcome) {
+  switch (outcome) {
+    case CandidateOutcome::kNoBlob: return "no_blob";
+    case CandidateOutcome::kNotCircular: return "not_circular";
+    case CandidateOutcome::kNotEmpty: return "not_empty";
+    case CandidateOutcome::kTentative: return "tentative";
+    case CandidateOutcome::kConfirmed: return "confirmed";
+    case CandidateOutcome::kNoRegion: return "no_region";
+  }
+  return "unknown";
+}
+
+Pipeline::Pipeline(const PipelineParameters& params) { set_parameters(params); }
+
+void Pipeline::set_parameters(const PipelineParameters& params) {
+  validate(params);
+  params_ = params;
+  detector_ = SpeckleDetector(params.speckle);
+  circularity_ = CircularityCheck(params.circularity);
+  empty_space_ = EmptySpaceCheck(params.empty_space);
+  tracker_.set_params(params.tracker);
+  regions_ = EmptyRegionSegmenter(params.regions);
+  result_.detections.reserve(static_cast<size_t>(params.speckle.max_candidates));
+  result_.candidates.reserve(static_cast<size_t>(params.speckle.max_candidates));
+  observations_.reserve(static_cast<size_t>(params.speckle.max_candidates));
+  observation_candidate_.reserve(static_cast<size_t>(params.speckle.max_candidates));
+}
+
+void Pipeline::reset() {
+  tracker_.reset();
+  last_stamp_ns_.reset();
+  last_speckle_x_.reset();
+}
+
+void Pipeline::check_input(const DepthFrameView& frame) const {
+  if (frame.depth.empty()) throw InputError(InputErrorCode::kEmptyImage, "depth image is empty");
+  if (frame.depth.type() != CV_16UC1 && frame.depth.type() != CV_32FC1) {
+    throw InputError(InputErrorCode::kUnsupportedEncoding,
+                     "depth image must be 16UC1 (mm) or 32FC1 (m), got OpenCV type " + std::to_string(frame.depth.type()));
+  }
+  const auto& k = frame.intrinsics;
+  if (!(std::isfinite(k.fx) && std::isfinite(k.fy) && k.fx > 0 && k.fy > 0 && std::isfinite(k.cx) &&
+        std::isfinite(k.cy))) {
+    throw InputError(InputErrorCode::kBadIntrinsics, "intrinsics need finite fx, fy > 0 and finite cx, cy");
+  }
+}
+
+double Pipeline::speckle_offset_x(const CameraIntrinsics&) const { return last_speckle_x_.value_or(0.0); }
+
+const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::optional<SonarReading>& sonar) {
+  check_input(frame);
+  auto mark = Clock::now();
+  const auto start = mark;
+  PipelineResult& r = result_;
+  r.detections.clear();
+  r.candidates.clear();
+  r.tracker_reset = false;
+  r.timings = {};
+
+  // A stamp going backwards (a looped replay, a restarted driver) invalidates every track.
+  if (last_stamp_ns_ && frame.stamp_ns < *last_stamp_ns_) {
+    tracker_.reset();
+    last_speckle_x_.reset();
+    r.tracker_reset = true;
+  }
+  last_stamp_ns_ = frame.stamp_ns;
+  if (last_speckle_x_ && frame.stamp_ns - last_speckle_stamp_ns_ > static_cast<int64_t>(params_.tracker.max_age_s * 1e9)) {
+    last_speckle_x_.reset();
+  }
+
+  const cv::Mat& raw = frame.depth;
+  metric_.create(raw.size(), CV_32FC1);
+  if (raw.type() == CV_16UC1) to_metres<uint16_t>(raw, metric_);
+  else to_metres<float>(raw, metric_);
+  r.valid_pixels = cv::countNonZero(metric_) > 0;
+  r.timings.convert_us = micros_since(mark);
+
+  r.sonar = assess_sonar(sonar, frame.stamp_ns, params_.sonar);
+  r.sonar_range_m = r.sonar == SonarStatus::kUsed ? sonar->range_m : 0.0;
+  r.sonar_cutoff_m = 0;
+  r.filtered_pixels = 0;
+  if (r.sonar == SonarStatus::kUsed) {
+    r.sonar_cutoff_m = sonar_cutoff_m(sonar->range_m, speckle_offset_x(frame.intrinsics), params_.sonar);
+    r.filtered_pixels = apply_sonar_filter(metric_, r.sonar_cutoff_m);
+  }
+  valid_.create(raw.size(), CV_8UC1);
+  for (int y = 0; y < raw.rows; ++y) {
+    const float* m = metric_.ptr<float>(y);
+    uint8_t* v = valid_.ptr<uint8_t>(y);
+    for (int x = 0; x < raw.cols; ++x) v[x] = m[x] > 0.f ? 1 : 0;
+  }
+  r.timings.sonar_us = micros_since(mark);
+
+  // Candidates, then circularity and empty space per candidate.
+  observations_.clear();
+  observation_candidate_.clear();
+  if (r.valid_pixels) {
+    const auto& candidates = detector_.detect(valid_, centred_roi(raw.size(), params_.roi));
+    r.timings.speckle_us = micros_since(mark);
+    empty_space_.prepare(valid_);
+    for (const SpeckleCandidate& c : candidates) {
+      CandidateRecord record;
+      record.pixel = c.pixel;
+      record.disk_score = c.disk_score;
+      record.ring_score = c.ring_score;
+      record.blob = circularity_.measure(metric_, c.pixel);
+      if (!record.blob.found) {
+        record.outcome = CandidateOutcome::kNoBlob;
+      } else if (!circularity_.passes(record.blob)) {
+        record.outcome = CandidateOutcome::kNotCircular;
+      } else {
+        record.empty_ratio = static_cast<float>(empty_space_.filled_ratio(record.blob.bbox));
+        record.outcome = empty_space_.passes(record.empty_ratio) ? CandidateOutcome::kTentative
+                                                                 : CandidateOutcome::kNotEmpty;
+      }
+      // Two candidates on one blob are one observation.
+      bool duplicate = false;
+      for (int index : observation_candidate_) duplicate = duplicate || r.candidates[static_cast<size_t>(index)].blob.bbox == record.blob.bbox;
+      if (record.outcome == CandidateOutcome::kTentative && !duplicate) {
+        observations_.push_back({record.blob.centroid, record.blob.depth_m});
+        observation_candidate_.push_back(static_cast<int>(r.candidates.size()));
+      }
+      r.candidates.push_back(record);
+    }
+  }
+  const std::vector<int>& assignment = tracker_.update(observations_, frame.stamp_ns);
+  r.timings.verify_us = micros_since(mark);
+
+  // Confirmed speckles: find their empty regions and fill them with the pane.
+  r.mask.create(raw.size(), CV_8UC1);
+  r.mask.setTo(0);
+  fill_.create(raw.size(), CV_32FC1);
+  bool segmented = false;
+  for (size_t o = 0; o < observations_.size(); ++o) {
+    if (assignment[o] < 0) continue;
+    const Track& track = tracker_.tracks()[static_cast<size_t>(assignment[o])];
+    CandidateRecord& record = r.candidates[static_cast<size_t>(observation_candidate_[o])];
+    if (!track.confirmed) continue;
+    if (!segmented) {
+      regions_.segment(valid_);
+      segmented = true;
+      r.timings.regions_us = micros_since(mark);
+    }
+    const int region = regions_.region_around(record.blob.bbox);
+    if (region < 0) {
+      record.outcome = CandidateOutcome::kNoRegion;
+      continue;
+    }
+    record.outcome = CandidateOutcome::kConfirmed;
+    GlassDetection detection;
+    detection.pixel = record.blob.centroid;
+    detection.depth_m = record.blob.depth_m;
+    detection.plane = pane_from_speckle(detection.pixel, detection.depth_m, frame.intrinsics);
+    detection.track_id = track.id;
+    detection.hits = track.hits;
+    detection.circularity = record.blob.circularity;
+    detection.empty_ratio = record.empty_ratio;
+    fill_region(detection, region, frame.intrinsics, detection);
+    r.detections.push_back(detection);
+    if (r.detections.size() == 1) {
+      last_speckle_x_ = (detection.pixel.x - frame.intrinsics.cx) / frame.intrinsics.fx;
+      last_speckle_stamp_ns_ = frame.stamp_ns;
+    }
+  }
+  r.timings.fill_us = micros_since(mark);
+  write_fused(raw);
+  r.timings.total_us = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+  return r;
+}
+
+void Pipeline::fill_region(const GlassDetection& detection, int region, const CameraIntrinsics& intrinsics,
+                           GlassDetection& out) {
+  const PaneDepth pane(detection.pixel, detection.depth_m, intrinsics, params_.reprojection);
+  const cv::Mat& labels = regions_.labels();
+  uint32_t filled = 0;
+  int x0 = labels.cols, y0 = labels.rows, x1 = -1, y1 = -1;
+  auto mark_glass = [&](int x, int y) {
+    const float z = pane.at(x, y);
+    if (z <= 0.f) return;
+    result_.mask.at<uint8_t>(y, x) = 255;
+    fill_.at<float>(y, x) = z;
+    ++filled;
+    x0 = std::min(x0, x);
+    y0 = std::min(y0, y);
+    x1 = std::max(x1, x);
+    y1 = std::max(y1, y);
+  };
+  const cv::Rect box = regions_.region_box(region);
+  for (int y = box.y; y < box.br().y; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = box.x; x < box.br().x; ++x) {
+      if (regions_.in_region(l[x], region)) mark_glass(x, y);
+    }
+  }
+  // The speckle itself lies on the pane: its returns and its saturated core.
+  const SpeckleBlob* blob = nullptr;
+  for (const auto& c : result_.candidates) {
+    if (c.blob.found && c.blob.centroid == detection.pixel) blob = &c.blob;
+  }
+  if (blob != nullptr) {
+    const float band = static_cast<float>(params_.circularity.depth_band_m);
+    for (int y = blob->bbox.y; y < blob->bbox.br().y; ++y) {
+      for (int x = blob->bbox.x; x < blob->bbox.br().x; ++x) {
+        const float d = metric_.at<float>(y, x);
+        if (d <= 0.f || std::abs(d - blob->depth_m) <= band) mark_glass(x, y);
+      }
+    }
+  }
+  out.filled_pixels = filled;
+  out.region = filled > 0 ? cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) : cv::Rect();
+}
+
+void Pipeline::write_fused(const cv::Mat& raw) {
+  raw.copyTo(result_.fused);
+  if (result_.detections.empty()) return;
+  if (raw.type() == CV_16UC1) write_filled<uint16_t>(result_.mask, fill_, result_.fused);
+  else write_filled<float>(result_.mask, fill_, result_.fused);
+}
+
+}  // namespace glassfuse

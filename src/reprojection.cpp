@@ -1,0 +1,53 @@
+#include "glassfuse/reprojection.hpp"
+
+#include <cmath>
+
+namespace glassfuse {
+
+std::optional<FillMode> parse_fill_mode(std::string_view text) {
+  if (text == "paper") return FillMode::kPaper;
+  if (text == "plane") return FillMode::kPlane;
+  return std::nullopt;
+}
+
+std::string_view fill_mode_name(FillMode mode) { return mode == FillMode::kPaper ? "paper" : "plane"; }
+
+PanePlane pane_from_speckle(cv::Point2f pixel, double depth_m, const CameraIntrinsics& k) {
+  const Eigen::Vector3d ray((pixel.x - k.cx) / k.fx, (pixel.y - k.cy) / k.fy, 1.0);
+  const Eigen::Vector3d point = depth_m * ray;  // depth is along the optical axis
+  PanePlane plane;
+  plane.normal = -ray.normalized();  // a specular return comes back along the pane's normal
+  plane.offset = plane.normal.dot(point);
+  return plane;
+}
+
+PaneDepth::PaneDepth(cv::Point2f speckle, double depth_m, const CameraIntrinsics& k, const ReprojectionParams& params)
+    : mode_(params.mode),
+      xs_((speckle.x - k.cx) / k.fx),
+      ys_((speckle.y - k.cy) / k.fy),
+      depth_(depth_m),
+      gain_(params.gradient_gain),
+      max_depth_(params.max_depth_m),
+      inv_fx_(1.0 / k.fx),
+      inv_fy_(1.0 / k.fy),
+      cx_(k.cx),
+      cy_(k.cy) {}
+
+float PaneDepth::at(int u, int v) const {
+  const double x = (u - cx_) * inv_fx_;
+  double z;
+  if (mode_ == FillMode::kPlane) {
+    // Pane: ray_s . X = depth * |ray_s|^2 with ray_s = (xs, ys, 1); pixel ray X = z (x, y, 1).
+    const double y = (v - cy_) * inv_fy_;
+    const double denominator = xs_ * x + ys_ * y + 1.0;
+    if (denominator <= 1e-3) return 0.f;  // the ray runs parallel to or away from the pane
+    z = depth_ * (xs_ * xs_ + ys_ * ys_ + 1.0) / denominator;
+  } else {
+    // The paper: speckle depth plus a horizontal gradient ~ depth * the speckle's horizontal
+    // offset; gain 1 is the plane's first-order slope dz/du = -depth * xs / fx.
+    z = depth_ * (1.0 - gain_ * xs_ * (x - xs_));
+  }
+  return (z > 0.0 && z <= max_depth_) ? static_cast<float>(z) : 0.f;
+}
+
+}  // namespace glassfuse

@@ -1,0 +1,200 @@
+#include "glassfuse/speckle_detector.hpp"
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+
+namespace glassfuse {
+
+namespace {
+
+// Largest |dx| with dx^2 + dy^2 <= r^2, per |dy| in 0..r, in integers (no rounding surprises).
+std::vector<int> disk_half_widths(int r) {
+  std::vector<int> widths(static_cast<size_t>(r) + 1);
+  for (int dy = 0; dy <= r; ++dy) {
+    int w = 0;
+    while ((w + 1) * (w + 1) + dy * dy <= r * r) ++w;
+    widths[static_cast<size_t>(dy)] = w;
+  }
+  return widths;
+}
+
+int disk_taps(const std::vector<int>& widths) {
+  int taps = 2 * widths[0] + 1;
+  for (size_t dy = 1; dy < widths.size(); ++dy) taps += 2 * (2 * widths[dy] + 1);
+  return taps;
+}
+
+cv::Mat disk_indicator(int r, int r_exclude) {
+  cv::Mat kernel(2 * r + 1, 2 * r + 1, CV_32FC1, cv::Scalar(0));
+  for (int y = -r; y <= r; ++y) {
+    for (int x = -r; x <= r; ++x) {
+      const int d2 = x * x + y * y;
+      if (d2 <= r * r && (r_exclude < 0 || d2 > r_exclude * r_exclude)) kernel.at<float>(y + r, x + r) = 1.f;
+    }
+  }
+  return kernel / cv::sum(kernel)[0];
+}
+
+}  // namespace
+
+cv::Mat bright_disk_kernel(int r_bright) { return disk_indicator(r_bright, -1); }
+cv::Mat dark_ring_kernel(int r_in, int r_out) { return disk_indicator(r_out, r_in); }
+
+SpeckleDetector::SpeckleDetector(const SpeckleParams& params) : params_(params) {
+  half_widths_[0] = disk_half_widths(params.r_bright);
+  half_widths_[1] = disk_half_widths(params.r_in);
+  half_widths_[2] = disk_half_widths(params.r_out);
+  pad_ = std::max(params.r_bright, params.r_out);
+  disk_peaks_.reserve(4096);
+  ring_peaks_.reserve(4096);
+  candidates_.reserve(static_cast<size_t>(params.max_candidates));
+}
+
+void SpeckleDetector::disk_sums(int which, cv::Mat& sums) const {
+  const std::vector<int>& widths = half_widths_[which];
+  const int r = static_cast<int>(widths.size()) - 1;
+  sums.create(roi_.height, roi_.width, CV_32SC1);
+  sums.setTo(0);
+  const int cols = roi_.width;
+  for (int oy = 0; oy < roi_.height; ++oy) {
+    int* out = sums.ptr<int>(oy);
+    for (int dy = -r; dy <= r; ++dy) {
+      const int w = widths[static_cast<size_t>(std::abs(dy))];
+      // prefix row p: p[i] = sum of the first i padded pixels, so a span [a, b] is p[b+1] - p[a].
+      const int* p = prefix_.ptr<int>(oy + pad_ + dy);
+      const int* right = p + pad_ + w + 1;
+      const int* left = p + pad_ - w;
+      for (int ox = 0; ox < cols; ++ox) out[ox] += right[ox] - left[ox];
+    }
+  }
+}
+
+void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& roi) {
+  CV_Assert(valid.type() == CV_8UC1);
+  roi_ = roi & cv::Rect(0, 0, valid.cols, valid.rows);
+  // Row prefix sums over the ROI padded by the kernel radius; zero outside the image.
+  const int rows = roi_.height + 2 * pad_, cols = roi_.width + 2 * pad_;
+  prefix_.create(rows, cols + 1, CV_32SC1);
+  for (int py = 0; py < rows; ++py) {
+    int* p = prefix_.ptr<int>(py);
+    p[0] = 0;
+    const int y = roi_.y - pad_ + py;
+    if (y < 0 || y >= valid.rows) {
+      std::fill(p, p + cols + 1, 0);
+      continue;
+    }
+    const uint8_t* v = valid.ptr<uint8_t>(y);
+    int running = 0;
+    for (int px = 0; px < cols; ++px) {
+      const int x = roi_.x - pad_ + px;
+      running += (x >= 0 && x < valid.cols) ? v[x] : 0;
+      p[px + 1] = running;
+    }
+  }
+
+  disk_sums(0, sums_a_);  // r_bright
+  disk_sums(1, sums_b_);  // r_in
+  const cv::Mat* outer = &sums_a_;
+  if (params_.r_out != params_.r_bright) {
+    disk_sums(2, sums_c_);
+    outer = &sums_c_;
+  }
+  const float disk_norm = 1.f / static_cast<float>(disk_taps(half_widths_[0]));
+  const float ring_norm = 1.f / static_cast<float>(disk_taps(half_widths_[2]) - disk_taps(half_widths_[1]));
+  disk_response_.create(roi_.height, roi_.width, CV_32FC1);
+  ring_response_.create(roi_.height, roi_.width, CV_32FC1);
+  for (int y = 0; y < roi_.height; ++y) {
+    const int* a = sums_a_.ptr<int>(y);
+    const int* b = sums_b_.ptr<int>(y);
+    const int* c = outer->ptr<int>(y);
+    float* disk = disk_response_.ptr<float>(y);
+    float* ring = ring_response_.ptr<float>(y);
+    for (int x = 0; x < roi_.width; ++x) {
+      disk[x] = static_cast<float>(a[x]) * disk_norm;
+      ring[x] = static_cast<float>(c[x] - b[x]) * ring_norm;
+    }
+  }
+}
+
+void SpeckleDetector::find_peaks(const cv::Mat& response, std::vector<Peak>& peaks) {
+  peaks.clear();
+  const int window = 2 * params_.peak_radius + 1;
+  cv::dilate(response, dilated_, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window)));
+  const float lo = static_cast<float>(params_.score_min), hi = static_cast<float>(params_.score_max);
+  for (int y = 0; y < response.rows; ++y) {
+    const float* r = response.ptr<float>(y);
+    const float* d = dilated_.ptr<float>(y);
+    for (int x = 0; x < response.cols; ++x) {
+      if (r[x] >= lo && r[x] <= hi && r[x] >= d[x]) peaks.push_back({r[x], x + roi_.x, y + roi_.y});
+    }
+  }
+  // Plateaus of a 0/1 image give runs of equal maxima: keep the strongest, one per window.
+  std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) {
+    return a.score != b.score ? a.score > b.score : (a.y != b.y ? a.y < b.y : a.x < b.x);
+  });
+  size_t kept = 0;
+  const int radius2 = params_.peak_radius * params_.peak_radius;
+  for (size_t i = 0; i < peaks.size(); ++i) {
+    bool suppressed = false;
+    for (size_t j = 0; j < kept && !suppressed; ++j) {
+      const int dx = peaks[i].x - peaks[j].x, dy = peaks[i].y - peaks[j].y;
+      suppressed = dx * dx + dy * dy <= radius2;
+    }
+    if (!suppressed) peaks[kept++] = peaks[i];
+  }
+  peaks.resize(kept);
+}
+
+cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) const {
+  // A speckle smaller than the disk leaves a plateau of equal response, of radius r_B - R, centred
+  // on it: the plateau's centroid is the speckle's centre, where any one of its maxima is not.
+  const float level = peak.score - 1e-6f;
+  const int r = params_.r_bright;
+  const int px = peak.x - roi_.x, py = peak.y - roi_.y;
+  double sx = 0, sy = 0;
+  int n = 0;
+  for (int y = std::max(0, py - r); y <= std::min(roi_.height - 1, py + r); ++y) {
+    const float* row = disk_response_.ptr<float>(y);
+    for (int x = std::max(0, px - r); x <= std::min(roi_.width - 1, px + r); ++x) {
+      if (row[x] >= level && (x - px) * (x - px) + (y - py) * (y - py) <= r * r) {
+        sx += x;
+        sy += y;
+        ++n;
+      }
+    }
+  }
+  return {static_cast<float>(sx / n) + static_cast<float>(roi_.x), static_cast<float>(sy / n) + static_cast<float>(roi_.y)};
+}
+
+const std::vector<SpeckleCandidate>& SpeckleDetector::detect(const cv::Mat& valid, const cv::Rect& roi) {
+  compute_responses(valid, roi);
+  find_peaks(disk_response_, disk_peaks_);
+  find_peaks(ring_response_, ring_peaks_);
+  candidates_.clear();
+  const int max_distance2 = params_.r_out * params_.r_out;
+  for (const Peak& disk : disk_peaks_) {
+    if (static_cast<int>(candidates_.size()) >= params_.max_candidates) break;
+    const Peak* nearest = nullptr;
+    int best = max_distance2;  // strictly closer than r_out
+    for (const Peak& ring : ring_peaks_) {
+      const int dx = ring.x - disk.x, dy = ring.y - disk.y;
+      const int d2 = dx * dx + dy * dy;
+      if (d2 < best) {
+        best = d2;
+        nearest = &ring;
+      }
+    }
+    if (nearest == nullptr) continue;
+    const cv::Point2f centre = plateau_centre(disk);
+    bool duplicate = false;
+    for (const SpeckleCandidate& c : candidates_) {
+      duplicate = duplicate || std::abs(c.pixel.x - centre.x) + std::abs(c.pixel.y - centre.y) <= 2.f;
+    }
+    if (duplicate) continue;
+    candidates_.push_back({centre, disk.score, nearest->score,
+                           cv::Point2f(static_cast<float>(nearest->x), static_cast<float>(nearest->y))});
+  }
+  return candidates_;
+}
+
+}  // namespace glassfuse

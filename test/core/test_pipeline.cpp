@@ -1,0 +1,172 @@
+// The whole pipeline on hand-made frames, and its handling of bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "glassfuse/errors.hpp"
+#include "glassfuse/pipeline.hpp"
+#include "synthetic.hpp"
+
+namespace glassfuse::test {
+namespace {
+
+const cv::Rect kPane(100, 60, 440, 360);
+
+double iou(const cv::Mat& mask, const cv::Rect& truth) {
+  cv::Mat gt(mask.size(), CV_8UC1, cv::Scalar(0));
+  gt(truth).setTo(255);
+  const double inter = cv::countNonZero(mask & gt), uni = cv::countNonZero(mask | gt);
+  return uni > 0 ? inter / uni : 0;
+}
+
+TEST(Pipeline, ConfirmsTheSpeckleOnTheSecondFrameAndFillsThePane) {
+  cv::Mat depth = framed_pane(kPane, 2.0f);
+  draw_speckle(depth, {330.f, 230.f}, 16.f, 2.0f, 5.f);
+  Pipeline pipeline;  // preset 3, required_count 1
+  const auto& first = pipeline.process(frame_of(depth, 0), sonar_at(2.0, 0));
+  EXPECT_EQ(first.sonar, SonarStatus::kUsed);
+  EXPECT_TRUE(first.detections.empty()) << "one hit does not exceed required_count 1";
+  ASSERT_FALSE(first.candidates.empty());
+  EXPECT_EQ(first.candidates.front().outcome, CandidateOutcome::kTentative);
+  EXPECT_EQ(cv::countNonZero(first.mask), 0);
+
+  const auto& second = pipeline.process(frame_of(depth, kFramePeriodNs), sonar_at(2.0, kFramePeriodNs));
+  ASSERT_EQ(second.detections.size(), 1u);
+  const GlassDetection& d = second.detections.front();
+  EXPECT_NEAR(d.pixel.x, 330.f, 1.f);
+  EXPECT_NEAR(d.pixel.y, 230.f, 1.f);
+  EXPECT_FLOAT_EQ(d.depth_m, 2.0f);
+  EXPECT_EQ(d.hits, 2u);
+  EXPECT_EQ(d.region, kPane);
+  EXPECT_GT(iou(second.mask, kPane), 0.999);
+  // The pane's depth is filled in (plane mode), the wall is untouched.
+  const auto& k = vga_intrinsics();
+  const double xs = (d.pixel.x - k.cx) / k.fx, ys = (d.pixel.y - k.cy) / k.fy;
+  const double x = (120 - k.cx) / k.fx, y = (100 - k.cy) / k.fy;
+  EXPECT_NEAR(second.fused.at<float>(100, 120), 2.0 * (1 + xs * xs + ys * ys) / (1 + xs * x + ys * y), 1e-4);
+  EXPECT_FLOAT_EQ(second.fused.at<float>(10, 10), 2.0f);
+}
+
+TEST(Pipeline, SixteenBitInputGivesSixteenBitOutputInMillimetres) {
+  cv::Mat depth = framed_pane(kPane, 1.5f);
+  draw_speckle(depth, {320.f, 240.f}, 16.f, 1.5f, 5.f);
+  const cv::Mat mm = to_millimetres(depth);
+  Pipeline pipeline;
+  pipeline.process(frame_of(mm, 0), sonar_at(1.5, 0));
+  const auto& r = pipeline.process(frame_of(mm, kFramePeriodNs), sonar_at(1.5, kFramePeriodNs));
+  ASSERT_EQ(r.detections.size(), 1u);
+  EXPECT_EQ(r.fused.type(), CV_16UC1);
+  EXPECT_NEAR(r.fused.at<uint16_t>(240, 200), 1500, 5);  // head-on pane: ~1.5 m everywhere
+  EXPECT_EQ(r.fused.at<uint16_t>(5, 5), 1500);
+}
+
+TEST(Pipeline, SpeckleOnClutterIsRejectedByEmptySpaceUnlessSonarRemovesTheClutter) {
+  cv::Mat depth = framed_pane(kPane, 2.0f);
+  // Shelves 1.5 m behind the pane: bars 6 px wide every 12 px, half the view through the pane.
+  for (int x = 200; x < 460; x += 12) depth(cv::Rect(x, 120, 6, 240)).setTo(3.5f);
+  draw_speckle(depth, {330.f, 240.f}, 16.f, 2.0f, 5.f);
+  int behind = 0;
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) behind += depth.at<float>(y, x) > 2.1f;
+  PipelineParameters no_sonar = make_preset("preset3");
+  no_sonar.sonar.enabled = false;
+  Pipeline blind(no_sonar);
+  blind.process(frame_of(depth, 0), std::nullopt);
+  const auto& without = blind.process(frame_of(depth, kFramePeriodNs), std::nullopt);
+  EXPECT_TRUE(without.detections.empty());
+  bool rejected_for_clutter = false;
+  for (const auto& c : without.candidates) rejected_for_clutter |= c.outcome == CandidateOutcome::kNotEmpty;
+  EXPECT_TRUE(rejected_for_clutter);
+
+  Pipeline with_sonar;  // preset 3
+  with_sonar.process(frame_of(depth, 0), sonar_at(2.0, 0));
+  const auto& with = with_sonar.process(frame_of(depth, kFramePeriodNs), sonar_at(2.0, kFramePeriodNs));
+  EXPECT_EQ(with.sonar, SonarStatus::kUsed);
+  EXPECT_EQ(with.filtered_pixels, behind);
+  ASSERT_EQ(with.detections.size(), 1u);
+  EXPECT_GT(iou(with.mask, kPane), 0.999);
+}
+
+TEST(Pipeline, NoGlassNoDetection) {
+  cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(2.5f));
+  depth(cv::Rect(200, 100, 100, 300)).setTo(1.2f);  // a box in a room
+  Pipeline pipeline;
+  for (int i = 0; i < 5; ++i) {
+    const auto& r = pipeline.process(frame_of(depth, i * kFramePeriodNs), sonar_at(1.2, i * kFramePeriodNs));
+    EXPECT_TRUE(r.detections.empty());
+    EXPECT_EQ(cv::countNonZero(r.mask), 0);
+  }
+}
+
+TEST(Pipeline, RejectsUnreadableFramesWithTypedErrors) {
+  Pipeline pipeline;
+  auto code_of = [&](const DepthFrameView& frame) {
+    try {
+      pipeline.process(frame, std::nullopt);
+    } catch (const InputError& e) {
+      return std::optional<InputErrorCode>(e.code());
+    }
+    return std::optional<InputErrorCode>();
+  };
+  EXPECT_EQ(code_of(frame_of(cv::Mat(), 0)), InputErrorCode::kEmptyImage);
+  EXPECT_EQ(code_of(frame_of(cv::Mat(480, 640, CV_8UC1, cv::Scalar(1)), 0)), InputErrorCode::kUnsupportedEncoding);
+  auto bad = frame_of(cv::Mat(480, 640, CV_32FC1, cv::Scalar(1.f)), 0);
+  bad.intrinsics.fx = 0;
+  EXPECT_EQ(code_of(bad), InputErrorCode::kBadIntrinsics);
+  bad.intrinsics = vga_intrinsics();
+  bad.intrinsics.cy = std::nan("");
+  EXPECT_EQ(code_of(bad), InputErrorCode::kBadIntrinsics);
+}
+
+TEST(Pipeline, NaNInfAndNegativeDepthMeanNoReturn) {
+  cv::Mat depth = framed_pane(kPane, 2.0f);
+  draw_speckle(depth, {330.f, 230.f}, 16.f, 2.0f, 5.f);
+  // Poison the empty pane with values that mean "no return".
+  for (int x = 110; x < 530; x += 3) {
+    depth.at<float>(70, x) = std::nanf("");
+    depth.at<float>(400, x) = -1.f;
+    depth.at<float>(410, x) = -std::numeric_limits<float>::infinity();
+    depth.at<float>(80, x) = std::numeric_limits<float>::infinity();
+  }
+  Pipeline pipeline;
+  pipeline.process(frame_of(depth, 0), sonar_at(2.0, 0));
+  const auto& r = pipeline.process(frame_of(depth, kFramePeriodNs), sonar_at(2.0, kFramePeriodNs));
+  ASSERT_EQ(r.detections.size(), 1u);
+  EXPECT_GT(iou(r.mask, kPane), 0.999);
+  EXPECT_TRUE(std::isfinite(r.fused.at<float>(70, 110)));  // filled with the pane
+}
+
+TEST(Pipeline, AllInvalidFrameIsProcessedAsEmpty) {
+  Pipeline pipeline;
+  const auto& r = pipeline.process(frame_of(cv::Mat(480, 640, CV_32FC1, cv::Scalar(std::nanf(""))), 0), std::nullopt);
+  EXPECT_FALSE(r.valid_pixels);
+  EXPECT_TRUE(r.detections.empty());
+  EXPECT_EQ(cv::countNonZero(r.mask), 0);
+  EXPECT_EQ(r.sonar, SonarStatus::kMissing);
+}
+
+TEST(Pipeline, StaleAndInvalidSonarSkipTheFilterAndSaySo) {
+  cv::Mat depth = framed_pane(kPane, 2.0f);
+  Pipeline pipeline;
+  const int64_t t = 5'000'000'000;
+  EXPECT_EQ(pipeline.process(frame_of(depth, t), sonar_at(2.0, t - 900'000'000)).sonar, SonarStatus::kStale);
+  EXPECT_EQ(pipeline.process(frame_of(depth, t + 1), sonar_at(std::nan(""), t)).filtered_pixels, 0);
+  EXPECT_EQ(pipeline.process(frame_of(depth, t + 2), sonar_at(std::nan(""), t)).sonar, SonarStatus::kInvalid);
+  EXPECT_EQ(pipeline.process(frame_of(depth, t + 3), sonar_at(1.0, t)).sonar, SonarStatus::kUsed);
+}
+
+TEST(Pipeline, StampGoingBackwardsResetsTheTracks) {
+  cv::Mat depth = framed_pane(kPane, 2.0f);
+  draw_speckle(depth, {330.f, 230.f}, 16.f, 2.0f, 5.f);
+  Pipeline pipeline;
+  pipeline.process(frame_of(depth, 10 * kFramePeriodNs), sonar_at(2.0, 10 * kFramePeriodNs));
+  const auto& r = pipeline.process(frame_of(depth, 3 * kFramePeriodNs), sonar_at(2.0, 3 * kFramePeriodNs));
+  EXPECT_TRUE(r.tracker_reset);
+  EXPECT_TRUE(r.detections.empty()) << "the earlier hit no longer counts";
+  const auto& next = pipeline.process(frame_of(depth, 4 * kFramePeriodNs), sonar_at(2.0, 4 * kFramePeriodNs));
+  EXPECT_FALSE(next.tracker_reset);
+  EXPECT_EQ(next.detections.size(), 1u);
+}
+
+}  // namespace
+}  // namespace glassfuse::test
