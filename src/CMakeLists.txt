@@ -11,11 +11,14 @@ add_library(glassfuse_core STATIC
   reprojection.cpp
   pipeline_parameters.cpp
   parameter_table.cpp
-  pipeline.cpp)
+  pipeline.cpp
+  sonar_history.cpp)
 target_include_directories(glassfuse_core PUBLIC "${PROJECT_SOURCE_DIR}/include")
 target_link_libraries(glassfuse_core PUBLIC opencv_core opencv_imgproc Eigen3::Eigen)
 glassfuse_strict(glassfuse_core)
 
+add_subdirectory(sim)
 add_subdirectory(io)
+add_subdirectory(tools)
 add_subdirectory(dds)
 add_subdirectory(cli)

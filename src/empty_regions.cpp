@@ -17,8 +17,10 @@ void EmptyRegionSegmenter::segment(const cv::Mat& valid) {
   cv::compare(valid, 0, empty_, cv::CMP_EQ);
   const int count = cv::connectedComponentsWithStats(empty_, labels_, stats_, centroids_, 4, CV_32S);
 
-  // Non-maximum suppression on the components' boxes: boxes that overlap by nms_overlap of the
-  // smaller box describe one region (e.g. a pane split by a noisy row) and are merged.
+  // Non-maximum suppression on the components' boxes: boxes whose IoU reaches nms_overlap describe
+  // one region (e.g. a pane cut by a thin mullion or a noisy column) and are merged. IoU, not
+  // overlap of the smaller box: the empty space around a framed pane contains the pane's box, yet
+  // is a different region.
   parent_.resize(static_cast<size_t>(count));
   for (int i = 0; i < count; ++i) parent_[static_cast<size_t>(i)] = i;
   auto box = [&](int i) {
@@ -33,7 +35,7 @@ void EmptyRegionSegmenter::segment(const cv::Mat& valid) {
       if (!large(j)) continue;
       const cv::Rect b = box(j);
       const double overlap = (a & b).area();
-      if (overlap >= params_.nms_overlap * std::min(a.area(), b.area())) {
+      if (overlap >= params_.nms_overlap * (a.area() + b.area() - overlap)) {
         parent_[static_cast<size_t>(find(j))] = find(i);
       }
     }

@@ -109,7 +109,7 @@ std::vector<Entry> build_table() {
   t.push_back(field("regions.min_area_px", &P::regions, &EmptyRegionParams::min_area_px, 1, 1 << 24,
                     "Smallest empty region that can be a pane, px"));
   t.push_back(field("regions.nms_overlap", &P::regions, &EmptyRegionParams::nms_overlap, 0.0, 1.0,
-                    "Empty regions whose boxes overlap by this fraction of the smaller are merged"));
+                    "Empty regions whose bounding boxes reach this IoU are merged"));
   t.push_back(field("regions.probe_gap_px", &P::regions, &EmptyRegionParams::probe_gap_px, 1, 64,
                     "The pane region is read this far outside the speckle's bounding box, px"));
   {

@@ -1,5 +1,6 @@
 #include "glassfuse/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -67,6 +68,7 @@ void Pipeline::set_parameters(const PipelineParameters& params) {
   result_.candidates.reserve(static_cast<size_t>(params.speckle.max_candidates));
   observations_.reserve(static_cast<size_t>(params.speckle.max_candidates));
   observation_candidate_.reserve(static_cast<size_t>(params.speckle.max_candidates));
+  ranked_.reserve(SpeckleDetector::kMaxPairs);
 }
 
 void Pipeline::reset() {
@@ -138,10 +140,21 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
   observations_.clear();
   observation_candidate_.clear();
   if (r.valid_pixels) {
-    const auto& candidates = detector_.detect(valid_, centred_roi(raw.size(), params_.roi));
-    r.timings.speckle_us = micros_since(mark);
+    const auto& pairs = detector_.detect(valid_, centred_roi(raw.size(), params_.roi));
     empty_space_.prepare(valid_);
-    for (const SpeckleCandidate& c : candidates) {
+    // Straight edges (frames, mullions) give many disk/ring pairs; a speckle floats in empty space.
+    // Verify the most isolated pairs first: the filled ratio around the kernel-sized box is O(1).
+    ranked_.clear();
+    const int rb = params_.speckle.r_bright;
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const cv::Rect box(cvRound(pairs[i].pixel.x) - rb, cvRound(pairs[i].pixel.y) - rb, 2 * rb + 1, 2 * rb + 1);
+      ranked_.push_back({empty_space_.filled_ratio(box), i});
+    }
+    const size_t verified = std::min(ranked_.size(), static_cast<size_t>(params_.speckle.max_candidates));
+    std::partial_sort(ranked_.begin(), ranked_.begin() + static_cast<long>(verified), ranked_.end());
+    r.timings.speckle_us = micros_since(mark);
+    for (size_t k = 0; k < verified; ++k) {
+      const SpeckleCandidate& c = pairs[ranked_[k].second];
       CandidateRecord record;
       record.pixel = c.pixel;
       record.disk_score = c.disk_score;

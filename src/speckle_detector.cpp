@@ -47,7 +47,7 @@ SpeckleDetector::SpeckleDetector(const SpeckleParams& params) : params_(params) 
   pad_ = std::max(params.r_bright, params.r_out);
   disk_peaks_.reserve(4096);
   ring_peaks_.reserve(4096);
-  candidates_.reserve(static_cast<size_t>(params.max_candidates));
+  candidates_.reserve(kMaxPairs);
 }
 
 void SpeckleDetector::disk_sums(int which, cv::Mat& sums) const {
@@ -173,7 +173,7 @@ const std::vector<SpeckleCandidate>& SpeckleDetector::detect(const cv::Mat& vali
   candidates_.clear();
   const int max_distance2 = params_.r_out * params_.r_out;
   for (const Peak& disk : disk_peaks_) {
-    if (static_cast<int>(candidates_.size()) >= params_.max_candidates) break;
+    if (candidates_.size() >= kMaxPairs) break;
     const Peak* nearest = nullptr;
     int best = max_distance2;  // strictly closer than r_out
     for (const Peak& ring : ring_peaks_) {

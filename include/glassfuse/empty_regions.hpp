@@ -8,7 +8,7 @@ namespace glassfuse {
 
 struct EmptyRegionParams {
   int min_area_px = 400;     // smaller empty components are noise, not panes
-  double nms_overlap = 0.5;  // boxes overlapping by this much of the smaller one are one region
+  double nms_overlap = 0.5;  // boxes with at least this IoU are one region
   int probe_gap_px = 3;      // the region is read this far outside the speckle's bbox
 };
 

@@ -3,6 +3,7 @@
 // Owns every buffer it uses: in steady state a frame costs no heap allocation on our side.
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 #include <opencv2/core.hpp>
 
@@ -87,6 +88,7 @@ class Pipeline {
   cv::Mat fill_;       // CV_32FC1 fill depth where mask_ is set
   std::vector<TrackObservation> observations_;
   std::vector<int> observation_candidate_;
+  std::vector<std::pair<double, size_t>> ranked_;  // (isolation, pair index)
   std::optional<int64_t> last_stamp_ns_;
   std::optional<double> last_speckle_x_;  // normalised x of the last confirmed speckle
   int64_t last_speckle_stamp_ns_ = 0;

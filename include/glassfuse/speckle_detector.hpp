@@ -12,7 +12,7 @@ struct SpeckleParams {
   double score_min = 0.3;    // a peak's score must lie in [score_min, score_max]
   double score_max = 0.9;
   int peak_radius = 5;       // a peak is the maximum of its (2 * peak_radius + 1)^2 window
-  int max_candidates = 16;   // strongest pairs kept per frame
+  int max_candidates = 16;   // pairs verified per frame, most isolated first (see Pipeline)
 };
 
 struct SpeckleCandidate {
@@ -30,9 +30,12 @@ cv::Mat dark_ring_kernel(int r_in, int r_out);
 // kernels, zero outside the image) with per-row prefix sums: O(r) per pixel instead of O(r^2).
 class SpeckleDetector {
  public:
+  static constexpr size_t kMaxPairs = 512;  // bound on the pairs returned per frame
+
   explicit SpeckleDetector(const SpeckleParams& params = {});
 
   // `valid` is CV_8UC1, 1 where the filtered depth has a return. Responses are computed in `roi`.
+  // Returns every disk/ring pair (up to kMaxPairs), strongest disk response first.
   const std::vector<SpeckleCandidate>& detect(const cv::Mat& valid, const cv::Rect& roi);
 
   // The last response maps (CV_32FC1, the size of the last ROI).

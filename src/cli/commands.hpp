@@ -5,5 +5,8 @@
 namespace glassfuse::cli {
 
 void add_demo_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
+void add_process_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
 
 }  // namespace glassfuse::cli

@@ -7,6 +7,9 @@
 int main(int argc, char** argv) {
   CLI::App app{"glassfuse: ToF + sonar glass detection for small drones"};
   app.require_subcommand(1);
+  glassfuse::cli::add_simulate_command(app);
+  glassfuse::cli::add_process_command(app);
+  glassfuse::cli::add_eval_command(app);
   glassfuse::cli::add_demo_command(app);
   try {
     app.parse(argc, argv);

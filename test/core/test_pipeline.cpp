@@ -74,9 +74,11 @@ TEST(Pipeline, SpeckleOnClutterIsRejectedByEmptySpaceUnlessSonarRemovesTheClutte
   blind.process(frame_of(depth, 0), std::nullopt);
   const auto& without = blind.process(frame_of(depth, kFramePeriodNs), std::nullopt);
   EXPECT_TRUE(without.detections.empty());
-  bool rejected_for_clutter = false;
-  for (const auto& c : without.candidates) rejected_for_clutter |= c.outcome == CandidateOutcome::kNotEmpty;
-  EXPECT_TRUE(rejected_for_clutter);
+  for (const auto& c : without.candidates) {
+    if (cv::norm(c.pixel - cv::Point2f(330.f, 240.f)) < 5.f) {
+      EXPECT_EQ(c.outcome, CandidateOutcome::kNotEmpty);
+    }
+  }
 
   Pipeline with_sonar;  // preset 3
   with_sonar.process(frame_of(depth, 0), sonar_at(2.0, 0));

@@ -1,0 +1,98 @@
+#pragma once
+// A simulated flight: the scene, the sensors' models and the camera's trajectory. Plain data; read
+// from YAML by io::load_scenario (config/scenarios/*.yaml, documented in docs/simulator.md).
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace glassfuse::sim {
+
+struct CameraModel {
+  int width = 640;
+  int height = 480;
+  double hfov_deg = 56.0;  // PMD Flexx2 VGA
+  double vfov_deg = 44.0;
+};
+
+struct TofModel {
+  double min_range_m = 0.1;
+  double max_range_m = 4.0;          // beyond: no return
+  double noise_a_m = 0.002;          // sigma = a + b z^2
+  double noise_b_per_m = 0.0015;
+  double grazing_deg = 78.0;         // incidence beyond this: no return
+  double mixed_pixel_probability = 0.3;  // at depth edges > mixed_edge_m
+  double mixed_edge_m = 0.3;
+  double glass_transmit_range_m = 3.0;   // what lies behind glass shows up to this depth
+  double dropout_probability = 0.002;    // random missing pixels
+};
+
+struct SpeckleModel {
+  double radius_px_at_1m = 26.0;     // R = radius_px_at_1m / d^exponent (docs/simulator.md)
+  double exponent = 0.47;
+  double radius_jitter = 0.06;       // relative, per frame
+  double max_range_m = 3.2;          // no speckle beyond
+  double core_range_m = 1.75;        // saturated core closer than this
+  double core_fraction = 0.6;        // core radius / R
+};
+
+struct SonarModel {
+  double rate_hz = 20.0;
+  double half_angle_deg = 10.0;      // beam half-angle
+  double echo_angle_deg = 12.0;      // a surface echoes when hit within this of its normal
+  double noise_m = 0.01;
+  double step_m = 0.0254;            // MB1020: 1-inch resolution
+  double min_range_m = 0.15;
+  double max_range_m = 6.45;         // reported when nothing echoes
+  double field_of_view_rad = 0.35;
+};
+
+struct Keyframe {
+  double t_s = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world: x right, y down, z forward
+  double yaw_deg = 0;    // about y, positive turns right
+  double pitch_deg = 0;  // about x, positive looks up
+};
+
+struct Jitter {
+  double position_m = 0;
+  double yaw_deg = 0;
+  double pitch_deg = 0;
+};
+
+struct Sticker {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // pane-local, m
+  Eigen::Vector2d size = Eigen::Vector2d(0.1, 0.1);
+};
+
+enum class Material { kOpaque, kGlass };
+
+// A rectangle (pane, wall, floor) or an axis-aligned box.
+struct SceneObject {
+  enum class Kind { kRectangle, kBox } kind = Kind::kRectangle;
+  Material material = Material::kOpaque;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d(1, 1, 0);  // rectangle: width, height; box: x, y, z
+  double yaw_deg = 0;    // rectangle orientation; at 0/0 it faces the camera looking along +z
+  double pitch_deg = 0;
+  std::vector<Sticker> stickers;  // glass only
+  std::string name;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  uint64_t seed = 1;
+  int frames = 60;
+  double rate_hz = 10.0;
+  int64_t start_stamp_ns = 1'700'000'000'000'000'000;
+  CameraModel camera;
+  TofModel tof;
+  SpeckleModel speckle;
+  SonarModel sonar;
+  std::vector<Keyframe> keyframes;
+  Jitter jitter;
+  std::vector<SceneObject> objects;
+};
+
+}  // namespace glassfuse::sim

@@ -1,0 +1,52 @@
+#pragma once
+// Renders a Scenario frame by frame: ToF depth with glass effects, ground truth, and sonar.
+// Deterministic: the same scenario (seed included) gives the same bytes.
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "glassfuse/depth_image.hpp"
+#include "glassfuse/sim/geometry.hpp"
+#include "glassfuse/sim/scenario.hpp"
+
+namespace glassfuse::sim {
+
+struct Pose {
+  Eigen::Vector3d position;
+  Eigen::Matrix3d rotation;  // camera to world
+};
+
+struct SimulatedFrame {
+  int64_t stamp_ns = 0;
+  cv::Mat depth_mm;      // CV_16UC1, 0 = no return
+  cv::Mat gt_mask;       // CV_8UC1, 255 = glass (first surface is glass, within ToF range)
+  cv::Mat gt_depth_mm;   // CV_16UC1, depth of the first surface, glass included
+  int speckles = 0;      // speckles drawn
+};
+
+struct SonarSample {
+  int64_t stamp_ns = 0;
+  double range_m = 0;
+};
+
+class Simulator {
+ public:
+  explicit Simulator(const Scenario& scenario);
+
+  CameraIntrinsics intrinsics() const { return intrinsics_; }
+  int frame_count() const { return scenario_.frames; }
+  int64_t frame_stamp_ns(int index) const;
+  Pose pose_at(double t_s, uint64_t jitter_key) const;
+
+  SimulatedFrame render(int index) const;
+  // Every sonar reading over the flight, at the sonar's own rate.
+  std::vector<SonarSample> sonar() const;
+  double sonar_range(const Pose& pose, uint64_t key) const;
+
+ private:
+  Scenario scenario_;
+  SceneGeometry geometry_;
+  CameraIntrinsics intrinsics_;
+};
+
+}  // namespace glassfuse::sim

@@ -1,0 +1,51 @@
+#pragma once
+// Scores a result folder against a dataset's ground truth, and draws the paper-style figures.
+#include <cstdint>
+#include <string>
+#include <vector>
+#include <opencv2/core.hpp>
+
+#include "glassfuse/io/dataset.hpp"
+
+namespace glassfuse::tools {
+
+struct FrameScore {
+  int64_t tp = 0, fp = 0, fn = 0;
+  bool gt_glass = false, predicted_glass = false;
+};
+
+FrameScore score_frame(const cv::Mat& predicted_mask, const cv::Mat& gt_mask);
+
+struct Scores {
+  double precision = 0;   // pooled over pixels, 0..1
+  double recall = 0;
+  double miou = 0;        // mean per-frame IoU over frames with glass in the truth or the prediction
+  int frames = 0;
+  int iou_frames = 0;
+  int no_glass_frames = 0;       // frames without glass in the ground truth
+  int false_positive_frames = 0; // ...of which some glass was predicted
+  double depth_median_error_m = 0;  // |fused - true glass depth| over correctly masked pixels
+  int64_t depth_pixels = 0;
+};
+
+class ScoreAccumulator {
+ public:
+  void add(const FrameScore& frame);
+  void add_depth_errors(const cv::Mat& fused_mm, const cv::Mat& predicted_mask, const cv::Mat& gt_mask,
+                        const cv::Mat& gt_depth_mm);
+  Scores scores() const;
+
+ private:
+  int64_t tp_ = 0, fp_ = 0, fn_ = 0;
+  double iou_sum_ = 0;
+  int frames_ = 0, iou_frames_ = 0, no_glass_ = 0, fp_frames_ = 0;
+  std::vector<float> depth_errors_;
+};
+
+// Frame by frame by index; refuses results whose frames do not match the dataset's.
+Scores evaluate(const io::Dataset& dataset, const std::string& result_dir);
+
+// A strip of `rows` frames: raw depth | ours (fused, glass outlined) | ground truth, colourised.
+void write_figure(const io::Dataset& dataset, const std::string& result_dir, const std::string& png_path, int rows = 4);
+
+}  // namespace glassfuse::tools

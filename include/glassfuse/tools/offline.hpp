@@ -1,0 +1,37 @@
+#pragma once
+// The offline jobs behind `glassfuse simulate`, `process` and `eval`: plain functions over folders,
+// shared by the CLI, the demo and the tests.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "glassfuse/io/dataset.hpp"
+#include "glassfuse/pipeline_parameters.hpp"
+#include "glassfuse/sim/scenario.hpp"
+
+namespace glassfuse {
+struct PipelineResult;
+}
+
+namespace glassfuse::tools {
+
+using Progress = std::function<void(size_t done, size_t total)>;
+
+// Renders every frame and the sonar of `scenario` into a dataset folder. Returns the frame count.
+size_t simulate_to_dataset(const sim::Scenario& scenario, const std::string& out_dir, const Progress& progress = {});
+
+struct ProcessSummary {
+  size_t frames = 0;
+  size_t frames_with_detections = 0;
+  size_t sonar_used = 0;
+  double median_processing_us = 0;
+};
+
+// Runs the pipeline over a dataset as the node would (each frame with the newest sonar reading at
+// or before its stamp) and writes a result folder.
+// `observe`, if set, sees each frame's result (e.g. to explain candidates).
+using FrameObserver = std::function<void(const io::DatasetFrame&, const PipelineResult&)>;
+ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& out_dir, const PipelineParameters& params,
+                               const Progress& progress = {}, const FrameObserver& observe = {});
+
+}  // namespace glassfuse::tools

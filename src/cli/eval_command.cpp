@@ -1,0 +1,68 @@
+// `glassfuse eval`: the paper's tables on the simulated suite, or one dataset/result pair.
+#include <iostream>
+
+#include "commands.hpp"
+#include "glassfuse/tools/evaluation.hpp"
+#include "glassfuse/tools/suite.hpp"
+
+namespace glassfuse::cli {
+
+void add_eval_command(CLI::App& app) {
+  struct Options {
+    std::string suite = std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/suite.yaml";
+    std::string out = "results/eval";
+    std::string dataset, result, figure;
+    std::vector<std::string> only;
+    int frames = 0;
+    bool json = false, no_figures = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("eval",
+                                 "Score results against ground truth: the paper's tables on the simulated suite "
+                                 "(default), or --dataset D --result R");
+  cmd->add_option("--suite", o->suite, "Suite file: rows of scenario, preset, overrides, paper numbers")->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out, "Folder for datasets, results and figures");
+  cmd->add_option("--only", o->only, "Run only these row ids");
+  cmd->add_option("--frames", o->frames, "Simulate only the first N frames of each scenario")->check(CLI::PositiveNumber);
+  auto* dataset = cmd->add_option("--dataset", o->dataset, "Score one dataset folder...")->check(CLI::ExistingDirectory);
+  cmd->add_option("--result", o->result, "...against this result folder")->check(CLI::ExistingDirectory)->needs(dataset);
+  dataset->needs(cmd->get_option("--result"));
+  cmd->add_option("--figure", o->figure, "With --dataset: also write this PNG figure");
+  cmd->add_flag("--json", o->json, "Print JSON instead of the table");
+  cmd->add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
+  cmd->callback([o] {
+    if (!o->dataset.empty()) {
+      const io::Dataset dataset = io::Dataset::open(o->dataset);
+      tools::SuiteResult r;
+      r.row.id = r.row.label = o->dataset;
+      r.row.table = "dataset";
+      r.row.preset = "-";
+      r.scores = tools::evaluate(dataset, o->result);
+      if (!o->figure.empty()) {
+        tools::write_figure(dataset, o->result, o->figure);
+        r.figure = o->figure;
+      }
+      std::cout << (o->json ? tools::format_json({r}) : tools::format_table({r}));
+      return;
+    }
+    tools::SuiteOptions options;
+    options.out_dir = o->out;
+    options.max_frames = o->frames;
+    options.only = o->only;
+    options.figures = !o->no_figures;
+    const auto rows = tools::load_suite(o->suite);
+    const auto results = tools::run_suite(rows, options, [&](const std::string& step) {
+      if (!o->json) std::cerr << "eval: " << step << "\n";
+    });
+    if (o->json) {
+      std::cout << tools::format_json(results);
+      return;
+    }
+    std::cout << tools::format_table(results) << "\nfigures:\n";
+    for (const auto& r : results) {
+      if (!r.figure.empty()) std::cout << "  " << r.figure << "\n";
+    }
+  });
+}
+
+}  // namespace glassfuse::cli

@@ -1,0 +1,49 @@
+// `glassfuse process DATASET --out RESULT [--preset NAME | --config FILE] [--set NAME=VALUE]`
+#include <cstdio>
+#include <iostream>
+
+#include "glassfuse/pipeline.hpp"
+
+#include "commands.hpp"
+#include "glassfuse/tools/offline.hpp"
+#include "parameter_options.hpp"
+#include "progress.hpp"
+
+namespace glassfuse::cli {
+
+void add_process_command(CLI::App& app) {
+  struct Options {
+    std::string dataset, out;
+    ParameterOptions parameters;
+    bool explain = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("process", "Run the pipeline over a dataset folder, as the node would, into a result folder");
+  cmd->add_option("dataset", o->dataset, "Dataset folder (docs/dataset.md)")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--out", o->out, "Result folder to write (created)")->required();
+  o->parameters.add_to(*cmd);
+  cmd->add_flag("--explain", o->explain, "Print every frame's sonar status and speckle candidates with their fate");
+  cmd->callback([o] {
+    const PipelineParameters params = o->parameters.resolve();
+    const io::Dataset dataset = io::Dataset::open(o->dataset);
+    ProgressBar bar("process");
+    tools::FrameObserver explain;
+    if (o->explain) {
+      explain = [](const io::DatasetFrame& frame, const PipelineResult& r) {
+        std::printf("frame %d sonar %s %.3f m, %zu candidates, %zu detections\n", frame.index, sonar_status_name(r.sonar),
+                    r.sonar_range_m, r.candidates.size(), r.detections.size());
+        for (const auto& c : r.candidates) {
+          std::printf("  (%6.1f, %6.1f) disk %.2f ring %.2f C %.2f empty %.2f depth %.2f -> %s\n", c.pixel.x, c.pixel.y,
+                      c.disk_score, c.ring_score, c.blob.circularity, c.empty_ratio, c.blob.depth_m,
+                      candidate_outcome_name(c.outcome));
+        }
+      };
+    }
+    const auto summary = tools::process_dataset(dataset, o->out, params, std::ref(bar), explain);
+    std::cout << "processed " << summary.frames << " frames (" << summary.frames_with_detections
+              << " with glass, sonar used in " << summary.sonar_used << "), median " << summary.median_processing_us
+              << " us/frame -> " << o->out << "\n";
+  });
+}
+
+}  // namespace glassfuse::cli

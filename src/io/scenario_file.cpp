@@ -1,0 +1,205 @@
+#include "glassfuse/io/scenario_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <set>
+
+#include "glassfuse/sim/geometry.hpp"
+
+namespace glassfuse::io {
+
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
+    throw ScenarioError(path_ + ":" + std::to_string(node.Mark().line + 1) + ": " + message);
+  }
+  void keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where) const {
+    if (!map.IsMap()) fail(map, where + " must be a map");
+    for (const auto& item : map) {
+      const auto key = item.first.as<std::string>();
+      if (allowed.count(key) == 0) fail(item.first, "unknown key '" + key + "' in " + where);
+    }
+  }
+  template <class T>
+  void get(const YAML::Node& map, const std::string& key, T& out) const {
+    const YAML::Node value = map[key];
+    if (!value) return;
+    try {
+      out = value.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(value, "'" + key + "' has a bad value");
+    }
+  }
+  Eigen::Vector3d vec3(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsSequence() || node.size() != 3) fail(node, "'" + key + "' must be [x, y, z]");
+    return {node[0].as<double>(), node[1].as<double>(), node[2].as<double>()};
+  }
+  Eigen::Vector2d vec2(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsSequence() || node.size() != 2) fail(node, "'" + key + "' must be [a, b]");
+    return {node[0].as<double>(), node[1].as<double>()};
+  }
+
+ private:
+  std::string path_;
+};
+
+// A glass pane with an opaque frame of `width` around it, in the pane's plane.
+void add_frame(const sim::SceneObject& pane, double width, std::vector<sim::SceneObject>& out) {
+  const Eigen::Matrix3d axes = sim::rotation(pane.yaw_deg, pane.pitch_deg);
+  const double w = pane.size.x(), h = pane.size.y();
+  const struct {
+    double dx, dy, sx, sy;
+  } bars[4] = {{0, -(h + width) / 2, w + 2 * width, width},
+               {0, (h + width) / 2, w + 2 * width, width},
+               {-(w + width) / 2, 0, width, h},
+               {(w + width) / 2, 0, width, h}};
+  for (const auto& b : bars) {
+    sim::SceneObject bar;
+    bar.kind = sim::SceneObject::Kind::kRectangle;
+    bar.material = sim::Material::kOpaque;
+    bar.centre = pane.centre + b.dx * axes.col(0) + b.dy * axes.col(1);
+    bar.size = Eigen::Vector3d(b.sx, b.sy, 0);
+    bar.yaw_deg = pane.yaw_deg;
+    bar.pitch_deg = pane.pitch_deg;
+    bar.name = pane.name + "/frame";
+    out.push_back(bar);
+  }
+}
+
+}  // namespace
+
+sim::Scenario load_scenario(const std::string& path) {
+  if (!std::ifstream(path).good()) throw ScenarioError(path + ": cannot open scenario file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  const Reader r(path);
+  r.keys(root, {"name", "description", "seed", "frames", "rate_hz", "camera", "tof", "speckle", "sonar", "trajectory", "objects"},
+         "the scenario");
+  sim::Scenario s;
+  r.get(root, "name", s.name);
+  r.get(root, "description", s.description);
+  r.get(root, "seed", s.seed);
+  r.get(root, "frames", s.frames);
+  r.get(root, "rate_hz", s.rate_hz);
+  if (s.frames <= 0) r.fail(root["frames"], "frames must be > 0");
+  if (!(s.rate_hz > 0)) r.fail(root["rate_hz"], "rate_hz must be > 0");
+  if (const auto c = root["camera"]) {
+    r.keys(c, {"width", "height", "hfov_deg", "vfov_deg"}, "camera");
+    r.get(c, "width", s.camera.width);
+    r.get(c, "height", s.camera.height);
+    r.get(c, "hfov_deg", s.camera.hfov_deg);
+    r.get(c, "vfov_deg", s.camera.vfov_deg);
+  }
+  if (const auto t = root["tof"]) {
+    r.keys(t, {"min_range_m", "max_range_m", "noise_a_m", "noise_b_per_m", "grazing_deg", "mixed_pixel_probability",
+               "mixed_edge_m", "glass_transmit_range_m", "dropout_probability"}, "tof");
+    r.get(t, "min_range_m", s.tof.min_range_m);
+    r.get(t, "max_range_m", s.tof.max_range_m);
+    r.get(t, "noise_a_m", s.tof.noise_a_m);
+    r.get(t, "noise_b_per_m", s.tof.noise_b_per_m);
+    r.get(t, "grazing_deg", s.tof.grazing_deg);
+    r.get(t, "mixed_pixel_probability", s.tof.mixed_pixel_probability);
+    r.get(t, "mixed_edge_m", s.tof.mixed_edge_m);
+    r.get(t, "glass_transmit_range_m", s.tof.glass_transmit_range_m);
+    r.get(t, "dropout_probability", s.tof.dropout_probability);
+  }
+  if (const auto k = root["speckle"]) {
+    r.keys(k, {"radius_px_at_1m", "exponent", "radius_jitter", "max_range_m", "core_range_m", "core_fraction"}, "speckle");
+    r.get(k, "radius_px_at_1m", s.speckle.radius_px_at_1m);
+    r.get(k, "exponent", s.speckle.exponent);
+    r.get(k, "radius_jitter", s.speckle.radius_jitter);
+    r.get(k, "max_range_m", s.speckle.max_range_m);
+    r.get(k, "core_range_m", s.speckle.core_range_m);
+    r.get(k, "core_fraction", s.speckle.core_fraction);
+  }
+  if (const auto n = root["sonar"]) {
+    r.keys(n, {"rate_hz", "half_angle_deg", "echo_angle_deg", "noise_m", "step_m", "min_range_m", "max_range_m",
+               "field_of_view_rad"}, "sonar");
+    r.get(n, "rate_hz", s.sonar.rate_hz);
+    r.get(n, "half_angle_deg", s.sonar.half_angle_deg);
+    r.get(n, "echo_angle_deg", s.sonar.echo_angle_deg);
+    r.get(n, "noise_m", s.sonar.noise_m);
+    r.get(n, "step_m", s.sonar.step_m);
+    r.get(n, "min_range_m", s.sonar.min_range_m);
+    r.get(n, "max_range_m", s.sonar.max_range_m);
+    r.get(n, "field_of_view_rad", s.sonar.field_of_view_rad);
+  }
+  const auto trajectory = root["trajectory"];
+  if (!trajectory) r.fail(root, "missing 'trajectory'");
+  r.keys(trajectory, {"keyframes", "jitter"}, "trajectory");
+  if (const auto j = trajectory["jitter"]) {
+    r.keys(j, {"position_m", "yaw_deg", "pitch_deg"}, "jitter");
+    r.get(j, "position_m", s.jitter.position_m);
+    r.get(j, "yaw_deg", s.jitter.yaw_deg);
+    r.get(j, "pitch_deg", s.jitter.pitch_deg);
+  }
+  const auto keyframes = trajectory["keyframes"];
+  if (!keyframes || !keyframes.IsSequence() || keyframes.size() == 0) r.fail(trajectory, "trajectory needs keyframes");
+  for (const auto& k : keyframes) {
+    r.keys(k, {"t", "position", "yaw_deg", "pitch_deg"}, "a keyframe");
+    sim::Keyframe key;
+    r.get(k, "t", key.t_s);
+    if (k["position"]) key.position = r.vec3(k["position"], "position");
+    r.get(k, "yaw_deg", key.yaw_deg);
+    r.get(k, "pitch_deg", key.pitch_deg);
+    if (!s.keyframes.empty() && key.t_s < s.keyframes.back().t_s) r.fail(k, "keyframes must be in time order");
+    s.keyframes.push_back(key);
+  }
+  const auto objects = root["objects"];
+  if (!objects || !objects.IsSequence()) r.fail(root, "missing list 'objects'");
+  for (const auto& o : objects) {
+    r.keys(o, {"type", "name", "material", "centre", "size", "yaw_deg", "pitch_deg", "frame", "stickers"}, "an object");
+    sim::SceneObject object;
+    std::string type = "rectangle", material = "opaque";
+    r.get(o, "type", type);
+    r.get(o, "name", object.name);
+    r.get(o, "material", material);
+    if (type == "pane") {
+      object.material = sim::Material::kGlass;
+      if (o["material"]) r.fail(o["material"], "a pane is glass; use a rectangle for other materials");
+    } else if (type == "box") {
+      object.kind = sim::SceneObject::Kind::kBox;
+    } else if (type != "rectangle") {
+      r.fail(o["type"], "type must be pane, rectangle or box, not '" + type + "'");
+    }
+    if (type != "pane") {
+      if (material == "glass") object.material = sim::Material::kGlass;
+      else if (material != "opaque") r.fail(o["material"], "material must be glass or opaque");
+    }
+    if (!o["centre"] || !o["size"]) r.fail(o, "an object needs centre and size");
+    object.centre = r.vec3(o["centre"], "centre");
+    if (object.kind == sim::SceneObject::Kind::kBox) {
+      object.size = r.vec3(o["size"], "size");
+    } else {
+      const Eigen::Vector2d size = r.vec2(o["size"], "size");
+      object.size = Eigen::Vector3d(size.x(), size.y(), 0);
+    }
+    r.get(o, "yaw_deg", object.yaw_deg);
+    r.get(o, "pitch_deg", object.pitch_deg);
+    if (const auto stickers = o["stickers"]) {
+      for (const auto& st : stickers) {
+        r.keys(st, {"centre", "size"}, "a sticker");
+        sim::Sticker sticker;
+        sticker.centre = r.vec2(st["centre"], "centre");
+        sticker.size = r.vec2(st["size"], "size");
+        object.stickers.push_back(sticker);
+      }
+    }
+    s.objects.push_back(object);
+    double frame = 0;
+    r.get(o, "frame", frame);
+    if (frame > 0) add_frame(object, frame, s.objects);
+  }
+  return s;
+}
+
+}  // namespace glassfuse::io

@@ -1,0 +1,209 @@
+#include "glassfuse/sim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace glassfuse::sim {
+
+namespace {
+
+// Independent, reproducible streams per (seed, purpose, index).
+std::mt19937_64 stream(uint64_t seed, uint64_t purpose, uint64_t index) {
+  std::seed_seq sequence{static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32),
+                         static_cast<uint32_t>(purpose), static_cast<uint32_t>(index), static_cast<uint32_t>(index >> 32)};
+  return std::mt19937_64(sequence);
+}
+
+constexpr uint64_t kFrameNoise = 1, kJitter = 2, kSonar = 3;
+
+
+}  // namespace
+
+Simulator::Simulator(const Scenario& scenario) : scenario_(scenario), geometry_(scenario.objects) {
+  if (scenario.keyframes.empty()) throw std::invalid_argument("scenario '" + scenario.name + "' has no keyframes");
+  const auto& c = scenario.camera;
+  intrinsics_.fx = (c.width / 2.0) / std::tan(c.hfov_deg / 2.0 * M_PI / 180.0);
+  intrinsics_.fy = (c.height / 2.0) / std::tan(c.vfov_deg / 2.0 * M_PI / 180.0);
+  intrinsics_.cx = (c.width - 1) / 2.0;
+  intrinsics_.cy = (c.height - 1) / 2.0;
+}
+
+int64_t Simulator::frame_stamp_ns(int index) const {
+  return scenario_.start_stamp_ns + static_cast<int64_t>(std::llround(index * 1e9 / scenario_.rate_hz));
+}
+
+Pose Simulator::pose_at(double t_s, uint64_t jitter_key) const {
+  const auto& keys = scenario_.keyframes;
+  Keyframe k = keys.front();
+  if (t_s >= keys.back().t_s) {
+    k = keys.back();
+  } else {
+    for (size_t i = 1; i < keys.size(); ++i) {
+      if (t_s < keys[i].t_s) {
+        const Keyframe& a = keys[i - 1];
+        const Keyframe& b = keys[i];
+        const double s = b.t_s > a.t_s ? std::clamp((t_s - a.t_s) / (b.t_s - a.t_s), 0.0, 1.0) : 0.0;
+        k.position = a.position + s * (b.position - a.position);
+        k.yaw_deg = a.yaw_deg + s * (b.yaw_deg - a.yaw_deg);
+        k.pitch_deg = a.pitch_deg + s * (b.pitch_deg - a.pitch_deg);
+        break;
+      }
+    }
+  }
+  const Jitter& j = scenario_.jitter;
+  if (j.position_m > 0 || j.yaw_deg > 0 || j.pitch_deg > 0) {
+    auto random = stream(scenario_.seed, kJitter, jitter_key);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    k.position += j.position_m * Eigen::Vector3d(unit(random), unit(random), unit(random));
+    k.yaw_deg += j.yaw_deg * unit(random);
+    k.pitch_deg += j.pitch_deg * unit(random);
+  }
+  return {k.position, rotation(k.yaw_deg, k.pitch_deg)};
+}
+
+SimulatedFrame Simulator::render(int index) const {
+  const auto& cam = scenario_.camera;
+  const auto& tof = scenario_.tof;
+  const auto& spk = scenario_.speckle;
+  const double t_s = index / scenario_.rate_hz;
+  const Pose pose = pose_at(t_s, static_cast<uint64_t>(index));
+  auto random = stream(scenario_.seed, kFrameNoise, static_cast<uint64_t>(index));
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+
+  SimulatedFrame frame;
+  frame.stamp_ns = frame_stamp_ns(index);
+  cv::Mat clean(cam.height, cam.width, CV_64FC1, cv::Scalar(0));   // ToF return before noise, m
+  cv::Mat first_glass(cam.height, cam.width, CV_32SC1, cv::Scalar(-1));  // glass rectangle hit first
+  cv::Mat glass_depth(cam.height, cam.width, CV_64FC1, cv::Scalar(0));
+  frame.gt_mask = cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(0));
+  frame.gt_depth_mm = cv::Mat(cam.height, cam.width, CV_16UC1, cv::Scalar(0));
+  const double grazing_cos = std::cos(tof.grazing_deg * M_PI / 180.0);
+
+  auto returns = [&](const Hit& hit, const Eigen::Vector3d& d, double max_range) {
+    const double incidence = std::abs(hit.normal.dot(d)) / d.norm();
+    return hit.t >= tof.min_range_m && hit.t <= max_range && incidence >= grazing_cos;
+  };
+
+  for (int v = 0; v < cam.height; ++v) {
+    for (int u = 0; u < cam.width; ++u) {
+      const Eigen::Vector3d ray((u - intrinsics_.cx) / intrinsics_.fx, (v - intrinsics_.cy) / intrinsics_.fy, 1.0);
+      const Eigen::Vector3d d = pose.rotation * ray;  // t along d is the camera depth z
+      Hit hit;
+      if (!geometry_.intersect(pose.position, d, 1e-6, false, hit)) continue;
+      const bool glass = geometry_.primitives()[static_cast<size_t>(hit.object)].object.material == Material::kGlass &&
+                         !hit.sticker;
+      if (hit.t <= 65.0) frame.gt_depth_mm.at<uint16_t>(v, u) = static_cast<uint16_t>(std::lround(hit.t * 1000.0));
+      if (!glass) {
+        if (returns(hit, d, tof.max_range_m)) clean.at<double>(v, u) = hit.t;
+        continue;
+      }
+      if (hit.t <= tof.max_range_m) frame.gt_mask.at<uint8_t>(v, u) = 255;
+      first_glass.at<int>(v, u) = hit.object;
+      glass_depth.at<double>(v, u) = hit.t;
+      // Glass transmits: what lies behind shows through, within a shorter range.
+      Hit behind;
+      if (geometry_.intersect(pose.position, d, hit.t + 1e-6, true, behind) &&
+          returns(behind, d, tof.glass_transmit_range_m)) {
+        clean.at<double>(v, u) = behind.t;
+      }
+    }
+  }
+
+  // Specular speckles: where the camera's perpendicular meets a pane.
+  for (size_t i = 0; i < geometry_.primitives().size(); ++i) {
+    const Primitive& p = geometry_.primitives()[i];
+    if (p.object.material != Material::kGlass || p.object.kind != SceneObject::Kind::kRectangle) continue;
+    const Eigen::Vector3d n = p.axes.col(2);
+    const double signed_distance = n.dot(p.object.centre - pose.position);
+    const double distance = std::abs(signed_distance);
+    if (distance > spk.max_range_m || distance < tof.min_range_m) continue;
+    const Eigen::Vector3d foot = pose.position + signed_distance * n;
+    const Eigen::Vector2d local = geometry_.local(static_cast<int>(i), foot);
+    if (!geometry_.inside(static_cast<int>(i), local) || geometry_.on_sticker(static_cast<int>(i), local)) continue;
+    const Eigen::Vector3d in_camera = pose.rotation.transpose() * (foot - pose.position);
+    if (in_camera.z() <= 0) continue;
+    const double us = intrinsics_.fx * in_camera.x() / in_camera.z() + intrinsics_.cx;
+    const double vs = intrinsics_.fy * in_camera.y() / in_camera.z() + intrinsics_.cy;
+    const double radius = spk.radius_px_at_1m / std::pow(distance, spk.exponent) *
+                          std::max(0.5, 1.0 + spk.radius_jitter * unit(random));
+    const double core = distance < spk.core_range_m ? spk.core_fraction * radius : 0.0;
+    bool drawn = false;
+    for (int v = std::max(0, static_cast<int>(vs - radius)); v <= std::min(cam.height - 1, static_cast<int>(vs + radius) + 1); ++v) {
+      for (int u = std::max(0, static_cast<int>(us - radius)); u <= std::min(cam.width - 1, static_cast<int>(us + radius) + 1); ++u) {
+        const double r2 = (u - us) * (u - us) + (v - vs) * (v - vs);
+        if (r2 > radius * radius || first_glass.at<int>(v, u) != static_cast<int>(i)) continue;
+        clean.at<double>(v, u) = r2 <= core * core ? 0.0 : glass_depth.at<double>(v, u);
+        drawn = true;
+      }
+    }
+    frame.speckles += drawn;
+  }
+
+  // Sensor noise, mixed pixels at depth edges and random dropouts, then millimetres.
+  frame.depth_mm = cv::Mat(cam.height, cam.width, CV_16UC1, cv::Scalar(0));
+  for (int v = 0; v < cam.height; ++v) {
+    for (int u = 0; u < cam.width; ++u) {
+      double z = clean.at<double>(v, u);
+      if (z <= 0) continue;
+      if (uniform(random) < tof.dropout_probability) continue;
+      // A pixel straddling an edge averages the two surfaces (a "flying pixel").
+      const int un = std::min(u + 1, cam.width - 1), vn = std::min(v + 1, cam.height - 1);
+      for (const double neighbour : {clean.at<double>(v, un), clean.at<double>(vn, u)}) {
+        if (neighbour > 0 && std::abs(neighbour - z) > tof.mixed_edge_m && uniform(random) < tof.mixed_pixel_probability) {
+          z = 0.5 * (z + neighbour);
+          break;
+        }
+      }
+      z += (tof.noise_a_m + tof.noise_b_per_m * z * z) * unit(random);
+      if (z > 0 && z < 65.0) frame.depth_mm.at<uint16_t>(v, u) = static_cast<uint16_t>(std::lround(z * 1000.0));
+    }
+  }
+  return frame;
+}
+
+double Simulator::sonar_range(const Pose& pose, uint64_t key) const {
+  const auto& s = scenario_.sonar;
+  auto random = stream(scenario_.seed, kSonar, key);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  double best = std::numeric_limits<double>::infinity();
+  const double echo_cos = std::cos(s.echo_angle_deg * M_PI / 180.0);
+  // The beam as a centre ray and two rings of 8 rays (half and full half-angle).
+  for (int ring = 0; ring <= 2; ++ring) {
+    const double angle = s.half_angle_deg * M_PI / 180.0 * ring / 2.0;
+    for (int k = 0; k < (ring == 0 ? 1 : 8); ++k) {
+      const double phi = k * M_PI / 4.0;
+      const Eigen::Vector3d ray(std::sin(angle) * std::cos(phi), std::sin(angle) * std::sin(phi), std::cos(angle));
+      const Eigen::Vector3d d = pose.rotation * ray;
+      Hit hit;
+      if (!geometry_.intersect(pose.position, d, 1e-6, false, hit)) continue;
+      if (std::abs(hit.normal.dot(d)) < echo_cos) continue;  // too oblique: the echo misses the sensor
+      best = std::min(best, hit.t);  // |d| = 1: t is the range
+    }
+  }
+  if (!std::isfinite(best)) return s.max_range_m;
+  const double noisy = best + s.noise_m * unit(random);
+  const double stepped = std::round(noisy / s.step_m) * s.step_m;
+  return std::clamp(stepped, s.min_range_m, s.max_range_m);
+}
+
+std::vector<SonarSample> Simulator::sonar() const {
+  std::vector<SonarSample> out;
+  const double duration = scenario_.frames / scenario_.rate_hz;
+  const double period = 1.0 / scenario_.sonar.rate_hz;
+  // The sonar free-runs: its phase is not tied to the camera's.
+  const double phase = 0.013;
+  for (int k = 0;; ++k) {
+    const double t = phase + k * period - period;  // one reading before the first frame
+    if (t > duration) break;
+    const int nearest_frame = std::clamp(static_cast<int>(std::lround(t * scenario_.rate_hz)), 0, scenario_.frames - 1);
+    const Pose pose = pose_at(t, static_cast<uint64_t>(nearest_frame));
+    out.push_back({scenario_.start_stamp_ns + static_cast<int64_t>(std::llround(t * 1e9)),
+                   sonar_range(pose, static_cast<uint64_t>(k))});
+  }
+  return out;
+}
+
+}  // namespace glassfuse::sim
