@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 
@@ -69,6 +70,49 @@ void add_frame(const sim::SceneObject& pane, double width, std::vector<sim::Scen
     bar.name = pane.name + "/frame";
     out.push_back(bar);
   }
+}
+
+// An opaque wall with framed glass panes set into it: the opaque parts around each opening are
+// generated as strips (left of, right of, above and below the openings).
+struct Opening {
+  Eigen::Vector2d offset;  // opening centre in wall-local (right, down) coordinates
+  Eigen::Vector2d size;
+  double frame = 0.05;
+  std::vector<sim::Sticker> stickers;
+};
+
+void add_wall(const sim::SceneObject& wall, std::vector<Opening> openings, std::vector<sim::SceneObject>& out) {
+  const Eigen::Matrix3d axes = sim::rotation(wall.yaw_deg, wall.pitch_deg);
+  const double w = wall.size.x(), h = wall.size.y();
+  auto piece = [&](double x0, double x1, double y0, double y1, sim::Material material, const std::string& suffix) {
+    if (x1 - x0 <= 1e-6 || y1 - y0 <= 1e-6) return;
+    sim::SceneObject o = wall;
+    o.material = material;
+    o.centre = wall.centre + 0.5 * (x0 + x1) * axes.col(0) + 0.5 * (y0 + y1) * axes.col(1);
+    o.size = Eigen::Vector3d(x1 - x0, y1 - y0, 0);
+    o.name = wall.name + suffix;
+    o.stickers.clear();
+    out.push_back(o);
+  };
+  std::sort(openings.begin(), openings.end(), [](const Opening& a, const Opening& b) { return a.offset.x() < b.offset.x(); });
+  double x = -w / 2;
+  for (const Opening& o : openings) {
+    const double x0 = o.offset.x() - o.size.x() / 2, x1 = o.offset.x() + o.size.x() / 2;
+    const double y0 = o.offset.y() - o.size.y() / 2, y1 = o.offset.y() + o.size.y() / 2;
+    piece(x, x0, -h / 2, h / 2, sim::Material::kOpaque, "/strip");
+    piece(x0, x1, -h / 2, y0, sim::Material::kOpaque, "/above");
+    piece(x0, x1, y1, h / 2, sim::Material::kOpaque, "/below");
+    sim::SceneObject pane = wall;
+    pane.material = sim::Material::kGlass;
+    pane.centre = wall.centre + o.offset.x() * axes.col(0) + o.offset.y() * axes.col(1);
+    pane.size = Eigen::Vector3d(o.size.x() - 2 * o.frame, o.size.y() - 2 * o.frame, 0);
+    pane.stickers = o.stickers;
+    pane.name = wall.name + "/pane";
+    out.push_back(pane);
+    if (o.frame > 0) add_frame(pane, o.frame, out);
+    x = x1;
+  }
+  piece(x, w / 2, -h / 2, h / 2, sim::Material::kOpaque, "/strip");
 }
 
 }  // namespace
@@ -157,7 +201,8 @@ sim::Scenario load_scenario(const std::string& path) {
   const auto objects = root["objects"];
   if (!objects || !objects.IsSequence()) r.fail(root, "missing list 'objects'");
   for (const auto& o : objects) {
-    r.keys(o, {"type", "name", "material", "centre", "size", "yaw_deg", "pitch_deg", "frame", "stickers"}, "an object");
+    r.keys(o, {"type", "name", "material", "centre", "size", "yaw_deg", "pitch_deg", "frame", "stickers", "openings"},
+           "an object");
     sim::SceneObject object;
     std::string type = "rectangle", material = "opaque";
     r.get(o, "type", type);
@@ -168,8 +213,8 @@ sim::Scenario load_scenario(const std::string& path) {
       if (o["material"]) r.fail(o["material"], "a pane is glass; use a rectangle for other materials");
     } else if (type == "box") {
       object.kind = sim::SceneObject::Kind::kBox;
-    } else if (type != "rectangle") {
-      r.fail(o["type"], "type must be pane, rectangle or box, not '" + type + "'");
+    } else if (type != "rectangle" && type != "wall") {
+      r.fail(o["type"], "type must be pane, rectangle, wall or box, not '" + type + "'");
     }
     if (type != "pane") {
       if (material == "glass") object.material = sim::Material::kGlass;
@@ -185,14 +230,31 @@ sim::Scenario load_scenario(const std::string& path) {
     }
     r.get(o, "yaw_deg", object.yaw_deg);
     r.get(o, "pitch_deg", object.pitch_deg);
-    if (const auto stickers = o["stickers"]) {
-      for (const auto& st : stickers) {
+    auto read_stickers = [&](const YAML::Node& list) {
+      std::vector<sim::Sticker> out;
+      for (const auto& st : list) {
         r.keys(st, {"centre", "size"}, "a sticker");
         sim::Sticker sticker;
         sticker.centre = r.vec2(st["centre"], "centre");
         sticker.size = r.vec2(st["size"], "size");
-        object.stickers.push_back(sticker);
+        out.push_back(sticker);
       }
+      return out;
+    };
+    if (const auto stickers = o["stickers"]) object.stickers = read_stickers(stickers);
+    if (type == "wall") {
+      std::vector<Opening> openings;
+      for (const auto& op : o["openings"]) {
+        r.keys(op, {"offset", "size", "frame", "stickers"}, "an opening");
+        Opening opening;
+        opening.offset = r.vec2(op["offset"], "offset");
+        opening.size = r.vec2(op["size"], "size");
+        r.get(op, "frame", opening.frame);
+        if (const auto stickers = op["stickers"]) opening.stickers = read_stickers(stickers);
+        openings.push_back(opening);
+      }
+      add_wall(object, openings, s.objects);
+      continue;
     }
     s.objects.push_back(object);
     double frame = 0;

@@ -1,0 +1,48 @@
+# What `glassfuse eval` runs: each row simulates a scenario, runs one preset (plus overrides) and
+# prints its precision, recall and mIoU beside the paper's (paper.tex, Tables I, II and III).
+# Presets as in the paper's "Discussion and Limitations": 1 for single clear panes, 3 for the
+# background and Vicon experiments, 2 for the real-world ones.
+rows:
+  # Table I: speckle detection and empty-space segmentation.
+  - {id: head_on_clear, table: detection, label: "Head-on (Clear)", scenario: head_on_clear.yaml, preset: preset1,
+     paper: {precision: 92.3, recall: 96.0, miou: 82.5}}
+  - {id: angled_clear, table: detection, label: "Angled 5 deg (Clear)", scenario: angled_5_clear.yaml, preset: preset1,
+     paper: {precision: 85.7, recall: 83.3, miou: 67.6}}
+  - {id: head_on_background, table: detection, label: "Head-on (Background)", scenario: head_on_background.yaml,
+     preset: preset3, paper: {precision: 92.1, recall: 79.6, miou: 74.7}}
+  - {id: angled_background, table: detection, label: "Angled (Background)", scenario: angled_5_background.yaml,
+     preset: preset3, paper: {precision: 100.0, recall: 41.3, miou: 41.8}}
+  - {id: head_on_background_no_sonar, table: detection, label: "Head-on (Bg w/o Sonar)", scenario: head_on_background.yaml,
+     preset: preset3, set: {sonar.enabled: false}, paper: {precision: 80.2, recall: 65.7, miou: 40.4}}
+  - {id: angled_background_no_sonar, table: detection, label: "Angled (Bg w/o Sonar)", scenario: angled_5_background.yaml,
+     preset: preset3, set: {sonar.enabled: false}, paper: {precision: 100.0, recall: 41.3, miou: 36.6}}
+  # Single-pane mapping at steeper angles (qualitative in the paper).
+  - {id: angled_10, table: detection, label: "Angled 10 deg (Clear)", scenario: angled_10_clear.yaml, preset: preset1}
+  - {id: angled_15, table: detection, label: "Angled 15 deg (Clear)", scenario: angled_15_clear.yaml, preset: preset1}
+  # Table II: glass detection and mapping.
+  - {id: vicon_handheld, table: mapping, label: "Vicon Room (Handheld)", scenario: vicon_handheld.yaml, preset: preset3,
+     paper: {precision: 87.6, recall: 85.7, miou: 66.8}}
+  - {id: vicon_autonomous, table: mapping, label: "Vicon Room (Autonomous)", scenario: vicon_autonomous.yaml,
+     preset: preset3, paper: {precision: 92.9, recall: 72.3, miou: 64.4}}
+  - {id: half_glass_room, table: mapping, label: "Half-Glass Room", scenario: half_glass_room.yaml, preset: preset2,
+     paper: {precision: 96.8, recall: 78.9, miou: 69.6}}
+  - {id: glass_hallway, table: mapping, label: "Glass Hallway", scenario: glass_hallway.yaml, preset: preset2,
+     paper: {precision: 82.6, recall: 62.0, miou: 55.7}}
+  - {id: glass_perimeter, table: mapping, label: "Glass Perimeter", scenario: glass_perimeter.yaml, preset: preset2,
+     paper: {precision: 91.2, recall: 50.4, miou: 48.4}}
+  - {id: no_glass_room, table: mapping, label: "No glass (FP frames)", scenario: no_glass_room.yaml, preset: preset3}
+  # Table III: preset ablation on the Vicon autonomous flight, plus our own: fill mode and angle gain.
+  - {id: ablation_preset1, table: ablation, label: "Vicon auto, preset 1", scenario: vicon_autonomous.yaml,
+     preset: preset1, paper: {precision: 83.0, recall: 31.0, miou: 19.4}}
+  - {id: ablation_preset2, table: ablation, label: "Vicon auto, preset 2", scenario: vicon_autonomous.yaml,
+     preset: preset2, paper: {precision: 96.0, recall: 61.7, miou: 56.8}}
+  - {id: ablation_preset3_no_sonar, table: ablation, label: "Vicon auto, preset 3 w/o sonar", scenario: vicon_autonomous.yaml,
+     preset: preset3, set: {sonar.enabled: false}, paper: {precision: 86.9, recall: 45.9, miou: 32.7}}
+  - {id: ablation_preset3, table: ablation, label: "Vicon auto, preset 3", scenario: vicon_autonomous.yaml,
+     preset: preset3, paper: {precision: 92.9, recall: 72.3, miou: 64.4}}
+  - {id: ablation_paper_fill, table: ablation, label: "Vicon auto, preset 3, paper fill", scenario: vicon_autonomous.yaml,
+     preset: preset3, set: {reprojection.mode: paper}}
+  - {id: fill_paper_angled_15, table: ablation, label: "Angled 15 deg, paper fill", scenario: angled_15_clear.yaml,
+     preset: preset1, set: {reprojection.mode: paper}}
+  - {id: angle_gain_angled_bg, table: ablation, label: "Angled (Bg), sonar angle_gain 1", scenario: angled_5_background.yaml,
+     preset: preset3, set: {sonar.angle_gain: 1.0}}
