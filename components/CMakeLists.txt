@@ -1,0 +1,10 @@
+# GlassFusionComponent: the pipeline wired to Fast DDS. Thin on purpose; the algorithm is glassfuse_core.
+add_library(glassfuse_component STATIC
+  glass_fusion_component.cpp
+  node_parameters.cpp
+  message_conversion.cpp
+  parameter_messages.cpp
+  parameter_client.cpp)
+target_include_directories(glassfuse_component PUBLIC "${PROJECT_SOURCE_DIR}/include")
+target_link_libraries(glassfuse_component PUBLIC glassfuse_core glassfuse_dds glassfuse_io)
+glassfuse_strict(glassfuse_component)

@@ -18,3 +18,10 @@ glassfuse_test(test_core
           core/test_reprojection.cpp core/test_sonar_filter.cpp core/test_pipeline.cpp core/test_parameters.cpp
   LIBS glassfuse_core GTest::gtest_main)
 glassfuse_test(test_io SOURCES io/test_parameter_file.cpp LIBS glassfuse_io GTest::gtest_main)
+
+glassfuse_test(test_component SOURCES component/test_component.cpp LIBS glassfuse_component GTest::gtest_main)
+target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS glassfuse_component GTest::gtest_main)
+target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
+add_dependencies(test_two_processes glassfuse)

@@ -8,5 +8,10 @@ void add_demo_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_process_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
+void add_node_command(CLI::App& app);
+void add_replay_command(CLI::App& app);
+void add_echo_command(CLI::App& app);
+void add_record_command(CLI::App& app);
+void add_param_command(CLI::App& app);
 
 }  // namespace glassfuse::cli

@@ -1,82 +1,153 @@
-// `glassfuse demo`: one DepthFrame over loopback-only DDS, printed as sent and as received.
+// `glassfuse demo`: the whole system in one process over loopback DDS. A scenario from the suite is
+// simulated, replayed as sensor topics, fused by the GlassFusionComponent, recorded as a ground
+// station would, and the recording is scored against ground truth and against an offline run.
 #include <chrono>
-#include <condition_variable>
-#include <cstring>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
-#include <mutex>
 
-#include "DepthFrame.h"
-#include "DepthFramePubSubTypes.h"
 #include "commands.hpp"
-#include "glassfuse/dds/reader.hpp"
-#include "glassfuse/dds/writer.hpp"
+#include "dds_options.hpp"
+#include "glassfuse/components/glass_fusion_component.hpp"
+#include "glassfuse/dds/participant.hpp"
+#include "glassfuse/dds_tools/dataset_replayer.hpp"
+#include "glassfuse/dds_tools/fused_recorder.hpp"
+#include "glassfuse/io/scenario_file.hpp"
+#include "glassfuse/tools/evaluation.hpp"
+#include "glassfuse/tools/offline.hpp"
+#include "progress.hpp"
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace glassfuse::cli {
+
+namespace fs = std::filesystem;
+
 namespace {
 
 struct DemoOptions {
+  std::string scenario = std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/head_on_clear.yaml";
+  std::string out = "results/demo";
+  std::string preset = "preset1";
   int domain = 42;
+  int frames = 0;
+  double rate_hz = 0;
 };
 
-int run_demo(const DemoOptions& options) {
-  using namespace std::chrono_literals;
-  dds::TransportOptions transport;
-  transport.domain_id = options.domain;
-  transport.mode = dds::TransportMode::kLocalhost;
-  dds::Participant sender(transport);
-  dds::Participant receiver(transport);
+// Masks of two result folders that differ, frame by frame (the node against the offline run).
+int differing_masks(const std::string& a, const std::string& b) {
+  const auto ra = io::read_result(a), rb = io::read_result(b);
+  std::map<int, std::string> masks;
+  for (const auto& r : rb) masks[r.index] = (fs::path(b) / r.mask).string();
+  int differing = 0;
+  for (const auto& r : ra) {
+    const auto found = masks.find(r.index);
+    const cv::Mat ma = cv::imread((fs::path(a) / r.mask).string(), cv::IMREAD_UNCHANGED);
+    if (found == masks.end()) {
+      ++differing;
+      continue;
+    }
+    const cv::Mat mb = cv::imread(found->second, cv::IMREAD_UNCHANGED);
+    if (ma.size() != mb.size() || cv::countNonZero(ma != mb) > 0) ++differing;
+  }
+  return differing;
+}
 
-  std::mutex mutex;
-  std::condition_variable arrived;
-  bool done = false;
-  msg::DepthFrame received;
-  dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType> reader(receiver, "glassfuse/demo_depth", "depth_reader",
-                                                                  [&](msg::DepthFrame&& frame) {
-                                                                    std::lock_guard<std::mutex> lock(mutex);
-                                                                    received = std::move(frame);
-                                                                    done = true;
-                                                                    arrived.notify_all();
-                                                                  });
-  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> writer(sender, "glassfuse/demo_depth", "depth_writer");
-  if (!writer.wait_for_readers(1, 5s) || !reader.wait_for_writers(1, 5s)) {
-    std::cerr << "demo: writer and reader did not match within 5 s\n";
+int run_demo(const DemoOptions& o) {
+  using namespace std::chrono_literals;
+  sim::Scenario scenario = io::load_scenario(o.scenario);
+  if (o.frames > 0) scenario.frames = std::min(scenario.frames, o.frames);
+  const std::string dataset_dir = (fs::path(o.out) / "dataset").string();
+  const std::string recorded_dir = (fs::path(o.out) / "recorded").string();
+  const std::string offline_dir = (fs::path(o.out) / "offline").string();
+  fs::remove_all(o.out);
+
+  std::printf("1. simulate  %s: %d frames at %.0f Hz -> %s\n", scenario.name.c_str(), scenario.frames, scenario.rate_hz,
+              dataset_dir.c_str());
+  {
+    ProgressBar bar("simulate");
+    tools::simulate_to_dataset(scenario, dataset_dir, std::ref(bar));
+  }
+  const io::Dataset dataset = io::Dataset::open(dataset_dir);
+
+  // Three participants, as three processes would have: sensors, onboard node, ground station.
+  dds::TransportOptions transport;
+  transport.domain_id = o.domain;
+  transport.mode = dds::TransportMode::kLocalhost;
+  transport.name = "demo_sensors";
+  dds::Participant sensors(transport);
+  transport.name = "demo_node";
+  dds::Participant onboard(transport);
+  transport.name = "demo_ground_station";
+  dds::Participant ground(transport);
+
+  GlassFusionOptions node_options;
+  node_options.participant = &onboard;
+  node_options.overrides.push_back({"preset", ParameterValue(o.preset)});
+  GlassFusionComponent node(node_options);
+  const ComponentParameters topics = node.parameters().component;
+  dds_tools::FusedRecorder recorder(ground, topics.fused_topic, recorded_dir);
+  if (!node.wait_for_peers(0, 1, 5000) || !recorder.wait_for_publisher(5s)) {
+    std::fprintf(stderr, "demo: the node and the recorder did not match within 5 s (domain %d)\n", o.domain);
     return 1;
   }
-  msg::DepthFrame frame;
-  frame.header().seq(1);
-  frame.header().frame_id("tof");
-  frame.width(640);
-  frame.height(480);
-  frame.encoding("16UC1");
-  frame.step(1280);
-  std::vector<uint8_t> data(614400);
-  for (size_t i = 0; i < data.size(); ++i) data[i] = static_cast<uint8_t>(i * 31);
-  frame.data(data);
-  const auto start = std::chrono::steady_clock::now();
-  writer.write(frame);
-  std::cout << "sent     DepthFrame seq " << frame.header().seq() << " " << frame.width() << "x" << frame.height()
-            << " " << frame.encoding() << " " << frame.data().size() << " B\n";
-  std::unique_lock<std::mutex> lock(mutex);
-  if (!arrived.wait_for(lock, 5s, [&] { return done; })) {
-    std::cerr << "demo: nothing received within 5 s\n";
+  std::printf("2. replay    DepthFrame '%s' + Range '%s' over loopback DDS (domain %d) -> node %s (%s)\n",
+              topics.depth_topic.c_str(), topics.range_topic.c_str(), o.domain, node.fully_qualified_name().c_str(),
+              o.preset.c_str());
+  dds_tools::ReplayOptions replay;
+  replay.rate_hz = o.rate_hz;
+  const auto replayed = dds_tools::replay_dataset(sensors, dataset, replay);
+  if (!replayed.subscriber_matched) {
+    std::fprintf(stderr, "demo: the node's depth reader did not match within 5 s\n");
     return 1;
   }
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  const bool identical = received.data() == data;
-  std::cout << "received DepthFrame seq " << received.header().seq() << " " << received.width() << "x"
-            << received.height() << " " << received.encoding() << " " << received.data().size() << " B, "
-            << (identical ? "byte-identical" : "CORRUPTED") << ", " << ms << " ms\n";
-  return identical ? 0 : 1;
+  recorder.wait_for(replayed.frames, 3s);
+  recorder.close();
+  const DiagnosticsSnapshot d = node.diagnostics();
+  std::printf("3. record    %zu FusedDepth of %llu frames sent -> %s\n", recorder.recorded(),
+              static_cast<unsigned long long>(replayed.frames), recorded_dir.c_str());
+  std::printf("   node      in %llu, out %llu, dropped %llu, rejected %zu kinds, processing p50 %.2f ms p99 %.2f ms\n",
+              static_cast<unsigned long long>(d.frames_in), static_cast<unsigned long long>(d.frames_out),
+              static_cast<unsigned long long>(d.dropped.count("superseded") ? d.dropped.at("superseded") : 0),
+              d.rejected.size(), d.processing_p50_ms, d.processing_p99_ms);
+
+  PipelineParameters params = make_preset(o.preset);
+  tools::process_dataset(dataset, offline_dir, params);
+  const int differing = differing_masks(recorded_dir, offline_dir);
+  std::printf("4. offline   `glassfuse process` on the same dataset: %d of %zu masks differ from the node's\n",
+              differing, recorder.recorded());
+
+  const tools::Scores s = tools::evaluate(dataset, recorded_dir, tools::MissingResults::kCountAsEmpty);
+  const std::string figure = (fs::path(o.out) / "figure.png").string();
+  tools::write_figure(dataset, recorded_dir, figure);
+  std::printf("5. evaluate  the node's output against ground truth\n\n");
+  std::printf("   %-22s %8s %8s %8s %10s\n", "", "P %", "R %", "mIoU %", "frames");
+  std::printf("   %-22s %8.1f %8.1f %8.1f %10d\n", "glassfuse (node)", 100 * s.precision, 100 * s.recall, 100 * s.miou,
+              s.frames);
+  if (scenario.name == "head_on_clear") {
+    std::printf("   %-22s %8.1f %8.1f %8.1f %10s\n", "paper, head-on clear", 92.3, 96.0, 82.5, "-");
+  }
+  std::printf("\n   glass depth error (median) %.1f mm; frames missing from the recording: %d\n",
+              1000 * s.depth_median_error_m, s.missing_frames);
+  std::printf("   figure: %s (raw depth | ours | ground truth)\n", figure.c_str());
+  std::printf("   whole suite: glassfuse eval   (docs/results.md)\n");
+  return differing == 0 && s.missing_frames == 0 ? 0 : 1;
 }
 
 }  // namespace
 
 void add_demo_command(CLI::App& app) {
-  auto options = std::make_shared<DemoOptions>();
-  auto* demo = app.add_subcommand("demo", "Round trip of one 640x480 depth frame over loopback DDS");
-  demo->add_option("--domain", options->domain, "DDS domain id")->check(CLI::Range(0, 232));
-  demo->callback([options] {
-    const int rc = run_demo(*options);
+  auto o = std::make_shared<DemoOptions>();
+  auto* demo = app.add_subcommand("demo", "Simulate a flight, replay it over DDS through the node, record and score it");
+  demo->add_option("--scenario", o->scenario, "Scenario file")->check(CLI::ExistingFile);
+  demo->add_option("--out", o->out, "Output folder (replaced)")->capture_default_str();
+  demo->add_option("--preset", o->preset, "Node preset")->check(CLI::IsMember({"preset1", "preset2", "preset3"}))
+      ->capture_default_str();
+  demo->add_option("--domain", o->domain, "DDS domain id (localhost only)")->check(CLI::Range(0, 232))->capture_default_str();
+  demo->add_option("--frames", o->frames, "At most this many frames (0 = the scenario's)")->check(CLI::NonNegativeNumber);
+  demo->add_option("--rate", o->rate_hz, "Replay rate in Hz (default: as simulated, 10 Hz)")->check(CLI::PositiveNumber);
+  demo->callback([o] {
+    const int rc = run_demo(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }

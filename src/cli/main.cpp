@@ -10,9 +10,16 @@ int main(int argc, char** argv) {
   glassfuse::cli::add_simulate_command(app);
   glassfuse::cli::add_process_command(app);
   glassfuse::cli::add_eval_command(app);
+  glassfuse::cli::add_node_command(app);
+  glassfuse::cli::add_replay_command(app);
+  glassfuse::cli::add_echo_command(app);
+  glassfuse::cli::add_record_command(app);
+  glassfuse::cli::add_param_command(app);
   glassfuse::cli::add_demo_command(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command that ran and failed; it printed why
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const std::exception& e) {

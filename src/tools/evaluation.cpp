@@ -97,15 +97,22 @@ cv::Mat colourise(const cv::Mat& depth_mm, double max_m = 4.0) {
 
 }  // namespace
 
-Scores evaluate(const io::Dataset& dataset, const std::string& result_dir) {
+Scores evaluate(const io::Dataset& dataset, const std::string& result_dir, MissingResults missing) {
   const auto results = result_by_index(result_dir);
   ScoreAccumulator acc;
+  int missing_frames = 0;
   for (size_t i = 0; i < dataset.frames().size(); ++i) {
     const auto& frame = dataset.frames()[i];
     if (frame.gt_mask.empty()) continue;
     const auto found = results.find(frame.index);
     if (found == results.end()) {
-      throw io::DatasetError(result_dir + "/frames.csv: no result for frame " + std::to_string(frame.index));
+      if (missing == MissingResults::kRefuse) {
+        throw io::DatasetError(result_dir + "/frames.csv: no result for frame " + std::to_string(frame.index));
+      }
+      const cv::Mat truth = dataset.load_gt_mask(i);
+      acc.add(score_frame(cv::Mat::zeros(truth.size(), CV_8UC1), truth));
+      ++missing_frames;
+      continue;
     }
     const cv::Mat truth = dataset.load_gt_mask(i);
     const cv::Mat predicted = read_png((fs::path(result_dir) / found->second.mask).string(), CV_8UC1);
@@ -117,7 +124,9 @@ Scores evaluate(const io::Dataset& dataset, const std::string& result_dir) {
                            gt_depth);
     }
   }
-  return acc.scores();
+  Scores scores = acc.scores();
+  scores.missing_frames = missing_frames;
+  return scores;
 }
 
 void write_figure(const io::Dataset& dataset, const std::string& result_dir, const std::string& png_path, int rows) {

@@ -26,6 +26,7 @@ struct Scores {
   int false_positive_frames = 0; // ...of which some glass was predicted
   double depth_median_error_m = 0;  // |fused - true glass depth| over correctly masked pixels
   int64_t depth_pixels = 0;
+  int missing_frames = 0;  // dataset frames without a result (scored as "nothing predicted")
 };
 
 class ScoreAccumulator {
@@ -42,8 +43,14 @@ class ScoreAccumulator {
   std::vector<float> depth_errors_;
 };
 
-// Frame by frame by index; refuses results whose frames do not match the dataset's.
-Scores evaluate(const io::Dataset& dataset, const std::string& result_dir);
+enum class MissingResults {
+  kRefuse,        // offline results must cover every frame
+  kCountAsEmpty,  // a recording of the node may lack frames it dropped: the drone saw no glass there
+};
+
+// Frame by frame by index.
+Scores evaluate(const io::Dataset& dataset, const std::string& result_dir,
+                MissingResults missing = MissingResults::kRefuse);
 
 // A strip of `rows` frames: raw depth | ours (fused, glass outlined) | ground truth, colourised.
 void write_figure(const io::Dataset& dataset, const std::string& result_dir, const std::string& png_path, int rows = 4);

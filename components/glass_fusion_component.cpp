@@ -1,0 +1,419 @@
+#include "glassfuse/components/glass_fusion_component.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <optional>
+
+#include "DepthFramePubSubTypes.h"
+#include "DiagnosticsPubSubTypes.h"
+#include "FusedDepthPubSubTypes.h"
+#include "ParameterPubSubTypes.h"
+#include "RangePubSubTypes.h"
+#include "glassfuse/components/latency_window.hpp"
+#include "glassfuse/components/message_conversion.hpp"
+#include "glassfuse/components/parameter_messages.hpp"
+#include "glassfuse/dds/participant.hpp"
+#include "glassfuse/dds/reader.hpp"
+#include "glassfuse/dds/writer.hpp"
+#include "glassfuse/errors.hpp"
+#include "glassfuse/io/parameter_file.hpp"
+#include "glassfuse/pipeline.hpp"
+#include "glassfuse/sonar_history.hpp"
+
+namespace glassfuse {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using DepthReader = dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType>;
+using RangeReader = dds::Reader<msg::Range, msg::RangePubSubType>;
+using RequestReader = dds::Reader<msg::ParameterRequest, msg::ParameterRequestPubSubType>;
+using FusedWriter = dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType>;
+using DiagnosticsWriter = dds::Writer<msg::Diagnostics, msg::DiagnosticsPubSubType>;
+using ReplyWriter = dds::Writer<msg::ParameterReply, msg::ParameterReplyPubSubType>;
+using EventWriter = dds::Writer<msg::ParameterEvent, msg::ParameterEventPubSubType>;
+
+std::string strip_slashes(std::string text) {
+  while (!text.empty() && text.front() == '/') text.erase(text.begin());
+  while (!text.empty() && text.back() == '/') text.pop_back();
+  return text;
+}
+
+int64_t wall_clock_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::vector<msg::Counter> to_counters(const Counters& counters) {
+  std::vector<msg::Counter> out;
+  for (const auto& [reason, count] : counters) {
+    msg::Counter c;
+    c.reason(reason);
+    c.count(count);
+    out.push_back(c);
+  }
+  return out;
+}
+
+NodeParameters initial_parameters(const GlassFusionOptions& options) {
+  std::vector<ParameterAssignment> batch;
+  if (!options.parameter_file.empty()) batch = io::read_parameter_file(options.parameter_file, options.node_name);
+  batch.insert(batch.end(), options.overrides.begin(), options.overrides.end());
+  return apply_node_parameters(NodeParameters{}, batch, ReadOnly::kAllow);
+}
+
+}  // namespace
+
+struct GlassFusionComponent::Impl {
+  Impl(const GlassFusionOptions& options, const std::string& fqn)
+      : fqn(fqn), ns(strip_slashes(options.node_namespace)), params(initial_parameters(options)),
+        pipeline(params.pipeline) {
+    if (options.participant == nullptr) owned_participant = std::make_unique<dds::Participant>(options.transport);
+    participant = options.participant != nullptr ? options.participant : owned_participant.get();
+    const ComponentParameters& c = params.component;
+    // Writers before readers: a frame may arrive as soon as the depth reader exists.
+    fused_writer = std::make_unique<FusedWriter>(*participant, topic(c.fused_topic), "fused_writer");
+    diagnostics_writer = std::make_unique<DiagnosticsWriter>(*participant, topic(c.diagnostics_topic), "service_writer");
+    reply_writer = std::make_unique<ReplyWriter>(*participant, topic(c.parameter_reply_topic), "service_writer");
+    event_writer = std::make_unique<EventWriter>(*participant, topic(c.parameter_events_topic), "service_writer");
+    worker = std::thread([this] { run(); });
+    request_reader = std::make_unique<RequestReader>(*participant, topic(c.parameter_request_topic), "service_reader",
+                                                     [this](msg::ParameterRequest&& r) { on_request(std::move(r)); });
+    range_reader = std::make_unique<RangeReader>(*participant, topic(c.range_topic), "range_reader",
+                                                 [this](msg::Range&& r) { on_range(r); });
+    depth_reader = std::make_unique<DepthReader>(
+        *participant, topic(c.depth_topic), "depth_reader", [this](msg::DepthFrame&& f) { on_frame(f); },
+        [this] { deadline_misses.fetch_add(1); });
+  }
+
+  ~Impl() {
+    // Readers first, so no callback runs into a stopping worker.
+    depth_reader.reset();
+    range_reader.reset();
+    request_reader.reset();
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      stopping = true;
+    }
+    wake.notify_all();
+    if (worker.joinable()) worker.join();
+  }
+
+  std::string topic(const std::string& name) const { return ns.empty() ? name : ns + "/" + strip_slashes(name); }
+
+  // --- DDS listener threads: copy out, count, wake the worker. Never the pipeline here. ---
+
+  void on_frame(msg::DepthFrame& frame) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++stats.frames_in;
+      if (frame_pending) ++stats.dropped["superseded"];  // the worker was busy: the newest frame wins
+      // Swap, not move: the reader's sample keeps a buffer, so steady state reuses three of them.
+      std::swap(pending_frame, frame);
+      frame_pending = true;
+    }
+    wake.notify_one();
+  }
+
+  void on_range(const msg::Range& range) {
+    const auto check = msg_conversion::read_range(range);
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!check.reading) {
+      ++stats.rejected[check.reason];
+      return;
+    }
+    sonar.push(*check.reading);
+  }
+
+  void on_request(msg::ParameterRequest&& request) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      requests.push_back(std::move(request));
+    }
+    wake.notify_one();
+  }
+
+  // --- The worker thread: parameter requests, then the newest frame, then diagnostics. ---
+
+  void run() {
+    auto next_diagnostics = Clock::now() + period();
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!stopping) {
+      wake.wait_until(lock, next_diagnostics, [this] { return stopping || frame_pending || !requests.empty(); });
+      if (stopping) break;
+      std::deque<msg::ParameterRequest> todo;
+      todo.swap(requests);
+      const bool have_frame = frame_pending;
+      if (have_frame) {
+        std::swap(working_frame, pending_frame);
+        frame_pending = false;
+      }
+      lock.unlock();
+      // Requests between two frames: a batch never lands in the middle of one.
+      for (auto& r : todo) serve(r);
+      if (have_frame) process(working_frame);
+      if (Clock::now() >= next_diagnostics) {
+        publish_diagnostics();
+        next_diagnostics = Clock::now() + period();
+      }
+      lock.lock();
+    }
+  }
+
+  std::chrono::steady_clock::duration period() const {
+    std::lock_guard<std::mutex> lock(params_mutex);
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(params.component.diagnostics_period_s));
+  }
+
+  void count_rejected(const char* reason) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ++stats.rejected[reason];
+  }
+
+  void process(const msg::DepthFrame& frame) {
+    const auto start = Clock::now();
+    const auto check = msg_conversion::view_depth_frame(frame);
+    if (!check.view) {
+      count_rejected(check.reason);
+      return;
+    }
+    std::optional<SonarReading> reading;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      reading = sonar.at_or_before(check.view->stamp_ns);
+      const auto newest = sonar.newest();
+      last_sonar_age_s = newest ? static_cast<double>(check.view->stamp_ns - newest->stamp_ns) * 1e-9 : -1.0;
+    }
+    const PipelineResult* result = nullptr;
+    try {
+      result = &pipeline.process(*check.view, reading);
+    } catch (const InputError& e) {
+      count_rejected(input_error_name(e.code()));
+      return;
+    }
+    const auto processing_us = static_cast<uint32_t>(
+        std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - start).count());
+    msg_conversion::fill_fused_depth(frame, *result, processing_us, fused);
+    const bool written = fused_writer->write(fused);
+    std::lock_guard<std::mutex> lock(mutex);
+    latencies.add(processing_us * 1e-3);
+    ++stats.conditions[std::string("sonar_") + sonar_status_name(result->sonar)];
+    if (result->tracker_reset) ++stats.conditions["tracker_reset"];
+    if (!result->detections.empty()) ++stats.conditions["glass_detected"];
+    if (written) {
+      ++stats.frames_out;
+    } else {
+      ++stats.dropped["write_failed"];
+    }
+  }
+
+  DiagnosticsSnapshot snapshot() {
+    std::lock_guard<std::mutex> lock(mutex);
+    DiagnosticsSnapshot s = stats;
+    s.deadline_misses = deadline_misses.load();
+    const unsigned long long lost = depth_reader ? depth_reader->lost() : 0;
+    if (lost > 0) s.dropped["lost_in_transport"] = lost;
+    s.sonar_age_s = last_sonar_age_s;
+    s.processing_p50_ms = latencies.quantile(0.5);
+    s.processing_p99_ms = latencies.quantile(0.99);
+    return s;
+  }
+
+  void publish_diagnostics() {
+    const DiagnosticsSnapshot s = snapshot();
+    msg::Diagnostics d;
+    d.header().stamp(msg_conversion::to_time(wall_clock_ns()));
+    d.header().seq(++diagnostics_seq);
+    d.node(fqn);
+    d.frames_in(s.frames_in);
+    d.frames_out(s.frames_out);
+    d.dropped(to_counters(s.dropped));
+    d.rejected(to_counters(s.rejected));
+    d.conditions(to_counters(s.conditions));
+    d.sonar_age(s.sonar_age_s < 0 ? std::nanf("") : static_cast<float>(s.sonar_age_s));
+    d.deadline_misses(s.deadline_misses);
+    d.processing_p50_ms(static_cast<float>(s.processing_p50_ms));
+    d.processing_p99_ms(static_cast<float>(s.processing_p99_ms));
+    diagnostics_writer->write(d);
+  }
+
+  // --- Parameter service (on the worker thread, so a SET lands between two frames). ---
+
+  void serve(const msg::ParameterRequest& request) {
+    if (!request.node().empty() && "/" + strip_slashes(request.node()) != fqn) return;  // another node's
+    const std::string key = request.client_id() + "#" + std::to_string(request.request_id());
+    const auto cached = answered.find(request.client_id());
+    if (cached != answered.end() && cached->second.first == key) {
+      reply_writer->write(cached->second.second);  // a client's retry: answer again, do not apply twice
+      return;
+    }
+    msg::ParameterReply reply;
+    reply.node(fqn);
+    reply.client_id(request.client_id());
+    reply.request_id(request.request_id());
+    reply.successful(true);
+    switch (request.operation()) {
+      case msg::PARAM_LIST: list(request, reply); break;
+      case msg::PARAM_GET: get(request, reply); break;
+      case msg::PARAM_SET: set(request, reply); break;
+      case msg::PARAM_DESCRIBE: describe(request, reply); break;
+      default:
+        reply.successful(false);
+        reply.reason("unknown operation " + std::to_string(request.operation()));
+    }
+    reply_writer->write(reply);
+    answered[request.client_id()] = {key, reply};
+  }
+
+  static bool selected(const std::string& name, const std::vector<std::string>& prefixes) {
+    if (prefixes.empty()) return true;
+    for (const auto& p : prefixes) {
+      if (name == p || name.rfind(p.back() == '.' ? p : p + ".", 0) == 0) return true;
+    }
+    return false;
+  }
+
+  void list(const msg::ParameterRequest& request, msg::ParameterReply& reply) {
+    for (const auto& d : node_parameter_descriptors()) {
+      if (selected(d.name, request.names())) reply.names().push_back(d.name);
+    }
+  }
+
+  void get(const msg::ParameterRequest& request, msg::ParameterReply& reply) {
+    const NodeParameters current = copy_parameters();
+    for (const auto& name : request.names()) {
+      msg::Parameter p;
+      p.name(name);
+      if (find_node_parameter(name) != nullptr) {
+        p.value(param_messages::to_message(get_node_parameter(current, name)));
+      } else {
+        reply.successful(false);
+        reply.reason(name + ": no such parameter");
+      }
+      reply.parameters().push_back(p);
+    }
+  }
+
+  void describe(const msg::ParameterRequest& request, msg::ParameterReply& reply) {
+    for (const auto& d : node_parameter_descriptors()) {
+      if (request.names().empty() || selected(d.name, request.names())) {
+        reply.descriptors().push_back(param_messages::to_message(d));
+      }
+    }
+    for (const auto& name : request.names()) {
+      if (find_node_parameter(name) == nullptr && !selected_any(name)) {
+        reply.successful(false);
+        reply.reason(name + ": no such parameter");
+      }
+    }
+  }
+
+  static bool selected_any(const std::string& prefix) {
+    for (const auto& d : node_parameter_descriptors()) {
+      if (selected(d.name, {prefix})) return true;
+    }
+    return false;
+  }
+
+  void set(const msg::ParameterRequest& request, msg::ParameterReply& reply) {
+    std::vector<ParameterAssignment> batch;
+    for (const auto& p : request.parameters()) {
+      const auto value = param_messages::from_message(p.value());
+      if (!value) {
+        reply.successful(false);
+        reply.reason(p.name() + ": no value (type " + std::to_string(p.value().type()) + ")");
+        return;
+      }
+      batch.push_back({p.name(), *value});
+    }
+    const NodeParameters before = copy_parameters();
+    NodeParameters after;
+    try {
+      after = apply_node_parameters(before, batch, ReadOnly::kRefuse);
+      pipeline.set_parameters(after.pipeline);  // validated already; throws nothing new
+    } catch (const ParameterError& e) {
+      reply.successful(false);
+      reply.reason(e.what());
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(params_mutex);
+      params = after;
+    }
+    msg::ParameterEvent event;
+    event.header().stamp(msg_conversion::to_time(wall_clock_ns()));
+    event.header().seq(++event_seq);
+    event.node(fqn);
+    for (const auto& name : changed_parameters(before, after)) {
+      msg::Parameter p;
+      p.name(name);
+      p.value(param_messages::to_message(get_node_parameter(after, name)));
+      event.changed().push_back(p);
+      reply.parameters().push_back(p);
+    }
+    if (!event.changed().empty()) event_writer->write(event);
+  }
+
+  NodeParameters copy_parameters() const {
+    std::lock_guard<std::mutex> lock(params_mutex);
+    return params;
+  }
+
+  const std::string fqn;
+  const std::string ns;
+
+  mutable std::mutex params_mutex;
+  NodeParameters params;  // the accepted set; the pipeline holds the same pipeline part
+  Pipeline pipeline;      // worker thread only
+
+  std::unique_ptr<dds::Participant> owned_participant;
+  dds::Participant* participant = nullptr;
+  std::unique_ptr<FusedWriter> fused_writer;
+  std::unique_ptr<DiagnosticsWriter> diagnostics_writer;
+  std::unique_ptr<ReplyWriter> reply_writer;
+  std::unique_ptr<EventWriter> event_writer;
+  std::unique_ptr<RequestReader> request_reader;
+  std::unique_ptr<RangeReader> range_reader;
+  std::unique_ptr<DepthReader> depth_reader;
+
+  std::mutex mutex;  // guards everything below up to `worker`
+  std::condition_variable wake;
+  bool stopping = false;
+  bool frame_pending = false;
+  msg::DepthFrame pending_frame;
+  std::deque<msg::ParameterRequest> requests;
+  SonarHistory sonar{64};
+  DiagnosticsSnapshot stats;
+  double last_sonar_age_s = -1;
+  LatencyWindow latencies{256};
+
+  std::atomic<uint64_t> deadline_misses{0};
+  msg::DepthFrame working_frame;  // worker thread only
+  msg::FusedDepth fused;          // worker thread only: reused, so its buffers are too
+  uint64_t diagnostics_seq = 0, event_seq = 0;
+  std::map<std::string, std::pair<std::string, msg::ParameterReply>> answered;  // client -> last reply
+  std::thread worker;
+};
+
+GlassFusionComponent::GlassFusionComponent(const GlassFusionOptions& options) {
+  const std::string ns = strip_slashes(options.node_namespace);
+  fqn_ = "/" + (ns.empty() ? "" : ns + "/") + strip_slashes(options.node_name);
+  impl_ = std::make_unique<Impl>(options, fqn_);
+}
+
+GlassFusionComponent::~GlassFusionComponent() = default;
+
+std::string GlassFusionComponent::topic(const std::string& name) const { return impl_->topic(name); }
+
+NodeParameters GlassFusionComponent::parameters() const { return impl_->copy_parameters(); }
+
+DiagnosticsSnapshot GlassFusionComponent::diagnostics() const { return impl_->snapshot(); }
+
+bool GlassFusionComponent::wait_for_peers(int depth_writers, int fused_readers, int timeout_ms) const {
+  const auto timeout = std::chrono::milliseconds(timeout_ms);
+  return impl_->depth_reader->wait_for_writers(depth_writers, timeout) &&
+         impl_->fused_writer->wait_for_readers(fused_readers, timeout);
+}
+
+}  // namespace glassfuse

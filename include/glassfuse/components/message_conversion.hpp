@@ -1,0 +1,53 @@
+#pragma once
+// IDL messages <-> the library's types. The frame view wraps the message's bytes (no copy), so the
+// message must outlive it. Refusals carry a reason code the component counts.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "DepthFrame.h"
+#include "FusedDepth.h"
+#include "Range.h"
+#include "glassfuse/depth_image.hpp"
+
+namespace glassfuse {
+struct PipelineResult;
+}
+
+namespace glassfuse::msg_conversion {
+
+int64_t to_nanoseconds(const msg::Time& stamp);
+msg::Time to_time(int64_t stamp_ns);
+
+// A view on a DepthFrame, or the reason it cannot be read: "unsupported_encoding", "size_mismatch"
+// (data shorter or longer than height * step, step below width * bytes per pixel, zero or
+// oversized width/height) or "bad_intrinsics" (non-finite or non-positive focal lengths).
+struct FrameCheck {
+  std::optional<DepthFrameView> view;
+  const char* reason = nullptr;
+  std::string detail;
+};
+FrameCheck view_depth_frame(const msg::DepthFrame& frame);
+
+// A sonar reading, or the reason it cannot be used: "range_not_finite", "range_limits" (min/max not
+// finite or min >= max). A finite reading outside [min, max] is kept: the pipeline then skips the
+// filter and counts the frame as "sonar_invalid", as the sensor's "no echo" maximum should be.
+struct RangeCheck {
+  std::optional<SonarReading> reading;
+  const char* reason = nullptr;
+};
+RangeCheck read_range(const msg::Range& range);
+
+// Fills `out` from a pipeline result, reusing its buffers. `out.header` is the input's header.
+void fill_fused_depth(const msg::DepthFrame& input, const PipelineResult& result, uint32_t processing_us,
+                      msg::FusedDepth& out);
+
+// A DepthFrame message of a CV_16UC1 (mm) or CV_32FC1 (m) image.
+void fill_depth_frame(const cv::Mat& depth, const CameraIntrinsics& intrinsics, int64_t stamp_ns, uint64_t seq,
+                      const std::string& frame_id, msg::DepthFrame& out);
+
+// The fused depth as millimetres (CV_16UC1, converted from 32FC1 if needed) and the mask (CV_8UC1);
+// false with `reason` if the message's sizes do not add up.
+bool read_fused_depth(const msg::FusedDepth& fused, cv::Mat& depth_mm, cv::Mat& mask, std::string& reason);
+
+}  // namespace glassfuse::msg_conversion

@@ -1,0 +1,44 @@
+#pragma once
+// The node's whole parameter set: the pipeline's (parameter_table.hpp) plus the component's own
+// (topic names, read-only after start; the diagnostics period). One table, one batch rule.
+#include <string>
+#include <vector>
+
+#include "glassfuse/parameter_table.hpp"
+#include "glassfuse/pipeline_parameters.hpp"
+
+namespace glassfuse {
+
+struct ComponentParameters {
+  std::string depth_topic = "glassfuse/depth";
+  std::string range_topic = "glassfuse/range";
+  std::string fused_topic = "glassfuse/fused_depth";
+  std::string diagnostics_topic = "glassfuse/diagnostics";
+  std::string parameter_request_topic = "glassfuse/parameter_request";
+  std::string parameter_reply_topic = "glassfuse/parameter_reply";
+  std::string parameter_events_topic = "glassfuse/parameter_events";
+  double diagnostics_period_s = 1.0;
+};
+
+struct NodeParameters {
+  PipelineParameters pipeline;
+  ComponentParameters component;
+};
+
+// Pipeline descriptors followed by the component's, in a stable order.
+const std::vector<ParameterDescriptor>& node_parameter_descriptors();
+const ParameterDescriptor* find_node_parameter(const std::string& name);
+
+// Throws ParameterError for an unknown name.
+ParameterValue get_node_parameter(const NodeParameters& params, const std::string& name);
+
+enum class ReadOnly { kRefuse, kAllow };  // kAllow at start-up (file, overrides), kRefuse at runtime
+
+// Validates and applies a batch as a whole, as apply_parameters does; `base` never changes.
+NodeParameters apply_node_parameters(const NodeParameters& base, const std::vector<ParameterAssignment>& batch,
+                                     ReadOnly read_only = ReadOnly::kRefuse);
+
+// Names whose values differ between two sets, in descriptor order (for parameter events).
+std::vector<std::string> changed_parameters(const NodeParameters& before, const NodeParameters& after);
+
+}  // namespace glassfuse

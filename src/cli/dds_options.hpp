@@ -1,0 +1,27 @@
+#pragma once
+// --domain, --localhost, --qos and --namespace: shared by every subcommand that touches DDS.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <string>
+
+#include "glassfuse/dds/transport_options.hpp"
+
+namespace glassfuse::cli {
+
+struct DdsOptions {
+  int domain = 0;
+  bool localhost = false;
+  std::string qos;
+  std::string node_namespace;
+
+  void add_to(CLI::App& command);
+  dds::TransportOptions transport(const std::string& participant_name) const;
+  std::string topic(const std::string& name) const;  // with the namespace applied
+};
+
+// Set by SIGINT/SIGTERM once install_stop_handler() ran; long-running commands poll it.
+std::atomic<bool>& stop_requested();
+void install_stop_handler();
+
+}  // namespace glassfuse::cli

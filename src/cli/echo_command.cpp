@@ -1,0 +1,73 @@
+// `glassfuse echo`: a ground-station view of the FusedDepth stream, one line per message.
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "FusedDepthPubSubTypes.h"
+#include "commands.hpp"
+#include "dds_options.hpp"
+#include "glassfuse/components/message_conversion.hpp"
+#include "glassfuse/components/node_parameters.hpp"
+#include "glassfuse/dds/reader.hpp"
+
+namespace glassfuse::cli {
+
+void add_echo_command(CLI::App& app) {
+  struct Options {
+    DdsOptions dds;
+    std::string topic = ComponentParameters{}.fused_topic;
+    int count = 0;
+    double timeout_s = 0;
+    bool reliable = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("echo", "Print one line per FusedDepth: seq, detections, sonar, latency");
+  o->dds.add_to(*cmd);
+  cmd->add_option("--topic", o->topic, "FusedDepth topic")->capture_default_str();
+  cmd->add_option("--count", o->count, "Exit after this many messages (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--timeout", o->timeout_s, "Exit non-zero if nothing arrives for this many seconds (0 = wait forever)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--reliable", o->reliable, "Subscribe RELIABLE (default BEST_EFFORT, as a viewer would)");
+  cmd->callback([o] {
+    dds::Participant participant(o->dds.transport("glassfuse_echo"));
+    std::mutex mutex;
+    int received = 0;
+    auto last = std::chrono::steady_clock::now();
+    dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType> reader(
+        participant, o->dds.topic(o->topic), o->reliable ? "fused_reader_reliable" : "fused_reader",
+        [&](msg::FusedDepth&& f) {
+          const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::system_clock::now().time_since_epoch()).count();
+          const double latency_ms = static_cast<double>(now - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;
+          std::lock_guard<std::mutex> lock(mutex);
+          std::printf("seq %6llu  %ux%u %s  detections %zu", static_cast<unsigned long long>(f.header().seq()), f.width(),
+                      f.height(), f.encoding().c_str(), f.detections().size());
+          for (const auto& d : f.detections()) {
+            std::printf(" [track %u at (%.0f, %.0f) %.2f m, %u px]", d.track_id(), d.u(), d.v(), d.depth(), d.filled_pixels());
+          }
+          if (f.sonar_used()) {
+            std::printf("  sonar %.2f m", f.sonar_range());
+          } else {
+            std::printf("  sonar unused");
+          }
+          std::printf("  processing %.2f ms  latency %.2f ms\n", f.processing_us() * 1e-3, latency_ms);
+          std::fflush(stdout);
+          ++received;
+          last = std::chrono::steady_clock::now();
+        });
+    install_stop_handler();
+    while (!stop_requested().load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      std::lock_guard<std::mutex> lock(mutex);
+      if (o->count > 0 && received >= o->count) break;
+      if (o->timeout_s > 0 && std::chrono::steady_clock::now() - last > std::chrono::duration<double>(o->timeout_s)) {
+        std::fprintf(stderr, "echo: nothing on '%s' for %.1f s (received %d)\n", o->dds.topic(o->topic).c_str(),
+                     o->timeout_s, received);
+        throw CLI::RuntimeError(1);
+      }
+    }
+  });
+}
+
+}  // namespace glassfuse::cli

@@ -1,0 +1,78 @@
+// `glassfuse node`: the onboard GlassFusionComponent, until SIGINT/SIGTERM.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "commands.hpp"
+#include "dds_options.hpp"
+#include "glassfuse/components/glass_fusion_component.hpp"
+#include "glassfuse/io/parameter_file.hpp"
+
+namespace glassfuse::cli {
+
+namespace {
+
+std::string counters(const Counters& c) {
+  std::string out;
+  for (const auto& [reason, count] : c) out += (out.empty() ? "" : " ") + reason + "=" + std::to_string(count);
+  return out.empty() ? "-" : out;
+}
+
+}  // namespace
+
+void add_node_command(CLI::App& app) {
+  struct Options {
+    DdsOptions dds;
+    std::string params, name = "glassfuse";
+    std::vector<std::string> overrides;
+    double duration_s = 0;
+    bool quiet = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("node", "Run the onboard glass-fusion component: DepthFrame + Range in, FusedDepth out");
+  o->dds.add_to(*cmd);
+  cmd->add_option("--params", o->params, "Parameter file, ROS 2 layout (e.g. config/presets/preset2.yaml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", o->overrides, "Override one parameter at start, NAME=VALUE (repeatable)");
+  cmd->add_option("--name", o->name, "Node name (parameter requests address /NAMESPACE/NAME)")->capture_default_str();
+  cmd->add_option("--duration", o->duration_s, "Stop after this many seconds (0 = until Ctrl-C)");
+  cmd->add_flag("--quiet", o->quiet, "No status line every 5 s");
+  cmd->callback([o] {
+    GlassFusionOptions options;
+    options.transport = o->dds.transport("glassfuse_node");
+    options.node_name = o->name;
+    options.node_namespace = o->dds.node_namespace;
+    options.parameter_file = o->params;
+    for (const auto& text : o->overrides) options.overrides.push_back(io::parse_assignment(text));
+    install_stop_handler();
+    GlassFusionComponent node(options);
+    const auto p = node.parameters();
+    std::cout << "node " << node.fully_qualified_name() << " on domain " << o->dds.domain
+              << (o->dds.localhost ? " (localhost only)" : "") << ": " << node.topic(p.component.depth_topic) << " + "
+              << node.topic(p.component.range_topic) << " -> " << node.topic(p.component.fused_topic) << ", preset "
+              << p.pipeline.preset << std::endl;
+    const auto start = std::chrono::steady_clock::now();
+    auto last_status = start;
+    while (!stop_requested().load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      const auto now = std::chrono::steady_clock::now();
+      if (o->duration_s > 0 && now - start >= std::chrono::duration<double>(o->duration_s)) break;
+      if (!o->quiet && now - last_status >= std::chrono::seconds(5)) {
+        last_status = now;
+        const auto d = node.diagnostics();
+        std::printf("in %llu out %llu dropped [%s] rejected [%s] p50 %.2f ms p99 %.2f ms\n",
+                    static_cast<unsigned long long>(d.frames_in), static_cast<unsigned long long>(d.frames_out),
+                    counters(d.dropped).c_str(), counters(d.rejected).c_str(), d.processing_p50_ms, d.processing_p99_ms);
+        std::fflush(stdout);
+      }
+    }
+    const auto d = node.diagnostics();
+    std::printf("stopped: in %llu out %llu dropped [%s] rejected [%s] conditions [%s] deadline misses %llu\n",
+                static_cast<unsigned long long>(d.frames_in), static_cast<unsigned long long>(d.frames_out),
+                counters(d.dropped).c_str(), counters(d.rejected).c_str(), counters(d.conditions).c_str(),
+                static_cast<unsigned long long>(d.deadline_misses));
+  });
+}
+
+}  // namespace glassfuse::cli

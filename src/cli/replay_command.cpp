@@ -1,0 +1,48 @@
+// `glassfuse replay DATASET`: publish a dataset's depth frames and sonar as the sensors would.
+#include <iostream>
+
+#include "commands.hpp"
+#include "dds_options.hpp"
+#include "glassfuse/dds/participant.hpp"
+#include "glassfuse/dds_tools/dataset_replayer.hpp"
+
+namespace glassfuse::cli {
+
+void add_replay_command(CLI::App& app) {
+  struct Options {
+    DdsOptions dds;
+    std::string dataset;
+    dds_tools::ReplayOptions replay;
+    double wait_s = 5;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("replay", "Publish a dataset's DepthFrames and sonar Ranges at their recorded rate");
+  cmd->add_option("dataset", o->dataset, "Dataset folder (docs/dataset.md)")->required()->check(CLI::ExistingDirectory);
+  o->dds.add_to(*cmd);
+  cmd->add_option("--rate", o->replay.rate_hz, "Frame rate in Hz (default: as recorded; sonar scaled alike)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--loop", o->replay.loop, "Start over after the last frame, until Ctrl-C");
+  cmd->add_option("--wait", o->wait_s, "Seconds to wait for a subscriber before giving up (0 = start at once)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->callback([o] {
+    const io::Dataset dataset = io::Dataset::open(o->dataset);
+    dds::Participant participant(o->dds.transport("glassfuse_replay"));
+    o->replay.depth_topic = o->dds.topic(o->replay.depth_topic);
+    o->replay.range_topic = o->dds.topic(o->replay.range_topic);
+    o->replay.wait_for_subscriber_ms = static_cast<int>(o->wait_s * 1000);
+    install_stop_handler();
+    o->replay.stop = &stop_requested();
+    const auto stats = dds_tools::replay_dataset(participant, dataset, o->replay);
+    if (!stats.subscriber_matched) {
+      std::cerr << "replay: no subscriber on '" << o->replay.depth_topic << "' within " << o->wait_s
+                << " s (is `glassfuse node` running on domain " << o->dds.domain << "?)\n";
+      throw CLI::RuntimeError(1);
+    }
+    std::cout << "replayed " << stats.frames << " frames and " << stats.sonar << " sonar readings from " << o->dataset
+              << " (" << stats.loops << " loop" << (stats.loops == 1 ? "" : "s") << ", " << stats.write_failures
+              << " write failures)\n";
+    if (stats.write_failures > 0) throw CLI::RuntimeError(1);
+  });
+}
+
+}  // namespace glassfuse::cli

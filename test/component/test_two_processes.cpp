@@ -1,0 +1,116 @@
+// The node as its own process (`glassfuse node`), driven from this one over loopback DDS: the
+// shape of the onboard deployment, where the ToF driver and the fusion node are separate processes.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "component_fixture.hpp"
+
+extern char** environ;
+
+namespace glassfuse::test {
+namespace {
+
+class NodeProcess {
+ public:
+  NodeProcess(int domain, const std::string& log) : log_(log) {
+    const std::string d = std::to_string(domain);
+    std::vector<std::string> args = {GLASSFUSE_CLI, "node", "--localhost", "--domain", d, "--duration", "60", "--quiet"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    spawned_ = posix_spawn(&pid_, GLASSFUSE_CLI, &actions, nullptr, argv.data(), environ) == 0;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~NodeProcess() {
+    if (spawned_ && !reaped_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool spawned() const { return spawned_; }
+  // SIGTERM, then the exit status within `timeout`; -1 if it had to be killed.
+  int stop(std::chrono::milliseconds timeout) {
+    kill(pid_, SIGTERM);
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    int status = 0;
+    while (std::chrono::steady_clock::now() < until) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        reaped_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    return -1;
+  }
+  std::string output() const {
+    std::ifstream in(log_);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+ private:
+  std::string log_;
+  pid_t pid_ = 0;
+  bool spawned_ = false, reaped_ = false;
+};
+
+TEST(TwoProcesses, NodeProcessFusesFramesAndServesParametersAcrossProcesses) {
+  constexpr int kDomain = 91;
+  NodeProcess node(kDomain, ::testing::TempDir() + "glassfuse_node_91.log");
+  ASSERT_TRUE(node.spawned());
+  dds::Participant peer(loopback_options(kDomain));
+  const ComponentParameters topics;
+  Inbox<msg::FusedDepth> fused;
+  dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType> reader(
+      peer, topics.fused_topic, "fused_reader_reliable", [&](msg::FusedDepth&& m) { fused.push(std::move(m)); });
+  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth(peer, topics.depth_topic, "depth_writer");
+  dds::Writer<msg::Range, msg::RangePubSubType> range(peer, topics.range_topic, "range_writer");
+  ParameterClient client(peer, "/glassfuse");
+  ASSERT_TRUE(depth.wait_for_readers(1, 10s)) << node.output();
+  ASSERT_TRUE(range.wait_for_readers(1, 10s));
+  ASSERT_TRUE(reader.wait_for_writers(1, 10s));
+  ASSERT_TRUE(client.wait_for_service(10s));
+  std::this_thread::sleep_for(200ms);  // both sides of each match
+
+  const cv::Mat frame = pane_frame_mm();
+  for (int i = 0; i < 10; ++i) {
+    const int64_t stamp = i * kFramePeriodNs;
+    ASSERT_TRUE(range.write(range_message(2.0f, stamp)));
+    ASSERT_TRUE(depth.write(depth_message(frame, stamp, i)));
+    std::this_thread::sleep_for(100ms);  // 10 Hz
+  }
+  ASSERT_EQ(fused.wait_for(10, 5s), 10u) << node.output();
+  const auto out = fused.messages();
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(out[i].header().seq(), static_cast<uint64_t>(i));
+  EXPECT_TRUE(out[9].sonar_used());
+  ASSERT_EQ(out[9].detections().size(), 1u);
+  EXPECT_NEAR(out[9].detections()[0].depth(), 2.0f, 0.005f);
+
+  const auto refused = client.set({{"speckle.r_out", int64_t{5}}}, 3s);  // below r_in = 11
+  EXPECT_FALSE(refused.successful());
+  EXPECT_NE(refused.reason().find("speckle.r"), std::string::npos) << refused.reason();
+  const auto accepted = client.set({{"preset", std::string("preset2")}}, 3s);
+  EXPECT_TRUE(accepted.successful()) << accepted.reason();
+  const auto got = client.get({"circularity.threshold"}, 3s);
+  ASSERT_EQ(got.parameters().size(), 1u);
+  EXPECT_DOUBLE_EQ(got.parameters()[0].value().double_value(), 0.56);
+
+  EXPECT_EQ(node.stop(5s), 0) << node.output();
+  EXPECT_NE(node.output().find("stopped: in 10 out 10"), std::string::npos) << node.output();
+}
+
+}  // namespace
+}  // namespace glassfuse::test
