@@ -53,18 +53,19 @@ SpeckleDetector::SpeckleDetector(const SpeckleParams& params) : params_(params) 
 void SpeckleDetector::disk_sums(int which, cv::Mat& sums) const {
   const std::vector<int>& widths = half_widths_[which];
   const int r = static_cast<int>(widths.size()) - 1;
-  sums.create(roi_.height, roi_.width, CV_32SC1);
-  sums.setTo(0);
+  sums.create(roi_.height, roi_.width, CV_16UC1);
   const int cols = roi_.width;
   for (int oy = 0; oy < roi_.height; ++oy) {
-    int* out = sums.ptr<int>(oy);
+    uint16_t* __restrict out = sums.ptr<uint16_t>(oy);
+    std::fill(out, out + cols, uint16_t{0});
     for (int dy = -r; dy <= r; ++dy) {
       const int w = widths[static_cast<size_t>(std::abs(dy))];
       // prefix row p: p[i] = sum of the first i padded pixels, so a span [a, b] is p[b+1] - p[a].
-      const int* p = prefix_.ptr<int>(oy + pad_ + dy);
-      const int* right = p + pad_ + w + 1;
-      const int* left = p + pad_ - w;
-      for (int ox = 0; ox < cols; ++ox) out[ox] += right[ox] - left[ox];
+      const uint16_t* p = prefix_.ptr<uint16_t>(oy + pad_ + dy);
+      const uint16_t* __restrict right = p + pad_ + w + 1;
+      const uint16_t* __restrict left = p + pad_ - w;
+      // 16-bit lanes: a padded row is at most 4096 + 128 px, a disk at most pi * 64^2 px.
+      for (int ox = 0; ox < cols; ++ox) out[ox] = static_cast<uint16_t>(out[ox] + right[ox] - left[ox]);
     }
   }
 }
@@ -74,20 +75,20 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
   roi_ = roi & cv::Rect(0, 0, valid.cols, valid.rows);
   // Row prefix sums over the ROI padded by the kernel radius; zero outside the image.
   const int rows = roi_.height + 2 * pad_, cols = roi_.width + 2 * pad_;
-  prefix_.create(rows, cols + 1, CV_32SC1);
+  prefix_.create(rows, cols + 1, CV_16UC1);
   for (int py = 0; py < rows; ++py) {
-    int* p = prefix_.ptr<int>(py);
+    uint16_t* p = prefix_.ptr<uint16_t>(py);
     p[0] = 0;
     const int y = roi_.y - pad_ + py;
     if (y < 0 || y >= valid.rows) {
-      std::fill(p, p + cols + 1, 0);
+      std::fill(p, p + cols + 1, uint16_t{0});
       continue;
     }
     const uint8_t* v = valid.ptr<uint8_t>(y);
-    int running = 0;
+    uint16_t running = 0;
     for (int px = 0; px < cols; ++px) {
       const int x = roi_.x - pad_ + px;
-      running += (x >= 0 && x < valid.cols) ? v[x] : 0;
+      running = static_cast<uint16_t>(running + ((x >= 0 && x < valid.cols) ? v[x] : 0));
       p[px + 1] = running;
     }
   }
@@ -104,14 +105,14 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
   disk_response_.create(roi_.height, roi_.width, CV_32FC1);
   ring_response_.create(roi_.height, roi_.width, CV_32FC1);
   for (int y = 0; y < roi_.height; ++y) {
-    const int* a = sums_a_.ptr<int>(y);
-    const int* b = sums_b_.ptr<int>(y);
-    const int* c = outer->ptr<int>(y);
+    const uint16_t* a = sums_a_.ptr<uint16_t>(y);
+    const uint16_t* b = sums_b_.ptr<uint16_t>(y);
+    const uint16_t* c = outer->ptr<uint16_t>(y);
     float* disk = disk_response_.ptr<float>(y);
     float* ring = ring_response_.ptr<float>(y);
     for (int x = 0; x < roi_.width; ++x) {
       disk[x] = static_cast<float>(a[x]) * disk_norm;
-      ring[x] = static_cast<float>(c[x] - b[x]) * ring_norm;
+      ring[x] = static_cast<float>(static_cast<int>(c[x]) - static_cast<int>(b[x])) * ring_norm;
     }
   }
 }

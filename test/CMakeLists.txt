@@ -25,3 +25,8 @@ glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS 
 target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(test_two_processes glassfuse)
+
+# The allocation counter interposes malloc, which the sanitizers own: benchmarks skip that build.
+if(GLASSFUSE_BUILD_BENCHMARKS AND NOT GLASSFUSE_SANITIZE)
+  add_subdirectory(bench)
+endif()

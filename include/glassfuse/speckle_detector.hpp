@@ -58,8 +58,8 @@ class SpeckleDetector {
   std::vector<int> half_widths_[3];  // per |dy|, for r_bright, r_in, r_out
   int pad_ = 0;
   cv::Rect roi_;
-  cv::Mat prefix_;                   // CV_32SC1 row prefix sums of the padded ROI
-  cv::Mat sums_a_, sums_b_, sums_c_; // CV_32SC1 disk sums
+  cv::Mat prefix_;                   // CV_16UC1 row prefix sums of the padded ROI
+  cv::Mat sums_a_, sums_b_, sums_c_; // CV_16UC1 disk sums
   cv::Mat disk_response_, ring_response_, dilated_;
   std::vector<Peak> disk_peaks_, ring_peaks_;
   std::vector<SpeckleCandidate> candidates_;

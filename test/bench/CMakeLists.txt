@@ -1,0 +1,16 @@
+# Benchmarks: built by CI, judged by nobody but scripts/bench (see docs/performance.md).
+find_package(benchmark REQUIRED)
+add_library(glassfuse_bench_frames STATIC bench_frames.cpp)
+target_link_libraries(glassfuse_bench_frames PUBLIC glassfuse_io glassfuse_sim)
+target_compile_definitions(glassfuse_bench_frames PRIVATE GLASSFUSE_CONFIG_DIR="${GLASSFUSE_CONFIG_DIR}")
+glassfuse_strict(glassfuse_bench_frames)
+
+add_executable(bench_pipeline bench_pipeline.cpp allocation_counter.cpp)
+target_link_libraries(bench_pipeline PRIVATE glassfuse_core glassfuse_bench_frames benchmark::benchmark)
+glassfuse_strict(bench_pipeline)
+
+add_executable(bench_system bench_system.cpp)
+target_link_libraries(bench_system PRIVATE glassfuse_component glassfuse_bench_frames CLI11::CLI11 yaml-cpp)
+target_compile_definitions(bench_system PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
+add_dependencies(bench_system glassfuse)
+glassfuse_strict(bench_system)

@@ -1,0 +1,10 @@
+#pragma once
+// Counts heap allocations made through operator new in this binary (the hook is in
+// allocation_counter.cpp), to show that a frame in steady state allocates nothing.
+#include <cstdint>
+
+namespace glassfuse::bench {
+
+uint64_t allocations();
+
+}  // namespace glassfuse::bench

@@ -1,0 +1,269 @@
+// The system-level numbers of docs/performance.md, and the one summary table scripts/bench prints:
+// DepthFrame written -> FusedDepth received (one process, two processes), the highest rate the
+// node sustains without drops, the node's CPU share and peak RSS at 10 Hz, and (from Google
+// Benchmark's JSON) the per-frame pipeline cost. A measuring tool, not a test: it judges nothing.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "DepthFramePubSubTypes.h"
+#include "FusedDepthPubSubTypes.h"
+#include "RangePubSubTypes.h"
+#include "bench_frames.hpp"
+#include "glassfuse/components/glass_fusion_component.hpp"
+#include "glassfuse/components/message_conversion.hpp"
+#include "glassfuse/dds/participant.hpp"
+#include "glassfuse/dds/reader.hpp"
+#include "glassfuse/dds/writer.hpp"
+
+extern char** environ;
+
+namespace glassfuse::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+}
+
+dds::TransportOptions localhost(int domain, const char* name) {
+  dds::TransportOptions t;
+  t.domain_id = domain;
+  t.mode = dds::TransportMode::kLocalhost;
+  t.name = name;
+  return t;
+}
+
+// The sensors' and the ground station's side: depth + range writers, a reliable FusedDepth reader
+// that records each frame's latency (receive wall time - the stamp written into the frame).
+class Driver {
+ public:
+  explicit Driver(int domain)
+      : participant_(localhost(domain, "bench_driver")),
+        depth_(participant_, ComponentParameters{}.depth_topic, "depth_writer"),
+        range_(participant_, ComponentParameters{}.range_topic, "range_writer"),
+        fused_(participant_, ComponentParameters{}.fused_topic, "fused_reader_reliable", [this](msg::FusedDepth&& f) {
+          const double ms = static_cast<double>(wall_ns() - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;
+          std::lock_guard<std::mutex> lock(mutex_);
+          latencies_.push_back(ms);
+        }) {
+    const BenchFrame& clear = bench_frames()[0];
+    for (size_t i = 0; i < clear.frames.size(); ++i) {
+      msg::DepthFrame m;
+      msg_conversion::fill_depth_frame(clear.frames[i].depth, clear.frames[i].intrinsics, 0, 0, "tof", m);
+      frames_.push_back(std::move(m));
+      ranges_.push_back(static_cast<float>(clear.sonar[i].range_m));
+    }
+  }
+
+  bool wait_matched(std::chrono::milliseconds timeout) {
+    const bool ok = depth_.wait_for_readers(1, timeout) && range_.wait_for_readers(1, timeout) &&
+                    fused_.wait_for_writers(1, timeout);
+    std::this_thread::sleep_for(300ms);  // the other side of each match
+    return ok;
+  }
+
+  // Sends `count` frames at `rate_hz` (each with a sonar reading), then waits for the stragglers.
+  // Returns the latencies of the FusedDepth that came back.
+  std::vector<double> run(double rate_hz, int count) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      latencies_.clear();
+    }
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
+    auto next = Clock::now();
+    msg::Range range;
+    range.min_range(0.15f);
+    range.max_range(6.45f);
+    for (int i = 0; i < count; ++i) {
+      std::this_thread::sleep_until(next);
+      next += period;
+      msg::DepthFrame& frame = frames_[static_cast<size_t>(i) % frames_.size()];
+      const int64_t stamp = wall_ns();
+      range.header().stamp(msg_conversion::to_time(stamp));
+      range.range(ranges_[static_cast<size_t>(i) % ranges_.size()]);
+      range_.write(range);
+      frame.header().stamp(msg_conversion::to_time(stamp));
+      frame.header().seq(++seq_);
+      depth_.write(frame);
+    }
+    std::this_thread::sleep_for(300ms);
+    std::lock_guard<std::mutex> lock(mutex_);
+    return latencies_;
+  }
+
+ private:
+  dds::Participant participant_;
+  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth_;
+  dds::Writer<msg::Range, msg::RangePubSubType> range_;
+  dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType> fused_;
+  std::vector<msg::DepthFrame> frames_;
+  std::vector<float> ranges_;
+  uint64_t seq_ = 0;
+  std::mutex mutex_;
+  std::vector<double> latencies_;
+};
+
+pid_t spawn_node(int domain) {
+  const std::string d = std::to_string(domain);
+  std::vector<std::string> args = {GLASSFUSE_CLI, "node", "--localhost", "--domain", d, "--quiet", "--set", "preset=preset1"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, GLASSFUSE_CLI, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc == 0 ? pid : -1;
+}
+
+struct Row {
+  std::string metric, measured, target, verdict;
+};
+
+std::string fmt(const char* format, double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+void add(std::vector<Row>& rows, const std::string& metric, double value, const char* format, const std::string& target,
+         bool met) {
+  rows.push_back({metric, fmt(format, value), target, target.empty() ? "" : (met ? "met" : "MISSED")});
+}
+
+// Median real time (us) of each benchmark in Google Benchmark's JSON, by name.
+std::map<std::string, double> pipeline_medians(const std::string& path) {
+  std::map<std::string, double> out;
+  const YAML::Node root = YAML::LoadFile(path);  // JSON is YAML
+  for (const auto& b : root["benchmarks"]) {
+    if (b["aggregate_name"] && b["aggregate_name"].as<std::string>() != "median") continue;
+    out[b["run_name"].as<std::string>()] = b["real_time"].as<double>();
+  }
+  return out;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"glassfuse system benchmarks: DDS latency, sustained rate, node CPU and RSS at 10 Hz"};
+  int domain = 150, frames = 100, cpu_seconds = 60;
+  std::string pipeline_json;
+  app.add_option("--domain", domain, "First DDS domain id (uses three)")->capture_default_str();
+  app.add_option("--frames", frames, "Frames per latency run at 10 Hz")->capture_default_str();
+  app.add_option("--cpu-seconds", cpu_seconds, "Seconds the node is fed at 10 Hz for the CPU share")->capture_default_str();
+  app.add_option("--pipeline-json", pipeline_json, "Google Benchmark JSON of bench_pipeline, for the summary table");
+  CLI11_PARSE(app, argc, argv);
+  std::vector<Row> rows;
+
+  if (!pipeline_json.empty()) {
+    const auto m = pipeline_medians(pipeline_json);
+    auto get = [&](const std::string& name) { return m.count(name) ? m.at(name) : 0.0; };
+    const char* kinds[] = {"clear_glass", "cluttered", "no_glass"};
+    for (int k = 0; k < 3; ++k) {
+      const double us = get("BM_Pipeline/" + std::to_string(k));
+      add(rows, std::string("pipeline p50, ") + kinds[k] + " (ms/frame)", us * 1e-3, "%.2f", "<= 2", us <= 2000);
+    }
+    const double ours = get("BM_Scoring/0"), reference = get("BM_ScoringFilter2D/0");
+    add(rows, "speckle scoring, ours (ms)", ours * 1e-3, "%.3f", "", true);
+    add(rows, "speckle scoring, filter2D reference (ms)", reference * 1e-3, "%.3f", "", true);
+    add(rows, "scoring speed-up over filter2D (x)", ours > 0 ? reference / ours : 0, "%.1f", ">= 5",
+        ours > 0 && reference / ours >= 5);
+    add(rows, "paper: QRB5165 core at 10 Hz (ms/frame)", 100.0, "%.0f", "", true);
+    const double clear = get("BM_Pipeline/0");
+    add(rows, "budget ratio, paper / ours clear glass (x)", clear > 0 ? 100000.0 / clear : 0, "%.0f", ">= 50",
+        clear > 0 && 100000.0 / clear >= 50);
+  }
+
+  {  // One process: driver and component share the process, not the participant.
+    GlassFusionOptions options;
+    options.transport = localhost(domain, "bench_node");
+    options.overrides.push_back({"preset", ParameterValue(std::string("preset1"))});
+    GlassFusionComponent node(options);
+    Driver driver(domain);
+    if (!driver.wait_matched(5s)) {
+      std::fprintf(stderr, "bench_system: in-process peers did not match\n");
+      return 1;
+    }
+    const auto at10 = driver.run(10, frames);
+    add(rows, "in-process latency p50 at 10 Hz (ms)", quantile(at10, 0.5), "%.2f", "", true);
+    add(rows, "in-process latency p99 at 10 Hz (ms)", quantile(at10, 0.99), "%.2f", "<= 5", quantile(at10, 0.99) <= 5);
+    add(rows, "in-process frames lost at 10 Hz", static_cast<double>(frames - static_cast<int>(at10.size())), "%.0f",
+        "0", static_cast<int>(at10.size()) == frames);
+    // The highest rate at which every frame still comes back.
+    double sustained = 0;
+    for (double rate : {50.0, 100.0, 150.0, 200.0, 250.0, 300.0, 400.0}) {
+      const int n = static_cast<int>(rate * 2);  // two seconds each
+      const auto got = driver.run(rate, n);
+      if (static_cast<int>(got.size()) < n) break;
+      sustained = rate;
+    }
+    add(rows, "highest rate without drops, in-process (Hz)", sustained, "%.0f", ">= 200", sustained >= 200);
+  }
+
+  {  // Two processes: `glassfuse node` and this one, over shared memory on one host.
+    const pid_t node = spawn_node(domain + 1);
+    if (node < 0) {
+      std::fprintf(stderr, "bench_system: cannot start %s\n", GLASSFUSE_CLI);
+      return 1;
+    }
+    double cpu_share = -1, peak_rss_mb = -1;
+    {
+      Driver driver(domain + 1);
+      if (!driver.wait_matched(10s)) {
+        std::fprintf(stderr, "bench_system: node process did not match\n");
+        kill(node, SIGKILL);
+        return 1;
+      }
+      const auto at10 = driver.run(10, frames);
+      add(rows, "two-process latency p50 at 10 Hz (ms)", quantile(at10, 0.5), "%.2f", "", true);
+      add(rows, "two-process latency p99 at 10 Hz (ms)", quantile(at10, 0.99), "%.2f", "", true);
+      // CPU: the node process alone, fed 10 Hz; getrusage of the child once it has exited.
+      const auto start = Clock::now();
+      driver.run(10, cpu_seconds * 10);
+      const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+      kill(node, SIGTERM);
+      int status = 0;
+      struct rusage usage {};
+      wait4(node, &status, 0, &usage);
+      const double cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                           static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
+      // The node's whole life: start-up and matching included, so this slightly overstates.
+      cpu_share = 100.0 * cpu_s / (wall_s + 1.5);
+      peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+    }
+    add(rows, "node CPU at 10 Hz (% of one core)", cpu_share, "%.1f", "<= 5", cpu_share >= 0 && cpu_share <= 5);
+    add(rows, "node peak RSS (MiB)", peak_rss_mb, "%.0f", "", true);
+  }
+
+  std::printf("\n%-46s %10s %8s %7s\n", "metric", "measured", "target", "");
+  for (const auto& r : rows) std::printf("%-46s %10s %8s %7s\n", r.metric.c_str(), r.measured.c_str(), r.target.c_str(), r.verdict.c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace glassfuse::bench
+
+int main(int argc, char** argv) { return glassfuse::bench::run(argc, argv); }
