@@ -5,6 +5,8 @@
 #include <deque>
 #include <optional>
 
+#include <opencv2/core/utility.hpp>
+
 #include "DepthFramePubSubTypes.h"
 #include "DiagnosticsPubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
@@ -399,6 +401,7 @@ struct GlassFusionComponent::Impl {
 GlassFusionComponent::GlassFusionComponent(const GlassFusionOptions& options) {
   const std::string ns = strip_slashes(options.node_namespace);
   fqn_ = "/" + (ns.empty() ? "" : ns + "/") + strip_slashes(options.node_name);
+  if (options.opencv_threads >= 0) cv::setNumThreads(options.opencv_threads);
   impl_ = std::make_unique<Impl>(options, fqn_);
 }
 

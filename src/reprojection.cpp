@@ -33,21 +33,5 @@ PaneDepth::PaneDepth(cv::Point2f speckle, double depth_m, const CameraIntrinsics
       cx_(k.cx),
       cy_(k.cy) {}
 
-float PaneDepth::at(int u, int v) const {
-  const double x = (u - cx_) * inv_fx_;
-  double z;
-  if (mode_ == FillMode::kPlane) {
-    // Pane: ray_s . X = depth * |ray_s|^2 with ray_s = (xs, ys, 1); pixel ray X = z (x, y, 1).
-    const double y = (v - cy_) * inv_fy_;
-    const double denominator = xs_ * x + ys_ * y + 1.0;
-    if (denominator <= 1e-3) return 0.f;  // the ray runs parallel to or away from the pane
-    z = depth_ * (xs_ * xs_ + ys_ * ys_ + 1.0) / denominator;
-  } else {
-    // The paper: speckle depth plus a horizontal gradient ~ depth * the speckle's horizontal
-    // offset; gain 1 is the plane's first-order slope dz/du = -depth * xs / fx.
-    z = depth_ * (1.0 - gain_ * xs_ * (x - xs_));
-  }
-  return (z > 0.0 && z <= max_depth_) ? static_cast<float>(z) : 0.f;
-}
 
 }  // namespace glassfuse

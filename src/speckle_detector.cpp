@@ -104,6 +104,11 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
   const float ring_norm = 1.f / static_cast<float>(disk_taps(half_widths_[2]) - disk_taps(half_widths_[1]));
   disk_response_.create(roi_.height, roi_.width, CV_32FC1);
   ring_response_.create(roi_.height, roi_.width, CV_32FC1);
+  if (visited_.size() != disk_response_.size()) {
+    visited_.create(disk_response_.size(), CV_32SC1);
+    visited_.setTo(0);
+    visit_generation_ = 0;
+  }
   for (int y = 0; y < roi_.height; ++y) {
     const uint16_t* a = sums_a_.ptr<uint16_t>(y);
     const uint16_t* b = sums_b_.ptr<uint16_t>(y);
@@ -133,35 +138,57 @@ void SpeckleDetector::find_peaks(const cv::Mat& response, std::vector<Peak>& pea
   std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) {
     return a.score != b.score ? a.score > b.score : (a.y != b.y ? a.y < b.y : a.x < b.x);
   });
+  // Strongest first, each kept peak claims the disk of peak_radius around it. The claims live in a
+  // map, so checking a peak is O(1) instead of a scan of every peak kept so far.
   size_t kept = 0;
-  const int radius2 = params_.peak_radius * params_.peak_radius;
+  const int rp = params_.peak_radius;
+  claimed_.create(response.size(), CV_8UC1);
+  claimed_.setTo(0);
   for (size_t i = 0; i < peaks.size(); ++i) {
-    bool suppressed = false;
-    for (size_t j = 0; j < kept && !suppressed; ++j) {
-      const int dx = peaks[i].x - peaks[j].x, dy = peaks[i].y - peaks[j].y;
-      suppressed = dx * dx + dy * dy <= radius2;
+    const int cx = peaks[i].x - roi_.x, cy = peaks[i].y - roi_.y;
+    if (claimed_.at<uint8_t>(cy, cx) != 0) continue;
+    peaks[kept++] = peaks[i];
+    for (int y = std::max(0, cy - rp); y <= std::min(response.rows - 1, cy + rp); ++y) {
+      uint8_t* row = claimed_.ptr<uint8_t>(y);
+      for (int x = std::max(0, cx - rp); x <= std::min(response.cols - 1, cx + rp); ++x) {
+        if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= rp * rp) row[x] = 1;
+      }
     }
-    if (!suppressed) peaks[kept++] = peaks[i];
   }
   peaks.resize(kept);
 }
 
-cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) const {
+cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
   // A speckle smaller than the disk leaves a plateau of equal response, of radius r_B - R, centred
   // on it: the plateau's centroid is the speckle's centre, where any one of its maxima is not.
+  // The plateau is flood-filled (4-connected, within r_B of the peak), so an edge peak's one-pixel
+  // plateau costs O(1) rather than a scan of the whole (2 r_B + 1)^2 window.
   const float level = peak.score - 1e-6f;
   const int r = params_.r_bright;
   const int px = peak.x - roi_.x, py = peak.y - roi_.y;
+  if (++visit_generation_ == 0) {  // wrapped: start the marks afresh
+    visited_.setTo(0);
+    visit_generation_ = 1;
+  }
   double sx = 0, sy = 0;
   int n = 0;
-  for (int y = std::max(0, py - r); y <= std::min(roi_.height - 1, py + r); ++y) {
-    const float* row = disk_response_.ptr<float>(y);
-    for (int x = std::max(0, px - r); x <= std::min(roi_.width - 1, px + r); ++x) {
-      if (row[x] >= level && (x - px) * (x - px) + (y - py) * (y - py) <= r * r) {
-        sx += x;
-        sy += y;
-        ++n;
-      }
+  flood_.clear();
+  flood_.push_back({px, py});
+  visited_.at<int>(py, px) = visit_generation_;
+  while (!flood_.empty()) {
+    const cv::Point p = flood_.back();
+    flood_.pop_back();
+    sx += p.x;
+    sy += p.y;
+    ++n;
+    const cv::Point next[4] = {{p.x + 1, p.y}, {p.x - 1, p.y}, {p.x, p.y + 1}, {p.x, p.y - 1}};
+    for (const cv::Point& q : next) {
+      if (q.x < 0 || q.y < 0 || q.x >= roi_.width || q.y >= roi_.height) continue;
+      if ((q.x - px) * (q.x - px) + (q.y - py) * (q.y - py) > r * r) continue;
+      int& mark = visited_.at<int>(q.y, q.x);
+      if (mark == visit_generation_ || disk_response_.at<float>(q.y, q.x) < level) continue;
+      mark = visit_generation_;
+      flood_.push_back(q);
     }
   }
   return {static_cast<float>(sx / n) + static_cast<float>(roi_.x), static_cast<float>(sy / n) + static_cast<float>(roi_.y)};

@@ -1,6 +1,7 @@
 #pragma once
 // Stage 7: the empty regions of the filtered depth, merged by non-maximum suppression, and the one
 // that holds a confirmed speckle (paper, Transparent Plane Reprojection).
+#include <climits>
 #include <vector>
 #include <opencv2/core.hpp>
 
@@ -27,9 +28,14 @@ class EmptyRegionSegmenter {
   int region_count() const { return static_cast<int>(group_box_.size()); }
 
  private:
+  struct ComponentStats {
+    int area = 0;
+    int x0 = INT_MAX, y0 = INT_MAX, x1 = -1, y1 = -1;  // inclusive bounds
+  };
   int find(int label) const;
   EmptyRegionParams params_;
-  cv::Mat empty_, labels_, stats_, centroids_;
+  cv::Mat empty_, labels_;
+  std::vector<ComponentStats> stats_;  // per label
   std::vector<int> parent_;      // union-find over labels
   std::vector<int> group_;       // label -> merged region index, -1 = too small
   std::vector<cv::Rect> group_box_;

@@ -2,6 +2,7 @@
 // reference of the speckle scoring. Run through scripts/bench (Release); CI only builds it.
 #include <benchmark/benchmark.h>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "allocation_counter.hpp"
@@ -133,4 +134,11 @@ BENCHMARK(BM_EmptyRegions) GLASSFUSE_KINDS;
 }  // namespace
 }  // namespace glassfuse::bench
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);  // one core, as the targets are stated; the node does the same
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

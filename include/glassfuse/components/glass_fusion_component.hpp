@@ -30,6 +30,9 @@ struct GlassFusionOptions {
   std::string node_namespace;               // prefixes every topic, e.g. "drone1" -> "drone1/glassfuse/depth"
   std::string parameter_file;               // ROS 2 layout under `<node_name>:` or `/**:`; empty = defaults
   std::vector<ParameterAssignment> overrides;  // after the file; read-only ones allowed here
+  // OpenCV's worker threads for this process (cv::setNumThreads); < 0 leaves OpenCV's default. One:
+  // at VGA its parallel_for saves less than its spinning workers burn (docs/performance.md).
+  int opencv_threads = 1;
 };
 
 using Counters = std::map<std::string, uint64_t>;
