@@ -17,7 +17,8 @@ glassfuse_test(test_core
   SOURCES core/test_speckle_detector.cpp core/test_verification.cpp core/test_tracker.cpp
           core/test_reprojection.cpp core/test_sonar_filter.cpp core/test_pipeline.cpp core/test_parameters.cpp
   LIBS glassfuse_core GTest::gtest_main)
-glassfuse_test(test_io SOURCES io/test_parameter_file.cpp LIBS glassfuse_io GTest::gtest_main)
+glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_dataset.cpp LIBS glassfuse_io GTest::gtest_main)
+glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp LIBS glassfuse_tools GTest::gtest_main)
 
 glassfuse_test(test_component SOURCES component/test_component.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -10,6 +10,9 @@ void DdsOptions::add_to(CLI::App& command) {
                    "This machine only: shared memory and UDPv4 on 127.0.0.1, no multicast, no other interface");
   command.add_option("--qos", qos, "Fast DDS XML profile file (default: the shipped config/qos.xml)")
       ->check(CLI::ExistingFile);
+  command.add_option("--profile", profile,
+                     "Participant profile in the QoS file, e.g. glassfuse_participant_udp for a ground station "
+                     "on another host (default: glassfuse_participant, shared memory + UDP)");
   command.add_option("--namespace", node_namespace, "Namespace prefixed to every topic, e.g. drone1");
 }
 
@@ -17,6 +20,7 @@ dds::TransportOptions DdsOptions::transport(const std::string& participant_name)
   dds::TransportOptions t;
   t.domain_id = domain;
   t.qos_file = qos;
+  if (!profile.empty()) t.participant_profile = profile;
   t.mode = localhost ? dds::TransportMode::kLocalhost : dds::TransportMode::kProfile;
   t.name = participant_name;
   return t;

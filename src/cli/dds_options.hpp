@@ -13,6 +13,7 @@ struct DdsOptions {
   int domain = 0;
   bool localhost = false;
   std::string qos;
+  std::string profile;
   std::string node_namespace;
 
   void add_to(CLI::App& command);

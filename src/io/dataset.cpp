@@ -71,14 +71,14 @@ class CsvReader {
     return v;
   }
   [[noreturn]] void fail(const std::string& message) const {
-    throw DatasetError(path_ + ":" + std::to_string(line_ + 1) + ": " + message);
+    throw DatasetError(path_ + ":" + std::to_string(line_) + ": " + message);
   }
 
  private:
   std::string path_;
   std::ifstream in_;
   size_t columns_ = 0;
-  int line_ = 1;  // lines read after the header
+  int line_ = 1;  // the line last read, 1-based (the header is line 1)
 };
 
 template <class T>

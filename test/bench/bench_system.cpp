@@ -207,6 +207,7 @@ int run(int argc, char** argv) {
       std::fprintf(stderr, "bench_system: in-process peers did not match\n");
       return 1;
     }
+    driver.run(10, 10);  // warm-up: buffers sized, tracks confirmed, transports primed
     const auto at10 = driver.run(10, frames);
     add(rows, "in-process latency p50 at 10 Hz (ms)", quantile(at10, 0.5), "%.2f", "", true);
     add(rows, "in-process latency p99 at 10 Hz (ms)", quantile(at10, 0.99), "%.2f", "<= 5", quantile(at10, 0.99) <= 5);
@@ -237,6 +238,7 @@ int run(int argc, char** argv) {
         kill(node, SIGKILL);
         return 1;
       }
+      driver.run(10, 10);  // warm-up, as above
       const auto at10 = driver.run(10, frames);
       add(rows, "two-process latency p50 at 10 Hz (ms)", quantile(at10, 0.5), "%.2f", "", true);
       add(rows, "two-process latency p99 at 10 Hz (ms)", quantile(at10, 0.99), "%.2f", "", true);

@@ -1,0 +1,102 @@
+// End-to-end regression on short simulated flights: simulate -> process -> evaluate, with the
+// numbers the suite reproduces (docs/results.md) as floors. Also the simulator's determinism.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "glassfuse/io/scenario_file.hpp"
+#include "glassfuse/sim/simulator.hpp"
+#include "glassfuse/sonar_history.hpp"
+#include "glassfuse/tools/evaluation.hpp"
+#include "glassfuse/tools/offline.hpp"
+
+namespace glassfuse {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string scenario_path(const std::string& name) {
+  return std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/" + name;
+}
+
+tools::Scores simulate_and_score(const std::string& scenario_file, int frames, const std::string& preset) {
+  sim::Scenario scenario = io::load_scenario(scenario_path(scenario_file));
+  scenario.frames = frames;
+  const fs::path dir = fs::path(::testing::TempDir()) / ("glassfuse_regression_" + scenario.name + "_" + preset);
+  fs::remove_all(dir);
+  tools::simulate_to_dataset(scenario, (dir / "dataset").string());
+  const io::Dataset dataset = io::Dataset::open((dir / "dataset").string());
+  tools::process_dataset(dataset, (dir / "result").string(), make_preset(preset));
+  return tools::evaluate(dataset, (dir / "result").string());
+}
+
+TEST(OfflineRegression, HeadOnClearPaneIsFoundAndFilled) {
+  // 40 frames: from 3.2 m (no speckle yet) to about 1.7 m from the pane.
+  const tools::Scores s = simulate_and_score("head_on_clear.yaml", 40, "preset1");
+  EXPECT_GE(s.miou, 0.6);       // suite, all 60 frames: 0.894
+  EXPECT_GE(s.precision, 0.85); // suite: 0.910
+  EXPECT_GE(s.recall, 0.6);     // suite: 0.926
+  EXPECT_LT(s.depth_median_error_m, 0.01);
+}
+
+TEST(OfflineRegression, RoomWithoutGlassHasNoFalsePositiveFrame) {
+  const tools::Scores s = simulate_and_score("no_glass_room.yaml", 30, "preset3");
+  EXPECT_EQ(s.no_glass_frames, 30);
+  EXPECT_EQ(s.false_positive_frames, 0);
+}
+
+TEST(OfflineRegression, PaneWithClutterBehindIsFoundWithTheSonarFilter) {
+  // The paper's "w/o sonar" rows: clutter behind the pane fills the empty space around the speckle.
+  const tools::Scores with_sonar = simulate_and_score("head_on_background.yaml", 40, "preset3");
+  EXPECT_GE(with_sonar.recall, 0.6);
+  EXPECT_GE(with_sonar.precision, 0.85);
+}
+
+TEST(Simulator, SameSeedSameFramesOtherSeedOtherNoise) {
+  sim::Scenario scenario = io::load_scenario(scenario_path("head_on_clear.yaml"));
+  scenario.jitter = sim::Jitter{};  // the trajectory jitter follows the seed too; keep the poses fixed
+  const sim::Simulator a(scenario), b(scenario);
+  const sim::SimulatedFrame fa = a.render(25), fb = b.render(25);
+  EXPECT_EQ(cv::countNonZero(fa.depth_mm != fb.depth_mm), 0);
+  EXPECT_EQ(cv::countNonZero(fa.gt_mask != fb.gt_mask), 0);
+  const auto sa = a.sonar(), sb = b.sonar();
+  ASSERT_EQ(sa.size(), sb.size());
+  for (size_t i = 0; i < sa.size(); ++i) EXPECT_DOUBLE_EQ(sa[i].range_m, sb[i].range_m);
+  scenario.seed += 1;
+  const sim::SimulatedFrame fc = sim::Simulator(scenario).render(25);
+  EXPECT_GT(cv::countNonZero(fa.depth_mm != fc.depth_mm), 1000) << "noise follows the seed";
+  EXPECT_EQ(cv::countNonZero(fa.gt_mask != fc.gt_mask), 0) << "the ground truth does not";
+}
+
+TEST(Simulator, SpeckleIsDrawnOnlyWithinItsRange) {
+  sim::Scenario scenario = io::load_scenario(scenario_path("head_on_clear.yaml"));
+  scenario.speckle.max_range_m = 3.0;
+  const sim::Simulator simulator(scenario);
+  EXPECT_EQ(simulator.render(0).speckles, 0) << "3.2 m: beyond the speckle's 3.0 m range";
+  EXPECT_EQ(simulator.render(30).speckles, 1);
+  EXPECT_EQ(simulator.render(55).speckles, 1);
+}
+
+TEST(SonarHistory, NewestReadingAtOrBeforeTheFrameEvenWhenReadingsArriveOutOfOrder) {
+  SonarHistory history(3);
+  auto reading = [](double range, int64_t stamp) {
+    SonarReading r;
+    r.range_m = range;
+    r.stamp_ns = stamp;
+    return r;
+  };
+  EXPECT_FALSE(history.at_or_before(100).has_value());
+  history.push(reading(1.0, 100));
+  history.push(reading(3.0, 300));
+  history.push(reading(2.0, 200));  // late
+  ASSERT_TRUE(history.at_or_before(250).has_value());
+  EXPECT_DOUBLE_EQ(history.at_or_before(250)->range_m, 2.0);
+  EXPECT_DOUBLE_EQ(history.at_or_before(300)->range_m, 3.0);
+  EXPECT_FALSE(history.at_or_before(99).has_value()) << "never a reading from the future";
+  history.push(reading(4.0, 400));  // capacity 3: the oldest (100) falls out
+  EXPECT_FALSE(history.at_or_before(150).has_value());
+  EXPECT_DOUBLE_EQ(history.newest()->range_m, 4.0);
+}
+
+}  // namespace
+}  // namespace glassfuse
