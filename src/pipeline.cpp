@@ -29,7 +29,7 @@ void to_metres(const cv::Mat& raw, cv::Mat& metric) {
 }
 
 template <class T>
-void write_filled(const cv::Mat& mask, const cv::Mat& fill, cv::Mat& fused) {
+void write_filled(const cv::Mat& mask, const cv::Mat& fill, cv::Mat fused) {
   for (int y = 0; y < fused.rows; ++y) {
     const uint8_t* m = mask.ptr<uint8_t>(y);
     const float* f = fill.ptr<float>(y);
@@ -244,8 +244,24 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
   const cv::Rect box = regions_.region_box(region);
   for (int y = box.y; y < box.br().y; ++y) {
     const int* l = labels.ptr<int>(y);
+    uint8_t* m = result_.mask.ptr<uint8_t>(y);
+    float* f = fill_.ptr<float>(y);
+    int first = -1, last = -1;
     for (int x = box.x; x < box.br().x; ++x) {
-      if (regions_.in_region(l[x], region)) mark_glass(x, y);
+      if (!regions_.in_region(l[x], region)) continue;
+      const float z = pane.at(x, y);
+      if (z <= 0.f) continue;
+      m[x] = 255;
+      f[x] = z;
+      ++filled;
+      if (first < 0) first = x;
+      last = x;
+    }
+    if (first >= 0) {
+      x0 = std::min(x0, first);
+      x1 = std::max(x1, last);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
     }
   }
   // The speckle itself lies on the pane: its returns and its saturated core.
@@ -268,9 +284,12 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
 
 void Pipeline::write_fused(const cv::Mat& raw) {
   raw.copyTo(result_.fused);
-  if (result_.detections.empty()) return;
-  if (raw.type() == CV_16UC1) write_filled<uint16_t>(result_.mask, fill_, result_.fused);
-  else write_filled<float>(result_.mask, fill_, result_.fused);
+  // Only the filled boxes can differ from the raw depth.
+  for (const GlassDetection& d : result_.detections) {
+    if (d.region.empty()) continue;
+    if (raw.type() == CV_16UC1) write_filled<uint16_t>(result_.mask(d.region), fill_(d.region), result_.fused(d.region));
+    else write_filled<float>(result_.mask(d.region), fill_(d.region), result_.fused(d.region));
+  }
 }
 
 }  // namespace glassfuse

@@ -28,7 +28,7 @@ struct DepthTraits<uint16_t> {
   static float to_metres(uint16_t raw) { return static_cast<float>(raw) * 0.001f; }
   static uint16_t from_metres(float metres) {
     if (!(metres > 0.f)) return 0;
-    const float mm = std::round(metres * 1000.f);
+    const float mm = metres * 1000.f + 0.5f;  // round half up: metres > 0 here, and no libm call
     return mm >= 65535.f ? uint16_t{0} : static_cast<uint16_t>(mm);  // beyond 65.5 m: no return
   }
 };
