@@ -230,7 +230,9 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
   const cv::Mat& labels = regions_.labels();
   uint32_t filled = 0;
   int x0 = labels.cols, y0 = labels.rows, x1 = -1, y1 = -1;
+  // Counts each pixel once: the speckle's empty core is also part of the region.
   auto mark_glass = [&](int x, int y) {
+    if (result_.mask.at<uint8_t>(y, x) != 0) return;
     const float z = pane.at(x, y);
     if (z <= 0.f) return;
     result_.mask.at<uint8_t>(y, x) = 255;
@@ -248,7 +250,7 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
     float* f = fill_.ptr<float>(y);
     int first = -1, last = -1;
     for (int x = box.x; x < box.br().x; ++x) {
-      if (!regions_.in_region(l[x], region)) continue;
+      if (!regions_.in_region(l[x], region) || m[x] != 0) continue;
       const float z = pane.at(x, y);
       if (z <= 0.f) continue;
       m[x] = 255;

@@ -1,4 +1,5 @@
 // GlassFusionComponent over in-process loopback DDS (each test on a domain of its own).
+#include <atomic>
 #include <cmath>
 #include <thread>
 
@@ -268,6 +269,48 @@ TEST_F(ComponentTest, LateJoiningGroundStationGetsOnlyFramesAfterItJoined) {
   }
   ASSERT_EQ(late.wait_for(3, 3s), 3u);
   EXPECT_EQ(late.messages()[0].header().seq(), 3u);
+}
+
+TEST_F(ComponentTest, SetsWhileFramesStreamNeverTearAFrame) {
+  start(92);
+  const cv::Mat depth = pane_frame_mm();
+  std::atomic<bool> streaming{true};
+  int sets = 0, refused = 0;
+  // A client flips the circularity threshold (detections on / off) as fast as the node answers.
+  std::thread flipper([&] {
+    while (streaming.load()) {
+      const double threshold = sets % 2 == 0 ? 1.0 : 0.5;
+      const auto reply = client->set({{"circularity.threshold", threshold}}, 3s);
+      refused += reply.successful() ? 0 : 1;
+      ++sets;
+    }
+  });
+  constexpr int kFrames = 60;
+  for (int i = 0; i < kFrames; ++i) {
+    send(depth, i * kFramePeriodNs, i);
+    std::this_thread::sleep_for(8ms);
+  }
+  streaming.store(false);
+  flipper.join();
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  DiagnosticsSnapshot d;
+  do {
+    std::this_thread::sleep_for(20ms);
+    d = node->diagnostics();
+  } while (d.frames_out + count_of(d.dropped, "superseded") < kFrames && std::chrono::steady_clock::now() < until);
+  EXPECT_EQ(d.frames_out + count_of(d.dropped, "superseded"), static_cast<uint64_t>(kFrames));
+  EXPECT_GT(sets, 5);
+  EXPECT_EQ(refused, 0);
+  ASSERT_EQ(fused.wait_for(d.frames_out, 3s), d.frames_out);
+  // Each message is one frame under one parameter set: its mask and its detections agree.
+  int with_glass = 0, without = 0;
+  for (const auto& f : fused.messages()) {
+    uint64_t filled = 0;
+    for (const auto& det : f.detections()) filled += det.filled_pixels();
+    EXPECT_EQ(static_cast<uint64_t>(cv::countNonZero(mask_of(f))), filled) << "seq " << f.header().seq();
+    (f.detections().empty() ? without : with_glass) += 1;
+  }
+  EXPECT_GT(with_glass + without, 0);
 }
 
 }  // namespace
