@@ -28,6 +28,11 @@ find_package(Threads REQUIRED)
 
 # Warnings are errors for the project's own code; generated code gets none of these flags.
 set(GLASSFUSE_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+if(GLASSFUSE_SANITIZE)
+  # GCC 12 with ASan at -O2 reports std::variant/std::optional<std::string> moves as "maybe
+  # uninitialized" (false positives inside libstdc++); the plain build keeps the warning.
+  list(APPEND GLASSFUSE_WARNINGS -Wno-maybe-uninitialized)
+endif()
 function(glassfuse_strict target)
   target_compile_options(${target} PRIVATE ${GLASSFUSE_WARNINGS})
 endfunction()

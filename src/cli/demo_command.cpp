@@ -30,6 +30,7 @@ struct DemoOptions {
   std::string out = "results/demo";
   std::string preset = "preset1";
   int domain = 42;
+  std::string qos;
   int frames = 0;
   double rate_hz = 0;
 };
@@ -73,6 +74,7 @@ int run_demo(const DemoOptions& o) {
   // Three participants, as three processes would have: sensors, onboard node, ground station.
   dds::TransportOptions transport;
   transport.domain_id = o.domain;
+  transport.qos_file = o.qos;
   transport.mode = dds::TransportMode::kLocalhost;
   transport.name = "demo_sensors";
   dds::Participant sensors(transport);
@@ -144,6 +146,9 @@ void add_demo_command(CLI::App& app) {
   demo->add_option("--preset", o->preset, "Node preset")->check(CLI::IsMember({"preset1", "preset2", "preset3"}))
       ->capture_default_str();
   demo->add_option("--domain", o->domain, "DDS domain id (localhost only)")->check(CLI::Range(0, 232))->capture_default_str();
+  demo->add_option("--qos", o->qos, "Fast DDS XML profile file (default: the shipped config/qos.xml); the demo "
+                                    "always stays on this machine (--localhost)")
+      ->check(CLI::ExistingFile);
   demo->add_option("--frames", o->frames, "At most this many frames (0 = the scenario's)")->check(CLI::NonNegativeNumber);
   demo->add_option("--rate", o->rate_hz, "Replay rate in Hz (default: as simulated, 10 Hz)")->check(CLI::PositiveNumber);
   demo->callback([o] {
