@@ -1,6 +1,7 @@
 #include "glassfuse/speckle_detector.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 namespace glassfuse {
@@ -122,10 +123,60 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
   }
 }
 
+void SpeckleDetector::window_max(const cv::Mat& in, cv::Mat& out) {
+  // The maximum over the (2k+1)^2 window clipped to the image, i.e. cv::dilate with a rectangle
+  // (whose default border never wins), into reused buffers: cv::dilate allocates its filter engine
+  // on every call. Separable, and each pass doubles the window, so a 11-wide window costs 4 passes.
+  const int k = params_.peak_radius, rows = in.rows, cols = in.cols, window = 2 * k + 1;
+  constexpr float kLow = -std::numeric_limits<float>::infinity();
+  // Doubling: after the loop buf[i] holds the max of [i, i + span); one more max with the shifted
+  // buffer covers [i, i + window).
+  auto widen = [window](auto&& combine_shifted) {
+    int span = 1;
+    while (2 * span <= window) {
+      combine_shifted(span);
+      span *= 2;
+    }
+    return window - span;  // the last shift, 0 if the window is a power of two
+  };
+  padded_row_.resize(static_cast<size_t>(cols + 2 * k));
+  row_max_.create(rows + 2 * k, cols, CV_32FC1);  // vertically padded, for the second pass
+  for (int y = 0; y < k; ++y) {
+    std::fill(row_max_.ptr<float>(y), row_max_.ptr<float>(y) + cols, kLow);
+    std::fill(row_max_.ptr<float>(rows + k + y), row_max_.ptr<float>(rows + k + y) + cols, kLow);
+  }
+  float* __restrict buf = padded_row_.data();
+  const int padded = cols + 2 * k;
+  for (int y = 0; y < rows; ++y) {
+    std::fill(buf, buf + k, kLow);
+    std::copy(in.ptr<float>(y), in.ptr<float>(y) + cols, buf + k);
+    std::fill(buf + k + cols, buf + padded, kLow);
+    const int last = widen([&](int span) {
+      for (int i = 0; i + span < padded; ++i) buf[i] = std::max(buf[i], buf[i + span]);
+    });
+    float* __restrict dst = row_max_.ptr<float>(y + k);
+    for (int x = 0; x < cols; ++x) dst[x] = std::max(buf[x], buf[x + last]);
+  }
+  const int padded_rows = rows + 2 * k;
+  const int last = widen([&](int span) {
+    for (int y = 0; y + span < padded_rows; ++y) {
+      float* __restrict a = row_max_.ptr<float>(y);
+      const float* __restrict b = row_max_.ptr<float>(y + span);
+      for (int x = 0; x < cols; ++x) a[x] = std::max(a[x], b[x]);
+    }
+  });
+  out.create(in.size(), CV_32FC1);
+  for (int y = 0; y < rows; ++y) {
+    const float* __restrict a = row_max_.ptr<float>(y);
+    const float* __restrict b = row_max_.ptr<float>(y + last);
+    float* __restrict dst = out.ptr<float>(y);
+    for (int x = 0; x < cols; ++x) dst[x] = std::max(a[x], b[x]);
+  }
+}
+
 void SpeckleDetector::find_peaks(const cv::Mat& response, std::vector<Peak>& peaks) {
   peaks.clear();
-  const int window = 2 * params_.peak_radius + 1;
-  cv::dilate(response, dilated_, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window)));
+  window_max(response, dilated_);
   const float lo = static_cast<float>(params_.score_min), hi = static_cast<float>(params_.score_max);
   for (int y = 0; y < response.rows; ++y) {
     const float* r = response.ptr<float>(y);

@@ -52,6 +52,7 @@ class SpeckleDetector {
   };
   void disk_sums(int which, cv::Mat& sums) const;  // which: 0 r_bright, 1 r_in, 2 r_out
   void find_peaks(const cv::Mat& response, std::vector<Peak>& peaks);
+  void window_max(const cv::Mat& in, cv::Mat& out);
   cv::Point2f plateau_centre(const Peak& peak);
 
   SpeckleParams params_;
@@ -60,11 +61,12 @@ class SpeckleDetector {
   cv::Rect roi_;
   cv::Mat prefix_;                   // CV_16UC1 row prefix sums of the padded ROI
   cv::Mat sums_a_, sums_b_, sums_c_; // CV_16UC1 disk sums
-  cv::Mat disk_response_, ring_response_, dilated_;
+  cv::Mat disk_response_, ring_response_, dilated_, row_max_;
   cv::Mat claimed_;                  // CV_8UC1: within peak_radius of a kept peak
   cv::Mat visited_;                  // CV_32SC1: plateau flood-fill marks, by generation
   int visit_generation_ = 0;
   std::vector<cv::Point> flood_;
+  std::vector<float> padded_row_;     // window_max's horizontal pass
   std::vector<Peak> disk_peaks_, ring_peaks_;
   std::vector<SpeckleCandidate> candidates_;
 };

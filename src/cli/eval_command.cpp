@@ -1,5 +1,7 @@
 // `glassfuse eval`: the paper's tables on the simulated suite, or one dataset/result pair.
+#include <algorithm>
 #include <iostream>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "glassfuse/tools/evaluation.hpp"
@@ -13,6 +15,7 @@ void add_eval_command(CLI::App& app) {
     std::string out = "results/eval";
     std::string dataset, result, figure;
     std::vector<std::string> only;
+    bool missing_as_empty = false;
     int frames = 0;
     bool json = false, no_figures = false;
   };
@@ -22,7 +25,10 @@ void add_eval_command(CLI::App& app) {
                                  "(default), or --dataset D --result R");
   cmd->add_option("--suite", o->suite, "Suite file: rows of scenario, preset, overrides, paper numbers")->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "Folder for datasets, results and figures");
-  cmd->add_option("--only", o->only, "Run only these row ids");
+  cmd->add_option("--only", o->only, "Run only these row ids (comma-separated or repeated)")->delimiter(',');
+  cmd->add_flag("--missing-as-empty", o->missing_as_empty,
+                "With --result: score frames without a result as 'no glass predicted' (a `glassfuse record` "
+                "of a node that dropped frames) instead of refusing the result");
   cmd->add_option("--frames", o->frames, "Simulate only the first N frames of each scenario")->check(CLI::PositiveNumber);
   auto* dataset = cmd->add_option("--dataset", o->dataset, "Score one dataset folder...")->check(CLI::ExistingDirectory);
   cmd->add_option("--result", o->result, "...against this result folder")->check(CLI::ExistingDirectory)->needs(dataset);
@@ -37,7 +43,8 @@ void add_eval_command(CLI::App& app) {
       r.row.id = r.row.label = o->dataset;
       r.row.table = "dataset";
       r.row.preset = "-";
-      r.scores = tools::evaluate(dataset, o->result);
+      r.scores = tools::evaluate(dataset, o->result,
+                                 o->missing_as_empty ? tools::MissingResults::kCountAsEmpty : tools::MissingResults::kRefuse);
       if (!o->figure.empty()) {
         tools::write_figure(dataset, o->result, o->figure);
         r.figure = o->figure;
@@ -51,6 +58,10 @@ void add_eval_command(CLI::App& app) {
     options.only = o->only;
     options.figures = !o->no_figures;
     const auto rows = tools::load_suite(o->suite);
+    for (const auto& id : o->only) {
+      const bool known = std::any_of(rows.begin(), rows.end(), [&](const tools::SuiteRow& r) { return r.id == id; });
+      if (!known) throw std::runtime_error("eval: no row '" + id + "' in " + o->suite);
+    }
     const auto results = tools::run_suite(rows, options, [&](const std::string& step) {
       if (!o->json) std::cerr << "eval: " << step << "\n";
     });
