@@ -36,17 +36,6 @@ using DiagnosticsWriter = dds::Writer<msg::Diagnostics, msg::DiagnosticsPubSubTy
 using ReplyWriter = dds::Writer<msg::ParameterReply, msg::ParameterReplyPubSubType>;
 using EventWriter = dds::Writer<msg::ParameterEvent, msg::ParameterEventPubSubType>;
 
-std::string strip_slashes(std::string text) {
-  while (!text.empty() && text.front() == '/') text.erase(text.begin());
-  while (!text.empty() && text.back() == '/') text.pop_back();
-  return text;
-}
-
-int64_t wall_clock_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 std::vector<msg::Counter> to_counters(const Counters& counters) {
   std::vector<msg::Counter> out;
   for (const auto& [reason, count] : counters) {
@@ -69,7 +58,7 @@ NodeParameters initial_parameters(const GlassFusionOptions& options) {
 
 struct GlassFusionComponent::Impl {
   Impl(const GlassFusionOptions& options, const std::string& fqn)
-      : fqn(fqn), ns(strip_slashes(options.node_namespace)), params(initial_parameters(options)),
+      : fqn(fqn), ns(options.node_namespace), params(initial_parameters(options)),
         pipeline(params.pipeline) {
     if (options.participant == nullptr) owned_participant = std::make_unique<dds::Participant>(options.transport);
     participant = options.participant != nullptr ? options.participant : owned_participant.get();
@@ -102,7 +91,7 @@ struct GlassFusionComponent::Impl {
     if (worker.joinable()) worker.join();
   }
 
-  std::string topic(const std::string& name) const { return ns.empty() ? name : ns + "/" + strip_slashes(name); }
+  std::string topic(const std::string& name) const { return namespaced_topic(ns, name); }
 
   // --- DDS listener threads: copy out, count, wake the worker. Never the pipeline here. ---
 
@@ -185,7 +174,7 @@ struct GlassFusionComponent::Impl {
       std::lock_guard<std::mutex> lock(mutex);
       reading = sonar.at_or_before(check.view->stamp_ns);
       const auto newest = sonar.newest();
-      last_sonar_age_s = newest ? static_cast<double>(check.view->stamp_ns - newest->stamp_ns) * 1e-9 : -1.0;
+      stats.sonar_age_s = newest ? static_cast<double>(check.view->stamp_ns - newest->stamp_ns) * 1e-9 : -1.0;
     }
     const PipelineResult* result = nullptr;
     try {
@@ -216,7 +205,6 @@ struct GlassFusionComponent::Impl {
     s.deadline_misses = deadline_misses.load();
     const unsigned long long lost = depth_reader ? depth_reader->lost() : 0;
     if (lost > 0) s.dropped["lost_in_transport"] = lost;
-    s.sonar_age_s = last_sonar_age_s;
     s.processing_p50_ms = latencies.quantile(0.5);
     s.processing_p99_ms = latencies.quantile(0.99);
     return s;
@@ -225,7 +213,7 @@ struct GlassFusionComponent::Impl {
   void publish_diagnostics() {
     const DiagnosticsSnapshot s = snapshot();
     msg::Diagnostics d;
-    d.header().stamp(msg_conversion::to_time(wall_clock_ns()));
+    d.header().stamp(msg_conversion::to_time(msg_conversion::wall_clock_ns()));
     d.header().seq(++diagnostics_seq);
     d.node(fqn);
     d.frames_in(s.frames_in);
@@ -243,7 +231,7 @@ struct GlassFusionComponent::Impl {
   // --- Parameter service (on the worker thread, so a SET lands between two frames). ---
 
   void serve(const msg::ParameterRequest& request) {
-    if (!request.node().empty() && "/" + strip_slashes(request.node()) != fqn) return;  // another node's
+    if (!request.node().empty() && fully_qualified_node_name("", request.node()) != fqn) return;  // another node's
     const std::string key = request.client_id() + "#" + std::to_string(request.request_id());
     const auto cached = answered.find(request.client_id());
     if (cached != answered.end() && cached->second.first == key) {
@@ -299,18 +287,17 @@ struct GlassFusionComponent::Impl {
 
   void describe(const msg::ParameterRequest& request, msg::ParameterReply& reply) {
     for (const auto& d : node_parameter_descriptors()) {
-      if (request.names().empty() || selected(d.name, request.names())) {
-        reply.descriptors().push_back(param_messages::to_message(d));
-      }
+      if (selected(d.name, request.names())) reply.descriptors().push_back(param_messages::to_message(d));
     }
     for (const auto& name : request.names()) {
-      if (find_node_parameter(name) == nullptr && !selected_any(name)) {
+      if (!selected_any(name)) {
         reply.successful(false);
         reply.reason(name + ": no such parameter");
       }
     }
   }
 
+  // True if `prefix` names a parameter or a group of them ("speckle").
   static bool selected_any(const std::string& prefix) {
     for (const auto& d : node_parameter_descriptors()) {
       if (selected(d.name, {prefix})) return true;
@@ -344,7 +331,7 @@ struct GlassFusionComponent::Impl {
       params = after;
     }
     msg::ParameterEvent event;
-    event.header().stamp(msg_conversion::to_time(wall_clock_ns()));
+    event.header().stamp(msg_conversion::to_time(msg_conversion::wall_clock_ns()));
     event.header().seq(++event_seq);
     event.node(fqn);
     for (const auto& name : changed_parameters(before, after)) {
@@ -386,8 +373,7 @@ struct GlassFusionComponent::Impl {
   msg::DepthFrame pending_frame;
   std::deque<msg::ParameterRequest> requests;
   SonarHistory sonar{64};
-  DiagnosticsSnapshot stats;
-  double last_sonar_age_s = -1;
+  DiagnosticsSnapshot stats;  // counters and sonar age; misses, loss and quantiles are filled in by snapshot()
   LatencyWindow latencies{256};
 
   std::atomic<uint64_t> deadline_misses{0};
@@ -399,8 +385,7 @@ struct GlassFusionComponent::Impl {
 };
 
 GlassFusionComponent::GlassFusionComponent(const GlassFusionOptions& options) {
-  const std::string ns = strip_slashes(options.node_namespace);
-  fqn_ = "/" + (ns.empty() ? "" : ns + "/") + strip_slashes(options.node_name);
+  fqn_ = fully_qualified_node_name(options.node_namespace, options.node_name);
   if (options.opencv_threads >= 0) cv::setNumThreads(options.opencv_threads);
   impl_ = std::make_unique<Impl>(options, fqn_);
 }

@@ -1,5 +1,6 @@
 #include "glassfuse/components/message_conversion.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -13,6 +14,11 @@ constexpr uint32_t kMaxSide = 8192;  // larger than any ToF sensor; guards width
 
 int64_t to_nanoseconds(const msg::Time& stamp) {
   return static_cast<int64_t>(stamp.sec()) * 1000000000LL + static_cast<int64_t>(stamp.nanosec());
+}
+
+int64_t wall_clock_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 msg::Time to_time(int64_t stamp_ns) {

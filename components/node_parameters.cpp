@@ -100,6 +100,23 @@ NodeParameters apply_node_parameters(const NodeParameters& base, const std::vect
   return out;
 }
 
+namespace {
+std::string strip_slashes(std::string text) {
+  while (!text.empty() && text.front() == '/') text.erase(text.begin());
+  while (!text.empty() && text.back() == '/') text.pop_back();
+  return text;
+}
+}  // namespace
+
+std::string namespaced_topic(const std::string& node_namespace, const std::string& name) {
+  const std::string ns = strip_slashes(node_namespace);
+  return ns.empty() ? name : ns + "/" + strip_slashes(name);
+}
+
+std::string fully_qualified_node_name(const std::string& node_namespace, const std::string& node_name) {
+  return "/" + namespaced_topic(node_namespace, strip_slashes(node_name));
+}
+
 std::vector<std::string> changed_parameters(const NodeParameters& before, const NodeParameters& after) {
   std::vector<std::string> names;
   for (const auto& d : node_parameter_descriptors()) {

@@ -15,12 +15,6 @@ namespace glassfuse {
 
 namespace {
 
-std::string strip(std::string text) {
-  while (!text.empty() && text.front() == '/') text.erase(text.begin());
-  while (!text.empty() && text.back() == '/') text.pop_back();
-  return text;
-}
-
 std::string unique_client_id() {
   std::random_device device;
   return "client-" + std::to_string(device()) + "-" + std::to_string(device());
@@ -31,9 +25,8 @@ std::string unique_client_id() {
 struct ParameterClient::Impl {
   Impl(dds::Participant& participant, const std::string& node, const ComponentParameters& topics,
        const std::string& node_namespace)
-      : node("/" + strip(node)), client_id(unique_client_id()) {
-    const std::string ns = strip(node_namespace);
-    auto name = [&](const std::string& t) { return ns.empty() ? t : ns + "/" + strip(t); };
+      : node(fully_qualified_node_name("", node)), client_id(unique_client_id()) {
+    auto name = [&](const std::string& t) { return namespaced_topic(node_namespace, t); };
     reader = std::make_unique<dds::Reader<msg::ParameterReply, msg::ParameterReplyPubSubType>>(
         participant, name(topics.parameter_reply_topic), "service_reader",
         [this](msg::ParameterReply&& reply) { on_reply(std::move(reply)); });

@@ -1,8 +1,5 @@
 #include "glassfuse/components/parameter_messages.hpp"
 
-#include <cerrno>
-#include <cstdlib>
-
 namespace glassfuse::param_messages {
 
 msg::ParameterValue to_message(const ParameterValue& value) {
@@ -52,21 +49,6 @@ msg::ParameterDescriptor to_message(const ParameterDescriptor& descriptor) {
   m.to_value(descriptor.max);
   m.step(descriptor.step);
   return m;
-}
-
-ParameterValue parse_value(const std::string& text) {
-  if (text == "true" || text == "True") return true;
-  if (text == "false" || text == "False") return false;
-  if (!text.empty()) {
-    char* end = nullptr;
-    errno = 0;
-    const long long integer = std::strtoll(text.c_str(), &end, 10);
-    if (errno == 0 && end != nullptr && *end == '\0') return static_cast<int64_t>(integer);
-    errno = 0;
-    const double number = std::strtod(text.c_str(), &end);
-    if (errno == 0 && end != nullptr && *end == '\0') return number;
-  }
-  return text;
 }
 
 }  // namespace glassfuse::param_messages

@@ -2,6 +2,8 @@
 
 #include <csignal>
 
+#include "glassfuse/components/node_parameters.hpp"
+
 namespace glassfuse::cli {
 
 void DdsOptions::add_to(CLI::App& command) {
@@ -26,12 +28,7 @@ dds::TransportOptions DdsOptions::transport(const std::string& participant_name)
   return t;
 }
 
-std::string DdsOptions::topic(const std::string& name) const {
-  std::string ns = node_namespace;
-  while (!ns.empty() && ns.front() == '/') ns.erase(ns.begin());
-  while (!ns.empty() && ns.back() == '/') ns.pop_back();
-  return ns.empty() ? name : ns + "/" + name;
-}
+std::string DdsOptions::topic(const std::string& name) const { return namespaced_topic(node_namespace, name); }
 
 std::atomic<bool>& stop_requested() {
   static std::atomic<bool> flag{false};

@@ -7,7 +7,6 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "dds_options.hpp"
 #include "glassfuse/components/glass_fusion_component.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds_tools/dataset_replayer.hpp"
@@ -16,8 +15,6 @@
 #include "glassfuse/tools/evaluation.hpp"
 #include "glassfuse/tools/offline.hpp"
 #include "progress.hpp"
-
-#include <opencv2/imgcodecs.hpp>
 
 namespace glassfuse::cli {
 
@@ -34,25 +31,6 @@ struct DemoOptions {
   int frames = 0;
   double rate_hz = 0;
 };
-
-// Masks of two result folders that differ, frame by frame (the node against the offline run).
-int differing_masks(const std::string& a, const std::string& b) {
-  const auto ra = io::read_result(a), rb = io::read_result(b);
-  std::map<int, std::string> masks;
-  for (const auto& r : rb) masks[r.index] = (fs::path(b) / r.mask).string();
-  int differing = 0;
-  for (const auto& r : ra) {
-    const auto found = masks.find(r.index);
-    const cv::Mat ma = cv::imread((fs::path(a) / r.mask).string(), cv::IMREAD_UNCHANGED);
-    if (found == masks.end()) {
-      ++differing;
-      continue;
-    }
-    const cv::Mat mb = cv::imread(found->second, cv::IMREAD_UNCHANGED);
-    if (ma.size() != mb.size() || cv::countNonZero(ma != mb) > 0) ++differing;
-  }
-  return differing;
-}
 
 int run_demo(const DemoOptions& o) {
   using namespace std::chrono_literals;
@@ -115,7 +93,7 @@ int run_demo(const DemoOptions& o) {
 
   PipelineParameters params = make_preset(o.preset);
   tools::process_dataset(dataset, offline_dir, params);
-  const int differing = differing_masks(recorded_dir, offline_dir);
+  const int differing = tools::differing_masks(recorded_dir, offline_dir);
   std::printf("4. offline   `glassfuse process` on the same dataset: %d of %zu masks differ from the node's\n",
               differing, recorder.recorded());
 

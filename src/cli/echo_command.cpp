@@ -37,9 +37,8 @@ void add_echo_command(CLI::App& app) {
     dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType> reader(
         participant, o->dds.topic(o->topic), o->reliable ? "fused_reader_reliable" : "fused_reader",
         [&](msg::FusedDepth&& f) {
-          const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                  std::chrono::system_clock::now().time_since_epoch()).count();
-          const double latency_ms = static_cast<double>(now - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;
+          const double latency_ms =
+              static_cast<double>(msg_conversion::wall_clock_ns() - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;
           std::lock_guard<std::mutex> lock(mutex);
           std::printf("seq %6llu  %ux%u %s  detections %zu", static_cast<unsigned long long>(f.header().seq()), f.width(),
                       f.height(), f.encoding().c_str(), f.detections().size());

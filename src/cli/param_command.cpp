@@ -8,6 +8,7 @@
 #include "glassfuse/components/parameter_client.hpp"
 #include "glassfuse/components/parameter_messages.hpp"
 #include "glassfuse/dds/participant.hpp"
+#include "glassfuse/io/parameter_file.hpp"
 
 namespace glassfuse::cli {
 
@@ -91,14 +92,15 @@ void add_param_command(CLI::App& app) {
   auto* set = sub(*param, "set", "Set NAME VALUE, or several NAME=VALUE as one atomic batch", o);
   set->add_option("assignments", o->assignments, "NAME VALUE, or NAME=VALUE ...")->required();
   set->callback([o] {
+    // Values are typed as in --set and parameter files (a YAML scalar: true, 3, 0.5, preset2).
     std::vector<ParameterAssignment> batch;
     if (o->assignments.size() == 2 && o->assignments[0].find('=') == std::string::npos) {
-      batch.push_back({o->assignments[0], param_messages::parse_value(o->assignments[1])});
+      batch.push_back(io::parse_assignment(o->assignments[0] + "=" + o->assignments[1]));
     } else {
       for (const auto& text : o->assignments) {
         const auto eq = text.find('=');
         if (eq == std::string::npos || eq == 0) throw CLI::ValidationError("param set", "expected NAME=VALUE, got '" + text + "'");
-        batch.push_back({text.substr(0, eq), param_messages::parse_value(text.substr(eq + 1))});
+        batch.push_back(io::parse_assignment(text));
       }
     }
     with_client(*o, [&](ParameterClient& c, auto timeout) {

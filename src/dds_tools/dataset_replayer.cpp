@@ -42,11 +42,6 @@ double recorded_period_s(const io::Dataset& dataset) {
   return std::max<int64_t>(gaps[gaps.size() / 2], 1) * 1e-9;
 }
 
-int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 }  // namespace
 
 ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dataset, const ReplayOptions& options) {
@@ -59,11 +54,12 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
   if (!stats.subscriber_matched || dataset.frames().empty()) return stats;
 
   const std::vector<Event> events = timeline(dataset);
-  const double speed = options.rate_hz > 0 ? options.rate_hz * recorded_period_s(dataset) : 1.0;
+  const double period_s = recorded_period_s(dataset);
+  const double speed = options.rate_hz > 0 ? options.rate_hz * period_s : 1.0;
   const int64_t t0 = events.front().stamp_ns;
-  const int64_t span = events.back().stamp_ns - t0 + static_cast<int64_t>(recorded_period_s(dataset) * 1e9);
+  const int64_t span = events.back().stamp_ns - t0 + static_cast<int64_t>(period_s * 1e9);  // one loop
   const auto start_steady = steady_clock::now();
-  const int64_t start_wall = wall_ns();
+  const int64_t start_wall = msg_conversion::wall_clock_ns();
   const size_t frames_per_loop = dataset.frames().size();
 
   msg::DepthFrame frame;

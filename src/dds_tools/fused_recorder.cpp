@@ -1,6 +1,7 @@
 #include "glassfuse/dds_tools/fused_recorder.hpp"
 
-#include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <mutex>
 #include <thread>
 
@@ -13,37 +14,68 @@ namespace glassfuse::dds_tools {
 
 struct FusedRecorder::Impl {
   Impl(dds::Participant& participant, const std::string& topic, const std::string& dir, bool reliable)
-      : writer(dir) {
-    reader = std::make_unique<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>>(
-        participant, topic, reliable ? "fused_reader_reliable" : "fused_reader",
-        [this](msg::FusedDepth&& fused) { on_fused(fused); });
+      : writer(dir), writer_thread([this] { write_loop(); }) {
+    try {
+      reader = std::make_unique<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>>(
+          participant, topic, reliable ? "fused_reader_reliable" : "fused_reader",
+          [this](msg::FusedDepth&& fused) { enqueue(std::move(fused)); });
+    } catch (...) {
+      close();  // the writer thread must not outlive a failed construction
+      throw;
+    }
   }
 
-  void on_fused(const msg::FusedDepth& fused) {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (closed) return;
-    std::string reason;
-    if (!msg_conversion::read_fused_depth(fused, depth_mm, mask, reason)) {
-      ++refused;
-      return;
+  // Listener thread: hand the message over and return; PNG encoding would stall the middleware.
+  void enqueue(msg::FusedDepth&& fused) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (closing) return;
+      queue.push_back(std::move(fused));
     }
-    writer.add(static_cast<int>(fused.header().seq()), msg_conversion::to_nanoseconds(fused.header().stamp()), depth_mm,
-               mask, static_cast<int>(fused.detections().size()), fused.processing_us());
-    ++recorded;
+    wake.notify_one();
+  }
+
+  // Writer thread: convert and write each message in arrival order, until closed and drained.
+  void write_loop() {
+    cv::Mat depth_mm, mask;
+    std::unique_lock<std::mutex> lock(mutex);
+    while (true) {
+      wake.wait(lock, [this] { return closing || !queue.empty(); });
+      if (queue.empty()) break;  // closing, and everything received is written
+      msg::FusedDepth fused = std::move(queue.front());
+      queue.pop_front();
+      lock.unlock();
+      std::string reason;
+      const bool readable = msg_conversion::read_fused_depth(fused, depth_mm, mask, reason);
+      if (readable) {
+        writer.add(static_cast<int>(fused.header().seq()), msg_conversion::to_nanoseconds(fused.header().stamp()),
+                   depth_mm, mask, static_cast<int>(fused.detections().size()), fused.processing_us());
+      }
+      lock.lock();
+      ++(readable ? recorded : refused);
+    }
   }
 
   void close() {
     reader.reset();  // no callback after this
-    std::lock_guard<std::mutex> lock(mutex);
-    if (!closed) writer.close();
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (closed) return;
+      closing = true;
+    }
+    wake.notify_one();
+    writer_thread.join();
+    writer.close();
     closed = true;
   }
 
   mutable std::mutex mutex;
-  io::ResultWriter writer;
-  cv::Mat depth_mm, mask;
+  std::condition_variable wake;
+  std::deque<msg::FusedDepth> queue;
   size_t recorded = 0, refused = 0;
-  bool closed = false;
+  bool closing = false, closed = false;
+  io::ResultWriter writer;       // writer thread only, until close()
+  std::thread writer_thread;
   std::unique_ptr<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>> reader;
 };
 

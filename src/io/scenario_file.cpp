@@ -36,6 +36,15 @@ class Reader {
       fail(value, "'" + key + "' has a bad value");
     }
   }
+  // A map of plain numbers: its keys must be among `fields`, and each present one is read.
+  template <class T>
+  void section(const YAML::Node& map, const std::string& where,
+               std::initializer_list<std::pair<const char*, T*>> fields) const {
+    std::set<std::string> allowed;
+    for (const auto& [key, out] : fields) allowed.insert(key);
+    keys(map, allowed, where);
+    for (const auto& [key, out] : fields) get(map, key, *out);
+  }
   Eigen::Vector3d vec3(const YAML::Node& node, const std::string& key) const {
     if (!node.IsSequence() || node.size() != 3) fail(node, "'" + key + "' must be [x, y, z]");
     return {node[0].as<double>(), node[1].as<double>(), node[2].as<double>()};
@@ -137,54 +146,39 @@ sim::Scenario load_scenario(const std::string& path) {
   if (s.frames <= 0) r.fail(root["frames"], "frames must be > 0");
   if (!(s.rate_hz > 0)) r.fail(root["rate_hz"], "rate_hz must be > 0");
   if (const auto c = root["camera"]) {
-    r.keys(c, {"width", "height", "hfov_deg", "vfov_deg"}, "camera");
+    r.keys(c, {"width", "height", "hfov_deg", "vfov_deg"}, "camera");  // ints and doubles: no section()
     r.get(c, "width", s.camera.width);
     r.get(c, "height", s.camera.height);
     r.get(c, "hfov_deg", s.camera.hfov_deg);
     r.get(c, "vfov_deg", s.camera.vfov_deg);
   }
   if (const auto t = root["tof"]) {
-    r.keys(t, {"min_range_m", "max_range_m", "noise_a_m", "noise_b_per_m", "grazing_deg", "mixed_pixel_probability",
-               "mixed_edge_m", "glass_transmit_range_m", "dropout_probability"}, "tof");
-    r.get(t, "min_range_m", s.tof.min_range_m);
-    r.get(t, "max_range_m", s.tof.max_range_m);
-    r.get(t, "noise_a_m", s.tof.noise_a_m);
-    r.get(t, "noise_b_per_m", s.tof.noise_b_per_m);
-    r.get(t, "grazing_deg", s.tof.grazing_deg);
-    r.get(t, "mixed_pixel_probability", s.tof.mixed_pixel_probability);
-    r.get(t, "mixed_edge_m", s.tof.mixed_edge_m);
-    r.get(t, "glass_transmit_range_m", s.tof.glass_transmit_range_m);
-    r.get(t, "dropout_probability", s.tof.dropout_probability);
+    auto& m = s.tof;
+    r.section<double>(t, "tof", {{"min_range_m", &m.min_range_m}, {"max_range_m", &m.max_range_m},
+                                 {"noise_a_m", &m.noise_a_m}, {"noise_b_per_m", &m.noise_b_per_m},
+                                 {"grazing_deg", &m.grazing_deg}, {"mixed_pixel_probability", &m.mixed_pixel_probability},
+                                 {"mixed_edge_m", &m.mixed_edge_m}, {"glass_transmit_range_m", &m.glass_transmit_range_m},
+                                 {"dropout_probability", &m.dropout_probability}});
   }
   if (const auto k = root["speckle"]) {
-    r.keys(k, {"radius_px_at_1m", "exponent", "radius_jitter", "max_range_m", "core_range_m", "core_fraction"}, "speckle");
-    r.get(k, "radius_px_at_1m", s.speckle.radius_px_at_1m);
-    r.get(k, "exponent", s.speckle.exponent);
-    r.get(k, "radius_jitter", s.speckle.radius_jitter);
-    r.get(k, "max_range_m", s.speckle.max_range_m);
-    r.get(k, "core_range_m", s.speckle.core_range_m);
-    r.get(k, "core_fraction", s.speckle.core_fraction);
+    auto& m = s.speckle;
+    r.section<double>(k, "speckle", {{"radius_px_at_1m", &m.radius_px_at_1m}, {"exponent", &m.exponent},
+                                     {"radius_jitter", &m.radius_jitter}, {"max_range_m", &m.max_range_m},
+                                     {"core_range_m", &m.core_range_m}, {"core_fraction", &m.core_fraction}});
   }
   if (const auto n = root["sonar"]) {
-    r.keys(n, {"rate_hz", "half_angle_deg", "echo_angle_deg", "noise_m", "step_m", "min_range_m", "max_range_m",
-               "field_of_view_rad"}, "sonar");
-    r.get(n, "rate_hz", s.sonar.rate_hz);
-    r.get(n, "half_angle_deg", s.sonar.half_angle_deg);
-    r.get(n, "echo_angle_deg", s.sonar.echo_angle_deg);
-    r.get(n, "noise_m", s.sonar.noise_m);
-    r.get(n, "step_m", s.sonar.step_m);
-    r.get(n, "min_range_m", s.sonar.min_range_m);
-    r.get(n, "max_range_m", s.sonar.max_range_m);
-    r.get(n, "field_of_view_rad", s.sonar.field_of_view_rad);
+    auto& m = s.sonar;
+    r.section<double>(n, "sonar", {{"rate_hz", &m.rate_hz}, {"half_angle_deg", &m.half_angle_deg},
+                                   {"echo_angle_deg", &m.echo_angle_deg}, {"noise_m", &m.noise_m}, {"step_m", &m.step_m},
+                                   {"min_range_m", &m.min_range_m}, {"max_range_m", &m.max_range_m},
+                                   {"field_of_view_rad", &m.field_of_view_rad}});
   }
   const auto trajectory = root["trajectory"];
   if (!trajectory) r.fail(root, "missing 'trajectory'");
   r.keys(trajectory, {"keyframes", "jitter"}, "trajectory");
   if (const auto j = trajectory["jitter"]) {
-    r.keys(j, {"position_m", "yaw_deg", "pitch_deg"}, "jitter");
-    r.get(j, "position_m", s.jitter.position_m);
-    r.get(j, "yaw_deg", s.jitter.yaw_deg);
-    r.get(j, "pitch_deg", s.jitter.pitch_deg);
+    r.section<double>(j, "jitter", {{"position_m", &s.jitter.position_m}, {"yaw_deg", &s.jitter.yaw_deg},
+                                    {"pitch_deg", &s.jitter.pitch_deg}});
   }
   const auto keyframes = trajectory["keyframes"];
   if (!keyframes || !keyframes.IsSequence() || keyframes.size() == 0) r.fail(trajectory, "trajectory needs keyframes");

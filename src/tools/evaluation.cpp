@@ -105,16 +105,15 @@ Scores evaluate(const io::Dataset& dataset, const std::string& result_dir, Missi
     const auto& frame = dataset.frames()[i];
     if (frame.gt_mask.empty()) continue;
     const auto found = results.find(frame.index);
+    if (found == results.end() && missing == MissingResults::kRefuse) {
+      throw io::DatasetError(result_dir + "/frames.csv: no result for frame " + std::to_string(frame.index));
+    }
+    const cv::Mat truth = dataset.load_gt_mask(i);
     if (found == results.end()) {
-      if (missing == MissingResults::kRefuse) {
-        throw io::DatasetError(result_dir + "/frames.csv: no result for frame " + std::to_string(frame.index));
-      }
-      const cv::Mat truth = dataset.load_gt_mask(i);
       acc.add(score_frame(cv::Mat::zeros(truth.size(), CV_8UC1), truth));
       ++missing_frames;
       continue;
     }
-    const cv::Mat truth = dataset.load_gt_mask(i);
     const cv::Mat predicted = read_png((fs::path(result_dir) / found->second.mask).string(), CV_8UC1);
     if (predicted.size() != truth.size()) throw io::DatasetError(result_dir + ": mask size differs from the dataset's");
     acc.add(score_frame(predicted, truth));
@@ -127,6 +126,22 @@ Scores evaluate(const io::Dataset& dataset, const std::string& result_dir, Missi
   Scores scores = acc.scores();
   scores.missing_frames = missing_frames;
   return scores;
+}
+
+int differing_masks(const std::string& a, const std::string& b) {
+  const auto in_b = result_by_index(b);
+  int differing = 0;
+  for (const auto& r : io::read_result(a)) {
+    const auto found = in_b.find(r.index);
+    if (found == in_b.end()) {
+      ++differing;
+      continue;
+    }
+    const cv::Mat ma = read_png((fs::path(a) / r.mask).string(), CV_8UC1);
+    const cv::Mat mb = read_png((fs::path(b) / found->second.mask).string(), CV_8UC1);
+    if (ma.size() != mb.size() || cv::countNonZero(ma != mb) > 0) ++differing;
+  }
+  return differing;
 }
 
 void write_figure(const io::Dataset& dataset, const std::string& result_dir, const std::string& png_path, int rows) {

@@ -11,6 +11,7 @@ glassfuse_strict(bench_pipeline)
 
 add_executable(bench_system bench_system.cpp)
 target_link_libraries(bench_system PRIVATE glassfuse_component glassfuse_bench_frames CLI11::CLI11 yaml-cpp)
+target_include_directories(bench_system PRIVATE "${PROJECT_SOURCE_DIR}/test")
 target_compile_definitions(bench_system PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(bench_system glassfuse)
 glassfuse_strict(bench_system)

@@ -2,9 +2,7 @@
 // DepthFrame written -> FusedDepth received (one process, two processes), the highest rate the
 // node sustains without drops, the node's CPU share and peak RSS at 10 Hz, and (from Google
 // Benchmark's JSON) the per-frame pipeline cost. A measuring tool, not a test: it judges nothing.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -28,19 +26,13 @@
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
-
-extern char** environ;
+#include "support/spawn.hpp"
 
 namespace glassfuse::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -65,7 +57,7 @@ class Driver {
         depth_(participant_, ComponentParameters{}.depth_topic, "depth_writer"),
         range_(participant_, ComponentParameters{}.range_topic, "range_writer"),
         fused_(participant_, ComponentParameters{}.fused_topic, "fused_reader_reliable", [this](msg::FusedDepth&& f) {
-          const double ms = static_cast<double>(wall_ns() - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;
+          const double ms = static_cast<double>(msg_conversion::wall_clock_ns() - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;
           std::lock_guard<std::mutex> lock(mutex_);
           latencies_.push_back(ms);
         }) {
@@ -101,7 +93,7 @@ class Driver {
       std::this_thread::sleep_until(next);
       next += period;
       msg::DepthFrame& frame = frames_[static_cast<size_t>(i) % frames_.size()];
-      const int64_t stamp = wall_ns();
+      const int64_t stamp = msg_conversion::wall_clock_ns();
       range.header().stamp(msg_conversion::to_time(stamp));
       range.range(ranges_[static_cast<size_t>(i) % ranges_.size()]);
       range_.write(range);
@@ -127,18 +119,8 @@ class Driver {
 };
 
 pid_t spawn_node(int domain) {
-  const std::string d = std::to_string(domain);
-  std::vector<std::string> args = {GLASSFUSE_CLI, "node", "--localhost", "--domain", d, "--quiet", "--set", "preset=preset1"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, GLASSFUSE_CLI, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  return rc == 0 ? pid : -1;
+  return test::spawn_process(
+      {GLASSFUSE_CLI, "node", "--localhost", "--domain", std::to_string(domain), "--quiet", "--set", "preset=preset1"});
 }
 
 struct Row {

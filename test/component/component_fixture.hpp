@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <memory>
+#include <thread>
 
 #include "DepthFramePubSubTypes.h"
 #include "DiagnosticsPubSubTypes.h"
@@ -48,6 +49,11 @@ inline msg::Range range_message(float range_m, int64_t stamp_ns) {
   return r;
 }
 
+inline uint64_t count_of(const Counters& c, const std::string& key) {
+  const auto it = c.find(key);
+  return it == c.end() ? 0 : it->second;
+}
+
 class ComponentTest : public ::testing::Test {
  protected:
   // Each test names its own domain, so tests never see each other's traffic.
@@ -77,14 +83,25 @@ class ComponentTest : public ::testing::Test {
     ASSERT_TRUE(client->wait_for_service(5s));
   }
 
-  // Sends a frame (with a sonar reading at the same stamp unless range_m <= 0) and waits for the
-  // FusedDepth count to reach `expect_total`.
+  // Sends a frame, preceded by a sonar reading at the same stamp unless range_m <= 0.
   void send(const cv::Mat& depth, int64_t stamp_ns, uint64_t seq, float range_m = 2.0f) {
     if (range_m > 0) {
       ASSERT_TRUE(range_writer->write(range_message(range_m, stamp_ns)));
     }
     std::this_thread::sleep_for(2ms);  // the reading first, as a sonar at 20 Hz would be
     ASSERT_TRUE(depth_writer->write(depth_message(depth, stamp_ns, seq)));
+  }
+
+  // The node's diagnostics once every one of `frames` sent is accounted for (published or
+  // superseded by a newer frame), or when `timeout` has passed.
+  DiagnosticsSnapshot wait_until_accounted(uint64_t frames, std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    DiagnosticsSnapshot d;
+    do {
+      std::this_thread::sleep_for(20ms);
+      d = node->diagnostics();
+    } while (d.frames_out + count_of(d.dropped, "superseded") < frames && std::chrono::steady_clock::now() < until);
+    return d;
   }
 
   void TearDown() override {

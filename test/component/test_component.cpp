@@ -9,11 +9,6 @@
 namespace glassfuse::test {
 namespace {
 
-uint64_t count_of(const Counters& c, const std::string& key) {
-  const auto it = c.find(key);
-  return it == c.end() ? 0 : it->second;
-}
-
 cv::Mat mask_of(const msg::FusedDepth& f) {
   return cv::Mat(static_cast<int>(f.height()), static_cast<int>(f.width()), CV_8UC1,
                  const_cast<uint8_t*>(f.glass_mask().data())).clone();
@@ -220,13 +215,7 @@ TEST_F(ComponentTest, WhenBusyTheNewestFrameWinsAndEveryReplacedFrameIsCounted) 
   const cv::Mat depth = pane_frame_mm();
   constexpr int kBurst = 30;
   for (int i = 0; i < kBurst; ++i) ASSERT_TRUE(depth_writer->write(depth_message(depth, i * 1000, i)));
-  // Wait until every frame is accounted for, processed or superseded.
-  const auto until = std::chrono::steady_clock::now() + 5s;
-  DiagnosticsSnapshot d;
-  do {
-    std::this_thread::sleep_for(20ms);
-    d = node->diagnostics();
-  } while (d.frames_out + count_of(d.dropped, "superseded") < kBurst && std::chrono::steady_clock::now() < until);
+  const DiagnosticsSnapshot d = wait_until_accounted(kBurst, 5s);
   EXPECT_EQ(d.frames_in, static_cast<uint64_t>(kBurst));
   EXPECT_EQ(d.frames_out + count_of(d.dropped, "superseded"), static_cast<uint64_t>(kBurst));
   EXPECT_GT(count_of(d.dropped, "superseded"), 0u) << "a 30-frame burst outruns a ~5 ms pipeline";
@@ -292,12 +281,7 @@ TEST_F(ComponentTest, SetsWhileFramesStreamNeverTearAFrame) {
   }
   streaming.store(false);
   flipper.join();
-  const auto until = std::chrono::steady_clock::now() + 5s;
-  DiagnosticsSnapshot d;
-  do {
-    std::this_thread::sleep_for(20ms);
-    d = node->diagnostics();
-  } while (d.frames_out + count_of(d.dropped, "superseded") < kFrames && std::chrono::steady_clock::now() < until);
+  const DiagnosticsSnapshot d = wait_until_accounted(kFrames, 5s);
   EXPECT_EQ(d.frames_out + count_of(d.dropped, "superseded"), static_cast<uint64_t>(kFrames));
   EXPECT_GT(sets, 5);
   EXPECT_EQ(refused, 0);

@@ -1,38 +1,27 @@
 // The node as its own process (`glassfuse node`), driven from this one over loopback DDS: the
 // shape of the onboard deployment, where the ToF driver and the fusion node are separate processes.
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
 
 #include <fstream>
 #include <sstream>
 #include <thread>
 
 #include "component_fixture.hpp"
-
-extern char** environ;
+#include "support/spawn.hpp"
 
 namespace glassfuse::test {
 namespace {
 
 class NodeProcess {
  public:
-  NodeProcess(int domain, const std::string& log) : log_(log) {
-    const std::string d = std::to_string(domain);
-    std::vector<std::string> args = {GLASSFUSE_CLI, "node", "--localhost", "--domain", d, "--duration", "60", "--quiet"};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    spawned_ = posix_spawn(&pid_, GLASSFUSE_CLI, &actions, nullptr, argv.data(), environ) == 0;
-    posix_spawn_file_actions_destroy(&actions);
-  }
+  NodeProcess(int domain, const std::string& log)
+      : log_(log),
+        pid_(spawn_process({GLASSFUSE_CLI, "node", "--localhost", "--domain", std::to_string(domain), "--duration",
+                            "60", "--quiet"},
+                           log)),
+        spawned_(pid_ > 0) {}
   ~NodeProcess() {
     if (spawned_ && !reaped_) {
       kill(pid_, SIGKILL);

@@ -17,6 +17,7 @@ struct PipelineResult;
 namespace glassfuse::msg_conversion {
 
 int64_t to_nanoseconds(const msg::Time& stamp);
+int64_t wall_clock_ns();  // system clock: what stamps and latencies are measured against
 msg::Time to_time(int64_t stamp_ns);
 
 // A view on a DepthFrame, or the reason it cannot be read: "unsupported_encoding", "size_mismatch"

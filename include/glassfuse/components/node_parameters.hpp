@@ -38,6 +38,11 @@ enum class ReadOnly { kRefuse, kAllow };  // kAllow at start-up (file, overrides
 NodeParameters apply_node_parameters(const NodeParameters& base, const std::vector<ParameterAssignment>& batch,
                                      ReadOnly read_only = ReadOnly::kRefuse);
 
+// ROS-style names: "drone1" + "glassfuse/depth" -> "drone1/glassfuse/depth" (slashes around either
+// part are ignored; an empty namespace leaves the name as it is), and the node's "/drone1/glassfuse".
+std::string namespaced_topic(const std::string& node_namespace, const std::string& name);
+std::string fully_qualified_node_name(const std::string& node_namespace, const std::string& node_name);
+
 // Names whose values differ between two sets, in descriptor order (for parameter events).
 std::vector<std::string> changed_parameters(const NodeParameters& before, const NodeParameters& after);
 

@@ -14,7 +14,4 @@ msg::ParameterValue to_message(const ParameterValue& value);
 std::optional<ParameterValue> from_message(const msg::ParameterValue& value);
 msg::ParameterDescriptor to_message(const ParameterDescriptor& descriptor);
 
-// "true"/"false", integers, other numbers, else a string: how `param set NAME VALUE` types VALUE.
-ParameterValue parse_value(const std::string& text);
-
 }  // namespace glassfuse::param_messages

@@ -52,6 +52,10 @@ enum class MissingResults {
 Scores evaluate(const io::Dataset& dataset, const std::string& result_dir,
                 MissingResults missing = MissingResults::kRefuse);
 
+// Frames of result folder `a` whose mask differs from `b`'s (or that `b` lacks): the node's
+// recording against an offline run of the same dataset.
+int differing_masks(const std::string& a, const std::string& b);
+
 // A strip of `rows` frames: raw depth | ours (fused, glass outlined) | ground truth, colourised.
 void write_figure(const io::Dataset& dataset, const std::string& result_dir, const std::string& png_path, int rows = 4);
 
