@@ -4,6 +4,8 @@ add_library(glassfuse_core STATIC
   sonar_filter.cpp
   roi.cpp
   speckle_detector.cpp
+  speckle_scales.cpp
+  plane_cut.cpp
   circularity.cpp
   empty_space.cpp
   tracker.cpp

@@ -5,11 +5,11 @@
 
 namespace glassfuse {
 
-SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candidate) {
+SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius) {
   CV_Assert(metric.type() == CV_32FC1);
   SpeckleBlob blob;
   const int cx = cvRound(candidate.x), cy = cvRound(candidate.y);
-  const int r = params_.patch_radius;
+  const int r = patch_radius > 0 ? patch_radius : params_.patch_radius;
   const cv::Rect patch = cv::Rect(cx - r, cy - r, 2 * r + 1, 2 * r + 1) & cv::Rect(0, 0, metric.cols, metric.rows);
   if (patch.empty()) return blob;
 

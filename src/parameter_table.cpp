@@ -48,18 +48,23 @@ Entry field(const std::string& name, Group PipelineParameters::*group, Field Gro
   return entry;
 }
 
+// A string parameter with a fixed set of values; `set` receives an already checked choice.
+Entry choice(const std::string& name, const std::string& description, std::vector<std::string> choices,
+             std::function<std::string(const PipelineParameters&)> get,
+             std::function<void(PipelineParameters&, const std::string&)> set) {
+  Entry entry;
+  entry.descriptor = {name, ParameterType::kString, description, false, false, 0, 0, 0, std::move(choices)};
+  entry.get = [get](const PipelineParameters& p) -> ParameterValue { return get(p); };
+  entry.set = [set](PipelineParameters& p, const ParameterValue& v) { set(p, std::get<std::string>(v)); };
+  return entry;
+}
+
 std::vector<Entry> build_table() {
   using P = PipelineParameters;
   std::vector<Entry> t;
-  {
-    Entry preset;
-    preset.descriptor = {"preset", ParameterType::kString,
-                         "The paper's preset the other values start from; setting it resets them", false, false,
-                         0, 0, 0, {"preset1", "preset2", "preset3"}};
-    preset.get = [](const P& p) -> ParameterValue { return p.preset; };
-    preset.set = [](P& p, const ParameterValue& v) { p = make_preset(std::get<std::string>(v)); };
-    t.push_back(preset);
-  }
+  t.push_back(choice("preset", "The paper's preset the other values start from; setting it resets them",
+                     {"preset1", "preset2", "preset3"}, [](const P& p) { return p.preset; },
+                     [](P& p, const std::string& v) { p = make_preset(v); }));
   t.push_back(field("sonar.enabled", &P::sonar, &SonarFilterParams::enabled, 0, 1,
                     "Remove pixels deeper than the sonar range plus margin"));
   t.push_back(field("sonar.margin_m", &P::sonar, &SonarFilterParams::margin_m, 0.0, 2.0,
@@ -71,6 +76,25 @@ std::vector<Entry> build_table() {
                     "A sonar reading further than this from the frame stamp is not used, s"));
   t.push_back(field("roi.width", &P::roi, &RoiParams::width, 16, 4096, "Width of the centred speckle ROI, px"));
   t.push_back(field("roi.height", &P::roi, &RoiParams::height, 16, 4096, "Height of the centred speckle ROI, px"));
+  t.push_back(choice("speckle.scale_mode",
+                     "fixed: the paper's single kernel; sonar: the bank's scales near the radius law at the sonar "
+                     "range (whole bank without a reading); multi: the whole bank",
+                     {"fixed", "sonar", "multi"}, [](const P& p) { return std::string(scale_mode_name(p.speckle.scale_mode)); },
+                     [](P& p, const std::string& v) { parse_scale_mode(v, p.speckle.scale_mode); }));
+  t.push_back(field("speckle.radius_at_1m_px", &P::speckle, &SpeckleParams::radius_at_1m_px, 1.0, 500.0,
+                    "Radius law: speckle radius of a pane 1 m away, px (glassfuse calibrate-speckle fits it)"));
+  t.push_back(field("speckle.radius_exponent", &P::speckle, &SpeckleParams::radius_exponent, 0.0, 3.0,
+                    "Radius law: the radius falls as range^-exponent (optics: 0.5-1)"));
+  t.push_back(field("speckle.radius_tolerance", &P::speckle, &SpeckleParams::radius_tolerance, 1.0, 10.0,
+                    "sonar mode: scales whose radius is within this factor of the law's are scored"));
+  t.push_back(field("speckle.min_radius_px", &P::speckle, &SpeckleParams::min_radius_px, 2.0, 200.0,
+                    "Smallest speckle radius of the scale bank, px"));
+  t.push_back(field("speckle.max_radius_px", &P::speckle, &SpeckleParams::max_radius_px, 2.0, 400.0,
+                    "Largest speckle radius of the scale bank, px"));
+  t.push_back(field("speckle.scales_per_octave", &P::speckle, &SpeckleParams::scales_per_octave, 1, 8,
+                    "Scale bank spacing: radii step by 2^(1/scales_per_octave)"));
+  t.push_back(field("speckle.kernel_fill", &P::speckle, &SpeckleParams::kernel_fill, 0.3, 1.0,
+                    "Speckle radius / r_B a bank scale is sized for (the paper's 21 px kernel fits ~17 px)"));
   t.push_back(field("speckle.r_bright", &P::speckle, &SpeckleParams::r_bright, 1, 64,
                     "Radius of the bright-disk kernel K_B, px (paper: 21)"));
   t.push_back(field("speckle.r_in", &P::speckle, &SpeckleParams::r_in, 1, 63,
@@ -112,15 +136,16 @@ std::vector<Entry> build_table() {
                     "Empty regions whose bounding boxes reach this IoU are merged"));
   t.push_back(field("regions.probe_gap_px", &P::regions, &EmptyRegionParams::probe_gap_px, 1, 64,
                     "The pane region is read this far outside the speckle's bounding box, px"));
-  {
-    Entry mode;
-    mode.descriptor = {"reprojection.mode", ParameterType::kString,
-                       "paper: speckle depth + horizontal gradient; plane: exact ray-plane depth", false, false, 0,
-                       0, 0, {"paper", "plane"}};
-    mode.get = [](const P& p) -> ParameterValue { return std::string(fill_mode_name(p.reprojection.mode)); };
-    mode.set = [](P& p, const ParameterValue& v) { p.reprojection.mode = *parse_fill_mode(std::get<std::string>(v)); };
-    t.push_back(mode);
-  }
+  t.push_back(field("plane_cut.enabled", &P::plane_cut, &PlaneCutParams::enabled, 0, 1,
+                    "Grow a confirmed pane's region into pixels with no return or a return behind its plane "
+                    "(false: the sonar-filtered validity map, the paper)"));
+  t.push_back(field("plane_cut.margin_m", &P::plane_cut, &PlaneCutParams::margin_m, 0.0, 2.0,
+                    "A return up to this far behind the pane's plane still bounds the pane, m"));
+  t.push_back(field("plane_cut.max_range_m", &P::plane_cut, &PlaneCutParams::max_range_m, 0.1, 65.0,
+                    "The pane is not extended where its plane lies beyond this (the ToF's range), m"));
+  t.push_back(choice("reprojection.mode", "paper: speckle depth + horizontal gradient; plane: exact ray-plane depth",
+                     {"paper", "plane"}, [](const P& p) { return std::string(fill_mode_name(p.reprojection.mode)); },
+                     [](P& p, const std::string& v) { p.reprojection.mode = *parse_fill_mode(v); }));
   t.push_back(field("reprojection.gradient_gain", &P::reprojection, &ReprojectionParams::gradient_gain, 0.0, 10.0,
                     "paper mode: slope of the horizontal gradient relative to the plane's first-order slope"));
   t.push_back(field("reprojection.max_depth_m", &P::reprojection, &ReprojectionParams::max_depth_m, 0.1, 65.0,

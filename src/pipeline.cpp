@@ -59,7 +59,7 @@ Pipeline::Pipeline(const PipelineParameters& params) { set_parameters(params); }
 void Pipeline::set_parameters(const PipelineParameters& params) {
   validate(params);
   params_ = params;
-  detector_ = SpeckleDetector(params.speckle);
+  detector_ = ScaledSpeckleDetector(params.speckle);
   circularity_ = CircularityCheck(params.circularity);
   empty_space_ = EmptySpaceCheck(params.empty_space);
   tracker_.set_params(params.tracker);
@@ -139,14 +139,23 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
   // Candidates, then circularity and empty space per candidate.
   observations_.clear();
   observation_candidate_.clear();
+  // The kernels are sized by the sonar range whenever a fresh, valid reading exists, whether or
+  // not the depth filter is on (that is a separate choice: preset 1 sizes but does not filter).
+  SonarFilterParams sizing = params_.sonar;
+  sizing.enabled = true;
+  std::optional<double> sizing_range;
+  if (assess_sonar(sonar, frame.stamp_ns, sizing) == SonarStatus::kUsed) sizing_range = sonar->range_m;
+  r.expected_radius_px = sizing_range ? expected_speckle_radius_px(params_.speckle, *sizing_range) : 0.0;
+  r.scales_scored = 0;
   if (r.valid_pixels) {
-    const auto& pairs = detector_.detect(valid_, centred_roi(raw.size(), params_.roi));
+    const auto& pairs = detector_.detect(valid_, centred_roi(raw.size(), params_.roi), sizing_range);
+    r.scales_scored = static_cast<int>(detector_.active_scales().size());
     empty_space_.prepare(valid_);
     // Straight edges (frames, mullions) give many disk/ring pairs; a speckle floats in empty space.
     // Verify the most isolated pairs first: the filled ratio around the kernel-sized box is O(1).
     ranked_.clear();
-    const int rb = params_.speckle.r_bright;
     for (size_t i = 0; i < pairs.size(); ++i) {
+      const int rb = pairs[i].kernel_radius;
       const cv::Rect box(cvRound(pairs[i].pixel.x) - rb, cvRound(pairs[i].pixel.y) - rb, 2 * rb + 1, 2 * rb + 1);
       ranked_.push_back({empty_space_.filled_ratio(box), i});
     }
@@ -159,7 +168,10 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       record.pixel = c.pixel;
       record.disk_score = c.disk_score;
       record.ring_score = c.ring_score;
-      record.blob = circularity_.measure(metric_, c.pixel);
+      record.kernel_radius = c.kernel_radius;
+      // The patch keeps the paper's 2 r_B around the kernel that found the candidate.
+      const int patch = std::max(params_.circularity.patch_radius, 2 * c.kernel_radius);
+      record.blob = circularity_.measure(metric_, c.pixel, patch);
       if (!record.blob.found) {
         record.outcome = CandidateOutcome::kNoBlob;
       } else if (!circularity_.passes(record.blob)) {
@@ -187,15 +199,26 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
   r.mask.setTo(0);
   fill_.create(raw.size(), CV_32FC1);
   bool segmented = false;
+  bool unfiltered_ready = false;  // the raw frame in metres, converted only if a speckle is confirmed
   for (size_t o = 0; o < observations_.size(); ++o) {
     if (assignment[o] < 0) continue;
     const Track& track = tracker_.tracks()[static_cast<size_t>(assignment[o])];
     CandidateRecord& record = r.candidates[static_cast<size_t>(observation_candidate_[o])];
     if (!track.confirmed) continue;
-    if (!segmented) {
-      regions_.segment(valid_);
+    // Each pane bounds its own region by its plane, so each confirmed speckle segments anew (the
+    // plane differs); without the cut one segmentation of the filtered map serves them all.
+    if (!segmented || params_.plane_cut.enabled) {
+      if (!unfiltered_ready) {
+        unfiltered_ready = true;
+        unfiltered_.create(raw.size(), CV_32FC1);
+        if (raw.type() == CV_16UC1) to_metres<uint16_t>(raw, unfiltered_);
+        else to_metres<float>(raw, unfiltered_);
+      }
+      plane_bounded_occupancy(unfiltered_, valid_, record.blob.centroid, record.blob.depth_m, frame.intrinsics,
+                              params_.plane_cut, occupied_);
+      regions_.segment(occupied_);
       segmented = true;
-      r.timings.regions_us = micros_since(mark);
+      r.timings.regions_us += micros_since(mark);
     }
     const int region = regions_.region_around(record.blob.bbox);
     if (region < 0) {

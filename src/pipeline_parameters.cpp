@@ -48,6 +48,10 @@ void validate(const PipelineParameters& p) {
     throw ParameterError("speckle.score_min", shown(p.speckle.score_min) + " must be < speckle.score_max (" +
                                                   shown(p.speckle.score_max) + ")");
   }
+  if (p.speckle.min_radius_px >= p.speckle.max_radius_px) {
+    throw ParameterError("speckle.min_radius_px", shown(p.speckle.min_radius_px) + " must be < speckle.max_radius_px (" +
+                                                      shown(p.speckle.max_radius_px) + ")");
+  }
   if (p.circularity.patch_radius < p.speckle.r_out) {
     throw ParameterError("circularity.patch_radius", std::to_string(p.circularity.patch_radius) +
                                                          " must be >= speckle.r_out (" +

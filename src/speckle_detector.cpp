@@ -41,7 +41,9 @@ cv::Mat disk_indicator(int r, int r_exclude) {
 cv::Mat bright_disk_kernel(int r_bright) { return disk_indicator(r_bright, -1); }
 cv::Mat dark_ring_kernel(int r_in, int r_out) { return disk_indicator(r_out, r_in); }
 
-SpeckleDetector::SpeckleDetector(const SpeckleParams& params) : params_(params) {
+SpeckleDetector::SpeckleDetector(const SpeckleParams& params, int cell_weight)
+    : params_(params), cell_weight_(cell_weight) {
+  CV_Assert(cell_weight >= 1 && cell_weight <= 64);
   half_widths_[0] = disk_half_widths(params.r_bright);
   half_widths_[1] = disk_half_widths(params.r_in);
   half_widths_[2] = disk_half_widths(params.r_out);
@@ -65,7 +67,8 @@ void SpeckleDetector::disk_sums(int which, cv::Mat& sums) const {
       const uint16_t* p = prefix_.ptr<uint16_t>(oy + pad_ + dy);
       const uint16_t* __restrict right = p + pad_ + w + 1;
       const uint16_t* __restrict left = p + pad_ - w;
-      // 16-bit lanes: a padded row is at most 4096 + 128 px, a disk at most pi * 64^2 px.
+      // 16-bit lanes: a padded row of the 0/1 map is at most 4096 + 128 px, a disk at most pi * 64^2
+      // px; a pyramid level's row sums cell weights over as many image pixels, so the same bound holds.
       for (int ox = 0; ox < cols; ++ox) out[ox] = static_cast<uint16_t>(out[ox] + right[ox] - left[ox]);
     }
   }
@@ -101,8 +104,9 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
     disk_sums(2, sums_c_);
     outer = &sums_c_;
   }
-  const float disk_norm = 1.f / static_cast<float>(disk_taps(half_widths_[0]));
-  const float ring_norm = 1.f / static_cast<float>(disk_taps(half_widths_[2]) - disk_taps(half_widths_[1]));
+  const float weight = static_cast<float>(cell_weight_);
+  const float disk_norm = 1.f / (weight * static_cast<float>(disk_taps(half_widths_[0])));
+  const float ring_norm = 1.f / (weight * static_cast<float>(disk_taps(half_widths_[2]) - disk_taps(half_widths_[1])));
   disk_response_.create(roi_.height, roi_.width, CV_32FC1);
   ring_response_.create(roi_.height, roi_.width, CV_32FC1);
   if (visited_.size() != disk_response_.size()) {
@@ -271,7 +275,8 @@ const std::vector<SpeckleCandidate>& SpeckleDetector::detect(const cv::Mat& vali
     }
     if (duplicate) continue;
     candidates_.push_back({centre, disk.score, nearest->score,
-                           cv::Point2f(static_cast<float>(nearest->x), static_cast<float>(nearest->y))});
+                           cv::Point2f(static_cast<float>(nearest->x), static_cast<float>(nearest->y)),
+                           params_.r_bright});
   }
   return candidates_;
 }

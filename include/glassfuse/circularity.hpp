@@ -26,7 +26,8 @@ class CircularityCheck {
   explicit CircularityCheck(const CircularityParams& params = {}) : params_(params) {}
 
   // `metric` is the filtered depth (CV_32FC1, metres, 0 = none).
-  SpeckleBlob measure(const cv::Mat& metric, cv::Point2f candidate);
+  // `patch_radius` overrides the parameter (a larger kernel's candidate needs a larger patch).
+  SpeckleBlob measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius = 0);
   bool passes(const SpeckleBlob& blob) const { return blob.found && blob.circularity >= params_.threshold; }
 
  private:

@@ -9,6 +9,7 @@
 
 #include "glassfuse/depth_image.hpp"
 #include "glassfuse/pipeline_parameters.hpp"
+#include "glassfuse/speckle_scales.hpp"
 
 namespace glassfuse {
 
@@ -31,6 +32,7 @@ const char* candidate_outcome_name(CandidateOutcome outcome);
 struct CandidateRecord {
   cv::Point2f pixel;
   float disk_score = 0, ring_score = 0;
+  int kernel_radius = 0;   // r_B of the scale that found it, image pixels
   SpeckleBlob blob;
   float empty_ratio = 1;
   CandidateOutcome outcome = CandidateOutcome::kNoBlob;
@@ -48,6 +50,8 @@ struct PipelineResult {
   SonarStatus sonar = SonarStatus::kMissing;
   double sonar_range_m = 0;   // when sonar == kUsed
   double sonar_cutoff_m = 0;
+  double expected_radius_px = 0;  // the radius law at the sonar range (0: no usable reading)
+  int scales_scored = 0;          // kernel scales scored this frame
   int filtered_pixels = 0;    // removed by the sonar filter
   bool valid_pixels = false;  // false: the frame had no return at all
   bool tracker_reset = false; // the stamp went backwards: tracks were cleared
@@ -77,7 +81,7 @@ class Pipeline {
   void write_fused(const cv::Mat& raw);
 
   PipelineParameters params_;
-  SpeckleDetector detector_;
+  ScaledSpeckleDetector detector_;
   CircularityCheck circularity_;
   EmptySpaceCheck empty_space_;
   SpeckleTracker tracker_;
@@ -85,6 +89,8 @@ class Pipeline {
 
   cv::Mat metric_;     // CV_32FC1 metres, 0 = none, sonar-filtered
   cv::Mat valid_;      // CV_8UC1 0/1 of metric_
+  cv::Mat unfiltered_; // CV_32FC1 metres before the sonar filter, on frames with a confirmed speckle
+  cv::Mat occupied_;   // CV_8UC1 1 where a pixel bounds the pane (plane_cut.hpp)
   cv::Mat fill_;       // CV_32FC1 fill depth where mask_ is set
   std::vector<TrackObservation> observations_;
   std::vector<int> observation_candidate_;

@@ -5,6 +5,7 @@
 #include "glassfuse/circularity.hpp"
 #include "glassfuse/empty_regions.hpp"
 #include "glassfuse/empty_space.hpp"
+#include "glassfuse/plane_cut.hpp"
 #include "glassfuse/reprojection.hpp"
 #include "glassfuse/roi.hpp"
 #include "glassfuse/sonar_filter.hpp"
@@ -22,6 +23,7 @@ struct PipelineParameters {
   EmptySpaceParams empty_space;
   TrackerParams tracker;
   EmptyRegionParams regions;
+  PlaneCutParams plane_cut;
   ReprojectionParams reprojection;
 };
 

@@ -1,11 +1,30 @@
 #pragma once
 // Stage 3: speckle candidates from a bright-disk and a dark-ring kernel (paper, K_B and K_R).
+#include <string>
 #include <vector>
 #include <opencv2/core.hpp>
 
 namespace glassfuse {
 
+// How the kernels are sized (docs/pipeline.md, stage 3): `fixed` is the paper's single 21:11:21
+// kernel; `sonar` scores the scales of the bank whose speckle radius is within `radius_tolerance`
+// of the radius the law predicts at the sonar range (the whole bank without a usable reading);
+// `multi` always scores the whole bank and keeps the best pair per location.
+enum class ScaleMode { kFixed, kSonar, kMulti };
+const char* scale_mode_name(ScaleMode mode);
+bool parse_scale_mode(const std::string& name, ScaleMode& mode);
+
 struct SpeckleParams {
+  ScaleMode scale_mode = ScaleMode::kSonar;
+  // The speckle is the camera's illuminator mirrored by the pane (a source at 2d), widened by
+  // saturation and blooming: radius_px(d) = radius_at_1m_px * d^-radius_exponent.
+  double radius_at_1m_px = 30.0;
+  double radius_exponent = 0.75;
+  double radius_tolerance = 1.6;  // sonar mode: scales within [R / tol, R * tol] of the law's R
+  double min_radius_px = 8.0;     // the bank covers speckle radii from here ...
+  double max_radius_px = 45.0;    // ... to here
+  int scales_per_octave = 3;      // bank spacing: radii step by 2^(1 / scales_per_octave)
+  double kernel_fill = 0.82;      // speckle radius / r_B a scale is sized for (paper: ~17 px in 21)
   int r_bright = 21;         // r_B
   int r_in = 11;             // r_in of the ring
   int r_out = 21;            // r_out of the ring
@@ -20,6 +39,7 @@ struct SpeckleCandidate {
   float disk_score = 0;
   float ring_score = 0;
   cv::Point2f ring_pixel;
+  int kernel_radius = 0;     // r_B of the kernel that found it, in image pixels
 };
 
 // The discrete kernels of the paper, normalised by their sums (for reference and tests).
@@ -32,9 +52,12 @@ class SpeckleDetector {
  public:
   static constexpr size_t kMaxPairs = 512;  // bound on the pairs returned per frame
 
-  explicit SpeckleDetector(const SpeckleParams& params = {});
+  // `cell_weight`: the value of a fully valid pixel of the image given to detect(): 1 for the 0/1
+  // validity map, 4^L for level L of its count pyramid (each cell counts the returns it covers).
+  explicit SpeckleDetector(const SpeckleParams& params = {}, int cell_weight = 1);
 
-  // `valid` is CV_8UC1, 1 where the filtered depth has a return. Responses are computed in `roi`.
+  // `valid` is CV_8UC1, 1 (cell_weight) where the filtered depth has a return; the responses are
+  // fractions of each kernel's support with a return. Responses are computed in `roi`.
   // Returns every disk/ring pair (up to kMaxPairs), strongest disk response first.
   const std::vector<SpeckleCandidate>& detect(const cv::Mat& valid, const cv::Rect& roi);
 
@@ -56,6 +79,7 @@ class SpeckleDetector {
   cv::Point2f plateau_centre(const Peak& peak);
 
   SpeckleParams params_;
+  int cell_weight_ = 1;
   std::vector<int> half_widths_[3];  // per |dy|, for r_bright, r_in, r_out
   int pad_ = 0;
   cv::Rect roi_;
