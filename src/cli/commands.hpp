@@ -13,5 +13,6 @@ void add_replay_command(CLI::App& app);
 void add_echo_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_param_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 
 }  // namespace glassfuse::cli

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   glassfuse::cli::add_simulate_command(app);
   glassfuse::cli::add_process_command(app);
+  glassfuse::cli::add_calibrate_command(app);
   glassfuse::cli::add_eval_command(app);
   glassfuse::cli::add_node_command(app);
   glassfuse::cli::add_replay_command(app);

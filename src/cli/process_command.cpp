@@ -30,12 +30,13 @@ void add_process_command(CLI::App& app) {
     tools::FrameObserver explain;
     if (o->explain) {
       explain = [](const io::DatasetFrame& frame, const PipelineResult& r) {
-        std::printf("frame %d sonar %s %.3f m, %zu candidates, %zu detections\n", frame.index, sonar_status_name(r.sonar),
-                    r.sonar_range_m, r.candidates.size(), r.detections.size());
+        std::printf("frame %d sonar %s %.3f m, expected radius %.1f px, %d scales, %zu candidates, %zu detections\n",
+                    frame.index, sonar_status_name(r.sonar), r.sonar_range_m, r.expected_radius_px, r.scales_scored,
+                    r.candidates.size(), r.detections.size());
         for (const auto& c : r.candidates) {
-          std::printf("  (%6.1f, %6.1f) disk %.2f ring %.2f C %.2f empty %.2f depth %.2f -> %s\n", c.pixel.x, c.pixel.y,
-                      c.disk_score, c.ring_score, c.blob.circularity, c.empty_ratio, c.blob.depth_m,
-                      candidate_outcome_name(c.outcome));
+          std::printf("  (%6.1f, %6.1f) r_B %2d disk %.2f ring %.2f C %.2f empty %.2f depth %.2f -> %s\n", c.pixel.x,
+                      c.pixel.y, c.kernel_radius, c.disk_score, c.ring_score, c.blob.circularity, c.empty_ratio,
+                      c.blob.depth_m, candidate_outcome_name(c.outcome));
         }
       };
     }

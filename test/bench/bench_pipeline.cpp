@@ -24,10 +24,8 @@ cv::Mat validity(const DepthFrameView& frame) {
   return valid / 255;
 }
 
-void BM_Pipeline(benchmark::State& state) {
-  const BenchFrame& kind = frame_kind(static_cast<int>(state.range(0)));
-  state.SetLabel(kind.kind);
-  Pipeline pipeline(make_preset(kind.preset));
+void run_pipeline(benchmark::State& state, const BenchFrame& kind, const PipelineParameters& params) {
+  Pipeline pipeline(params);
   int64_t stamp = 0;
   size_t i = 0;
   // Warm up: buffers sized, tracks confirmed.
@@ -68,6 +66,22 @@ void BM_Pipeline(benchmark::State& state) {
   state.counters["fill_us"] = sum.fill_us / n;
   state.counters["allocs_per_frame"] = static_cast<double>(allocations_in_loop) / n;
   state.counters["detections_per_frame"] = static_cast<double>(detections) / n;
+}
+
+// range(0): frame kind, with its preset.
+void BM_Pipeline(benchmark::State& state) {
+  const BenchFrame& kind = frame_kind(static_cast<int>(state.range(0)));
+  state.SetLabel(kind.kind);
+  run_pipeline(state, kind, make_preset(kind.preset));
+}
+
+// range(0): frame kind; range(1): speckle.scale_mode (0 fixed, 1 sonar, 2 multi).
+void BM_PipelineScaleMode(benchmark::State& state) {
+  const BenchFrame& kind = frame_kind(static_cast<int>(state.range(0)));
+  PipelineParameters params = make_preset(kind.preset);
+  params.speckle.scale_mode = static_cast<ScaleMode>(state.range(1));
+  state.SetLabel(kind.kind + std::string(" ") + scale_mode_name(params.speckle.scale_mode));
+  run_pipeline(state, kind, params);
 }
 
 // Disk and ring responses in the ROI, the project's way (exact, per-row prefix sums).
@@ -126,6 +140,8 @@ void BM_EmptyRegions(benchmark::State& state) {
 
 #define GLASSFUSE_KINDS ->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_Pipeline) GLASSFUSE_KINDS;
+// The scale modes side by side on the same frames (docs/performance.md).
+BENCHMARK(BM_PipelineScaleMode)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Scoring) GLASSFUSE_KINDS;
 BENCHMARK(BM_ScoringFilter2D) GLASSFUSE_KINDS;
 BENCHMARK(BM_EmptySpacePrepare) GLASSFUSE_KINDS;
