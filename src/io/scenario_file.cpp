@@ -164,7 +164,27 @@ sim::Scenario load_scenario(const std::string& path) {
     auto& m = s.speckle;
     r.section<double>(k, "speckle", {{"radius_px_at_1m", &m.radius_px_at_1m}, {"exponent", &m.exponent},
                                      {"radius_jitter", &m.radius_jitter}, {"max_range_m", &m.max_range_m},
-                                     {"core_range_m", &m.core_range_m}, {"core_fraction", &m.core_fraction}});
+                                     {"core_range_m", &m.core_range_m}, {"core_fraction", &m.core_fraction},
+                                     {"rim_irregularity", &m.rim_irregularity}, {"edge_snr", &m.edge_snr},
+                                     {"amplitude_filter_px", &m.amplitude_filter_px},
+                                     {"off_axis_exponent", &m.off_axis_exponent},
+                                     {"illuminator_offset_m", &m.illuminator_offset_m},
+                                     {"glass_reflectance", &m.glass_reflectance}});
+    // The model's exponents, ratios and range must be physical: a bad value is a typo, not a choice.
+    auto require = [&](const char* key, bool ok, const char* rule) {
+      if (!ok) r.fail(k[key] ? k[key] : k, std::string("speckle.") + key + " must be " + rule);
+    };
+    require("radius_px_at_1m", m.radius_px_at_1m > 0, "> 0");
+    require("exponent", m.exponent >= 0.1 && m.exponent <= 2.0, "in [0.1, 2]");
+    require("radius_jitter", m.radius_jitter >= 0 && m.radius_jitter < 0.5, "in [0, 0.5)");
+    require("max_range_m", m.max_range_m > 0, "> 0");
+    require("core_range_m", m.core_range_m >= 0, ">= 0");
+    require("core_fraction", m.core_fraction >= 0 && m.core_fraction < 1, "in [0, 1)");
+    require("rim_irregularity", m.rim_irregularity >= 0 && m.rim_irregularity <= 0.3, "in [0, 0.3]");
+    require("edge_snr", m.edge_snr > 0, "> 0");
+    require("amplitude_filter_px", m.amplitude_filter_px >= 1 && m.amplitude_filter_px <= 9, "in [1, 9]");
+    require("off_axis_exponent", m.off_axis_exponent >= 0, ">= 0");
+    require("glass_reflectance", m.glass_reflectance > 0 && m.glass_reflectance <= 1, "in (0, 1]");
   }
   if (const auto n = root["sonar"]) {
     auto& m = s.sonar;
@@ -195,7 +215,8 @@ sim::Scenario load_scenario(const std::string& path) {
   const auto objects = root["objects"];
   if (!objects || !objects.IsSequence()) r.fail(root, "missing list 'objects'");
   for (const auto& o : objects) {
-    r.keys(o, {"type", "name", "material", "centre", "size", "yaw_deg", "pitch_deg", "frame", "stickers", "openings"},
+    r.keys(o, {"type", "name", "material", "centre", "size", "yaw_deg", "pitch_deg", "frame", "stickers", "openings",
+               "reflectance"},
            "an object");
     sim::SceneObject object;
     std::string type = "rectangle", material = "opaque";
@@ -212,7 +233,13 @@ sim::Scenario load_scenario(const std::string& path) {
     }
     if (type != "pane") {
       if (material == "glass") object.material = sim::Material::kGlass;
-      else if (material != "opaque") r.fail(o["material"], "material must be glass or opaque");
+      else if (material == "mirror") object.material = sim::Material::kMirror;
+      else if (material != "opaque") r.fail(o["material"], "material must be glass, mirror or opaque");
+    }
+    if (o["reflectance"]) {
+      if (object.material != sim::Material::kMirror) r.fail(o["reflectance"], "reflectance is for mirrors only");
+      r.get(o, "reflectance", object.reflectance);
+      if (!(object.reflectance > 0 && object.reflectance <= 1)) r.fail(o["reflectance"], "reflectance must be in (0, 1]");
     }
     if (!o["centre"] || !o["size"]) r.fail(o, "an object needs centre and size");
     object.centre = r.vec3(o["centre"], "centre");

@@ -1,5 +1,7 @@
 #include "glassfuse/sim/simulator.hpp"
 
+#include "glassfuse/sim/speckle.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -66,7 +68,6 @@ Pose Simulator::pose_at(double t_s, uint64_t jitter_key) const {
 SimulatedFrame Simulator::render(int index) const {
   const auto& cam = scenario_.camera;
   const auto& tof = scenario_.tof;
-  const auto& spk = scenario_.speckle;
   const double t_s = index / scenario_.rate_hz;
   const Pose pose = pose_at(t_s, static_cast<uint64_t>(index));
   auto random = stream(scenario_.seed, kFrameNoise, static_cast<uint64_t>(index));
@@ -78,6 +79,8 @@ SimulatedFrame Simulator::render(int index) const {
   cv::Mat clean(cam.height, cam.width, CV_64FC1, cv::Scalar(0));   // ToF return before noise, m
   cv::Mat first_glass(cam.height, cam.width, CV_32SC1, cv::Scalar(-1));  // glass rectangle hit first
   cv::Mat glass_depth(cam.height, cam.width, CV_64FC1, cv::Scalar(0));
+  cv::Mat first_solid(cam.height, cam.width, CV_32SC1, cv::Scalar(-1));  // first non-glass surface, through glass
+  cv::Mat solid_depth(cam.height, cam.width, CV_64FC1, cv::Scalar(0));
   frame.gt_mask = cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(0));
   frame.gt_depth_mm = cv::Mat(cam.height, cam.width, CV_16UC1, cv::Scalar(0));
   const double grazing_cos = std::cos(tof.grazing_deg * M_PI / 180.0);
@@ -86,6 +89,7 @@ SimulatedFrame Simulator::render(int index) const {
     const double incidence = std::abs(hit.normal.dot(d)) / d.norm();
     return hit.t >= tof.min_range_m && hit.t <= max_range && incidence >= grazing_cos;
   };
+  auto material = [&](const Hit& hit) { return geometry_.primitives()[static_cast<size_t>(hit.object)].object.material; };
 
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
@@ -93,11 +97,13 @@ SimulatedFrame Simulator::render(int index) const {
       const Eigen::Vector3d d = pose.rotation * ray;  // t along d is the camera depth z
       Hit hit;
       if (!geometry_.intersect(pose.position, d, 1e-6, false, hit)) continue;
-      const bool glass = geometry_.primitives()[static_cast<size_t>(hit.object)].object.material == Material::kGlass &&
-                         !hit.sticker;
+      const bool glass = material(hit) == Material::kGlass && !hit.sticker;
       if (hit.t <= 65.0) frame.gt_depth_mm.at<uint16_t>(v, u) = static_cast<uint16_t>(std::lround(hit.t * 1000.0));
       if (!glass) {
-        if (returns(hit, d, tof.max_range_m)) clean.at<double>(v, u) = hit.t;
+        first_solid.at<int>(v, u) = hit.object;
+        solid_depth.at<double>(v, u) = hit.t;
+        // A mirror sends the illuminator's light away except at its spot: no diffuse return.
+        if (material(hit) != Material::kMirror && returns(hit, d, tof.max_range_m)) clean.at<double>(v, u) = hit.t;
         continue;
       }
       if (hit.t <= tof.max_range_m) frame.gt_mask.at<uint8_t>(v, u) = 255;
@@ -105,42 +111,18 @@ SimulatedFrame Simulator::render(int index) const {
       glass_depth.at<double>(v, u) = hit.t;
       // Glass transmits: what lies behind shows through, within a shorter range.
       Hit behind;
-      if (geometry_.intersect(pose.position, d, hit.t + 1e-6, true, behind) &&
-          returns(behind, d, tof.glass_transmit_range_m)) {
-        clean.at<double>(v, u) = behind.t;
+      if (geometry_.intersect(pose.position, d, hit.t + 1e-6, true, behind)) {
+        first_solid.at<int>(v, u) = behind.object;
+        solid_depth.at<double>(v, u) = behind.t;
+        if (material(behind) != Material::kMirror && returns(behind, d, tof.glass_transmit_range_m)) {
+          clean.at<double>(v, u) = behind.t;
+        }
       }
     }
   }
-
-  // Specular speckles: where the camera's perpendicular meets a pane.
-  for (size_t i = 0; i < geometry_.primitives().size(); ++i) {
-    const Primitive& p = geometry_.primitives()[i];
-    if (p.object.material != Material::kGlass || p.object.kind != SceneObject::Kind::kRectangle) continue;
-    const Eigen::Vector3d n = p.axes.col(2);
-    const double signed_distance = n.dot(p.object.centre - pose.position);
-    const double distance = std::abs(signed_distance);
-    if (distance > spk.max_range_m || distance < tof.min_range_m) continue;
-    const Eigen::Vector3d foot = pose.position + signed_distance * n;
-    const Eigen::Vector2d local = geometry_.local(static_cast<int>(i), foot);
-    if (!geometry_.inside(static_cast<int>(i), local) || geometry_.on_sticker(static_cast<int>(i), local)) continue;
-    const Eigen::Vector3d in_camera = pose.rotation.transpose() * (foot - pose.position);
-    if (in_camera.z() <= 0) continue;
-    const double us = intrinsics_.fx * in_camera.x() / in_camera.z() + intrinsics_.cx;
-    const double vs = intrinsics_.fy * in_camera.y() / in_camera.z() + intrinsics_.cy;
-    const double radius = spk.radius_px_at_1m / std::pow(distance, spk.exponent) *
-                          std::max(0.5, 1.0 + spk.radius_jitter * unit(random));
-    const double core = distance < spk.core_range_m ? spk.core_fraction * radius : 0.0;
-    bool drawn = false;
-    for (int v = std::max(0, static_cast<int>(vs - radius)); v <= std::min(cam.height - 1, static_cast<int>(vs + radius) + 1); ++v) {
-      for (int u = std::max(0, static_cast<int>(us - radius)); u <= std::min(cam.width - 1, static_cast<int>(us + radius) + 1); ++u) {
-        const double r2 = (u - us) * (u - us) + (v - vs) * (v - vs);
-        if (r2 > radius * radius || first_glass.at<int>(v, u) != static_cast<int>(i)) continue;
-        clean.at<double>(v, u) = r2 <= core * core ? 0.0 : glass_depth.at<double>(v, u);
-        drawn = true;
-      }
-    }
-    frame.speckles += drawn;
-  }
+  const std::vector<DrawnSpot> spots =
+      draw_specular_spots(pose, first_glass, glass_depth, first_solid, solid_depth, random, clean, frame);
+  frame.truth = frame_truth(index, pose, first_glass, frame.gt_mask, spots);
 
   // Sensor noise, mixed pixels at depth edges and random dropouts, then millimetres.
   frame.depth_mm = cv::Mat(cam.height, cam.width, CV_16UC1, cv::Scalar(0));
@@ -162,6 +144,95 @@ SimulatedFrame Simulator::render(int index) const {
     }
   }
   return frame;
+}
+
+std::vector<Simulator::DrawnSpot> Simulator::draw_specular_spots(const Pose& pose, const cv::Mat& first_glass,
+                                                                 const cv::Mat& glass_depth, const cv::Mat& first_solid,
+                                                                 const cv::Mat& solid_depth, std::mt19937_64& random,
+                                                                 cv::Mat& clean, SimulatedFrame& frame) const {
+  const auto& spk = scenario_.speckle;
+  const auto& cam = scenario_.camera;
+  std::vector<DrawnSpot> spots(geometry_.primitives().size());
+  // The illuminator sits beside the lens; the camera sees its mirror image at the mirror point.
+  const Eigen::Vector3d illuminator = pose.position + spk.illuminator_offset_m * pose.rotation.col(0);
+  for (size_t i = 0; i < geometry_.primitives().size(); ++i) {
+    const Primitive& p = geometry_.primitives()[i];
+    const bool pane = p.object.material == Material::kGlass, mirror = p.object.material == Material::kMirror;
+    if ((!pane && !mirror) || p.object.kind != SceneObject::Kind::kRectangle) continue;
+    const Eigen::Vector3d n = p.axes.col(2);
+    const double distance = std::abs(n.dot(p.object.centre - pose.position));
+    if (distance > spk.max_range_m || distance < scenario_.tof.min_range_m) continue;
+    const Eigen::Vector3d point = mirror_point(pose.position, illuminator, p.object.centre, n);
+    const Eigen::Vector2d local = geometry_.local(static_cast<int>(i), point);
+    if (!geometry_.inside(static_cast<int>(i), local) || geometry_.on_sticker(static_cast<int>(i), local)) continue;
+    const Eigen::Vector3d in_camera = pose.rotation.transpose() * (point - pose.position);
+    if (in_camera.z() <= 0) continue;
+    DrawnSpot& spot = spots[i];
+    spot.u = intrinsics_.fx * in_camera.x() / in_camera.z() + intrinsics_.cx;
+    spot.v = intrinsics_.fy * in_camera.y() / in_camera.z() + intrinsics_.cy;
+    double reflectance = pane ? spk.glass_reflectance : p.object.reflectance;
+    if (mirror) {
+      // Seen through a pane, the light crosses it twice: (1 - R)^2 of it is left.
+      Hit hit;
+      const Eigen::Vector3d to_point = point - pose.position;
+      if (geometry_.intersect(pose.position, to_point, 1e-9, false, hit) && hit.t < 1.0 - 1e-9 &&
+          geometry_.primitives()[static_cast<size_t>(hit.object)].object.material == Material::kGlass) {
+        reflectance *= (1.0 - spk.glass_reflectance) * (1.0 - spk.glass_reflectance);
+      }
+    }
+    const double off_axis = std::acos(std::clamp(in_camera.z() / in_camera.norm(), -1.0, 1.0));
+    spot.shape = speckle_shape(spk, distance, off_axis, reflectance);
+    // The spot exists if any of it falls into the image (its centre may lie just outside).
+    const double reach = 1.5 * spot.shape.radius_px;
+    if (spot.u < -reach || spot.u > cam.width - 1 + reach || spot.v < -reach || spot.v > cam.height - 1 + reach) continue;
+    spot.pixels = pane ? draw_spot(spk, spot.shape, spot.u, spot.v, first_glass, static_cast<int>(i), glass_depth, clean, random)
+                       : draw_spot(spk, spot.shape, spot.u, spot.v, first_solid, static_cast<int>(i), solid_depth, clean, random);
+    spot.drawn = spot.pixels.valid > 0;
+    if (pane) frame.speckles += spot.drawn;
+    if (mirror) frame.mirror_spots += spot.drawn;
+  }
+  return spots;
+}
+
+FrameTruth Simulator::frame_truth(int index, const Pose& pose, const cv::Mat& first_glass, const cv::Mat& gt_mask,
+                                  const std::vector<DrawnSpot>& spots) const {
+  FrameTruth truth;
+  truth.index = index;
+  // The pane with the most ground-truth pixels (glass first along the ray, within the ToF's range).
+  std::vector<int> pixels(geometry_.primitives().size(), 0);
+  for (int v = 0; v < first_glass.rows; ++v) {
+    const int* row = first_glass.ptr<int>(v);
+    const uint8_t* truth_row = gt_mask.ptr<uint8_t>(v);
+    for (int u = 0; u < first_glass.cols; ++u) {
+      if (row[u] >= 0 && truth_row[u] != 0) ++pixels[static_cast<size_t>(row[u])];
+    }
+  }
+  const auto best = std::max_element(pixels.begin(), pixels.end());
+  if (best == pixels.end() || *best == 0) return truth;
+  const size_t i = static_cast<size_t>(best - pixels.begin());
+  const Primitive& p = geometry_.primitives()[i];
+  truth.pane = p.object.name;
+  truth.pane_object = static_cast<int>(i);
+  truth.glass_pixels = *best;
+  const Eigen::Vector3d n = p.axes.col(2);
+  const double signed_distance = n.dot(p.object.centre - pose.position);
+  truth.distance_m = std::abs(signed_distance);
+  const Eigen::Vector3d towards = signed_distance >= 0 ? n : Eigen::Vector3d(-n);  // camera -> plane
+  const Eigen::Vector3d in_camera = pose.rotation.transpose() * towards;
+  truth.yaw_deg = std::atan2(in_camera.x(), in_camera.z()) * 180.0 / M_PI;
+  truth.pitch_deg = std::atan2(-in_camera.y(), std::hypot(in_camera.x(), in_camera.z())) * 180.0 / M_PI;
+  if (in_camera.z() > 1e-9) truth.axis_distance_m = truth.distance_m / in_camera.z();
+  const DrawnSpot& spot = spots[i];
+  truth.speckle = spot.drawn;
+  if (spot.drawn) {
+    truth.speckle_u = spot.u;
+    truth.speckle_v = spot.v;
+  }
+  truth.speckle_radius_px = spot.shape.radius_px;
+  truth.speckle_core_px = spot.shape.core_px;
+  truth.speckle_valid_pixels = spot.pixels.valid;
+  truth.speckle_saturated_pixels = spot.pixels.saturated;
+  return truth;
 }
 
 double Simulator::sonar_range(const Pose& pose, uint64_t key) const {

@@ -1,3 +1,4 @@
+#include "glassfuse/io/frame_truth.hpp"
 #include "glassfuse/sim/simulator.hpp"
 #include "glassfuse/tools/offline.hpp"
 
@@ -14,13 +15,16 @@ size_t simulate_to_dataset(const sim::Scenario& scenario, const std::string& out
   info.sonar_max_range = scenario.sonar.max_range_m;
   info.sonar_field_of_view = scenario.sonar.field_of_view_rad;
   io::DatasetWriter writer(out_dir, info);
+  std::vector<sim::FrameTruth> truth;
   for (int i = 0; i < simulator.frame_count(); ++i) {
     const sim::SimulatedFrame frame = simulator.render(i);
     writer.add_frame(i, frame.stamp_ns, frame.depth_mm, frame.gt_mask, frame.gt_depth_mm);
+    truth.push_back(frame.truth);
     if (progress) progress(static_cast<size_t>(i) + 1, static_cast<size_t>(simulator.frame_count()));
   }
   for (const auto& s : simulator.sonar()) writer.add_sonar(s.stamp_ns, s.range_m);
   writer.close();
+  io::write_frame_truth(out_dir, truth);
   return static_cast<size_t>(simulator.frame_count());
 }
 

@@ -31,9 +31,11 @@ tools::Scores simulate_and_score(const std::string& scenario_file, int frames, c
 }
 
 TEST(OfflineRegression, HeadOnClearPaneIsFoundAndFilled) {
-  // 40 frames: from 3.2 m (no speckle yet) to about 1.7 m from the pane.
+  // 40 frames: from 3.2 m to about 1.7 m from the pane. With the physical speckle
+  // (docs/simulator.md) the speckle is 10-14 px beyond 2.4 m, where the paper's fixed 21 px kernel
+  // does not find it (issue 9): those frames score 0, hence the lower mIoU floor (measured 0.49).
   const tools::Scores s = simulate_and_score("head_on_clear.yaml", 40, "preset1");
-  EXPECT_GE(s.miou, 0.6);       // suite, all 60 frames: 0.894
+  EXPECT_GE(s.miou, 0.45);
   EXPECT_GE(s.precision, 0.85); // suite: 0.910
   EXPECT_GE(s.recall, 0.6);     // suite: 0.926
   EXPECT_LT(s.depth_median_error_m, 0.01);

@@ -27,13 +27,23 @@ struct TofModel {
   double dropout_probability = 0.002;    // random missing pixels
 };
 
+// The specular return of the camera's own illuminator, mirrored in a pane (docs/simulator.md,
+// "The speckle"): a glare halo around the mirror image of the illuminator, whose intensity falls as
+// 1/(2d)^2, saturated (invalid) where it exceeds the full well, thinning out in dropouts where it
+// falls to the sensor's validity threshold.
 struct SpeckleModel {
-  double radius_px_at_1m = 26.0;     // R = radius_px_at_1m / d^exponent (docs/simulator.md)
-  double exponent = 0.47;
-  double radius_jitter = 0.06;       // relative, per frame
-  double max_range_m = 3.2;          // no speckle beyond
-  double core_range_m = 1.75;        // saturated core closer than this
-  double core_fraction = 0.6;        // core radius / R
+  double radius_px_at_1m = 26.0;     // outer radius at d = 1 m, on axis: R = radius_px_at_1m / d^exponent
+  double exponent = 0.75;            // 2 / (halo fall-off exponent k): 1.0 for a 1/r^2 halo, 0.5 for 1/r^4
+  double radius_jitter = 0.06;       // relative, per frame (exposure, pane vibration)
+  double max_range_m = 4.0;          // no speckle beyond (the ToF's range)
+  double core_range_m = 1.75;        // the peak reaches the full well at this distance: saturated core closer
+  double core_fraction = 0.6;        // core radius / R in the close-range limit = (I_min / I_sat)^(exponent/2)
+  double rim_irregularity = 0.10;    // relative sigma of the rim's radius over angle (harmonics 2..5, per frame)
+  double edge_snr = 5.0;             // per-pixel amplitude SNR at the validity threshold: dropouts near the rim
+  double amplitude_filter_px = 3;    // the driver's box filter on amplitude before its validity test (1 = none)
+  double off_axis_exponent = 4.0;    // peak falls as cos^m of the angle off the optical axis (relative illumination)
+  double illuminator_offset_m = 0.01;  // illuminator beside the lens (+x): the spot sits at the mirror point
+  double glass_reflectance = 0.08;   // both surfaces at normal incidence; radius_px_at_1m holds for this
 };
 
 struct SonarModel {
@@ -65,7 +75,9 @@ struct Sticker {
   Eigen::Vector2d size = Eigen::Vector2d(0.1, 0.1);
 };
 
-enum class Material { kOpaque, kGlass };
+// A mirror is opaque, returns no diffuse light and shows the illuminator's spot like a pane does,
+// brighter by its reflectance: a second bright blob that is not glass.
+enum class Material { kOpaque, kGlass, kMirror };
 
 // A rectangle (pane, wall, floor) or an axis-aligned box.
 struct SceneObject {
@@ -76,6 +88,7 @@ struct SceneObject {
   double yaw_deg = 0;    // rectangle orientation; at 0/0 it faces the camera looking along +z
   double pitch_deg = 0;
   std::vector<Sticker> stickers;  // glass only
+  double reflectance = 0.9;       // mirrors only: specular reflectance at normal incidence
   std::string name;
 };
 

@@ -3,11 +3,14 @@
 // Deterministic: the same scenario (seed included) gives the same bytes.
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <random>
 #include <vector>
 
 #include "glassfuse/depth_image.hpp"
+#include "glassfuse/sim/frame_truth.hpp"
 #include "glassfuse/sim/geometry.hpp"
 #include "glassfuse/sim/scenario.hpp"
+#include "glassfuse/sim/speckle.hpp"
 
 namespace glassfuse::sim {
 
@@ -21,7 +24,9 @@ struct SimulatedFrame {
   cv::Mat depth_mm;      // CV_16UC1, 0 = no return
   cv::Mat gt_mask;       // CV_8UC1, 255 = glass (first surface is glass, within ToF range)
   cv::Mat gt_depth_mm;   // CV_16UC1, depth of the first surface, glass included
-  int speckles = 0;      // speckles drawn
+  int speckles = 0;      // speckles drawn on panes (mirror spots not counted)
+  int mirror_spots = 0;  // spots drawn on mirrors
+  FrameTruth truth;      // the dominant pane's distance, angle and speckle
 };
 
 struct SonarSample {
@@ -44,6 +49,19 @@ class Simulator {
   double sonar_range(const Pose& pose, uint64_t key) const;
 
  private:
+  struct DrawnSpot {
+    double u = 0, v = 0;  // centre, pixels
+    SpeckleShape shape;   // nominal
+    SpotPixels pixels;
+    bool drawn = false;
+  };
+  // The illuminator's spot on every pane and mirror facing the camera (docs/simulator.md).
+  std::vector<DrawnSpot> draw_specular_spots(const Pose& pose, const cv::Mat& first_glass, const cv::Mat& glass_depth,
+                                             const cv::Mat& first_solid, const cv::Mat& solid_depth,
+                                             std::mt19937_64& random, cv::Mat& clean, SimulatedFrame& frame) const;
+  FrameTruth frame_truth(int index, const Pose& pose, const cv::Mat& first_glass, const cv::Mat& gt_mask,
+                         const std::vector<DrawnSpot>& spots) const;
+
   Scenario scenario_;
   SceneGeometry geometry_;
   CameraIntrinsics intrinsics_;
