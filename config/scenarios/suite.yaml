@@ -46,3 +46,44 @@ rows:
      preset: preset1, set: {reprojection.mode: paper}}
   - {id: angle_gain_angled_bg, table: ablation, label: "Angled (Bg), sonar angle_gain 1", scenario: angled_5_background.yaml,
      preset: preset3, set: {sonar.angle_gain: 1.0}}
+  # Issue 9, distance sweeps (distance = perpendicular to the pane, 0.5 m bins).
+  - {id: sweep_exp050, table: sweep, label: "Head-on sweep, R ~ d^-0.5", scenario: sweep_head_on_exp050.yaml,
+     preset: preset1, modes: scale_modes, bins: distance}
+  - {id: sweep_exp100, table: sweep, label: "Head-on sweep, R ~ d^-1", scenario: sweep_head_on_exp100.yaml,
+     preset: preset1, modes: scale_modes, bins: distance}
+  # Issue 9, angles (|yaw| and |pitch| of the pane's normal in the camera frame, 5 deg bins).
+  - {id: orbit_yaw, table: angle, label: "Orbit 1.5 m, yaw 0-20 deg", scenario: orbit_yaw_0_20.yaml, preset: preset1,
+     modes: scale_modes, bins: yaw}
+  - {id: orbit_pitch, table: angle, label: "Orbit 1.5 m, pitch 0-10 deg", scenario: orbit_pitch_0_10.yaml,
+     preset: preset1, modes: scale_modes, bins: pitch}
+  - {id: open_space_yaw8_pitch4, table: angle, label: "Open space, yaw 8 pitch 4", scenario: open_space_yaw8_pitch4.yaml,
+     preset: preset1, modes: scale_modes, bins: distance}
+  # Issue 9, scenes (preset 3 as for the paper's background scenes; by distance).
+  - {id: thin_frame_1cm, table: scenes, label: "Thin frame 1 cm, wall behind", scenario: thin_frame_1cm.yaml,
+     preset: preset3, modes: scale_modes, bins: distance}
+  - {id: thin_frame_3cm, table: scenes, label: "Thin frame 3 cm, wall behind", scenario: thin_frame_3cm.yaml,
+     preset: preset3, modes: scale_modes, bins: distance}
+  - {id: open_space_head_on, table: scenes, label: "Open space, head-on", scenario: open_space_head_on.yaml,
+     preset: preset3, modes: scale_modes, bins: distance}
+  - {id: pane_larger_than_fov, table: scenes, label: "Pane larger than the FoV", scenario: pane_larger_than_fov.yaml,
+     preset: preset3, modes: scale_modes, bins: distance}
+  - {id: mullion_double_pane, table: scenes, label: "Two panes, 6 cm mullion", scenario: mullion_double_pane.yaml,
+     preset: preset3, modes: scale_modes}
+  - {id: glass_corridor, table: scenes, label: "Glass corridor (grazing)", scenario: glass_corridor.yaml,
+     preset: preset2, modes: scale_modes}
+  - {id: object_behind_pane, table: scenes, label: "Objects 3/8 cm behind pane", scenario: object_behind_pane.yaml,
+     preset: preset3, modes: scale_modes, bins: distance}
+  - {id: mirror_behind_glass, table: scenes, label: "Mirror behind glass", scenario: mirror_behind_glass.yaml,
+     preset: preset3, modes: scale_modes, bins: distance}
+  - {id: mirror_no_glass, table: scenes, label: "Mirror, no glass (FP frames)", scenario: mirror_no_glass.yaml,
+     preset: preset3, modes: scale_modes}
+
+# Issue 9: families nothing was tuned on (docs/simulator.md), scored per distance or angle bin, once
+# per override set of `modes`. The bin tables follow the main table; bins below R 90 % or mIoU 75 %
+# get a figure (results/eval/figures/bins/).
+mode_sets:
+  # Until speckle.scale_mode is on main: the paper's detector as is, and without the sonar filter.
+  # Then: [{speckle.scale_mode: fixed}, {speckle.scale_mode: sonar}, {speckle.scale_mode: multi}].
+  scale_modes:
+    - {}
+    - {sonar.enabled: false}

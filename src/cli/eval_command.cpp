@@ -13,7 +13,8 @@ void add_eval_command(CLI::App& app) {
   struct Options {
     std::string suite = std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/suite.yaml";
     std::string out = "results/eval";
-    std::string dataset, result, figure;
+    std::string dataset, result, figure, bins;
+    double bin_width = 0;
     std::vector<std::string> only;
     bool missing_as_empty = false;
     int frames = 0;
@@ -34,6 +35,11 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--result", o->result, "...against this result folder")->check(CLI::ExistingDirectory)->needs(dataset);
   dataset->needs(cmd->get_option("--result"));
   cmd->add_option("--figure", o->figure, "With --dataset: also write this PNG figure");
+  cmd->add_option("--bins", o->bins,
+                  "With --dataset: also score per bin of the simulator's truth.csv: distance (m, perpendicular "
+                  "to the pane), yaw or pitch (|deg| of the pane's normal in the camera frame)")
+      ->check(CLI::IsMember({"distance", "yaw", "pitch"}));
+  cmd->add_option("--bin-width", o->bin_width, "With --bins: bin width (default 0.5 m or 5 deg)")->check(CLI::PositiveNumber);
   cmd->add_flag("--json", o->json, "Print JSON instead of the table");
   cmd->add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   cmd->callback([o] {
@@ -43,13 +49,19 @@ void add_eval_command(CLI::App& app) {
       r.row.id = r.row.label = o->dataset;
       r.row.table = "dataset";
       r.row.preset = "-";
-      r.scores = tools::evaluate(dataset, o->result,
-                                 o->missing_as_empty ? tools::MissingResults::kCountAsEmpty : tools::MissingResults::kRefuse);
+      const auto missing = o->missing_as_empty ? tools::MissingResults::kCountAsEmpty : tools::MissingResults::kRefuse;
+      r.scores = tools::evaluate(dataset, o->result, missing);
+      if (!o->bins.empty()) {
+        const tools::BinAxis axis = tools::parse_bin_axis(o->bins);
+        r.row.bins = o->bins;
+        r.binned = tools::evaluate_binned(dataset, o->result, axis,
+                                          o->bin_width > 0 ? o->bin_width : (axis == tools::BinAxis::kDistance ? 0.5 : 5.0), missing);
+      }
       if (!o->figure.empty()) {
         tools::write_figure(dataset, o->result, o->figure);
         r.figure = o->figure;
       }
-      std::cout << (o->json ? tools::format_json({r}) : tools::format_table({r}));
+      std::cout << (o->json ? tools::format_json({r}) : tools::format_table({r}) + tools::format_bin_tables({r}));
       return;
     }
     tools::SuiteOptions options;
@@ -69,9 +81,18 @@ void add_eval_command(CLI::App& app) {
       std::cout << tools::format_json(results);
       return;
     }
-    std::cout << tools::format_table(results) << "\nfigures:\n";
+    std::cout << tools::format_table(results) << tools::format_bin_tables(results) << "\nfigures:\n";
     for (const auto& r : results) {
       if (!r.figure.empty()) std::cout << "  " << r.figure << "\n";
+    }
+    bool failing = false;
+    for (const auto& r : results) {
+      for (const auto& f : r.bin_figures) {
+        if (!failing) std::cout << "figures of bins below R " << 100 * options.bin_recall_floor << " % or mIoU "
+                                << 100 * options.bin_miou_floor << " %:\n";
+        failing = true;
+        std::cout << "  " << f << "\n";
+      }
     }
   });
 }

@@ -1,10 +1,15 @@
 #include "glassfuse/tools/evaluation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "glassfuse/io/frame_truth.hpp"
 
 namespace glassfuse::tools {
 
@@ -97,9 +102,19 @@ cv::Mat colourise(const cv::Mat& depth_mm, double max_m = 4.0) {
 
 }  // namespace
 
-Scores evaluate(const io::Dataset& dataset, const std::string& result_dir, MissingResults missing) {
+namespace {
+
+struct ScoredFrame {
+  size_t position = 0;  // in dataset.frames()
+  FrameScore score;
+  cv::Mat predicted, truth, fused, gt_depth;  // fused and gt_depth may be empty
+};
+
+// Scores every frame with ground truth against its result; a frame without a result is refused or
+// scored as "nothing predicted". Returns the count of such frames.
+int for_each_scored_frame(const io::Dataset& dataset, const std::string& result_dir, MissingResults missing,
+                          const std::function<void(const ScoredFrame&)>& visit) {
   const auto results = result_by_index(result_dir);
-  ScoreAccumulator acc;
   int missing_frames = 0;
   for (size_t i = 0; i < dataset.frames().size(); ++i) {
     const auto& frame = dataset.frames()[i];
@@ -108,24 +123,109 @@ Scores evaluate(const io::Dataset& dataset, const std::string& result_dir, Missi
     if (found == results.end() && missing == MissingResults::kRefuse) {
       throw io::DatasetError(result_dir + "/frames.csv: no result for frame " + std::to_string(frame.index));
     }
-    const cv::Mat truth = dataset.load_gt_mask(i);
+    ScoredFrame f;
+    f.position = i;
+    f.truth = dataset.load_gt_mask(i);
     if (found == results.end()) {
-      acc.add(score_frame(cv::Mat::zeros(truth.size(), CV_8UC1), truth));
+      f.predicted = cv::Mat::zeros(f.truth.size(), CV_8UC1);
       ++missing_frames;
-      continue;
+    } else {
+      f.predicted = read_png((fs::path(result_dir) / found->second.mask).string(), CV_8UC1);
+      if (f.predicted.size() != f.truth.size()) throw io::DatasetError(result_dir + ": mask size differs from the dataset's");
+      f.gt_depth = dataset.load_gt_depth_mm(i);
+      if (!f.gt_depth.empty()) f.fused = read_png((fs::path(result_dir) / found->second.fused).string(), CV_16UC1);
     }
-    const cv::Mat predicted = read_png((fs::path(result_dir) / found->second.mask).string(), CV_8UC1);
-    if (predicted.size() != truth.size()) throw io::DatasetError(result_dir + ": mask size differs from the dataset's");
-    acc.add(score_frame(predicted, truth));
-    const cv::Mat gt_depth = dataset.load_gt_depth_mm(i);
-    if (!gt_depth.empty()) {
-      acc.add_depth_errors(read_png((fs::path(result_dir) / found->second.fused).string(), CV_16UC1), predicted, truth,
-                           gt_depth);
-    }
+    f.score = score_frame(f.predicted, f.truth);
+    visit(f);
   }
+  return missing_frames;
+}
+
+}  // namespace
+
+Scores evaluate(const io::Dataset& dataset, const std::string& result_dir, MissingResults missing) {
+  ScoreAccumulator acc;
+  const int missing_frames = for_each_scored_frame(dataset, result_dir, missing, [&](const ScoredFrame& f) {
+    acc.add(f.score);
+    if (!f.fused.empty()) acc.add_depth_errors(f.fused, f.predicted, f.truth, f.gt_depth);
+  });
   Scores scores = acc.scores();
   scores.missing_frames = missing_frames;
   return scores;
+}
+
+BinAxis parse_bin_axis(const std::string& name) {
+  if (name == "distance") return BinAxis::kDistance;
+  if (name == "yaw") return BinAxis::kYaw;
+  if (name == "pitch") return BinAxis::kPitch;
+  throw std::invalid_argument("bins must be distance, yaw or pitch, not '" + name + "'");
+}
+
+const char* bin_axis_name(BinAxis axis) {
+  switch (axis) {
+    case BinAxis::kDistance: return "distance";
+    case BinAxis::kYaw: return "yaw";
+    case BinAxis::kPitch: return "pitch";
+  }
+  return "?";
+}
+
+const char* bin_axis_unit(BinAxis axis) { return axis == BinAxis::kDistance ? "m" : "deg"; }
+
+BinnedScores evaluate_binned(const io::Dataset& dataset, const std::string& result_dir, BinAxis axis, double width,
+                             MissingResults missing) {
+  if (!(width > 0)) throw std::invalid_argument("bin width must be > 0");
+  const auto truth_rows = io::read_frame_truth(dataset.dir());
+  if (truth_rows.empty()) throw io::DatasetError(dataset.dir() + "/truth.csv: missing; binning needs the simulator's truth");
+  std::map<int, sim::FrameTruth> truth_by_index;
+  for (const auto& t : truth_rows) truth_by_index[t.index] = t;
+  struct Bin {
+    ScoreAccumulator acc;
+    int speckle_frames = 0;
+    int64_t filled = 0, outside = 0;
+    double worst = 0;
+    std::vector<int> frames;
+  };
+  std::map<long, Bin> bins;
+  for_each_scored_frame(dataset, result_dir, missing, [&](const ScoredFrame& f) {
+    const int index = dataset.frames()[f.position].index;
+    const auto found = truth_by_index.find(index);
+    if (found == truth_by_index.end() || found->second.pane_object < 0) return;
+    const sim::FrameTruth& t = found->second;
+    const double value = axis == BinAxis::kDistance ? t.distance_m
+                         : axis == BinAxis::kYaw    ? std::abs(t.yaw_deg)
+                                                    : std::abs(t.pitch_deg);
+    if (!std::isfinite(value)) return;
+    Bin& bin = bins[static_cast<long>(std::floor(value / width))];
+    bin.acc.add(f.score);
+    if (!f.fused.empty()) bin.acc.add_depth_errors(f.fused, f.predicted, f.truth, f.gt_depth);
+    bin.speckle_frames += t.speckle;
+    const int64_t filled = f.score.tp + f.score.fp;
+    bin.filled += filled;
+    bin.outside += f.score.fp;
+    if (filled > 0) bin.worst = std::max(bin.worst, static_cast<double>(f.score.fp) / static_cast<double>(filled));
+    bin.frames.push_back(index);
+  });
+  BinnedScores out;
+  out.axis = axis;
+  out.width = width;
+  if (bins.empty()) return out;
+  for (long k = bins.begin()->first; k <= bins.rbegin()->first; ++k) {
+    BinScores b;
+    b.low = static_cast<double>(k) * width;
+    b.high = b.low + width;
+    const auto found = bins.find(k);
+    if (found != bins.end()) {
+      const Bin& bin = found->second;
+      b.scores = bin.acc.scores();
+      b.speckle_frames = bin.speckle_frames;
+      b.outside = bin.filled > 0 ? static_cast<double>(bin.outside) / static_cast<double>(bin.filled) : 0.0;
+      b.worst_outside = bin.worst;
+      b.frames = bin.frames;
+    }
+    out.bins.push_back(b);
+  }
+  return out;
 }
 
 int differing_masks(const std::string& a, const std::string& b) {
@@ -147,22 +247,34 @@ int differing_masks(const std::string& a, const std::string& b) {
 void write_figure(const io::Dataset& dataset, const std::string& result_dir, const std::string& png_path, int rows) {
   const auto results = result_by_index(result_dir);
   // Frames worth showing: glass in the truth or the prediction, spread over the flight.
-  std::vector<size_t> interesting;
+  std::vector<int> interesting, all;
   for (size_t i = 0; i < dataset.frames().size(); ++i) {
     const auto found = results.find(dataset.frames()[i].index);
     if (found == results.end()) continue;
+    all.push_back(dataset.frames()[i].index);
     const bool predicted = found->second.detections > 0;
     const bool truth = !dataset.frames()[i].gt_mask.empty() && cv::countNonZero(dataset.load_gt_mask(i)) > 0;
-    if (predicted || truth) interesting.push_back(i);
+    if (predicted || truth) interesting.push_back(dataset.frames()[i].index);
   }
-  if (interesting.empty()) {
-    for (size_t i = 0; i < dataset.frames().size(); ++i) interesting.push_back(i);
+  write_figure_of(dataset, result_dir, png_path, interesting.empty() ? all : interesting, "", rows);
+}
+
+void write_figure_of(const io::Dataset& dataset, const std::string& result_dir, const std::string& png_path,
+                     const std::vector<int>& frame_indices, const std::string& title, int rows) {
+  const auto results = result_by_index(result_dir);
+  std::map<int, size_t> position;
+  for (size_t i = 0; i < dataset.frames().size(); ++i) position[dataset.frames()[i].index] = i;
+  std::vector<int> shown_frames;
+  for (const int index : frame_indices) {
+    if (results.count(index) && position.count(index)) shown_frames.push_back(index);
   }
+  if (shown_frames.empty()) throw io::DatasetError(png_path + ": none of the frames to draw has a result");
   std::vector<cv::Mat> strip;
-  const int shown = std::min<int>(rows, static_cast<int>(interesting.size()));
+  const int shown = std::min<int>(rows, static_cast<int>(shown_frames.size()));
   for (int r = 0; r < shown; ++r) {
-    const size_t i = interesting[interesting.size() * static_cast<size_t>(2 * r + 1) / static_cast<size_t>(2 * shown)];
-    const auto& result = results.at(dataset.frames()[i].index);
+    const int index = shown_frames[shown_frames.size() * static_cast<size_t>(2 * r + 1) / static_cast<size_t>(2 * shown)];
+    const size_t i = position.at(index);
+    const auto& result = results.at(index);
     cv::Mat raw = dataset.load_depth(i);
     if (raw.type() != CV_16UC1) raw.convertTo(raw, CV_16UC1, 1000.0);
     const cv::Mat fused = read_png((fs::path(result_dir) / result.fused).string(), CV_16UC1);
@@ -175,12 +287,16 @@ void write_figure(const io::Dataset& dataset, const std::string& result_dir, con
     if (!dataset.frames()[i].gt_mask.empty()) truth.setTo(cv::Scalar(255, 200, 0), dataset.load_gt_mask(i));
     cv::Mat row;
     cv::hconcat(std::vector<cv::Mat>{colourise(raw), ours, truth}, row);
-    cv::putText(row, "frame " + std::to_string(dataset.frames()[i].index), {10, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8,
-                cv::Scalar(255, 255, 255), 2);
+    cv::putText(row, "frame " + std::to_string(index), {10, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(255, 255, 255), 2);
     strip.push_back(row);
   }
   cv::Mat figure;
   cv::vconcat(strip, figure);
+  if (!title.empty()) {
+    cv::Mat banner(40, figure.cols, figure.type(), cv::Scalar(40, 40, 40));
+    cv::putText(banner, title, {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar(255, 255, 255), 2);
+    cv::vconcat(banner, figure, figure);
+  }
   cv::resize(figure, figure, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
   fs::create_directories(fs::path(png_path).parent_path());
   if (!cv::imwrite(png_path, figure)) throw io::DatasetError(png_path + ": cannot write");

@@ -2,7 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <functional>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -15,6 +18,44 @@ namespace glassfuse::tools {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+std::vector<ParameterAssignment> assignments_of(const YAML::Node& map) {
+  std::vector<ParameterAssignment> out;
+  for (const auto& item : map) {
+    out.push_back(io::parse_assignment(item.first.as<std::string>() + "=" + item.second.as<std::string>()));
+  }
+  return out;
+}
+
+// A list of override maps; each is named by its assignments ("speckle.scale_mode=fixed"), "as is" if empty.
+std::vector<OverrideSet> override_sets_of(const YAML::Node& list, const std::function<void(const std::string&)>& fail) {
+  if (!list.IsSequence() || list.size() == 0) fail("modes must be a non-empty list of override maps");
+  std::vector<OverrideSet> sets;
+  for (const auto& item : list) {
+    if (!item.IsMap()) fail("each mode must be a map of parameter: value");
+    OverrideSet set;
+    for (const auto& kv : item) {
+      set.name += (set.name.empty() ? "" : ",") + kv.first.as<std::string>() + "=" + kv.second.as<std::string>();
+    }
+    if (set.name.empty()) set.name = "as is";
+    set.overrides = assignments_of(item);
+    sets.push_back(set);
+  }
+  return sets;
+}
+
+// A file-name-safe form of a mode's name.
+std::string slug(const std::string& text) {
+  std::string out;
+  for (const char c : text) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return out;
+}
+
+std::string row_label(const SuiteResult& r) { return r.mode.empty() ? r.row.label : r.row.label + " [" + r.mode + "]"; }
+
+}  // namespace
+
 std::vector<SuiteRow> load_suite(const std::string& path) {
   YAML::Node root;
   try {
@@ -24,6 +65,15 @@ std::vector<SuiteRow> load_suite(const std::string& path) {
   }
   std::vector<SuiteRow> rows;
   const fs::path base = fs::path(path).parent_path();
+  // Named lists of override sets that rows refer to by name (`modes: scale_modes`).
+  std::map<std::string, std::vector<OverrideSet>> mode_sets;
+  if (const auto sets = root["mode_sets"]) {
+    for (const auto& item : sets) {
+      mode_sets[item.first.as<std::string>()] = override_sets_of(item.second, [&](const std::string& m) {
+        throw std::runtime_error(path + ":" + std::to_string(item.second.Mark().line + 1) + ": " + m);
+      });
+    }
+  }
   for (const auto& node : root["rows"]) {
     auto fail = [&](const std::string& m) {
       throw std::runtime_error(path + ":" + std::to_string(node.Mark().line + 1) + ": " + m);
@@ -35,13 +85,30 @@ std::vector<SuiteRow> load_suite(const std::string& path) {
     row.table = node["table"] ? node["table"].as<std::string>() : "extra";
     row.scenario = (base / node["scenario"].as<std::string>()).string();
     if (node["preset"]) row.preset = node["preset"].as<std::string>();
-    if (const auto set = node["set"]) {
-      for (const auto& item : set) {
-        row.overrides.push_back(io::parse_assignment(item.first.as<std::string>() + "=" + item.second.as<std::string>()));
-      }
-    }
+    if (const auto set = node["set"]) row.overrides = assignments_of(set);
     if (const auto paper = node["paper"]) {
       row.paper = PaperNumbers{paper["precision"].as<double>(), paper["recall"].as<double>(), paper["miou"].as<double>()};
+    }
+    if (const auto modes = node["modes"]) {
+      if (modes.IsScalar()) {
+        const auto found = mode_sets.find(modes.as<std::string>());
+        if (found == mode_sets.end()) fail("no mode_sets entry '" + modes.as<std::string>() + "'");
+        row.modes = found->second;
+      } else {
+        row.modes = override_sets_of(modes, fail);
+      }
+    }
+    if (const auto bins = node["bins"]) {
+      row.bins = bins.as<std::string>();
+      try {
+        parse_bin_axis(row.bins);
+      } catch (const std::invalid_argument& e) {
+        fail(e.what());
+      }
+    }
+    if (const auto width = node["bin_width"]) {
+      row.bin_width = width.as<double>();
+      if (!(row.bin_width > 0)) fail("bin_width must be > 0");
     }
     rows.push_back(row);
   }
@@ -66,20 +133,47 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
       found = simulated.emplace(row.scenario, dir).first;
     }
     const io::Dataset dataset = io::Dataset::open(found->second);
-    const PipelineParameters params = apply_parameters(make_preset(row.preset), row.overrides);
-    const std::string result_dir = (fs::path(options.out_dir) / "results" / row.id).string();
-    fs::remove_all(result_dir);
-    if (log) log("process " + row.id);
-    const ProcessSummary summary = process_dataset(dataset, result_dir, params);
-    SuiteResult result;
-    result.row = row;
-    result.scores = evaluate(dataset, result_dir);
-    result.median_processing_us = summary.median_processing_us;
-    if (options.figures) {
-      result.figure = (fs::path(options.out_dir) / "figures" / (row.id + ".png")).string();
-      write_figure(dataset, result_dir, result.figure);
+    const std::vector<OverrideSet> modes = row.modes.empty() ? std::vector<OverrideSet>{OverrideSet{}} : row.modes;
+    for (size_t m = 0; m < modes.size(); ++m) {
+      std::vector<ParameterAssignment> overrides = row.overrides;
+      overrides.insert(overrides.end(), modes[m].overrides.begin(), modes[m].overrides.end());
+      const PipelineParameters params = apply_parameters(make_preset(row.preset), overrides);
+      // Folder and figure names: the row's id, with the mode's name when it has modes.
+      const std::string name = row.modes.empty() ? row.id : row.id + "-" + slug(modes[m].name);
+      const std::string result_dir = (fs::path(options.out_dir) / "results" / name).string();
+      fs::remove_all(result_dir);
+      if (log) log("process " + row.id + (row.modes.empty() ? "" : " [" + modes[m].name + "]"));
+      const ProcessSummary summary = process_dataset(dataset, result_dir, params);
+      SuiteResult result;
+      result.row = row;
+      result.mode = modes[m].name;
+      result.scores = evaluate(dataset, result_dir);
+      result.median_processing_us = summary.median_processing_us;
+      if (options.figures) {
+        result.figure = (fs::path(options.out_dir) / "figures" / (name + ".png")).string();
+        write_figure(dataset, result_dir, result.figure);
+      }
+      if (!row.bins.empty()) {
+        const BinAxis axis = parse_bin_axis(row.bins);
+        const double width = row.bin_width > 0 ? row.bin_width : (axis == BinAxis::kDistance ? 0.5 : 5.0);
+        result.binned = evaluate_binned(dataset, result_dir, axis, width);
+        for (const BinScores& b : result.binned->bins) {
+          const bool glass = !b.frames.empty() && b.scores.iou_frames > 0;
+          const bool failing = glass && (b.scores.recall < options.bin_recall_floor || b.scores.miou < options.bin_miou_floor);
+          if (!options.figures || !failing) continue;
+          char range[64];
+          std::snprintf(range, sizeof(range), "%s_%.1f-%.1f", bin_axis_name(axis), b.low, b.high);
+          const std::string png = (fs::path(options.out_dir) / "figures" / "bins" / (name + "-" + range + ".png")).string();
+          char title[160];
+          std::snprintf(title, sizeof(title), "%s [%s] %s %.1f-%.1f %s: R %.0f%% mIoU %.0f%%", row.id.c_str(),
+                        modes[m].name.c_str(), bin_axis_name(axis), b.low, b.high, bin_axis_unit(axis),
+                        100 * b.scores.recall, 100 * b.scores.miou);
+          write_figure_of(dataset, result_dir, png, b.frames, title);
+          result.bin_figures.push_back(png);
+        }
+      }
+      results.push_back(result);
     }
-    results.push_back(result);
   }
   return results;
 }
@@ -100,10 +194,45 @@ std::string format_table(const std::vector<SuiteResult>& results) {
     if (r.row.paper) std::snprintf(paper, sizeof(paper), "%6.1f %6.1f %6.1f", r.row.paper->precision, r.row.paper->recall, r.row.paper->miou);
     char fp[32];
     std::snprintf(fp, sizeof(fp), "%d/%d", s.false_positive_frames, s.no_glass_frames);
-    std::snprintf(line, sizeof(line), "%-34s %-8s %6.1f %6.1f %6.1f   %s   %8s %9.1f\n", r.row.label.c_str(),
+    std::snprintf(line, sizeof(line), "%-34s %-8s %6.1f %6.1f %6.1f   %s   %8s %9.1f\n", row_label(r).c_str(),
                   r.row.preset.c_str(), 100 * s.precision, 100 * s.recall, 100 * s.miou, paper, fp,
                   1000 * s.depth_median_error_m);
     out << line;
+  }
+  return out.str();
+}
+
+std::string format_bin_tables(const std::vector<SuiteResult>& results) {
+  std::ostringstream out;
+  char line[512];
+  for (size_t i = 0; i < results.size(); ++i) {
+    if (!results[i].binned || (i > 0 && results[i - 1].row.id == results[i].row.id)) continue;
+    // The row's results: one per mode, consecutive.
+    std::vector<const SuiteResult*> modes;
+    for (size_t j = i; j < results.size() && results[j].row.id == results[i].row.id; ++j) modes.push_back(&results[j]);
+    const BinnedScores& first = *results[i].binned;
+    out << "\n[" << results[i].row.id << "] " << results[i].row.label << ", by " << bin_axis_name(first.axis) << " ("
+        << bin_axis_unit(first.axis) << "): per mode R % / mIoU % / P % / out %\n";
+    std::snprintf(line, sizeof(line), "%-11s %4s %4s", "bin", "frm", "spk");
+    out << line;
+    for (size_t m = 0; m < modes.size(); ++m) out << " | " << (modes[m]->mode.empty() ? "as is" : modes[m]->mode);
+    out << "\n";
+    for (size_t b = 0; b < first.bins.size(); ++b) {
+      const BinScores& bin = first.bins[b];
+      std::snprintf(line, sizeof(line), "%4.1f-%-6.1f %4zu %4d", bin.low, bin.high, bin.frames.size(), bin.speckle_frames);
+      out << line;
+      for (const SuiteResult* r : modes) {
+        const BinScores& x = r->binned->bins[b];
+        if (x.frames.empty()) {
+          out << " |     -     -     -     -";
+          continue;
+        }
+        std::snprintf(line, sizeof(line), " | %5.1f %5.1f %5.1f %5.1f", 100 * x.scores.recall, 100 * x.scores.miou,
+                      100 * x.scores.precision, 100 * x.outside);
+        out << line;
+      }
+      out << "\n";
+    }
   }
   return out.str();
 }
@@ -114,7 +243,7 @@ std::string format_json(const std::vector<SuiteResult>& results) {
   for (size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
     const auto& s = r.scores;
-    out << "  {\"id\": \"" << r.row.id << "\", \"table\": \"" << r.row.table << "\", \"label\": \"" << r.row.label
+    out << "  {\"id\": \"" << r.row.id << "\", \"mode\": \"" << r.mode << "\", \"table\": \"" << r.row.table << "\", \"label\": \"" << r.row.label
         << "\", \"preset\": \"" << r.row.preset << "\", \"precision\": " << s.precision << ", \"recall\": " << s.recall
         << ", \"miou\": " << s.miou << ", \"frames\": " << s.frames << ", \"no_glass_frames\": " << s.no_glass_frames
         << ", \"false_positive_frames\": " << s.false_positive_frames
@@ -122,6 +251,17 @@ std::string format_json(const std::vector<SuiteResult>& results) {
     if (r.row.paper) {
       out << ", \"paper\": {\"precision\": " << r.row.paper->precision << ", \"recall\": " << r.row.paper->recall
           << ", \"miou\": " << r.row.paper->miou << "}";
+    }
+    if (r.binned) {
+      out << ", \"bins\": {\"axis\": \"" << bin_axis_name(r.binned->axis) << "\", \"width\": " << r.binned->width << ", \"bins\": [";
+      for (size_t b = 0; b < r.binned->bins.size(); ++b) {
+        const BinScores& x = r.binned->bins[b];
+        out << (b ? ", " : "") << "{\"low\": " << x.low << ", \"high\": " << x.high << ", \"frames\": " << x.frames.size()
+            << ", \"speckle_frames\": " << x.speckle_frames << ", \"precision\": " << x.scores.precision
+            << ", \"recall\": " << x.scores.recall << ", \"miou\": " << x.scores.miou << ", \"outside\": " << x.outside
+            << ", \"worst_outside\": " << x.worst_outside << "}";
+      }
+      out << "]}";
     }
     out << ", \"figure\": \"" << r.figure << "\"}" << (i + 1 < results.size() ? "," : "") << "\n";
   }

@@ -52,11 +52,41 @@ enum class MissingResults {
 Scores evaluate(const io::Dataset& dataset, const std::string& result_dir,
                 MissingResults missing = MissingResults::kRefuse);
 
+// Scores per bin of the simulator's per-frame truth (DIR/truth.csv, docs/dataset.md): the
+// perpendicular distance to the pane in view, or the absolute yaw or pitch of its normal in the
+// camera frame. Frames without a pane in view are in no bin.
+enum class BinAxis { kDistance, kYaw, kPitch };
+BinAxis parse_bin_axis(const std::string& name);  // "distance", "yaw", "pitch"; throws otherwise
+const char* bin_axis_name(BinAxis axis);
+const char* bin_axis_unit(BinAxis axis);
+
+struct BinScores {
+  double low = 0, high = 0;   // [low, high), metres or degrees
+  Scores scores;
+  int speckle_frames = 0;     // frames of the bin whose speckle the simulator drew
+  double outside = 0;         // filled pixels that are not glass / filled pixels, pooled (0..1)
+  double worst_outside = 0;   // ...in the bin's worst frame
+  std::vector<int> frames;    // dataset frame indices in the bin
+};
+
+struct BinnedScores {
+  BinAxis axis = BinAxis::kDistance;
+  double width = 0.5;
+  std::vector<BinScores> bins;  // consecutive, from the lowest value present to the highest
+};
+
+// Throws a DatasetError when the dataset has no truth.csv.
+BinnedScores evaluate_binned(const io::Dataset& dataset, const std::string& result_dir, BinAxis axis, double width,
+                             MissingResults missing = MissingResults::kRefuse);
+
 // Frames of result folder `a` whose mask differs from `b`'s (or that `b` lacks): the node's
 // recording against an offline run of the same dataset.
 int differing_masks(const std::string& a, const std::string& b);
 
 // A strip of `rows` frames: raw depth | ours (fused, glass outlined) | ground truth, colourised.
 void write_figure(const io::Dataset& dataset, const std::string& result_dir, const std::string& png_path, int rows = 4);
+// The same strip for up to `rows` of the given dataset frame indices (spread over them), with `title` on top.
+void write_figure_of(const io::Dataset& dataset, const std::string& result_dir, const std::string& png_path,
+                     const std::vector<int>& frame_indices, const std::string& title, int rows = 4);
 
 }  // namespace glassfuse::tools

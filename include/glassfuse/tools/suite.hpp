@@ -14,21 +14,35 @@ struct PaperNumbers {
   double precision = 0, recall = 0, miou = 0;  // percent
 };
 
+// One set of parameter overrides a row is run with, named for the tables (e.g. "speckle.scale_mode=fixed").
+struct OverrideSet {
+  std::string name;
+  std::vector<ParameterAssignment> overrides;
+};
+
 struct SuiteRow {
   std::string id;        // folder name of its result
   std::string table;     // "detection", "mapping", "ablation", "extra"
   std::string label;
   std::string scenario;  // path, resolved against the suite file's folder
   std::string preset = "preset3";
-  std::vector<ParameterAssignment> overrides;
+  std::vector<ParameterAssignment> overrides;  // for every mode
   std::optional<PaperNumbers> paper;
+  // Run the scenario once per set (on top of `overrides`) and report each; empty = once, as is.
+  std::vector<OverrideSet> modes;
+  // Also score per bin of the simulator's truth: "distance" (m), "yaw" or "pitch" (|deg|); empty = no bins.
+  std::string bins;
+  double bin_width = 0;  // 0: 0.5 m for distance, 5 deg for angles
 };
 
 std::vector<SuiteRow> load_suite(const std::string& path);
 
 struct SuiteResult {
   SuiteRow row;
+  std::string mode;      // the override set's name; empty when the row has no modes
   Scores scores;
+  std::optional<BinnedScores> binned;
+  std::vector<std::string> bin_figures;  // figures of the bins below the floors
   std::string figure;  // PNG path, empty if none was drawn
   double median_processing_us = 0;
 };
@@ -38,6 +52,9 @@ struct SuiteOptions {
   int max_frames = 0;          // 0 = the scenarios' own length
   std::vector<std::string> only;  // row ids; empty = all
   bool figures = true;
+  // A bin with glass is "failing", and gets a figure, below either floor (issue 9's targets).
+  double bin_recall_floor = 0.9;
+  double bin_miou_floor = 0.75;
 };
 
 // Simulates each scenario once, processes it per row, scores it and draws its figure.
@@ -45,6 +62,8 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
                                    const std::function<void(const std::string&)>& log = {});
 
 std::string format_table(const std::vector<SuiteResult>& results);
+// The binned rows: per row, one line per bin with each mode's recall, mIoU, precision and outside share.
+std::string format_bin_tables(const std::vector<SuiteResult>& results);
 std::string format_json(const std::vector<SuiteResult>& results);
 
 }  // namespace glassfuse::tools
