@@ -50,6 +50,7 @@ SpeckleDetector::SpeckleDetector(const SpeckleParams& params, int cell_weight)
   pad_ = std::max(params.r_bright, params.r_out);
   disk_peaks_.reserve(4096);
   ring_peaks_.reserve(4096);
+  ring_by_row_.reserve(4096);
   candidates_.reserve(kMaxPairs);
 }
 
@@ -255,15 +256,29 @@ const std::vector<SpeckleCandidate>& SpeckleDetector::detect(const cv::Mat& vali
   find_peaks(ring_response_, ring_peaks_);
   candidates_.clear();
   const int max_distance2 = params_.r_out * params_.r_out;
+  // Ring peaks by row, so each disk peak scans only the rows within r_out (edges give thousands
+  // of peaks); ties go to the stronger ring peak, as a scan in strength order would.
+  ring_by_row_.resize(ring_peaks_.size());
+  for (size_t i = 0; i < ring_peaks_.size(); ++i) ring_by_row_[i] = static_cast<int>(i);
+  std::sort(ring_by_row_.begin(), ring_by_row_.end(), [this](int a, int b) {
+    return ring_peaks_[static_cast<size_t>(a)].y != ring_peaks_[static_cast<size_t>(b)].y
+               ? ring_peaks_[static_cast<size_t>(a)].y < ring_peaks_[static_cast<size_t>(b)].y
+               : a < b;
+  });
   for (const Peak& disk : disk_peaks_) {
     if (candidates_.size() >= kMaxPairs) break;
     const Peak* nearest = nullptr;
-    int best = max_distance2;  // strictly closer than r_out
-    for (const Peak& ring : ring_peaks_) {
+    int best = max_distance2, best_rank = -1;  // strictly closer than r_out
+    auto first = std::lower_bound(ring_by_row_.begin(), ring_by_row_.end(), disk.y - params_.r_out + 1,
+                                  [this](int i, int y) { return ring_peaks_[static_cast<size_t>(i)].y < y; });
+    for (auto it = first; it != ring_by_row_.end(); ++it) {
+      const Peak& ring = ring_peaks_[static_cast<size_t>(*it)];
+      if (ring.y >= disk.y + params_.r_out) break;
       const int dx = ring.x - disk.x, dy = ring.y - disk.y;
       const int d2 = dx * dx + dy * dy;
-      if (d2 < best) {
+      if (d2 < best || (d2 == best && nearest != nullptr && *it < best_rank)) {
         best = d2;
+        best_rank = *it;
         nearest = &ring;
       }
     }

@@ -7,7 +7,12 @@ namespace glassfuse {
 
 namespace {
 
-constexpr int kMaxLevel = 3;  // cells of 8x8 px: a 45 px speckle needs level 2
+constexpr int kMaxLevel = 3;  // cells of 8x8 px: a 45 px speckle runs there
+// Each scale runs on the coarsest level where its disk is still at least this many cells across
+// (radius): 6-12 cells per level keeps the disk round (a 6-cell digital disk is within 3 % of
+// pi r^2) and the ring (3-6 cells inside) distinct, while a 12-40 px speckle costs 1/4-1/64 of what
+// its kernel would cost at full resolution.
+constexpr double kSmallestKernelCells = 6.0;
 
 // How deep inside [lo, hi] both scores sit: the pair whose kernel fits the speckle best has the
 // largest margin (a kernel too small saturates the disk, one too large empties it).
@@ -51,8 +56,6 @@ std::vector<SpeckleScale> speckle_scales(const SpeckleParams& params) {
     return {paper};
   }
   // Geometric radii min_radius * step^k while the scale's lower half step still reaches max_radius.
-  // Each scale runs on the level where its kernel is 1-2x the smallest one, so every level scores
-  // kernels of the same few sizes and the cost per scale falls by 4 per level.
   const double step = std::pow(2.0, 1.0 / params.scales_per_octave);
   const double in_ratio = static_cast<double>(params.r_in) / params.r_bright;
   const double out_ratio = static_cast<double>(params.r_out) / params.r_bright;
@@ -62,8 +65,9 @@ std::vector<SpeckleScale> speckle_scales(const SpeckleParams& params) {
     if (radius / std::sqrt(step) > params.max_radius_px || k > 8 * params.scales_per_octave) break;
     SpeckleScale s;
     s.speckle_radius_px = radius;
-    s.level = std::min(kMaxLevel, static_cast<int>(std::floor(std::log2(radius / params.min_radius_px) + 1e-9)));
-    const double r_bright = radius / params.kernel_fill / static_cast<double>(1 << s.level);
+    const double full_radius = radius / params.kernel_fill;
+    s.level = std::clamp(static_cast<int>(std::floor(std::log2(full_radius / kSmallestKernelCells) + 1e-9)), 0, kMaxLevel);
+    const double r_bright = full_radius / static_cast<double>(1 << s.level);
     s.r_bright = std::max(2, static_cast<int>(std::lround(r_bright)));
     s.r_out = std::max(2, static_cast<int>(std::lround(r_bright * out_ratio)));
     s.r_in = std::clamp(static_cast<int>(std::lround(r_bright * in_ratio)), 1, s.r_out - 1);

@@ -92,6 +92,7 @@ class SpeckleDetector {
   std::vector<cv::Point> flood_;
   std::vector<float> padded_row_;     // window_max's horizontal pass
   std::vector<Peak> disk_peaks_, ring_peaks_;
+  std::vector<int> ring_by_row_;      // ring peak indices sorted by row
   std::vector<SpeckleCandidate> candidates_;
 };
 

@@ -58,8 +58,8 @@ TEST(SpeckleScales, BankCoversEightToFortyFivePixelsInThePapersProportions) {
     EXPECT_NEAR(static_cast<double>(s.r_in) / s.r_bright, 11.0 / 21.0, 0.08) << s.r_bright;
     EXPECT_EQ(s.r_out, s.r_bright);
     // The level keeps every kernel between one and two of the smallest: the cost per scale falls.
-    EXPECT_GE(s.r_bright, 9);
-    EXPECT_LE(s.r_bright, 20);
+    EXPECT_GE(s.r_bright, 6);
+    EXPECT_LE(s.r_bright, 12);
   }
   const auto fixed = speckle_scales(mode(ScaleMode::kFixed));
   ASSERT_EQ(fixed.size(), 1u);
