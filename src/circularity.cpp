@@ -5,7 +5,8 @@
 
 namespace glassfuse {
 
-SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius) {
+SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius,
+                                      int close_radius) {
   CV_Assert(metric.type() == CV_32FC1);
   SpeckleBlob blob;
   const int cx = cvRound(candidate.x), cy = cvRound(candidate.y);
@@ -39,7 +40,18 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
       out[x] = (d > 0.f && std::abs(d - reference) <= band) ? 255 : 0;
     }
   }
-  cv::findContours(binary_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  // The outline is read at the blob's own scale: a closing of `close_radius` (a fraction of the
+  // kernel that found it) fills the pixel-sized notches that low-SNR dropouts cut into a rim, which
+  // would otherwise lengthen the perimeter of a large speckle far more than that of a small one.
+  const cv::Mat* outline = &binary_;
+  if (close_radius > 0) {
+    if (close_kernel_.rows != 2 * close_radius + 1) {
+      close_kernel_ = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * close_radius + 1, 2 * close_radius + 1});
+    }
+    cv::morphologyEx(binary_, closed_, cv::MORPH_CLOSE, close_kernel_, {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+    outline = &closed_;
+  }
+  cv::findContours(*outline, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
 
   // The contour that encloses the candidate, else the one closest to it.
   const cv::Point2f local(candidate.x - static_cast<float>(patch.x), candidate.y - static_cast<float>(patch.y));

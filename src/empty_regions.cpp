@@ -53,7 +53,11 @@ void EmptyRegionSegmenter::segment(const cv::Mat& valid) {
     for (int j = i + 1; j < count; ++j) {
       if (!large(j)) continue;
       const cv::Rect b = box(j);
-      const double overlap = (a & b).area();
+      // Nested boxes are one region surrounding another (the open space around a framed pane
+      // that fills most of the view): something solid separates them, so they never merge.
+      const cv::Rect both = a & b;
+      if (both == a || both == b) continue;
+      const double overlap = both.area();
       if (overlap >= params_.nms_overlap * (a.area() + b.area() - overlap)) {
         parent_[static_cast<size_t>(find(j))] = find(i);
       }

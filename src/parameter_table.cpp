@@ -115,6 +115,9 @@ std::vector<Entry> build_table() {
                     "Returns within this of the speckle depth belong to its blob, m"));
   t.push_back(field("circularity.patch_radius", &P::circularity, &CircularityParams::patch_radius, 4, 128,
                     "Half size of the patch segmented around a candidate, px"));
+  t.push_back(field("circularity.close_fraction", &P::circularity, &CircularityParams::close_fraction, 0.0, 0.5,
+                    "The blob is closed by this fraction of its kernel's radius before its outline is measured "
+                    "(rim dropouts; 0 = the paper's raw outline)"));
   t.push_back(field("empty_space.threshold", &P::empty_space, &EmptySpaceParams::threshold, 0.0, 1.0,
                     "Highest filled ratio of the 8 rectangles around a speckle (preset 3: 0.3, preset 2: 0.07)"));
   t.push_back(field("empty_space.cell_scale", &P::empty_space, &EmptySpaceParams::cell_scale, 0.25, 8.0,

@@ -171,7 +171,8 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       record.kernel_radius = c.kernel_radius;
       // The patch keeps the paper's 2 r_B around the kernel that found the candidate.
       const int patch = std::max(params_.circularity.patch_radius, 2 * c.kernel_radius);
-      record.blob = circularity_.measure(metric_, c.pixel, patch);
+      const int close = static_cast<int>(std::lround(params_.circularity.close_fraction * c.kernel_radius));
+      record.blob = circularity_.measure(metric_, c.pixel, patch, close);
       if (!record.blob.found) {
         record.outcome = CandidateOutcome::kNoBlob;
       } else if (!circularity_.passes(record.blob)) {

@@ -82,8 +82,8 @@ rows:
 # per override set of `modes`. The bin tables follow the main table; bins below R 90 % or mIoU 75 %
 # get a figure (results/eval/figures/bins/).
 mode_sets:
-  # Until speckle.scale_mode is on main: the paper's detector as is, and without the sonar filter.
-  # Then: [{speckle.scale_mode: fixed}, {speckle.scale_mode: sonar}, {speckle.scale_mode: multi}].
+  # The paper's single kernel, the sonar-sized bank (default) and the whole bank.
   scale_modes:
-    - {}
-    - {sonar.enabled: false}
+    - {speckle.scale_mode: fixed}
+    - {speckle.scale_mode: sonar}
+    - {speckle.scale_mode: multi}

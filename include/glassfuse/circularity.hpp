@@ -10,6 +10,7 @@ struct CircularityParams {
   double threshold = 0.5;     // preset 3: 0.5, preset 2: 0.56
   double depth_band_m = 0.15; // blob pixels lie within this of the blob's depth
   int patch_radius = 42;      // half size of the patch searched, pixels (2 r_out)
+  double close_fraction = 0.1; // the outline is closed by this fraction of the kernel radius (0 = paper)
 };
 
 struct SpeckleBlob {
@@ -26,13 +27,14 @@ class CircularityCheck {
   explicit CircularityCheck(const CircularityParams& params = {}) : params_(params) {}
 
   // `metric` is the filtered depth (CV_32FC1, metres, 0 = none).
-  // `patch_radius` overrides the parameter (a larger kernel's candidate needs a larger patch).
-  SpeckleBlob measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius = 0);
+  // `patch_radius` overrides the parameter (a larger kernel's candidate needs a larger patch);
+  // `close_radius` > 0 closes the blob's mask by that many pixels before its outline is traced.
+  SpeckleBlob measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius = 0, int close_radius = 0);
   bool passes(const SpeckleBlob& blob) const { return blob.found && blob.circularity >= params_.threshold; }
 
  private:
   CircularityParams params_;
-  cv::Mat binary_, filled_;
+  cv::Mat binary_, closed_, filled_, close_kernel_;
   std::vector<std::vector<cv::Point>> contours_;
 };
 

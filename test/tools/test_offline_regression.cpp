@@ -41,6 +41,38 @@ TEST(OfflineRegression, HeadOnClearPaneIsFoundAndFilled) {
   EXPECT_LT(s.depth_median_error_m, 0.01);
 }
 
+// Issue 9's floor: on a head-on sweep whose speckle shrinks as 1/d (26 px at 1 m, 8.7 px at 3 m,
+// docs/simulator.md), the sonar-sized bank finds the pane at 1.2 m and at 3 m, where the paper's
+// fixed 21 px kernel finds next to nothing. If the scale handling is lost, this fails.
+TEST(OfflineRegression, ScaleAwareKernelsFindTheSpeckleWhereTheFixedKernelCannot) {
+  sim::Scenario scenario = io::load_scenario(scenario_path("sweep_head_on_exp100.yaml"));
+  const fs::path dir = fs::path(::testing::TempDir()) / "glassfuse_regression_scale_sweep";
+  fs::remove_all(dir);
+  tools::simulate_to_dataset(scenario, (dir / "dataset").string());
+  const io::Dataset dataset = io::Dataset::open((dir / "dataset").string());
+  auto recall_at = [&](const char* mode, double near_m, double far_m) {
+    PipelineParameters params = make_preset("preset1");
+    params.speckle.scale_mode = ScaleMode::kFixed;
+    if (std::string(mode) != "fixed") parse_scale_mode(mode, params.speckle.scale_mode);
+    const std::string result = (dir / mode).string();
+    tools::process_dataset(dataset, result, params);
+    const auto binned = tools::evaluate_binned(dataset, result, tools::BinAxis::kDistance, 0.5);
+    std::pair<double, double> recall{-1, -1};
+    for (const auto& bin : binned.bins) {
+      if (near_m >= bin.low && near_m < bin.high) recall.first = bin.scores.recall;
+      if (far_m >= bin.low && far_m < bin.high) recall.second = bin.scores.recall;
+    }
+    return recall;
+  };
+  const auto sonar = recall_at("sonar", 1.2, 2.9), multi = recall_at("multi", 1.2, 2.9);
+  const auto fixed = recall_at("fixed", 1.2, 2.9);
+  EXPECT_GE(sonar.first, 0.8);
+  EXPECT_GE(sonar.second, 0.8);
+  EXPECT_GE(multi.first, 0.8);
+  EXPECT_GE(multi.second, 0.8);
+  EXPECT_LT(fixed.second, 0.5);  // the sweep does test the scale: 8-10 px is below what 21 px can score
+}
+
 TEST(OfflineRegression, RoomWithoutGlassHasNoFalsePositiveFrame) {
   const tools::Scores s = simulate_and_score("no_glass_room.yaml", 30, "preset3");
   EXPECT_EQ(s.no_glass_frames, 30);
