@@ -47,11 +47,16 @@ void EmptyRegionSegmenter::segment(const cv::Mat& valid) {
     return cv::Rect(c.x0, c.y0, c.x1 - c.x0 + 1, c.y1 - c.y0 + 1);
   };
   auto large = [&](int i) { return stats_[static_cast<size_t>(i)].area >= params_.min_area_px; };
+  // Only compact components are fragments of one pane: a component filling little of its box wraps
+  // around something (the open space around a framed pane, an L of floor and wall) and is its own.
+  auto compact = [&](int i) {
+    return stats_[static_cast<size_t>(i)].area >= params_.nms_min_fill * static_cast<double>(box(i).area());
+  };
   for (int i = 1; i < count; ++i) {
-    if (!large(i)) continue;
+    if (!large(i) || !compact(i)) continue;
     const cv::Rect a = box(i);
     for (int j = i + 1; j < count; ++j) {
-      if (!large(j)) continue;
+      if (!large(j) || !compact(j)) continue;
       const cv::Rect b = box(j);
       // Nested boxes are one region surrounding another (the open space around a framed pane
       // that fills most of the view): something solid separates them, so they never merge.

@@ -137,6 +137,9 @@ std::vector<Entry> build_table() {
                     "Smallest empty region that can be a pane, px"));
   t.push_back(field("regions.nms_overlap", &P::regions, &EmptyRegionParams::nms_overlap, 0.0, 1.0,
                     "Empty regions whose bounding boxes reach this IoU are merged"));
+  t.push_back(field("regions.nms_min_fill", &P::regions, &EmptyRegionParams::nms_min_fill, 0.0, 1.0,
+                    "Only empty regions filling this fraction of their bounding box are merged by the NMS "
+                    "(a region wrapping around a framed pane is not a fragment of it)"));
   t.push_back(field("regions.probe_gap_px", &P::regions, &EmptyRegionParams::probe_gap_px, 1, 64,
                     "The pane region is read this far outside the speckle's bounding box, px"));
   t.push_back(field("plane_cut.enabled", &P::plane_cut, &PlaneCutParams::enabled, 0, 1,

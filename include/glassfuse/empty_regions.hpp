@@ -10,6 +10,7 @@ namespace glassfuse {
 struct EmptyRegionParams {
   int min_area_px = 400;     // smaller empty components are noise, not panes
   double nms_overlap = 0.5;  // boxes with at least this IoU are one region
+  double nms_min_fill = 0.5; // only components filling this much of their box take part in the NMS
   int probe_gap_px = 3;      // the region is read this far outside the speckle's bbox
 };
 
