@@ -79,11 +79,12 @@ rows:
      preset: preset3, modes: scale_modes}
 
 # Issue 9: families nothing was tuned on (docs/simulator.md), scored per distance or angle bin, once
-# per override set of `modes`. The bin tables follow the main table; bins below R 90 % or mIoU 75 %
-# get a figure (results/eval/figures/bins/).
+# per override set of `modes` (rows above). The bin tables follow the main table; bins below R 90 %
+# or mIoU 75 % get a figure (results/eval/figures/bins/).
 mode_sets:
-  # Until speckle.scale_mode is on main: the paper's detector as is, and without the sonar filter.
-  # Then: [{speckle.scale_mode: fixed}, {speckle.scale_mode: sonar}, {speckle.scale_mode: multi}].
+  # The speckle stage's scale handling (docs/pipeline.md): the paper's fixed kernel, sized by the
+  # sonar range, or a bank of scales without sonar.
   scale_modes:
-    - {}
-    - {sonar.enabled: false}
+    - {speckle.scale_mode: fixed}
+    - {speckle.scale_mode: sonar}
+    - {speckle.scale_mode: multi}

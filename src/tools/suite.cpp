@@ -52,6 +52,18 @@ std::string slug(const std::string& text) {
   return out;
 }
 
+// A row without modes runs once, as is.
+std::vector<OverrideSet> modes_of(const SuiteRow& row) {
+  return row.modes.empty() ? std::vector<OverrideSet>{OverrideSet{}} : row.modes;
+}
+
+// The row's preset, then its own overrides, then the mode's.
+PipelineParameters parameters_of(const SuiteRow& row, const OverrideSet& mode) {
+  std::vector<ParameterAssignment> all = row.overrides;
+  all.insert(all.end(), mode.overrides.begin(), mode.overrides.end());
+  return apply_parameters(make_preset(row.preset), all);
+}
+
 std::string row_label(const SuiteResult& r) { return r.mode.empty() ? r.row.label : r.row.label + " [" + r.mode + "]"; }
 
 }  // namespace
@@ -110,6 +122,12 @@ std::vector<SuiteRow> load_suite(const std::string& path) {
       row.bin_width = width.as<double>();
       if (!(row.bin_width > 0)) fail("bin_width must be > 0");
     }
+    // A typo in a parameter, value or preset is refused here, with the row's line, not after simulating.
+    try {
+      for (const OverrideSet& mode : modes_of(row)) parameters_of(row, mode);
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
     rows.push_back(row);
   }
   if (rows.empty()) throw std::runtime_error(path + ": no rows");
@@ -133,11 +151,9 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
       found = simulated.emplace(row.scenario, dir).first;
     }
     const io::Dataset dataset = io::Dataset::open(found->second);
-    const std::vector<OverrideSet> modes = row.modes.empty() ? std::vector<OverrideSet>{OverrideSet{}} : row.modes;
+    const std::vector<OverrideSet> modes = modes_of(row);
     for (size_t m = 0; m < modes.size(); ++m) {
-      std::vector<ParameterAssignment> overrides = row.overrides;
-      overrides.insert(overrides.end(), modes[m].overrides.begin(), modes[m].overrides.end());
-      const PipelineParameters params = apply_parameters(make_preset(row.preset), overrides);
+      const PipelineParameters params = parameters_of(row, modes[m]);
       // Folder and figure names: the row's id, with the mode's name when it has modes.
       const std::string name = row.modes.empty() ? row.id : row.id + "-" + slug(modes[m].name);
       const std::string result_dir = (fs::path(options.out_dir) / "results" / name).string();
