@@ -110,7 +110,8 @@ TEST_P(SweepRadiusLaw, RenderedSpeckleShrinksAsTheLawSaysAndSaturatesOnlyClose) 
 
 INSTANTIATE_TEST_SUITE_P(Exponents, SweepRadiusLaw,
                          ::testing::Values(std::make_pair("sweep_head_on_exp050.yaml", 0.5),
-                                           std::make_pair("sweep_head_on_exp100.yaml", 1.0)));
+                                           std::make_pair("sweep_head_on_exp100.yaml", 1.0)),
+                         [](const auto& info) { return info.param.second < 0.75 ? "exponent_0_5" : "exponent_1_0"; });
 
 TEST(SpeckleModel, CoreGrowsFromNothingAtTheSaturationRange) {
   sim::SpeckleModel model;
