@@ -79,10 +79,11 @@ rows:
      preset: preset3, modes: scale_modes}
 
 # Issue 9: families nothing was tuned on (docs/simulator.md), scored per distance or angle bin, once
-# per override set of `modes`. The bin tables follow the main table; bins below R 90 % or mIoU 75 %
-# get a figure (results/eval/figures/bins/).
+# per override set of `modes` (rows above). The bin tables follow the main table; bins below R 90 %
+# or mIoU 75 % get a figure (results/eval/figures/bins/).
 mode_sets:
-  # The paper's single kernel, the sonar-sized bank (default) and the whole bank.
+  # The speckle stage's scale handling (docs/pipeline.md): the paper's fixed kernel, sized by the
+  # sonar range, or a bank of scales without sonar.
   scale_modes:
     - {speckle.scale_mode: fixed}
     - {speckle.scale_mode: sonar}
