@@ -150,6 +150,40 @@ std::vector<Entry> build_table() {
                     "paper mode: slope of the horizontal gradient relative to the plane's first-order slope"));
   t.push_back(field("reprojection.max_depth_m", &P::reprojection, &ReprojectionParams::max_depth_m, 0.1, 65.0,
                     "Fill depths beyond this are left empty, m"));
+  t.push_back(field("map.enabled", &P::map, &MapParams::enabled, 0, 1,
+                    "Remember confirmed panes in the world frame (needs poses) and fill them in later frames"));
+  t.push_back(field("map.confirm_count", &P::map, &MapParams::confirm_count, 1, 100,
+                    "Observations (frames with a speckle on the pane) before a pane is drawn"));
+  t.push_back(field("map.angle_gate_deg", &P::map, &MapParams::angle_gate_deg, 0.1, 90.0,
+                    "An observation merges into a pane whose normal lies within this angle, deg"));
+  t.push_back(field("map.distance_gate_m", &P::map, &MapParams::distance_gate_m, 0.001, 5.0,
+                    "...whose plane passes within this of the observation's centre, m"));
+  t.push_back(field("map.overlap_margin_m", &P::map, &MapParams::overlap_margin_m, 0.0, 5.0,
+                    "...and whose extent, grown by this, overlaps the observation's, m"));
+  t.push_back(field("map.max_pose_age_s", &P::map, &MapParams::max_pose_age_s, 0.0, 10.0,
+                    "A pose further than this from the frame stamp is not used (the frame is processed "
+                    "without the map), s"));
+  t.push_back(field("map.depth_margin_m", &P::map, &MapParams::depth_margin_m, 0.0, 2.0,
+                    "A return nearer than a mapped pane by more than this blocks its fill and counts "
+                    "against it; farther by more is seen through the glass, m"));
+  t.push_back(field("map.contradiction_fraction", &P::map, &MapParams::contradiction_fraction, 0.01, 1.0,
+                    "A frame contradicts a pane when this share of its drawn pixels is blocked"));
+  t.push_back(field("map.drop_count", &P::map, &MapParams::drop_count, 1, 1000,
+                    "Consecutive contradicting frames that drop a pane"));
+  t.push_back(field("map.min_view_pixels", &P::map, &MapParams::min_view_pixels, 1, 1 << 24,
+                    "A pane covering fewer pixels in a frame is not judged by that frame, px"));
+  t.push_back(field("map.max_depth_m", &P::map, &MapParams::max_depth_m, 0.1, 65.0,
+                    "Mapped panes are drawn up to this depth (the ToF's range), m"));
+  t.push_back(field("map.max_panes", &P::map, &MapParams::max_panes, 1, 4096,
+                    "Panes kept; a new one beyond this evicts the stalest (tentative first)"));
+  t.push_back(field("map.tentative_max_age_s", &P::map, &MapParams::tentative_max_age_s, 0.0, 3600.0,
+                    "A tentative pane not seen again for this long is forgotten, s"));
+  t.push_back(field("map.max_weight", &P::map, &MapParams::max_weight, 1.0, 1e6,
+                    "Cap on a pane's observation weight, so it keeps following slow pose drift"));
+  t.push_back(field("map.publish_period_s", &P::map, &MapParams::publish_period_s, 0.05, 3600.0,
+                    "The node publishes the map this often, and when a pane is confirmed or dropped, s"));
+  t.push_back(field("map.reset", &P::map, &MapParams::reset, 0, 1,
+                    "Set true to clear the map (a trigger: it reads false again)"));
   return t;
 }
 

@@ -54,6 +54,10 @@ const char* candidate_outcome_name(CandidateOutcome outcome) {
   return "unknown";
 }
 
+const char* detection_source_name(DetectionSource source) {
+  return source == DetectionSource::kMap ? "map" : "speckle";
+}
+
 Pipeline::Pipeline(const PipelineParameters& params) { set_parameters(params); }
 
 void Pipeline::set_parameters(const PipelineParameters& params) {

@@ -13,8 +13,14 @@
 
 namespace glassfuse {
 
+// Where a detection's filled pixels came from: this frame's speckle, or a pane remembered in the map
+// (src/map/) and drawn into a frame that shows no speckle of it.
+enum class DetectionSource : uint8_t { kSpeckle = 0, kMap = 1 };
+const char* detection_source_name(DetectionSource source);
+
 struct GlassDetection {
-  cv::Point2f pixel;       // speckle centroid
+  DetectionSource source = DetectionSource::kSpeckle;
+  cv::Point2f pixel;       // speckle centroid (kMap: the centre of the filled box)
   float depth_m = 0;       // speckle depth along the optical axis
   PanePlane plane;
   uint32_t track_id = 0;
@@ -71,6 +77,9 @@ class Pipeline {
   void set_parameters(const PipelineParameters& params);
   const PipelineParameters& parameters() const { return params_; }
   void reset();  // forget tracks and the previous stamp
+  // The last frame's depth in metres after the sonar filter (CV_32FC1, 0 = no return): what later
+  // stages (the pane map) judge returns by. Valid until the next call.
+  const cv::Mat& filtered_metres() const { return metric_; }
 
  private:
   void check_input(const DepthFrameView& frame) const;

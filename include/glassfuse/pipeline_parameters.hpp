@@ -5,6 +5,7 @@
 #include "glassfuse/circularity.hpp"
 #include "glassfuse/empty_regions.hpp"
 #include "glassfuse/empty_space.hpp"
+#include "glassfuse/map/map_parameters.hpp"
 #include "glassfuse/plane_cut.hpp"
 #include "glassfuse/reprojection.hpp"
 #include "glassfuse/roi.hpp"
@@ -25,6 +26,7 @@ struct PipelineParameters {
   EmptyRegionParams regions;
   PlaneCutParams plane_cut;
   ReprojectionParams reprojection;
+  MapParams map;  // the pane map stage (src/map/), which runs on the pipeline's result
 };
 
 // The paper's presets ("Discussion and Limitations"): "preset1", "preset2", "preset3".

@@ -1,0 +1,27 @@
+#pragma once
+// Tunables of the pane map (src/map/, docs/map.md). Part of PipelineParameters so one table, one
+// YAML layout and one parameter service cover them ("map.*").
+
+namespace glassfuse {
+
+struct MapParams {
+  bool enabled = true;             // false: no map update, no map fill, no cost
+  int confirm_count = 3;           // observations (frames with a merged speckle detection) before a pane is drawn
+  double angle_gate_deg = 10.0;    // an observation merges into a pane whose normal is within this...
+  double distance_gate_m = 0.15;   // ...whose plane passes within this of the observation's centre...
+  double overlap_margin_m = 0.2;   // ...and whose extent, grown by this, overlaps the observation's
+  double max_pose_age_s = 0.1;     // a pose further than this from the frame stamp is not used
+  double depth_margin_m = 0.1;     // a return nearer than the pane by more than this blocks the fill
+                                   // and speaks against the pane; farther by more: seen through glass
+  double contradiction_fraction = 0.5;  // a frame contradicts a pane when this share of its pixels is blocked
+  int drop_count = 4;              // consecutive contradicting frames that drop a pane
+  int min_view_pixels = 400;       // a pane covering fewer pixels in a frame is not judged by it
+  double max_depth_m = 4.0;        // panes are drawn up to this depth (the ToF's range)
+  int max_panes = 64;              // panes kept; a new one beyond this evicts the stalest tentative one
+  double tentative_max_age_s = 5.0;  // a tentative pane not seen again for this long is forgotten
+  double max_weight = 20.0;        // observation weight cap: a pane keeps adapting to slow pose drift
+  double publish_period_s = 1.0;   // the node publishes the map this often (and on change)
+  bool reset = false;              // a trigger: setting it true clears the map (it reads false again)
+};
+
+}  // namespace glassfuse

@@ -1,0 +1,69 @@
+#pragma once
+// The map stage: runs on the pipeline's result of a frame with a pose. It places the frame's
+// speckle detections in the world (PaneMap::integrate), then draws every confirmed pane in view
+// (plane depth per pixel, clipped to its polygon) and fills it where the frame has no return in
+// front of it, after the sonar filter: the speckle fill's rule, so an object before the glass stays.
+// Map-filled pixels get their own detection with source kMap; the mask stays 255 = glass.
+#include <cstdint>
+#include <optional>
+#include <vector>
+#include <opencv2/core.hpp>
+
+#include "glassfuse/depth_image.hpp"
+#include "glassfuse/map/camera_pose.hpp"
+#include "glassfuse/map/map_parameters.hpp"
+#include "glassfuse/map/pane_map.hpp"
+#include "glassfuse/pipeline.hpp"
+
+namespace glassfuse {
+
+// What the stage did with one frame.
+enum class MapFrameStatus { kDisabled, kNoPose, kUsed };
+const char* map_frame_status_name(MapFrameStatus status);
+
+struct MapFrameStats {
+  MapFrameStatus status = MapFrameStatus::kDisabled;
+  int observations = 0;      // speckle detections integrated
+  int panes_drawn = 0;       // confirmed panes with pixels in view
+  uint32_t filled_pixels = 0;  // pixels the map added to the mask
+  double elapsed_us = 0;
+};
+
+class MapStage {
+ public:
+  explicit MapStage(const MapParams& params = {});
+  // Takes effect from the next frame; the map survives. `params.reset` clears it.
+  void set_parameters(const MapParams& params);
+
+  // `filtered_metres` is Pipeline::filtered_metres() of the same frame; `pose` the camera's pose at
+  // the frame's stamp (nullopt: missing or stale). Returns `result` itself when the map is off, has
+  // no pose or adds nothing; otherwise the stage's own copy with the map's fill, valid until the
+  // next call. Throws InputError if the metric image does not match the result's size.
+  const PipelineResult& apply(const PipelineResult& result, const cv::Mat& filtered_metres,
+                              const CameraIntrinsics& intrinsics, int64_t stamp_ns,
+                              const std::optional<CameraPose>& pose);
+
+  const MapFrameStats& last_frame() const { return stats_; }
+  const PaneMap& map() const { return map_; }
+  void clear() { map_.clear(); }
+
+ private:
+  struct View;  // a pane transformed into the frame
+  void observe(const PipelineResult& result, const CameraIntrinsics& k, const CameraPose& pose, int64_t stamp_ns);
+  bool project(const MapPane& pane, const Eigen::Matrix3d& world_to_camera, const Eigen::Vector3d& position,
+               const CameraIntrinsics& k, cv::Size size, View& view) const;
+  template <class T>
+  void draw(const View& view, const CameraIntrinsics& k, PipelineResult& out, int& drawn, int& blocked,
+            GlassDetection& detection);
+
+  MapParams params_;
+  PaneMap map_;
+  MapFrameStats stats_;
+  PipelineResult out_;
+  const cv::Mat* metric_ = nullptr;
+  std::vector<uint32_t> observed_ids_;
+  std::vector<Eigen::Vector3d> outline_;
+  std::vector<Eigen::Vector2d> polygon_px_;
+};
+
+}  // namespace glassfuse

@@ -1,0 +1,89 @@
+#pragma once
+// The pane map: glass panes remembered in the world frame. Each confirmed speckle detection with a
+// pose is an observation (a plane and the filled region's outline on it); observations of one pane
+// merge with weights; a pane is tentative until map.confirm_count observations; frames whose depth
+// contradicts a pane (returns well in front of it across much of its view) count against it, and
+// map.drop_count of them in a row drop it. No DDS, no I/O: the node and the offline tools share it.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "glassfuse/map/map_parameters.hpp"
+
+namespace glassfuse {
+
+struct MapPane {
+  uint32_t id = 0;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // world, unit
+  double offset = 0;                                  // normal . X = offset on the pane, m
+  // In-plane frame of the polygon: X = origin + a * axis_u + b * axis_v.
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero(), axis_u = Eigen::Vector3d::UnitX(), axis_v = Eigen::Vector3d::UnitY();
+  std::vector<Eigen::Vector2d> polygon;  // convex outline (a, b), m, counter-clockwise
+  double weight = 0;                     // merged observation weight (capped at map.max_weight)
+  uint32_t observations = 0;
+  int64_t first_seen_ns = 0, last_seen_ns = 0;
+  int contradictions = 0;                // consecutive contradicting frames
+  bool confirmed = false;
+
+  Eigen::Vector3d vertex(size_t i) const { return origin + polygon[i].x() * axis_u + polygon[i].y() * axis_v; }
+  std::vector<Eigen::Vector3d> outline_world() const;
+  double area_m2() const;
+  // 1 for a pane nothing speaks against, falling to 0 as contradicting frames reach map.drop_count.
+  double confidence(const MapParams& params) const;
+};
+
+// One speckle detection placed in the world: its pane's plane and the filled region's outline
+// (points on that plane, world frame).
+struct PaneObservation {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0;
+  std::vector<Eigen::Vector3d> outline;
+  int64_t stamp_ns = 0;
+};
+
+struct PaneMapCounters {
+  uint64_t observations = 0, created = 0, merged = 0, confirmed = 0;
+  uint64_t dropped_contradicted = 0, expired_tentative = 0, evicted = 0, refused_observations = 0;
+};
+
+class PaneMap {
+ public:
+  explicit PaneMap(const MapParams& params = {});
+  void set_parameters(const MapParams& params) { params_ = params; }
+  const MapParams& parameters() const { return params_; }
+
+  // Merges into the nearest pane within the gates or starts a tentative one. Returns its id; 0 if
+  // the observation is unusable (fewer than 3 outline points, a non-finite plane): counted as refused.
+  uint32_t integrate(const PaneObservation& observation);
+
+  // One frame's verdict on a drawn pane: `blocked` of its `drawn` pixels had returns in front.
+  // Frames covering fewer than map.min_view_pixels are ignored.
+  void judge(uint32_t id, int drawn, int blocked);
+  // Drops contradicted panes and tentative ones not seen for map.tentative_max_age_s.
+  void prune(int64_t stamp_ns);
+  void clear();
+
+  const std::vector<MapPane>& panes() const { return panes_; }
+  const MapPane* find(uint32_t id) const;
+  size_t confirmed_count() const;
+  const PaneMapCounters& counters() const { return counters_; }
+  // Bumped when a pane is confirmed or dropped or the map is cleared: what "the map changed" means
+  // for publishing it. Merges that only refine a pane do not bump it.
+  uint64_t revision() const { return revision_; }
+
+ private:
+  MapPane* find_mutable(uint32_t id);
+  void merge(MapPane& pane, const PaneObservation& observation);
+  void make_room();
+
+  MapParams params_;
+  std::vector<MapPane> panes_;
+  uint32_t next_id_ = 1;
+  uint64_t revision_ = 0;
+  PaneMapCounters counters_;
+};
+
+// The in-plane frame for a normal: axis_u horizontal where possible (world y is down).
+void plane_axes(const Eigen::Vector3d& normal, Eigen::Vector3d& axis_u, Eigen::Vector3d& axis_v);
+
+}  // namespace glassfuse

@@ -1,0 +1,255 @@
+#include "glassfuse/map/map_stage.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "glassfuse/errors.hpp"
+
+namespace glassfuse {
+
+namespace {
+
+constexpr double kNearPlaneM = 0.05;  // polygon parts closer to the camera than this are clipped off
+constexpr int kOutlineRows = 24;      // rows sampled per detection for its outline
+
+void copy_result(const PipelineResult& in, PipelineResult& out) {
+  in.fused.copyTo(out.fused);
+  in.mask.copyTo(out.mask);
+  out.detections = in.detections;
+  out.candidates = in.candidates;
+  out.sonar = in.sonar;
+  out.sonar_range_m = in.sonar_range_m;
+  out.sonar_cutoff_m = in.sonar_cutoff_m;
+  out.filtered_pixels = in.filtered_pixels;
+  out.valid_pixels = in.valid_pixels;
+  out.tracker_reset = in.tracker_reset;
+  out.timings = in.timings;
+}
+
+Eigen::Vector3d pixel_ray(double u, double v, const CameraIntrinsics& k) {
+  return {(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0};
+}
+
+}  // namespace
+
+const char* map_frame_status_name(MapFrameStatus status) {
+  switch (status) {
+    case MapFrameStatus::kDisabled: return "disabled";
+    case MapFrameStatus::kNoPose: return "no_pose";
+    case MapFrameStatus::kUsed: return "used";
+  }
+  return "unknown";
+}
+
+struct MapStage::View {
+  uint32_t id = 0;
+  uint32_t observations = 0;
+  Eigen::Vector3d normal;  // camera frame
+  double offset = 0;
+  std::vector<Eigen::Vector2d> polygon;  // pixels
+  int y0 = 0, y1 = -1;                   // rows to draw, inclusive
+};
+
+MapStage::MapStage(const MapParams& params) { set_parameters(params); }
+
+void MapStage::set_parameters(const MapParams& params) {
+  params_ = params;
+  params_.reset = false;
+  if (params.reset) map_.clear();
+  map_.set_parameters(params_);
+}
+
+void MapStage::observe(const PipelineResult& result, const CameraIntrinsics& k, const CameraPose& pose,
+                       int64_t stamp_ns) {
+  observed_ids_.clear();
+  const Eigen::Matrix3d rotation = pose.orientation.toRotationMatrix();
+  for (const GlassDetection& d : result.detections) {
+    if (d.source != DetectionSource::kSpeckle || d.region.empty()) continue;
+    // The filled region's outline: its first and last glass pixel on evenly spaced rows, laid
+    // onto the detection's plane.
+    outline_.clear();
+    int previous_row = -1;
+    for (int i = 0; i <= kOutlineRows; ++i) {
+      const int row = d.region.y + (d.region.height - 1) * i / kOutlineRows;
+      if (row == previous_row) continue;
+      previous_row = row;
+      const uint8_t* m = result.mask.ptr<uint8_t>(row);
+      int first = -1, last = -1;
+      for (int x = d.region.x; x < d.region.br().x; ++x) {
+        if (m[x] == 0) continue;
+        if (first < 0) first = x;
+        last = x;
+      }
+      for (int x : {first, last}) {
+        if (x < 0) continue;
+        const Eigen::Vector3d ray = pixel_ray(x, row, k);
+        const double denominator = d.plane.normal.dot(ray);
+        if (std::abs(denominator) < 1e-6) continue;
+        const double depth = d.plane.offset / denominator;
+        if (!(depth > 0)) continue;
+        outline_.push_back(rotation * (depth * ray) + pose.position);
+      }
+    }
+    PaneObservation o;
+    o.normal = rotation * d.plane.normal;
+    o.offset = d.plane.offset + o.normal.dot(pose.position);
+    o.outline = outline_;
+    o.stamp_ns = stamp_ns;
+    const uint32_t id = map_.integrate(o);
+    if (id != 0) observed_ids_.push_back(id);
+    ++stats_.observations;
+  }
+}
+
+bool MapStage::project(const MapPane& pane, const Eigen::Matrix3d& world_to_camera, const Eigen::Vector3d& position,
+                       const CameraIntrinsics& k, cv::Size size, View& view) const {
+  view.id = pane.id;
+  view.observations = pane.observations;
+  view.normal = world_to_camera * pane.normal;
+  view.offset = pane.offset - pane.normal.dot(position);
+  if (std::abs(view.offset) < 1e-6) return false;  // the camera lies in the pane's plane
+  // Polygon into the camera, clipped to z >= near (Sutherland-Hodgman on one plane), projected.
+  view.polygon.clear();
+  const size_t n = pane.polygon.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d a = world_to_camera * (pane.vertex(i) - position);
+    const Eigen::Vector3d b = world_to_camera * (pane.vertex((i + 1) % n) - position);
+    const bool a_in = a.z() >= kNearPlaneM, b_in = b.z() >= kNearPlaneM;
+    auto add = [&](const Eigen::Vector3d& x) {
+      view.polygon.emplace_back(k.fx * x.x() / x.z() + k.cx, k.fy * x.y() / x.z() + k.cy);
+    };
+    if (a_in) add(a);
+    if (a_in != b_in) add(a + (kNearPlaneM - a.z()) / (b.z() - a.z()) * (b - a));
+  }
+  if (view.polygon.size() < 3) return false;
+  double lo_x = 1e30, hi_x = -1e30, lo_y = 1e30, hi_y = -1e30;
+  for (const auto& p : view.polygon) {
+    lo_x = std::min(lo_x, p.x());
+    hi_x = std::max(hi_x, p.x());
+    lo_y = std::min(lo_y, p.y());
+    hi_y = std::max(hi_y, p.y());
+  }
+  if (hi_x < 0 || lo_x > size.width - 1 || hi_y < 0 || lo_y > size.height - 1) return false;
+  view.y0 = std::max(0, static_cast<int>(std::ceil(lo_y)));
+  view.y1 = std::min(size.height - 1, static_cast<int>(std::floor(hi_y)));
+  return view.y0 <= view.y1;
+}
+
+template <class T>
+void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult& out, int& drawn, int& blocked,
+                    GlassDetection& detection) {
+  const cv::Mat& metric = *metric_;
+  const double margin = params_.depth_margin_m, max_depth = params_.max_depth_m;
+  // Depth along the optical axis of pixel (u, v): offset / (normal . ray), ray = ((u-cx)/fx, (v-cy)/fy, 1).
+  const double a = view.normal.x() / k.fx;
+  uint32_t filled = 0;
+  int x0 = out.mask.cols, x1 = -1, y0 = out.mask.rows, y1 = -1;
+  const size_t n = view.polygon.size();
+  for (int y = view.y0; y <= view.y1; ++y) {
+    // The convex polygon's span on this row.
+    double lo = 1e30, hi = -1e30;
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d& p = view.polygon[i];
+      const Eigen::Vector2d& q = view.polygon[(i + 1) % n];
+      if ((p.y() <= y && y < q.y()) || (q.y() <= y && y < p.y())) {
+        const double x = p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+    }
+    if (lo > hi) continue;
+    const int from = std::max(0, static_cast<int>(std::ceil(lo)));
+    const int to = std::min(out.mask.cols - 1, static_cast<int>(std::floor(hi)));
+    const double b = view.normal.y() * (y - k.cy) / k.fy + view.normal.z() - a * k.cx;
+    const float* m = metric.ptr<float>(y);
+    uint8_t* mask = out.mask.ptr<uint8_t>(y);
+    T* fused = out.fused.ptr<T>(y);
+    int first = -1, last = -1;
+    for (int x = from; x <= to; ++x) {
+      const double z = view.offset / (a * x + b);
+      if (!(z > 0.0 && z <= max_depth)) continue;
+      ++drawn;
+      const float r = m[x];
+      if (r > 0.f && r < z - margin) {  // something stands before the pane: it stays
+        ++blocked;
+        continue;
+      }
+      if ((r > 0.f && r <= z + margin) || mask[x] != 0) continue;  // the pane's own frame, or glass already
+      mask[x] = 255;
+      fused[x] = DepthTraits<T>::from_metres(static_cast<float>(z));
+      ++filled;
+      if (first < 0) first = x;
+      last = x;
+    }
+    if (first >= 0) {
+      x0 = std::min(x0, first);
+      x1 = std::max(x1, last);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
+    }
+  }
+  detection.filled_pixels = filled;
+  if (filled == 0) return;
+  detection.source = DetectionSource::kMap;
+  detection.region = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  detection.pixel = cv::Point2f(0.5f * static_cast<float>(x0 + x1), 0.5f * static_cast<float>(y0 + y1));
+  // The plane as the speckle fill reports it: in the camera frame, normal towards the camera.
+  const double sign = view.offset < 0 ? 1.0 : -1.0;
+  detection.plane.normal = sign * view.normal;
+  detection.plane.offset = sign * view.offset;
+  const double centre_denominator = view.normal.dot(pixel_ray(detection.pixel.x, detection.pixel.y, k));
+  detection.depth_m = std::abs(centre_denominator) > 1e-9 ? static_cast<float>(view.offset / centre_denominator) : 0.f;
+  detection.track_id = view.id;
+  detection.hits = view.observations;
+}
+
+const PipelineResult& MapStage::apply(const PipelineResult& result, const cv::Mat& filtered_metres,
+                                      const CameraIntrinsics& intrinsics, int64_t stamp_ns,
+                                      const std::optional<CameraPose>& pose) {
+  const auto start = std::chrono::steady_clock::now();
+  stats_ = {};
+  if (!params_.enabled) return result;
+  if (!pose) {
+    stats_.status = MapFrameStatus::kNoPose;
+    return result;
+  }
+  if (filtered_metres.type() != CV_32FC1 || filtered_metres.size() != result.mask.size() ||
+      result.fused.size() != result.mask.size()) {
+    throw InputError(InputErrorCode::kSizeMismatch, "map stage: the metric image does not match the result");
+  }
+  stats_.status = MapFrameStatus::kUsed;
+  metric_ = &filtered_metres;
+  observe(result, intrinsics, *pose, stamp_ns);
+
+  const Eigen::Matrix3d world_to_camera = pose->orientation.toRotationMatrix().transpose();
+  bool copied = false;
+  View view;
+  for (const MapPane& pane : map_.panes()) {
+    if (!pane.confirmed || !project(pane, world_to_camera, pose->position, intrinsics, result.mask.size(), view)) continue;
+    if (!copied) {
+      copy_result(result, out_);
+      copied = true;
+    }
+    GlassDetection detection;
+    int drawn = 0, blocked = 0;
+    if (out_.fused.type() == CV_16UC1) draw<uint16_t>(view, intrinsics, out_, drawn, blocked, detection);
+    else draw<float>(view, intrinsics, out_, drawn, blocked, detection);
+    // A pane with a speckle on it this frame is not judged by the same frame.
+    if (std::find(observed_ids_.begin(), observed_ids_.end(), pane.id) == observed_ids_.end()) {
+      map_.judge(pane.id, drawn, blocked);
+    }
+    if (detection.filled_pixels > 0) {
+      out_.detections.push_back(detection);
+      stats_.filled_pixels += detection.filled_pixels;
+      ++stats_.panes_drawn;
+    }
+  }
+  map_.prune(stamp_ns);
+  metric_ = nullptr;
+  stats_.elapsed_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  return copied ? out_ : result;
+}
+
+}  // namespace glassfuse

@@ -1,0 +1,237 @@
+#include "glassfuse/map/pane_map.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+namespace glassfuse {
+
+namespace {
+
+constexpr double kDegrees = M_PI / 180.0;
+
+struct Box2 {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
+  void add(const Eigen::Vector2d& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  bool overlaps(const Box2& o, double margin) const {
+    return lo.x() - margin <= o.hi.x() && o.lo.x() <= hi.x() + margin && lo.y() - margin <= o.hi.y() &&
+           o.lo.y() <= hi.y() + margin;
+  }
+};
+
+Eigen::Vector2d in_plane(const MapPane& pane, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d d = x - pane.origin;
+  return {d.dot(pane.axis_u), d.dot(pane.axis_v)};
+}
+
+// Convex hull of points given in the pane's in-plane frame, counter-clockwise.
+std::vector<Eigen::Vector2d> hull(const std::vector<Eigen::Vector2d>& points) {
+  std::vector<cv::Point2f> in;
+  in.reserve(points.size());
+  for (const auto& p : points) in.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  std::vector<cv::Point2f> out;
+  if (in.size() >= 3) cv::convexHull(in, out, /*clockwise=*/false);
+  std::vector<Eigen::Vector2d> polygon;
+  polygon.reserve(out.size());
+  for (const auto& p : out) polygon.emplace_back(p.x, p.y);
+  return polygon;
+}
+
+// Sets the pane's plane frame and polygon from world points lying (nearly) on its plane.
+void set_outline(MapPane& pane, const std::vector<Eigen::Vector3d>& points) {
+  plane_axes(pane.normal, pane.axis_u, pane.axis_v);
+  pane.origin = pane.offset * pane.normal;
+  std::vector<Eigen::Vector2d> flat;
+  flat.reserve(points.size());
+  for (const auto& x : points) flat.push_back(in_plane(pane, x));
+  pane.polygon = hull(flat);
+}
+
+}  // namespace
+
+void plane_axes(const Eigen::Vector3d& normal, Eigen::Vector3d& axis_u, Eigen::Vector3d& axis_v) {
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d reference = std::abs(normal.dot(up)) < 0.9 ? up : Eigen::Vector3d::UnitX();
+  axis_u = reference.cross(normal).normalized();
+  axis_v = normal.cross(axis_u);
+}
+
+std::vector<Eigen::Vector3d> MapPane::outline_world() const {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(polygon.size());
+  for (size_t i = 0; i < polygon.size(); ++i) out.push_back(vertex(i));
+  return out;
+}
+
+double MapPane::area_m2() const {
+  double twice = 0;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const auto& a = polygon[i];
+    const auto& b = polygon[(i + 1) % polygon.size()];
+    twice += a.x() * b.y() - b.x() * a.y();
+  }
+  return std::abs(twice) / 2;
+}
+
+double MapPane::confidence(const MapParams& params) const {
+  return std::clamp(1.0 - static_cast<double>(contradictions) / std::max(1, params.drop_count), 0.0, 1.0);
+}
+
+PaneMap::PaneMap(const MapParams& params) : params_(params) {}
+
+MapPane* PaneMap::find_mutable(uint32_t id) {
+  for (auto& p : panes_) {
+    if (p.id == id) return &p;
+  }
+  return nullptr;
+}
+
+const MapPane* PaneMap::find(uint32_t id) const {
+  for (const auto& p : panes_) {
+    if (p.id == id) return &p;
+  }
+  return nullptr;
+}
+
+size_t PaneMap::confirmed_count() const {
+  return static_cast<size_t>(std::count_if(panes_.begin(), panes_.end(), [](const MapPane& p) { return p.confirmed; }));
+}
+
+uint32_t PaneMap::integrate(const PaneObservation& observation) {
+  ++counters_.observations;
+  bool finite = observation.normal.allFinite() && std::isfinite(observation.offset) && observation.normal.norm() > 0.5;
+  for (const auto& x : observation.outline) finite = finite && x.allFinite();
+  if (!finite || observation.outline.size() < 3) {
+    ++counters_.refused_observations;
+    return 0;
+  }
+  PaneObservation o = observation;
+  const double length = o.normal.norm();
+  o.normal /= length;
+  o.offset /= length;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& x : o.outline) centre += x;
+  centre /= static_cast<double>(o.outline.size());
+
+  // The nearest pane (by plane distance of the observation's centre) within all three gates.
+  const double cos_gate = std::cos(params_.angle_gate_deg * kDegrees);
+  MapPane* best = nullptr;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (MapPane& pane : panes_) {
+    if (std::abs(pane.normal.dot(o.normal)) < cos_gate) continue;
+    const double distance = std::abs(pane.normal.dot(centre) - pane.offset);
+    if (distance > params_.distance_gate_m || distance >= best_distance) continue;
+    Box2 pane_box, observation_box;
+    for (const auto& p : pane.polygon) pane_box.add(p);
+    for (const auto& x : o.outline) observation_box.add(in_plane(pane, x));
+    if (!pane_box.overlaps(observation_box, params_.overlap_margin_m)) continue;
+    best = &pane;
+    best_distance = distance;
+  }
+  if (best != nullptr) {
+    merge(*best, o);
+    return best->id;
+  }
+  make_room();
+  MapPane pane;
+  pane.id = next_id_++;
+  pane.normal = o.normal;
+  pane.offset = o.offset;
+  set_outline(pane, o.outline);
+  if (pane.polygon.size() < 3) {  // the outline was degenerate (collinear points)
+    ++counters_.refused_observations;
+    return 0;
+  }
+  pane.weight = 1;
+  pane.observations = 1;
+  pane.first_seen_ns = pane.last_seen_ns = o.stamp_ns;
+  pane.confirmed = params_.confirm_count <= 1;
+  if (pane.confirmed) {
+    ++counters_.confirmed;
+    ++revision_;
+  }
+  ++counters_.created;
+  panes_.push_back(pane);
+  return pane.id;
+}
+
+void PaneMap::merge(MapPane& pane, const PaneObservation& o) {
+  // Align the observation with the pane (glass is seen from both sides), then a weighted mean.
+  const double sign = pane.normal.dot(o.normal) < 0 ? -1.0 : 1.0;
+  const double w = std::min(pane.weight, params_.max_weight);
+  const Eigen::Vector3d normal = (w * pane.normal + sign * o.normal).normalized();
+  const double offset = (w * pane.offset + sign * o.offset) / (w + 1.0);
+  // The outlines unite: the old polygon and the new outline, both laid onto the new plane.
+  std::vector<Eigen::Vector3d> points = pane.outline_world();
+  points.insert(points.end(), o.outline.begin(), o.outline.end());
+  for (auto& x : points) x -= (normal.dot(x) - offset) * normal;
+  MapPane updated = pane;
+  updated.normal = normal;
+  updated.offset = offset;
+  set_outline(updated, points);
+  if (updated.polygon.size() >= 3) pane = updated;
+  pane.weight += 1.0;
+  pane.observations += 1;
+  pane.last_seen_ns = std::max(pane.last_seen_ns, o.stamp_ns);
+  pane.contradictions = 0;  // a speckle on it is the strongest evidence there is
+  ++counters_.merged;
+  if (!pane.confirmed && static_cast<int>(pane.observations) >= params_.confirm_count) {
+    pane.confirmed = true;
+    ++counters_.confirmed;
+    ++revision_;
+  }
+}
+
+void PaneMap::make_room() {
+  if (static_cast<int>(panes_.size()) < params_.max_panes || panes_.empty()) return;
+  // The stalest tentative pane, else the stalest of all.
+  auto stalest = panes_.end();
+  for (auto it = panes_.begin(); it != panes_.end(); ++it) {
+    const bool better = stalest == panes_.end() || (!it->confirmed && stalest->confirmed) ||
+                        (it->confirmed == stalest->confirmed && it->last_seen_ns < stalest->last_seen_ns);
+    if (better) stalest = it;
+  }
+  if (stalest->confirmed) ++revision_;
+  panes_.erase(stalest);
+  ++counters_.evicted;
+}
+
+void PaneMap::judge(uint32_t id, int drawn, int blocked) {
+  MapPane* pane = find_mutable(id);
+  if (pane == nullptr || drawn < params_.min_view_pixels) return;
+  if (static_cast<double>(blocked) >= params_.contradiction_fraction * drawn) {
+    ++pane->contradictions;
+  } else {
+    pane->contradictions = 0;
+  }
+}
+
+void PaneMap::prune(int64_t stamp_ns) {
+  const auto max_age = static_cast<int64_t>(params_.tentative_max_age_s * 1e9);
+  const auto end = std::remove_if(panes_.begin(), panes_.end(), [&](const MapPane& p) {
+    if (p.contradictions >= params_.drop_count) {
+      ++counters_.dropped_contradicted;
+      if (p.confirmed) ++revision_;
+      return true;
+    }
+    if (!p.confirmed && stamp_ns - p.last_seen_ns > max_age) {
+      ++counters_.expired_tentative;
+      return true;
+    }
+    return false;
+  });
+  panes_.erase(end, panes_.end());
+}
+
+void PaneMap::clear() {
+  panes_.clear();
+  ++revision_;
+}
+
+}  // namespace glassfuse
