@@ -18,11 +18,14 @@ glassfuse_test(test_core
           core/test_reprojection.cpp core/test_sonar_filter.cpp core/test_pipeline.cpp core/test_parameters.cpp
   LIBS glassfuse_core GTest::gtest_main)
 glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_dataset.cpp LIBS glassfuse_io GTest::gtest_main)
+glassfuse_test(test_map SOURCES map/test_pane_map.cpp map/test_map_stage.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp LIBS glassfuse_io GTest::gtest_main)
 
 glassfuse_test(test_component SOURCES component/test_component.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+glassfuse_test(test_component_map SOURCES component/test_component_map.cpp LIBS glassfuse_component GTest::gtest_main)
+target_include_directories(test_component_map PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")

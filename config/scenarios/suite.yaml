@@ -78,6 +78,13 @@ rows:
   - {id: mirror_no_glass, table: scenes, label: "Mirror, no glass (FP frames)", scenario: mirror_no_glass.yaml,
      preset: preset3, modes: scale_modes}
 
+  # The pane map (docs/map.md) under imperfect odometry: 1 % of the distance travelled as drift.
+  - {id: map_drift_1pct, table: ablation, label: "Vicon auto, map, 1 % odometry drift", scenario: vicon_autonomous.yaml,
+     preset: preset3, odometry: {drift_fraction: 0.01}, compare_map: true}
+  - {id: map_drift_1pct_yaw, table: ablation, label: "Vicon auto, map, 1 % + 1 deg/m drift",
+     scenario: vicon_autonomous.yaml, preset: preset3, odometry: {drift_fraction: 0.01, yaw_drift_deg_per_m: 1.0},
+     compare_map: true}
+
 # Issue 9: families nothing was tuned on (docs/simulator.md), scored per distance or angle bin, once
 # per override set of `modes`. The bin tables follow the main table; bins below R 90 % or mIoU 75 %
 # get a figure (results/eval/figures/bins/).

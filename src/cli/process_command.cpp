@@ -44,6 +44,11 @@ void add_process_command(CLI::App& app) {
     std::cout << "processed " << summary.frames << " frames (" << summary.frames_with_detections
               << " with glass, sonar used in " << summary.sonar_used << "), median " << summary.median_processing_us
               << " us/frame -> " << o->out << "\n";
+    if (summary.frames_with_pose > 0) {
+      std::cout << "map: pose in " << summary.frames_with_pose << " frames, glass added in " << summary.frames_map_filled
+                << ", " << summary.panes_confirmed << " panes confirmed, median " << summary.median_map_us
+                << " us/frame\n";
+    }
   });
 }
 

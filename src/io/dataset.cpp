@@ -164,6 +164,21 @@ Dataset Dataset::open(const std::string& dir) {
     CsvReader sonar(sonar_path.string(), {"stamp_ns", "range_m"});
     while (sonar.next(f)) d.sonar_.push_back({sonar.integer(f[0], "stamp_ns"), sonar.number(f[1], "range_m")});
   }
+  const auto poses_path = fs::path(dir) / "poses.csv";
+  if (fs::exists(poses_path)) {
+    CsvReader poses(poses_path.string(), {"stamp_ns", "x", "y", "z", "qx", "qy", "qz", "qw"});
+    while (poses.next(f)) {
+      CameraPose pose;
+      pose.stamp_ns = poses.integer(f[0], "stamp_ns");
+      pose.position = {poses.number(f[1], "x"), poses.number(f[2], "y"), poses.number(f[3], "z")};
+      pose.orientation = Eigen::Quaterniond(poses.number(f[7], "qw"), poses.number(f[4], "qx"), poses.number(f[5], "qy"),
+                                            poses.number(f[6], "qz"));
+      if (!valid_pose(pose)) poses.fail("pose is not finite or its quaternion is not unit length");
+      if (!d.poses_.empty() && pose.stamp_ns < d.poses_.back().stamp_ns) poses.fail("stamps must not decrease");
+      pose.orientation.normalize();
+      d.poses_.push_back(pose);
+    }
+  }
   return d;
 }
 
@@ -240,6 +255,8 @@ void DatasetWriter::add_frame(int index, int64_t stamp_ns, const cv::Mat& depth_
 
 void DatasetWriter::add_sonar(int64_t stamp_ns, double range_m) { sonar_.push_back({stamp_ns, range_m}); }
 
+void DatasetWriter::add_pose(const CameraPose& pose) { poses_.push_back(pose); }
+
 void DatasetWriter::close() {
   std::ofstream frames((fs::path(dir_) / "frames.csv").string());
   frames << "index,stamp_ns,depth,gt_mask,gt_depth\n";
@@ -249,11 +266,30 @@ void DatasetWriter::close() {
   sonar.precision(6);
   for (const auto& s : sonar_) sonar << s.stamp_ns << ',' << std::fixed << s.range_m << '\n';
   if (!frames || !sonar) throw DatasetError(dir_ + ": cannot write frames.csv / sonar.csv");
+  if (poses_.empty()) return;
+  std::ofstream poses((fs::path(dir_) / "poses.csv").string());
+  poses << "stamp_ns,x,y,z,qx,qy,qz,qw\n";
+  poses.precision(9);
+  for (const auto& p : poses_) {
+    const auto& q = p.orientation;
+    poses << p.stamp_ns << ',' << p.position.x() << ',' << p.position.y() << ',' << p.position.z() << ',' << q.x() << ','
+          << q.y() << ',' << q.z() << ',' << q.w() << '\n';
+  }
+  if (!poses) throw DatasetError(dir_ + "/poses.csv: cannot write");
 }
 
 ResultWriter::ResultWriter(const std::string& dir) : dir_(dir) {
   for (const char* sub : {"fused", "mask"}) fs::create_directories(fs::path(dir) / sub);
 }
+
+namespace {
+bool any_source(const std::vector<ResultFrame>& frames) {
+  for (const auto& r : frames) {
+    if (!r.source.empty()) return true;
+  }
+  return false;
+}
+}  // namespace
 
 ResultWriter::~ResultWriter() {
   if (closed_) return;
@@ -265,19 +301,27 @@ ResultWriter::~ResultWriter() {
 }
 
 void ResultWriter::add(int index, int64_t stamp_ns, const cv::Mat& fused_mm, const cv::Mat& mask, int detections,
-                       uint32_t processing_us) {
-  ResultFrame r{index, stamp_ns, "fused/" + frame_file(index), "mask/" + frame_file(index), detections, processing_us};
+                       uint32_t processing_us, const cv::Mat& source) {
+  ResultFrame r{index, stamp_ns, "fused/" + frame_file(index), "mask/" + frame_file(index), {}, detections, processing_us};
   write_png((fs::path(dir_) / r.fused).string(), fused_mm);
   write_png((fs::path(dir_) / r.mask).string(), mask);
+  if (!source.empty()) {
+    fs::create_directories(fs::path(dir_) / "source");
+    r.source = "source/" + frame_file(index);
+    write_png((fs::path(dir_) / r.source).string(), source);
+  }
   frames_.push_back(r);
 }
 
 void ResultWriter::close() {
   closed_ = true;
   std::ofstream out((fs::path(dir_) / "frames.csv").string());
-  out << "index,stamp_ns,fused,mask,detections,processing_us\n";
+  const bool sources = any_source(frames_);
+  out << "index,stamp_ns,fused,mask,detections,processing_us" << (sources ? ",source" : "") << "\n";
   for (const auto& r : frames_) {
-    out << r.index << ',' << r.stamp_ns << ',' << r.fused << ',' << r.mask << ',' << r.detections << ',' << r.processing_us << '\n';
+    out << r.index << ',' << r.stamp_ns << ',' << r.fused << ',' << r.mask << ',' << r.detections << ',' << r.processing_us;
+    if (sources) out << ',' << r.source;
+    out << '\n';
   }
   if (!out) throw DatasetError(dir_ + "/frames.csv: cannot write");
 }
@@ -294,6 +338,7 @@ std::vector<ResultFrame> read_result(const std::string& dir) {
     r.mask = f[3];
     r.detections = static_cast<int>(csv.integer(f[4], "detections"));
     r.processing_us = static_cast<uint32_t>(csv.integer(f[5], "processing_us"));
+    if (f.size() > 6 && !f[6].empty() && fs::exists(fs::path(dir) / f[6])) r.source = f[6];
     if (!fs::exists(fs::path(dir) / r.mask)) csv.fail("mask file '" + r.mask + "' does not exist");
     out.push_back(r);
   }

@@ -195,7 +195,12 @@ sim::Scenario load_scenario(const std::string& path) {
   }
   const auto trajectory = root["trajectory"];
   if (!trajectory) r.fail(root, "missing 'trajectory'");
-  r.keys(trajectory, {"keyframes", "jitter"}, "trajectory");
+  r.keys(trajectory, {"keyframes", "jitter", "odometry"}, "trajectory");
+  if (const auto o = trajectory["odometry"]) {
+    auto& m = s.odometry;
+    r.section<double>(o, "odometry", {{"drift_fraction", &m.drift_fraction}, {"yaw_drift_deg_per_m", &m.yaw_drift_deg_per_m},
+                                      {"noise_m", &m.noise_m}, {"noise_deg", &m.noise_deg}});
+  }
   if (const auto j = trajectory["jitter"]) {
     r.section<double>(j, "jitter", {{"position_m", &s.jitter.position_m}, {"yaw_deg", &s.jitter.yaw_deg},
                                     {"pitch_deg", &s.jitter.pitch_deg}});

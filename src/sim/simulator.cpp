@@ -18,7 +18,7 @@ std::mt19937_64 stream(uint64_t seed, uint64_t purpose, uint64_t index) {
   return std::mt19937_64(sequence);
 }
 
-constexpr uint64_t kFrameNoise = 1, kJitter = 2, kSonar = 3;
+constexpr uint64_t kFrameNoise = 1, kJitter = 2, kSonar = 3, kOdometry = 4;
 
 
 }  // namespace
@@ -273,6 +273,34 @@ std::vector<SonarSample> Simulator::sonar() const {
     const Pose pose = pose_at(t, static_cast<uint64_t>(nearest_frame));
     out.push_back({scenario_.start_stamp_ns + static_cast<int64_t>(std::llround(t * 1e9)),
                    sonar_range(pose, static_cast<uint64_t>(k))});
+  }
+  return out;
+}
+
+std::vector<CameraPose> Simulator::odometry() const {
+  const OdometryModel& m = scenario_.odometry;
+  auto random = stream(scenario_.seed, kOdometry, 0);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double heading = std::uniform_real_distribution<double>(0.0, 2.0 * M_PI)(random);
+  const Eigen::Vector3d drift_direction(std::cos(heading), 0.0, std::sin(heading));
+  std::vector<CameraPose> out;
+  double travelled = 0;
+  Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+  for (int i = 0; i < scenario_.frames; ++i) {
+    const Pose truth = pose_at(i / scenario_.rate_hz, static_cast<uint64_t>(i));  // what render(i) sees
+    if (i > 0) travelled += (truth.position - previous).norm();
+    previous = truth.position;
+    const Eigen::Matrix3d yaw_drift =
+        Eigen::AngleAxisd(m.yaw_drift_deg_per_m * travelled * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector3d rotation_noise = m.noise_deg * M_PI / 180.0 * Eigen::Vector3d(unit(random), unit(random), unit(random));
+    const Eigen::Vector3d position_noise = m.noise_m * Eigen::Vector3d(unit(random), unit(random), unit(random));
+    Eigen::Matrix3d noise = Eigen::Matrix3d::Identity();
+    if (rotation_noise.norm() > 0) noise = Eigen::AngleAxisd(rotation_noise.norm(), rotation_noise.normalized()).toRotationMatrix();
+    CameraPose pose;
+    pose.stamp_ns = frame_stamp_ns(i);
+    pose.position = truth.position + m.drift_fraction * travelled * drift_direction + position_noise;
+    pose.orientation = Eigen::Quaterniond(yaw_drift * truth.rotation * noise).normalized();
+    out.push_back(pose);
   }
   return out;
 }

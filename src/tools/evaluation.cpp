@@ -280,9 +280,19 @@ void write_figure_of(const io::Dataset& dataset, const std::string& result_dir, 
     const cv::Mat fused = read_png((fs::path(result_dir) / result.fused).string(), CV_16UC1);
     const cv::Mat mask = read_png((fs::path(result_dir) / result.mask).string(), CV_8UC1);
     cv::Mat ours = colourise(fused);
-    std::vector<std::vector<cv::Point>> outline;
-    cv::findContours(mask, outline, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-    cv::drawContours(ours, outline, -1, cv::Scalar(255, 255, 255), 2);
+    auto outline = [&](const cv::Mat& glass, const cv::Scalar& colour) {
+      std::vector<std::vector<cv::Point>> contours;
+      cv::findContours(glass, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+      cv::drawContours(ours, contours, -1, colour, 2);
+    };
+    if (result.source.empty()) {
+      outline(mask, cv::Scalar(255, 255, 255));
+    } else {
+      // Speckle-filled glass outlined white, map-filled glass magenta.
+      const cv::Mat source = read_png((fs::path(result_dir) / result.source).string(), CV_8UC1);
+      outline(source == 1, cv::Scalar(255, 255, 255));
+      outline(source == 2, cv::Scalar(255, 0, 255));
+    }
     cv::Mat truth(raw.size(), CV_8UC3, cv::Scalar(0, 0, 0));
     if (!dataset.frames()[i].gt_mask.empty()) truth.setTo(cv::Scalar(255, 200, 0), dataset.load_gt_mask(i));
     cv::Mat row;

@@ -1,5 +1,6 @@
 #include <algorithm>
 
+#include "glassfuse/map/map_stage.hpp"
 #include "glassfuse/pipeline.hpp"
 #include "glassfuse/sonar_history.hpp"
 #include "glassfuse/tools/offline.hpp"
@@ -9,6 +10,11 @@ namespace glassfuse::tools {
 ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& out_dir, const PipelineParameters& params,
                                const Progress& progress, const FrameObserver& observe) {
   Pipeline pipeline(params);
+  MapStage map(params.map);
+  PoseHistory poses;
+  size_t next_pose = 0;
+  std::vector<double> map_us;
+  cv::Mat source;
   io::ResultWriter writer(out_dir);
   SonarHistory history;
   ProcessSummary summary;
@@ -25,18 +31,36 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
     frame.depth = dataset.load_depth(i);
     frame.intrinsics = dataset.info().intrinsics;
     frame.stamp_ns = frames[i].stamp_ns;
-    const PipelineResult& result = pipeline.process(frame, history.at_or_before(frame.stamp_ns));
+    // Poses as sonar: what odometry said up to this stamp has arrived (the node's rule too).
+    while (next_pose < dataset.poses().size() && dataset.poses()[next_pose].stamp_ns <= frames[i].stamp_ns) {
+      poses.push(dataset.poses()[next_pose++]);
+    }
+    const PipelineResult& speckle = pipeline.process(frame, history.at_or_before(frame.stamp_ns));
+    const auto pose = poses.at(frame.stamp_ns, static_cast<int64_t>(params.map.max_pose_age_s * 1e9));
+    const PipelineResult& result = map.apply(speckle, pipeline.filtered_metres(), frame.intrinsics, frame.stamp_ns, pose);
+    const bool mapped = map.last_frame().status == MapFrameStatus::kUsed;
+    if (mapped) {
+      // Which fill each glass pixel came from, for the figures: 1 speckle, 2 map.
+      source.create(result.mask.size(), CV_8UC1);
+      source.setTo(0);
+      source.setTo(2, result.mask);
+      source.setTo(1, speckle.mask);
+      summary.frames_with_pose += 1;
+      summary.frames_map_filled += map.last_frame().filled_pixels > 0 ? 1 : 0;
+      map_us.push_back(map.last_frame().elapsed_us);
+    }
     cv::Mat fused_png = result.fused;
     if (fused_png.type() != CV_16UC1) {
       // Results are stored in the dataset's own units.
       result.fused.convertTo(fused_png, CV_16UC1, 1.0 / dataset.info().depth_scale);
     }
     writer.add(frames[i].index, frames[i].stamp_ns, fused_png, result.mask, static_cast<int>(result.detections.size()),
-               static_cast<uint32_t>(result.timings.total_us));
+               static_cast<uint32_t>(result.timings.total_us + map.last_frame().elapsed_us),
+               mapped ? source : cv::Mat());
     summary.frames += 1;
     summary.frames_with_detections += result.detections.empty() ? 0 : 1;
     summary.sonar_used += result.sonar == SonarStatus::kUsed ? 1 : 0;
-    processing.push_back(result.timings.total_us);
+    processing.push_back(result.timings.total_us + map.last_frame().elapsed_us);
     if (observe) observe(frames[i], result);
     if (progress) progress(i + 1, frames.size());
   }
@@ -45,6 +69,11 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
     std::nth_element(processing.begin(), processing.begin() + static_cast<long>(processing.size() / 2), processing.end());
     summary.median_processing_us = processing[processing.size() / 2];
   }
+  if (!map_us.empty()) {
+    std::nth_element(map_us.begin(), map_us.begin() + static_cast<long>(map_us.size() / 2), map_us.end());
+    summary.median_map_us = map_us[map_us.size() / 2];
+  }
+  summary.panes_confirmed = map.map().confirmed_count();
   return summary;
 }
 

@@ -23,6 +23,7 @@ size_t simulate_to_dataset(const sim::Scenario& scenario, const std::string& out
     if (progress) progress(static_cast<size_t>(i) + 1, static_cast<size_t>(simulator.frame_count()));
   }
   for (const auto& s : simulator.sonar()) writer.add_sonar(s.stamp_ns, s.range_m);
+  for (const auto& pose : simulator.odometry()) writer.add_pose(pose);
   writer.close();
   io::write_frame_truth(out_dir, truth);
   return static_cast<size_t>(simulator.frame_count());

@@ -86,6 +86,20 @@ std::vector<SuiteRow> load_suite(const std::string& path) {
     row.scenario = (base / node["scenario"].as<std::string>()).string();
     if (node["preset"]) row.preset = node["preset"].as<std::string>();
     if (const auto set = node["set"]) row.overrides = assignments_of(set);
+    row.compare_map = node["compare_map"] ? node["compare_map"].as<bool>() : row.table == "mapping";
+    if (const auto odometry = node["odometry"]) {
+      sim::OdometryModel m;
+      for (const auto& item : odometry) {
+        const auto key = item.first.as<std::string>();
+        const double value = item.second.as<double>();
+        if (key == "drift_fraction") m.drift_fraction = value;
+        else if (key == "yaw_drift_deg_per_m") m.yaw_drift_deg_per_m = value;
+        else if (key == "noise_m") m.noise_m = value;
+        else if (key == "noise_deg") m.noise_deg = value;
+        else fail("unknown odometry key '" + key + "'");
+      }
+      row.odometry = m;
+    }
     if (const auto paper = node["paper"]) {
       row.paper = PaperNumbers{paper["precision"].as<double>(), paper["recall"].as<double>(), paper["miou"].as<double>()};
     }
@@ -119,18 +133,22 @@ std::vector<SuiteRow> load_suite(const std::string& path) {
 std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const SuiteOptions& options,
                                    const std::function<void(const std::string&)>& log) {
   std::vector<SuiteResult> results;
-  std::map<std::string, std::string> simulated;  // scenario path -> dataset folder
+  std::map<std::string, std::string> simulated;  // scenario path (+ odometry row) -> dataset folder
   for (const SuiteRow& row : rows) {
     if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), row.id) == options.only.end()) continue;
-    auto found = simulated.find(row.scenario);
+    // A row with its own odometry model gets its own dataset: the poses differ, the frames do not.
+    const std::string key = row.odometry ? row.scenario + "#" + row.id : row.scenario;
+    auto found = simulated.find(key);
     if (found == simulated.end()) {
       sim::Scenario scenario = io::load_scenario(row.scenario);
       if (options.max_frames > 0) scenario.frames = std::min(scenario.frames, options.max_frames);
-      const std::string dir = (fs::path(options.out_dir) / "datasets" / scenario.name).string();
+      if (row.odometry) scenario.odometry = *row.odometry;
+      const std::string name = row.odometry ? scenario.name + "_" + row.id : scenario.name;
+      const std::string dir = (fs::path(options.out_dir) / "datasets" / name).string();
       fs::remove_all(dir);
-      if (log) log("simulate " + scenario.name);
+      if (log) log("simulate " + name);
       simulate_to_dataset(scenario, dir);
-      found = simulated.emplace(row.scenario, dir).first;
+      found = simulated.emplace(key, dir).first;
     }
     const io::Dataset dataset = io::Dataset::open(found->second);
     const std::vector<OverrideSet> modes = row.modes.empty() ? std::vector<OverrideSet>{OverrideSet{}} : row.modes;
@@ -149,6 +167,17 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
       result.mode = modes[m].name;
       result.scores = evaluate(dataset, result_dir);
       result.median_processing_us = summary.median_processing_us;
+      result.median_map_us = summary.median_map_us;
+      result.panes_confirmed = summary.panes_confirmed;
+      if (row.compare_map && params.map.enabled) {
+        PipelineParameters without = params;
+        without.map.enabled = false;
+        const std::string plain_dir = result_dir + "_no_map";
+        fs::remove_all(plain_dir);
+        if (log) log("process " + name + " without the map");
+        process_dataset(dataset, plain_dir, without);
+        result.without_map = evaluate(dataset, plain_dir);
+      }
       if (options.figures) {
         result.figure = (fs::path(options.out_dir) / "figures" / (name + ".png")).string();
         write_figure(dataset, result_dir, result.figure);
@@ -198,6 +227,13 @@ std::string format_table(const std::vector<SuiteResult>& results) {
                   r.row.preset.c_str(), 100 * s.precision, 100 * s.recall, 100 * s.miou, paper, fp,
                   1000 * s.depth_median_error_m);
     out << line;
+    if (r.without_map) {
+      const auto& w = *r.without_map;
+      std::snprintf(fp, sizeof(fp), "%d/%d", w.false_positive_frames, w.no_glass_frames);
+      std::snprintf(line, sizeof(line), "%-34s %-8s %6.1f %6.1f %6.1f   %20s   %8s %9.1f\n", "  ... without the map", "",
+                    100 * w.precision, 100 * w.recall, 100 * w.miou, "", fp, 1000 * w.depth_median_error_m);
+      out << line;
+    }
   }
   return out.str();
 }
@@ -247,7 +283,13 @@ std::string format_json(const std::vector<SuiteResult>& results) {
         << "\", \"preset\": \"" << r.row.preset << "\", \"precision\": " << s.precision << ", \"recall\": " << s.recall
         << ", \"miou\": " << s.miou << ", \"frames\": " << s.frames << ", \"no_glass_frames\": " << s.no_glass_frames
         << ", \"false_positive_frames\": " << s.false_positive_frames
-        << ", \"depth_median_error_m\": " << s.depth_median_error_m << ", \"median_processing_us\": " << r.median_processing_us;
+        << ", \"depth_median_error_m\": " << s.depth_median_error_m << ", \"median_processing_us\": " << r.median_processing_us
+        << ", \"median_map_us\": " << r.median_map_us << ", \"panes_confirmed\": " << r.panes_confirmed;
+    if (r.without_map) {
+      const auto& w = *r.without_map;
+      out << ", \"without_map\": {\"precision\": " << w.precision << ", \"recall\": " << w.recall << ", \"miou\": " << w.miou
+          << ", \"false_positive_frames\": " << w.false_positive_frames << "}";
+    }
     if (r.row.paper) {
       out << ", \"paper\": {\"precision\": " << r.row.paper->precision << ", \"recall\": " << r.row.paper->recall
           << ", \"miou\": " << r.row.paper->miou << "}";

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "glassfuse/depth_image.hpp"
+#include "glassfuse/map/camera_pose.hpp"
 
 namespace glassfuse::io {
 
@@ -45,6 +46,8 @@ class Dataset {
   const DatasetInfo& info() const { return info_; }
   const std::vector<DatasetFrame>& frames() const { return frames_; }
   const std::vector<SonarRow>& sonar() const { return sonar_; }
+  // DIR/poses.csv (optional; empty without it): the camera's pose in the world, stamp order.
+  const std::vector<CameraPose>& poses() const { return poses_; }
   const std::string& dir() const { return dir_; }
 
   // The depth of frame i: CV_16UC1 mm when depth_scale is 0.001, else CV_32FC1 metres.
@@ -59,6 +62,7 @@ class Dataset {
   DatasetInfo info_;
   std::vector<DatasetFrame> frames_;
   std::vector<SonarRow> sonar_;
+  std::vector<CameraPose> poses_;
 };
 
 // Writes a dataset folder as frames arrive.
@@ -67,29 +71,33 @@ class DatasetWriter {
   DatasetWriter(const std::string& dir, const DatasetInfo& info);
   void add_frame(int index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask, const cv::Mat& gt_depth_mm);
   void add_sonar(int64_t stamp_ns, double range_m);
-  void close();  // writes frames.csv and sonar.csv
+  void add_pose(const CameraPose& pose);
+  void close();  // writes frames.csv and sonar.csv, and poses.csv if there are poses
 
  private:
   std::string dir_;
   std::vector<DatasetFrame> frames_;
   std::vector<SonarRow> sonar_;
+  std::vector<CameraPose> poses_;
 };
 
 struct ResultFrame {
   int index = 0;
   int64_t stamp_ns = 0;
   std::string fused, mask;  // relative paths
+  std::string source;       // optional: source/NNNNNN.png, 1 = speckle-filled, 2 = map-filled glass
   int detections = 0;
   uint32_t processing_us = 0;
 };
 
-// RESULT/frames.csv (index,stamp_ns,fused,mask,detections,processing_us), fused/, mask/.
+// RESULT/frames.csv (index,stamp_ns,fused,mask,detections,processing_us[,source]), fused/, mask/
+// and, when sources are given, source/.
 class ResultWriter {
  public:
   explicit ResultWriter(const std::string& dir);
   ~ResultWriter();
   void add(int index, int64_t stamp_ns, const cv::Mat& fused_mm, const cv::Mat& mask, int detections,
-           uint32_t processing_us);
+           uint32_t processing_us, const cv::Mat& source = cv::Mat());
   void close();
 
  private:

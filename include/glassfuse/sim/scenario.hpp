@@ -70,6 +70,15 @@ struct Jitter {
   double pitch_deg = 0;
 };
 
+// What the drone's odometry reports (poses.csv): the true pose with a drift that grows with the
+// distance travelled (in one random horizontal direction, and a yaw about world y) plus white noise.
+struct OdometryModel {
+  double drift_fraction = 0;       // position drift per metre travelled (0.01 = 1 %)
+  double yaw_drift_deg_per_m = 0;  // heading drift per metre travelled
+  double noise_m = 0;              // per-pose position noise, sigma
+  double noise_deg = 0;            // per-pose rotation noise about each axis, sigma
+};
+
 struct Sticker {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // pane-local, m
   Eigen::Vector2d size = Eigen::Vector2d(0.1, 0.1);
@@ -105,6 +114,7 @@ struct Scenario {
   SonarModel sonar;
   std::vector<Keyframe> keyframes;
   Jitter jitter;
+  OdometryModel odometry;
   std::vector<SceneObject> objects;
 };
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "glassfuse/depth_image.hpp"
+#include "glassfuse/map/camera_pose.hpp"
 #include "glassfuse/sim/frame_truth.hpp"
 #include "glassfuse/sim/geometry.hpp"
 #include "glassfuse/sim/scenario.hpp"
@@ -47,6 +48,8 @@ class Simulator {
   // Every sonar reading over the flight, at the sonar's own rate.
   std::vector<SonarSample> sonar() const;
   double sonar_range(const Pose& pose, uint64_t key) const;
+  // The odometry's pose of every frame, at the frame's stamp (OdometryModel: drift and noise).
+  std::vector<CameraPose> odometry() const;
 
  private:
   struct DrawnSpot {

@@ -24,11 +24,16 @@ struct ProcessSummary {
   size_t frames = 0;
   size_t frames_with_detections = 0;
   size_t sonar_used = 0;
-  double median_processing_us = 0;
+  double median_processing_us = 0;  // pipeline plus map stage
+  size_t frames_with_pose = 0;      // frames the map stage ran on (map enabled, a pose in time)
+  size_t frames_map_filled = 0;     // ...of which the map added glass to
+  double median_map_us = 0;         // the map stage alone, over frames_with_pose
+  size_t panes_confirmed = 0;       // in the map after the last frame
 };
 
 // Runs the pipeline over a dataset as the node would (each frame with the newest sonar reading at
-// or before its stamp) and writes a result folder.
+// or before its stamp; with poses.csv and map.enabled, the map stage after it, fed the poses up to
+// the frame's stamp) and writes a result folder.
 // `observe`, if set, sees each frame's result (e.g. to explain candidates).
 using FrameObserver = std::function<void(const io::DatasetFrame&, const PipelineResult&)>;
 ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& out_dir, const PipelineParameters& params,

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "glassfuse/parameter_table.hpp"
+#include "glassfuse/sim/scenario.hpp"
 #include "glassfuse/tools/evaluation.hpp"
 
 namespace glassfuse::tools {
@@ -33,6 +34,8 @@ struct SuiteRow {
   // Also score per bin of the simulator's truth: "distance" (m), "yaw" or "pitch" (|deg|); empty = no bins.
   std::string bins;
   double bin_width = 0;  // 0: 0.5 m for distance, 5 deg for angles
+  bool compare_map = false;  // also run with map.enabled false (default for table "mapping")
+  std::optional<sim::OdometryModel> odometry;  // replaces the scenario's (e.g. a drift ablation)
 };
 
 std::vector<SuiteRow> load_suite(const std::string& path);
@@ -45,6 +48,9 @@ struct SuiteResult {
   std::vector<std::string> bin_figures;  // figures of the bins below the floors
   std::string figure;  // PNG path, empty if none was drawn
   double median_processing_us = 0;
+  std::optional<Scores> without_map;  // compare_map rows
+  double median_map_us = 0;
+  size_t panes_confirmed = 0;
 };
 
 struct SuiteOptions {
