@@ -4,7 +4,8 @@ add_library(glassfuse_component STATIC
   node_parameters.cpp
   message_conversion.cpp
   parameter_messages.cpp
-  parameter_client.cpp)
+  parameter_client.cpp
+  map_messages.cpp)
 target_include_directories(glassfuse_component PUBLIC "${PROJECT_SOURCE_DIR}/include")
-target_link_libraries(glassfuse_component PUBLIC glassfuse_core glassfuse_dds glassfuse_io)
+target_link_libraries(glassfuse_component PUBLIC glassfuse_core glassfuse_map glassfuse_dds glassfuse_io)
 glassfuse_strict(glassfuse_component)

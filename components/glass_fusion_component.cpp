@@ -10,9 +10,12 @@
 #include "DepthFramePubSubTypes.h"
 #include "DiagnosticsPubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
+#include "GlassMapPubSubTypes.h"
 #include "ParameterPubSubTypes.h"
+#include "PoseStampedPubSubTypes.h"
 #include "RangePubSubTypes.h"
 #include "glassfuse/components/latency_window.hpp"
+#include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/components/parameter_messages.hpp"
 #include "glassfuse/dds/participant.hpp"
@@ -20,6 +23,7 @@
 #include "glassfuse/dds/writer.hpp"
 #include "glassfuse/errors.hpp"
 #include "glassfuse/io/parameter_file.hpp"
+#include "glassfuse/map/map_stage.hpp"
 #include "glassfuse/pipeline.hpp"
 #include "glassfuse/sonar_history.hpp"
 
@@ -35,6 +39,8 @@ using FusedWriter = dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType>;
 using DiagnosticsWriter = dds::Writer<msg::Diagnostics, msg::DiagnosticsPubSubType>;
 using ReplyWriter = dds::Writer<msg::ParameterReply, msg::ParameterReplyPubSubType>;
 using EventWriter = dds::Writer<msg::ParameterEvent, msg::ParameterEventPubSubType>;
+using PoseReader = dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>;
+using MapWriter = dds::Writer<msg::GlassMap, msg::GlassMapPubSubType>;
 
 std::vector<msg::Counter> to_counters(const Counters& counters) {
   std::vector<msg::Counter> out;
@@ -59,7 +65,8 @@ NodeParameters initial_parameters(const GlassFusionOptions& options) {
 struct GlassFusionComponent::Impl {
   Impl(const GlassFusionOptions& options, const std::string& fqn)
       : fqn(fqn), ns(options.node_namespace), params(initial_parameters(options)),
-        pipeline(params.pipeline) {
+        pipeline(params.pipeline), map_stage(params.pipeline.map) {
+    params.pipeline.map.reset = false;  // a trigger, done by constructing the stage
     if (options.participant == nullptr) owned_participant = std::make_unique<dds::Participant>(options.transport);
     participant = options.participant != nullptr ? options.participant : owned_participant.get();
     const ComponentParameters& c = params.component;
@@ -68,11 +75,14 @@ struct GlassFusionComponent::Impl {
     diagnostics_writer = std::make_unique<DiagnosticsWriter>(*participant, topic(c.diagnostics_topic), "service_writer");
     reply_writer = std::make_unique<ReplyWriter>(*participant, topic(c.parameter_reply_topic), "service_writer");
     event_writer = std::make_unique<EventWriter>(*participant, topic(c.parameter_events_topic), "service_writer");
+    map_writer = std::make_unique<MapWriter>(*participant, topic(c.map_topic), "map_writer");
     worker = std::thread([this] { run(); });
     request_reader = std::make_unique<RequestReader>(*participant, topic(c.parameter_request_topic), "service_reader",
                                                      [this](msg::ParameterRequest&& r) { on_request(std::move(r)); });
     range_reader = std::make_unique<RangeReader>(*participant, topic(c.range_topic), "range_reader",
                                                  [this](msg::Range&& r) { on_range(r); });
+    pose_reader = std::make_unique<PoseReader>(*participant, topic(c.pose_topic), "pose_reader",
+                                               [this](msg::PoseStamped&& p) { on_pose(p); });
     depth_reader = std::make_unique<DepthReader>(
         *participant, topic(c.depth_topic), "depth_reader", [this](msg::DepthFrame&& f) { on_frame(f); },
         [this] { deadline_misses.fetch_add(1); });
@@ -81,6 +91,7 @@ struct GlassFusionComponent::Impl {
   ~Impl() {
     // Readers first, so no callback runs into a stopping worker.
     depth_reader.reset();
+    pose_reader.reset();
     range_reader.reset();
     request_reader.reset();
     {
@@ -117,6 +128,16 @@ struct GlassFusionComponent::Impl {
     sonar.push(*check.reading);
   }
 
+  void on_pose(const msg::PoseStamped& message) {
+    const auto check = map_messages::read_pose(message);
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!check.pose) {
+      ++stats.rejected[check.reason];
+      return;
+    }
+    poses.push(*check.pose);
+  }
+
   void on_request(msg::ParameterRequest&& request) {
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -144,6 +165,7 @@ struct GlassFusionComponent::Impl {
       // Requests between two frames: a batch never lands in the middle of one.
       for (auto& r : todo) serve(r);
       if (have_frame) process(working_frame);
+      publish_map_if_due();
       if (Clock::now() >= next_diagnostics) {
         publish_diagnostics();
         next_diagnostics = Clock::now() + period();
@@ -170,15 +192,18 @@ struct GlassFusionComponent::Impl {
       return;
     }
     std::optional<SonarReading> reading;
+    std::optional<CameraPose> pose;
     {
       std::lock_guard<std::mutex> lock(mutex);
       reading = sonar.at_or_before(check.view->stamp_ns);
+      pose = poses.at(check.view->stamp_ns, static_cast<int64_t>(map_stage_params().max_pose_age_s * 1e9));
       const auto newest = sonar.newest();
       stats.sonar_age_s = newest ? static_cast<double>(check.view->stamp_ns - newest->stamp_ns) * 1e-9 : -1.0;
     }
     const PipelineResult* result = nullptr;
     try {
       result = &pipeline.process(*check.view, reading);
+      result = &map_stage.apply(*result, pipeline.filtered_metres(), check.view->intrinsics, check.view->stamp_ns, pose);
     } catch (const InputError& e) {
       count_rejected(input_error_name(e.code()));
       return;
@@ -192,11 +217,31 @@ struct GlassFusionComponent::Impl {
     ++stats.conditions[std::string("sonar_") + sonar_status_name(result->sonar)];
     if (result->tracker_reset) ++stats.conditions["tracker_reset"];
     if (!result->detections.empty()) ++stats.conditions["glass_detected"];
+    const MapFrameStats& m = map_stage.last_frame();
+    if (m.status != MapFrameStatus::kDisabled) ++stats.conditions[std::string("map_") + map_frame_status_name(m.status)];
+    if (m.filled_pixels > 0) ++stats.conditions["map_filled"];
+    last_frame_stamp_ns = check.view->stamp_ns;
     if (written) {
       ++stats.frames_out;
     } else {
       ++stats.dropped["write_failed"];
     }
+  }
+
+  const MapParams& map_stage_params() const { return pipeline.parameters().map; }
+
+  // On the worker: the map when a pane was confirmed or dropped (or the map cleared), and every
+  // map.publish_period_s while the map is on. Transient-local: a late subscriber gets the last one.
+  void publish_map_if_due() {
+    const MapParams& p = map_stage_params();
+    if (!p.enabled) return;
+    const auto now = Clock::now();
+    const bool changed = map_stage.map().revision() != published_revision;
+    if (!changed && now < next_map_publish) return;
+    map_messages::fill_glass_map(map_stage.map(), last_frame_stamp_ns, ++map_seq, glass_map);
+    map_writer->write(glass_map);
+    published_revision = map_stage.map().revision();
+    next_map_publish = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(p.publish_period_s));
   }
 
   DiagnosticsSnapshot snapshot() {
@@ -321,6 +366,8 @@ struct GlassFusionComponent::Impl {
     try {
       after = apply_node_parameters(before, batch, ReadOnly::kRefuse);
       pipeline.set_parameters(after.pipeline);  // validated already; throws nothing new
+      map_stage.set_parameters(after.pipeline.map);  // map.reset true clears the map here
+      after.pipeline.map.reset = false;
     } catch (const ParameterError& e) {
       reply.successful(false);
       reply.reason(e.what());
@@ -355,6 +402,7 @@ struct GlassFusionComponent::Impl {
   mutable std::mutex params_mutex;
   NodeParameters params;  // the accepted set; the pipeline holds the same pipeline part
   Pipeline pipeline;      // worker thread only
+  MapStage map_stage;     // worker thread only
 
   std::unique_ptr<dds::Participant> owned_participant;
   dds::Participant* participant = nullptr;
@@ -362,6 +410,8 @@ struct GlassFusionComponent::Impl {
   std::unique_ptr<DiagnosticsWriter> diagnostics_writer;
   std::unique_ptr<ReplyWriter> reply_writer;
   std::unique_ptr<EventWriter> event_writer;
+  std::unique_ptr<MapWriter> map_writer;
+  std::unique_ptr<PoseReader> pose_reader;
   std::unique_ptr<RequestReader> request_reader;
   std::unique_ptr<RangeReader> range_reader;
   std::unique_ptr<DepthReader> depth_reader;
@@ -373,13 +423,18 @@ struct GlassFusionComponent::Impl {
   msg::DepthFrame pending_frame;
   std::deque<msg::ParameterRequest> requests;
   SonarHistory sonar{64};
+  PoseHistory poses{256};
   DiagnosticsSnapshot stats;  // counters and sonar age; misses, loss and quantiles are filled in by snapshot()
   LatencyWindow latencies{256};
 
   std::atomic<uint64_t> deadline_misses{0};
   msg::DepthFrame working_frame;  // worker thread only
   msg::FusedDepth fused;          // worker thread only: reused, so its buffers are too
-  uint64_t diagnostics_seq = 0, event_seq = 0;
+  uint64_t diagnostics_seq = 0, event_seq = 0, map_seq = 0;
+  msg::GlassMap glass_map;                     // worker thread only
+  uint64_t published_revision = ~uint64_t{0};  // none yet: the first frame publishes
+  Clock::time_point next_map_publish{};
+  int64_t last_frame_stamp_ns = 0;
   std::map<std::string, std::pair<std::string, msg::ParameterReply>> answered;  // client -> last reply
   std::thread worker;
 };

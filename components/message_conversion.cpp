@@ -127,6 +127,7 @@ void fill_fused_depth(const msg::DepthFrame& input, const PipelineResult& result
     m.filled_pixels(d.filled_pixels);
     m.circularity(d.circularity);
     m.empty_ratio(d.empty_ratio);
+    m.source(static_cast<uint8_t>(d.source));
   }
   out.sonar_used(result.sonar == SonarStatus::kUsed);
   out.sonar_range(result.sonar == SonarStatus::kUsed ? static_cast<float>(result.sonar_range_m) : std::nanf(""));

@@ -36,6 +36,8 @@ const std::vector<ComponentEntry>& component_table() {
     t.push_back(topic("topics.parameter_request", &C::parameter_request_topic, "parameter requests"));
     t.push_back(topic("topics.parameter_reply", &C::parameter_reply_topic, "parameter replies"));
     t.push_back(topic("topics.parameter_events", &C::parameter_events_topic, "parameter change events"));
+    t.push_back(topic("topics.pose", &C::pose_topic, "the PoseStamped odometry input"));
+    t.push_back(topic("topics.map", &C::map_topic, "the GlassMap output"));
     ComponentEntry period;
     period.descriptor = {"diagnostics.period_s", ParameterType::kDouble, "Seconds between two Diagnostics messages",
                          false, true, 0.1, 60.0, 0, {}};

@@ -1,10 +1,12 @@
 // `glassfuse echo`: a ground-station view of the FusedDepth stream, one line per message.
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <mutex>
 #include <thread>
 
 #include "FusedDepthPubSubTypes.h"
+#include "GlassMapPubSubTypes.h"
 #include "commands.hpp"
 #include "dds_options.hpp"
 #include "glassfuse/components/message_conversion.hpp"
@@ -20,6 +22,8 @@ void add_echo_command(CLI::App& app) {
     int count = 0;
     double timeout_s = 0;
     bool reliable = false;
+    bool map = false;
+    std::string map_topic = ComponentParameters{}.map_topic;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("echo", "Print one line per FusedDepth: seq, detections, sonar, latency");
@@ -29,12 +33,33 @@ void add_echo_command(CLI::App& app) {
   cmd->add_option("--timeout", o->timeout_s, "Exit non-zero if nothing arrives for this many seconds (0 = wait forever)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--reliable", o->reliable, "Subscribe RELIABLE (default BEST_EFFORT, as a viewer would)");
+  cmd->add_flag("--map", o->map, "Print the GlassMap instead: one line per map, one per pane (--count counts maps)");
+  cmd->add_option("--map-topic", o->map_topic, "GlassMap topic (with --map)")->capture_default_str();
   cmd->callback([o] {
     dds::Participant participant(o->dds.transport("glassfuse_echo"));
     std::mutex mutex;
     int received = 0;
     auto last = std::chrono::steady_clock::now();
-    dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType> reader(
+    std::unique_ptr<dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>> map_reader;
+    if (o->map) {
+      map_reader = std::make_unique<dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>>(
+          participant, o->dds.topic(o->map_topic), "map_reader", [&](msg::GlassMap&& m) {
+            std::lock_guard<std::mutex> lock(mutex);
+            std::printf("map seq %llu  revision %llu  %zu panes\n", static_cast<unsigned long long>(m.header().seq()),
+                        static_cast<unsigned long long>(m.revision()), m.panes().size());
+            for (const auto& p : m.panes()) {
+              std::printf("  pane %u %s  observations %u  confidence %.2f  normal (%.3f, %.3f, %.3f) offset %.3f m  %zu vertices\n",
+                          p.id(), p.confirmed() ? "confirmed" : "tentative", p.observations(), p.confidence(),
+                          p.normal()[0], p.normal()[1], p.normal()[2], p.offset(), p.polygon().size());
+            }
+            std::fflush(stdout);
+            ++received;
+            last = std::chrono::steady_clock::now();
+          });
+    }
+    std::unique_ptr<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>> reader;
+    if (!o->map) {
+      reader = std::make_unique<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>>(
         participant, o->dds.topic(o->topic), o->reliable ? "fused_reader_reliable" : "fused_reader",
         [&](msg::FusedDepth&& f) {
           const double latency_ms =
@@ -43,7 +68,8 @@ void add_echo_command(CLI::App& app) {
           std::printf("seq %6llu  %ux%u %s  detections %zu", static_cast<unsigned long long>(f.header().seq()), f.width(),
                       f.height(), f.encoding().c_str(), f.detections().size());
           for (const auto& d : f.detections()) {
-            std::printf(" [track %u at (%.0f, %.0f) %.2f m, %u px]", d.track_id(), d.u(), d.v(), d.depth(), d.filled_pixels());
+            std::printf(" [%s %u at (%.0f, %.0f) %.2f m, %u px]", d.source() == 1 ? "map pane" : "track", d.track_id(), d.u(),
+                        d.v(), d.depth(), d.filled_pixels());
           }
           if (f.sonar_used()) {
             std::printf("  sonar %.2f m", f.sonar_range());
@@ -55,13 +81,15 @@ void add_echo_command(CLI::App& app) {
           ++received;
           last = std::chrono::steady_clock::now();
         });
+    }
     install_stop_handler();
     while (!stop_requested().load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       std::lock_guard<std::mutex> lock(mutex);
       if (o->count > 0 && received >= o->count) break;
       if (o->timeout_s > 0 && std::chrono::steady_clock::now() - last > std::chrono::duration<double>(o->timeout_s)) {
-        std::fprintf(stderr, "echo: nothing on '%s' for %.1f s (received %d)\n", o->dds.topic(o->topic).c_str(),
+        std::fprintf(stderr, "echo: nothing on '%s' for %.1f s (received %d)\n",
+                     o->dds.topic(o->map ? o->map_topic : o->topic).c_str(),
                      o->timeout_s, received);
         throw CLI::RuntimeError(1);
       }

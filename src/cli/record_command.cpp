@@ -8,13 +8,14 @@
 #include "glassfuse/components/node_parameters.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds_tools/fused_recorder.hpp"
+#include "glassfuse/dds_tools/map_recorder.hpp"
 
 namespace glassfuse::cli {
 
 void add_record_command(CLI::App& app) {
   struct Options {
     DdsOptions dds;
-    std::string dir, topic = ComponentParameters{}.fused_topic;
+    std::string dir, topic = ComponentParameters{}.fused_topic, map_topic = ComponentParameters{}.map_topic;
     int count = 0;
     double duration_s = 0, idle_s = 0;
   };
@@ -23,6 +24,8 @@ void add_record_command(CLI::App& app) {
   cmd->add_option("dir", o->dir, "Result folder to write (created)")->required();
   o->dds.add_to(*cmd);
   cmd->add_option("--topic", o->topic, "FusedDepth topic")->capture_default_str();
+  cmd->add_option("--map-topic", o->map_topic, "GlassMap topic; the newest map is kept as DIR/map.yaml")
+      ->capture_default_str();
   cmd->add_option("--count", o->count, "Stop after this many frames (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--duration", o->duration_s, "Stop after this many seconds")->check(CLI::NonNegativeNumber);
   cmd->add_option("--idle", o->idle_s, "Stop when nothing arrived for this many seconds after the first frame")
@@ -30,6 +33,7 @@ void add_record_command(CLI::App& app) {
   cmd->callback([o] {
     dds::Participant participant(o->dds.transport("glassfuse_record"));
     dds_tools::FusedRecorder recorder(participant, o->dds.topic(o->topic), o->dir);
+    dds_tools::MapRecorder map_recorder(participant, o->dds.topic(o->map_topic), o->dir);
     install_stop_handler();
     const auto start = std::chrono::steady_clock::now();
     auto last_change = start;
@@ -48,7 +52,7 @@ void add_record_command(CLI::App& app) {
     }
     recorder.close();
     std::cout << "recorded " << recorder.recorded() << " frames into " << o->dir << " (" << recorder.refused()
-              << " malformed refused)\n";
+              << " malformed refused); " << map_recorder.received() << " map updates kept as map.yaml\n";
   });
 }
 

@@ -29,6 +29,7 @@ void add_replay_command(CLI::App& app) {
     dds::Participant participant(o->dds.transport("glassfuse_replay"));
     o->replay.depth_topic = o->dds.topic(o->replay.depth_topic);
     o->replay.range_topic = o->dds.topic(o->replay.range_topic);
+    o->replay.pose_topic = o->dds.topic(o->replay.pose_topic);
     o->replay.wait_for_subscriber_ms = static_cast<int>(o->wait_s * 1000);
     install_stop_handler();
     o->replay.stop = &stop_requested();
@@ -38,7 +39,8 @@ void add_replay_command(CLI::App& app) {
                 << " s (is `glassfuse node` running on domain " << o->dds.domain << "?)\n";
       throw CLI::RuntimeError(1);
     }
-    std::cout << "replayed " << stats.frames << " frames and " << stats.sonar << " sonar readings from " << o->dataset
+    std::cout << "replayed " << stats.frames << " frames, " << stats.sonar << " sonar readings and " << stats.poses
+              << " poses from " << o->dataset
               << " (" << stats.loops << " loop" << (stats.loops == 1 ? "" : "s") << ", " << stats.write_failures
               << " write failures)\n";
     if (stats.write_failures > 0) throw CLI::RuntimeError(1);

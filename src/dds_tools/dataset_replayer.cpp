@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <thread>
 #include <vector>
 
 #include "DepthFramePubSubTypes.h"
+#include "PoseStampedPubSubTypes.h"
 #include "RangePubSubTypes.h"
+#include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/dds/writer.hpp"
 
@@ -15,18 +18,20 @@ namespace glassfuse::dds_tools {
 namespace {
 
 struct Event {
+  enum Kind { kPose, kSonar, kFrame };  // at one stamp, in this order: the node may use both for the frame
   int64_t stamp_ns;
-  bool is_frame;
+  Kind kind;
   size_t index;
 };
 
 std::vector<Event> timeline(const io::Dataset& dataset) {
   std::vector<Event> events;
-  for (size_t i = 0; i < dataset.frames().size(); ++i) events.push_back({dataset.frames()[i].stamp_ns, true, i});
-  for (size_t i = 0; i < dataset.sonar().size(); ++i) events.push_back({dataset.sonar()[i].stamp_ns, false, i});
-  // A reading stamped with a frame goes first: the node may use it for that frame.
+  for (size_t i = 0; i < dataset.frames().size(); ++i) events.push_back({dataset.frames()[i].stamp_ns, Event::kFrame, i});
+  for (size_t i = 0; i < dataset.sonar().size(); ++i) events.push_back({dataset.sonar()[i].stamp_ns, Event::kSonar, i});
+  for (size_t i = 0; i < dataset.poses().size(); ++i) events.push_back({dataset.poses()[i].stamp_ns, Event::kPose, i});
+  // A reading or pose stamped with a frame goes first: the node may use it for that frame.
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
-    return a.stamp_ns != b.stamp_ns ? a.stamp_ns < b.stamp_ns : (!a.is_frame && b.is_frame);
+    return a.stamp_ns != b.stamp_ns ? a.stamp_ns < b.stamp_ns : a.kind < b.kind;
   });
   return events;
 }
@@ -49,6 +54,11 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
   ReplayStats stats;
   dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth_writer(participant, options.depth_topic, "depth_writer");
   dds::Writer<msg::Range, msg::RangePubSubType> range_writer(participant, options.range_topic, "range_writer");
+  std::unique_ptr<dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType>> pose_writer;
+  if (!dataset.poses().empty()) {
+    pose_writer = std::make_unique<dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType>>(participant, options.pose_topic,
+                                                                                               "pose_writer");
+  }
   stats.subscriber_matched = options.wait_for_subscriber_ms <= 0 ||
                              depth_writer.wait_for_readers(1, milliseconds(options.wait_for_subscriber_ms));
   if (!stats.subscriber_matched || dataset.frames().empty()) return stats;
@@ -64,6 +74,7 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
 
   msg::DepthFrame frame;
   msg::Range range;
+  msg::PoseStamped pose_message;
   range.header().frame_id("sonar");
   range.field_of_view(static_cast<float>(dataset.info().sonar_field_of_view));
   range.min_range(static_cast<float>(dataset.info().sonar_min_range));
@@ -76,9 +87,14 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
       const double offset_s = (static_cast<double>(e.stamp_ns - t0) + static_cast<double>(span) * loop) * 1e-9 / speed;
       const int64_t stamp = start_wall + static_cast<int64_t>(offset_s * 1e9);
       cv::Mat depth;
-      if (e.is_frame) depth = dataset.load_depth(e.index);  // decoded before the wait, not after
+      if (e.kind == Event::kFrame) depth = dataset.load_depth(e.index);  // decoded before the wait, not after
       std::this_thread::sleep_until(start_steady + duration_cast<steady_clock::duration>(duration<double>(offset_s)));
-      if (e.is_frame) {
+      if (e.kind == Event::kPose) {
+        CameraPose pose = dataset.poses()[e.index];
+        pose.stamp_ns = stamp;
+        map_messages::fill_pose(pose, "world", ++stats.poses, pose_message);
+        if (!pose_writer->write(pose_message)) ++stats.write_failures;
+      } else if (e.kind == Event::kFrame) {
         const uint64_t seq = static_cast<uint64_t>(loop) * frames_per_loop + static_cast<uint64_t>(dataset.frames()[e.index].index);
         msg_conversion::fill_depth_frame(depth, dataset.info().intrinsics, stamp, seq, "tof", frame);
         if (depth_writer.write(frame)) {

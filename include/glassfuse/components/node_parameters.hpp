@@ -17,6 +17,8 @@ struct ComponentParameters {
   std::string parameter_request_topic = "glassfuse/parameter_request";
   std::string parameter_reply_topic = "glassfuse/parameter_reply";
   std::string parameter_events_topic = "glassfuse/parameter_events";
+  std::string pose_topic = "glassfuse/pose";  // PoseStamped input (odometry), for the pane map
+  std::string map_topic = "glassfuse/map";    // GlassMap output
   double diagnostics_period_s = 1.0;
 };
 

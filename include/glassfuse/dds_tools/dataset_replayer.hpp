@@ -1,5 +1,5 @@
 #pragma once
-// Publishes a dataset's depth frames and sonar readings in stamp order, as the sensors would.
+// Publishes a dataset's depth frames, sonar readings and poses in stamp order, as the sensors would.
 // Stamps are rewritten onto the wall clock (start + scaled offset), so a subscriber's
 // "now - stamp" is a true latency; frames and sonar keep their relative timing.
 #include <atomic>
@@ -22,6 +22,7 @@ struct ReplayOptions {
   int wait_for_subscriber_ms = 5000;  // wait for a matched depth reader first; 0 = do not wait
   std::string depth_topic = ComponentParameters{}.depth_topic;
   std::string range_topic = ComponentParameters{}.range_topic;
+  std::string pose_topic = ComponentParameters{}.pose_topic;  // used when the dataset has poses.csv
   const std::atomic<bool>* stop = nullptr;  // set to end early (e.g. on SIGINT)
   std::function<void(uint64_t seq)> on_frame_sent;  // after each frame is written
 };
@@ -29,6 +30,7 @@ struct ReplayOptions {
 struct ReplayStats {
   uint64_t frames = 0;
   uint64_t sonar = 0;
+  uint64_t poses = 0;
   uint64_t write_failures = 0;
   int loops = 0;
   bool subscriber_matched = false;
