@@ -41,3 +41,20 @@ glassfuse:
       mode: plane  # paper | plane
       gradient_gain: 1.0  # paper mode only
       max_depth_m: 10.0  # m
+    map:  # the pane map (docs/map.md); the same in every preset
+      enabled: true  # needs poses; without them nothing changes
+      confirm_count: 3  # observations before a pane is drawn
+      angle_gate_deg: 10.0
+      distance_gate_m: 0.15  # m
+      overlap_margin_m: 0.2  # m
+      max_pose_age_s: 0.1  # s
+      depth_margin_m: 0.1  # m
+      contradiction_fraction: 0.5
+      drop_count: 4  # contradicting frames in a row
+      min_view_pixels: 400  # px
+      max_depth_m: 4.0  # m, the ToF's range
+      max_panes: 64
+      tentative_max_age_s: 5.0  # s
+      max_weight: 20.0
+      publish_period_s: 1.0  # s, the node's GlassMap
+      reset: false  # a trigger: true clears the map
