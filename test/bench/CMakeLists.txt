@@ -15,3 +15,8 @@ target_include_directories(bench_system PRIVATE "${PROJECT_SOURCE_DIR}/test")
 target_compile_definitions(bench_system PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(bench_system glassfuse)
 glassfuse_strict(bench_system)
+
+add_executable(bench_map bench_map.cpp)
+target_link_libraries(bench_map PRIVATE glassfuse_map benchmark::benchmark)
+target_include_directories(bench_map PRIVATE "${PROJECT_SOURCE_DIR}/test")
+glassfuse_strict(bench_map)
