@@ -14,18 +14,15 @@ namespace {
 constexpr double kNearPlaneM = 0.05;  // polygon parts closer to the camera than this are clipped off
 constexpr int kOutlineRows = 24;      // rows sampled per detection for its outline
 
+// A deep copy that reuses `out`'s image buffers, and copies every other field whatever the
+// pipeline adds to its result.
 void copy_result(const PipelineResult& in, PipelineResult& out) {
+  cv::Mat fused = out.fused, mask = out.mask;  // our own buffers (shared handles, no copy)
+  out = in;                                    // every field; the images now alias the input's
+  out.fused = fused;
+  out.mask = mask;
   in.fused.copyTo(out.fused);
   in.mask.copyTo(out.mask);
-  out.detections = in.detections;
-  out.candidates = in.candidates;
-  out.sonar = in.sonar;
-  out.sonar_range_m = in.sonar_range_m;
-  out.sonar_cutoff_m = in.sonar_cutoff_m;
-  out.filtered_pixels = in.filtered_pixels;
-  out.valid_pixels = in.valid_pixels;
-  out.tracker_reset = in.tracker_reset;
-  out.timings = in.timings;
 }
 
 Eigen::Vector3d pixel_ray(double u, double v, const CameraIntrinsics& k) {
