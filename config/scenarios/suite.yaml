@@ -1,24 +1,26 @@
 # What `glassfuse eval` runs: each row simulates a scenario, runs one preset (plus overrides) and
 # prints its precision, recall and mIoU beside the paper's (paper.tex, Tables I, II and III).
+# Rows with compare_map (default for the mapping table) also run with map.enabled false and print
+# that beside ("... without the map"): the pane map's effect (docs/map.md).
 # Presets as in the paper's "Discussion and Limitations": 1 for single clear panes, 3 for the
 # background and Vicon experiments, 2 for the real-world ones.
 rows:
   # Table I: speckle detection and empty-space segmentation.
-  - {id: head_on_clear, table: detection, label: "Head-on (Clear)", scenario: head_on_clear.yaml, preset: preset1,
+  - {id: head_on_clear, table: detection, compare_map: true, label: "Head-on (Clear)", scenario: head_on_clear.yaml, preset: preset1,
      paper: {precision: 92.3, recall: 96.0, miou: 82.5}}
-  - {id: angled_clear, table: detection, label: "Angled 5 deg (Clear)", scenario: angled_5_clear.yaml, preset: preset1,
+  - {id: angled_clear, table: detection, compare_map: true, label: "Angled 5 deg (Clear)", scenario: angled_5_clear.yaml, preset: preset1,
      paper: {precision: 85.7, recall: 83.3, miou: 67.6}}
-  - {id: head_on_background, table: detection, label: "Head-on (Background)", scenario: head_on_background.yaml,
+  - {id: head_on_background, table: detection, compare_map: true, label: "Head-on (Background)", scenario: head_on_background.yaml,
      preset: preset3, paper: {precision: 92.1, recall: 79.6, miou: 74.7}}
-  - {id: angled_background, table: detection, label: "Angled (Background)", scenario: angled_5_background.yaml,
+  - {id: angled_background, table: detection, compare_map: true, label: "Angled (Background)", scenario: angled_5_background.yaml,
      preset: preset3, paper: {precision: 100.0, recall: 41.3, miou: 41.8}}
-  - {id: head_on_background_no_sonar, table: detection, label: "Head-on (Bg w/o Sonar)", scenario: head_on_background.yaml,
+  - {id: head_on_background_no_sonar, table: detection, compare_map: true, label: "Head-on (Bg w/o Sonar)", scenario: head_on_background.yaml,
      preset: preset3, set: {sonar.enabled: false}, paper: {precision: 80.2, recall: 65.7, miou: 40.4}}
-  - {id: angled_background_no_sonar, table: detection, label: "Angled (Bg w/o Sonar)", scenario: angled_5_background.yaml,
+  - {id: angled_background_no_sonar, table: detection, compare_map: true, label: "Angled (Bg w/o Sonar)", scenario: angled_5_background.yaml,
      preset: preset3, set: {sonar.enabled: false}, paper: {precision: 100.0, recall: 41.3, miou: 36.6}}
   # Single-pane mapping at steeper angles (qualitative in the paper).
-  - {id: angled_10, table: detection, label: "Angled 10 deg (Clear)", scenario: angled_10_clear.yaml, preset: preset1}
-  - {id: angled_15, table: detection, label: "Angled 15 deg (Clear)", scenario: angled_15_clear.yaml, preset: preset1}
+  - {id: angled_10, table: detection, compare_map: true, label: "Angled 10 deg (Clear)", scenario: angled_10_clear.yaml, preset: preset1}
+  - {id: angled_15, table: detection, compare_map: true, label: "Angled 15 deg (Clear)", scenario: angled_15_clear.yaml, preset: preset1}
   # Table II: glass detection and mapping.
   - {id: vicon_handheld, table: mapping, label: "Vicon Room (Handheld)", scenario: vicon_handheld.yaml, preset: preset3,
      paper: {precision: 87.6, recall: 85.7, miou: 66.8}}
