@@ -81,9 +81,9 @@ rows:
      preset: preset3, modes: scale_modes}
 
   # The pane map (docs/map.md) under imperfect odometry: 1 % of the distance travelled as drift.
-  - {id: map_drift_1pct, table: ablation, label: "Vicon auto, map, 1 % odometry drift", scenario: vicon_autonomous.yaml,
+  - {id: map_drift_1pct, table: ablation, label: "Vicon auto, 1 % odometry drift", scenario: vicon_autonomous.yaml,
      preset: preset3, odometry: {drift_fraction: 0.01}, compare_map: true}
-  - {id: map_drift_1pct_yaw, table: ablation, label: "Vicon auto, map, 1 % + 1 deg/m drift",
+  - {id: map_drift_1pct_yaw, table: ablation, label: "Vicon auto, 1 % + 1 deg/m drift",
      scenario: vicon_autonomous.yaml, preset: preset3, odometry: {drift_fraction: 0.01, yaw_drift_deg_per_m: 1.0},
      compare_map: true}
 
