@@ -23,3 +23,6 @@ add_library(glassfuse_msgs STATIC ${gen_sources})
 # Generated headers include each other by bare name; users include <glassfuse/msg/X.h>.
 target_include_directories(glassfuse_msgs PUBLIC "${CMAKE_CURRENT_BINARY_DIR}" PUBLIC "${gen_dir}")
 target_link_libraries(glassfuse_msgs PUBLIC fastrtps fastcdr)
+
+# ROS 2 message types (sensor_msgs, std_msgs, ...) for bags, MCAP and the ROS 2 wire mode.
+add_subdirectory(ros2)
