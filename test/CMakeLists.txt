@@ -28,6 +28,13 @@ target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DI
 target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(test_two_processes glassfuse)
 
+# ROS interop: bag readers on real recordings (test/data/ros), import, MCAP round trips and an
+# independent MCAP reader/writer (node + npm packages in tools/mcap-check, test-only).
+glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros/test_mcap_interop.cpp
+  LIBS glassfuse_ros glassfuse_tools GTest::gtest_main)
+target_compile_definitions(test_ros PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs")
+
 # The allocation counter interposes malloc, which the sanitizers own: benchmarks skip that build.
 if(GLASSFUSE_BUILD_BENCHMARKS AND NOT GLASSFUSE_SANITIZE)
   add_subdirectory(bench)

@@ -14,5 +14,7 @@ void add_echo_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_param_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
+void add_import_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 }  // namespace glassfuse::cli

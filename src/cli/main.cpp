@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   glassfuse::cli::add_echo_command(app);
   glassfuse::cli::add_record_command(app);
   glassfuse::cli::add_param_command(app);
+  glassfuse::cli::add_import_command(app);
+  glassfuse::cli::add_export_command(app);
   glassfuse::cli::add_demo_command(app);
   try {
     app.parse(argc, argv);

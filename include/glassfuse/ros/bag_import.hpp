@@ -1,0 +1,55 @@
+#pragma once
+// A ROS recording (ROS 1 .bag, ROS 2 .db3 or .mcap) -> a glassfuse dataset folder (docs/dataset.md),
+// written into a temporary folder beside the target and renamed into place only when complete.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "glassfuse/depth_image.hpp"
+
+namespace glassfuse::ros {
+
+enum class StampSource { header, bag };
+
+struct ImportOptions {
+  std::string bag;                 // a file, or a rosbag2 folder of one storage file
+  std::string out;                 // the dataset folder to create; must not exist
+  std::string depth_topic;         // sensor_msgs/Image (16UC1, mono16, 32FC1) or CompressedImage (compressedDepth)
+  std::string range_topic;         // sensor_msgs/Range; optional (a dataset without sonar.csv rows)
+  std::string camera_info_topic;   // sensor_msgs/CameraInfo; optional when `intrinsics` is given
+  std::string pose_topic;          // geometry_msgs/PoseStamped; optional, writes poses.csv
+  std::optional<CameraIntrinsics> intrinsics;  // overrides CameraInfo
+  StampSource stamps = StampSource::header;
+  // Depth frames held in memory while no CameraInfo (or Range) has arrived yet; past this the
+  // import fails rather than grow without bound.
+  size_t max_frames_before_metadata = 100;
+  std::function<void(double)> progress;  // 0..1, called now and then
+};
+
+struct TopicCount {
+  std::string topic, type;
+  uint64_t messages = 0;
+};
+
+struct ImportSummary {
+  std::string format;               // "ROS 1 bag", "rosbag2 sqlite3", "MCAP"
+  int width = 0, height = 0;
+  std::string depth_encoding;
+  CameraIntrinsics intrinsics;
+  bool intrinsics_from_camera_info = false;
+  uint64_t frames = 0, sonar = 0, poses = 0, camera_infos = 0;
+  uint64_t sonar_no_echo = 0;       // +inf ranges, written as max_range (the dataset's "no echo")
+  uint64_t sonar_skipped = 0;       // NaN or -inf ranges, not written
+  uint64_t invalid_depth_pixels = 0, out_of_range_depth_pixels = 0;  // 32FC1 pixels written as 0
+  std::vector<TopicCount> ignored;  // topics in the bag that were not asked for
+  int64_t first_stamp_ns = 0, last_stamp_ns = 0;
+};
+
+// Throws BagError (a bad file, topic or message: the text names the topic and message index) or
+// io::DatasetError (the output). On any error nothing is left at `out`.
+ImportSummary import_bag(const ImportOptions& options);
+
+std::string describe(const ImportSummary& summary);  // a few lines for the terminal
+
+}  // namespace glassfuse::ros

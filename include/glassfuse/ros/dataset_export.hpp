@@ -1,0 +1,23 @@
+#pragma once
+// A dataset folder (and optionally a result folder of it) -> an MCAP file with ROS 2 schemas:
+// depth as sensor_msgs/Image 16UC1, a CameraInfo per frame, sonar as sensor_msgs/Range, and the
+// result's fused depth and mask. Log times are the dataset's stamps, so `glassfuse import` gives
+// the dataset back.
+#include <functional>
+#include <string>
+
+#include "glassfuse/ros/mcap_writer.hpp"
+#include "glassfuse/ros/ros2_topics.hpp"
+
+namespace glassfuse::ros {
+
+struct ExportSummary {
+  size_t frames = 0, sonar = 0, results = 0;
+  uint64_t messages = 0;
+};
+
+ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::string& result_dir,
+                                  const std::string& mcap_path, McapCompression compression,
+                                  const Ros2Topics& topics = {}, const std::function<void(size_t, size_t)>& progress = {});
+
+}  // namespace glassfuse::ros

@@ -1,0 +1,36 @@
+// `glassfuse export DATASET --mcap FILE [--result RESULT]`: a dataset (and its result) as an MCAP file.
+#include <iostream>
+
+#include "commands.hpp"
+#include "glassfuse/ros/dataset_export.hpp"
+#include "progress.hpp"
+
+namespace glassfuse::cli {
+
+void add_export_command(CLI::App& app) {
+  struct Options {
+    std::string dataset, result, mcap, compression = "zstd";
+    ros::Ros2Topics topics;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("export", "Write a dataset (and a result of it) as an MCAP file with ROS 2 messages, for Foxglove");
+  cmd->add_option("dataset", o->dataset, "Dataset folder (docs/dataset.md)")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--mcap", o->mcap, "MCAP file to write")->required();
+  cmd->add_option("--result", o->result, "Result folder of `process` or `record` to add as fused depth and mask")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--compression", o->compression, "Chunk compression: none, zstd or lz4")
+      ->check(CLI::IsMember({"none", "zstd", "lz4"}))
+      ->capture_default_str();
+  cmd->add_option("--depth-topic", o->topics.depth, "sensor_msgs/Image topic of the depth")->capture_default_str();
+  cmd->add_option("--camera-info-topic", o->topics.camera_info, "sensor_msgs/CameraInfo topic")->capture_default_str();
+  cmd->add_option("--range-topic", o->topics.range, "sensor_msgs/Range topic")->capture_default_str();
+  cmd->callback([o] {
+    ProgressBar bar("export");
+    const auto s = ros::export_dataset_mcap(o->dataset, o->result, o->mcap, ros::parse_mcap_compression(o->compression),
+                                            o->topics, std::ref(bar));
+    std::cout << "exported " << s.frames << " frames, " << s.sonar << " sonar readings, " << s.results << " results ("
+              << s.messages << " messages) -> " << o->mcap << "\n";
+  });
+}
+
+}  // namespace glassfuse::cli

@@ -1,0 +1,340 @@
+#include "glassfuse/ros/bag_import.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "glassfuse/io/dataset.hpp"
+#include "glassfuse/ros/bag_reader.hpp"
+#include "glassfuse/ros/conversion.hpp"
+
+namespace glassfuse::ros {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr char kImage[] = "sensor_msgs/msg/Image";
+constexpr char kCompressedImage[] = "sensor_msgs/msg/CompressedImage";
+constexpr char kCameraInfo[] = "sensor_msgs/msg/CameraInfo";
+constexpr char kRange[] = "sensor_msgs/msg/Range";
+constexpr char kPoseStamped[] = "geometry_msgs/msg/PoseStamped";
+
+std::string topic_list(const std::vector<TopicInfo>& topics) {
+  std::string out;
+  for (const auto& t : topics) {
+    out += "\n  " + t.name + " (" + t.type + (t.message_count ? ", " + std::to_string(t.message_count) + " messages" : "") + ")";
+  }
+  return out.empty() ? " (none)" : out;
+}
+
+// The requested topic, of one of `types`, or a BagError that lists what the bag has.
+const TopicInfo* find_topic(BagReader& bag, const std::string& name, const char* option,
+                            std::initializer_list<const char*> types) {
+  if (name.empty()) return nullptr;
+  for (const auto& t : bag.topics()) {
+    if (t.name != name) continue;
+    for (const char* type : types) {
+      if (t.type == type) return &t;
+    }
+    std::string want;
+    for (const char* type : types) want += (want.empty() ? "" : " or ") + std::string(type);
+    throw BagError(bag.path() + ": topic '" + name + "' (" + option + ") is " + t.type + ", expected " + want);
+  }
+  if (!bag.damage().empty()) {
+    throw BagError(bag.damage() + "; the part before it has no topic '" + name + "' (" + option + "), only:" + topic_list(bag.topics()));
+  }
+  throw BagError(bag.path() + ": topic '" + name + "' (" + option + ") is not in the bag; it has:" + topic_list(bag.topics()));
+}
+
+// A temporary folder beside the target, renamed onto it on commit() and removed otherwise, so the
+// dataset appears complete or not at all.
+class StagingDir {
+ public:
+  explicit StagingDir(const fs::path& target) : target_(target) {
+    if (fs::exists(target)) throw io::DatasetError(target.string() + ": already exists; importing never overwrites");
+    const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent)) throw io::DatasetError(parent.string() + ": no such folder for --out");
+    path_ = parent / ("." + target.filename().string() + ".import-" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directory(path_);
+  }
+  ~StagingDir() {
+    if (!committed_) {
+      std::error_code ignored;
+      fs::remove_all(path_, ignored);
+    }
+  }
+  const fs::path& path() const { return path_; }
+  void commit() {
+    fs::rename(path_, target_);
+    committed_ = true;
+  }
+
+ private:
+  fs::path target_, path_;
+  bool committed_ = false;
+};
+
+struct PendingFrame {
+  int64_t stamp_ns;
+  cv::Mat depth_mm;
+};
+
+class Importer {
+ public:
+  Importer(const ImportOptions& options, BagReader& bag) : o_(options), bag_(bag), staging_(options.out) {}
+
+  ImportSummary run() {
+    s_.format = bag_.format();
+    depth_ = find_topic(bag_, o_.depth_topic, "--depth", {kImage, kCompressedImage});
+    range_ = find_topic(bag_, o_.range_topic, "--range", {kRange});
+    info_topic_ = find_topic(bag_, o_.camera_info_topic, "--camera-info", {kCameraInfo});
+    pose_ = find_topic(bag_, o_.pose_topic, "--pose", {kPoseStamped});
+    if (o_.intrinsics) {
+      s_.intrinsics = *o_.intrinsics;
+    } else if (info_topic_ == nullptr) {
+      throw BagError(bag_.path() + ": no intrinsics: give --camera-info TOPIC or --intrinsics fx,fy,cx,cy");
+    }
+    if (pose_) {
+      poses_.open(staging_.path() / "poses.csv");
+      poses_ << "stamp_ns,x,y,z,qx,qy,qz,qw\n";
+      poses_.precision(9);
+    }
+
+    BagMessage m;
+    size_t count = 0;
+    while (true) {
+      try {
+        if (!bag_.next(m)) break;
+      } catch (const BagError& e) {
+        throw BagError(std::string(e.what()) + where_we_were());
+      }
+      const TopicInfo* topic = m.topic;
+      const uint64_t index = counts_[topic]++;
+      last_topic_ = topic;
+      try {
+        if (topic == depth_) {
+          on_depth(m, index);
+        } else if (topic == range_) {
+          on_range(m);
+        } else if (topic == info_topic_) {
+          on_camera_info(m);
+        } else if (topic == pose_) {
+          on_pose(m);
+        }
+      } catch (const MessageError& e) {
+        throw BagError(bag_.path() + ": " + topic->name + " message #" + std::to_string(index) + " (" + topic->type +
+                       "): " + e.what());
+      }
+      if (o_.progress && ++count % 64 == 0) o_.progress(bag_.progress());
+    }
+    if (o_.progress) o_.progress(1.0);
+    finish();
+    return s_;
+  }
+
+ private:
+  std::string where_we_were() const {
+    if (last_topic_ == nullptr) return " (before the first message)";
+    return " (after " + last_topic_->name + " message #" + std::to_string(counts_.at(last_topic_) - 1) + ")";
+  }
+
+  int64_t stamp_of(const std_msgs::msg::Header& header, const BagMessage& m) const {
+    if (o_.stamps == StampSource::bag) return m.log_time_ns;
+    const int64_t stamp = to_nanoseconds(header.stamp());
+    if (stamp == 0) throw MessageError("header stamp is 0 (the publisher does not stamp); use --stamps bag");
+    return stamp;
+  }
+
+  void on_depth(const BagMessage& m, uint64_t index) {
+    cv::Mat mm;
+    int64_t stamp = 0;
+    if (depth_->type == kImage) {
+      sensor_msgs::msg::Image image;
+      decode(m.data, m.topic->serialization, image);
+      DepthConversionStats stats;
+      mm = depth_to_millimetres(image, stats);
+      s_.invalid_depth_pixels += stats.invalid_pixels;
+      s_.out_of_range_depth_pixels += stats.out_of_range_pixels;
+      stamp = stamp_of(image.header(), m);
+      if (s_.depth_encoding.empty()) s_.depth_encoding = image.encoding();
+    } else {
+      sensor_msgs::msg::CompressedImage image;
+      decode(m.data, m.topic->serialization, image);
+      mm = compressed_depth_to_millimetres(image);
+      stamp = stamp_of(image.header(), m);
+      if (s_.depth_encoding.empty()) s_.depth_encoding = image.format();
+    }
+    if (s_.width == 0) {
+      s_.width = mm.cols;
+      s_.height = mm.rows;
+    } else if (mm.cols != s_.width || mm.rows != s_.height) {
+      throw MessageError(std::to_string(mm.cols) + "x" + std::to_string(mm.rows) + " after " + std::to_string(s_.width) +
+                         "x" + std::to_string(s_.height) + " frames: a dataset has one image size");
+    }
+    if (!writer_) {
+      pending_.push_back({stamp, mm});
+      if (pending_.size() > o_.max_frames_before_metadata) {
+        throw MessageError(std::to_string(pending_.size()) + " depth frames and still no " +
+                           (have_intrinsics() ? o_.range_topic + " reading" : o_.camera_info_topic + " message") +
+                           " (is the topic published?)" + (have_intrinsics() ? "" : "; pass --intrinsics fx,fy,cx,cy"));
+      }
+      open_writer_when_ready();
+    } else {
+      write_frame(stamp, mm);
+    }
+    (void)index;
+  }
+
+  void on_range(const BagMessage& m) {
+    sensor_msgs::msg::Range r;
+    decode(m.data, m.topic->serialization, r);
+    const int64_t stamp = stamp_of(r.header(), m);
+    if (!have_range_limits_) {
+      if (!(std::isfinite(r.min_range()) && std::isfinite(r.max_range()) && r.min_range() < r.max_range())) {
+        throw MessageError("min_range " + std::to_string(r.min_range()) + " and max_range " + std::to_string(r.max_range()) +
+                           " are not a range");
+      }
+      info_.sonar_min_range = r.min_range();
+      info_.sonar_max_range = r.max_range();
+      info_.sonar_field_of_view = r.field_of_view();
+      have_range_limits_ = true;
+    }
+    double range = r.range();
+    if (std::isinf(range) && range > 0) {
+      range = info_.sonar_max_range;  // REP 117: +inf = nothing within range
+      ++s_.sonar_no_echo;
+    } else if (!std::isfinite(range)) {
+      ++s_.sonar_skipped;  // NaN: an invalid reading; -inf: too close to measure
+      return;
+    }
+    sonar_.push_back({stamp, range});
+    ++s_.sonar;
+    open_writer_when_ready();
+  }
+
+  void on_camera_info(const BagMessage& m) {
+    ++s_.camera_infos;
+    if (have_intrinsics()) return;
+    sensor_msgs::msg::CameraInfo info;
+    decode(m.data, m.topic->serialization, info);
+    s_.intrinsics = intrinsics_of(info);
+    s_.intrinsics_from_camera_info = true;
+    camera_info_size_ = {static_cast<int>(info.width()), static_cast<int>(info.height())};
+    open_writer_when_ready();
+  }
+
+  void on_pose(const BagMessage& m) {
+    geometry_msgs::msg::PoseStamped pose;
+    decode(m.data, m.topic->serialization, pose);
+    const auto& p = pose.pose().position();
+    const auto& q = pose.pose().orientation();
+    poses_ << stamp_of(pose.header(), m) << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << q.x() << ',' << q.y()
+           << ',' << q.z() << ',' << q.w() << '\n';
+    ++s_.poses;
+  }
+
+  bool have_intrinsics() const { return o_.intrinsics.has_value() || s_.intrinsics_from_camera_info; }
+
+  // The dataset's yaml needs the image size, intrinsics and sonar limits: frames wait for all three.
+  void open_writer_when_ready() {
+    if (writer_ || s_.width == 0 || !have_intrinsics() || (range_ != nullptr && !have_range_limits_)) return;
+    if (camera_info_size_.first > 0 && (camera_info_size_.first != s_.width || camera_info_size_.second != s_.height)) {
+      throw MessageError("CameraInfo is " + std::to_string(camera_info_size_.first) + "x" +
+                         std::to_string(camera_info_size_.second) + ", the depth images " + std::to_string(s_.width) + "x" +
+                         std::to_string(s_.height));
+    }
+    info_.width = s_.width;
+    info_.height = s_.height;
+    info_.intrinsics = s_.intrinsics;
+    info_.depth_scale = 0.001;
+    writer_ = std::make_unique<io::DatasetWriter>(staging_.path().string(), info_);
+    for (auto& f : pending_) write_frame(f.stamp_ns, f.depth_mm);
+    pending_.clear();
+  }
+
+  void write_frame(int64_t stamp, const cv::Mat& mm) {
+    writer_->add_frame(static_cast<int>(s_.frames), stamp, mm, cv::Mat(), cv::Mat());
+    if (s_.frames == 0) s_.first_stamp_ns = stamp;
+    s_.last_stamp_ns = stamp;
+    ++s_.frames;
+  }
+
+  void finish() {
+    const auto none_on = [&](const TopicInfo* t) {
+      return BagError(bag_.path() + ": no message on " + t->name + " (" + t->type + ")");
+    };
+    if (counts_[depth_] == 0) throw none_on(depth_);
+    if (range_ && counts_[range_] == 0) throw none_on(range_);
+    if (!have_intrinsics()) throw none_on(info_topic_);
+    if (range_ && !have_range_limits_) throw BagError(bag_.path() + ": no usable reading on " + range_->name);
+    open_writer_when_ready();
+    for (const auto& r : sonar_) writer_->add_sonar(r.stamp_ns, r.range_m);
+    writer_->close();
+    if (pose_) {
+      poses_.close();
+      if (!poses_) throw io::DatasetError((staging_.path() / "poses.csv").string() + ": cannot write");
+    }
+    for (const auto& t : bag_.topics()) {
+      if (&t != depth_ && &t != range_ && &t != info_topic_ && &t != pose_) {
+        const auto it = counts_.find(&t);
+        s_.ignored.push_back({t.name, t.type, it == counts_.end() ? 0 : it->second});
+      }
+    }
+    staging_.commit();
+  }
+
+  const ImportOptions& o_;
+  BagReader& bag_;
+  StagingDir staging_;
+  ImportSummary s_;
+  io::DatasetInfo info_;
+  const TopicInfo *depth_ = nullptr, *range_ = nullptr, *info_topic_ = nullptr, *pose_ = nullptr;
+  const TopicInfo* last_topic_ = nullptr;
+  std::map<const TopicInfo*, uint64_t> counts_;
+  std::pair<int, int> camera_info_size_{0, 0};
+  bool have_range_limits_ = false;
+  std::deque<PendingFrame> pending_;
+  std::vector<io::SonarRow> sonar_;
+  std::unique_ptr<io::DatasetWriter> writer_;
+  std::ofstream poses_;
+};
+
+}  // namespace
+
+ImportSummary import_bag(const ImportOptions& options) {
+  auto bag = open_bag(options.bag);
+  Importer importer(options, *bag);
+  return importer.run();
+}
+
+std::string describe(const ImportSummary& s) {
+  std::ostringstream out;
+  out << "read a " << s.format << ": " << s.frames << " depth frames " << s.width << "x" << s.height << " ("
+      << s.depth_encoding << "), " << s.sonar << " sonar readings";
+  if (s.poses) out << ", " << s.poses << " poses";
+  out << "\n";
+  out << "intrinsics fx " << s.intrinsics.fx << " fy " << s.intrinsics.fy << " cx " << s.intrinsics.cx << " cy "
+      << s.intrinsics.cy << (s.intrinsics_from_camera_info ? " from CameraInfo" : " from --intrinsics") << " ("
+      << s.camera_infos << " CameraInfo messages)\n";
+  out << "stamps " << s.first_stamp_ns << " .. " << s.last_stamp_ns << " ns ("
+      << (s.last_stamp_ns - s.first_stamp_ns) / 1e9 << " s)\n";
+  if (s.sonar_no_echo || s.sonar_skipped) {
+    out << "sonar: " << s.sonar_no_echo << " +inf readings written as max_range (no echo), " << s.sonar_skipped
+        << " NaN/-inf readings skipped\n";
+  }
+  if (s.invalid_depth_pixels || s.out_of_range_depth_pixels) {
+    out << "depth: " << s.invalid_depth_pixels << " NaN/inf/non-positive and " << s.out_of_range_depth_pixels
+        << " beyond-65.535-m pixels written as 0 (no return)\n";
+  }
+  for (const auto& t : s.ignored) out << "skipped topic " << t.topic << " (" << t.type << "): " << t.messages << " messages\n";
+  return out.str();
+}
+
+}  // namespace glassfuse::ros

@@ -1,0 +1,270 @@
+// ROS 1 bag format 2.0 (wiki.ros.org/Bags/Format/2.0), read by us: Debian's librosbag-storage-dev
+// pulls 69 packages (Boost, console-bridge, roscpp serialization) for what is ~200 lines of record
+// parsing. Records are <header_len><header fields name=value><data_len><data>; messages live in
+// chunks (none, lz4 or bz2 compressed) next to the connection records that name their topics.
+#include <bzlib.h>
+#include <lz4frame.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "byte_cursor.hpp"
+#include "glassfuse/ros/bag_reader.hpp"
+
+namespace glassfuse::ros {
+
+namespace {
+
+constexpr char kMagic[] = "#ROSBAG V2.0\n";
+constexpr uint8_t kOpMessageData = 0x02, kOpBagHeader = 0x03, kOpConnection = 0x07, kOpChunk = 0x05;
+
+using Fields = std::map<std::string, std::string>;
+
+Fields parse_fields(const uint8_t* data, size_t size) {
+  Fields fields;
+  ByteCursor c(data, size);
+  while (!c.done()) {
+    const uint32_t n = c.read<uint32_t>();
+    const uint8_t* p = c.take(n, "header field");
+    const std::string field(reinterpret_cast<const char*>(p), n);
+    const size_t eq = field.find('=');
+    if (eq == std::string::npos) throw ShortRead("header field without '='");
+    fields[field.substr(0, eq)] = field.substr(eq + 1);
+  }
+  return fields;
+}
+
+template <class T>
+T field_value(const Fields& fields, const std::string& name) {
+  const auto it = fields.find(name);
+  if (it == fields.end() || it->second.size() != sizeof(T)) throw ShortRead("record has no " + name + " field");
+  T v;
+  std::memcpy(&v, it->second.data(), sizeof(T));
+  return v;
+}
+
+std::vector<uint8_t> decompress_lz4(const std::vector<uint8_t>& in, size_t size) {
+  std::vector<uint8_t> out(size);
+  LZ4F_dctx* ctx = nullptr;
+  if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) throw ShortRead("lz4: no context");
+  size_t out_size = size, in_size = in.size();
+  const size_t r = LZ4F_decompress(ctx, out.data(), &out_size, in.data(), &in_size, nullptr);
+  LZ4F_freeDecompressionContext(ctx);
+  if (LZ4F_isError(r) || out_size != size) throw ShortRead("lz4 chunk does not decompress to its stated size");
+  return out;
+}
+
+std::vector<uint8_t> decompress_bz2(std::vector<uint8_t>& in, size_t size) {
+  std::vector<uint8_t> out(size);
+  unsigned int out_size = static_cast<unsigned int>(size);
+  const int r = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &out_size,
+                                           reinterpret_cast<char*>(in.data()), static_cast<unsigned int>(in.size()), 0, 0);
+  if (r != BZ_OK || out_size != size) throw ShortRead("bz2 chunk does not decompress to its stated size");
+  return out;
+}
+
+class Ros1BagReader : public BagReader {
+ public:
+  explicit Ros1BagReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+    if (!in_) throw BagError(path + ": cannot open");
+    file_size_ = std::filesystem::file_size(path);
+    char magic[sizeof(kMagic) - 1];
+    if (!in_.read(magic, sizeof(magic)) || std::memcmp(magic, kMagic, sizeof(magic)) != 0) {
+      throw BagError(path + ": not a ROS 1 bag (no '#ROSBAG V2.0' line)");
+    }
+    Record header;
+    if (!read_record(header) || header.op != kOpBagHeader) throw BagError(path + ": first record is not the bag header");
+    index_pos_ = field_value<uint64_t>(header.fields, "index_pos");
+    data_start_ = static_cast<uint64_t>(in_.tellg());
+  }
+
+  std::string path() const override { return path_; }
+  std::string format() const override { return "ROS 1 bag"; }
+
+  const std::vector<TopicInfo>& topics() override {
+    if (topics_ready_) return topics_;
+    // The connection records after index_pos list every topic without reading the chunks. A bag
+    // whose recording was cut (index_pos 0 or past the end) has none: scan the file instead.
+    if (index_pos_ > data_start_ && index_pos_ < file_size_) {
+      in_.seekg(static_cast<std::streamoff>(index_pos_));
+      Record r;
+      while (read_record(r)) {
+        if (r.op == kOpConnection) add_connection(r);
+      }
+    } else {
+      in_.seekg(static_cast<std::streamoff>(data_start_));
+      Record r;
+      try {
+        while (read_record(r)) {
+          if (r.op == kOpConnection) add_connection(r);
+          if (r.op == kOpChunk) {
+            for_each_in_chunk(r, [&](Record& inner) {
+              if (inner.op == kOpConnection) add_connection(inner);
+            });
+          }
+        }
+      } catch (const BagError& e) {
+        damage_ = e.what();
+        // A cut file: the topics seen so far; next() meets the damage again and names the message.
+      }
+    }
+    topics_ready_ = true;
+    in_.clear();
+    in_.seekg(static_cast<std::streamoff>(data_start_));
+    return topics_;
+  }
+
+  bool next(BagMessage& message) override {
+    topics();
+    while (true) {
+      if (pending_pos_ < pending_.size()) {
+        Message& m = pending_[pending_pos_++];
+        message.topic = &topics_.at(connection_topic_.at(m.conn));
+        message.log_time_ns = m.time_ns;
+        message.data = std::move(m.data);
+        return true;
+      }
+      pending_.clear();
+      pending_pos_ = 0;
+      if (finished_) return false;
+      Record r;
+      if ((index_pos_ > data_start_ && static_cast<uint64_t>(in_.tellg()) >= index_pos_) || !read_record(r)) {
+        finished_ = true;  // the index section follows the last chunk: no messages there
+        return false;
+      }
+      if (r.op == kOpChunk) {
+        for_each_in_chunk(r, [&](Record& inner) { take_message(inner); });
+      } else {
+        take_message(r);
+      }
+    }
+  }
+
+  double progress() const override {
+    if (finished_) return 1.0;
+    const auto pos = const_cast<std::ifstream&>(in_).tellg();
+    return pos < 0 ? 1.0 : static_cast<double>(pos) / static_cast<double>(file_size_);
+  }
+
+ private:
+  struct Record {
+    uint8_t op = 0;
+    Fields fields;
+    std::vector<uint8_t> data;
+    uint64_t offset = 0;
+  };
+  struct Message {
+    uint32_t conn;
+    int64_t time_ns;
+    std::vector<uint8_t> data;
+  };
+
+  // One record from the file; false at a clean end. A record cut short is a BagError.
+  bool read_record(Record& r) {
+    r.offset = static_cast<uint64_t>(in_.tellg());
+    if (r.offset >= file_size_) return false;
+    try {
+      std::vector<uint8_t> header = read_block("record header");
+      r.fields = parse_fields(header.data(), header.size());
+      r.op = field_value<uint8_t>(r.fields, "op");
+      r.data = read_block("record data");
+    } catch (const ShortRead& e) {
+      throw BagError(path_ + ": truncated or corrupt record at byte " + std::to_string(r.offset) + " (" + e.what() + ")");
+    }
+    return true;
+  }
+
+  std::vector<uint8_t> read_block(const char* what) {
+    uint32_t n = 0;
+    if (!in_.read(reinterpret_cast<char*>(&n), 4)) throw ShortRead(std::string("end of file in the length of the ") + what);
+    const uint64_t here = static_cast<uint64_t>(in_.tellg());
+    if (n > file_size_ - here) {
+      throw ShortRead(std::string(what) + " of " + std::to_string(n) + " bytes runs past the end of the file (" +
+                      std::to_string(file_size_ - here) + " left)");
+    }
+    std::vector<uint8_t> block(n);
+    if (n > 0 && !in_.read(reinterpret_cast<char*>(block.data()), n)) throw ShortRead(std::string("cannot read ") + what);
+    return block;
+  }
+
+  template <class F>
+  void for_each_in_chunk(Record& chunk, F&& f) {
+    try {
+      const std::string compression = chunk.fields.count("compression") ? chunk.fields.at("compression") : "";
+      const uint32_t size = field_value<uint32_t>(chunk.fields, "size");
+      std::vector<uint8_t> raw;
+      if (compression == "none") {
+        raw = std::move(chunk.data);
+      } else if (compression == "lz4") {
+        raw = decompress_lz4(chunk.data, size);
+      } else if (compression == "bz2") {
+        raw = decompress_bz2(chunk.data, size);
+      } else {
+        throw ShortRead("unknown chunk compression '" + compression + "'");
+      }
+      ByteCursor c(raw.data(), raw.size());
+      while (!c.done()) {
+        Record inner;
+        inner.offset = chunk.offset;
+        const uint32_t header_len = c.read<uint32_t>();
+        const uint8_t* header = c.take(header_len, "record header");
+        inner.fields = parse_fields(header, header_len);
+        inner.op = field_value<uint8_t>(inner.fields, "op");
+        const uint32_t data_len = c.read<uint32_t>();
+        const uint8_t* data = c.take(data_len, "record data");
+        inner.data.assign(data, data + data_len);
+        f(inner);
+      }
+    } catch (const ShortRead& e) {
+      throw BagError(path_ + ": corrupt chunk at byte " + std::to_string(chunk.offset) + " (" + e.what() + ")");
+    }
+  }
+
+  void add_connection(const Record& r) {
+    const uint32_t conn = field_value<uint32_t>(r.fields, "conn");
+    if (connection_topic_.count(conn)) return;
+    const Fields info = parse_fields(r.data.data(), r.data.size());
+    const std::string topic = r.fields.count("topic") ? r.fields.at("topic") : "";
+    const std::string type = ros2_type_name(info.count("type") ? info.at("type") : "");
+    for (size_t i = 0; i < topics_.size(); ++i) {
+      if (topics_[i].name == topic && topics_[i].type == type) {
+        connection_topic_[conn] = i;  // one topic, several publishers
+        return;
+      }
+    }
+    connection_topic_[conn] = topics_.size();
+    topics_.push_back({topic, type, Serialization::ros1, 0});
+  }
+
+  void take_message(Record& r) {
+    if (r.op == kOpConnection) {
+      add_connection(r);  // a scan from the start meets connections before their messages
+      return;
+    }
+    if (r.op != kOpMessageData) return;
+    const uint32_t conn = field_value<uint32_t>(r.fields, "conn");
+    const uint64_t time = field_value<uint64_t>(r.fields, "time");  // sec u32, nsec u32
+    if (!connection_topic_.count(conn)) {
+      throw BagError(path_ + ": message at byte " + std::to_string(r.offset) + " names connection " +
+                     std::to_string(conn) + ", which the bag never declares");
+    }
+    const int64_t time_ns = static_cast<int64_t>(time & 0xffffffffu) * 1000000000LL + static_cast<int64_t>(time >> 32);
+    pending_.push_back({conn, time_ns, std::move(r.data)});
+  }
+
+  std::string path_;
+  std::ifstream in_;
+  uint64_t file_size_ = 0, index_pos_ = 0, data_start_ = 0;
+  bool topics_ready_ = false, finished_ = false;
+  std::vector<TopicInfo> topics_;
+  std::map<uint32_t, size_t> connection_topic_;
+  std::vector<Message> pending_;
+  size_t pending_pos_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<BagReader> open_ros1_bag(const std::string& path) { return std::make_unique<Ros1BagReader>(path); }
+
+}  // namespace glassfuse::ros

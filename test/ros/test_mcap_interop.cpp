@@ -1,0 +1,166 @@
+// Our MCAP files read by an independent reader, and an independent writer's files read by us: the
+// npm packages Foxglove uses (@mcap/core, @foxglove/rosmsg2-serialization), run by node through
+// tools/mcap-check/mcap-check.mjs (installed by scripts/install-deps).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "glassfuse/io/dataset.hpp"
+#include "glassfuse/io/scenario_file.hpp"
+#include "glassfuse/pipeline_parameters.hpp"
+#include "glassfuse/ros/bag_import.hpp"
+#include "glassfuse/ros/dataset_export.hpp"
+#include "glassfuse/sim/simulator.hpp"
+#include "glassfuse/tools/offline.hpp"
+#include "ros_test_data.hpp"
+
+namespace glassfuse::ros {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Runs mcap-check.mjs; its stdout, or skips the test when node or the npm packages are missing.
+bool run_mcap_check(const std::string& args, std::string& out) {
+  const fs::path script = GLASSFUSE_MCAP_CHECK;
+  if (!fs::exists(script.parent_path() / "node_modules" / "@mcap" / "core")) return false;
+  const std::string command = "node '" + script.string() + "' " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return false;
+  char buffer[65536];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) out.append(buffer, n);
+  const int status = pclose(pipe);
+  EXPECT_EQ(status, 0) << out;
+  return true;
+}
+
+#define REQUIRE_MCAP_CHECK(args, out)                                                                            \
+  if (!run_mcap_check(args, out)) GTEST_SKIP() << "node or tools/mcap-check/node_modules missing: run scripts/install-deps"
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+bool has(const std::string& line, const std::string& part) { return line.find(part) != std::string::npos; }
+
+// The byte sum of a message's pixels, as mcap-check prints it: {"bytes":N,"sum":S,...}.
+std::string data_field(const cv::Mat& image) {
+  const size_t bytes = image.total() * image.elemSize();
+  uint64_t sum = 0;
+  const cv::Mat continuous = image.isContinuous() ? image : image.clone();
+  for (size_t i = 0; i < bytes; ++i) sum += continuous.data[i];
+  return "\"data\":{\"bytes\":" + std::to_string(bytes) + ",\"sum\":" + std::to_string(sum) + ",";
+}
+
+TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
+  const auto dir = test::scratch_dir("interop_export");
+  sim::Scenario scenario = io::load_scenario(std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/head_on_clear.yaml");
+  scenario.frames = 8;
+  tools::simulate_to_dataset(scenario, (dir / "dataset").string());
+  const io::Dataset dataset = io::Dataset::open(dir / "dataset");
+  tools::process_dataset(dataset, (dir / "result").string(), make_preset("preset1"));
+  const std::string mcap = (dir / "flight.mcap").string();
+  const ExportSummary e = export_dataset_mcap((dir / "dataset").string(), (dir / "result").string(), mcap, McapCompression::zstd);
+
+  std::string out;
+  REQUIRE_MCAP_CHECK("read '" + mcap + "'", out);
+  const auto rows = lines(out);
+  ASSERT_FALSE(rows.empty());
+  // The summary and index are what the reader seeked through.
+  EXPECT_TRUE(has(rows[0], "\"messages\":\"" + std::to_string(e.messages) + "\"")) << rows[0];
+  EXPECT_TRUE(has(rows[0], "\"channels\":5")) << rows[0];
+  ASSERT_EQ(rows.size(), e.messages + 1);
+
+  const auto results = io::read_result((dir / "result").string());
+  const Ros2Topics topics;
+  size_t depth = 0, info = 0, range = 0, fused = 0, mask = 0;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const std::string& r = rows[i];
+    if (has(r, "\"topic\":\"" + topics.depth + "\"")) {
+      const cv::Mat mm = dataset.load_depth(depth);
+      EXPECT_TRUE(has(r, "\"encoding\":\"16UC1\"") && has(r, "\"width\":640") && has(r, "\"step\":1280")) << r.substr(0, 300);
+      EXPECT_TRUE(has(r, data_field(mm))) << "depth " << depth;
+      EXPECT_TRUE(has(r, "\"log_time\":\"" + std::to_string(dataset.frames()[depth].stamp_ns) + "\""));
+      ++depth;
+    } else if (has(r, "\"topic\":\"" + topics.camera_info + "\"")) {
+      const auto& k = dataset.info().intrinsics;
+      std::ostringstream want;
+      want.precision(10);  // dataset.yaml's precision; JSON prints the shortest exact form
+      want << "\"k\":[" << k.fx << ",0," << k.cx << ",0," << k.fy << "," << k.cy << ",0,0,1]";
+      EXPECT_TRUE(has(r, want.str())) << r << " wanted " << want.str();
+      ++info;
+    } else if (has(r, "\"topic\":\"" + topics.range + "\"")) {
+      EXPECT_TRUE(has(r, "\"schema\":\"sensor_msgs/msg/Range\"")) << r;
+      ++range;
+    } else if (has(r, "\"topic\":\"" + topics.fused + "\"")) {
+      const cv::Mat fused_mm = cv::imread((dir / "result" / results[fused].fused).string(), cv::IMREAD_UNCHANGED);
+      EXPECT_TRUE(has(r, data_field(fused_mm))) << "fused " << fused;
+      ++fused;
+    } else if (has(r, "\"topic\":\"" + topics.mask + "\"")) {
+      const cv::Mat m = cv::imread((dir / "result" / results[mask].mask).string(), cv::IMREAD_UNCHANGED);
+      EXPECT_TRUE(has(r, "\"encoding\":\"mono8\"") && has(r, data_field(m))) << "mask " << mask;
+      ++mask;
+    } else {
+      ADD_FAILURE() << "unexpected message " << r.substr(0, 200);
+    }
+  }
+  EXPECT_EQ(depth, 8u);
+  EXPECT_EQ(info, 8u);
+  EXPECT_EQ(range, dataset.sonar().size());
+  EXPECT_EQ(fused, 8u);
+  EXPECT_EQ(mask, 8u);
+}
+
+class IndependentWriter : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(IndependentWriter, ItsMcapImportsPixelForPixel) {
+  const auto dir = test::scratch_dir(std::string("interop_writer_") + GetParam());
+  const std::string mcap = (dir / "theirs.mcap").string();
+  std::string out;
+  REQUIRE_MCAP_CHECK("write '" + mcap + "' " + GetParam() + " 5 64 48", out);
+  ImportOptions o;
+  o.bag = mcap;
+  o.out = (dir / "dataset").string();
+  o.depth_topic = "/camera/depth";
+  o.camera_info_topic = "/camera/info";
+  o.range_topic = "/sonar";
+  o.pose_topic = "/pose";
+  const ImportSummary s = import_bag(o);
+  EXPECT_EQ(s.frames, 5u);
+  EXPECT_EQ(s.sonar, 10u);
+  EXPECT_EQ(s.sonar_no_echo, 5u);  // the +inf readings
+  EXPECT_EQ(s.poses, 5u);
+  const io::Dataset d = io::Dataset::open(o.out);
+  EXPECT_DOUBLE_EQ(d.info().intrinsics.fx, 500.0);
+  EXPECT_DOUBLE_EQ(d.info().intrinsics.fy, 501.0);
+  EXPECT_DOUBLE_EQ(d.info().intrinsics.cx, 32.0);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(d.frames()[i].stamp_ns, 1700000000000000000LL + i * 100000000LL);  // header stamps, not log times
+    const cv::Mat mm = d.load_depth(i);
+    int wrong = 0;
+    for (int y = 0; y < 48; ++y) {
+      for (int x = 0; x < 64; ++x) wrong += mm.at<uint16_t>(y, x) != (7 * x + 13 * y + 101 * i) % 5000;
+    }
+    EXPECT_EQ(wrong, 0) << "frame " << i;
+  }
+  ASSERT_EQ(d.sonar().size(), 10u);
+  EXPECT_NEAR(d.sonar()[2].range_m, 1.51, 1e-6);
+  EXPECT_NEAR(d.sonar()[3].range_m, 6.45, 1e-6);  // +inf = no echo = max_range
+  std::ifstream poses(fs::path(o.out) / "poses.csv");
+  std::string header, row;
+  std::getline(poses, header);
+  EXPECT_EQ(header, "stamp_ns,x,y,z,qx,qy,qz,qw");
+  for (int i = 0; i < 4; ++i) std::getline(poses, row);
+  EXPECT_EQ(row, "1700000000300000000,3,6,0.5,0,0,0,1");
+}
+
+INSTANTIATE_TEST_SUITE_P(Compressions, IndependentWriter, ::testing::Values("none", "zstd"));
+
+}  // namespace
+}  // namespace glassfuse::ros
