@@ -34,6 +34,10 @@ glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros
   LIBS glassfuse_ros glassfuse_tools GTest::gtest_main)
 target_compile_definitions(test_ros PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs")
+glassfuse_test(test_ros_dds SOURCES ros/test_mcap_recorder.cpp LIBS glassfuse_dds_tools GTest::gtest_main)
+target_include_directories(test_ros_dds PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(test_ros_dds PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs")
 
 # The allocation counter interposes malloc, which the sanitizers own: benchmarks skip that build.
 if(GLASSFUSE_BUILD_BENCHMARKS AND NOT GLASSFUSE_SANITIZE)

@@ -1,4 +1,5 @@
-// `glassfuse record DIR`: write the FusedDepth stream as a result folder (docs/dataset.md).
+// `glassfuse record DIR`: write the FusedDepth stream as a result folder (docs/dataset.md);
+// `--mcap FILE`: also (or only) the inputs and output as ROS 2 messages in an MCAP file (docs/ros.md).
 #include <chrono>
 #include <iostream>
 #include <thread>
@@ -8,6 +9,7 @@
 #include "glassfuse/components/node_parameters.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds_tools/fused_recorder.hpp"
+#include "glassfuse/dds_tools/mcap_recorder.hpp"
 
 namespace glassfuse::cli {
 
@@ -15,12 +17,20 @@ void add_record_command(CLI::App& app) {
   struct Options {
     DdsOptions dds;
     std::string dir, topic = ComponentParameters{}.fused_topic;
+    std::string mcap, mcap_compression = "zstd";
+    std::string depth_topic = ComponentParameters{}.depth_topic, range_topic = ComponentParameters{}.range_topic;
     int count = 0;
     double duration_s = 0, idle_s = 0;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("record", "Record the FusedDepth stream into a result folder (fused/, mask/, frames.csv)");
-  cmd->add_option("dir", o->dir, "Result folder to write (created)")->required();
+  cmd->add_option("dir", o->dir, "Result folder to write (created); optional with --mcap");
+  cmd->add_option("--mcap", o->mcap, "Also write inputs and output as ROS 2 messages (CDR) into this MCAP file");
+  cmd->add_option("--mcap-compression", o->mcap_compression, "MCAP chunk compression: none, zstd or lz4")
+      ->check(CLI::IsMember({"none", "zstd", "lz4"}))
+      ->capture_default_str();
+  cmd->add_option("--depth-topic", o->depth_topic, "DepthFrame topic recorded into the MCAP file")->capture_default_str();
+  cmd->add_option("--range-topic", o->range_topic, "Range topic recorded into the MCAP file")->capture_default_str();
   o->dds.add_to(*cmd);
   cmd->add_option("--topic", o->topic, "FusedDepth topic")->capture_default_str();
   cmd->add_option("--count", o->count, "Stop after this many frames (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
@@ -29,7 +39,17 @@ void add_record_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->callback([o] {
     dds::Participant participant(o->dds.transport("glassfuse_record"));
-    dds_tools::FusedRecorder recorder(participant, o->dds.topic(o->topic), o->dir);
+    if (o->dir.empty() && o->mcap.empty()) throw CLI::ValidationError("record", "give a result folder DIR, --mcap FILE or both");
+    std::unique_ptr<dds_tools::FusedRecorder> folder;
+    if (!o->dir.empty()) folder = std::make_unique<dds_tools::FusedRecorder>(participant, o->dds.topic(o->topic), o->dir);
+    std::unique_ptr<dds_tools::McapRecorder> mcap;
+    if (!o->mcap.empty()) {
+      mcap = std::make_unique<dds_tools::McapRecorder>(
+          participant,
+          dds_tools::McapRecorderTopics{o->dds.topic(o->depth_topic), o->dds.topic(o->range_topic), o->dds.topic(o->topic)},
+          o->mcap, ros::parse_mcap_compression(o->mcap_compression));
+    }
+    const auto recorded = [&] { return folder ? folder->recorded() : mcap->fused_frames(); };
     install_stop_handler();
     const auto start = std::chrono::steady_clock::now();
     auto last_change = start;
@@ -37,7 +57,7 @@ void add_record_command(CLI::App& app) {
     while (!stop_requested().load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       const auto now = std::chrono::steady_clock::now();
-      const size_t n = recorder.recorded();
+      const size_t n = recorded();
       if (n != last_count) {
         last_count = n;
         last_change = now;
@@ -46,9 +66,16 @@ void add_record_command(CLI::App& app) {
       if (o->duration_s > 0 && now - start >= std::chrono::duration<double>(o->duration_s)) break;
       if (o->idle_s > 0 && n > 0 && now - last_change >= std::chrono::duration<double>(o->idle_s)) break;
     }
-    recorder.close();
-    std::cout << "recorded " << recorder.recorded() << " frames into " << o->dir << " (" << recorder.refused()
-              << " malformed refused)\n";
+    if (folder) {
+      folder->close();
+      std::cout << "recorded " << folder->recorded() << " frames into " << o->dir << " (" << folder->refused()
+                << " malformed refused)\n";
+    }
+    if (mcap) {
+      mcap->close();
+      std::cout << "recorded " << mcap->fused_frames() << " fused frames, " << mcap->depth_frames() << " depth frames and "
+                << mcap->ranges() << " ranges into " << o->mcap << "\n";
+    }
   });
 }
 

@@ -1,9 +1,12 @@
 #pragma once
-// Paths of the real ROS recordings in test/data/ros (README there) and a scratch folder per test.
+// Paths of the real ROS recordings in test/data/ros (README there), a scratch folder per test, and
+// the independent MCAP checker (tools/mcap-check, run by node).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -30,4 +33,31 @@ inline void write_truncated(const std::string& from, const std::string& to, size
   out.write(bytes.data(), static_cast<std::streamsize>(std::min(keep, bytes.size())));
 }
 
+inline std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// Runs mcap-check.mjs; its stdout, or skips the test when node or the npm packages are missing.
+inline bool run_mcap_check(const std::string& args, std::string& out) {
+  namespace fs = std::filesystem;
+  const fs::path script = GLASSFUSE_MCAP_CHECK;
+  if (!fs::exists(script.parent_path() / "node_modules" / "@mcap" / "core")) return false;
+  const std::string command = "node '" + script.string() + "' " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return false;
+  char buffer[65536];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) out.append(buffer, n);
+  const int status = pclose(pipe);
+  EXPECT_EQ(status, 0) << out;
+  return true;
+}
+
 }  // namespace glassfuse::test
+
+#define REQUIRE_MCAP_CHECK(args, out)                                                                            \
+  if (!glassfuse::test::run_mcap_check(args, out)) GTEST_SKIP() << "node or tools/mcap-check/node_modules missing: run scripts/install-deps"
+

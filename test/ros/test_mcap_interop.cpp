@@ -3,7 +3,6 @@
 // tools/mcap-check/mcap-check.mjs (installed by scripts/install-deps).
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -21,31 +20,6 @@ namespace glassfuse::ros {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Runs mcap-check.mjs; its stdout, or skips the test when node or the npm packages are missing.
-bool run_mcap_check(const std::string& args, std::string& out) {
-  const fs::path script = GLASSFUSE_MCAP_CHECK;
-  if (!fs::exists(script.parent_path() / "node_modules" / "@mcap" / "core")) return false;
-  const std::string command = "node '" + script.string() + "' " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return false;
-  char buffer[65536];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) out.append(buffer, n);
-  const int status = pclose(pipe);
-  EXPECT_EQ(status, 0) << out;
-  return true;
-}
-
-#define REQUIRE_MCAP_CHECK(args, out)                                                                            \
-  if (!run_mcap_check(args, out)) GTEST_SKIP() << "node or tools/mcap-check/node_modules missing: run scripts/install-deps"
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
 
 bool has(const std::string& line, const std::string& part) { return line.find(part) != std::string::npos; }
 
@@ -70,7 +44,7 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
 
   std::string out;
   REQUIRE_MCAP_CHECK("read '" + mcap + "'", out);
-  const auto rows = lines(out);
+  const auto rows = test::lines(out);
   ASSERT_FALSE(rows.empty());
   // The summary and index are what the reader seeked through.
   EXPECT_TRUE(has(rows[0], "\"messages\":\"" + std::to_string(e.messages) + "\"")) << rows[0];

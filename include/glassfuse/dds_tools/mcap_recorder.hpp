@@ -1,0 +1,41 @@
+#pragma once
+// Ground-station side: subscribes the node's inputs (DepthFrame, Range) and output (FusedDepth)
+// and writes them as ROS 2 messages into an MCAP file (Foxglove opens it; `glassfuse import` reads
+// it back): depth + CameraInfo per frame, Range, fused depth and glass mask as sensor_msgs/Image.
+// Log time = when the message arrived here, publish time = its header stamp.
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "glassfuse/ros/mcap_writer.hpp"
+#include "glassfuse/ros/ros2_topics.hpp"
+
+namespace glassfuse::dds {
+class Participant;
+}
+
+namespace glassfuse::dds_tools {
+
+struct McapRecorderTopics {
+  std::string depth, range, fused;  // the DDS topics to subscribe (namespace applied)
+};
+
+class McapRecorder {
+ public:
+  McapRecorder(dds::Participant& participant, const McapRecorderTopics& topics, const std::string& path,
+               ros::McapCompression compression = ros::McapCompression::zstd, const ros::Ros2Topics& names = {});
+  ~McapRecorder();  // closes the file
+
+  // True once each of the three readers has matched a writer (discovery is asynchronous on both sides).
+  bool wait_for_publishers(std::chrono::milliseconds timeout) const;
+  size_t depth_frames() const;
+  size_t ranges() const;
+  size_t fused_frames() const;
+  void close();  // writes the summary and renames FILE.part onto FILE
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace glassfuse::dds_tools

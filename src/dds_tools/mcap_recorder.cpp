@@ -1,0 +1,165 @@
+#include "glassfuse/dds_tools/mcap_recorder.hpp"
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <variant>
+
+#include "DepthFramePubSubTypes.h"
+#include "FusedDepthPubSubTypes.h"
+#include "RangePubSubTypes.h"
+#include "glassfuse/components/message_conversion.hpp"
+#include "glassfuse/dds/reader.hpp"
+#include "glassfuse/ros/bag_reader.hpp"
+#include "glassfuse/ros/glassfuse_messages.hpp"
+
+namespace glassfuse::dds_tools {
+
+struct McapRecorder::Impl {
+  using Sample = std::variant<msg::DepthFrame, msg::Range, msg::FusedDepth>;
+  struct Received {
+    int64_t arrival_ns;
+    Sample sample;
+  };
+
+  Impl(dds::Participant& participant, const McapRecorderTopics& topics, const std::string& path,
+       ros::McapCompression compression, const ros::Ros2Topics& names)
+      : mcap(path, compression),
+        depth_channel(mcap.add_ros2_channel(names.depth, "sensor_msgs/msg/Image")),
+        info_channel(mcap.add_ros2_channel(names.camera_info, "sensor_msgs/msg/CameraInfo")),
+        range_channel(mcap.add_ros2_channel(names.range, "sensor_msgs/msg/Range")),
+        fused_channel(mcap.add_ros2_channel(names.fused, "sensor_msgs/msg/Image")),
+        mask_channel(mcap.add_ros2_channel(names.mask, "sensor_msgs/msg/Image")),
+        writer_thread([this] { write_loop(); }) {
+    try {
+      depth_reader = std::make_unique<dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType>>(
+          participant, topics.depth, "depth_reader", [this](msg::DepthFrame&& m) { enqueue(std::move(m)); });
+      range_reader = std::make_unique<dds::Reader<msg::Range, msg::RangePubSubType>>(
+          participant, topics.range, "range_reader", [this](msg::Range&& m) { enqueue(std::move(m)); });
+      fused_reader = std::make_unique<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>>(
+          participant, topics.fused, "fused_reader_reliable", [this](msg::FusedDepth&& m) { enqueue(std::move(m)); });
+    } catch (...) {
+      close();
+      throw;
+    }
+  }
+
+  // Listener threads: hand over and return; CDR encoding and compression happen on the writer thread.
+  template <class M>
+  void enqueue(M&& m) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (closing) return;
+      queue.push_back({msg_conversion::wall_clock_ns(), Sample(std::move(m))});
+    }
+    wake.notify_one();
+  }
+
+  void write_loop() {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (true) {
+      wake.wait(lock, [this] { return closing || !queue.empty(); });
+      if (queue.empty()) break;
+      Received r = std::move(queue.front());
+      queue.pop_front();
+      lock.unlock();
+      try {
+        write(r);
+      } catch (const std::exception& e) {
+        lock.lock();
+        if (error.empty()) error = e.what();  // close() reports it
+        continue;
+      }
+      lock.lock();
+    }
+  }
+
+  void write(const Received& r) {
+    const auto log = static_cast<uint64_t>(r.arrival_ns);
+    const auto stamp = [](const msg::Header& h) { return static_cast<uint64_t>(msg_conversion::to_nanoseconds(h.stamp())); };
+    if (const auto* f = std::get_if<msg::DepthFrame>(&r.sample)) {
+      mcap.write(depth_channel, log, stamp(f->header()), ros::encode_cdr(ros::depth_image_of(*f)));
+      mcap.write(info_channel, log, stamp(f->header()), ros::encode_cdr(ros::camera_info_of(*f)));
+      count(depth_frames);
+    } else if (const auto* s = std::get_if<msg::Range>(&r.sample)) {
+      mcap.write(range_channel, log, stamp(s->header()), ros::encode_cdr(ros::range_of(*s)));
+      count(ranges);
+    } else if (const auto* d = std::get_if<msg::FusedDepth>(&r.sample)) {
+      mcap.write(fused_channel, log, stamp(d->header()), ros::encode_cdr(ros::fused_depth_image_of(*d)));
+      mcap.write(mask_channel, log, stamp(d->header()), ros::encode_cdr(ros::glass_mask_image_of(*d)));
+      count(fused_frames);
+    }
+  }
+
+  void count(size_t& counter) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ++counter;
+  }
+
+  void close() {
+    depth_reader.reset();  // no callbacks after these
+    range_reader.reset();
+    fused_reader.reset();
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (closed) return;
+      closing = true;
+    }
+    wake.notify_one();
+    writer_thread.join();
+    closed = true;
+    mcap.close();
+    if (!error.empty()) throw ros::BagError(mcap.path() + ": recording failed: " + error);
+  }
+
+  mutable std::mutex mutex;
+  std::condition_variable wake;
+  std::deque<Received> queue;
+  size_t depth_frames = 0, ranges = 0, fused_frames = 0;
+  bool closing = false, closed = false;
+  std::string error;  // the first write failure
+  ros::McapWriter mcap;  // writer thread only, until close()
+  uint16_t depth_channel, info_channel, range_channel, fused_channel, mask_channel;
+  std::thread writer_thread;
+  std::unique_ptr<dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType>> depth_reader;
+  std::unique_ptr<dds::Reader<msg::Range, msg::RangePubSubType>> range_reader;
+  std::unique_ptr<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>> fused_reader;
+};
+
+McapRecorder::McapRecorder(dds::Participant& participant, const McapRecorderTopics& topics, const std::string& path,
+                           ros::McapCompression compression, const ros::Ros2Topics& names)
+    : impl_(std::make_unique<Impl>(participant, topics, path, compression, names)) {}
+
+McapRecorder::~McapRecorder() {
+  try {
+    impl_->close();
+  } catch (...) {
+    // Destructors must not throw; close() explicitly to see the error.
+  }
+}
+
+bool McapRecorder::wait_for_publishers(std::chrono::milliseconds timeout) const {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  const auto left = [&] {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+  };
+  return impl_->depth_reader && impl_->depth_reader->wait_for_writers(1, left()) &&
+         impl_->range_reader->wait_for_writers(1, left()) && impl_->fused_reader->wait_for_writers(1, left());
+}
+
+size_t McapRecorder::depth_frames() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->depth_frames;
+}
+size_t McapRecorder::ranges() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->ranges;
+}
+size_t McapRecorder::fused_frames() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->fused_frames;
+}
+void McapRecorder::close() { impl_->close(); }
+
+}  // namespace glassfuse::dds_tools

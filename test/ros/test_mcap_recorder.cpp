@@ -1,0 +1,122 @@
+// `record --mcap`'s recorder over loopback DDS: what was published comes out of the MCAP file as
+// ROS 2 messages, checked with our reader and with the independent one (tools/mcap-check).
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "DepthFramePubSubTypes.h"
+#include "FusedDepthPubSubTypes.h"
+#include "RangePubSubTypes.h"
+#include "dds/loopback.hpp"
+#include "glassfuse/components/message_conversion.hpp"
+#include "glassfuse/dds/writer.hpp"
+#include "glassfuse/dds_tools/mcap_recorder.hpp"
+#include "glassfuse/ros/bag_reader.hpp"
+#include "glassfuse/ros/conversion.hpp"
+#include "ros_test_data.hpp"
+
+namespace glassfuse {
+namespace {
+
+constexpr int kDomain = 121;  // this test's own
+constexpr int kFrames = 6;
+
+cv::Mat frame_depth(int i) {
+  cv::Mat mm(48, 64, CV_16UC1);
+  for (int y = 0; y < mm.rows; ++y) {
+    for (int x = 0; x < mm.cols; ++x) mm.at<uint16_t>(y, x) = static_cast<uint16_t>(1000 + 3 * x + 5 * y + 17 * i);
+  }
+  return mm;
+}
+
+TEST(McapRecorder, WritesEveryPublishedInputAndOutputAsRos2Messages) {
+  const auto dir = test::scratch_dir("mcap_recorder");
+  const std::string path = (dir / "live.mcap").string();
+  dds::Participant sender(test::loopback_options(kDomain));
+  dds::Participant receiver(test::loopback_options(kDomain));
+  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth(sender, "glassfuse/depth", "depth_writer");
+  dds::Writer<msg::Range, msg::RangePubSubType> range(sender, "glassfuse/range", "range_writer");
+  dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> fused(sender, "glassfuse/fused_depth", "fused_writer");
+  dds_tools::McapRecorder recorder(receiver, {"glassfuse/depth", "glassfuse/range", "glassfuse/fused_depth"}, path,
+                                   ros::McapCompression::lz4);
+  ASSERT_TRUE(depth.wait_for_readers(1, std::chrono::seconds(5)));
+  ASSERT_TRUE(range.wait_for_readers(1, std::chrono::seconds(5)));
+  ASSERT_TRUE(fused.wait_for_readers(1, std::chrono::seconds(5)));
+  ASSERT_TRUE(recorder.wait_for_publishers(std::chrono::seconds(5)));
+
+  const int64_t t0 = 1700000000000000000LL;
+  for (int i = 0; i < kFrames; ++i) {
+    const int64_t stamp = t0 + i * 100000000LL;
+    msg::DepthFrame frame;
+    msg_conversion::fill_depth_frame(frame_depth(i), CameraIntrinsics{50, 51, 32, 24}, stamp, i, "tof", frame);
+    depth.write(frame);
+    msg::Range r;
+    r.header().stamp(msg_conversion::to_time(stamp));
+    r.min_range(0.15f);
+    r.max_range(6.45f);
+    r.field_of_view(0.35f);
+    r.range(1.0f + 0.1f * i);
+    range.write(r);
+    msg::FusedDepth out;
+    out.header(frame.header());
+    out.width(64);
+    out.height(48);
+    out.encoding("16UC1");
+    out.step(128);
+    out.depth(frame.data());
+    out.glass_mask(std::vector<uint8_t>(64 * 48, static_cast<uint8_t>(i % 2 ? 255 : 0)));
+    fused.write(out);
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));  // well inside the depth deadline
+  }
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while ((recorder.depth_frames() < kFrames || recorder.ranges() < kFrames || recorder.fused_frames() < kFrames) &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  recorder.close();
+  EXPECT_EQ(recorder.depth_frames(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(recorder.ranges(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(recorder.fused_frames(), static_cast<size_t>(kFrames));
+  EXPECT_FALSE(std::filesystem::exists(path + ".part"));
+
+  auto bag = ros::open_bag(path);
+  std::map<std::string, int> per_topic;
+  ros::BagMessage m;
+  while (bag->next(m)) {
+    const int n = per_topic[m.topic->name]++;
+    if (m.topic->name == "/tof/depth/image_raw") {
+      sensor_msgs::msg::Image image;
+      ros::decode(m.data, m.topic->serialization, image);
+      ros::DepthConversionStats stats;
+      EXPECT_EQ(cv::countNonZero(ros::depth_to_millimetres(image, stats) != frame_depth(n)), 0) << "frame " << n;
+      EXPECT_EQ(ros::to_nanoseconds(image.header().stamp()), t0 + n * 100000000LL);
+    } else if (m.topic->name == "/tof/depth/camera_info") {
+      sensor_msgs::msg::CameraInfo info;
+      ros::decode(m.data, m.topic->serialization, info);
+      EXPECT_DOUBLE_EQ(info.k()[0], 50.0);
+      EXPECT_DOUBLE_EQ(info.k()[5], 24.0);
+    } else if (m.topic->name == "/sonar/range") {
+      sensor_msgs::msg::Range r;
+      ros::decode(m.data, m.topic->serialization, r);
+      EXPECT_FLOAT_EQ(r.range(), 1.0f + 0.1f * n);
+    } else if (m.topic->name == "/glassfuse/glass_mask") {
+      sensor_msgs::msg::Image mask;
+      ros::decode(m.data, m.topic->serialization, mask);
+      EXPECT_EQ(mask.encoding(), "mono8");
+      EXPECT_EQ(mask.data().at(100), n % 2 ? 255 : 0);
+    }
+  }
+  EXPECT_EQ(per_topic.size(), 5u);
+  for (const auto& [topic, n] : per_topic) EXPECT_EQ(n, kFrames) << topic;
+
+  // The independent reader decodes every message from its schema: 5 topics x kFrames, plus the summary line.
+  std::string out;
+  REQUIRE_MCAP_CHECK("read '" + path + "'", out);
+  const auto rows = test::lines(out);
+  ASSERT_EQ(rows.size(), 5u * kFrames + 1) << out.substr(0, 500);
+  EXPECT_NE(rows[0].find("\"messages\":\"" + std::to_string(5 * kFrames) + "\""), std::string::npos) << rows[0];
+  EXPECT_NE(out.find("\"encoding\":\"mono8\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace glassfuse
