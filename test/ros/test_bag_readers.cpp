@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <map>
 
 #include "glassfuse/ros/bag_reader.hpp"
@@ -130,6 +131,54 @@ TEST(BagFormats, UnknownFilesAreRefusedByContent) {
 TEST(BagFormats, Ros1TypeNamesAreSpelledAsRos2) {
   EXPECT_EQ(ros2_type_name("sensor_msgs/Image"), "sensor_msgs/msg/Image");
   EXPECT_EQ(ros2_type_name("sensor_msgs/msg/Range"), "sensor_msgs/msg/Range");
+}
+
+}  // namespace
+}  // namespace glassfuse::ros
+
+namespace glassfuse::ros {
+namespace {
+
+sensor_msgs::msg::Image raw_image(const std::string& encoding, uint32_t w, uint32_t h, std::vector<uint8_t> data, bool big) {
+  sensor_msgs::msg::Image m;
+  m.encoding(encoding);
+  m.width(w);
+  m.height(h);
+  m.step(static_cast<uint32_t>(data.size() / h));
+  m.is_bigendian(big ? 1 : 0);
+  m.data(std::move(data));
+  return m;
+}
+
+TEST(DepthConversion, Float32MetresBecomeMillimetresWithInvalidPixelsCounted) {
+  const float metres[6] = {1.25f, std::nanf(""), -1.0f, 70.0f, 0.0f, 4.8204f};
+  std::vector<uint8_t> bytes(sizeof(metres));
+  std::memcpy(bytes.data(), metres, sizeof(metres));
+  DepthConversionStats stats;
+  const cv::Mat mm = depth_to_millimetres(raw_image("32FC1", 3, 2, bytes, false), stats);
+  EXPECT_EQ(mm.at<uint16_t>(0, 0), 1250);
+  EXPECT_EQ(mm.at<uint16_t>(0, 1), 0);  // NaN = no return
+  EXPECT_EQ(mm.at<uint16_t>(0, 2), 0);
+  EXPECT_EQ(mm.at<uint16_t>(1, 0), 0);  // beyond 65.535 m
+  EXPECT_EQ(mm.at<uint16_t>(1, 1), 0);
+  EXPECT_EQ(mm.at<uint16_t>(1, 2), 4820);
+  EXPECT_EQ(stats.invalid_pixels, 3u);
+  EXPECT_EQ(stats.out_of_range_pixels, 1u);
+}
+
+TEST(DepthConversion, BigEndian16UC1IsSwappedAndShortDataRefused) {
+  DepthConversionStats stats;
+  const cv::Mat mm = depth_to_millimetres(raw_image("16UC1", 2, 1, {0x01, 0x02, 0x10, 0x00}, true), stats);
+  EXPECT_EQ(mm.at<uint16_t>(0, 0), 0x0102);
+  EXPECT_EQ(mm.at<uint16_t>(0, 1), 0x1000);
+  auto short_image = raw_image("16UC1", 2, 1, {0x01, 0x02, 0x10, 0x00}, false);
+  short_image.height(2);
+  try {
+    depth_to_millimetres(short_image, stats);
+    FAIL() << "accepted an image shorter than height * step";
+  } catch (const MessageError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs 8 bytes, the message has 4"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
