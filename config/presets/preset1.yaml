@@ -12,6 +12,14 @@ glassfuse:
       width: 400  # px, centred
       height: 300  # px, centred
     speckle:
+      scale_mode: sonar  # fixed (the paper's kernel) | sonar (bank sized by the sonar range) | multi
+      radius_at_1m_px: 30.0  # radius law R = C d^-p, px at 1 m (glassfuse calibrate-speckle)
+      radius_exponent: 0.75  # p, optics: 0.5-1
+      radius_tolerance: 1.6  # sonar mode: scales within this factor of R(range)
+      min_radius_px: 8.0  # px, smallest speckle of the bank
+      max_radius_px: 45.0  # px, largest speckle of the bank
+      scales_per_octave: 3
+      kernel_fill: 0.82  # speckle radius / r_B a scale is sized for
       r_bright: 21  # K_B radius, px
       r_in: 11  # K_R inner radius, px
       r_out: 21  # K_R outer radius, px
@@ -23,6 +31,7 @@ glassfuse:
       threshold: 0.56
       depth_band_m: 0.15  # m
       patch_radius: 42  # px
+      close_fraction: 0.1  # outline closed by this fraction of the kernel radius (0 = paper)
     empty_space:
       threshold: 0.07  # filled ratio of the 8 rectangles must be below
       cell_scale: 1.0
@@ -36,7 +45,12 @@ glassfuse:
     regions:
       min_area_px: 400  # px
       nms_overlap: 0.5
+      nms_min_fill: 0.5  # only compact regions are merged
       probe_gap_px: 3  # px
+    plane_cut:
+      enabled: true  # bound a confirmed pane's region by its plane
+      margin_m: 0.05  # m behind the plane that still bounds the pane
+      max_range_m: 4.0  # m, the ToF's range
     reprojection:
       mode: plane  # paper | plane
       gradient_gain: 1.0  # paper mode only

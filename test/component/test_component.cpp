@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "component_fixture.hpp"
+#include "glassfuse/parameter_table.hpp"
 #include "glassfuse/pipeline.hpp"
 
 namespace glassfuse::test {
@@ -143,7 +144,11 @@ TEST_F(ComponentTest, PresetSwitchAtRuntimeChangesEveryValueOfThePreset) {
   EXPECT_NE(std::find(names.begin(), names.end(), "empty_space.threshold"), names.end());
 
   const auto listed = client->list({"speckle"}, 3s);
-  EXPECT_EQ(listed.names().size(), 7u);
+  // Every speckle.* of the table: the paper's 7 and the 8 of the scale-aware stage.
+  size_t speckle_parameters = 0;
+  for (const auto& d : pipeline_parameter_descriptors()) speckle_parameters += d.name.rfind("speckle.", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(speckle_parameters, 15u);
+  EXPECT_EQ(listed.names().size(), speckle_parameters);
   const auto described = client->describe({"topics.fused"}, 3s);
   ASSERT_EQ(described.descriptors().size(), 1u);
   EXPECT_TRUE(described.descriptors()[0].read_only());
