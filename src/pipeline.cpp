@@ -213,13 +213,14 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
     // Each pane bounds its own region by its plane, so each confirmed speckle segments anew (the
     // plane differs); without the cut one segmentation of the filtered map serves them all.
     if (!segmented || params_.plane_cut.enabled) {
-      if (!unfiltered_ready) {
+      // The sonar filter only zeroes pixels: when it removed none, metric_ is the unfiltered frame.
+      if (!unfiltered_ready && r.filtered_pixels > 0) {
         unfiltered_ready = true;
         unfiltered_.create(raw.size(), CV_32FC1);
         if (raw.type() == CV_16UC1) to_metres<uint16_t>(raw, unfiltered_);
         else to_metres<float>(raw, unfiltered_);
       }
-      plane_bounded_occupancy(unfiltered_, valid_, record.blob.centroid, record.blob.depth_m, frame.intrinsics,
+      plane_bounded_occupancy(r.filtered_pixels > 0 ? unfiltered_ : metric_, valid_, record.blob.centroid, record.blob.depth_m, frame.intrinsics,
                               params_.plane_cut, occupied_);
       regions_.segment(occupied_);
       segmented = true;

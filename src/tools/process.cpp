@@ -2,7 +2,7 @@
 
 #include "glassfuse/map/map_stage.hpp"
 #include "glassfuse/pipeline.hpp"
-#include "glassfuse/sonar_history.hpp"
+#include "glassfuse/tools/dataset_feed.hpp"
 #include "glassfuse/tools/offline.hpp"
 
 namespace glassfuse::tools {
@@ -16,26 +16,17 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
   std::vector<double> map_us;
   cv::Mat source;
   io::ResultWriter writer(out_dir);
-  SonarHistory history;
+  DatasetFeed feed(dataset);
   ProcessSummary summary;
   std::vector<double> processing;
-  size_t next_sonar = 0;
-  const auto& sonar = dataset.sonar();
   const auto& frames = dataset.frames();
   for (size_t i = 0; i < frames.size(); ++i) {
-    // Everything the sonar said up to this frame's stamp has "arrived".
-    while (next_sonar < sonar.size() && sonar[next_sonar].stamp_ns <= frames[i].stamp_ns) {
-      history.push(dataset.sonar_reading(sonar[next_sonar++]));
-    }
-    DepthFrameView frame;
-    frame.depth = dataset.load_depth(i);
-    frame.intrinsics = dataset.info().intrinsics;
-    frame.stamp_ns = frames[i].stamp_ns;
+    const DepthFrameView frame = feed.frame(i);
     // Poses as sonar: what odometry said up to this stamp has arrived (the node's rule too).
     while (next_pose < dataset.poses().size() && dataset.poses()[next_pose].stamp_ns <= frames[i].stamp_ns) {
       poses.push(dataset.poses()[next_pose++]);
     }
-    const PipelineResult& speckle = pipeline.process(frame, history.at_or_before(frame.stamp_ns));
+    const PipelineResult& speckle = pipeline.process(frame, feed.sonar_at(frame.stamp_ns));
     const auto pose = poses.at(frame.stamp_ns, static_cast<int64_t>(params.map.max_pose_age_s * 1e9));
     const PipelineResult& result = map.apply(speckle, pipeline.filtered_metres(), frame.intrinsics, frame.stamp_ns, pose);
     const bool mapped = map.last_frame().status == MapFrameStatus::kUsed;

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "glassfuse/pipeline.hpp"
-#include "glassfuse/sonar_history.hpp"
+#include "glassfuse/tools/dataset_feed.hpp"
 
 namespace glassfuse::tools {
 
@@ -13,20 +13,12 @@ std::vector<SpeckleObservation> collect_speckles(const io::Dataset& dataset, Pip
                                                  const Progress& progress) {
   params.speckle.scale_mode = ScaleMode::kMulti;
   Pipeline pipeline(params);
-  SonarHistory history;
+  DatasetFeed feed(dataset);
   std::vector<SpeckleObservation> out;
-  size_t next_sonar = 0;
-  const auto& sonar = dataset.sonar();
   const auto& frames = dataset.frames();
   for (size_t i = 0; i < frames.size(); ++i) {
-    while (next_sonar < sonar.size() && sonar[next_sonar].stamp_ns <= frames[i].stamp_ns) {
-      history.push(dataset.sonar_reading(sonar[next_sonar++]));
-    }
-    DepthFrameView frame;
-    frame.depth = dataset.load_depth(i);
-    frame.intrinsics = dataset.info().intrinsics;
-    frame.stamp_ns = frames[i].stamp_ns;
-    const PipelineResult& r = pipeline.process(frame, history.at_or_before(frame.stamp_ns));
+    const DepthFrameView frame = feed.frame(i);
+    const PipelineResult& r = pipeline.process(frame, feed.sonar_at(frame.stamp_ns));
     for (const CandidateRecord& c : r.candidates) {
       if (c.outcome != CandidateOutcome::kConfirmed || c.blob.area_px <= 0) continue;
       const auto& k = frame.intrinsics;

@@ -52,8 +52,7 @@ TEST(OfflineRegression, ScaleAwareKernelsFindTheSpeckleWhereTheFixedKernelCannot
   const io::Dataset dataset = io::Dataset::open((dir / "dataset").string());
   auto recall_at = [&](const char* mode, double near_m, double far_m) {
     PipelineParameters params = make_preset("preset1");
-    params.speckle.scale_mode = ScaleMode::kFixed;
-    if (std::string(mode) != "fixed") parse_scale_mode(mode, params.speckle.scale_mode);
+    EXPECT_TRUE(parse_scale_mode(mode, params.speckle.scale_mode)) << mode;
     const std::string result = (dir / mode).string();
     tools::process_dataset(dataset, result, params);
     const auto binned = tools::evaluate_binned(dataset, result, tools::BinAxis::kDistance, 0.5);
