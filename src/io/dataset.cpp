@@ -3,18 +3,30 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "glassfuse/io/atomic_file.hpp"
+#include "glassfuse/io/safe_paths.hpp"
+#include "glassfuse/io/yaml_limits.hpp"
 
 namespace glassfuse::io {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr size_t kMaxCsvBytes = 64u << 20;     // ~1M rows: a 28 h flight at 10 Hz
+constexpr size_t kMaxImageBytes = 64u << 20;   // a 640x480 16-bit PNG is < 1 MiB even uncompressed
+constexpr int kMaxImageSide = 8192;            // as the node's message limit
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> fields;
@@ -28,22 +40,34 @@ std::vector<std::string> split(const std::string& line) {
   return fields;
 }
 
-// A CSV file with a header whose first columns must be `expected`; extra columns are ignored.
+// A CSV file with a header whose first columns must be `expected`; extra columns are ignored
+// unless asked for by name. Only a regular file of at most kMaxCsvBytes is read.
 class CsvReader {
  public:
-  CsvReader(const std::string& path, const std::vector<std::string>& expected) : path_(path), in_(path) {
-    if (!in_) throw DatasetError(path + ": cannot open");
+  CsvReader(const std::string& path, const std::vector<std::string>& expected) : path_(path) {
+    try {
+      in_.str(read_regular_file(path, kMaxCsvBytes));
+    } catch (const std::runtime_error& e) {
+      throw DatasetError(e.what());
+    }
     std::string header;
     if (!std::getline(in_, header)) throw DatasetError(path + ":1: empty file, expected header");
-    const auto names = split(header);
+    names_ = split(header);
     for (size_t i = 0; i < expected.size(); ++i) {
-      if (i >= names.size() || names[i] != expected[i]) {
+      if (i >= names_.size() || names_[i] != expected[i]) {
         std::string want;
         for (const auto& e : expected) want += (want.empty() ? "" : ",") + e;
         throw DatasetError(path + ":1: bad header '" + header + "', expected '" + want + "'");
       }
     }
     columns_ = expected.size();
+  }
+  // The position of an optional extra column, or 0 if the header has none of that name.
+  size_t column(const std::string& name) const {
+    for (size_t i = columns_; i < names_.size(); ++i) {
+      if (names_[i] == name) return i;
+    }
+    return 0;
   }
   bool next(std::vector<std::string>& fields) {
     std::string line;
@@ -60,15 +84,35 @@ class CsvReader {
     char* end = nullptr;
     errno = 0;
     const long long v = std::strtoll(text.c_str(), &end, 10);
-    if (text.empty() || errno != 0 || end != text.c_str() + text.size()) fail(std::string(what) + " '" + text + "' is not an integer");
+    if (text.empty() || end != text.c_str() + text.size()) fail(std::string(what) + " '" + text + "' is not an integer");
+    if (errno == ERANGE) fail(std::string(what) + " '" + text + "' does not fit in 64 bits");
+    return v;
+  }
+  int64_t index(const std::string& text) const {
+    const int64_t v = integer(text, "index");
+    if (v < 0) fail("index " + text + " is negative");
     return v;
   }
   double number(const std::string& text, const char* what) const {
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || errno != 0 || end != text.c_str() + text.size()) fail(std::string(what) + " '" + text + "' is not a number");
+    if (text.empty() || errno != 0 || end != text.c_str() + text.size() || !std::isfinite(v)) {
+      fail(std::string(what) + " '" + text + "' is not a finite number");
+    }
     return v;
+  }
+  // A path column: relative, inside `root`, naming an existing regular file.
+  std::string file(const std::string& root, const std::string& relative, const char* what) const {
+    std::string full;
+    try {
+      full = confined_path(root, relative);
+    } catch (const PathError& e) {
+      fail(std::string(what) + " " + e.what());
+    }
+    if (!fs::exists(full)) fail(std::string(what) + " file '" + relative + "' does not exist");
+    if (!fs::is_regular_file(full)) fail(std::string(what) + " '" + relative + "' is not a regular file");
+    return relative;
   }
   [[noreturn]] void fail(const std::string& message) const {
     throw DatasetError(path_ + ":" + std::to_string(line_) + ": " + message);
@@ -76,9 +120,10 @@ class CsvReader {
 
  private:
   std::string path_;
-  std::ifstream in_;
+  std::istringstream in_;
+  std::vector<std::string> names_;
   size_t columns_ = 0;
-  int line_ = 1;  // the line last read, 1-based (the header is line 1)
+  int64_t line_ = 1;  // the line last read, 1-based (the header is line 1)
 };
 
 template <class T>
@@ -92,15 +137,73 @@ T required(const YAML::Node& node, const std::string& key, const std::string& pa
   }
 }
 
+// A physical quantity: finite, and positive where `positive`.
+double required_number(const YAML::Node& node, const std::string& key, const std::string& path, bool positive) {
+  const double v = required<double>(node, key, path);
+  if (!std::isfinite(v)) throw DatasetError(path + ": '" + key + "' must be finite");
+  if (positive && !(v > 0)) throw DatasetError(path + ": '" + key + "' must be > 0");
+  return v;
+}
+
 void write_png(const std::string& path, const cv::Mat& image) {
-  if (!cv::imwrite(path, image)) throw DatasetError(path + ": cannot write");
+  try {
+    write_png_atomically(path, image);
+  } catch (const std::runtime_error& e) {
+    throw DatasetError(e.what());
+  }
+}
+
+// Width, height, bit depth and colour type from a PNG's IHDR chunk, read before decoding, so a
+// small file claiming a huge image is refused without allocating it.
+struct PngHeader {
+  uint32_t width = 0, height = 0;
+  int bit_depth = 0, colour_type = 0;
+};
+
+bool parse_png_header(const std::string& bytes, PngHeader& out) {
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < 8 + 8 + 13 || std::memcmp(bytes.data(), kSignature, 8) != 0) return false;
+  if (bytes.compare(12, 4, "IHDR") != 0) return false;
+  auto be32 = [&](size_t at) {
+    const auto* b = reinterpret_cast<const unsigned char*>(bytes.data() + at);
+    return (uint32_t{b[0]} << 24) | (uint32_t{b[1]} << 16) | (uint32_t{b[2]} << 8) | uint32_t{b[3]};
+  };
+  out.width = be32(16);
+  out.height = be32(20);
+  out.bit_depth = static_cast<unsigned char>(bytes[24]);
+  out.colour_type = static_cast<unsigned char>(bytes[25]);
+  return true;
+}
+
+// Refuses a PNG whose header does not promise a `type` image of the dataset's size.
+void check_png_header(const std::string& path, const std::string& bytes, int type, const char* what,
+                      const DatasetInfo& info) {
+  PngHeader header;
+  if (!parse_png_header(bytes, header)) throw DatasetError(path + ": cannot read " + what + " PNG: not a PNG file");
+  if (header.width != static_cast<uint32_t>(info.width) || header.height != static_cast<uint32_t>(info.height)) {
+    throw DatasetError(path + ": " + std::to_string(header.width) + "x" + std::to_string(header.height) +
+                       " does not match dataset.yaml camera " + std::to_string(info.width) + "x" +
+                       std::to_string(info.height));
+  }
+  if (header.bit_depth != (type == CV_16UC1 ? 16 : 8) || header.colour_type != 0) {
+    throw DatasetError(path + ": " + what + " must be " + (type == CV_16UC1 ? "16-bit" : "8-bit") + " single-channel");
+  }
+}
+
+// The first bytes of a file (enough for the PNG header).
+std::string file_prefix(const std::string& path, size_t size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes(size, '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  bytes.resize(static_cast<size_t>(in.gcount()));
+  return bytes;
 }
 
 }  // namespace
 
-std::string frame_file(int index) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "%06d.png", index);
+std::string frame_file(int64_t index) {
+  char name[40];
+  std::snprintf(name, sizeof(name), "%06lld.png", static_cast<long long>(index));
   return name;
 }
 
@@ -111,53 +214,64 @@ Dataset Dataset::open(const std::string& dir) {
   if (!fs::exists(meta)) throw DatasetError(meta + ": missing (is '" + dir + "' a glassfuse dataset?)");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(meta);
+    root = load_yaml_file(meta);
   } catch (const YAML::Exception& e) {
     throw DatasetError(meta + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
+  if (!root.IsMap()) throw DatasetError(meta + ": expected a map of keys");
   if (required<std::string>(root, "format", meta) != "glassfuse-dataset") throw DatasetError(meta + ": format is not 'glassfuse-dataset'");
   if (required<int>(root, "version", meta) != 1) throw DatasetError(meta + ": only version 1 is understood");
   const YAML::Node camera = root["camera"];
   if (!camera || !camera.IsMap()) throw DatasetError(meta + ": missing map 'camera'");
   d.info_.width = required<int>(camera, "width", meta);
   d.info_.height = required<int>(camera, "height", meta);
-  d.info_.intrinsics.fx = required<double>(camera, "fx", meta);
-  d.info_.intrinsics.fy = required<double>(camera, "fy", meta);
-  d.info_.intrinsics.cx = required<double>(camera, "cx", meta);
-  d.info_.intrinsics.cy = required<double>(camera, "cy", meta);
   if (d.info_.width <= 0 || d.info_.height <= 0) throw DatasetError(meta + ": camera width and height must be > 0");
-  d.info_.depth_scale = required<double>(root, "depth_scale", meta);
-  if (!(d.info_.depth_scale > 0)) throw DatasetError(meta + ": depth_scale must be > 0");
+  if (d.info_.width > kMaxImageSide || d.info_.height > kMaxImageSide) {
+    throw DatasetError(meta + ": camera width and height must be at most " + std::to_string(kMaxImageSide));
+  }
+  d.info_.intrinsics.fx = required_number(camera, "fx", meta, true);
+  d.info_.intrinsics.fy = required_number(camera, "fy", meta, true);
+  d.info_.intrinsics.cx = required_number(camera, "cx", meta, false);
+  d.info_.intrinsics.cy = required_number(camera, "cy", meta, false);
+  d.info_.depth_scale = required_number(root, "depth_scale", meta, true);
   if (const YAML::Node sonar = root["sonar"]) {
-    d.info_.sonar_min_range = required<double>(sonar, "min_range", meta);
-    d.info_.sonar_max_range = required<double>(sonar, "max_range", meta);
-    d.info_.sonar_field_of_view = required<double>(sonar, "field_of_view", meta);
+    if (!sonar.IsMap()) throw DatasetError(meta + ": 'sonar' must be a map");
+    d.info_.sonar_min_range = required_number(sonar, "min_range", meta, false);
+    d.info_.sonar_max_range = required_number(sonar, "max_range", meta, true);
+    d.info_.sonar_field_of_view = required_number(sonar, "field_of_view", meta, true);
+    if (d.info_.sonar_min_range < 0 || d.info_.sonar_min_range >= d.info_.sonar_max_range) {
+      throw DatasetError(meta + ": sonar needs 0 <= min_range < max_range");
+    }
   }
 
   CsvReader frames((fs::path(dir) / "frames.csv").string(), {"index", "stamp_ns", "depth", "gt_mask"});
   std::vector<std::string> f;
   // An optional gt_depth column (the simulator's) is found by name; other extras are ignored.
-  {
-    std::ifstream header_in((fs::path(dir) / "frames.csv").string());
-    std::string header;
-    std::getline(header_in, header);
-    const auto names = split(header);
-    size_t gt_depth_column = 0;
-    for (size_t i = 4; i < names.size(); ++i) {
-      if (names[i] == "gt_depth") gt_depth_column = i;
+  const size_t gt_depth_column = frames.column("gt_depth");
+  std::unordered_map<int64_t, int64_t> seen;  // index -> position, to refuse duplicates
+  while (frames.next(f)) {
+    DatasetFrame frame;
+    frame.index = frames.index(f[0]);
+    frame.stamp_ns = frames.integer(f[1], "stamp_ns");
+    if (!seen.emplace(frame.index, static_cast<int64_t>(d.frames_.size())).second) {
+      frames.fail("index " + f[0] + " appears twice (result files are named by index)");
     }
-    while (frames.next(f)) {
-      DatasetFrame frame;
-      frame.index = static_cast<int>(frames.integer(f[0], "index"));
-      frame.stamp_ns = frames.integer(f[1], "stamp_ns");
-      frame.depth = f[2];
-      frame.gt_mask = f[3];
-      if (gt_depth_column > 0 && gt_depth_column < f.size()) frame.gt_depth = f[gt_depth_column];
-      if (frame.depth.empty()) frames.fail("empty depth path");
-      if (!fs::exists(fs::path(dir) / frame.depth)) frames.fail("depth file '" + frame.depth + "' does not exist");
-      if (!frame.gt_mask.empty() && !fs::exists(fs::path(dir) / frame.gt_mask)) frames.fail("gt_mask file '" + frame.gt_mask + "' does not exist");
-      d.frames_.push_back(frame);
+    if (f[2].empty()) frames.fail("empty depth path");
+    frame.depth = frames.file(dir, f[2], "depth");
+    if (!f[3].empty()) frame.gt_mask = frames.file(dir, f[3], "gt_mask");
+    if (gt_depth_column > 0 && gt_depth_column < f.size() && !f[gt_depth_column].empty()) {
+      frame.gt_depth = frames.file(dir, f[gt_depth_column], "gt_depth");
     }
+    // Headers now, so a bad image is refused before any output exists, not at frame 500.
+    const auto check = [&](const std::string& relative, int type, const char* what) {
+      if (relative.empty()) return;
+      const std::string path = (fs::path(dir) / relative).string();
+      check_png_header(path, file_prefix(path, 33), type, what, d.info_);
+    };
+    check(frame.depth, CV_16UC1, "depth");
+    check(frame.gt_mask, CV_8UC1, "gt_mask");
+    check(frame.gt_depth, CV_16UC1, "gt_depth");
+    d.frames_.push_back(frame);
   }
   const auto sonar_path = fs::path(dir) / "sonar.csv";
   if (fs::exists(sonar_path)) {
@@ -169,15 +283,20 @@ Dataset Dataset::open(const std::string& dir) {
 
 cv::Mat Dataset::load_image(const std::string& relative, int type, const char* what) const {
   const std::string path = (fs::path(dir_) / relative).string();
-  cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (image.empty()) throw DatasetError(path + ": cannot read " + what + " PNG");
-  if (image.type() != type) {
-    throw DatasetError(path + ": " + what + " must be " + (type == CV_16UC1 ? "16-bit" : "8-bit") + " single-channel");
+  std::string bytes;
+  try {
+    bytes = read_regular_file(confined_path(dir_, relative), kMaxImageBytes);
+  } catch (const std::runtime_error& e) {
+    throw DatasetError(path + ": cannot read " + what + " PNG: " + e.what());
   }
-  if (image.cols != info_.width || image.rows != info_.height) {
-    throw DatasetError(path + ": " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                       " does not match dataset.yaml camera " + std::to_string(info_.width) + "x" +
-                       std::to_string(info_.height));
+  const char* depth_name = type == CV_16UC1 ? "16-bit" : "8-bit";
+  check_png_header(path, bytes, type, what, info_);
+  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data());
+  cv::Mat image = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+  if (image.empty()) throw DatasetError(path + ": cannot read " + what + " PNG: corrupt data");
+  if (image.type() != type || image.cols != info_.width || image.rows != info_.height) {
+    throw DatasetError(path + ": " + what + " must be " + depth_name + " single-channel " + std::to_string(info_.width) +
+                       "x" + std::to_string(info_.height));
   }
   return image;
 }
@@ -209,7 +328,7 @@ SonarReading Dataset::sonar_reading(const SonarRow& row) const {
 
 DatasetWriter::DatasetWriter(const std::string& dir, const DatasetInfo& info) : dir_(dir) {
   for (const char* sub : {"depth", "gt", "gt_depth"}) fs::create_directories(fs::path(dir) / sub);
-  std::ofstream meta((fs::path(dir) / "dataset.yaml").string());
+  std::ostringstream meta;
   meta.precision(10);
   meta << "format: glassfuse-dataset\nversion: 1\n"
        << "camera: {width: " << info.width << ", height: " << info.height << ", fx: " << info.intrinsics.fx
@@ -217,10 +336,14 @@ DatasetWriter::DatasetWriter(const std::string& dir, const DatasetInfo& info) : 
        << "depth_scale: " << info.depth_scale << "\n"
        << "sonar: {min_range: " << info.sonar_min_range << ", max_range: " << info.sonar_max_range
        << ", field_of_view: " << info.sonar_field_of_view << "}\n";
-  if (!meta) throw DatasetError((fs::path(dir) / "dataset.yaml").string() + ": cannot write");
+  try {
+    write_file_atomically((fs::path(dir) / "dataset.yaml").string(), meta.str());
+  } catch (const std::runtime_error& e) {
+    throw DatasetError(e.what());
+  }
 }
 
-void DatasetWriter::add_frame(int index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask,
+void DatasetWriter::add_frame(int64_t index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask,
                               const cv::Mat& gt_depth_mm) {
   DatasetFrame f;
   f.index = index;
@@ -241,60 +364,116 @@ void DatasetWriter::add_frame(int index, int64_t stamp_ns, const cv::Mat& depth_
 void DatasetWriter::add_sonar(int64_t stamp_ns, double range_m) { sonar_.push_back({stamp_ns, range_m}); }
 
 void DatasetWriter::close() {
-  std::ofstream frames((fs::path(dir_) / "frames.csv").string());
+  std::ostringstream frames;
   frames << "index,stamp_ns,depth,gt_mask,gt_depth\n";
   for (const auto& f : frames_) frames << f.index << ',' << f.stamp_ns << ',' << f.depth << ',' << f.gt_mask << ',' << f.gt_depth << '\n';
-  std::ofstream sonar((fs::path(dir_) / "sonar.csv").string());
+  std::ostringstream sonar;
   sonar << "stamp_ns,range_m\n";
   sonar.precision(6);
   for (const auto& s : sonar_) sonar << s.stamp_ns << ',' << std::fixed << s.range_m << '\n';
-  if (!frames || !sonar) throw DatasetError(dir_ + ": cannot write frames.csv / sonar.csv");
-}
-
-ResultWriter::ResultWriter(const std::string& dir) : dir_(dir) {
-  for (const char* sub : {"fused", "mask"}) fs::create_directories(fs::path(dir) / sub);
-}
-
-ResultWriter::~ResultWriter() {
-  if (closed_) return;
   try {
-    close();
-  } catch (...) {
-    // Destructors must not throw; close() explicitly to see the error.
+    write_file_atomically((fs::path(dir_) / "sonar.csv").string(), sonar.str());
+    write_file_atomically((fs::path(dir_) / "frames.csv").string(), frames.str());
+  } catch (const std::runtime_error& e) {
+    throw DatasetError(e.what());
   }
 }
 
-void ResultWriter::add(int index, int64_t stamp_ns, const cv::Mat& fused_mm, const cv::Mat& mask, int detections,
-                       uint32_t processing_us) {
-  ResultFrame r{index, stamp_ns, "fused/" + frame_file(index), "mask/" + frame_file(index), detections, processing_us};
-  write_png((fs::path(dir_) / r.fused).string(), fused_mm);
-  write_png((fs::path(dir_) / r.mask).string(), mask);
-  frames_.push_back(r);
+namespace {
+const char* const kResultColumns = "index,stamp_ns,fused,mask,detections,processing_us";
 }
 
-void ResultWriter::close() {
-  closed_ = true;
-  std::ofstream out((fs::path(dir_) / "frames.csv").string());
-  out << "index,stamp_ns,fused,mask,detections,processing_us\n";
-  for (const auto& r : frames_) {
-    out << r.index << ',' << r.stamp_ns << ',' << r.fused << ',' << r.mask << ',' << r.detections << ',' << r.processing_us << '\n';
+struct ResultWriter::Impl {
+  std::string dir;
+  size_t extra_columns = 0;
+  std::unique_ptr<AppendOnlyFile> rows_file;
+  std::unordered_set<int64_t> written;
+};
+
+ResultWriter::ResultWriter(const std::string& dir, const std::vector<std::string>& extra_columns)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->dir = dir;
+  impl_->extra_columns = extra_columns.size();
+  std::string header = kResultColumns;
+  for (const auto& c : extra_columns) header += "," + c;
+  header += "\n";
+  const fs::path target(dir);
+  std::error_code error;
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), error);
+  // The whole skeleton (fused/, mask/, frames.csv with its header) is made under a temporary
+  // sibling name and renamed into place, so `dir` is never a folder without frames.csv. rename(2)
+  // replaces an empty folder; a folder that cannot be replaced (the working directory, a mount
+  // point) is filled in place, the header still appearing atomically.
+  const fs::path staging = target.parent_path() / ("." + target.filename().string() + ".glassfuse-new");
+  fs::remove_all(staging, error);
+  bool staged = false;
+  try {
+    for (const char* sub : {"fused", "mask"}) fs::create_directories(staging / sub);
+    write_file_atomically((staging / "frames.csv").string(), header);
+    staged = ::rename(staging.c_str(), target.c_str()) == 0;
+  } catch (const std::exception&) {
+    staged = false;
   }
-  if (!out) throw DatasetError(dir_ + "/frames.csv: cannot write");
+  if (!staged) {
+    fs::remove_all(staging, error);
+    if (fs::exists(target) && !fs::is_empty(target, error)) {
+      throw DatasetError(dir + ": exists and is not empty (a result folder is written into a new or empty folder)");
+    }
+    try {
+      for (const char* sub : {"fused", "mask"}) fs::create_directories(target / sub);
+      write_file_atomically((target / "frames.csv").string(), header);
+    } catch (const std::exception& e) {
+      throw DatasetError(dir + ": cannot create the result folder: " + e.what());
+    }
+  }
+  try {
+    impl_->rows_file = std::make_unique<AppendOnlyFile>((target / "frames.csv").string());
+  } catch (const std::runtime_error& e) {
+    throw DatasetError(e.what());
+  }
 }
+
+ResultWriter::~ResultWriter() = default;
+
+void ResultWriter::add(int64_t index, int64_t stamp_ns, const cv::Mat& fused_mm, const cv::Mat& mask, int detections,
+                       uint32_t processing_us, const std::vector<std::string>& extra) {
+  if (!impl_->rows_file) throw DatasetError(impl_->dir + ": result folder already closed");
+  if (extra.size() != impl_->extra_columns) throw DatasetError(impl_->dir + ": wrong number of extra column values");
+  if (!impl_->written.insert(index).second) {
+    throw DatasetError(impl_->dir + ": frame index " + std::to_string(index) + " written twice (refused, not overwritten)");
+  }
+  const std::string fused = "fused/" + frame_file(index), mask_path = "mask/" + frame_file(index);
+  write_png((fs::path(impl_->dir) / fused).string(), fused_mm);
+  write_png((fs::path(impl_->dir) / mask_path).string(), mask);
+  std::string row = std::to_string(index) + ',' + std::to_string(stamp_ns) + ',' + fused + ',' + mask_path + ',' +
+                    std::to_string(detections) + ',' + std::to_string(processing_us);
+  for (const auto& value : extra) row += "," + value;
+  try {
+    impl_->rows_file->append_line(row);
+  } catch (const std::runtime_error& e) {
+    throw DatasetError(e.what());
+  }
+}
+
+size_t ResultWriter::rows() const { return impl_->written.size(); }
+
+void ResultWriter::close() { impl_->rows_file.reset(); }
 
 std::vector<ResultFrame> read_result(const std::string& dir) {
   CsvReader csv((fs::path(dir) / "frames.csv").string(), {"index", "stamp_ns", "fused", "mask", "detections", "processing_us"});
+  const size_t seq_column = csv.column("seq"), run_column = csv.column("run");
   std::vector<ResultFrame> out;
   std::vector<std::string> f;
   while (csv.next(f)) {
     ResultFrame r;
-    r.index = static_cast<int>(csv.integer(f[0], "index"));
+    r.index = csv.index(f[0]);
     r.stamp_ns = csv.integer(f[1], "stamp_ns");
-    r.fused = f[2];
-    r.mask = f[3];
+    r.fused = csv.file(dir, f[2], "fused");
+    r.mask = csv.file(dir, f[3], "mask");
     r.detections = static_cast<int>(csv.integer(f[4], "detections"));
     r.processing_us = static_cast<uint32_t>(csv.integer(f[5], "processing_us"));
-    if (!fs::exists(fs::path(dir) / r.mask)) csv.fail("mask file '" + r.mask + "' does not exist");
+    if (seq_column > 0 && seq_column < f.size()) r.seq = csv.integer(f[seq_column], "seq");
+    if (run_column > 0 && run_column < f.size()) r.run = csv.integer(f[run_column], "run");
     out.push_back(r);
   }
   return out;

@@ -4,9 +4,11 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "glassfuse/errors.hpp"
+#include "glassfuse/io/yaml_limits.hpp"
 
 namespace glassfuse::io {
 
@@ -51,10 +53,10 @@ void flatten(const std::string& path, const YAML::Node& node, const std::string&
 }  // namespace
 
 std::vector<ParameterAssignment> read_parameter_file(const std::string& path, const std::string& node) {
-  if (!std::ifstream(path).good()) throw ParameterFileError(path + ": cannot open parameter file");
+  if (!std::filesystem::is_regular_file(path)) throw ParameterFileError(path + ": cannot open parameter file");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = load_yaml_file(path);
   } catch (const YAML::Exception& e) {
     throw ParameterFileError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }

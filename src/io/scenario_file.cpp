@@ -3,9 +3,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
+#include "glassfuse/io/yaml_limits.hpp"
 #include "glassfuse/sim/geometry.hpp"
 
 namespace glassfuse::io {
@@ -127,10 +129,10 @@ void add_wall(const sim::SceneObject& wall, std::vector<Opening> openings, std::
 }  // namespace
 
 sim::Scenario load_scenario(const std::string& path) {
-  if (!std::ifstream(path).good()) throw ScenarioError(path + ": cannot open scenario file");
+  if (!std::filesystem::is_regular_file(path)) throw ScenarioError(path + ": cannot open scenario file");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = load_yaml_file(path);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }

@@ -86,9 +86,19 @@ cv::Mat read_png(const std::string& path, int type) {
   return image;
 }
 
-std::map<int, io::ResultFrame> result_by_index(const std::string& dir) {
-  std::map<int, io::ResultFrame> out;
-  for (const auto& r : io::read_result(dir)) out[r.index] = r;
+// Rows by the dataset frame they score. Two rows for one frame (a recording of two runs: a
+// sequence restart or a second publisher) are refused: which one to score is the user's choice.
+std::map<int64_t, io::ResultFrame> result_by_index(const std::string& dir) {
+  std::map<int64_t, io::ResultFrame> out;
+  for (const auto& r : io::read_result(dir)) {
+    const auto [at, inserted] = out.emplace(r.dataset_index(), r);
+    if (!inserted) {
+      throw io::DatasetError(dir + "/frames.csv: frame " + std::to_string(r.dataset_index()) + " appears twice (rows " +
+                             std::to_string(at->second.index) + " and " + std::to_string(r.index) + ", runs " +
+                             std::to_string(at->second.run) + " and " + std::to_string(r.run) +
+                             "): the recording holds more than one run; score one run's rows");
+    }
+  }
   return out;
 }
 
@@ -232,7 +242,7 @@ int differing_masks(const std::string& a, const std::string& b) {
   const auto in_b = result_by_index(b);
   int differing = 0;
   for (const auto& r : io::read_result(a)) {
-    const auto found = in_b.find(r.index);
+    const auto found = in_b.find(r.dataset_index());
     if (found == in_b.end()) {
       ++differing;
       continue;

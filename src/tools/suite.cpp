@@ -12,6 +12,7 @@
 
 #include "glassfuse/io/parameter_file.hpp"
 #include "glassfuse/io/scenario_file.hpp"
+#include "glassfuse/io/yaml_limits.hpp"
 #include "glassfuse/tools/offline.hpp"
 
 namespace glassfuse::tools {
@@ -59,7 +60,7 @@ std::string row_label(const SuiteResult& r) { return r.mode.empty() ? r.row.labe
 std::vector<SuiteRow> load_suite(const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = io::load_yaml_file(path);
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

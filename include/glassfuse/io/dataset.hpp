@@ -2,6 +2,7 @@
 // Dataset folders (docs/dataset.md): what the simulator writes and `process`, `eval` and `replay`
 // read; and result folders, what `process` and `record` write and `eval` reads.
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
@@ -25,7 +26,7 @@ struct DatasetInfo {
 };
 
 struct DatasetFrame {
-  int index = 0;
+  int64_t index = 0;     // >= 0 and unique within the dataset
   int64_t stamp_ns = 0;
   std::string depth;     // paths relative to the dataset folder
   std::string gt_mask;   // may be empty
@@ -65,7 +66,7 @@ class Dataset {
 class DatasetWriter {
  public:
   DatasetWriter(const std::string& dir, const DatasetInfo& info);
-  void add_frame(int index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask, const cv::Mat& gt_depth_mm);
+  void add_frame(int64_t index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask, const cv::Mat& gt_depth_mm);
   void add_sonar(int64_t stamp_ns, double range_m);
   void close();  // writes frames.csv and sonar.csv
 
@@ -76,31 +77,46 @@ class DatasetWriter {
 };
 
 struct ResultFrame {
-  int index = 0;
+  int64_t index = 0;
   int64_t stamp_ns = 0;
   std::string fused, mask;  // relative paths
   int detections = 0;
   uint32_t processing_us = 0;
+  // A recording's own columns (docs/dataset.md): the message's seq (-1 if absent) and its run.
+  int64_t seq = -1;
+  int64_t run = 0;
+  // The dataset frame this row scores: seq for a recording (replay sets it to the dataset index),
+  // index otherwise.
+  int64_t dataset_index() const { return seq >= 0 ? seq : index; }
 };
 
-// RESULT/frames.csv (index,stamp_ns,fused,mask,detections,processing_us), fused/, mask/.
+// RESULT/frames.csv (index,stamp_ns,fused,mask,detections,processing_us[,extra columns]), fused/,
+// mask/. Crash-safe: the folder appears whole (made under a temporary name, then renamed), every
+// PNG is written under a temporary name and renamed, and only then is its row appended to
+// frames.csv in one write. A folder left by kill -9 at any moment is a valid result folder
+// missing at most the frame in flight.
 class ResultWriter {
  public:
-  explicit ResultWriter(const std::string& dir);
+  // `dir` must not exist or be empty (see safe_paths.hpp); its parent folders are created.
+  explicit ResultWriter(const std::string& dir, const std::vector<std::string>& extra_columns = {});
   ~ResultWriter();
-  void add(int index, int64_t stamp_ns, const cv::Mat& fused_mm, const cv::Mat& mask, int detections,
-           uint32_t processing_us);
-  void close();
+  ResultWriter(const ResultWriter&) = delete;
+  ResultWriter& operator=(const ResultWriter&) = delete;
+  // Files are named by `index` (NNNNNN.png); an index already written is refused, never overwritten.
+  // `extra` holds one value per extra column.
+  void add(int64_t index, int64_t stamp_ns, const cv::Mat& fused_mm, const cv::Mat& mask, int detections,
+           uint32_t processing_us, const std::vector<std::string>& extra = {});
+  size_t rows() const;
+  void close();  // nothing is buffered; releases the file
 
  private:
-  std::string dir_;
-  std::vector<ResultFrame> frames_;
-  bool closed_ = false;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 std::vector<ResultFrame> read_result(const std::string& dir);
 
-// Six-digit frame names: 000042.png.
-std::string frame_file(int index);
+// At least six digits: 000042.png; 64-bit indices keep all their digits.
+std::string frame_file(int64_t index);
 
 }  // namespace glassfuse::io

@@ -1,0 +1,108 @@
+// Outputs never clobber inputs, and result folders are whole at any moment.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "glassfuse/io/dataset.hpp"
+#include "glassfuse/io/safe_paths.hpp"
+
+namespace glassfuse::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("glassfuse_out_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string output_refusal(const fs::path& out, const std::vector<std::string>& inputs, bool overwrite = false) {
+  try {
+    prepare_output_dir(out.string(), inputs, overwrite);
+  } catch (const PathError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(OutputFolder, ThatIsContainsOrLiesInsideAnInputIsRefused) {
+  const fs::path root = fresh_dir("inputs");
+  const fs::path dataset = root / "flight";
+  fs::create_directories(dataset);
+  std::ofstream(dataset / "dataset.yaml") << "format: glassfuse-dataset\n";
+  EXPECT_NE(output_refusal(dataset, {dataset.string()}).find("is the input"), std::string::npos);
+  EXPECT_NE(output_refusal(dataset / ".." / "flight/", {dataset.string()}).find("is the input"), std::string::npos);
+  EXPECT_NE(output_refusal(dataset / "res", {dataset.string()}).find("lies inside the input"), std::string::npos);
+  EXPECT_NE(output_refusal(root, {dataset.string()}).find("contains the input"), std::string::npos);
+  // A parameter file is an input too.
+  EXPECT_NE(output_refusal(root, {(dataset / "dataset.yaml").string()}).find("contains the input"), std::string::npos);
+  fs::create_directory_symlink(dataset, root / "alias");
+  EXPECT_NE(output_refusal(root / "alias", {dataset.string()}).find("is the input"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dataset / "dataset.yaml"));
+  EXPECT_EQ(output_refusal(root / "result", {dataset.string()}), "");
+}
+
+TEST(OutputFolder, EmptyPathAndNonFolderAreRefused) {
+  EXPECT_NE(output_refusal("", {}).find("empty path"), std::string::npos);
+  const fs::path root = fresh_dir("file");
+  std::ofstream(root / "plain") << "x";
+  EXPECT_NE(output_refusal(root / "plain", {}).find("not a folder"), std::string::npos);
+}
+
+TEST(OutputFolder, NonEmptyIsRefusedUnlessOverwriteWhichEmptiesIt) {
+  const fs::path out = fresh_dir("stale");
+  std::ofstream(out / "frames.csv") << "index,stamp_ns,fused,mask,detections,processing_us\n";
+  fs::create_directories(out / "fused");
+  std::ofstream(out / "fused" / "000099.png") << "stale";
+  EXPECT_NE(output_refusal(out, {}).find("not empty"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "fused" / "000099.png"));
+  EXPECT_EQ(output_refusal(out, {}, true), "");
+  EXPECT_TRUE(fs::is_directory(out));
+  EXPECT_TRUE(fs::is_empty(out));
+}
+
+TEST(OutputFolder, OverwriteNeverEmptiesAFolderThatIsNotGlassfuses) {
+  const fs::path out = fresh_dir("home");
+  std::ofstream(out / "thesis.tex") << "years of work";
+  EXPECT_NE(output_refusal(out, {}, true).find("not a glassfuse dataset or result folder"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "thesis.tex"));
+}
+
+TEST(ResultFolder, RowsAppearOnlyAfterTheirFilesAndDuplicatesAreRefused) {
+  const fs::path out = fresh_dir("writer") / "result";
+  ResultWriter writer(out.string(), {"seq"});
+  // Whole from the start: eval can read an empty result.
+  EXPECT_TRUE(read_result(out.string()).empty());
+  const cv::Mat fused(4, 6, CV_16UC1, cv::Scalar(1000)), mask(4, 6, CV_8UC1, cv::Scalar(255));
+  writer.add(0, 10, fused, mask, 1, 5, {"7"});
+  writer.add(99999999999LL, 20, fused, mask, 0, 6, {"8"});
+  // On disk now, before close: what a kill -9 would leave.
+  const auto rows = read_result(out.string());
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].index, 99999999999LL);
+  EXPECT_EQ(rows[1].fused, "fused/99999999999.png");
+  EXPECT_EQ(rows[0].seq, 7);
+  EXPECT_EQ(rows[0].dataset_index(), 7);
+  EXPECT_THROW(writer.add(0, 30, fused, mask, 0, 6, {"9"}), DatasetError);
+  EXPECT_EQ(read_result(out.string()).size(), 2u);
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+  EXPECT_FALSE(fs::exists(out.parent_path() / ".result.glassfuse-new"));
+}
+
+TEST(ResultFolder, IsNeverWrittenIntoANonEmptyFolder) {
+  const fs::path out = fresh_dir("occupied");
+  std::ofstream(out / "frames.csv") << "index,stamp_ns,depth,gt_mask\n";
+  EXPECT_THROW(ResultWriter(out.string()), DatasetError);
+  std::ifstream in(out / "frames.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "index,stamp_ns,depth,gt_mask");
+}
+
+}  // namespace
+}  // namespace glassfuse::io
