@@ -15,4 +15,10 @@ void add_record_command(CLI::App& app);
 void add_param_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 
+// --overwrite for commands that write a folder (io::prepare_output_dir says what it may empty).
+inline void add_overwrite_flag(CLI::App& command, bool& overwrite) {
+  command.add_flag("--overwrite", overwrite,
+                   "Empty an existing non-empty output folder first (only a glassfuse dataset or result folder)");
+}
+
 }  // namespace glassfuse::cli

@@ -40,8 +40,8 @@ extern "C" void on_stop_signal(int) { stop_requested().store(true); }
 }  // namespace
 
 void install_stop_handler() {
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
+  // SIGHUP: the ssh session of a ground station dropped; SIGQUIT: Ctrl-\. Both close files cleanly.
+  for (int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) std::signal(signal, on_stop_signal);
 }
 
 }  // namespace glassfuse::cli

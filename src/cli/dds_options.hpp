@@ -21,7 +21,7 @@ struct DdsOptions {
   std::string topic(const std::string& name) const;  // with the namespace applied
 };
 
-// Set by SIGINT/SIGTERM once install_stop_handler() ran; long-running commands poll it.
+// Set by SIGINT/SIGTERM/SIGHUP/SIGQUIT once install_stop_handler() ran; long-running commands poll it.
 std::atomic<bool>& stop_requested();
 void install_stop_handler();
 

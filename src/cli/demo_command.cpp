@@ -11,6 +11,7 @@
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds_tools/dataset_replayer.hpp"
 #include "glassfuse/dds_tools/fused_recorder.hpp"
+#include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/io/scenario_file.hpp"
 #include "glassfuse/tools/evaluation.hpp"
 #include "glassfuse/tools/offline.hpp"
@@ -39,6 +40,7 @@ int run_demo(const DemoOptions& o) {
   const std::string dataset_dir = (fs::path(o.out) / "dataset").string();
   const std::string recorded_dir = (fs::path(o.out) / "recorded").string();
   const std::string offline_dir = (fs::path(o.out) / "offline").string();
+  io::check_output_dir(o.out, {}, /*overwrite=*/true);  // "replaced", but never a folder of someone else's
   fs::remove_all(o.out);
 
   std::printf("1. simulate  %s: %d frames at %.0f Hz -> %s\n", scenario.name.c_str(), scenario.frames, scenario.rate_hz,

@@ -5,6 +5,7 @@
 #include "glassfuse/pipeline.hpp"
 
 #include "commands.hpp"
+#include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/tools/offline.hpp"
 #include "parameter_options.hpp"
 #include "progress.hpp"
@@ -15,24 +16,27 @@ void add_process_command(CLI::App& app) {
   struct Options {
     std::string dataset, out;
     ParameterOptions parameters;
-    bool explain = false;
+    bool explain = false, overwrite = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("process", "Run the pipeline over a dataset folder, as the node would, into a result folder");
   cmd->add_option("dataset", o->dataset, "Dataset folder (docs/dataset.md)")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--out", o->out, "Result folder to write (created)")->required();
+  cmd->add_option("--out", o->out, "Result folder to write (created; must be new or empty, see --overwrite)")->required();
   o->parameters.add_to(*cmd);
+  add_overwrite_flag(*cmd, o->overwrite);
   cmd->add_flag("--explain", o->explain, "Print every frame's sonar status and speckle candidates with their fate");
   cmd->callback([o] {
     const PipelineParameters params = o->parameters.resolve();
     const io::Dataset dataset = io::Dataset::open(o->dataset);
+    // Every input is valid before the output folder is touched.
+    io::prepare_output_dir(o->out, {o->dataset, o->parameters.config}, o->overwrite);
     ProgressBar bar("process");
     tools::FrameObserver explain;
     if (o->explain) {
       explain = [](const io::DatasetFrame& frame, const PipelineResult& r) {
-        std::printf("frame %d sonar %s %.3f m, expected radius %.1f px, %d scales, %zu candidates, %zu detections\n",
-                    frame.index, sonar_status_name(r.sonar), r.sonar_range_m, r.expected_radius_px, r.scales_scored,
-                    r.candidates.size(), r.detections.size());
+        std::printf("frame %lld sonar %s %.3f m, expected radius %.1f px, %d scales, %zu candidates, %zu detections\n",
+                    static_cast<long long>(frame.index), sonar_status_name(r.sonar), r.sonar_range_m,
+                    r.expected_radius_px, r.scales_scored, r.candidates.size(), r.detections.size());
         for (const auto& c : r.candidates) {
           std::printf("  (%6.1f, %6.1f) r_B %2d disk %.2f ring %.2f C %.2f empty %.2f depth %.2f -> %s\n", c.pixel.x,
                       c.pixel.y, c.kernel_radius, c.disk_score, c.ring_score, c.blob.circularity, c.empty_ratio,
