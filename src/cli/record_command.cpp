@@ -8,6 +8,7 @@
 #include "glassfuse/components/node_parameters.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds_tools/fused_recorder.hpp"
+#include "glassfuse/io/safe_paths.hpp"
 
 namespace glassfuse::cli {
 
@@ -17,10 +18,12 @@ void add_record_command(CLI::App& app) {
     std::string dir, topic = ComponentParameters{}.fused_topic;
     int count = 0;
     double duration_s = 0, idle_s = 0;
+    bool overwrite = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("record", "Record the FusedDepth stream into a result folder (fused/, mask/, frames.csv)");
-  cmd->add_option("dir", o->dir, "Result folder to write (created)")->required();
+  cmd->add_option("dir", o->dir, "Result folder to write (created; must be new or empty, see --overwrite)")->required();
+  add_overwrite_flag(*cmd, o->overwrite);
   o->dds.add_to(*cmd);
   cmd->add_option("--topic", o->topic, "FusedDepth topic")->capture_default_str();
   cmd->add_option("--count", o->count, "Stop after this many frames (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
@@ -28,9 +31,11 @@ void add_record_command(CLI::App& app) {
   cmd->add_option("--idle", o->idle_s, "Stop when nothing arrived for this many seconds after the first frame")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([o] {
+    install_stop_handler();  // before anything exists: a signal during start-up must not kill us
+    io::prepare_output_dir(o->dir, {}, o->overwrite);
     dds::Participant participant(o->dds.transport("glassfuse_record"));
     dds_tools::FusedRecorder recorder(participant, o->dds.topic(o->topic), o->dir);
-    install_stop_handler();
+    std::cout << "recording into " << o->dir << " (Ctrl-C to stop)" << std::endl;
     const auto start = std::chrono::steady_clock::now();
     auto last_change = start;
     size_t last_count = 0;
@@ -48,7 +53,7 @@ void add_record_command(CLI::App& app) {
     }
     recorder.close();
     std::cout << "recorded " << recorder.recorded() << " frames into " << o->dir << " (" << recorder.refused()
-              << " malformed refused)\n";
+              << " malformed refused; " << recorder.runs() << ")\n";
   });
 }
 

@@ -22,17 +22,28 @@ void add_replay_command(CLI::App& app) {
   cmd->add_option("--rate", o->replay.rate_hz, "Frame rate in Hz (default: as recorded; sonar scaled alike)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--loop", o->replay.loop, "Start over after the last frame, until Ctrl-C");
+  cmd->add_option("--max-gap", o->replay.max_gap_s,
+                  "A stamp gap above this many seconds is reported and replayed as one frame period (0 = sleep it)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--wait", o->wait_s, "Seconds to wait for a subscriber before giving up (0 = start at once)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->callback([o] {
+    install_stop_handler();  // Ctrl-C works from the start, also while waiting for a subscriber
+    o->replay.stop = &stop_requested();
     const io::Dataset dataset = io::Dataset::open(o->dataset);
     dds::Participant participant(o->dds.transport("glassfuse_replay"));
     o->replay.depth_topic = o->dds.topic(o->replay.depth_topic);
     o->replay.range_topic = o->dds.topic(o->replay.range_topic);
     o->replay.wait_for_subscriber_ms = static_cast<int>(o->wait_s * 1000);
-    install_stop_handler();
-    o->replay.stop = &stop_requested();
+    if (o->wait_s > 0) {
+      std::cerr << "replay: waiting up to " << o->wait_s << " s for a subscriber on '" << o->replay.depth_topic << "'"
+                << std::endl;
+    }
     const auto stats = dds_tools::replay_dataset(participant, dataset, o->replay);
+    if (!stats.subscriber_matched && stop_requested().load()) {
+      std::cerr << "replay: stopped while waiting for a subscriber\n";
+      throw CLI::RuntimeError(1);
+    }
     if (!stats.subscriber_matched) {
       std::cerr << "replay: no subscriber on '" << o->replay.depth_topic << "' within " << o->wait_s
                 << " s (is `glassfuse node` running on domain " << o->dds.domain << "?)\n";
@@ -41,6 +52,10 @@ void add_replay_command(CLI::App& app) {
     std::cout << "replayed " << stats.frames << " frames and " << stats.sonar << " sonar readings from " << o->dataset
               << " (" << stats.loops << " loop" << (stats.loops == 1 ? "" : "s") << ", " << stats.write_failures
               << " write failures)\n";
+    if (stats.gaps_skipped > 0) {
+      std::cout << "skipped " << stats.gaps_skipped << " stamp gap" << (stats.gaps_skipped == 1 ? "" : "s")
+                << " above --max-gap " << o->replay.max_gap_s << " s (largest " << stats.largest_gap_s << " s)\n";
+    }
     if (stats.write_failures > 0) throw CLI::RuntimeError(1);
   });
 }

@@ -18,6 +18,7 @@ struct Event {
   int64_t stamp_ns;
   bool is_frame;
   size_t index;
+  double offset_s = 0;  // when to send it, in recorded seconds from the first event, gaps skipped
 };
 
 std::vector<Event> timeline(const io::Dataset& dataset) {
@@ -31,15 +32,48 @@ std::vector<Event> timeline(const io::Dataset& dataset) {
   return events;
 }
 
+// Exact for any two int64 stamps with later >= earlier (the difference may not fit in int64).
+double seconds_between(int64_t earlier, int64_t later) {
+  return static_cast<double>(static_cast<uint64_t>(later) - static_cast<uint64_t>(earlier)) * 1e-9;
+}
+
+// Each event's send time: the recorded gaps, except that a gap above max_gap_s (a stamp moved by
+// a clock jump, a paused recording) becomes one frame period, and is counted.
+void schedule(std::vector<Event>& events, double period_s, double max_gap_s, ReplayStats& stats) {
+  double offset = 0;
+  for (size_t i = 1; i < events.size(); ++i) {
+    double gap = seconds_between(events[i - 1].stamp_ns, events[i].stamp_ns);
+    if (max_gap_s > 0 && gap > max_gap_s) {
+      ++stats.gaps_skipped;
+      stats.largest_gap_s = std::max(stats.largest_gap_s, gap);
+      gap = std::min(period_s, max_gap_s);
+    }
+    offset += gap;
+    events[i].offset_s = offset;
+  }
+}
+
+// Sleeps until `when`, waking every 50 ms to see whether a stop was asked for; false if it was.
+bool sleep_until_or_stopped(std::chrono::steady_clock::time_point when, const std::function<bool()>& stopped) {
+  constexpr auto kSlice = std::chrono::milliseconds(50);
+  while (!stopped()) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= when) return true;
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(when - now, kSlice));
+  }
+  return false;
+}
+
 // Recorded frame period, median of the gaps; 0.1 s for a single frame.
 double recorded_period_s(const io::Dataset& dataset) {
-  std::vector<int64_t> gaps;
+  std::vector<double> gaps;
   for (size_t i = 1; i < dataset.frames().size(); ++i) {
-    gaps.push_back(dataset.frames()[i].stamp_ns - dataset.frames()[i - 1].stamp_ns);
+    const int64_t a = dataset.frames()[i - 1].stamp_ns, b = dataset.frames()[i].stamp_ns;
+    gaps.push_back(a <= b ? seconds_between(a, b) : seconds_between(b, a));
   }
   if (gaps.empty()) return 0.1;
   std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
-  return std::max<int64_t>(gaps[gaps.size() / 2], 1) * 1e-9;
+  return std::max(gaps[gaps.size() / 2], 1e-9);
 }
 
 }  // namespace
@@ -47,17 +81,25 @@ double recorded_period_s(const io::Dataset& dataset) {
 ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dataset, const ReplayOptions& options) {
   using namespace std::chrono;
   ReplayStats stats;
+  auto stopped = [&] { return options.stop != nullptr && options.stop->load(); };
   dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth_writer(participant, options.depth_topic, "depth_writer");
   dds::Writer<msg::Range, msg::RangePubSubType> range_writer(participant, options.range_topic, "range_writer");
-  stats.subscriber_matched = options.wait_for_subscriber_ms <= 0 ||
-                             depth_writer.wait_for_readers(1, milliseconds(options.wait_for_subscriber_ms));
+  if (options.wait_for_subscriber_ms <= 0) {
+    stats.subscriber_matched = true;
+  } else {
+    // In slices, so a stop request ends the wait at once.
+    const auto until = steady_clock::now() + milliseconds(options.wait_for_subscriber_ms);
+    while (!stats.subscriber_matched && !stopped() && steady_clock::now() < until) {
+      stats.subscriber_matched = depth_writer.wait_for_readers(1, milliseconds(50));
+    }
+  }
   if (!stats.subscriber_matched || dataset.frames().empty()) return stats;
 
-  const std::vector<Event> events = timeline(dataset);
+  std::vector<Event> events = timeline(dataset);
   const double period_s = recorded_period_s(dataset);
   const double speed = options.rate_hz > 0 ? options.rate_hz * period_s : 1.0;
-  const int64_t t0 = events.front().stamp_ns;
-  const int64_t span = events.back().stamp_ns - t0 + static_cast<int64_t>(period_s * 1e9);  // one loop
+  schedule(events, period_s, options.max_gap_s, stats);
+  const double span_s = events.back().offset_s + period_s;  // one loop
   const auto start_steady = steady_clock::now();
   const int64_t start_wall = msg_conversion::wall_clock_ns();
   const size_t frames_per_loop = dataset.frames().size();
@@ -68,16 +110,17 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
   range.field_of_view(static_cast<float>(dataset.info().sonar_field_of_view));
   range.min_range(static_cast<float>(dataset.info().sonar_min_range));
   range.max_range(static_cast<float>(dataset.info().sonar_max_range));
-  auto stopped = [&] { return options.stop != nullptr && options.stop->load(); };
 
   for (int loop = 0; !stopped(); ++loop) {
     for (const Event& e : events) {
       if (stopped()) break;
-      const double offset_s = (static_cast<double>(e.stamp_ns - t0) + static_cast<double>(span) * loop) * 1e-9 / speed;
+      const double offset_s = (e.offset_s + span_s * loop) / speed;
       const int64_t stamp = start_wall + static_cast<int64_t>(offset_s * 1e9);
       cv::Mat depth;
       if (e.is_frame) depth = dataset.load_depth(e.index);  // decoded before the wait, not after
-      std::this_thread::sleep_until(start_steady + duration_cast<steady_clock::duration>(duration<double>(offset_s)));
+      if (!sleep_until_or_stopped(start_steady + duration_cast<steady_clock::duration>(duration<double>(offset_s)), stopped)) {
+        break;
+      }
       if (e.is_frame) {
         const uint64_t seq = static_cast<uint64_t>(loop) * frames_per_loop + static_cast<uint64_t>(dataset.frames()[e.index].index);
         msg_conversion::fill_depth_frame(depth, dataset.info().intrinsics, stamp, seq, "tof", frame);

@@ -1,6 +1,7 @@
 #include "glassfuse/dds_tools/fused_recorder.hpp"
 
 #include <condition_variable>
+#include <cstdio>
 #include <deque>
 #include <mutex>
 #include <thread>
@@ -8,17 +9,18 @@
 #include "FusedDepthPubSubTypes.h"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/dds/reader.hpp"
+#include "glassfuse/dds_tools/run_tracker.hpp"
 #include "glassfuse/io/dataset.hpp"
 
 namespace glassfuse::dds_tools {
 
 struct FusedRecorder::Impl {
   Impl(dds::Participant& participant, const std::string& topic, const std::string& dir, bool reliable)
-      : writer(dir), writer_thread([this] { write_loop(); }) {
+      : writer(dir, {"seq", "run", "writer"}), writer_thread([this] { write_loop(); }) {
     try {
       reader = std::make_unique<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>>(
           participant, topic, reliable ? "fused_reader_reliable" : "fused_reader",
-          [this](msg::FusedDepth&& fused) { enqueue(std::move(fused)); });
+          [this](msg::FusedDepth&& fused, const std::string& guid) { enqueue(std::move(fused), guid); });
     } catch (...) {
       close();  // the writer thread must not outlive a failed construction
       throw;
@@ -26,11 +28,11 @@ struct FusedRecorder::Impl {
   }
 
   // Listener thread: hand the message over and return; PNG encoding would stall the middleware.
-  void enqueue(msg::FusedDepth&& fused) {
+  void enqueue(msg::FusedDepth&& fused, const std::string& guid) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       if (closing) return;
-      queue.push_back(std::move(fused));
+      queue.push_back({std::move(fused), guid});
     }
     wake.notify_one();
   }
@@ -42,16 +44,28 @@ struct FusedRecorder::Impl {
     while (true) {
       wake.wait(lock, [this] { return closing || !queue.empty(); });
       if (queue.empty()) break;  // closing, and everything received is written
-      msg::FusedDepth fused = std::move(queue.front());
+      Received received = std::move(queue.front());
       queue.pop_front();
       lock.unlock();
+      const msg::FusedDepth& fused = received.message;
       std::string reason;
-      const bool readable = msg_conversion::read_fused_depth(fused, depth_mm, mask, reason);
+      bool readable = msg_conversion::read_fused_depth(fused, depth_mm, mask, reason);
       if (readable) {
-        writer.add(static_cast<int>(fused.header().seq()), msg_conversion::to_nanoseconds(fused.header().stamp()),
-                   depth_mm, mask, static_cast<int>(fused.detections().size()), fused.processing_us());
+        try {
+          // Rows are numbered here, never by seq: a restart or a second writer cannot overwrite a file.
+          const uint64_t seq = fused.header().seq();
+          const int64_t run = runs.run_of(seq, received.writer);
+          writer.add(static_cast<int64_t>(writer.rows()), msg_conversion::to_nanoseconds(fused.header().stamp()),
+                     depth_mm, mask, static_cast<int>(fused.detections().size()), fused.processing_us(),
+                     {std::to_string(seq), std::to_string(run), received.writer});
+        } catch (const std::exception& e) {
+          // A full disk or a vanished folder: the frame is lost, counted and said, not fatal.
+          std::fprintf(stderr, "record: frame not written: %s\n", e.what());
+          readable = false;
+        }
       }
       lock.lock();
+      runs_summary = runs.summary();
       ++(readable ? recorded : refused);
     }
   }
@@ -71,7 +85,13 @@ struct FusedRecorder::Impl {
 
   mutable std::mutex mutex;
   std::condition_variable wake;
-  std::deque<msg::FusedDepth> queue;
+  struct Received {
+    msg::FusedDepth message;
+    std::string writer;  // GUID of the DDS writer that sent it
+  };
+  std::deque<Received> queue;
+  RunTracker runs;             // writer thread only
+  std::string runs_summary = "0 runs";
   size_t recorded = 0, refused = 0;
   bool closing = false, closed = false;
   io::ResultWriter writer;       // writer thread only, until close()
@@ -109,5 +129,10 @@ bool FusedRecorder::wait_for(size_t count, std::chrono::milliseconds timeout) co
 }
 
 void FusedRecorder::close() { impl_->close(); }
+
+std::string FusedRecorder::runs() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->runs_summary;
+}
 
 }  // namespace glassfuse::dds_tools

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -19,16 +20,20 @@ template <class Message, class PubSubType>
 class Reader : private eprosima::fastdds::dds::DataReaderListener {
  public:
   using Callback = std::function<void(Message&&)>;
+  // Also given the sending writer's GUID, to tell two publishers (or a restarted one) apart.
+  using SourcedCallback = std::function<void(Message&&, const std::string& writer_guid)>;
 
   Reader(Participant& participant, const std::string& topic_name, const std::string& profile,
          Callback on_message, std::function<void()> on_deadline_missed = {})
       : participant_(participant),
         on_message_(std::move(on_message)),
         on_deadline_missed_(std::move(on_deadline_missed)) {
-    auto* topic = participant.topic<PubSubType>(topic_name);
-    reader_ = participant.subscriber()->create_datareader(topic, participant.reader_qos(profile), this,
-                                                          eprosima::fastdds::dds::StatusMask::all());
-    if (reader_ == nullptr) throw DdsError("cannot create reader on '" + topic_name + "' with profile '" + profile + "'");
+    create(topic_name, profile);
+  }
+  Reader(Participant& participant, const std::string& topic_name, const std::string& profile,
+         SourcedCallback on_message)
+      : participant_(participant), on_sourced_(std::move(on_message)) {
+    create(topic_name, profile);
   }
   ~Reader() override {
     reader_->set_listener(nullptr);
@@ -50,10 +55,22 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   }
 
  private:
+  void create(const std::string& topic_name, const std::string& profile) {
+    auto* topic = participant_.template topic<PubSubType>(topic_name);
+    reader_ = participant_.subscriber()->create_datareader(topic, participant_.reader_qos(profile), this,
+                                                           eprosima::fastdds::dds::StatusMask::all());
+    if (reader_ == nullptr) throw DdsError("cannot create reader on '" + topic_name + "' with profile '" + profile + "'");
+  }
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && on_message_) on_message_(std::move(scratch_));
+      if (!info.valid_data) continue;
+      if (on_message_) on_message_(std::move(scratch_));
+      if (on_sourced_) {
+        std::ostringstream guid;
+        guid << info.sample_identity.writer_guid();
+        on_sourced_(std::move(scratch_), guid.str());
+      }
     }
   }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
@@ -71,6 +88,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
 
   Participant& participant_;
   Callback on_message_;
+  SourcedCallback on_sourced_;
   std::function<void()> on_deadline_missed_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   Message scratch_;

@@ -20,9 +20,10 @@ struct ReplayOptions {
   double rate_hz = 0;     // frame rate to play at; 0 = the recorded timing
   bool loop = false;      // start again after the last frame (seq keeps counting)
   int wait_for_subscriber_ms = 5000;  // wait for a matched depth reader first; 0 = do not wait
+  double max_gap_s = 2.0;  // a larger stamp gap is replayed as one frame period (and counted); 0 = off
   std::string depth_topic = ComponentParameters{}.depth_topic;
   std::string range_topic = ComponentParameters{}.range_topic;
-  const std::atomic<bool>* stop = nullptr;  // set to end early (e.g. on SIGINT)
+  const std::atomic<bool>* stop = nullptr;  // set to end early (e.g. on SIGINT); seen within 50 ms
   std::function<void(uint64_t seq)> on_frame_sent;  // after each frame is written
 };
 
@@ -32,6 +33,8 @@ struct ReplayStats {
   uint64_t write_failures = 0;
   int loops = 0;
   bool subscriber_matched = false;
+  uint64_t gaps_skipped = 0;   // stamp gaps above max_gap_s, not slept
+  double largest_gap_s = 0;    // the largest of them
 };
 
 // Throws dds::DdsError if the topics cannot be made, io::DatasetError for unreadable images.

@@ -1,6 +1,9 @@
 #pragma once
-// Ground-station side: subscribes FusedDepth and writes it as a result folder (docs/dataset.md),
-// frame NNNNNN = the message's seq, so `glassfuse eval --dataset D --result R` scores a recording.
+// Ground-station side: subscribes FusedDepth and writes it as a result folder (docs/dataset.md).
+// Rows are numbered by the recorder (NNNNNN = arrival order); each row carries the message's seq
+// (which `replay` sets to the dataset index, so `glassfuse eval --dataset D --result R` scores a
+// recording), its run (RunTracker: a seq restart or another writer) and the writer's GUID. The
+// folder is crash-safe (io::ResultWriter): kill -9 at any moment leaves a readable result.
 #include <chrono>
 #include <memory>
 #include <string>
@@ -15,10 +18,11 @@ class FusedRecorder {
  public:
   // `reliable`: the reliable ground-station reader profile (no sample lost while the writer keeps it).
   FusedRecorder(dds::Participant& participant, const std::string& topic, const std::string& dir, bool reliable = true);
-  ~FusedRecorder();  // closes the folder (writes frames.csv)
+  ~FusedRecorder();  // writes what was received, then closes
 
   size_t recorded() const;
-  size_t refused() const;  // messages whose sizes did not add up
+  size_t refused() const;  // messages whose sizes did not add up, or that could not be written
+  std::string runs() const;  // RunTracker::summary(), e.g. "2 runs (2 writers)"
   bool wait_for_publisher(std::chrono::milliseconds timeout) const;
   bool wait_for(size_t count, std::chrono::milliseconds timeout) const;
   void close();
