@@ -96,6 +96,7 @@ struct GlassFusionComponent::Impl {
   // --- DDS listener threads: copy out, count, wake the worker. Never the pipeline here. ---
 
   void on_frame(msg::DepthFrame& frame) {
+    if (refuse_too_large(frame)) return;
     {
       std::lock_guard<std::mutex> lock(mutex);
       ++stats.frames_in;
@@ -105,6 +106,23 @@ struct GlassFusionComponent::Impl {
       frame_pending = true;
     }
     wake.notify_one();
+  }
+
+  // Above input.max_width/max_height (or carrying more bytes than such a frame could): counted as
+  // too_large and its buffer freed here, so the node's memory returns to its steady state.
+  bool refuse_too_large(msg::DepthFrame& frame) {
+    int max_width = 0, max_height = 0;
+    {
+      std::lock_guard<std::mutex> lock(params_mutex);
+      max_width = params.component.max_width;
+      max_height = params.component.max_height;
+    }
+    if (!msg_conversion::exceeds_size_limit(frame, max_width, max_height)) return false;
+    msg_conversion::release_buffers(frame);
+    std::lock_guard<std::mutex> lock(mutex);
+    ++stats.frames_in;
+    ++stats.rejected["too_large"];
+    return true;
   }
 
   void on_range(const msg::Range& range) {

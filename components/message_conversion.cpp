@@ -68,6 +68,14 @@ FrameCheck view_depth_frame(const msg::DepthFrame& frame) {
   return check;
 }
 
+bool exceeds_size_limit(const msg::DepthFrame& frame, int max_width, int max_height) {
+  const uint64_t max_bytes = static_cast<uint64_t>(max_width) * static_cast<uint64_t>(max_height) * 4u;
+  return frame.width() > static_cast<uint32_t>(max_width) || frame.height() > static_cast<uint32_t>(max_height) ||
+         frame.data().size() > max_bytes;
+}
+
+void release_buffers(msg::DepthFrame& frame) { std::vector<uint8_t>().swap(frame.data()); }
+
 RangeCheck read_range(const msg::Range& range) {
   RangeCheck check;
   if (!std::isfinite(range.range())) {

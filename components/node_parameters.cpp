@@ -1,6 +1,7 @@
 #include "glassfuse/components/node_parameters.hpp"
 
 #include <functional>
+#include <tuple>
 
 #include "glassfuse/errors.hpp"
 
@@ -42,6 +43,16 @@ const std::vector<ComponentEntry>& component_table() {
     period.get = [](const C& c) -> ParameterValue { return c.diagnostics_period_s; };
     period.set = [](C& c, const ParameterValue& v) { c.diagnostics_period_s = std::get<double>(v); };
     t.push_back(period);
+    for (auto [name, member, what] : {std::tuple{"input.max_width", &C::max_width, "width"},
+                                      std::tuple{"input.max_height", &C::max_height, "height"}}) {
+      ComponentEntry limit;
+      limit.descriptor = {name, ParameterType::kInteger,
+                          std::string("Largest DepthFrame ") + what + " accepted; larger frames are refused as too_large",
+                          false, true, 1, 8192, 0, {}};
+      limit.get = [member = member](const C& c) -> ParameterValue { return static_cast<int64_t>(c.*member); };
+      limit.set = [member = member](C& c, const ParameterValue& v) { c.*member = static_cast<int>(std::get<int64_t>(v)); };
+      t.push_back(limit);
+    }
     return t;
   }();
   return table;

@@ -30,6 +30,12 @@ struct FrameCheck {
 };
 FrameCheck view_depth_frame(const msg::DepthFrame& frame);
 
+// True if the frame is wider or taller than the limits, or holds more data than a frame within
+// them could (4 bytes per pixel, the widest encoding), whatever its header claims.
+bool exceeds_size_limit(const msg::DepthFrame& frame, int max_width, int max_height);
+// Frees the frame's pixel buffer (clear() would keep its capacity).
+void release_buffers(msg::DepthFrame& frame);
+
 // A sonar reading, or the reason it cannot be used: "range_not_finite", "range_limits" (min/max not
 // finite or min >= max). A finite reading outside [min, max] is kept: the pipeline then skips the
 // filter and counts the frame as "sonar_invalid", as the sensor's "no echo" maximum should be.

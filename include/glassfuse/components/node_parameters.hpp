@@ -18,6 +18,10 @@ struct ComponentParameters {
   std::string parameter_reply_topic = "glassfuse/parameter_reply";
   std::string parameter_events_topic = "glassfuse/parameter_events";
   double diagnostics_period_s = 1.0;
+  // Frames larger than this are refused ("too_large") before they are copied: a hostile or broken
+  // sender cannot grow the node's memory (a single 8192x8192 32FC1 frame is 256 MiB). 2x VGA.
+  int max_width = 1280;
+  int max_height = 960;
 };
 
 struct NodeParameters {
