@@ -19,15 +19,24 @@ glassfuse_test(test_core
   LIBS glassfuse_core GTest::gtest_main)
 glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_dataset.cpp io/test_input_limits.cpp io/test_output_safety.cpp
   LIBS glassfuse_io GTest::gtest_main)
+target_include_directories(test_io PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp LIBS glassfuse_io GTest::gtest_main)
 
-glassfuse_test(test_component SOURCES component/test_component.cpp LIBS glassfuse_component GTest::gtest_main)
+glassfuse_test(test_component SOURCES component/test_component.cpp component/test_node_input_limits.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(test_two_processes glassfuse)
+
+# Crash-safe recording and stoppable replay, with real child processes (the `glassfuse` binary).
+glassfuse_test(test_dds_tools_safety SOURCES dds_tools/test_recording_safety.cpp dds_tools/test_replay_safety.cpp
+          dds_tools/test_cli_refusals.cpp
+  LIBS glassfuse_dds_tools GTest::gtest_main)
+target_include_directories(test_dds_tools_safety PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(test_dds_tools_safety PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
+add_dependencies(test_dds_tools_safety glassfuse)
 
 # The allocation counter interposes malloc, which the sanitizers own: benchmarks skip that build.
 if(GLASSFUSE_BUILD_BENCHMARKS AND NOT GLASSFUSE_SANITIZE)

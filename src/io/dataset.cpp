@@ -397,7 +397,8 @@ ResultWriter::ResultWriter(const std::string& dir, const std::vector<std::string
   std::string header = kResultColumns;
   for (const auto& c : extra_columns) header += "," + c;
   header += "\n";
-  const fs::path target(dir);
+  fs::path target = fs::path(dir).lexically_normal();
+  if (!target.has_filename() && target.has_parent_path()) target = target.parent_path();  // "res/" is "res"
   std::error_code error;
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), error);
   // The whole skeleton (fused/, mask/, frames.csv with its header) is made under a temporary

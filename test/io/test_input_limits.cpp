@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "glassfuse/io/dataset.hpp"
+#include "io/fresh_folder.hpp"
 #include "glassfuse/io/parameter_file.hpp"
 #include "glassfuse/io/scenario_file.hpp"
 #include "glassfuse/io/yaml_limits.hpp"
@@ -17,12 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("glassfuse_limits_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_folder("limits_" + name); }
 
 std::string yaml_refusal(const std::string& text) {
   try {

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "glassfuse/io/dataset.hpp"
+#include "io/fresh_folder.hpp"
 #include "glassfuse/io/safe_paths.hpp"
 
 namespace glassfuse::io {
@@ -12,12 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("glassfuse_out_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_folder("out_" + name); }
 
 std::string output_refusal(const fs::path& out, const std::vector<std::string>& inputs, bool overwrite = false) {
   try {
@@ -92,6 +88,16 @@ TEST(ResultFolder, RowsAppearOnlyAfterTheirFilesAndDuplicatesAreRefused) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
   }
   EXPECT_FALSE(fs::exists(out.parent_path() / ".result.glassfuse-new"));
+}
+
+TEST(ResultFolder, TrailingSlashAndAnEmptyExistingFolderWork) {
+  const fs::path root = fresh_dir("slash");
+  ResultWriter slash((root / "a").string() + "/");
+  fs::create_directories(root / "b");
+  ResultWriter existing((root / "b").string());
+  EXPECT_TRUE(read_result((root / "a").string()).empty());
+  EXPECT_TRUE(read_result((root / "b").string()).empty());
+  EXPECT_EQ(std::distance(fs::directory_iterator(root), fs::directory_iterator()), 2);  // no staging left
 }
 
 TEST(ResultFolder, IsNeverWrittenIntoANonEmptyFolder) {

@@ -1,0 +1,135 @@
+// The `glassfuse` commands as a careless or hostile user drives them: outputs that would clobber
+// inputs are refused before anything is written, and refused inputs stay far below 200 MB peak RSS
+// (measured on the child process with wait4).
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "dds_tools/small_dataset.hpp"
+#include "support/spawn.hpp"
+
+namespace glassfuse::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code = -1;
+  double peak_rss_mb = 0;
+  std::string output;
+};
+
+Outcome run(const std::vector<std::string>& args) {
+  const std::string log = (fs::path(::testing::TempDir()) / "glassfuse_cli_refusal.log").string();
+  std::vector<std::string> argv{GLASSFUSE_CLI};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const pid_t pid = spawn_process(argv, log);
+  Outcome o;
+  int status = 0;
+  struct rusage usage {};
+  if (pid < 0 || ::wait4(pid, &status, 0, &usage) != pid) return o;
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // kB on Linux
+  std::stringstream said;
+  said << std::ifstream(log).rdbuf();
+  o.output = said.str();
+  return o;
+}
+
+std::string slurp(const fs::path& path) {
+  std::stringstream s;
+  s << std::ifstream(path).rdbuf();
+  return s.str();
+}
+
+class CliRefusals : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::path(::testing::TempDir()) /
+            ("glassfuse_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(root_);
+    dataset_ = make_small_dataset(root_ / "dataset", {0, 100000000, 200000000});
+  }
+  fs::path root_;
+  std::string dataset_;
+};
+
+TEST_F(CliRefusals, ProcessIntoItsOwnDatasetIsRefusedAndTheDatasetIsIntact) {
+  const std::string before = slurp(fs::path(dataset_) / "frames.csv");
+  for (const std::string& out : {dataset_, dataset_ + "/result", root_.string(), std::string()}) {
+    const Outcome o = run({"process", dataset_, "--out", out});
+    EXPECT_EQ(o.exit_code, 1) << out << ": " << o.output;
+    EXPECT_EQ(slurp(fs::path(dataset_) / "frames.csv"), before) << out;
+  }
+  EXPECT_FALSE(fs::exists(fs::path(dataset_) / "result"));
+  EXPECT_NE(run({"process", dataset_, "--out", ""}).output.find("empty path"), std::string::npos);
+  EXPECT_EQ(run({"eval", "--dataset", dataset_, "--result", dataset_}).exit_code, 1);  // still a dataset, not a result
+  EXPECT_EQ(run({"process", dataset_, "--out", (root_ / "result").string()}).exit_code, 0);
+}
+
+TEST_F(CliRefusals, NonEmptyOutIsRefusedUnlessOverwriteWhichLeavesNoStaleFiles) {
+  const fs::path out = root_ / "result";
+  ASSERT_EQ(run({"process", dataset_, "--out", out.string()}).exit_code, 0);
+  std::ofstream(out / "mask" / "000099.png") << "stale";
+  const Outcome again = run({"process", dataset_, "--out", out.string()});
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << again.output;
+  EXPECT_EQ(run({"process", dataset_, "--out", out.string(), "--overwrite"}).exit_code, 0);
+  EXPECT_FALSE(fs::exists(out / "mask" / "000099.png"));
+  EXPECT_TRUE(fs::exists(out / "mask" / "000002.png"));
+}
+
+TEST_F(CliRefusals, BadInputsLeaveNoOutputFolderBehind) {
+  // fx <= 0: refused at open, before the result folder exists (it used to fail at frame 0).
+  std::string meta = slurp(fs::path(dataset_) / "dataset.yaml");
+  meta.replace(meta.find("fx: 30"), 6, "fx: -1");
+  std::ofstream(fs::path(dataset_) / "dataset.yaml") << meta;
+  const Outcome o = run({"process", dataset_, "--out", (root_ / "result").string()});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("'fx' must be > 0"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(root_ / "result"));
+}
+
+// A 927-byte alias bomb grew `process --config` to 12.4 GB in 60 s and `node --params` to 2.6 GB.
+TEST_F(CliRefusals, AliasBombIsRefusedWithinAFewMegabytes) {
+  std::string bomb = "glassfuse:\n  ros__parameters:\n    preset: preset3\na: &a [\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\"]\n";
+  for (char c = 'b'; c <= 'i'; ++c) {
+    bomb += std::string(1, c) + ": &" + c + " [";
+    for (int i = 0; i < 9; ++i) bomb += std::string(i ? "," : "") + "*" + static_cast<char>(c - 1);
+    bomb += "]\n";
+  }
+  const fs::path file = root_ / "bomb.yaml";
+  std::ofstream(file) << bomb;
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"process", dataset_, "--out", (root_ / "result").string(), "--config", file.string()},
+           {"node", "--localhost", "--domain", "140", "--params", file.string(), "--duration", "1"}}) {
+    const Outcome o = run(args);
+    EXPECT_EQ(o.exit_code, 1) << args[0] << ": " << o.output;
+    EXPECT_NE(o.output.find("aliases"), std::string::npos) << o.output;
+    EXPECT_LT(o.peak_rss_mb, 200.0) << args[0];
+  }
+  EXPECT_FALSE(fs::exists(root_ / "result"));
+}
+
+// A 20000x20000 PNG: 856 MB decoded before it was refused; now refused from its header.
+TEST_F(CliRefusals, HugePngIsRefusedWithoutDecodingIt) {
+  // A small PNG whose header claims 20000x20000 (a real one would cost this test 800 MB to make).
+  std::vector<uint8_t> png;
+  cv::imencode(".png", cv::Mat(24, 32, CV_16UC1, cv::Scalar(0)), png);
+  for (int i = 0; i < 4; ++i) png[16 + i] = png[20 + i] = static_cast<uint8_t>(20000u >> (24 - 8 * i));
+  std::ofstream(fs::path(dataset_) / "depth" / "000001.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  const Outcome o = run({"process", dataset_, "--out", (root_ / "result").string()});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("20000x20000 does not match"), std::string::npos) << o.output;
+  EXPECT_LT(o.peak_rss_mb, 200.0);
+  EXPECT_FALSE(fs::exists(root_ / "result"));
+}
+
+}  // namespace
+}  // namespace glassfuse::test
