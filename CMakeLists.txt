@@ -12,9 +12,15 @@ endif()
 option(GLASSFUSE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GLASSFUSE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GLASSFUSE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(GLASSFUSE_FUZZ "Build the libFuzzer targets (clang only; see scripts/fuzz)" OFF)
 
 if(GLASSFUSE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GLASSFUSE_FUZZ)
+  # Coverage feedback on all our code, ASan + UBSan to turn silent corruption into a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -28,6 +34,9 @@ find_package(Threads REQUIRED)
 
 # Warnings are errors for the project's own code; generated code gets none of these flags.
 set(GLASSFUSE_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+if(GLASSFUSE_FUZZ)
+  set(GLASSFUSE_WARNINGS -Wall)  # clang's warning set differs from GCC's; the GCC build keeps -Werror
+endif()
 if(GLASSFUSE_SANITIZE)
   # GCC 12 with ASan at -O2 reports std::variant/std::optional<std::string> moves as "maybe
   # uninitialized" (false positives inside libstdc++); the plain build keeps the warning.
@@ -43,6 +52,9 @@ set(GLASSFUSE_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
 add_subdirectory(idl)
 add_subdirectory(src)
 add_subdirectory(components)
+if(GLASSFUSE_FUZZ)
+  add_subdirectory(test/fuzz)
+endif()
 
 if(GLASSFUSE_BUILD_TESTS)
   find_package(GTest REQUIRED)
