@@ -1,9 +1,11 @@
 // `glassfuse eval`: the paper's tables on the simulated suite, or one dataset/result pair.
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/tools/evaluation.hpp"
 #include "glassfuse/tools/suite.hpp"
 
@@ -44,6 +46,7 @@ void add_eval_command(CLI::App& app) {
   cmd->add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
   cmd->callback([o] {
     if (!o->dataset.empty()) {
+      if (!o->figure.empty()) io::check_not_an_input(o->figure, {o->dataset, o->result});
       const io::Dataset dataset = io::Dataset::open(o->dataset);
       tools::SuiteResult r;
       r.row.id = r.row.label = o->dataset;
@@ -64,6 +67,8 @@ void add_eval_command(CLI::App& app) {
       std::cout << (o->json ? tools::format_json({r}) : tools::format_table({r}) + tools::format_bin_tables({r}));
       return;
     }
+    // The suite's folder holds the scenario files it names; eval replaces its own subfolders of --out.
+    io::check_not_an_input(o->out, {std::filesystem::path(o->suite).parent_path().string()});
     tools::SuiteOptions options;
     options.out_dir = o->out;
     options.max_frames = o->frames;

@@ -45,20 +45,24 @@ bool is_glassfuse_folder(const fs::path& dir) {
 
 }  // namespace
 
-void check_output_dir(const std::string& out, const std::vector<std::string>& inputs, bool overwrite) {
-  if (out.empty()) throw PathError("the output folder is an empty path (give a folder name)");
+void check_not_an_input(const std::string& out, const std::vector<std::string>& inputs) {
+  if (out.empty()) throw PathError("the output is an empty path (give a name)");
   const fs::path target = resolved(out);
   for (const auto& input : inputs) {
     if (input.empty()) continue;
     const fs::path source = resolved(input);
-    if (target == source) throw PathError("output '" + out + "' is the input '" + input + "'; choose another folder");
+    if (target == source) throw PathError("output '" + out + "' is the input '" + input + "'; choose another path");
     if (is_within(target, source)) {
-      throw PathError("output '" + out + "' lies inside the input '" + input + "'; choose a folder outside it");
+      throw PathError("output '" + out + "' lies inside the input '" + input + "'; choose a path outside it");
     }
     if (is_within(source, target)) {
       throw PathError("output '" + out + "' contains the input '" + input + "'; writing it could destroy the input");
     }
   }
+}
+
+void check_output_dir(const std::string& out, const std::vector<std::string>& inputs, bool overwrite) {
+  check_not_an_input(out, inputs);
   std::error_code error;
   const auto status = fs::symlink_status(out, error);
   if (!fs::exists(status)) return;

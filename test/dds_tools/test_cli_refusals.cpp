@@ -84,6 +84,18 @@ TEST_F(CliRefusals, NonEmptyOutIsRefusedUnlessOverwriteWhichLeavesNoStaleFiles) 
   EXPECT_TRUE(fs::exists(out / "mask" / "000002.png"));
 }
 
+TEST_F(CliRefusals, EvalFigureNeverOverwritesAnInput) {
+  const fs::path result = root_ / "result";
+  ASSERT_EQ(run({"process", dataset_, "--out", result.string()}).exit_code, 0);
+  const fs::path depth = fs::path(dataset_) / "depth" / "000000.png";
+  const std::string before = slurp(depth);
+  const Outcome o = run({"eval", "--dataset", dataset_, "--result", result.string(), "--figure", depth.string()});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("lies inside the input"), std::string::npos) << o.output;
+  EXPECT_EQ(slurp(depth), before);
+  EXPECT_EQ(run({"eval", "--dataset", dataset_, "--result", result.string(), "--figure", (root_ / "f.png").string()}).exit_code, 0);
+}
+
 TEST_F(CliRefusals, BadInputsLeaveNoOutputFolderBehind) {
   // fx <= 0: refused at open, before the result folder exists (it used to fail at frame 0).
   std::string meta = slurp(fs::path(dataset_) / "dataset.yaml");

@@ -18,6 +18,10 @@ class PathError : public std::runtime_error {
 // directly under it, as `demo` writes), never an arbitrary one. Changes nothing: call it before any work, with every input already validated.
 void check_output_dir(const std::string& out, const std::vector<std::string>& inputs, bool overwrite);
 
+// Only the first two rules: refuses an empty `out` and one that is, lies inside or contains an
+// input. For outputs that may already exist (eval's working folder, a figure file).
+void check_not_an_input(const std::string& out, const std::vector<std::string>& inputs);
+
 // check_output_dir, then empties the folder if `overwrite` and it is not empty.
 void prepare_output_dir(const std::string& out, const std::vector<std::string>& inputs, bool overwrite);
 
