@@ -154,6 +154,9 @@ TEST_F(RecordingSafety, KilledAtRandomMomentsEveryFolderIsAReadableResult) {
     } else {
       ASSERT_TRUE(wait_for_log(log, "recording into", 20s)) << slurp(log);
       startup = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - spawned);
+      // Discovery can take a while on a loaded machine: kill once rows stream in (or after 5 s:
+      // the folder must be readable either way).
+      wait_for_log((dir / "frames.csv").string(), "\n0,", 5s);
       wait = streaming_ms(random);
       std::this_thread::sleep_for(std::chrono::milliseconds(wait));
     }
@@ -173,7 +176,7 @@ TEST_F(RecordingSafety, KilledAtRandomMomentsEveryFolderIsAReadableResult) {
         << "rep " << rep << " seed " << seed << " killed after " << wait << " ms, " << rows << " rows: " << slurp(eval_log);
   }
   // Most kills land mid-recording, with rows on disk.
-  EXPECT_GE(with_rows, 8) << "seed " << seed;
+  EXPECT_GE(with_rows, 10) << "seed " << seed;
 }
 
 TEST_F(RecordingSafety, HangupAndQuitCloseTheRecordingCleanly) {

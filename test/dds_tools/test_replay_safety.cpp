@@ -90,13 +90,15 @@ TEST(ReplaySafety, CtrlCEndsTheWaitForASubscriber) {
   ASSERT_GT(pid, 0);
   // Started and waiting (start-up takes 0.1 s idle, seconds on a loaded machine).
   const auto started = std::chrono::steady_clock::now();
-  std::stringstream early;
-  while (early.str().find("waiting up to 20 s") == std::string::npos && std::chrono::steady_clock::now() - started < 20s) {
+  auto said_so_far = [&] {
+    std::stringstream text;  // a fresh stream each time: reading an empty file sets failbit
+    text << std::ifstream(log).rdbuf();
+    return text.str();
+  };
+  while (said_so_far().find("waiting up to 20 s") == std::string::npos && std::chrono::steady_clock::now() - started < 20s) {
     std::this_thread::sleep_for(10ms);
-    early.str("");
-    early << std::ifstream(log).rdbuf();
   }
-  ASSERT_NE(early.str().find("waiting up to 20 s"), std::string::npos) << early.str();
+  ASSERT_NE(said_so_far().find("waiting up to 20 s"), std::string::npos) << said_so_far();
   std::this_thread::sleep_for(200ms);
   ASSERT_EQ(::kill(pid, SIGINT), 0);
   const auto asked = std::chrono::steady_clock::now();
