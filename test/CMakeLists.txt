@@ -17,12 +17,14 @@ glassfuse_test(test_core
   SOURCES core/test_speckle_detector.cpp core/test_speckle_scales.cpp core/test_verification.cpp core/test_tracker.cpp
           core/test_reprojection.cpp core/test_sonar_filter.cpp core/test_pipeline.cpp core/test_parameters.cpp
   LIBS glassfuse_core GTest::gtest_main)
-glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_dataset.cpp LIBS glassfuse_io GTest::gtest_main)
+glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_dataset.cpp io/test_input_limits.cpp io/test_output_safety.cpp
+  LIBS glassfuse_io GTest::gtest_main)
+target_include_directories(test_io PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_map SOURCES map/test_pane_map.cpp map/test_map_stage.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp tools/test_eval_bins.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp LIBS glassfuse_io GTest::gtest_main)
 
-glassfuse_test(test_component SOURCES component/test_component.cpp LIBS glassfuse_component GTest::gtest_main)
+glassfuse_test(test_component SOURCES component/test_component.cpp component/test_node_input_limits.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_component_map SOURCES component/test_component_map.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_component_map PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
@@ -41,6 +43,13 @@ glassfuse_test(test_ros_dds SOURCES ros/test_mcap_recorder.cpp LIBS glassfuse_dd
 target_include_directories(test_ros_dds PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_ros_dds PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs")
+# Crash-safe recording and stoppable replay, with real child processes (the `glassfuse` binary).
+glassfuse_test(test_dds_tools_safety SOURCES dds_tools/test_recording_safety.cpp dds_tools/test_replay_safety.cpp
+          dds_tools/test_cli_refusals.cpp
+  LIBS glassfuse_dds_tools GTest::gtest_main)
+target_include_directories(test_dds_tools_safety PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(test_dds_tools_safety PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
+add_dependencies(test_dds_tools_safety glassfuse)
 
 # The allocation counter interposes malloc, which the sanitizers own: benchmarks skip that build.
 if(GLASSFUSE_BUILD_BENCHMARKS AND NOT GLASSFUSE_SANITIZE)

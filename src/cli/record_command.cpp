@@ -1,6 +1,7 @@
 // `glassfuse record DIR`: write the FusedDepth stream as a result folder (docs/dataset.md);
 // `--mcap FILE`: also (or only) the inputs and output as ROS 2 messages in an MCAP file (docs/ros.md).
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -11,6 +12,7 @@
 #include "glassfuse/dds_tools/fused_recorder.hpp"
 #include "glassfuse/dds_tools/map_recorder.hpp"
 #include "glassfuse/dds_tools/mcap_recorder.hpp"
+#include "glassfuse/io/safe_paths.hpp"
 
 namespace glassfuse::cli {
 
@@ -22,11 +24,13 @@ void add_record_command(CLI::App& app) {
     std::string depth_topic = ComponentParameters{}.depth_topic, range_topic = ComponentParameters{}.range_topic;
     int count = 0;
     double duration_s = 0, idle_s = 0;
+    bool overwrite = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("record", "Record the FusedDepth stream into a result folder (fused/, mask/, frames.csv)");
-  cmd->add_option("dir", o->dir, "Result folder to write (created); optional with --mcap");
-  cmd->add_option("--mcap", o->mcap, "Also write inputs and output as ROS 2 messages (CDR) into this MCAP file");
+  cmd->add_option("dir", o->dir, "Result folder to write (created; must be new or empty, see --overwrite); optional with --mcap");
+  add_overwrite_flag(*cmd, o->overwrite);
+  cmd->add_option("--mcap", o->mcap, "Also write inputs and output as ROS 2 messages (CDR) into this MCAP file (must not exist, see --overwrite)");
   cmd->add_option("--mcap-compression", o->mcap_compression, "MCAP chunk compression: none, zstd or lz4")
       ->check(CLI::IsMember({"none", "zstd", "lz4"}))
       ->capture_default_str();
@@ -41,8 +45,16 @@ void add_record_command(CLI::App& app) {
   cmd->add_option("--idle", o->idle_s, "Stop when nothing arrived for this many seconds after the first frame")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([o] {
-    dds::Participant participant(o->dds.transport("glassfuse_record"));
+    install_stop_handler();  // before anything exists: a signal during start-up must not kill us
     if (o->dir.empty() && o->mcap.empty()) throw CLI::ValidationError("record", "give a result folder DIR, --mcap FILE or both");
+    if (!o->dir.empty()) io::prepare_output_dir(o->dir, {}, o->overwrite);
+    if (!o->mcap.empty()) {
+      io::check_not_an_input(o->mcap, o->dir.empty() ? std::vector<std::string>{} : std::vector<std::string>{o->dir});
+      if (std::filesystem::exists(o->mcap) && !o->overwrite) {
+        throw CLI::ValidationError("record", o->mcap + " exists (--overwrite replaces it)");
+      }
+    }
+    dds::Participant participant(o->dds.transport("glassfuse_record"));
     std::unique_ptr<dds_tools::FusedRecorder> folder;
     std::unique_ptr<dds_tools::MapRecorder> map_recorder;
     if (!o->dir.empty()) {
@@ -57,7 +69,7 @@ void add_record_command(CLI::App& app) {
           o->mcap, ros::parse_mcap_compression(o->mcap_compression));
     }
     const auto recorded = [&] { return folder ? folder->recorded() : mcap->fused_frames(); };
-    install_stop_handler();
+    std::cout << "recording into " << (o->dir.empty() ? o->mcap : o->dir) << " (Ctrl-C to stop)" << std::endl;
     const auto start = std::chrono::steady_clock::now();
     auto last_change = start;
     size_t last_count = 0;
@@ -76,7 +88,8 @@ void add_record_command(CLI::App& app) {
     if (folder) {
       folder->close();
       std::cout << "recorded " << folder->recorded() << " frames into " << o->dir << " (" << folder->refused()
-                << " malformed refused); " << map_recorder->received() << " map updates kept as map.yaml\n";
+                << " malformed refused; " << folder->runs() << "); " << map_recorder->received()
+                << " map updates kept as map.yaml\n";
     }
     if (mcap) {
       mcap->close();

@@ -15,7 +15,8 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
   size_t next_pose = 0;
   std::vector<double> map_us;
   cv::Mat source;
-  io::ResultWriter writer(out_dir);
+  // A source column only when the map can fill: poses and the map on.
+  io::ResultWriter writer(out_dir, {}, params.map.enabled && !dataset.poses().empty());
   DatasetFeed feed(dataset);
   ProcessSummary summary;
   std::vector<double> processing;
@@ -47,7 +48,7 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
     }
     writer.add(frames[i].index, frames[i].stamp_ns, fused_png, result.mask, static_cast<int>(result.detections.size()),
                static_cast<uint32_t>(result.timings.total_us + map.last_frame().elapsed_us),
-               mapped ? source : cv::Mat());
+               {}, mapped ? source : cv::Mat());
     summary.frames += 1;
     summary.frames_with_detections += result.detections.empty() ? 0 : 1;
     summary.sonar_used += result.sonar == SonarStatus::kUsed ? 1 : 0;

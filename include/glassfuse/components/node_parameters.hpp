@@ -20,6 +20,10 @@ struct ComponentParameters {
   std::string pose_topic = "glassfuse/pose";  // PoseStamped input (odometry), for the pane map
   std::string map_topic = "glassfuse/map";    // GlassMap output
   double diagnostics_period_s = 1.0;
+  // Frames larger than this are refused ("too_large") before they are copied: a hostile or broken
+  // sender cannot grow the node's memory (a single 8192x8192 32FC1 frame is 256 MiB). 2x VGA.
+  int max_width = 1280;
+  int max_height = 960;
 };
 
 struct NodeParameters {

@@ -2,6 +2,7 @@
 // Dataset folders (docs/dataset.md): what the simulator writes and `process`, `eval` and `replay`
 // read; and result folders, what `process` and `record` write and `eval` reads.
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
@@ -26,7 +27,7 @@ struct DatasetInfo {
 };
 
 struct DatasetFrame {
-  int index = 0;
+  int64_t index = 0;     // >= 0 and unique within the dataset
   int64_t stamp_ns = 0;
   std::string depth;     // paths relative to the dataset folder
   std::string gt_mask;   // may be empty
@@ -69,7 +70,7 @@ class Dataset {
 class DatasetWriter {
  public:
   DatasetWriter(const std::string& dir, const DatasetInfo& info);
-  void add_frame(int index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask, const cv::Mat& gt_depth_mm);
+  void add_frame(int64_t index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask, const cv::Mat& gt_depth_mm);
   void add_sonar(int64_t stamp_ns, double range_m);
   void add_pose(const CameraPose& pose);
   void close();  // writes frames.csv and sonar.csv, and poses.csv if there are poses
@@ -82,33 +83,49 @@ class DatasetWriter {
 };
 
 struct ResultFrame {
-  int index = 0;
+  int64_t index = 0;
   int64_t stamp_ns = 0;
   std::string fused, mask;  // relative paths
   std::string source;       // optional: source/NNNNNN.png, 1 = speckle-filled, 2 = map-filled glass
   int detections = 0;
   uint32_t processing_us = 0;
+  // A recording's own columns (docs/dataset.md): the message's seq (-1 if absent) and its run.
+  int64_t seq = -1;
+  int64_t run = 0;
+  // The dataset frame this row scores: seq for a recording (replay sets it to the dataset index),
+  // index otherwise.
+  int64_t dataset_index() const { return seq >= 0 ? seq : index; }
 };
 
-// RESULT/frames.csv (index,stamp_ns,fused,mask,detections,processing_us[,source]), fused/, mask/
-// and, when sources are given, source/.
+// RESULT/frames.csv (index,stamp_ns,fused,mask,detections,processing_us[,source][,extra columns]),
+// fused/, mask/ and, with source images, source/. Crash-safe: the folder appears whole (made under a
+// temporary name, then renamed), every PNG is written under a temporary name and renamed, and only
+// then is its row appended to frames.csv in one write. A folder left by kill -9 at any moment is a
+// valid result folder missing at most the frame in flight.
 class ResultWriter {
  public:
-  explicit ResultWriter(const std::string& dir);
+  // `dir` must not exist or be empty (see safe_paths.hpp); its parent folders are created.
+  explicit ResultWriter(const std::string& dir, const std::vector<std::string>& extra_columns = {},
+                        bool source_images = false);
   ~ResultWriter();
-  void add(int index, int64_t stamp_ns, const cv::Mat& fused_mm, const cv::Mat& mask, int detections,
-           uint32_t processing_us, const cv::Mat& source = cv::Mat());
-  void close();
+  ResultWriter(const ResultWriter&) = delete;
+  ResultWriter& operator=(const ResultWriter&) = delete;
+  // Files are named by `index` (NNNNNN.png); an index already written is refused, never overwritten.
+  // `extra` holds one value per extra column; `source` (with source_images) is the frame's
+  // glass-source image (source/NNNNNN.png), empty when the frame has none.
+  void add(int64_t index, int64_t stamp_ns, const cv::Mat& fused_mm, const cv::Mat& mask, int detections,
+           uint32_t processing_us, const std::vector<std::string>& extra = {}, const cv::Mat& source = cv::Mat());
+  size_t rows() const;
+  void close();  // nothing is buffered; releases the file
 
  private:
-  std::string dir_;
-  std::vector<ResultFrame> frames_;
-  bool closed_ = false;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 std::vector<ResultFrame> read_result(const std::string& dir);
 
-// Six-digit frame names: 000042.png.
-std::string frame_file(int index);
+// At least six digits: 000042.png; 64-bit indices keep all their digits.
+std::string frame_file(int64_t index);
 
 }  // namespace glassfuse::io
