@@ -22,6 +22,7 @@ glassfuse_strict(glassfuse_core)
 # here: 3.0 ms against 0.64 ms per frame for the disk/ring responses).
 target_compile_options(glassfuse_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 
+add_subdirectory(codec)
 add_subdirectory(sim)
 add_subdirectory(io)
 add_subdirectory(tools)

@@ -21,6 +21,8 @@ glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_dataset.cpp LI
 glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp LIBS glassfuse_io GTest::gtest_main)
 
+glassfuse_test(test_codec SOURCES codec/test_codec.cpp LIBS glassfuse_codec glassfuse_sim glassfuse_io GTest::gtest_main)
+
 glassfuse_test(test_component SOURCES component/test_component.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS glassfuse_component GTest::gtest_main)
