@@ -1,10 +1,14 @@
 #include "glassfuse/dds/participant.hpp"
 
+#include "link_faults.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
+#include <climits>
 #include <set>
 
 namespace glassfuse::dds {
@@ -41,8 +45,13 @@ std::shared_ptr<rtps::SharedMemTransportDescriptor> shm_transport() {
   return shm;
 }
 
-std::shared_ptr<rtps::UDPv4TransportDescriptor> loopback_udp_transport() {
-  auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+std::shared_ptr<rtps::SocketTransportDescriptor> udp_descriptor(const LinkFaults& faults, int domain_id) {
+  if (!faults.any()) return std::make_shared<rtps::UDPv4TransportDescriptor>();
+  return faulty_udp_transport(faults, domain_id);
+}
+
+std::shared_ptr<rtps::SocketTransportDescriptor> loopback_udp_transport(const LinkFaults& faults, int domain_id) {
+  auto udp = udp_descriptor(faults, domain_id);
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
   udp->sendBufferSize = kUdpSocketBufferBytes;
   udp->receiveBufferSize = kUdpSocketBufferBytes;
@@ -53,12 +62,17 @@ std::shared_ptr<rtps::UDPv4TransportDescriptor> loopback_udp_transport() {
 
 // Only this machine: no builtin transports, discovery by unicast to 127.0.0.1, so nothing is
 // multicast and no socket is bound to an external interface.
-void restrict_to_this_host(fdds::DomainParticipantQos& qos, TransportMode mode) {
+void restrict_to_this_host(fdds::DomainParticipantQos& qos, TransportMode mode, const LinkFaults& faults,
+                           int domain_id) {
+  if (faults.any() && mode != TransportMode::kUdpLoopbackOnly) {
+    // Fast DDS 2.9's test transport is also handed shared-memory destinations and asserts on them.
+    throw DdsError("link faults need a UDP-only participant (TransportMode::kUdpLoopbackOnly)");
+  }
   auto& transport = qos.transport();
   transport.use_builtin_transports = false;
   transport.user_transports.clear();
   if (mode != TransportMode::kUdpLoopbackOnly) transport.user_transports.push_back(shm_transport());
-  if (mode != TransportMode::kShmOnly) transport.user_transports.push_back(loopback_udp_transport());
+  if (mode != TransportMode::kShmOnly) transport.user_transports.push_back(loopback_udp_transport(faults, domain_id));
   // SHM-only discovers over its own default SHM locators; otherwise discovery is unicast on lo.
   auto& builtin = qos.wire_protocol().builtin;
   builtin.initialPeersList.clear();
@@ -81,7 +95,21 @@ Participant::Participant(const TransportOptions& options) : options_(options) {
     throw DdsError("no participant profile '" + options_.participant_profile + "' in '" + options_.qos_file + "'");
   }
   qos.name(options_.name);
-  if (options_.mode != TransportMode::kProfile) restrict_to_this_host(qos, options_.mode);
+  if (options_.mode != TransportMode::kProfile) {
+    restrict_to_this_host(qos, options_.mode, options_.faults, options_.domain_id);
+  } else if (options_.faults.any()) {
+    throw DdsError("link faults need a UDP-only participant (TransportMode::kUdpLoopbackOnly)");
+  }
+  if (options_.participant_id >= 0) qos.wire_protocol().participant_id = options_.participant_id;
+  if (options_.remote_max_bytes_per_s > 0) {
+    auto controller = std::make_shared<rtps::FlowControllerDescriptor>();
+    controller->name = kRemoteFlowController;
+    controller->period_ms = 100;
+    // Per 100 ms period; at least one UDP datagram's worth, or nothing large would ever leave.
+    controller->max_bytes_per_period =
+        static_cast<int32_t>(std::min<int64_t>(std::max<int64_t>(options_.remote_max_bytes_per_s / 10, 65536), INT32_MAX));
+    qos.flow_controllers().push_back(controller);
+  }
   participant_ = factory->create_participant(options_.domain_id, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(options_.domain_id));

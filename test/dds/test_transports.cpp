@@ -1,8 +1,6 @@
 // The transports themselves, with intraprocess delivery switched off so that two participants in
 // this process really go through shared memory or UDP on 127.0.0.1. 640x480 16UC1 at 10 Hz with
 // the shipped depth QoS (best effort): no frame may be lost. Prints the measured latency.
-#include <fastrtps/xmlparser/XMLProfileManager.h>
-
 #include <algorithm>
 #include <cstdio>
 
@@ -11,6 +9,7 @@
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
 #include "loopback.hpp"
+#include "support/intraprocess.hpp"
 
 namespace glassfuse::test {
 namespace {
@@ -104,9 +103,7 @@ TEST(DdsTransport, LocalhostModeCarries10HzVgaFramesWithoutLoss) {
 }  // namespace glassfuse::test
 
 int main(int argc, char** argv) {
-  eprosima::fastrtps::LibrarySettingsAttributes settings;
-  settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+  glassfuse::test::switch_off_intraprocess_delivery();
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

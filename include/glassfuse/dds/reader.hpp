@@ -39,6 +39,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
 
   int matched() const { return matched_.load(); }
   unsigned long long lost() const { return lost_.load(); }  // samples the middleware reports lost
+  unsigned long long rejected() const { return rejected_.load(); }  // refused for lack of resources
 
   bool wait_for_writers(int count, std::chrono::milliseconds timeout) const {
     const auto until = std::chrono::steady_clock::now() + timeout;
@@ -68,6 +69,10 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
                       const eprosima::fastdds::dds::SampleLostStatus& status) override {
     lost_.store(static_cast<unsigned long long>(status.total_count));
   }
+  void on_sample_rejected(eprosima::fastdds::dds::DataReader*,
+                          const eprosima::fastdds::dds::SampleRejectedStatus& status) override {
+    rejected_.store(static_cast<unsigned long long>(status.total_count));
+  }
 
   Participant& participant_;
   Callback on_message_;
@@ -76,6 +81,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   Message scratch_;
   std::atomic<int> matched_{0};
   std::atomic<unsigned long long> lost_{0};
+  std::atomic<unsigned long long> rejected_{0};
 };
 
 }  // namespace glassfuse::dds

@@ -1,5 +1,6 @@
 #pragma once
 // How a glassfuse participant reaches its peers. Kept apart from the algorithm library.
+#include <cstdint>
 #include <string>
 
 namespace glassfuse::dds {
@@ -11,12 +12,45 @@ enum class TransportMode {
   kUdpLoopbackOnly,  // UDPv4 on 127.0.0.1 only; for transport measurements
 };
 
+// A lossy radio link for tests and link measurements, through Fast DDS's fault-injecting UDP
+// transport (test_UDPv4TransportDescriptor; UDP-only participants, TransportMode::kUdpLoopbackOnly).
+// Of the RTPS messages this participant sends to the affected peer, those carrying a DATA
+// (user data; discovery's own DATA is spared, as Fast DDS spares it), a DATA_FRAG, a HEARTBEAT or
+// an ACKNACK are dropped at these rates, deterministically (every n-th, as Fast DDS's own
+// percentages count). The rates are applied in the transport's filter hooks rather than its
+// percentage fields, because those hit every destination: the drone's own subscribers too.
+struct LinkFaults {
+  uint8_t drop_data_percent = 0;
+  uint8_t drop_data_frag_percent = 0;
+  uint8_t drop_heartbeat_percent = 0;
+  uint8_t drop_acknack_percent = 0;
+  // One-way delay: a datagram to the peer sent after a pause of 5 ms or more waits this long
+  // first, so each burst (a frame's fragments, a heartbeat, a repair) arrives this much later. Not
+  // a queue model: datagrams within a burst are not delayed again.
+  int delay_ms = 0;
+  // The participant id (TransportOptions::participant_id) of the peer across the link; datagrams to
+  // other peers pass untouched. -1: every destination. Keep faulty participants and their peers at
+  // ids 0-3: the test transport ignores maxInitialPeersRange and probes only those in discovery.
+  int peer_participant_id = -1;
+  bool any() const {
+    return drop_data_percent || drop_data_frag_percent || drop_heartbeat_percent || drop_acknack_percent || delay_ms > 0;
+  }
+};
+
+// The flow controller a participant gets when TransportOptions::remote_max_bytes_per_s > 0.
+inline constexpr const char* kRemoteFlowController = "glassfuse_remote_link";
+
 struct TransportOptions {
   int domain_id = 0;
   std::string qos_file;  // empty: the shipped config/qos.xml
   std::string participant_profile = "glassfuse_participant";
   TransportMode mode = TransportMode::kProfile;
   std::string name = "glassfuse";
+  // A flow controller named kRemoteFlowController capping writers that use it at this many bytes/s
+  // (in 100 ms periods); 0 = none is created.
+  int64_t remote_max_bytes_per_s = 0;
+  LinkFaults faults;
+  int participant_id = -1;  // fixed RTPS participant id (fixes its ports); -1 = the first free one
 };
 
 // Sizes that let one 640x480 16-bit frame (614,400 B) and several in flight pass without loss

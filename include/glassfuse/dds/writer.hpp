@@ -16,11 +16,14 @@ template <class Message, class PubSubType>
 class Writer : private eprosima::fastdds::dds::DataWriterListener {
  public:
   Writer(Participant& participant, const std::string& topic_name, const std::string& profile)
+      : Writer(participant, topic_name, participant.writer_qos(profile), "profile '" + profile + "'") {}
+  // With a QoS the caller adjusted (e.g. a flow controller); `what` names it in errors.
+  Writer(Participant& participant, const std::string& topic_name, const eprosima::fastdds::dds::DataWriterQos& qos,
+         const std::string& what)
       : participant_(participant) {
     auto* topic = participant.topic<PubSubType>(topic_name);
-    writer_ = participant.publisher()->create_datawriter(topic, participant.writer_qos(profile), this,
-                                                         eprosima::fastdds::dds::StatusMask::all());
-    if (writer_ == nullptr) throw DdsError("cannot create writer on '" + topic_name + "' with profile '" + profile + "'");
+    writer_ = participant.publisher()->create_datawriter(topic, qos, this, eprosima::fastdds::dds::StatusMask::all());
+    if (writer_ == nullptr) throw DdsError("cannot create writer on '" + topic_name + "' with " + what);
   }
   ~Writer() override {
     writer_->set_listener(nullptr);
