@@ -3,8 +3,9 @@ add_library(glassfuse_component STATIC
   glass_fusion_component.cpp
   node_parameters.cpp
   message_conversion.cpp
+  compressed_conversion.cpp
   parameter_messages.cpp
   parameter_client.cpp)
 target_include_directories(glassfuse_component PUBLIC "${PROJECT_SOURCE_DIR}/include")
-target_link_libraries(glassfuse_component PUBLIC glassfuse_core glassfuse_dds glassfuse_io)
+target_link_libraries(glassfuse_component PUBLIC glassfuse_core glassfuse_dds glassfuse_io glassfuse_codec)
 glassfuse_strict(glassfuse_component)

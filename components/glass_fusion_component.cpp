@@ -7,11 +7,13 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "CompressedFusedDepthPubSubTypes.h"
 #include "DepthFramePubSubTypes.h"
 #include "DiagnosticsPubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
 #include "ParameterPubSubTypes.h"
 #include "RangePubSubTypes.h"
+#include "glassfuse/components/compressed_conversion.hpp"
 #include "glassfuse/components/latency_window.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/components/parameter_messages.hpp"
@@ -32,6 +34,7 @@ using DepthReader = dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType>;
 using RangeReader = dds::Reader<msg::Range, msg::RangePubSubType>;
 using RequestReader = dds::Reader<msg::ParameterRequest, msg::ParameterRequestPubSubType>;
 using FusedWriter = dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType>;
+using CompressedWriter = dds::Writer<msg::CompressedFusedDepth, msg::CompressedFusedDepthPubSubType>;
 using DiagnosticsWriter = dds::Writer<msg::Diagnostics, msg::DiagnosticsPubSubType>;
 using ReplyWriter = dds::Writer<msg::ParameterReply, msg::ParameterReplyPubSubType>;
 using EventWriter = dds::Writer<msg::ParameterEvent, msg::ParameterEventPubSubType>;
@@ -54,20 +57,45 @@ NodeParameters initial_parameters(const GlassFusionOptions& options) {
   return apply_node_parameters(NodeParameters{}, batch, ReadOnly::kAllow);
 }
 
+// The radio-link writer: its profile, published asynchronously (Fast DDS's own thread sends, so a
+// slow or lossy link never holds the publisher thread), through the participant's flow controller
+// when a cap is set.
+std::unique_ptr<CompressedWriter> make_compressed_writer(dds::Participant& participant, const std::string& topic,
+                                                         int64_t max_bytes_per_s) {
+  auto qos = participant.writer_qos("fused_compressed_writer");
+  if (max_bytes_per_s > 0) {
+    if (participant.options().remote_max_bytes_per_s != max_bytes_per_s) {
+      throw dds::DdsError("remote.max_bytes_per_s " + std::to_string(max_bytes_per_s) +
+                          " needs a participant created with the same cap (TransportOptions::remote_max_bytes_per_s)");
+    }
+    qos.publish_mode().flow_controller_name = dds::kRemoteFlowController;
+  }
+  qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
+  return std::make_unique<CompressedWriter>(participant, topic, qos, "profile 'fused_compressed_writer'");
+}
+
 }  // namespace
 
 struct GlassFusionComponent::Impl {
   Impl(const GlassFusionOptions& options, const std::string& fqn)
       : fqn(fqn), ns(options.node_namespace), params(initial_parameters(options)),
         pipeline(params.pipeline) {
-    if (options.participant == nullptr) owned_participant = std::make_unique<dds::Participant>(options.transport);
-    participant = options.participant != nullptr ? options.participant : owned_participant.get();
     const ComponentParameters& c = params.component;
+    if (options.participant == nullptr) {
+      dds::TransportOptions transport = options.transport;
+      transport.remote_max_bytes_per_s = c.remote_max_bytes_per_s;
+      owned_participant = std::make_unique<dds::Participant>(transport);
+    }
+    participant = options.participant != nullptr ? options.participant : owned_participant.get();
+    remote_every_nth.store(c.remote_every_nth);
+    publish_inline = !options.publisher_thread;
     // Writers before readers: a frame may arrive as soon as the depth reader exists.
     fused_writer = std::make_unique<FusedWriter>(*participant, topic(c.fused_topic), "fused_writer");
+    compressed_writer = make_compressed_writer(*participant, topic(c.compressed_topic), c.remote_max_bytes_per_s);
     diagnostics_writer = std::make_unique<DiagnosticsWriter>(*participant, topic(c.diagnostics_topic), "service_writer");
     reply_writer = std::make_unique<ReplyWriter>(*participant, topic(c.parameter_reply_topic), "service_writer");
     event_writer = std::make_unique<EventWriter>(*participant, topic(c.parameter_events_topic), "service_writer");
+    if (!publish_inline) publisher = std::thread([this] { publish_loop(); });
     worker = std::thread([this] { run(); });
     request_reader = std::make_unique<RequestReader>(*participant, topic(c.parameter_request_topic), "service_reader",
                                                      [this](msg::ParameterRequest&& r) { on_request(std::move(r)); });
@@ -89,6 +117,12 @@ struct GlassFusionComponent::Impl {
     }
     wake.notify_all();
     if (worker.joinable()) worker.join();
+    {
+      std::lock_guard<std::mutex> lock(out_mutex);
+      out_stopping = true;
+    }
+    out_wake.notify_all();
+    if (publisher.joinable()) publisher.join();  // after the worker: the last frame still goes out
   }
 
   std::string topic(const std::string& name) const { return namespaced_topic(ns, name); }
@@ -186,16 +220,70 @@ struct GlassFusionComponent::Impl {
     const auto processing_us = static_cast<uint32_t>(
         std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - start).count());
     msg_conversion::fill_fused_depth(frame, *result, processing_us, fused);
-    const bool written = fused_writer->write(fused);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      latencies.add(processing_us * 1e-3);
+      ++stats.conditions[std::string("sonar_") + sonar_status_name(result->sonar)];
+      if (result->tracker_reset) ++stats.conditions["tracker_reset"];
+      if (!result->detections.empty()) ++stats.conditions["glass_detected"];
+    }
+    if (publish_inline) {
+      publish(fused);
+      return;
+    }
+    bool overwritten = false;
+    {
+      std::lock_guard<std::mutex> lock(out_mutex);
+      overwritten = out_full;
+      std::swap(out_slot, fused);  // buffers circulate between three messages: no copy, no allocation
+      out_full = true;
+    }
+    out_wake.notify_one();
+    if (overwritten) {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++stats.dropped["publish_superseded"];  // the publisher was still sending: the newest frame wins
+    }
+  }
+
+  // --- The publisher thread: the network's waits (a new reader, a full link) stall only it. ---
+
+  void publish_loop() {
+    std::unique_lock<std::mutex> lock(out_mutex);
+    while (true) {
+      out_wake.wait(lock, [this] { return out_stopping || out_full; });
+      if (!out_full) break;  // stopping, and the last frame is out
+      std::swap(sending, out_slot);
+      out_full = false;
+      lock.unlock();
+      publish(sending);
+      lock.lock();
+    }
+  }
+
+  // Raw frame to every reader; compressed copy only while a remote reader listens, every n-th.
+  void publish(const msg::FusedDepth& out) {
+    const bool written = fused_writer->write(out);
+    int remote = 0;  // 0 not due, 1 written, -1 refused
+    if (compressed_writer->matched() > 0 && remote_frames++ % static_cast<uint64_t>(remote_every_nth.load()) == 0) {
+      const size_t not_binary = compressor.compress(out, compressed_seq, compressed);
+      remote = compressed_writer->write(compressed) ? 1 : -1;
+      if (remote > 0) ++compressed_seq;  // only what left counts, so a gap at the reader is link loss
+      if (not_binary > 0) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++stats.rejected["mask_not_binary"];
+      }
+    }
     std::lock_guard<std::mutex> lock(mutex);
-    latencies.add(processing_us * 1e-3);
-    ++stats.conditions[std::string("sonar_") + sonar_status_name(result->sonar)];
-    if (result->tracker_reset) ++stats.conditions["tracker_reset"];
-    if (!result->detections.empty()) ++stats.conditions["glass_detected"];
     if (written) {
       ++stats.frames_out;
     } else {
       ++stats.dropped["write_failed"];
+    }
+    if (remote > 0) {
+      ++stats.remote_out;
+      stats.remote_bytes += compressed.depth().size() + compressed.glass_mask().size();
+    } else if (remote < 0) {
+      ++stats.dropped["remote_write_failed"];
     }
   }
 
@@ -205,6 +293,17 @@ struct GlassFusionComponent::Impl {
     s.deadline_misses = deadline_misses.load();
     const unsigned long long lost = depth_reader ? depth_reader->lost() : 0;
     if (lost > 0) s.dropped["lost_in_transport"] = lost;
+    // What Fast DDS reports per reader of this node (sample lost / rejected status); the writers'
+    // remote readers report their own loss (echo, record), Fast DDS 2.9 does not tell the writer.
+    auto reader_status = [&s](const char* name, unsigned long long lost_count, unsigned long long rejected_count) {
+      if (lost_count > 0) s.readers[std::string(name) + ".sample_lost"] = lost_count;
+      if (rejected_count > 0) s.readers[std::string(name) + ".sample_rejected"] = rejected_count;
+    };
+    if (depth_reader) reader_status("depth", depth_reader->lost(), depth_reader->rejected());
+    if (range_reader) reader_status("range", range_reader->lost(), range_reader->rejected());
+    if (request_reader) reader_status("parameter_request", request_reader->lost(), request_reader->rejected());
+    s.fused_readers = fused_writer ? fused_writer->matched() : 0;
+    s.remote_readers = compressed_writer ? compressed_writer->matched() : 0;
     s.processing_p50_ms = latencies.quantile(0.5);
     s.processing_p99_ms = latencies.quantile(0.99);
     return s;
@@ -225,6 +324,12 @@ struct GlassFusionComponent::Impl {
     d.deadline_misses(s.deadline_misses);
     d.processing_p50_ms(static_cast<float>(s.processing_p50_ms));
     d.processing_p99_ms(static_cast<float>(s.processing_p99_ms));
+    Counters link = s.readers;
+    link["fused_readers"] = static_cast<uint64_t>(s.fused_readers);
+    link["remote_readers"] = static_cast<uint64_t>(s.remote_readers);
+    link["remote_out"] = s.remote_out;
+    link["remote_bytes"] = s.remote_bytes;
+    d.link(to_counters(link));
     diagnostics_writer->write(d);
   }
 
@@ -330,6 +435,7 @@ struct GlassFusionComponent::Impl {
       std::lock_guard<std::mutex> lock(params_mutex);
       params = after;
     }
+    remote_every_nth.store(after.component.remote_every_nth);
     msg::ParameterEvent event;
     event.header().stamp(msg_conversion::to_time(msg_conversion::wall_clock_ns()));
     event.header().seq(++event_seq);
@@ -359,6 +465,7 @@ struct GlassFusionComponent::Impl {
   std::unique_ptr<dds::Participant> owned_participant;
   dds::Participant* participant = nullptr;
   std::unique_ptr<FusedWriter> fused_writer;
+  std::unique_ptr<CompressedWriter> compressed_writer;
   std::unique_ptr<DiagnosticsWriter> diagnostics_writer;
   std::unique_ptr<ReplyWriter> reply_writer;
   std::unique_ptr<EventWriter> event_writer;
@@ -379,6 +486,18 @@ struct GlassFusionComponent::Impl {
   std::atomic<uint64_t> deadline_misses{0};
   msg::DepthFrame working_frame;  // worker thread only
   msg::FusedDepth fused;          // worker thread only: reused, so its buffers are too
+  std::atomic<int64_t> remote_every_nth{1};
+  bool publish_inline = false;    // GlassFusionOptions::publisher_thread off: the worker writes
+
+  std::mutex out_mutex;           // the one-slot hand-off from the worker to the publisher
+  std::condition_variable out_wake;
+  bool out_full = false, out_stopping = false;
+  msg::FusedDepth out_slot;
+  msg::FusedDepth sending;        // publisher thread only (or the worker when publishing inline)
+  msg::CompressedFusedDepth compressed;
+  msg_conversion::FusedCompressor compressor;
+  uint64_t compressed_seq = 0, remote_frames = 0;
+  std::thread publisher;
   uint64_t diagnostics_seq = 0, event_seq = 0;
   std::map<std::string, std::pair<std::string, msg::ParameterReply>> answered;  // client -> last reply
   std::thread worker;

@@ -25,6 +25,15 @@ ComponentEntry topic(const std::string& name, std::string ComponentParameters::*
   return entry;
 }
 
+ComponentEntry integer(const std::string& name, int64_t ComponentParameters::*member, const std::string& description,
+                       bool read_only, double min, double max) {
+  ComponentEntry entry;
+  entry.descriptor = {name, ParameterType::kInteger, description, read_only, true, min, max, 1, {}};
+  entry.get = [member](const ComponentParameters& c) -> ParameterValue { return c.*member; };
+  entry.set = [member](ComponentParameters& c, const ParameterValue& v) { c.*member = std::get<int64_t>(v); };
+  return entry;
+}
+
 const std::vector<ComponentEntry>& component_table() {
   using C = ComponentParameters;
   static const std::vector<ComponentEntry> table = [] {
@@ -36,12 +45,20 @@ const std::vector<ComponentEntry>& component_table() {
     t.push_back(topic("topics.parameter_request", &C::parameter_request_topic, "parameter requests"));
     t.push_back(topic("topics.parameter_reply", &C::parameter_reply_topic, "parameter replies"));
     t.push_back(topic("topics.parameter_events", &C::parameter_events_topic, "parameter change events"));
+    t.push_back(topic("topics.fused_compressed", &C::compressed_topic, "the CompressedFusedDepth (radio link) output"));
     ComponentEntry period;
     period.descriptor = {"diagnostics.period_s", ParameterType::kDouble, "Seconds between two Diagnostics messages",
                          false, true, 0.1, 60.0, 0, {}};
     period.get = [](const C& c) -> ParameterValue { return c.diagnostics_period_s; };
     period.set = [](C& c, const ParameterValue& v) { c.diagnostics_period_s = std::get<double>(v); };
     t.push_back(period);
+    t.push_back(integer("remote.every_nth", &C::remote_every_nth,
+                        "Publish every n-th fused frame on the compressed (radio link) topic; 1 = every frame", false,
+                        1, 100));
+    t.push_back(integer("remote.max_bytes_per_s", &C::remote_max_bytes_per_s,
+                        "Bandwidth cap of the compressed topic in bytes/s (Fast DDS flow controller, 100 ms periods); "
+                        "0 = no cap. Fixed at start",
+                        true, 0, 1e9));
     return t;
   }();
   return table;
@@ -91,7 +108,7 @@ NodeParameters apply_node_parameters(const NodeParameters& base, const std::vect
       throw ParameterError(a.name, "is read-only (set it in the parameter file or at start)");
     }
     const ParameterValue value = check_value(entry->descriptor, a.value);
-    if (entry->descriptor.read_only && std::get<std::string>(value).empty()) {
+    if (entry->descriptor.type == ParameterType::kString && std::get<std::string>(value).empty()) {
       throw ParameterError(a.name, "a topic name cannot be empty");
     }
     entry->set(out.component, value);

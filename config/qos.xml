@@ -120,6 +120,32 @@
       </qos>
     </data_reader>
 
+    <!-- Compressed fused output for the radio link (docs/qos.md "The compressed stream"):
+         RELIABLE with fast repair. A 25 ms heartbeat lets a reader ask for a lost fragment within
+         one frame period (Fast DDS's default is 3 s); KEEP_LAST 5 keeps half a second of frames
+         available for repair, and bounds what a stuck link holds. -->
+    <data_writer profile_name="fused_compressed_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>25000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>5000000</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="fused_compressed_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>5000000</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
     <!-- Parameter service, events and diagnostics: small, must not be lost. -->
     <data_writer profile_name="service_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>

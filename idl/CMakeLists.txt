@@ -2,7 +2,7 @@
 # -cs: the IDL has members named like their types (Header header), legal in case-sensitive IDL.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(GLASSFUSE_IDL Header DepthFrame Range FusedDepth Diagnostics Parameter)
+set(GLASSFUSE_IDL Header DepthFrame Range FusedDepth Diagnostics Parameter CompressedFusedDepth)
 set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/glassfuse/msg")
 set(gen_sources)
 foreach(name IN LISTS GLASSFUSE_IDL)
@@ -14,6 +14,7 @@ foreach(name IN LISTS GLASSFUSE_IDL)
     COMMAND ${FASTDDSGEN} -cs -replace -d "${gen_dir}" -I "${CMAKE_CURRENT_SOURCE_DIR}"
             "${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl" > "${gen_dir}/${name}.log"
     DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl" "${CMAKE_CURRENT_SOURCE_DIR}/Header.idl"
+            "${CMAKE_CURRENT_SOURCE_DIR}/FusedDepth.idl"
     COMMENT "fastddsgen ${name}.idl"
     VERBATIM)
   list(APPEND gen_sources "${gen_dir}/${name}.cxx" "${gen_dir}/${name}PubSubTypes.cxx")

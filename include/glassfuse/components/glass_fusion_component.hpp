@@ -33,6 +33,9 @@ struct GlassFusionOptions {
   // OpenCV's worker threads for this process (cv::setNumThreads); < 0 leaves OpenCV's default. One:
   // at VGA its parallel_for saves less than its spinning workers burn (docs/performance.md).
   int opencv_threads = 1;
+  // Publish from a thread of its own (one-slot, newest wins), so the pipeline never waits on the
+  // network. Off: the worker writes itself, as before; kept to measure the two (docs/qos.md).
+  bool publisher_thread = true;
 };
 
 using Counters = std::map<std::string, uint64_t>;
@@ -41,12 +44,17 @@ using Counters = std::map<std::string, uint64_t>;
 struct DiagnosticsSnapshot {
   uint64_t frames_in = 0;    // DepthFrames received
   uint64_t frames_out = 0;   // FusedDepth published
-  Counters dropped;          // frames never processed: "superseded" (newest frame won), "lost_in_transport"
+  Counters dropped;          // frames never processed: "superseded" (newest frame won), "lost_in_transport";
+                             // processed, not sent: "publish_superseded" (the publisher was busy), "write_failed"
   Counters rejected;         // malformed messages: "size_mismatch", "unsupported_encoding", "range_not_finite", ...
   Counters conditions;       // processed frames: "sonar_used", "sonar_missing", "sonar_stale", ...
   double sonar_age_s = -1;   // last frame stamp minus newest sonar stamp; < 0 if none yet
   uint64_t deadline_misses = 0;
   double processing_p50_ms = 0, processing_p99_ms = 0;
+  uint64_t remote_out = 0;     // CompressedFusedDepth published
+  uint64_t remote_bytes = 0;   // their compressed depth + mask bytes
+  Counters readers;            // the node's own readers as Fast DDS reports them: "depth.sample_lost", ...
+  int fused_readers = 0, remote_readers = 0;  // matched now
 };
 
 class GlassFusionComponent {

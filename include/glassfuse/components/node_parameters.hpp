@@ -17,7 +17,12 @@ struct ComponentParameters {
   std::string parameter_request_topic = "glassfuse/parameter_request";
   std::string parameter_reply_topic = "glassfuse/parameter_reply";
   std::string parameter_events_topic = "glassfuse/parameter_events";
+  std::string compressed_topic = "glassfuse/fused_depth/compressed";
   double diagnostics_period_s = 1.0;
+  // The radio-link stream (docs/qos.md): every n-th fused frame, and a bandwidth cap (bytes/s,
+  // 0 = none) enforced by a Fast DDS flow controller, fixed when the node starts.
+  int64_t remote_every_nth = 1;
+  int64_t remote_max_bytes_per_s = 0;
 };
 
 struct NodeParameters {
