@@ -9,7 +9,8 @@
 #include "dds_options.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/components/node_parameters.hpp"
-#include "glassfuse/dds/reader.hpp"
+#include "glassfuse/dds/participant.hpp"
+#include "glassfuse/dds_tools/fused_subscription.hpp"
 
 namespace glassfuse::cli {
 
@@ -19,7 +20,7 @@ void add_echo_command(CLI::App& app) {
     std::string topic = ComponentParameters{}.fused_topic;
     int count = 0;
     double timeout_s = 0;
-    bool reliable = false;
+    bool reliable = false, compressed = false, quiet_loss = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("echo", "Print one line per FusedDepth: seq, detections, sonar, latency");
@@ -29,14 +30,19 @@ void add_echo_command(CLI::App& app) {
   cmd->add_option("--timeout", o->timeout_s, "Exit non-zero if nothing arrives for this many seconds (0 = wait forever)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--reliable", o->reliable, "Subscribe RELIABLE (default BEST_EFFORT, as a viewer would)");
+  cmd->add_flag("--compressed", o->compressed,
+                "The compressed radio-link stream (CompressedFusedDepth, reliable, on " +
+                    ComponentParameters{}.compressed_topic + " unless --topic is given)");
+  cmd->add_flag("--no-loss-lines", o->quiet_loss, "No once-a-second received/missing/late line");
   cmd->callback([o] {
     dds::Participant participant(o->dds.transport("glassfuse_echo"));
     std::mutex mutex;
     int received = 0;
     auto last = std::chrono::steady_clock::now();
-    dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType> reader(
-        participant, o->dds.topic(o->topic), o->reliable ? "fused_reader_reliable" : "fused_reader",
-        [&](msg::FusedDepth&& f) {
+    const bool default_topic = o->topic == ComponentParameters{}.fused_topic;
+    const std::string topic = o->dds.topic(o->compressed && default_topic ? ComponentParameters{}.compressed_topic : o->topic);
+    dds_tools::FusedSubscription reader(
+        participant, {topic, o->compressed, o->reliable}, [&](msg::FusedDepth&& f, size_t wire_bytes) {
           const double latency_ms =
               static_cast<double>(msg_conversion::wall_clock_ns() - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;
           std::lock_guard<std::mutex> lock(mutex);
@@ -50,22 +56,34 @@ void add_echo_command(CLI::App& app) {
           } else {
             std::printf("  sonar unused");
           }
-          std::printf("  processing %.2f ms  latency %.2f ms\n", f.processing_us() * 1e-3, latency_ms);
+          std::printf("  processing %.2f ms  latency %.2f ms  %zu B\n", f.processing_us() * 1e-3, latency_ms, wire_bytes);
           std::fflush(stdout);
           ++received;
           last = std::chrono::steady_clock::now();
         });
     install_stop_handler();
+    auto next_loss_line = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    auto summary = [&] { std::printf("loss on %s: %s\n", topic.c_str(), dds_tools::describe_loss(reader.loss()).c_str()); };
     while (!stop_requested().load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       std::lock_guard<std::mutex> lock(mutex);
+      if (!o->quiet_loss && std::chrono::steady_clock::now() >= next_loss_line) {
+        next_loss_line += std::chrono::seconds(1);
+        const auto interval = reader.take_loss_interval();
+        if (interval.received > 0 || interval.missing != 0) {
+          std::printf("loss: %s | %s\n", dds_tools::describe_interval(interval).c_str(),
+                      dds_tools::describe_loss(reader.loss()).c_str());
+          std::fflush(stdout);
+        }
+      }
       if (o->count > 0 && received >= o->count) break;
       if (o->timeout_s > 0 && std::chrono::steady_clock::now() - last > std::chrono::duration<double>(o->timeout_s)) {
-        std::fprintf(stderr, "echo: nothing on '%s' for %.1f s (received %d)\n", o->dds.topic(o->topic).c_str(),
-                     o->timeout_s, received);
+        std::fprintf(stderr, "echo: nothing on '%s' for %.1f s (received %d)\n", topic.c_str(), o->timeout_s, received);
+        summary();
         throw CLI::RuntimeError(1);
       }
     }
+    summary();
   });
 }
 

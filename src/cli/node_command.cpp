@@ -27,7 +27,7 @@ void add_node_command(CLI::App& app) {
     std::string params, name = "glassfuse";
     std::vector<std::string> overrides;
     double duration_s = 0;
-    bool quiet = false;
+    bool quiet = false, publish_inline = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("node", "Run the onboard glass-fusion component: DepthFrame + Range in, FusedDepth out");
@@ -38,12 +38,17 @@ void add_node_command(CLI::App& app) {
   cmd->add_option("--name", o->name, "Node name (parameter requests address /NAMESPACE/NAME)")->capture_default_str();
   cmd->add_option("--duration", o->duration_s, "Stop after this many seconds (0 = until Ctrl-C)");
   cmd->add_flag("--quiet", o->quiet, "No status line every 5 s");
+  cmd->add_flag("--publish-inline", o->publish_inline,
+                "Write FusedDepth on the pipeline's worker instead of the publisher thread (for measuring the "
+                "two, docs/qos.md; with an ASYNCHRONOUS fused_writer profile via --qos this is Fast DDS's "
+                "asynchronous publishing)");
   cmd->callback([o] {
     GlassFusionOptions options;
     options.transport = o->dds.transport("glassfuse_node");
     options.node_name = o->name;
     options.node_namespace = o->dds.node_namespace;
     options.parameter_file = o->params;
+    options.publisher_thread = !o->publish_inline;
     for (const auto& text : o->overrides) options.overrides.push_back(io::parse_assignment(text));
     install_stop_handler();
     GlassFusionComponent node(options);
@@ -72,6 +77,8 @@ void add_node_command(CLI::App& app) {
                 static_cast<unsigned long long>(d.frames_in), static_cast<unsigned long long>(d.frames_out),
                 counters(d.dropped).c_str(), counters(d.rejected).c_str(), counters(d.conditions).c_str(),
                 static_cast<unsigned long long>(d.deadline_misses));
+    std::printf("links: remote out %llu (%llu B) readers [%s]\n", static_cast<unsigned long long>(d.remote_out),
+                static_cast<unsigned long long>(d.remote_bytes), counters(d.readers).c_str());
   });
 }
 

@@ -1,5 +1,5 @@
 # DDS tools around the node: dataset replay (the sensors' side), FusedDepth recording (the ground station's).
-add_library(glassfuse_dds_tools STATIC dataset_replayer.cpp fused_recorder.cpp)
+add_library(glassfuse_dds_tools STATIC dataset_replayer.cpp fused_recorder.cpp fused_subscription.cpp seq_gap_counter.cpp)
 target_include_directories(glassfuse_dds_tools PUBLIC "${PROJECT_SOURCE_DIR}/include")
 target_link_libraries(glassfuse_dds_tools PUBLIC glassfuse_component glassfuse_io)
 glassfuse_strict(glassfuse_dds_tools)

@@ -8,17 +8,17 @@
 #include "FusedDepthPubSubTypes.h"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/dds/reader.hpp"
+#include "glassfuse/dds_tools/fused_subscription.hpp"
 #include "glassfuse/io/dataset.hpp"
 
 namespace glassfuse::dds_tools {
 
 struct FusedRecorder::Impl {
-  Impl(dds::Participant& participant, const std::string& topic, const std::string& dir, bool reliable)
+  Impl(dds::Participant& participant, const std::string& topic, const std::string& dir, bool reliable, bool compressed)
       : writer(dir), writer_thread([this] { write_loop(); }) {
     try {
-      reader = std::make_unique<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>>(
-          participant, topic, reliable ? "fused_reader_reliable" : "fused_reader",
-          [this](msg::FusedDepth&& fused) { enqueue(std::move(fused)); });
+      reader = std::make_unique<FusedSubscription>(participant, FusedSubscriptionOptions{topic, compressed, reliable},
+                                                   [this](msg::FusedDepth&& fused, size_t) { enqueue(std::move(fused)); });
     } catch (...) {
       close();  // the writer thread must not outlive a failed construction
       throw;
@@ -57,6 +57,7 @@ struct FusedRecorder::Impl {
   }
 
   void close() {
+    if (reader) final_loss = reader->loss();
     reader.reset();  // no callback after this
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -76,12 +77,13 @@ struct FusedRecorder::Impl {
   bool closing = false, closed = false;
   io::ResultWriter writer;       // writer thread only, until close()
   std::thread writer_thread;
-  std::unique_ptr<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>> reader;
+  std::unique_ptr<FusedSubscription> reader;
+  SeqGapTotals final_loss;  // kept when the reader closes
 };
 
 FusedRecorder::FusedRecorder(dds::Participant& participant, const std::string& topic, const std::string& dir,
-                             bool reliable)
-    : impl_(std::make_unique<Impl>(participant, topic, dir, reliable)) {}
+                             bool reliable, bool compressed)
+    : impl_(std::make_unique<Impl>(participant, topic, dir, reliable, compressed)) {}
 
 FusedRecorder::~FusedRecorder() { impl_->close(); }
 
@@ -96,7 +98,13 @@ size_t FusedRecorder::refused() const {
 }
 
 bool FusedRecorder::wait_for_publisher(std::chrono::milliseconds timeout) const {
-  return impl_->reader && impl_->reader->wait_for_writers(1, timeout);
+  return impl_->reader && impl_->reader->wait_for_publisher(timeout);
+}
+
+SeqGapTotals FusedRecorder::loss() const { return impl_->reader ? impl_->reader->loss() : impl_->final_loss; }
+
+SeqGapCounter::Interval FusedRecorder::take_loss_interval() {
+  return impl_->reader ? impl_->reader->take_loss_interval() : SeqGapCounter::Interval{};
 }
 
 bool FusedRecorder::wait_for(size_t count, std::chrono::milliseconds timeout) const {
