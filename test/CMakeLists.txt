@@ -5,6 +5,7 @@ function(glassfuse_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest)
   glassfuse_strict(${name})
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # support/, shared fixtures
   # Tests run from the build tree but read the shipped config.
   target_compile_definitions(${name} PRIVATE GLASSFUSE_CONFIG_DIR="${GLASSFUSE_CONFIG_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
@@ -22,8 +23,13 @@ glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp LIBS glass
 glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp LIBS glassfuse_io GTest::gtest_main)
 
 glassfuse_test(test_codec SOURCES codec/test_codec.cpp LIBS glassfuse_codec glassfuse_sim glassfuse_io GTest::gtest_main)
+glassfuse_test(test_seq_gap_counter SOURCES dds_tools/test_seq_gap_counter.cpp LIBS glassfuse_dds_tools GTest::gtest_main)
 
-glassfuse_test(test_component SOURCES component/test_component.cpp LIBS glassfuse_component GTest::gtest_main)
+# The ground link under Fast DDS's fault injection (10 % / 30 % loss, 20 ms delay): ~25 s.
+glassfuse_test(test_lossy_link SOURCES link/test_lossy_link.cpp LIBS glassfuse_dds_tools glassfuse_sim glassfuse_io)
+
+glassfuse_test(test_component SOURCES component/test_component.cpp component/test_remote_stream.cpp
+  LIBS glassfuse_component glassfuse_dds_tools GTest::gtest_main)
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

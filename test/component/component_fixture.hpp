@@ -92,15 +92,16 @@ class ComponentTest : public ::testing::Test {
     ASSERT_TRUE(depth_writer->write(depth_message(depth, stamp_ns, seq)));
   }
 
-  // The node's diagnostics once every one of `frames` sent is accounted for (published or
-  // superseded by a newer frame), or when `timeout` has passed.
+  // The node's diagnostics once every one of `frames` sent is accounted for (published, or
+  // superseded by a newer frame before the pipeline or before the publisher), or when `timeout` has passed.
   DiagnosticsSnapshot wait_until_accounted(uint64_t frames, std::chrono::milliseconds timeout) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     DiagnosticsSnapshot d;
     do {
       std::this_thread::sleep_for(20ms);
       d = node->diagnostics();
-    } while (d.frames_out + count_of(d.dropped, "superseded") < frames && std::chrono::steady_clock::now() < until);
+    } while (d.frames_out + count_of(d.dropped, "superseded") + count_of(d.dropped, "publish_superseded") < frames &&
+             std::chrono::steady_clock::now() < until);
     return d;
   }
 

@@ -40,7 +40,7 @@ TEST_F(ComponentTest, PublishesOneFusedDepthPerFrameWithTheInputsStampAndSeq) {
   EXPECT_EQ(d.hits(), 5u);
   EXPECT_EQ(d.region().x_offset(), static_cast<uint32_t>(kTestPane.x));
   EXPECT_EQ(d.region().width(), static_cast<uint32_t>(kTestPane.width));
-  const auto diag = node->diagnostics();
+  const auto diag = wait_until_accounted(5, 2s);  // frames_out counts after the publisher's write returns
   EXPECT_EQ(diag.frames_in, 5u);
   EXPECT_EQ(diag.frames_out, 5u);
   EXPECT_EQ(count_of(diag.conditions, "sonar_used"), 5u);
@@ -282,7 +282,8 @@ TEST_F(ComponentTest, SetsWhileFramesStreamNeverTearAFrame) {
   streaming.store(false);
   flipper.join();
   const DiagnosticsSnapshot d = wait_until_accounted(kFrames, 5s);
-  EXPECT_EQ(d.frames_out + count_of(d.dropped, "superseded"), static_cast<uint64_t>(kFrames));
+  EXPECT_EQ(d.frames_out + count_of(d.dropped, "superseded") + count_of(d.dropped, "publish_superseded"),
+            static_cast<uint64_t>(kFrames));
   EXPECT_GT(sets, 5);
   EXPECT_EQ(refused, 0);
   ASSERT_EQ(fused.wait_for(d.frames_out, 3s), d.frames_out);

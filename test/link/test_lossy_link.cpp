@@ -1,0 +1,130 @@
+// The node over a lossy ground link, with Fast DDS's own fault injection (link_rig.hpp): the
+// compressed reliable stream still reaches the ground station, the node never drops a frame, the
+// drone's own subscriber (the clean side of the same UDP transport) loses nothing, and the loss the
+// ground station counts from sequence numbers is exact. Intraprocess delivery is off, so every sample crosses a transport.
+#include <gtest/gtest.h>
+
+#include "glassfuse/components/glass_fusion_component.hpp"
+#include "link_rig.hpp"
+#include "support/intraprocess.hpp"
+
+namespace glassfuse::link {
+namespace {
+
+struct Outcome {
+  size_t published_remote = 0, received = 0, onboard = 0;
+  double p50_ms = 0, p99_ms = 0;
+  dds_tools::SeqGapTotals loss;
+  DiagnosticsSnapshot node;
+  std::set<uint64_t> seqs;
+};
+
+Outcome fly(int domain, Stream stream, int loss_percent, int delay_ms, int frames) {
+  static const SensorFrames sensor = glass_frames(10);
+  GlassFusionOptions options;
+  options.transport = node_transport(domain, loss_percent, delay_ms);
+  options.overrides.push_back({"preset", ParameterValue(std::string("preset1"))});
+  GlassFusionComponent node(options);
+  Onboard onboard(domain);
+  Ground ground(domain, stream, loss_percent, delay_ms);
+  EXPECT_TRUE(onboard.wait_matched(10s)) << "onboard peers did not match";
+  EXPECT_TRUE(ground.wait_matched(10s)) << "ground station did not match";
+  std::this_thread::sleep_for(500ms);  // both directions of every match, through the lossy discovery
+  // Warm-up, not counted: the first frames size every buffer (the pipeline's first frame on a busy
+  // machine can take longer than a period, which would count as the node's drop, not the link's).
+  onboard.stream(sensor, 5, 10.0, 1);
+  std::this_thread::sleep_for(1s);
+  const DiagnosticsSnapshot before = node.diagnostics();
+  const size_t warm_received = ground.received(), warm_onboard = onboard.navigation_received();
+  const size_t warm_latencies = ground.latencies_ms().size();
+  const dds_tools::SeqGapTotals warm_loss = ground.loss();
+  onboard.stream(sensor, frames, 10.0, 6);
+  // Bounded wait for the repairs of the last frames.
+  const auto until = Clock::now() + 3s;
+  while (ground.received() < warm_received + static_cast<size_t>(frames) && Clock::now() < until) {
+    std::this_thread::sleep_for(20ms);
+  }
+  std::this_thread::sleep_for(200ms);
+  Outcome out;
+  out.node = node.diagnostics();
+  out.node.frames_in -= before.frames_in;
+  for (auto& [reason, count] : out.node.dropped) count -= before.dropped.count(reason) ? before.dropped.at(reason) : 0;
+  out.published_remote = out.node.remote_out - before.remote_out;
+  out.received = ground.received() - warm_received;
+  out.onboard = onboard.navigation_received() - warm_onboard;
+  auto latencies = ground.latencies_ms();
+  latencies.erase(latencies.begin(), latencies.begin() + static_cast<std::ptrdiff_t>(warm_latencies));
+  out.p50_ms = quantile(latencies, 0.5);
+  out.p99_ms = quantile(latencies, 0.99);
+  out.loss = ground.loss();
+  out.loss.received -= warm_loss.received;
+  out.loss.missing -= warm_loss.missing;
+  for (uint64_t seq : ground.seqs()) {
+    if (seq >= 6) out.seqs.insert(seq);
+  }
+  std::string dropped;
+  for (const auto& [reason, count] : out.node.dropped) dropped += " " + reason + "=" + std::to_string(count);
+  std::printf("[link] %d %% loss, %d ms delay, %s: %zu of %d frames, p50 %.1f ms, p99 %.1f ms, onboard %zu, %s; node "
+              "dropped [%s ]\n",
+              loss_percent, delay_ms, stream_name(stream), out.received, frames, out.p50_ms, out.p99_ms, out.onboard,
+              dds_tools::describe_loss(out.loss).c_str(), dropped.c_str());
+  return out;
+}
+
+uint64_t dropped_total(const DiagnosticsSnapshot& d) {
+  uint64_t n = 0;
+  for (const auto& [reason, count] : d.dropped) n += count;
+  return n;
+}
+
+TEST(LossyLink, CompressedReliableDeliversAtLeast95PercentAt10PercentLossAnd20msDelay) {
+  constexpr int kFrames = 50;
+  const Outcome o = fly(171, Stream::kCompressed, 10, 20, kFrames);
+  EXPECT_EQ(o.node.frames_in, static_cast<uint64_t>(kFrames));
+  EXPECT_EQ(dropped_total(o.node), 0u) << "the node dropped frames";
+  EXPECT_EQ(o.onboard, static_cast<size_t>(kFrames)) << "the drone's own link must stay lossless";
+  EXPECT_EQ(o.published_remote, static_cast<size_t>(kFrames));
+  EXPECT_GE(o.received, static_cast<size_t>(kFrames * 95 / 100));
+  EXPECT_LT(o.p99_ms, 300.0);
+  // Exact loss: what the sequence numbers say is what did not arrive between the first and last.
+  EXPECT_EQ(o.loss.received, o.received);
+  EXPECT_EQ(o.loss.duplicates, 0u);
+}
+
+TEST(LossyLink, At30PercentLossTheNodeStillDropsNothingAndTheLossIsCountedExactly) {
+  constexpr int kFrames = 40;
+  const Outcome o = fly(172, Stream::kCompressed, 30, 20, kFrames);
+  EXPECT_EQ(dropped_total(o.node), 0u) << "the node dropped frames";
+  EXPECT_EQ(o.onboard, static_cast<size_t>(kFrames));
+  EXPECT_EQ(o.loss.received, o.received);
+  if (!o.seqs.empty()) {
+    // Every input seq is one publish_seq here (every_nth 1, no node drop): the gap count from the
+    // compressed stream's own numbering must equal the holes in the input seqs that arrived.
+    const uint64_t span = *o.seqs.rbegin() - *o.seqs.begin() + 1;
+    EXPECT_EQ(o.loss.missing, span - o.seqs.size());
+  }
+  EXPECT_GE(o.received, static_cast<size_t>(kFrames / 2)) << "reliable repair should carry most frames";
+}
+
+// Best effort over the same 10 % link: what the compressed reliable stream is measured against.
+// Nothing is asserted about delivery (it is bad by nature); the loss count must still be exact.
+TEST(LossyLink, RawBestEffortLossIsCountedExactly) {
+  constexpr int kFrames = 30;
+  const Outcome o = fly(173, Stream::kRawBestEffort, 10, 20, kFrames);
+  EXPECT_EQ(dropped_total(o.node), 0u);
+  EXPECT_EQ(o.onboard, static_cast<size_t>(kFrames));
+  if (!o.seqs.empty()) {
+    const uint64_t span = *o.seqs.rbegin() - *o.seqs.begin() + 1;
+    EXPECT_EQ(o.loss.missing, span - o.seqs.size());
+  }
+  EXPECT_LT(o.received, static_cast<size_t>(kFrames)) << "10 % fragment loss without repair must lose frames";
+}
+
+}  // namespace
+}  // namespace glassfuse::link
+
+int main(int argc, char** argv) {
+  glassfuse::test::switch_off_intraprocess_delivery();
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
