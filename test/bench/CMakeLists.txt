@@ -10,8 +10,19 @@ target_link_libraries(bench_pipeline PRIVATE glassfuse_core glassfuse_bench_fram
 glassfuse_strict(bench_pipeline)
 
 add_executable(bench_system bench_system.cpp)
-target_link_libraries(bench_system PRIVATE glassfuse_component glassfuse_bench_frames CLI11::CLI11 yaml-cpp)
+target_link_libraries(bench_system PRIVATE glassfuse_component glassfuse_dds_tools glassfuse_bench_frames CLI11::CLI11 yaml-cpp)
 target_include_directories(bench_system PRIVATE "${PROJECT_SOURCE_DIR}/test")
 target_compile_definitions(bench_system PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(bench_system glassfuse)
 glassfuse_strict(bench_system)
+
+add_executable(bench_link bench_link.cpp)
+target_link_libraries(bench_link PRIVATE glassfuse_component glassfuse_dds_tools glassfuse_sim glassfuse_io CLI11::CLI11)
+target_include_directories(bench_link PRIVATE "${PROJECT_SOURCE_DIR}/test")
+target_compile_definitions(bench_link PRIVATE GLASSFUSE_CONFIG_DIR="${GLASSFUSE_CONFIG_DIR}")
+glassfuse_strict(bench_link)
+
+add_executable(bench_node_path bench_node_path.cpp allocation_counter.cpp)
+target_link_libraries(bench_node_path PRIVATE glassfuse_component glassfuse_bench_frames benchmark::benchmark)
+target_include_directories(bench_node_path PRIVATE "${PROJECT_SOURCE_DIR}/test")
+glassfuse_strict(bench_node_path)

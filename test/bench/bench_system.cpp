@@ -26,6 +26,7 @@
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
+#include "glassfuse/dds_tools/fused_subscription.hpp"
 #include "support/spawn.hpp"
 
 namespace glassfuse::bench {
@@ -212,10 +213,22 @@ int run(int argc, char** argv) {
       std::fprintf(stderr, "bench_system: cannot start %s\n", GLASSFUSE_CLI);
       return 1;
     }
-    double cpu_share = -1, peak_rss_mb = -1;
+    double cpu_share = -1, peak_rss_mb = -1, remote_kb = 0;
+    size_t remote_frames = 0;
     {
       Driver driver(domain + 1);
-      if (!driver.wait_matched(10s)) {
+      // The ground station: the compressed stream over UDP on 127.0.0.1, as over the radio. With the
+      // driver's raw reliable reader that is one raw local and one compressed remote subscriber.
+      dds::TransportOptions udp = localhost(domain + 1, "bench_ground");
+      udp.mode = dds::TransportMode::kUdpLoopbackOnly;
+      dds::Participant ground(udp);
+      std::atomic<size_t> remote_bytes{0}, remote_count{0};
+      dds_tools::FusedSubscription remote(ground, {ComponentParameters{}.compressed_topic, true, true},
+                                          [&](msg::FusedDepth&&, size_t bytes) {
+                                            remote_bytes.fetch_add(bytes);
+                                            remote_count.fetch_add(1);
+                                          });
+      if (!driver.wait_matched(10s) || !remote.wait_for_publisher(10s)) {
         std::fprintf(stderr, "bench_system: node process did not match\n");
         kill(node, SIGKILL);
         return 1;
@@ -237,8 +250,12 @@ int run(int argc, char** argv) {
       // The node's whole life: start-up and matching included, so this slightly overstates.
       cpu_share = 100.0 * cpu_s / (wall_s + 1.5);
       peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+      remote_frames = remote_count.load();
+      remote_kb = remote_frames ? static_cast<double>(remote_bytes.load()) / 1024.0 / static_cast<double>(remote_frames) : 0;
     }
-    add(rows, "node CPU at 10 Hz (% of one core)", cpu_share, "%.1f", "<= 5", cpu_share >= 0 && cpu_share <= 5);
+    add(rows, "compressed remote frames received", static_cast<double>(remote_frames), "%.0f", "", true);
+    add(rows, "compressed frame, clear glass (KB)", remote_kb, "%.1f", "<= 150", remote_kb > 0 && remote_kb <= 150);
+    add(rows, "node CPU at 10 Hz, raw + compressed subscriber (%)", cpu_share, "%.1f", "<= 5", cpu_share >= 0 && cpu_share <= 5);
     add(rows, "node peak RSS (MiB)", peak_rss_mb, "%.0f", "", true);
   }
 
