@@ -107,7 +107,9 @@ TEST(LossyLink, CompressedReliableDeliversAtLeast95PercentAt10PercentLossAnd20ms
 TEST(LossyLink, At30PercentLossTheNodeStillDropsNothingAndTheLossIsCountedExactly) {
   constexpr int kFrames = 40;
   const Outcome o = fly(172, Stream::kCompressed, 30, 20, kFrames);
-  if (kTimingChecked) EXPECT_EQ(dropped_total(o.node), 0u) << "the node dropped frames";
+  if (kTimingChecked) {
+    EXPECT_EQ(dropped_total(o.node), 0u) << "the node dropped frames";
+  }
   EXPECT_EQ(o.loss.received, o.received);
   if (!o.seqs.empty()) {
     // Every input seq is one publish_seq here (every_nth 1, no node drop): the gap count from the
@@ -123,7 +125,9 @@ TEST(LossyLink, At30PercentLossTheNodeStillDropsNothingAndTheLossIsCountedExactl
 TEST(LossyLink, RawBestEffortLossIsCountedExactly) {
   constexpr int kFrames = 30;
   const Outcome o = fly(173, Stream::kRawBestEffort, 10, 20, kFrames);
-  if (kTimingChecked) EXPECT_EQ(dropped_total(o.node), 0u);
+  if (kTimingChecked) {
+    EXPECT_EQ(dropped_total(o.node), 0u);
+  }
   if (!o.seqs.empty()) {
     const uint64_t span = *o.seqs.rbegin() - *o.seqs.begin() + 1;
     EXPECT_EQ(o.loss.missing, span - o.seqs.size());
