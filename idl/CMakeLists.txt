@@ -2,7 +2,7 @@
 # -cs: the IDL has members named like their types (Header header), legal in case-sensitive IDL.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(GLASSFUSE_IDL Header DepthFrame Range FusedDepth Diagnostics Parameter PoseStamped GlassMap)
+set(GLASSFUSE_IDL Header DepthFrame Range FusedDepth Diagnostics Parameter PoseStamped GlassMap CompressedFusedDepth)
 set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/glassfuse/msg")
 set(gen_sources)
 foreach(name IN LISTS GLASSFUSE_IDL)
@@ -15,6 +15,7 @@ foreach(name IN LISTS GLASSFUSE_IDL)
             "${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl" > "${gen_dir}/${name}.log"
     DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl" "${CMAKE_CURRENT_SOURCE_DIR}/Header.idl"
             "${CMAKE_CURRENT_SOURCE_DIR}/PoseStamped.idl"
+            "${CMAKE_CURRENT_SOURCE_DIR}/FusedDepth.idl"
     COMMENT "fastddsgen ${name}.idl"
     VERBATIM)
   list(APPEND gen_sources "${gen_dir}/${name}.cxx" "${gen_dir}/${name}PubSubTypes.cxx")

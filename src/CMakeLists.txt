@@ -23,6 +23,7 @@ glassfuse_strict(glassfuse_core)
 target_compile_options(glassfuse_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 
 add_subdirectory(map)
+add_subdirectory(codec)
 add_subdirectory(sim)
 add_subdirectory(io)
 add_subdirectory(tools)

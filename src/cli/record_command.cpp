@@ -24,7 +24,7 @@ void add_record_command(CLI::App& app) {
     std::string depth_topic = ComponentParameters{}.depth_topic, range_topic = ComponentParameters{}.range_topic;
     int count = 0;
     double duration_s = 0, idle_s = 0;
-    bool overwrite = false;
+    bool overwrite = false, compressed = false, quiet_loss = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("record", "Record the FusedDepth stream into a result folder (fused/, mask/, frames.csv)");
@@ -37,7 +37,11 @@ void add_record_command(CLI::App& app) {
   cmd->add_option("--depth-topic", o->depth_topic, "DepthFrame topic recorded into the MCAP file")->capture_default_str();
   cmd->add_option("--range-topic", o->range_topic, "Range topic recorded into the MCAP file")->capture_default_str();
   o->dds.add_to(*cmd);
-  cmd->add_option("--topic", o->topic, "FusedDepth topic")->capture_default_str();
+  cmd->add_option("--topic", o->topic, "FusedDepth topic (with --compressed: the compressed topic)")->capture_default_str();
+  cmd->add_flag("--compressed", o->compressed,
+                "Record the compressed radio-link stream (CompressedFusedDepth on " +
+                    ComponentParameters{}.compressed_topic + " unless --topic is given)");
+  cmd->add_flag("--no-loss-lines", o->quiet_loss, "No once-a-second received/missing/late line while recording");
   cmd->add_option("--map-topic", o->map_topic, "GlassMap topic; the newest map is kept as DIR/map.yaml")
       ->capture_default_str();
   cmd->add_option("--count", o->count, "Stop after this many frames (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
@@ -47,6 +51,9 @@ void add_record_command(CLI::App& app) {
   cmd->callback([o] {
     install_stop_handler();  // before anything exists: a signal during start-up must not kill us
     if (o->dir.empty() && o->mcap.empty()) throw CLI::ValidationError("record", "give a result folder DIR, --mcap FILE or both");
+    if (o->compressed && !o->mcap.empty()) {
+      throw CLI::ValidationError("record", "--compressed records DIR from the radio link; --mcap records the raw topics: use one");
+    }
     if (!o->dir.empty()) io::prepare_output_dir(o->dir, {}, o->overwrite);
     if (!o->mcap.empty()) {
       io::check_not_an_input(o->mcap, o->dir.empty() ? std::vector<std::string>{} : std::vector<std::string>{o->dir});
@@ -55,10 +62,12 @@ void add_record_command(CLI::App& app) {
       }
     }
     dds::Participant participant(o->dds.transport("glassfuse_record"));
+    const bool default_topic = o->topic == ComponentParameters{}.fused_topic;
+    const std::string topic = o->compressed && default_topic ? ComponentParameters{}.compressed_topic : o->topic;
     std::unique_ptr<dds_tools::FusedRecorder> folder;
     std::unique_ptr<dds_tools::MapRecorder> map_recorder;
     if (!o->dir.empty()) {
-      folder = std::make_unique<dds_tools::FusedRecorder>(participant, o->dds.topic(o->topic), o->dir);
+      folder = std::make_unique<dds_tools::FusedRecorder>(participant, o->dds.topic(topic), o->dir, true, o->compressed);
       map_recorder = std::make_unique<dds_tools::MapRecorder>(participant, o->dds.topic(o->map_topic), o->dir);
     }
     std::unique_ptr<dds_tools::McapRecorder> mcap;
@@ -72,11 +81,20 @@ void add_record_command(CLI::App& app) {
     std::cout << "recording into " << (o->dir.empty() ? o->mcap : o->dir) << " (Ctrl-C to stop)" << std::endl;
     const auto start = std::chrono::steady_clock::now();
     auto last_change = start;
+    auto next_loss_line = start + std::chrono::seconds(1);
     size_t last_count = 0;
     while (!stop_requested().load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       const auto now = std::chrono::steady_clock::now();
       const size_t n = recorded();
+      if (folder && !o->quiet_loss && now >= next_loss_line) {
+        next_loss_line += std::chrono::seconds(1);
+        const auto interval = folder->take_loss_interval();
+        if (interval.received > 0 || interval.missing != 0) {
+          std::cout << "loss: " << dds_tools::describe_interval(interval) << " | "
+                    << dds_tools::describe_loss(folder->loss()) << std::endl;
+        }
+      }
       if (n != last_count) {
         last_count = n;
         last_change = now;
@@ -89,7 +107,8 @@ void add_record_command(CLI::App& app) {
       folder->close();
       std::cout << "recorded " << folder->recorded() << " frames into " << o->dir << " (" << folder->refused()
                 << " malformed refused; " << folder->runs() << "); " << map_recorder->received()
-                << " map updates kept as map.yaml\n";
+                << " map updates kept as map.yaml\n"
+                << "loss on " << o->dds.topic(topic) << ": " << dds_tools::describe_loss(folder->loss()) << "\n";
     }
     if (mcap) {
       mcap->close();

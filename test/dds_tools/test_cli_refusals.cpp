@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -25,7 +26,9 @@ struct Outcome {
 };
 
 Outcome run(const std::vector<std::string>& args) {
-  const std::string log = (fs::path(::testing::TempDir()) / "glassfuse_cli_refusal.log").string();
+  // Per process: ctest runs these tests in parallel.
+  const std::string log =
+      (fs::path(::testing::TempDir()) / ("glassfuse_cli_refusal_" + std::to_string(::getpid()) + ".log")).string();
   std::vector<std::string> argv{GLASSFUSE_CLI};
   argv.insert(argv.end(), args.begin(), args.end());
   const pid_t pid = spawn_process(argv, log);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
@@ -103,7 +104,8 @@ pid_t spawn_record(const fs::path& dir, const std::string& log) {
 class RecordingSafety : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = new fs::path(fs::path(::testing::TempDir()) / "glassfuse_record_safety");
+    // Per process: ctest runs this suite's tests in parallel processes, each with its own folder.
+    root_ = new fs::path(fs::path(::testing::TempDir()) / ("glassfuse_record_safety_" + std::to_string(::getpid())));
     fs::remove_all(*root_);
     fs::create_directories(*root_);
     std::vector<int64_t> stamps(400);

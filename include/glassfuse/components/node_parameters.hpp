@@ -19,11 +19,16 @@ struct ComponentParameters {
   std::string parameter_events_topic = "glassfuse/parameter_events";
   std::string pose_topic = "glassfuse/pose";  // PoseStamped input (odometry), for the pane map
   std::string map_topic = "glassfuse/map";    // GlassMap output
+  std::string compressed_topic = "glassfuse/fused_depth/compressed";
   double diagnostics_period_s = 1.0;
   // Frames larger than this are refused ("too_large") before they are copied: a hostile or broken
   // sender cannot grow the node's memory (a single 8192x8192 32FC1 frame is 256 MiB). 2x VGA.
   int max_width = 1280;
   int max_height = 960;
+  // The radio-link stream (docs/qos.md): every n-th fused frame, and a bandwidth cap (bytes/s,
+  // 0 = none) enforced by a Fast DDS flow controller, fixed when the node starts.
+  int64_t remote_every_nth = 1;
+  int64_t remote_max_bytes_per_s = 0;
 };
 
 struct NodeParameters {

@@ -8,6 +8,8 @@
 #include <memory>
 #include <string>
 
+#include "glassfuse/dds_tools/seq_gap_counter.hpp"
+
 namespace glassfuse::dds {
 class Participant;
 }
@@ -17,14 +19,19 @@ namespace glassfuse::dds_tools {
 class FusedRecorder {
  public:
   // `reliable`: the reliable ground-station reader profile (no sample lost while the writer keeps it).
-  FusedRecorder(dds::Participant& participant, const std::string& topic, const std::string& dir, bool reliable = true);
-  ~FusedRecorder();  // writes what was received, then closes
+  // `compressed`: `topic` is a CompressedFusedDepth topic (the radio link), decoded before writing.
+  FusedRecorder(dds::Participant& participant, const std::string& topic, const std::string& dir, bool reliable = true,
+                bool compressed = false);
+  ~FusedRecorder();  // closes the folder
 
   size_t recorded() const;
   size_t refused() const;  // messages whose sizes did not add up, or that could not be written
   std::string runs() const;  // RunTracker::summary(), e.g. "2 runs (2 writers)"
   bool wait_for_publisher(std::chrono::milliseconds timeout) const;
   bool wait_for(size_t count, std::chrono::milliseconds timeout) const;
+  // Loss as the sequence numbers show it (fused_subscription.hpp); loss() stays valid after close().
+  SeqGapTotals loss() const;
+  SeqGapCounter::Interval take_loss_interval();
   void close();
 
  private:
