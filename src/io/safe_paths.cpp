@@ -30,7 +30,8 @@ bool is_within(const fs::path& inner, const fs::path& outer) {
 
 bool holds_glassfuse_files(const fs::path& dir) {
   std::error_code error;
-  return fs::is_regular_file(dir / "dataset.yaml", error) || fs::is_regular_file(dir / "frames.csv", error);
+  return fs::is_regular_file(dir / "dataset.yaml", error) || fs::is_regular_file(dir / "frames.csv", error) ||
+         fs::is_regular_file(dir / "map_metrics.yaml", error);  // what `glassfuse map` writes
 }
 
 // A dataset or result folder, or a folder of them (what `demo` and `eval` write).
@@ -75,7 +76,7 @@ void check_output_dir(const std::string& out, const std::vector<std::string>& in
     throw PathError("output '" + out + "' exists and is not empty; choose a new folder or pass --overwrite to empty it");
   }
   if (!is_glassfuse_folder(out)) {
-    throw PathError("output '" + out + "' is not a glassfuse dataset or result folder (no dataset.yaml or frames.csv); "
+    throw PathError("output '" + out + "' is not a glassfuse dataset or result folder (no dataset.yaml, frames.csv or map_metrics.yaml); "
                     "--overwrite only empties those");
   }
 }

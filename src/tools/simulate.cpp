@@ -1,4 +1,7 @@
+#include <filesystem>
+
 #include "glassfuse/io/frame_truth.hpp"
+#include "glassfuse/io/scene_file.hpp"
 #include "glassfuse/sim/simulator.hpp"
 #include "glassfuse/tools/offline.hpp"
 
@@ -26,6 +29,8 @@ size_t simulate_to_dataset(const sim::Scenario& scenario, const std::string& out
   for (const auto& pose : simulator.odometry()) writer.add_pose(pose);
   writer.close();
   io::write_frame_truth(out_dir, truth);
+  // The surfaces as drawn, for scoring occupancy maps (docs/mapping.md).
+  io::write_scene((std::filesystem::path(out_dir) / "scene.yaml").string(), scenario.objects);
   return static_cast<size_t>(simulator.frame_count());
 }
 

@@ -1,0 +1,69 @@
+#pragma once
+// An OctoMap octree built from depth frames with camera poses: free space along each pixel's ray,
+// occupied at its return; cells that a glass pixel (the fused mask) made occupied are remembered as
+// glass, so a map can show and score the glass apart from opaque surfaces. No DDS, no file formats
+// beyond OctoMap's own .bt.
+#include <cstddef>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "glassfuse/depth_image.hpp"
+#include "glassfuse/map/camera_pose.hpp"
+#include "glassfuse/occupancy/occupancy_parameters.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace glassfuse::occupancy {
+
+struct IntegrationStats {
+  size_t rays = 0;          // pixels used (after the stride)
+  size_t returns = 0;       // rays ending in an occupied cell
+  size_t glass_returns = 0; // of those, glass pixels
+  size_t free_rays = 0;     // rays that only free space (no return, or beyond max_range_m)
+  double elapsed_us = 0;
+};
+
+// A cell centre in the world frame, and whether glass made it occupied.
+struct OccupiedCell {
+  double x = 0, y = 0, z = 0;
+  bool glass = false;
+};
+
+class OccupancyMap {
+ public:
+  // Throws std::invalid_argument for invalid parameters (validate()).
+  explicit OccupancyMap(const OccupancyParams& params = {});
+  ~OccupancyMap();
+  OccupancyMap(OccupancyMap&&) noexcept;
+  OccupancyMap& operator=(OccupancyMap&&) noexcept;
+
+  // `depth_m`: CV_32FC1 metres along the optical axis (0 or non-finite = no return). `glass_mask`:
+  // CV_8UC1 of the same size (non-zero = glass) or empty. `pose`: camera to world, camera axes x
+  // right, y down, z forward. Throws std::invalid_argument for a wrong type or size.
+  IntegrationStats integrate(const cv::Mat& depth_m, const cv::Mat& glass_mask, const CameraIntrinsics& intrinsics,
+                             const CameraPose& pose);
+
+  const OccupancyParams& parameters() const { return params_; }
+  size_t frames() const { return frames_; }
+  // Occupied leaves at the finest resolution (probability above OctoMap's occupancy threshold).
+  std::vector<OccupiedCell> occupied_cells() const;
+  bool occupied_at(double x, double y, double z) const;
+  const octomap::OcTree& tree() const;
+  // OctoMap's compact binary file (.bt, octovis opens it), as bytes: the caller writes it atomically.
+  std::string bt_file() const;
+  // The octree as OctoMap serialises it (octomap_msgs/Octomap's `data` with binary = true).
+  std::string binary_data() const;
+  void clear();
+
+ private:
+  struct Impl;
+  OccupancyParams params_;
+  size_t frames_ = 0;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace glassfuse::occupancy

@@ -1,0 +1,177 @@
+#include "glassfuse/occupancy/occupancy_map.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace glassfuse::occupancy {
+
+std::string validate(const OccupancyParams& p) {
+  auto bad = [](const std::string& name, double v, const char* rule) {
+    std::ostringstream s;
+    s << "occupancy." << name << ": " << v << " " << rule;
+    return s.str();
+  };
+  if (!(p.resolution_m >= 0.005 && p.resolution_m <= 1.0)) return bad("resolution_m", p.resolution_m, "is outside [0.005, 1]");
+  if (!(p.max_range_m > p.resolution_m && p.max_range_m <= 100)) return bad("max_range_m", p.max_range_m, "is outside (resolution_m, 100]");
+  if (p.stride < 1 || p.stride > 64) return bad("stride", p.stride, "is outside [1, 64]");
+  if (!(p.prob_hit > 0.5 && p.prob_hit < 1)) return bad("prob_hit", p.prob_hit, "is outside (0.5, 1)");
+  if (!(p.prob_miss > 0 && p.prob_miss < 0.5)) return bad("prob_miss", p.prob_miss, "is outside (0, 0.5)");
+  if (!(p.clamp_min > 0 && p.clamp_min < 0.5 && p.clamp_max > 0.5 && p.clamp_max < 1)) {
+    return bad("clamp_min", p.clamp_min, "and clamp_max must bracket 0.5 inside (0, 1)");
+  }
+  return {};
+}
+
+struct OccupancyMap::Impl {
+  explicit Impl(const OccupancyParams& p) : tree(p.resolution_m) {
+    tree.setProbHit(p.prob_hit);
+    tree.setProbMiss(p.prob_miss);
+    tree.setClampingThresMin(p.clamp_min);
+    tree.setClampingThresMax(p.clamp_max);
+  }
+  octomap::OcTree tree;
+  // Per occupied-at-some-time cell: how many glass and opaque returns ended in it. A cell is glass
+  // when glass returns are at least as many (a pane's frame and the pane share cells at its rim).
+  struct Hits {
+    uint32_t glass = 0, opaque = 0;
+  };
+  std::unordered_map<octomap::OcTreeKey, Hits, octomap::OcTreeKey::KeyHash> hits;
+  octomap::Pointcloud cloud;  // reused between frames
+
+  bool glass(const octomap::OcTreeKey& key) const {
+    const auto it = hits.find(key);
+    return it != hits.end() && it->second.glass > 0 && it->second.glass >= it->second.opaque;
+  }
+};
+
+OccupancyMap::OccupancyMap(const OccupancyParams& params) : params_(params) {
+  const std::string error = validate(params);
+  if (!error.empty()) throw std::invalid_argument(error);
+  impl_ = std::make_unique<Impl>(params);
+}
+
+OccupancyMap::~OccupancyMap() = default;
+OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
+OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
+
+IntegrationStats OccupancyMap::integrate(const cv::Mat& depth_m, const cv::Mat& glass_mask,
+                                         const CameraIntrinsics& intrinsics, const CameraPose& pose) {
+  const auto start = std::chrono::steady_clock::now();
+  if (depth_m.type() != CV_32FC1 || depth_m.empty()) throw std::invalid_argument("occupancy: depth must be CV_32FC1 metres");
+  if (!glass_mask.empty() && (glass_mask.type() != CV_8UC1 || glass_mask.size() != depth_m.size())) {
+    throw std::invalid_argument("occupancy: glass mask must be CV_8UC1 of the depth's size");
+  }
+  if (!(intrinsics.fx > 0 && intrinsics.fy > 0) || !valid_pose(pose)) {
+    throw std::invalid_argument("occupancy: intrinsics must be positive and the pose finite");
+  }
+  IntegrationStats stats;
+  const Eigen::Matrix3d rotation = pose.orientation.normalized().toRotationMatrix();
+  const Eigen::Vector3d origin = pose.position;
+  const double max_range = params_.max_range_m;
+  // A ray without a return ends just past the range: OctoMap frees it up to max_range, marks nothing.
+  const double beyond = max_range + params_.resolution_m;
+  octomap::Pointcloud& cloud = impl_->cloud;
+  cloud.clear();
+  cloud.reserve(static_cast<size_t>((depth_m.rows / params_.stride + 1) * (depth_m.cols / params_.stride + 1)));
+  std::vector<std::pair<octomap::point3d, bool>> ends;  // returns within range, and whether glass
+  ends.reserve(cloud.size());
+  for (int v = params_.stride / 2; v < depth_m.rows; v += params_.stride) {
+    const float* row = depth_m.ptr<float>(v);
+    const uint8_t* glass_row = glass_mask.empty() ? nullptr : glass_mask.ptr<uint8_t>(v);
+    for (int u = params_.stride / 2; u < depth_m.cols; u += params_.stride) {
+      const Eigen::Vector3d ray((u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy, 1.0);
+      const float z = row[u];
+      ++stats.rays;
+      Eigen::Vector3d end;
+      bool returned = std::isfinite(z) && z > 0;
+      if (returned) {
+        end = origin + rotation * (ray * static_cast<double>(z));
+        if ((end - origin).norm() > max_range) returned = false;
+      } else if (params_.free_no_return) {
+        end = origin + rotation * (ray.normalized() * beyond);
+      } else {
+        continue;
+      }
+      const octomap::point3d p(static_cast<float>(end.x()), static_cast<float>(end.y()), static_cast<float>(end.z()));
+      cloud.push_back(p);
+      if (returned) {
+        const bool glass = glass_row != nullptr && glass_row[u] != 0;
+        ends.emplace_back(p, glass);
+        ++stats.returns;
+        stats.glass_returns += glass ? 1 : 0;
+      } else {
+        ++stats.free_rays;
+      }
+    }
+  }
+  const octomap::point3d sensor(static_cast<float>(origin.x()), static_cast<float>(origin.y()), static_cast<float>(origin.z()));
+  impl_->tree.insertPointCloud(cloud, sensor, max_range, false, true);
+  for (const auto& [p, glass] : ends) {
+    auto& h = impl_->hits[impl_->tree.coordToKey(p)];
+    ++(glass ? h.glass : h.opaque);
+  }
+  ++frames_;
+  stats.elapsed_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  return stats;
+}
+
+std::vector<OccupiedCell> OccupancyMap::occupied_cells() const {
+  const octomap::OcTree& tree = impl_->tree;
+  const unsigned max_depth = tree.getTreeDepth();
+  std::vector<OccupiedCell> cells;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    if (it.getDepth() == max_depth) {
+      const auto c = it.getCoordinate();
+      cells.push_back({c.x(), c.y(), c.z(), impl_->glass(it.getKey())});
+      continue;
+    }
+    // A pruned leaf stands for (2^k)^3 finest cells, all occupied.
+    const int n = 1 << (max_depth - it.getDepth());
+    const double res = tree.getResolution();
+    const auto c = it.getCoordinate();
+    const double first = -0.5 * it.getSize() + 0.5 * res;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        for (int k = 0; k < n; ++k) {
+          const double x = c.x() + first + i * res, y = c.y() + first + j * res, z = c.z() + first + k * res;
+          cells.push_back({x, y, z, impl_->glass(tree.coordToKey(x, y, z))});
+        }
+      }
+    }
+  }
+  return cells;
+}
+
+bool OccupancyMap::occupied_at(double x, double y, double z) const {
+  const octomap::OcTreeNode* node = impl_->tree.search(x, y, z);
+  return node != nullptr && impl_->tree.isNodeOccupied(node);
+}
+
+const octomap::OcTree& OccupancyMap::tree() const { return impl_->tree; }
+
+std::string OccupancyMap::bt_file() const {
+  std::ostringstream out;
+  if (!impl_->tree.writeBinaryConst(out)) throw std::runtime_error("occupancy: OctoMap could not serialise the tree");
+  return out.str();
+}
+
+std::string OccupancyMap::binary_data() const {
+  std::ostringstream out;
+  if (!impl_->tree.writeBinaryData(out)) throw std::runtime_error("occupancy: OctoMap could not serialise the tree");
+  return out.str();
+}
+
+void OccupancyMap::clear() {
+  impl_->tree.clear();
+  impl_->hits.clear();
+  frames_ = 0;
+}
+
+}  // namespace glassfuse::occupancy
