@@ -30,7 +30,9 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-constexpr int kDomain = 137;  // this file's own
+// This file's own; ctest runs its tests in parallel, so each test that publishes has its own.
+constexpr int kDomain = 137;
+constexpr int kSignalDomain = 141;
 constexpr int kWidth = kSmallWidth, kHeight = kSmallHeight;
 const char* const kTopic = "glassfuse/fused_depth";
 
@@ -63,7 +65,6 @@ class FusedPublisher {
     thread_.join();
   }
   void restart_sequence() { seq_.store(0); }
-
  private:
   dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> writer_;
   std::atomic<bool> stop_{false};
@@ -97,8 +98,8 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-pid_t spawn_record(const fs::path& dir, const std::string& log) {
-  return spawn_process({GLASSFUSE_CLI, "record", dir.string(), "--localhost", "--domain", std::to_string(kDomain)}, log);
+pid_t spawn_record(const fs::path& dir, const std::string& log, int domain = kDomain) {
+  return spawn_process({GLASSFUSE_CLI, "record", dir.string(), "--localhost", "--domain", std::to_string(domain)}, log);
 }
 
 class RecordingSafety : public ::testing::Test {
@@ -182,13 +183,13 @@ TEST_F(RecordingSafety, KilledAtRandomMomentsEveryFolderIsAReadableResult) {
 }
 
 TEST_F(RecordingSafety, HangupAndQuitCloseTheRecordingCleanly) {
-  dds::Participant participant(loopback_options(kDomain));
+  dds::Participant participant(loopback_options(kSignalDomain));
   FusedPublisher publisher(participant);
   for (int signal : {SIGHUP, SIGQUIT, SIGINT}) {
     const fs::path dir = *root_ / ("signal_" + std::to_string(signal));
     const std::string log = (*root_ / ("signal_" + std::to_string(signal) + ".log")).string();
     publisher.restart_sequence();
-    const pid_t pid = spawn_record(dir, log);
+    const pid_t pid = spawn_record(dir, log, kSignalDomain);
     ASSERT_GT(pid, 0);
     const auto until = std::chrono::steady_clock::now() + 10s;
     size_t rows = 0;
