@@ -20,7 +20,7 @@ void add_eval_command(CLI::App& app) {
     std::vector<std::string> only;
     bool missing_as_empty = false;
     int frames = 0;
-    bool json = false, no_figures = false;
+    bool json = false, no_figures = false, no_maps = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("eval",
@@ -44,6 +44,7 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--bin-width", o->bin_width, "With --bins: bin width (default 0.5 m or 5 deg)")->check(CLI::PositiveNumber);
   cmd->add_flag("--json", o->json, "Print JSON instead of the table");
   cmd->add_flag("--no-figures", o->no_figures, "Skip the PNG figures");
+  cmd->add_flag("--no-maps", o->no_maps, "Skip the occupancy maps of the mapping rows (the [map] table)");
   cmd->callback([o] {
     if (!o->dataset.empty()) {
       if (!o->figure.empty()) io::check_not_an_input(o->figure, {o->dataset, o->result});
@@ -74,6 +75,7 @@ void add_eval_command(CLI::App& app) {
     options.max_frames = o->frames;
     options.only = o->only;
     options.figures = !o->no_figures;
+    options.occupancy = !o->no_maps;
     const auto rows = tools::load_suite(o->suite);
     for (const auto& id : o->only) {
       const bool known = std::any_of(rows.begin(), rows.end(), [&](const tools::SuiteRow& r) { return r.id == id; });
@@ -86,7 +88,8 @@ void add_eval_command(CLI::App& app) {
       std::cout << tools::format_json(results);
       return;
     }
-    std::cout << tools::format_table(results) << tools::format_bin_tables(results) << "\nfigures:\n";
+    std::cout << tools::format_table(results) << tools::format_map_table(results) << tools::format_bin_tables(results)
+              << "\nfigures:\n";
     for (const auto& r : results) {
       if (!r.figure.empty()) std::cout << "  " << r.figure << "\n";
     }

@@ -19,6 +19,9 @@ std::string validate(const OccupancyParams& p) {
   if (!(p.resolution_m >= 0.005 && p.resolution_m <= 1.0)) return bad("resolution_m", p.resolution_m, "is outside [0.005, 1]");
   if (!(p.max_range_m > p.resolution_m && p.max_range_m <= 100)) return bad("max_range_m", p.max_range_m, "is outside (resolution_m, 100]");
   if (p.stride < 1 || p.stride > 64) return bad("stride", p.stride, "is outside [1, 64]");
+  if (p.no_return_stride < p.stride || p.no_return_stride % p.stride != 0 || p.no_return_stride > 256) {
+    return bad("no_return_stride", p.no_return_stride, "must be a multiple of stride, at most 256");
+  }
   if (!(p.prob_hit > 0.5 && p.prob_hit < 1)) return bad("prob_hit", p.prob_hit, "is outside (0.5, 1)");
   if (!(p.prob_miss > 0 && p.prob_miss < 0.5)) return bad("prob_miss", p.prob_miss, "is outside (0, 0.5)");
   if (!(p.clamp_min > 0 && p.clamp_min < 0.5 && p.clamp_max > 0.5 && p.clamp_max < 1)) {
@@ -80,25 +83,26 @@ IntegrationStats OccupancyMap::integrate(const cv::Mat& depth_m, const cv::Mat& 
   cloud.reserve(static_cast<size_t>((depth_m.rows / params_.stride + 1) * (depth_m.cols / params_.stride + 1)));
   std::vector<std::pair<octomap::point3d, bool>> ends;  // returns within range, and whether glass
   ends.reserve(cloud.size());
-  for (int v = params_.stride / 2; v < depth_m.rows; v += params_.stride) {
+  const int first = params_.stride / 2, free_every = params_.no_return_stride / params_.stride;
+  for (int v = first, row_index = 0; v < depth_m.rows; v += params_.stride, ++row_index) {
     const float* row = depth_m.ptr<float>(v);
     const uint8_t* glass_row = glass_mask.empty() ? nullptr : glass_mask.ptr<uint8_t>(v);
-    for (int u = params_.stride / 2; u < depth_m.cols; u += params_.stride) {
+    for (int u = first, column_index = 0; u < depth_m.cols; u += params_.stride, ++column_index) {
       const Eigen::Vector3d ray((u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy, 1.0);
       const float z = row[u];
-      ++stats.rays;
       Eigen::Vector3d end;
       bool returned = std::isfinite(z) && z > 0;
       if (returned) {
         end = origin + rotation * (ray * static_cast<double>(z));
         if ((end - origin).norm() > max_range) returned = false;
-      } else if (params_.free_no_return) {
+      } else if (params_.free_no_return && row_index % free_every == 0 && column_index % free_every == 0) {
         end = origin + rotation * (ray.normalized() * beyond);
       } else {
         continue;
       }
       const octomap::point3d p(static_cast<float>(end.x()), static_cast<float>(end.y()), static_cast<float>(end.z()));
       cloud.push_back(p);
+      ++stats.rays;
       if (returned) {
         const bool glass = glass_row != nullptr && glass_row[u] != 0;
         ends.emplace_back(p, glass);

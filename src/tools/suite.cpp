@@ -13,6 +13,7 @@
 #include "glassfuse/io/parameter_file.hpp"
 #include "glassfuse/io/scenario_file.hpp"
 #include "glassfuse/io/yaml_limits.hpp"
+#include "glassfuse/tools/occupancy_build.hpp"
 #include "glassfuse/tools/offline.hpp"
 
 namespace glassfuse::tools {
@@ -149,6 +150,33 @@ std::vector<SuiteRow> load_suite(const std::string& path) {
   return rows;
 }
 
+namespace {
+
+// Scores the maps of `result_dir` (and of `plain_dir`, the same flight without the pane map, if
+// given) and writes the former's .bt files and figures into `maps_dir`.
+SuiteResult::MapScores map_scores(const io::Dataset& dataset, const std::string& result_dir, const std::string& plain_dir,
+                                  const std::string& maps_dir) {
+  const OccupancyBuildOptions options;
+  SuiteResult::MapScores scores;
+  const OccupancyMaps with = build_occupancy_maps(dataset, result_dir, options);
+  scores.median_integrate_us = with.median_integrate_us;
+  if (!with.baseline_score) throw io::DatasetError(dataset.dir() + ": no scene.yaml to score the maps against");
+  scores.baseline = *with.baseline_score;
+  if (plain_dir.empty()) {
+    scores.fused = *with.fused_score;
+  } else {
+    scores.fused_with_map = *with.fused_score;
+    scores.with_map = true;
+    scores.fused = *build_occupancy_maps(dataset, plain_dir, options).fused_score;
+  }
+  fs::remove_all(maps_dir);
+  fs::create_directories(maps_dir);
+  write_occupancy_outputs(with, maps_dir, options);
+  return scores;
+}
+
+}  // namespace
+
 std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const SuiteOptions& options,
                                    const std::function<void(const std::string&)>& log) {
   std::vector<SuiteResult> results;
@@ -194,6 +222,11 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
         if (log) log("process " + name + " without the map");
         process_dataset(dataset, plain_dir, without);
         result.without_map = evaluate(dataset, plain_dir);
+      }
+      if (options.occupancy && row.table == "mapping" && !dataset.poses().empty()) {
+        if (log) log("occupancy maps " + name);
+        result.occupancy = map_scores(dataset, result_dir, result.without_map ? result_dir + "_no_map" : "",
+                                      (fs::path(options.out_dir) / "maps" / name).string());
       }
       if (options.figures) {
         result.figure = (fs::path(options.out_dir) / "figures" / (name + ".png")).string();
@@ -255,6 +288,31 @@ std::string format_table(const std::vector<SuiteResult>& results) {
   return out.str();
 }
 
+std::string format_map_table(const std::vector<SuiteResult>& results) {
+  std::ostringstream out;
+  char line[256];
+  bool header = false;
+  for (const auto& r : results) {
+    if (!r.occupancy) continue;
+    if (!header) {
+      std::snprintf(line, sizeof(line), "\n%-34s %-18s %8s %8s %9s %10s\n", "[map]", "map", "glass %", "opaque %",
+                    "false %", "cells");
+      out << line;
+      header = true;
+    }
+    const auto& m = *r.occupancy;
+    auto put = [&](const char* label, const char* which, const occupancy::MapScore& s) {
+      std::snprintf(line, sizeof(line), "%-34s %-18s %8.1f %8.1f %9.2f %10zu\n", label, which, 100 * s.glass_coverage(),
+                    100 * s.opaque_coverage(), 100 * s.false_occupancy(), s.occupied);
+      out << line;
+    };
+    put(row_label(r).c_str(), "raw depth", m.baseline);
+    put("", m.with_map ? "fused, no pane map" : "fused", m.fused);
+    if (m.with_map) put("", "fused + pane map", m.fused_with_map);
+  }
+  return out.str();
+}
+
 std::string format_bin_tables(const std::vector<SuiteResult>& results) {
   std::ostringstream out;
   char line[512];
@@ -306,6 +364,18 @@ std::string format_json(const std::vector<SuiteResult>& results) {
       const auto& w = *r.without_map;
       out << ", \"without_map\": {\"precision\": " << w.precision << ", \"recall\": " << w.recall << ", \"miou\": " << w.miou
           << ", \"false_positive_frames\": " << w.false_positive_frames << "}";
+    }
+    if (r.occupancy) {
+      auto map = [&out](const char* name, const occupancy::MapScore& m) {
+        out << ", \"" << name << "\": {\"glass_coverage\": " << m.glass_coverage() << ", \"opaque_coverage\": "
+            << m.opaque_coverage() << ", \"false_occupancy\": " << m.false_occupancy() << ", \"occupied\": " << m.occupied
+            << "}";
+      };
+      out << ", \"occupancy\": {\"median_integrate_us\": " << r.occupancy->median_integrate_us;
+      map("raw", r.occupancy->baseline);
+      map("fused", r.occupancy->fused);
+      if (r.occupancy->with_map) map("fused_with_map", r.occupancy->fused_with_map);
+      out << "}";
     }
     if (r.row.paper) {
       out << ", \"paper\": {\"precision\": " << r.row.paper->precision << ", \"recall\": " << r.row.paper->recall

@@ -31,3 +31,7 @@ add_executable(bench_node_path bench_node_path.cpp allocation_counter.cpp)
 target_link_libraries(bench_node_path PRIVATE glassfuse_component glassfuse_bench_frames benchmark::benchmark)
 target_include_directories(bench_node_path PRIVATE "${PROJECT_SOURCE_DIR}/test")
 glassfuse_strict(bench_node_path)
+
+add_executable(bench_occupancy bench_occupancy.cpp)
+target_link_libraries(bench_occupancy PRIVATE glassfuse_occupancy glassfuse_bench_frames benchmark::benchmark)
+glassfuse_strict(bench_occupancy)

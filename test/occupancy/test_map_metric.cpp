@@ -12,6 +12,7 @@
 #include "glassfuse/occupancy/occupancy_map.hpp"
 #include "glassfuse/tools/occupancy_build.hpp"
 #include "glassfuse/tools/offline.hpp"
+#include "glassfuse/tools/suite.hpp"
 
 namespace glassfuse {
 namespace {
@@ -174,6 +175,35 @@ TEST(OccupancyBuild, ADatasetWithoutPosesIsRefused) {
   const io::Dataset dataset = io::Dataset::open((root / "dataset").string());
   tools::process_dataset(dataset, (root / "result").string(), PipelineParameters{});
   EXPECT_THROW(tools::build_occupancy_maps(dataset, (root / "result").string(), {}), io::DatasetError);
+}
+
+TEST(OccupancyBuild, TheSuitesMappingRowsGetAMapTable) {
+  const fs::path root = fs::path(::testing::TempDir()) / "glassfuse_occupancy_suite";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  std::ofstream(root / "flight.yaml") << kFlight;
+  std::ofstream(root / "suite.yaml") << "rows:\n  - {id: pane, table: mapping, label: Pane, scenario: flight.yaml, preset: preset1}\n"
+                                        "  - {id: pane_detection, table: detection, label: Pane, scenario: flight.yaml}\n";
+  tools::SuiteOptions options;
+  options.out_dir = (root / "eval").string();
+  options.max_frames = 16;
+  options.figures = false;
+  const auto results = tools::run_suite(tools::load_suite((root / "suite.yaml").string()), options);
+  ASSERT_EQ(results.size(), 2u);
+  ASSERT_TRUE(results[0].occupancy.has_value());
+  EXPECT_FALSE(results[1].occupancy.has_value()) << "only mapping rows are mapped";
+  const auto& m = *results[0].occupancy;
+  EXPECT_TRUE(m.with_map);
+  EXPECT_LT(m.baseline.glass_coverage(), 0.1);
+  // Without the pane map preset 1 fills the pane in 5 of these 16 frames; the other 11 see the back
+  // wall through it and free its cells again (docs/mapping.md). With the map it is filled in 15.
+  EXPECT_GE(m.fused.glass_coverage(), m.baseline.glass_coverage());
+  EXPECT_GT(m.fused_with_map.glass_coverage(), 0.8);
+  const std::string table = tools::format_map_table(results);
+  EXPECT_NE(table.find("[map]"), std::string::npos) << table;
+  EXPECT_NE(table.find("fused + pane map"), std::string::npos) << table;
+  EXPECT_TRUE(fs::exists(root / "eval" / "maps" / "pane" / "fused.bt"));
+  EXPECT_NE(tools::format_json(results).find("\"occupancy\""), std::string::npos);
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ class OcTree;
 namespace glassfuse::occupancy {
 
 struct IntegrationStats {
-  size_t rays = 0;          // pixels used (after the stride)
+  size_t rays = 0;          // pixels cast (after the strides)
   size_t returns = 0;       // rays ending in an occupied cell
   size_t glass_returns = 0; // of those, glass pixels
   size_t free_rays = 0;     // rays that only free space (no return, or beyond max_range_m)

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "glassfuse/occupancy/map_metric.hpp"
 #include "glassfuse/parameter_table.hpp"
 #include "glassfuse/sim/scenario.hpp"
 #include "glassfuse/tools/evaluation.hpp"
@@ -51,6 +52,14 @@ struct SuiteResult {
   std::optional<Scores> without_map;  // compare_map rows
   double median_map_us = 0;
   size_t panes_confirmed = 0;
+  // Occupancy maps of the flight ("mapping" rows with poses, docs/mapping.md): from the raw depth,
+  // the fused depth without the pane map, and the fused depth with it.
+  struct MapScores {
+    occupancy::MapScore baseline, fused, fused_with_map;
+    bool with_map = false;  // fused_with_map is set (the row ran with the pane map)
+    double median_integrate_us = 0;
+  };
+  std::optional<MapScores> occupancy;
 };
 
 struct SuiteOptions {
@@ -58,6 +67,7 @@ struct SuiteOptions {
   int max_frames = 0;          // 0 = the scenarios' own length
   std::vector<std::string> only;  // row ids; empty = all
   bool figures = true;
+  bool occupancy = true;  // occupancy maps and their scores for the "mapping" rows
   // A bin with glass is "failing", and gets a figure, below either floor (issue 9's targets).
   double bin_recall_floor = 0.9;
   double bin_miou_floor = 0.75;
@@ -70,6 +80,8 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
 std::string format_table(const std::vector<SuiteResult>& results);
 // The binned rows: per row, one line per bin with each mode's recall, mIoU, precision and outside share.
 std::string format_bin_tables(const std::vector<SuiteResult>& results);
+// The [map] table: per mapping row, glass and opaque coverage and false occupancy of each map.
+std::string format_map_table(const std::vector<SuiteResult>& results);
 std::string format_json(const std::vector<SuiteResult>& results);
 
 }  // namespace glassfuse::tools
