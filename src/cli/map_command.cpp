@@ -44,6 +44,9 @@ void add_map_command(CLI::App& app) {
   cmd->add_option("--max-range", p.max_range_m, "Range beyond which a return only frees space, m (the ToF's)")
       ->capture_default_str();
   cmd->add_option("--stride", p.stride, "Use every n-th pixel in x and y")->capture_default_str();
+  cmd->add_option("--no-return-stride", p.no_return_stride,
+                  "Of pixels without a return, free the ray of every n-th only (a multiple of --stride)")
+      ->capture_default_str();
   cmd->add_option("--max-pose-age", o->build.max_pose_age_s, "Skip a frame whose nearest pose is older, s")
       ->capture_default_str();
   add_overwrite_flag(*cmd, o->overwrite);
