@@ -297,12 +297,15 @@ struct GlassFusionComponent::Impl {
   void publish_loop() {
     std::unique_lock<std::mutex> lock(out_mutex);
     while (true) {
-      out_wake.wait(lock, [this] { return out_stopping || out_full; });
-      if (!out_full) break;  // stopping, and the last frame is out
-      std::swap(sending, out_slot);
-      out_full = false;
+      out_wake.wait(lock, [this] { return out_stopping || out_full || map_full; });
+      if (!out_full && !map_full) break;  // stopping, and the last frame and map are out
+      const bool frame = out_full, map = map_full;
+      if (frame) std::swap(sending, out_slot);
+      if (map) std::swap(map_sending, map_slot);
+      out_full = map_full = false;
       lock.unlock();
-      publish(sending);
+      if (frame) publish(sending);
+      if (map) map_writer->write(map_sending);
       lock.lock();
     }
   }
@@ -338,6 +341,7 @@ struct GlassFusionComponent::Impl {
 
   // On the worker: the map when a pane was confirmed or dropped (or the map cleared), and every
   // map.publish_period_s while the map is on. Transient-local: a late subscriber gets the last one.
+  // Written by the publisher thread (newest map wins), so a new reader's first write costs no frame.
   void publish_map_if_due() {
     const MapParams& p = map_stage_params();
     if (!p.enabled) return;
@@ -345,7 +349,16 @@ struct GlassFusionComponent::Impl {
     const bool changed = map_stage.map().revision() != published_revision;
     if (!changed && now < next_map_publish) return;
     map_messages::fill_glass_map(map_stage.map(), last_frame_stamp_ns, ++map_seq, glass_map);
-    map_writer->write(glass_map);
+    if (publish_inline) {
+      map_writer->write(glass_map);
+    } else {
+      {
+        std::lock_guard<std::mutex> lock(out_mutex);
+        std::swap(map_slot, glass_map);
+        map_full = true;
+      }
+      out_wake.notify_one();
+    }
     published_revision = map_stage.map().revision();
     next_map_publish = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(p.publish_period_s));
   }
@@ -566,6 +579,9 @@ struct GlassFusionComponent::Impl {
   std::mutex out_mutex;           // the one-slot hand-off from the worker to the publisher
   std::condition_variable out_wake;
   bool out_full = false, out_stopping = false;
+  msg::GlassMap map_slot;         // the map's one-slot hand-off, beside the frame's
+  msg::GlassMap map_sending;      // publisher thread only
+  bool map_full = false;
   msg::FusedDepth out_slot;
   msg::FusedDepth sending;        // publisher thread only (or the worker when publishing inline)
   msg::CompressedFusedDepth compressed;

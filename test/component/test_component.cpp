@@ -72,7 +72,9 @@ TEST_F(ComponentTest, OnlineMaskAndDepthEqualTheLibraryRunOffline) {
 TEST_F(ComponentTest, RuntimeSetIsAppliedBetweenFramesAndAnnounced) {
   start(83);
   const cv::Mat depth = pane_frame_mm();
+  // One frame at a time: back to back, the newest-wins worker may rightly skip the first.
   send(depth, 0, 0);
+  ASSERT_EQ(fused.wait_for(1, 3s), 1u);
   send(depth, kFramePeriodNs, 1);  // wait: both frames out before the change
   ASSERT_EQ(fused.wait_for(2, 3s), 2u);
   ASSERT_EQ(fused.messages()[1].detections().size(), 1u);
@@ -93,6 +95,7 @@ TEST_F(ComponentTest, RuntimeSetIsAppliedBetweenFramesAndAnnounced) {
   EXPECT_DOUBLE_EQ(node->parameters().pipeline.circularity.threshold, 1.0);
 
   send(depth, 2 * kFramePeriodNs, 2);
+  ASSERT_EQ(fused.wait_for(3, 3s), 3u);
   send(depth, 3 * kFramePeriodNs, 3);
   ASSERT_EQ(fused.wait_for(4, 3s), 4u);
   EXPECT_TRUE(fused.messages()[3].detections().empty());
