@@ -19,7 +19,7 @@
 #include "glassfuse/components/latency_window.hpp"
 #include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
-#include "glassfuse/components/parameter_messages.hpp"
+#include "glassfuse/components/parameter_service.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
@@ -40,21 +40,12 @@ using RequestReader = dds::Reader<msg::ParameterRequest, msg::ParameterRequestPu
 using FusedWriter = dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType>;
 using CompressedWriter = dds::Writer<msg::CompressedFusedDepth, msg::CompressedFusedDepthPubSubType>;
 using DiagnosticsWriter = dds::Writer<msg::Diagnostics, msg::DiagnosticsPubSubType>;
-using ReplyWriter = dds::Writer<msg::ParameterReply, msg::ParameterReplyPubSubType>;
-using EventWriter = dds::Writer<msg::ParameterEvent, msg::ParameterEventPubSubType>;
+using ReplyWriter = ParameterReplyWriter;
+using EventWriter = ParameterEventWriter;
 using PoseReader = dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>;
 using MapWriter = dds::Writer<msg::GlassMap, msg::GlassMapPubSubType>;
 
-std::vector<msg::Counter> to_counters(const Counters& counters) {
-  std::vector<msg::Counter> out;
-  for (const auto& [reason, count] : counters) {
-    msg::Counter c;
-    c.reason(reason);
-    c.count(count);
-    out.push_back(c);
-  }
-  return out;
-}
+using msg_conversion::to_counters;
 
 NodeParameters initial_parameters(const GlassFusionOptions& options) {
   std::vector<ParameterAssignment> batch;
@@ -102,6 +93,12 @@ struct GlassFusionComponent::Impl {
     diagnostics_writer = std::make_unique<DiagnosticsWriter>(*participant, topic(c.diagnostics_topic), "service_writer");
     reply_writer = std::make_unique<ReplyWriter>(*participant, topic(c.parameter_reply_topic), "service_writer");
     event_writer = std::make_unique<EventWriter>(*participant, topic(c.parameter_events_topic), "service_writer");
+    parameter_service = std::make_unique<ParameterService>(
+        fqn,
+        ParameterTableAccess{&node_parameter_descriptors(),
+                             [this](const std::string& name) { return get_node_parameter(copy_parameters(), name); },
+                             [this](const std::vector<ParameterAssignment>& batch) { return set(batch); }},
+        *reply_writer, *event_writer);
     map_writer = std::make_unique<MapWriter>(*participant, topic(c.map_topic), "map_writer");
     if (!publish_inline) publisher = std::thread([this] { publish_loop(); });
     worker = std::thread([this] { run(); });
@@ -215,7 +212,7 @@ struct GlassFusionComponent::Impl {
       }
       lock.unlock();
       // Requests between two frames: a batch never lands in the middle of one.
-      for (auto& r : todo) serve(r);
+      for (auto& r : todo) parameter_service->serve(r);
       if (have_frame) process(working_frame);
       publish_map_if_due();
       if (Clock::now() >= next_diagnostics) {
@@ -411,121 +408,21 @@ struct GlassFusionComponent::Impl {
 
   // --- Parameter service (on the worker thread, so a SET lands between two frames). ---
 
-  void serve(const msg::ParameterRequest& request) {
-    if (!request.node().empty() && fully_qualified_node_name("", request.node()) != fqn) return;  // another node's
-    const std::string key = request.client_id() + "#" + std::to_string(request.request_id());
-    const auto cached = answered.find(request.client_id());
-    if (cached != answered.end() && cached->second.first == key) {
-      reply_writer->write(cached->second.second);  // a client's retry: answer again, do not apply twice
-      return;
-    }
-    msg::ParameterReply reply;
-    reply.node(fqn);
-    reply.client_id(request.client_id());
-    reply.request_id(request.request_id());
-    reply.successful(true);
-    switch (request.operation()) {
-      case msg::PARAM_LIST: list(request, reply); break;
-      case msg::PARAM_GET: get(request, reply); break;
-      case msg::PARAM_SET: set(request, reply); break;
-      case msg::PARAM_DESCRIBE: describe(request, reply); break;
-      default:
-        reply.successful(false);
-        reply.reason("unknown operation " + std::to_string(request.operation()));
-    }
-    reply_writer->write(reply);
-    answered[request.client_id()] = {key, reply};
-  }
-
-  static bool selected(const std::string& name, const std::vector<std::string>& prefixes) {
-    if (prefixes.empty()) return true;
-    for (const auto& p : prefixes) {
-      if (name == p || name.rfind(p.back() == '.' ? p : p + ".", 0) == 0) return true;
-    }
-    return false;
-  }
-
-  void list(const msg::ParameterRequest& request, msg::ParameterReply& reply) {
-    for (const auto& d : node_parameter_descriptors()) {
-      if (selected(d.name, request.names())) reply.names().push_back(d.name);
-    }
-  }
-
-  void get(const msg::ParameterRequest& request, msg::ParameterReply& reply) {
-    const NodeParameters current = copy_parameters();
-    for (const auto& name : request.names()) {
-      msg::Parameter p;
-      p.name(name);
-      if (find_node_parameter(name) != nullptr) {
-        p.value(param_messages::to_message(get_node_parameter(current, name)));
-      } else {
-        reply.successful(false);
-        reply.reason(name + ": no such parameter");
-      }
-      reply.parameters().push_back(p);
-    }
-  }
-
-  void describe(const msg::ParameterRequest& request, msg::ParameterReply& reply) {
-    for (const auto& d : node_parameter_descriptors()) {
-      if (selected(d.name, request.names())) reply.descriptors().push_back(param_messages::to_message(d));
-    }
-    for (const auto& name : request.names()) {
-      if (!selected_any(name)) {
-        reply.successful(false);
-        reply.reason(name + ": no such parameter");
-      }
-    }
-  }
-
-  // True if `prefix` names a parameter or a group of them ("speckle").
-  static bool selected_any(const std::string& prefix) {
-    for (const auto& d : node_parameter_descriptors()) {
-      if (selected(d.name, {prefix})) return true;
-    }
-    return false;
-  }
-
-  void set(const msg::ParameterRequest& request, msg::ParameterReply& reply) {
-    std::vector<ParameterAssignment> batch;
-    for (const auto& p : request.parameters()) {
-      const auto value = param_messages::from_message(p.value());
-      if (!value) {
-        reply.successful(false);
-        reply.reason(p.name() + ": no value (type " + std::to_string(p.value().type()) + ")");
-        return;
-      }
-      batch.push_back({p.name(), *value});
-    }
+  // Throws ParameterError and then changes nothing.
+  std::vector<std::pair<std::string, ParameterValue>> set(const std::vector<ParameterAssignment>& batch) {
     const NodeParameters before = copy_parameters();
-    NodeParameters after;
-    try {
-      after = apply_node_parameters(before, batch, ReadOnly::kRefuse);
-      pipeline.set_parameters(after.pipeline);  // validated already; throws nothing new
-      map_stage.set_parameters(after.pipeline.map);  // map.reset true clears the map here
-      after.pipeline.map.reset = false;
-    } catch (const ParameterError& e) {
-      reply.successful(false);
-      reply.reason(e.what());
-      return;
-    }
+    NodeParameters after = apply_node_parameters(before, batch, ReadOnly::kRefuse);
+    pipeline.set_parameters(after.pipeline);  // validated already; throws nothing new
+    map_stage.set_parameters(after.pipeline.map);  // map.reset true clears the map here
+    after.pipeline.map.reset = false;
     {
       std::lock_guard<std::mutex> lock(params_mutex);
       params = after;
     }
     remote_every_nth.store(after.component.remote_every_nth);
-    msg::ParameterEvent event;
-    event.header().stamp(msg_conversion::to_time(msg_conversion::wall_clock_ns()));
-    event.header().seq(++event_seq);
-    event.node(fqn);
-    for (const auto& name : changed_parameters(before, after)) {
-      msg::Parameter p;
-      p.name(name);
-      p.value(param_messages::to_message(get_node_parameter(after, name)));
-      event.changed().push_back(p);
-      reply.parameters().push_back(p);
-    }
-    if (!event.changed().empty()) event_writer->write(event);
+    std::vector<std::pair<std::string, ParameterValue>> changed;
+    for (const auto& name : changed_parameters(before, after)) changed.emplace_back(name, get_node_parameter(after, name));
+    return changed;
   }
 
   NodeParameters copy_parameters() const {
@@ -548,6 +445,7 @@ struct GlassFusionComponent::Impl {
   std::unique_ptr<DiagnosticsWriter> diagnostics_writer;
   std::unique_ptr<ReplyWriter> reply_writer;
   std::unique_ptr<EventWriter> event_writer;
+  std::unique_ptr<ParameterService> parameter_service;  // worker thread only
   std::unique_ptr<MapWriter> map_writer;
   std::unique_ptr<PoseReader> pose_reader;
   std::unique_ptr<RequestReader> request_reader;
@@ -568,7 +466,7 @@ struct GlassFusionComponent::Impl {
   std::atomic<uint64_t> deadline_misses{0};
   msg::DepthFrame working_frame;  // worker thread only
   msg::FusedDepth fused;          // worker thread only: reused, so its buffers are too
-  uint64_t diagnostics_seq = 0, event_seq = 0, map_seq = 0;
+  uint64_t diagnostics_seq = 0, map_seq = 0;
   msg::GlassMap glass_map;                     // worker thread only
   uint64_t published_revision = ~uint64_t{0};  // none yet: the first frame publishes
   Clock::time_point next_map_publish{};
@@ -588,7 +486,6 @@ struct GlassFusionComponent::Impl {
   msg_conversion::FusedCompressor compressor;
   uint64_t compressed_seq = 0, remote_frames = 0;
   std::thread publisher;
-  std::map<std::string, std::pair<std::string, msg::ParameterReply>> answered;  // client -> last reply
   std::thread worker;
 };
 

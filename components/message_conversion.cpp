@@ -187,4 +187,15 @@ bool read_fused_depth(const msg::FusedDepth& fused, cv::Mat& depth_mm, cv::Mat& 
   return true;
 }
 
+std::vector<msg::Counter> to_counters(const std::map<std::string, uint64_t>& counters) {
+  std::vector<msg::Counter> out;
+  for (const auto& [reason, count] : counters) {
+    msg::Counter c;
+    c.reason(reason);
+    c.count(count);
+    out.push_back(c);
+  }
+  return out;
+}
+
 }  // namespace glassfuse::msg_conversion

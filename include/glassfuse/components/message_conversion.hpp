@@ -2,10 +2,13 @@
 // IDL messages <-> the library's types. The frame view wraps the message's bytes (no copy), so the
 // message must outlive it. Refusals carry a reason code the component counts.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "DepthFrame.h"
+#include "Diagnostics.h"
 #include "FusedDepth.h"
 #include "Range.h"
 #include "glassfuse/depth_image.hpp"
@@ -56,5 +59,8 @@ void fill_depth_frame(const cv::Mat& depth, const CameraIntrinsics& intrinsics, 
 // The fused depth as millimetres (CV_16UC1, converted from 32FC1 if needed) and the mask (CV_8UC1);
 // false with `reason` if the message's sizes do not add up.
 bool read_fused_depth(const msg::FusedDepth& fused, cv::Mat& depth_mm, cv::Mat& mask, std::string& reason);
+
+// Diagnostics counters ("superseded" -> 3) as their message, in name order.
+std::vector<msg::Counter> to_counters(const std::map<std::string, uint64_t>& counters);
 
 }  // namespace glassfuse::msg_conversion
