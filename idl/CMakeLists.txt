@@ -2,7 +2,7 @@
 # -cs: the IDL has members named like their types (Header header), legal in case-sensitive IDL.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(GLASSFUSE_IDL Header DepthFrame Range FusedDepth Diagnostics Parameter PoseStamped GlassMap CompressedFusedDepth)
+set(GLASSFUSE_IDL Header DepthFrame Range FusedDepth Diagnostics Parameter PoseStamped GlassMap CompressedFusedDepth OctomapBinary)
 set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/glassfuse/msg")
 set(gen_sources)
 foreach(name IN LISTS GLASSFUSE_IDL)
