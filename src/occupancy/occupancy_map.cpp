@@ -153,6 +153,16 @@ std::vector<OccupiedCell> OccupancyMap::occupied_cells() const {
   return cells;
 }
 
+size_t OccupancyMap::occupied_count() const {
+  const octomap::OcTree& tree = impl_->tree;
+  const unsigned max_depth = tree.getTreeDepth();
+  size_t count = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (tree.isNodeOccupied(*it)) count += size_t{1} << (3 * (max_depth - it.getDepth()));  // a pruned leaf: (2^k)^3
+  }
+  return count;
+}
+
 bool OccupancyMap::occupied_at(double x, double y, double z) const {
   const octomap::OcTreeNode* node = impl_->tree.search(x, y, z);
   return node != nullptr && impl_->tree.isNodeOccupied(node);

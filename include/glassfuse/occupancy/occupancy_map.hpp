@@ -51,6 +51,8 @@ class OccupancyMap {
   size_t frames() const { return frames_; }
   // Occupied leaves at the finest resolution (probability above OctoMap's occupancy threshold).
   std::vector<OccupiedCell> occupied_cells() const;
+  // How many finest cells occupied_cells() would list, without listing them.
+  size_t occupied_count() const;
   bool occupied_at(double x, double y, double z) const;
   const octomap::OcTree& tree() const;
   // OctoMap's compact binary file (.bt, octovis opens it), as bytes: the caller writes it atomically.
