@@ -5,8 +5,11 @@ add_library(glassfuse_component STATIC
   message_conversion.cpp
   compressed_conversion.cpp
   parameter_messages.cpp
+  parameter_service.cpp
   parameter_client.cpp
-  map_messages.cpp)
+  map_messages.cpp
+  mapper_parameters.cpp
+  mapper_component.cpp)
 target_include_directories(glassfuse_component PUBLIC "${PROJECT_SOURCE_DIR}/include")
-target_link_libraries(glassfuse_component PUBLIC glassfuse_core glassfuse_map glassfuse_dds glassfuse_io glassfuse_codec)
+target_link_libraries(glassfuse_component PUBLIC glassfuse_core glassfuse_map glassfuse_dds glassfuse_io glassfuse_codec glassfuse_occupancy)
 glassfuse_strict(glassfuse_component)
