@@ -39,6 +39,7 @@ glassfuse_test(test_component SOURCES component/test_component.cpp component/tes
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_component_map SOURCES component/test_component_map.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_component_map PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+glassfuse_test(test_mapper SOURCES component/test_mapper.cpp LIBS glassfuse_component GTest::gtest_main)
 glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")

@@ -1,0 +1,257 @@
+// MapperComponent on loopback DDS: FusedDepth + pose in, OctomapBinary out. Domains 171-174.
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <chrono>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <thread>
+#include <tuple>
+#include <unistd.h>
+
+#include "FusedDepthPubSubTypes.h"
+#include "OctomapBinaryPubSubTypes.h"
+#include "PoseStampedPubSubTypes.h"
+#include "core/synthetic.hpp"
+#include "dds/loopback.hpp"
+#include "glassfuse/components/map_messages.hpp"
+#include "glassfuse/components/mapper_component.hpp"
+#include "glassfuse/components/message_conversion.hpp"
+#include "glassfuse/components/parameter_client.hpp"
+#include "glassfuse/dds/reader.hpp"
+#include "glassfuse/dds/writer.hpp"
+#include "glassfuse/errors.hpp"
+
+namespace glassfuse::test {
+namespace {
+
+using namespace std::chrono_literals;
+using OctomapReader = dds::Reader<msg::OctomapBinary, msg::OctomapBinaryPubSubType>;
+constexpr int64_t kSecond = 1'000'000'000;
+
+// A wall 2 m ahead of the camera (16UC1 mm), the right third marked as glass.
+msg::FusedDepth wall_frame(int64_t stamp_ns, uint64_t seq) {
+  cv::Mat depth(480, 640, CV_16UC1, cv::Scalar(2000));
+  cv::Mat mask(480, 640, CV_8UC1, cv::Scalar(0));
+  mask.colRange(427, 640).setTo(255);
+  msg::FusedDepth m;
+  m.header().stamp(msg_conversion::to_time(stamp_ns));
+  m.header().seq(seq);
+  m.width(640);
+  m.height(480);
+  m.encoding("16UC1");
+  m.step(640 * 2);
+  m.depth().assign(depth.data, depth.data + depth.total() * depth.elemSize());
+  m.glass_mask().assign(mask.data, mask.data + mask.total());
+  return m;
+}
+
+msg::PoseStamped pose_at(int64_t stamp_ns, double x) {
+  CameraPose pose;
+  pose.stamp_ns = stamp_ns;
+  pose.position = {x, 0, 0};
+  msg::PoseStamped m;
+  map_messages::fill_pose(pose, "world", 1, m);
+  return m;
+}
+
+// Finest occupied cells of a tree as integer keys, a pruned leaf expanded.
+std::set<std::tuple<int, int, int>> occupied_keys(const octomap::OcTree& tree) {
+  std::set<std::tuple<int, int, int>> keys;
+  const unsigned depth = tree.getTreeDepth();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const int n = 1 << (depth - it.getDepth());
+    const auto k = it.getKey();
+    const int base = n / 2;  // the key of a coarse leaf is its centre
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int l = 0; l < n; ++l) keys.emplace(k[0] - base + i, k[1] - base + j, k[2] - base + l);
+  }
+  return keys;
+}
+
+std::set<std::tuple<int, int, int>> keys_of(const std::vector<occupancy::OccupiedCell>& cells, const octomap::OcTree& tree) {
+  std::set<std::tuple<int, int, int>> keys;
+  for (const auto& c : cells) {
+    const auto k = tree.coordToKey(c.x, c.y, c.z);
+    keys.emplace(k[0], k[1], k[2]);
+  }
+  return keys;
+}
+
+std::unique_ptr<octomap::OcTree> read_tree(const msg::OctomapBinary& m) {
+  auto tree = std::make_unique<octomap::OcTree>(m.resolution());
+  std::istringstream in(std::string(m.data().begin(), m.data().end()));
+  if (!tree->readBinaryData(in)) return nullptr;
+  return tree;
+}
+
+class MapperTest : public ::testing::Test {
+ protected:
+  void start(int domain, std::vector<ParameterAssignment> overrides = {}) {
+    options_ = loopback_options(domain);
+    MapperOptions mapper_options;
+    mapper_options.transport = options_;
+    mapper_options.transport.name = "mapper_under_test";
+    mapper_options.overrides = std::move(overrides);
+    mapper = std::make_unique<MapperComponent>(mapper_options);
+    peer = std::make_unique<dds::Participant>(options_);
+    const MapperParameters p = mapper->parameters();
+    fused_writer = std::make_unique<dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType>>(*peer, p.fused_topic, "fused_writer");
+    pose_writer = std::make_unique<dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType>>(*peer, p.pose_topic, "pose_writer");
+    client = std::make_unique<ParameterClient>(*peer, mapper->fully_qualified_name());
+    ASSERT_TRUE(mapper->wait_for_peers(1, 0, 5000));
+    ASSERT_TRUE(pose_writer->wait_for_readers(1, 5s));
+    ASSERT_TRUE(client->wait_for_service(5s));
+  }
+
+  // A pose at the frame's stamp unless `with_pose` is false, then the frame.
+  void send(int64_t stamp_ns, uint64_t seq, bool with_pose = true) {
+    if (with_pose) {
+      ASSERT_TRUE(pose_writer->write(pose_at(stamp_ns, 0.0)));
+      std::this_thread::sleep_for(5ms);  // odometry before the fused frame, as on the drone
+    }
+    ASSERT_TRUE(fused_writer->write(wall_frame(stamp_ns, seq)));
+  }
+
+  // Diagnostics once `frames` are accounted for (integrated or dropped), or at the timeout.
+  MapperDiagnostics wait_until_accounted(uint64_t frames, std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    MapperDiagnostics d;
+    do {
+      std::this_thread::sleep_for(20ms);
+      d = mapper->diagnostics();
+      uint64_t dropped = 0;
+      for (const auto& [reason, count] : d.dropped) dropped += count;
+      if (d.frames_integrated + dropped >= frames) break;
+    } while (std::chrono::steady_clock::now() < until);
+    return d;
+  }
+
+  void TearDown() override {
+    client.reset();
+    fused_writer.reset();
+    pose_writer.reset();
+    mapper.reset();
+    peer.reset();
+  }
+
+  dds::TransportOptions options_;
+  std::unique_ptr<MapperComponent> mapper;
+  std::unique_ptr<dds::Participant> peer;
+  std::unique_ptr<dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType>> fused_writer;
+  std::unique_ptr<dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType>> pose_writer;
+  std::unique_ptr<ParameterClient> client;
+};
+
+uint64_t count_of(const Counters& c, const std::string& key) {
+  const auto it = c.find(key);
+  return it == c.end() ? 0 : it->second;
+}
+
+TEST(MapperParameters, DefaultsReadOnlyAndTheSaveTrigger) {
+  const MapperParameters defaults;
+  EXPECT_EQ(std::get<double>(get_mapper_parameter(defaults, "mapper.publish_period_s")), 1.0);
+  EXPECT_EQ(std::get<std::string>(get_mapper_parameter(defaults, "topics.octomap")), "glassfuse/octomap");
+  EXPECT_EQ(std::get<int64_t>(get_mapper_parameter(defaults, "mapper.stride")), 4);
+  // The octree's shape is fixed at start: allowed from the file, refused at runtime.
+  const auto started = apply_mapper_parameters(defaults, {{"mapper.resolution_m", 0.1}}, ReadOnly::kAllow);
+  EXPECT_EQ(started.occupancy.resolution_m, 0.1);
+  EXPECT_THROW(apply_mapper_parameters(defaults, {{"mapper.stride", int64_t{6}}}), ParameterError);
+  EXPECT_THROW(apply_mapper_parameters(defaults, {{"mapper.save", true}}), ParameterError);  // no save_path
+  EXPECT_THROW(apply_mapper_parameters(defaults, {{"mapper.publish_period_s", 0.0}}), ParameterError);
+  EXPECT_THROW(apply_mapper_parameters(defaults, {{"no.such", 1.0}}), ParameterError);
+  const auto changed = apply_mapper_parameters(defaults, {{"mapper.max_pose_age_s", 0.25}});
+  EXPECT_EQ(changed_mapper_parameters(defaults, changed), std::vector<std::string>{"mapper.max_pose_age_s"});
+}
+
+TEST_F(MapperTest, FrameWithoutPoseIsSkippedAndCounted) {
+  start(171);
+  send(10 * kSecond, 1);
+  ASSERT_EQ(wait_until_accounted(1, 5s).frames_integrated, 1u);
+  send(20 * kSecond, 2, false);  // the only pose is 10 s older than this frame
+  const auto d = wait_until_accounted(2, 5s);
+  EXPECT_EQ(d.frames_in, 2u);
+  EXPECT_EQ(d.frames_integrated, 1u);
+  EXPECT_EQ(count_of(d.dropped, "no_pose"), 1u);
+  EXPECT_GT(d.occupied_cells, 1000u);  // the wall: 160 x 120 rays ending on a 5 cm grid at 2 m
+}
+
+TEST_F(MapperTest, PublishedOctreeReadsBackToTheMappersCells) {
+  start(172, {{"mapper.publish_period_s", 0.1}});
+  Inbox<msg::OctomapBinary> maps;
+  OctomapReader reader(*peer, mapper->topic(mapper->parameters().octomap_topic), "octomap_reader",
+                       [&maps](msg::OctomapBinary&& m) { maps.push(std::move(m)); });
+  send(10 * kSecond, 1);
+  ASSERT_EQ(wait_until_accounted(1, 5s).frames_integrated, 1u);
+  // The first publication may be the empty map of the start; wait for the one stamped by the frame.
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  std::optional<msg::OctomapBinary> published;
+  while (!published && std::chrono::steady_clock::now() < until) {
+    maps.wait_for(maps.messages().size() + 1, 200ms);
+    for (const auto& m : maps.messages()) {
+      if (msg_conversion::to_nanoseconds(m.header().stamp()) == 10 * kSecond) published = m;
+    }
+  }
+  ASSERT_TRUE(published) << "no OctomapBinary of the frame";
+  EXPECT_TRUE(published->binary());
+  EXPECT_EQ(published->id(), "OcTree");
+  EXPECT_EQ(published->header().frame_id(), "world");
+  EXPECT_DOUBLE_EQ(published->resolution(), 0.05);
+  const auto tree = read_tree(*published);
+  ASSERT_TRUE(tree) << "octomap::OcTree::readBinaryData refused the message's data";
+  const auto from_message = occupied_keys(*tree);
+  const auto from_mapper = keys_of(mapper->occupied_cells(), *tree);
+  EXPECT_GT(from_mapper.size(), 1000u);
+  EXPECT_EQ(from_message, from_mapper);
+  EXPECT_TRUE(tree->isNodeOccupied(tree->search(0.0, 0.0, 2.0)));  // straight ahead on the wall
+  const auto* free_cell = tree->search(0.0, 0.0, 1.0);
+  ASSERT_NE(free_cell, nullptr);
+  EXPECT_FALSE(tree->isNodeOccupied(free_cell));  // the ray to it is free space
+}
+
+TEST_F(MapperTest, LateJoiningSubscriberReceivesTheLastMap) {
+  start(173, {{"mapper.publish_period_s", 0.1}});
+  send(10 * kSecond, 1);
+  ASSERT_EQ(wait_until_accounted(1, 5s).frames_integrated, 1u);
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (mapper->diagnostics().publications < 2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+  ASSERT_GE(mapper->diagnostics().publications, 2u);  // the empty map of the start, then the frame's
+  // A viewer of its own that starts after both went out.
+  dds::Participant late(options_);
+  Inbox<msg::OctomapBinary> maps;
+  OctomapReader reader(late, mapper->topic(mapper->parameters().octomap_topic), "octomap_reader",
+                       [&maps](msg::OctomapBinary&& m) { maps.push(std::move(m)); });
+  ASSERT_EQ(maps.wait_for(1, 5s), 1u);
+  std::this_thread::sleep_for(200ms);  // anything older would have come with it
+  const auto received = maps.messages();
+  ASSERT_EQ(received.size(), 1u);  // KEEP_LAST 1: the last map only
+  EXPECT_EQ(received[0].header().seq(), 2u);
+  EXPECT_EQ(std::string(received[0].data().begin(), received[0].data().end()), mapper->binary_data());
+}
+
+TEST_F(MapperTest, ParamSetSaveWritesTheTreeAndResets) {
+  start(174);
+  send(10 * kSecond, 1);
+  ASSERT_EQ(wait_until_accounted(1, 5s).frames_integrated, 1u);
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("glassfuse_mapper_" + std::to_string(::getpid()) + ".bt")).string();
+  std::filesystem::remove(path);
+  auto reply = client->set({{"mapper.save_path", path}, {"mapper.save", true}}, 5s);
+  ASSERT_TRUE(reply.successful()) << reply.reason();
+  ASSERT_TRUE(std::filesystem::exists(path));
+  octomap::OcTree saved(0.05);
+  ASSERT_TRUE(saved.readBinary(path));
+  EXPECT_EQ(occupied_keys(saved), keys_of(mapper->occupied_cells(), saved));
+  EXPECT_FALSE(std::get<bool>(get_mapper_parameter(mapper->parameters(), "mapper.save")));  // a trigger
+  EXPECT_EQ(mapper->diagnostics().saves, 1u);
+  reply = client->set({{"mapper.resolution_m", 0.1}}, 5s);
+  EXPECT_FALSE(reply.successful());  // read-only at runtime
+  EXPECT_NE(reply.reason().find("read-only"), std::string::npos);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace glassfuse::test
