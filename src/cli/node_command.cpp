@@ -5,21 +5,12 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "counters_text.hpp"
 #include "dds_options.hpp"
 #include "glassfuse/components/glass_fusion_component.hpp"
 #include "glassfuse/io/parameter_file.hpp"
 
 namespace glassfuse::cli {
-
-namespace {
-
-std::string counters(const Counters& c) {
-  std::string out;
-  for (const auto& [reason, count] : c) out += (out.empty() ? "" : " ") + reason + "=" + std::to_string(count);
-  return out.empty() ? "-" : out;
-}
-
-}  // namespace
 
 void add_node_command(CLI::App& app) {
   struct Options {
