@@ -51,7 +51,7 @@ const std::vector<MapperEntry>& mapper_table() {
                                      true, 0.1, 100.0),
                               +[](M& m) -> double& { return m.occupancy.max_range_m; }));
     t.push_back(field<int64_t>(number("mapper.stride",
-                                      "Integrate every stride-th pixel in x and y (4: 160 x 120 rays per VGA frame). "
+                                      "Integrate every stride-th pixel in x and y (6: 107 x 80 rays per VGA frame). "
                                       "Fixed at start",
                                       true, 1, 64, ParameterType::kInteger),
                                +[](M& m) -> int& { return m.occupancy.stride; }));

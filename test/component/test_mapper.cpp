@@ -155,7 +155,7 @@ TEST(MapperParameters, DefaultsReadOnlyAndTheSaveTrigger) {
   const MapperParameters defaults;
   EXPECT_EQ(std::get<double>(get_mapper_parameter(defaults, "mapper.publish_period_s")), 1.0);
   EXPECT_EQ(std::get<std::string>(get_mapper_parameter(defaults, "topics.octomap")), "glassfuse/octomap");
-  EXPECT_EQ(std::get<int64_t>(get_mapper_parameter(defaults, "mapper.stride")), 4);
+  EXPECT_EQ(std::get<int64_t>(get_mapper_parameter(defaults, "mapper.stride")), occupancy::OccupancyParams{}.stride);
   // The octree's shape is fixed at start: allowed from the file, refused at runtime.
   const auto started = apply_mapper_parameters(defaults, {{"mapper.resolution_m", 0.1}}, ReadOnly::kAllow);
   EXPECT_EQ(started.occupancy.resolution_m, 0.1);
