@@ -55,6 +55,11 @@ const std::vector<MapperEntry>& mapper_table() {
                                       "Fixed at start",
                                       true, 1, 64, ParameterType::kInteger),
                                +[](M& m) -> int& { return m.occupancy.stride; }));
+    t.push_back(field<int64_t>(number("mapper.no_return_stride",
+                                      "Of pixels without a return, free the ray of every n-th only (a multiple of "
+                                      "mapper.stride; docs/mapping.md). Fixed at start",
+                                      true, 1, 256, ParameterType::kInteger),
+                               +[](M& m) -> int& { return m.occupancy.no_return_stride; }));
     t.push_back(field<double>(number("mapper.publish_period_s",
                                      "Seconds between two OctomapBinary publications (only when the map changed)",
                                      false, 0.05, 3600.0),
