@@ -157,9 +157,10 @@ TEST_F(RecordingSafety, KilledAtRandomMomentsEveryFolderIsAReadableResult) {
     } else {
       ASSERT_TRUE(wait_for_log(log, "recording into", 20s)) << slurp(log);
       startup = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - spawned);
-      // Discovery can take a while on a loaded machine: kill once rows stream in (or after 5 s:
-      // the folder must be readable either way).
-      wait_for_log((dir / "frames.csv").string(), "\n0,", 5s);
+      // Discovery can take a while on a loaded machine (waiting 5 s, CI's run under ctest -j2 had
+      // rows in only 7 of 20 folders): kill once rows stream in, or after 15 s (the folder must be
+      // readable either way).
+      wait_for_log((dir / "frames.csv").string(), "\n0,", 15s);
       wait = streaming_ms(random);
       std::this_thread::sleep_for(std::chrono::milliseconds(wait));
     }
