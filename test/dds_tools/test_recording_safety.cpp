@@ -135,8 +135,6 @@ bool wait_for_log(const std::string& log, const std::string& text, std::chrono::
 }
 
 TEST_F(RecordingSafety, KilledAtRandomMomentsEveryFolderIsAReadableResult) {
-  dds::Participant participant(loopback_options(kDomain));
-  FusedPublisher publisher(participant);
   const unsigned seed = std::random_device{}();
   std::mt19937 random(seed);
   std::uniform_int_distribution<int> streaming_ms(0, 300);
@@ -145,7 +143,12 @@ TEST_F(RecordingSafety, KilledAtRandomMomentsEveryFolderIsAReadableResult) {
   for (int rep = 0; rep < 20; ++rep) {
     const fs::path dir = *root_ / ("killed_" + std::to_string(rep));
     const std::string log = (*root_ / ("record_" + std::to_string(rep) + ".log")).string();
-    publisher.restart_sequence();
+    // A fresh publisher (participant and writer) per rep, from seq 0: a recorder killed before
+    // stays matched to the old writer until its lease ends, and the writer keeps sending to its
+    // dead ports. One writer for all 20 reps: CI's loaded run had rows in only 7 folders, and the
+    // test took 44 s here beside two CPU hogs; a fresh writer per rep: 22 s.
+    dds::Participant participant(loopback_options(kDomain));
+    FusedPublisher publisher(participant);
     const auto spawned = std::chrono::steady_clock::now();
     const pid_t pid = spawn_record(dir, log);
     ASSERT_GT(pid, 0);
@@ -157,10 +160,9 @@ TEST_F(RecordingSafety, KilledAtRandomMomentsEveryFolderIsAReadableResult) {
     } else {
       ASSERT_TRUE(wait_for_log(log, "recording into", 20s)) << slurp(log);
       startup = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - spawned);
-      // Discovery can take a while on a loaded machine (waiting 5 s, CI's run under ctest -j2 had
-      // rows in only 7 of 20 folders): kill once rows stream in, or after 15 s (the folder must be
-      // readable either way).
-      wait_for_log((dir / "frames.csv").string(), "\n0,", 15s);
+      // Discovery can take a while on a loaded machine: kill once rows stream in (or after 5 s:
+      // the folder must be readable either way).
+      wait_for_log((dir / "frames.csv").string(), "\n0,", 5s);
       wait = streaming_ms(random);
       std::this_thread::sleep_for(std::chrono::milliseconds(wait));
     }
