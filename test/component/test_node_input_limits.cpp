@@ -41,8 +41,12 @@ TEST_F(ComponentTest, FramesAboveTheSizeLimitAreRefusedAsTooLargeAndTheirMemoryF
   EXPECT_EQ(d.frames_out, 2u);
   EXPECT_EQ(count_of(d.rejected, "size_mismatch"), 0u);
   // The test's own writer keeps two 8 MiB samples and the transport a few payloads; the node's
-  // pipeline buffers for a 4 Mpx frame alone would be over 100 MB.
+  // pipeline buffers for a 4 Mpx frame alone would be over 100 MB. Under AddressSanitizer freed
+  // memory stays in its quarantine (256 MB by default), so RSS cannot show it returned: the plain
+  // build checks it (CI runs both).
+#if !defined(__SANITIZE_ADDRESS__)
   EXPECT_LT(resident_mb() - steady_mb, 60.0) << "steady " << steady_mb << " MB, now " << resident_mb() << " MB";
+#endif
 }
 
 TEST_F(ComponentTest, SizeLimitIsAParameter) {
