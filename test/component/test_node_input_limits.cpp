@@ -22,7 +22,7 @@ TEST_F(ComponentTest, FramesAboveTheSizeLimitAreRefusedAsTooLargeAndTheirMemoryF
   const cv::Mat depth = pane_frame_mm();
   send(depth, kFramePeriodNs, 0);  // steady state: one VGA frame through every stage
   ASSERT_EQ(fused.wait_for(1, 5s), 1u);
-  const double steady_mb = resident_mb();
+  [[maybe_unused]] const double steady_mb = resident_mb();  // checked outside ASan only, below
 
   // 2048x2048 16UC1 (8 MiB, 4.4x VGA): through the pipeline it would grow every per-pixel buffer.
   const cv::Mat huge(2048, 2048, CV_16UC1, cv::Scalar(1500));
