@@ -49,11 +49,19 @@ class Reader {
   }
   Eigen::Vector3d vec3(const YAML::Node& node, const std::string& key) const {
     if (!node.IsSequence() || node.size() != 3) fail(node, "'" + key + "' must be [x, y, z]");
-    return {node[0].as<double>(), node[1].as<double>(), node[2].as<double>()};
+    return {element(node[0], key), element(node[1], key), element(node[2], key)};
   }
   Eigen::Vector2d vec2(const YAML::Node& node, const std::string& key) const {
     if (!node.IsSequence() || node.size() != 2) fail(node, "'" + key + "' must be [a, b]");
-    return {node[0].as<double>(), node[1].as<double>()};
+    return {element(node[0], key), element(node[1], key)};
+  }
+  // One number of a vector; anything else (found by fuzzing: `[0, 0*9, 4]`) is refused with its line.
+  double element(const YAML::Node& node, const std::string& key) const {
+    try {
+      return node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(node, "'" + key + "' must hold numbers");
+    }
   }
 
  private:

@@ -94,6 +94,22 @@ TEST(YamlLimits, FifoIsRefusedInsteadOfBlocking) {
   EXPECT_THROW(load_scenario((dir / "p.yaml").string()), ScenarioError);
 }
 
+// Found by fuzz_scenario_file: a vector element that is not a number escaped as yaml-cpp's own
+// exception instead of a ScenarioError naming the line.
+TEST(YamlLimits, ScenarioVectorOfNonNumbersIsRefusedWithItsLine) {
+  const fs::path dir = fresh_dir("scenario_vector");
+  std::ofstream(dir / "s.yaml") << "name: s\nframes: 1\nrate_hz: 10\ntrajectory:\n  keyframes:\n"
+                                   "    - {t: 0.0, position: [0, 0, 0]}\nobjects:\n"
+                                   "  - {type: rectangle, name: floor, centre: [0, 0*9, 4], size: [8, 10]}\n";
+  try {
+    load_scenario((dir / "s.yaml").string());
+    FAIL() << "accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("'centre' must hold numbers"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(":8"), std::string::npos) << e.what();
+  }
+}
+
 TEST(YamlLimits, DeepNestingAndNodeBudgetAreRefused) {
   EXPECT_NE(yaml_refusal(std::string(100, '[') + std::string(100, ']')).find("nested deeper than 64"), std::string::npos);
   YamlLimits small;
