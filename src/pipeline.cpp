@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "glassfuse/errors.hpp"
+#include "glassfuse/pixel_bounds.hpp"
 #include "glassfuse/roi.hpp"
 
 namespace glassfuse {
@@ -258,7 +259,7 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
   const PaneDepth pane(detection.pixel, detection.depth_m, intrinsics, params_.reprojection);
   const cv::Mat& labels = regions_.labels();
   uint32_t filled = 0;
-  int x0 = labels.cols, y0 = labels.rows, x1 = -1, y1 = -1;
+  PixelBounds bounds;
   // Counts each pixel once: the speckle's empty core is also part of the region.
   auto mark_glass = [&](int x, int y) {
     if (result_.mask.at<uint8_t>(y, x) != 0) return;
@@ -267,10 +268,7 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
     result_.mask.at<uint8_t>(y, x) = 255;
     fill_.at<float>(y, x) = z;
     ++filled;
-    x0 = std::min(x0, x);
-    y0 = std::min(y0, y);
-    x1 = std::max(x1, x);
-    y1 = std::max(y1, y);
+    bounds.add(x, y);
   };
   const cv::Rect box = regions_.region_box(region);
   for (int y = box.y; y < box.br().y; ++y) {
@@ -288,12 +286,7 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
       if (first < 0) first = x;
       last = x;
     }
-    if (first >= 0) {
-      x0 = std::min(x0, first);
-      x1 = std::max(x1, last);
-      y0 = std::min(y0, y);
-      y1 = std::max(y1, y);
-    }
+    if (first >= 0) bounds.add_span(y, first, last);
   }
   // The speckle itself lies on the pane: its returns and its saturated core.
   const SpeckleBlob* blob = nullptr;
@@ -310,7 +303,7 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
     }
   }
   out.filled_pixels = filled;
-  out.region = filled > 0 ? cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) : cv::Rect();
+  out.region = bounds.rect();
 }
 
 void Pipeline::write_fused(const cv::Mat& raw) {

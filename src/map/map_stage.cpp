@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "glassfuse/errors.hpp"
+#include "glassfuse/pixel_bounds.hpp"
 
 namespace glassfuse {
 
@@ -142,7 +143,7 @@ void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult&
   // Depth along the optical axis of pixel (u, v): offset / (normal . ray), ray = ((u-cx)/fx, (v-cy)/fy, 1).
   const double a = view.normal.x() / k.fx;
   uint32_t filled = 0;
-  int x0 = out.mask.cols, x1 = -1, y0 = out.mask.rows, y1 = -1;
+  PixelBounds bounds;
   const size_t n = view.polygon.size();
   for (int y = view.y0; y <= view.y1; ++y) {
     // The convex polygon's span on this row.
@@ -180,18 +181,13 @@ void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult&
       if (first < 0) first = x;
       last = x;
     }
-    if (first >= 0) {
-      x0 = std::min(x0, first);
-      x1 = std::max(x1, last);
-      y0 = std::min(y0, y);
-      y1 = std::max(y1, y);
-    }
+    if (first >= 0) bounds.add_span(y, first, last);
   }
   detection.filled_pixels = filled;
   if (filled == 0) return;
   detection.source = DetectionSource::kMap;
-  detection.region = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-  detection.pixel = cv::Point2f(0.5f * static_cast<float>(x0 + x1), 0.5f * static_cast<float>(y0 + y1));
+  detection.region = bounds.rect();
+  detection.pixel = bounds.centre();
   // The plane as the speckle fill reports it: in the camera frame, normal towards the camera.
   const double sign = view.offset < 0 ? 1.0 : -1.0;
   detection.plane.normal = sign * view.normal;

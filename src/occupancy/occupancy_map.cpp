@@ -44,7 +44,8 @@ struct OccupancyMap::Impl {
     uint32_t glass = 0, opaque = 0;
   };
   std::unordered_map<octomap::OcTreeKey, Hits, octomap::OcTreeKey::KeyHash> hits;
-  octomap::Pointcloud cloud;  // reused between frames
+  octomap::Pointcloud cloud;  // reused between frames, as is:
+  std::vector<std::pair<octomap::point3d, bool>> ends;  // returns within range, and whether glass
 
   bool glass(const octomap::OcTreeKey& key) const {
     const auto it = hits.find(key);
@@ -81,8 +82,8 @@ IntegrationStats OccupancyMap::integrate(const cv::Mat& depth_m, const cv::Mat& 
   octomap::Pointcloud& cloud = impl_->cloud;
   cloud.clear();
   cloud.reserve(static_cast<size_t>((depth_m.rows / params_.stride + 1) * (depth_m.cols / params_.stride + 1)));
-  std::vector<std::pair<octomap::point3d, bool>> ends;  // returns within range, and whether glass
-  ends.reserve(cloud.size());
+  auto& ends = impl_->ends;
+  ends.clear();
   const int first = params_.stride / 2, free_every = params_.no_return_stride / params_.stride;
   for (int v = first, row_index = 0; v < depth_m.rows; v += params_.stride, ++row_index) {
     const float* row = depth_m.ptr<float>(v);

@@ -78,16 +78,12 @@ Scores ScoreAccumulator::scores() const {
   return s;
 }
 
-namespace {
-
 cv::Mat read_png(const std::string& path, int type) {
   cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (image.empty() || image.type() != type) throw io::DatasetError(path + ": missing or wrong type");
   return image;
 }
 
-// Rows by the dataset frame they score. Two rows for one frame (a recording of two runs: a
-// sequence restart or a second publisher) are refused: which one to score is the user's choice.
 std::map<int64_t, io::ResultFrame> result_by_index(const std::string& dir) {
   std::map<int64_t, io::ResultFrame> out;
   for (const auto& r : io::read_result(dir)) {
@@ -101,6 +97,8 @@ std::map<int64_t, io::ResultFrame> result_by_index(const std::string& dir) {
   }
   return out;
 }
+
+namespace {
 
 cv::Mat colourise(const cv::Mat& depth_mm, double max_m = 4.0) {
   cv::Mat scaled, colour;

@@ -2,26 +2,19 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "glassfuse/io/atomic_file.hpp"
 #include "glassfuse/io/scene_file.hpp"
 #include "glassfuse/occupancy/map_figure.hpp"
+#include "glassfuse/tools/evaluation.hpp"
 
 namespace fs = std::filesystem;
 
 namespace glassfuse::tools {
 
 namespace {
-
-cv::Mat read_result_png(const std::string& dir, const std::string& relative, int type) {
-  const std::string path = (fs::path(dir) / relative).string();
-  cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (image.empty() || image.type() != type) throw io::DatasetError(path + ": missing or wrong type");
-  return image;
-}
 
 cv::Mat to_metres(const cv::Mat& depth, double scale) {
   cv::Mat metres;
@@ -35,13 +28,7 @@ OccupancyMaps build_occupancy_maps(const io::Dataset& dataset, const std::string
                                    const OccupancyBuildOptions& options, const Progress& progress) {
   if (dataset.poses().empty()) throw io::DatasetError(dataset.dir() + ": no poses.csv (a map needs the camera's poses)");
   OccupancyMaps maps(options.params);
-  std::map<int64_t, io::ResultFrame> results;
-  for (const auto& r : io::read_result(result_dir)) {
-    if (!results.emplace(r.dataset_index(), r).second) {
-      throw io::DatasetError(result_dir + "/frames.csv: frame " + std::to_string(r.dataset_index()) +
-                             " appears twice (a recording of two runs: map one run's rows)");
-    }
-  }
+  const auto results = result_by_index(result_dir);
   PoseHistory poses(dataset.poses().size());
   for (const auto& p : dataset.poses()) poses.push(p);
   std::optional<occupancy::SurfaceReference> reference;
@@ -63,8 +50,8 @@ OccupancyMaps build_occupancy_maps(const io::Dataset& dataset, const std::string
       continue;
     }
     const cv::Mat raw = to_metres(dataset.load_depth(i), info.depth_scale);
-    const cv::Mat fused = to_metres(read_result_png(result_dir, found->second.fused, CV_16UC1), info.depth_scale);
-    const cv::Mat mask = read_result_png(result_dir, found->second.mask, CV_8UC1);
+    const cv::Mat fused = to_metres(read_png((fs::path(result_dir) / found->second.fused).string(), CV_16UC1), info.depth_scale);
+    const cv::Mat mask = read_png((fs::path(result_dir) / found->second.mask).string(), CV_8UC1);
     if (fused.size() != raw.size() || mask.size() != raw.size()) {
       throw io::DatasetError(result_dir + ": frame " + std::to_string(frames[i].index) + " differs in size from the dataset's");
     }

@@ -1,6 +1,7 @@
 #pragma once
 // Scores a result folder against a dataset's ground truth, and draws the paper-style figures.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 #include <opencv2/core.hpp>
@@ -82,6 +83,12 @@ BinnedScores evaluate_binned(const io::Dataset& dataset, const std::string& resu
 // Frames of result folder `a` whose mask differs from `b`'s (or that `b` lacks): the node's
 // recording against an offline run of the same dataset.
 int differing_masks(const std::string& a, const std::string& b);
+
+// A result folder's PNG (fused/ or mask/), of the given OpenCV type; throws io::DatasetError.
+cv::Mat read_png(const std::string& path, int type);
+// A result's rows by the dataset frame they score (io::ResultFrame::dataset_index). Two rows for one
+// frame (a recording of two runs) are refused: which one to score is the user's choice.
+std::map<int64_t, io::ResultFrame> result_by_index(const std::string& dir);
 
 // A strip of `rows` frames: raw depth | ours (fused, glass outlined) | ground truth, colourised.
 void write_figure(const io::Dataset& dataset, const std::string& result_dir, const std::string& png_path, int rows = 4);
