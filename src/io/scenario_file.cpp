@@ -47,13 +47,22 @@ class Reader {
     keys(map, allowed, where);
     for (const auto& [key, out] : fields) get(map, key, *out);
   }
-  Eigen::Vector3d vec3(const YAML::Node& node, const std::string& key) const {
+  // A required vector under `key` of `map`: a missing one is named with the map's line (an absent
+  // key is an invalid node in yaml-cpp, whose Mark() and Type() throw; found by fuzzing).
+  Eigen::Vector3d vec3(const YAML::Node& map, const std::string& key) const {
+    const YAML::Node node = required(map, key);
     if (!node.IsSequence() || node.size() != 3) fail(node, "'" + key + "' must be [x, y, z]");
     return {element(node[0], key), element(node[1], key), element(node[2], key)};
   }
-  Eigen::Vector2d vec2(const YAML::Node& node, const std::string& key) const {
+  Eigen::Vector2d vec2(const YAML::Node& map, const std::string& key) const {
+    const YAML::Node node = required(map, key);
     if (!node.IsSequence() || node.size() != 2) fail(node, "'" + key + "' must be [a, b]");
     return {element(node[0], key), element(node[1], key)};
+  }
+  YAML::Node required(const YAML::Node& map, const std::string& key) const {
+    const YAML::Node node = map[key];
+    if (!node) fail(map, "missing '" + key + "'");
+    return node;
   }
   // One number of a vector; anything else (found by fuzzing: `[0, 0*9, 4]`) is refused with its line.
   double element(const YAML::Node& node, const std::string& key) const {
@@ -134,16 +143,7 @@ void add_wall(const sim::SceneObject& wall, std::vector<Opening> openings, std::
   piece(x, w / 2, -h / 2, h / 2, sim::Material::kOpaque, "/strip");
 }
 
-}  // namespace
-
-sim::Scenario load_scenario(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw ScenarioError(path + ": cannot open scenario file");
-  YAML::Node root;
-  try {
-    root = load_yaml_file(path);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
+sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
   const Reader r(path);
   r.keys(root, {"name", "description", "seed", "frames", "rate_hz", "camera", "tof", "speckle", "sonar", "trajectory", "objects"},
          "the scenario");
@@ -221,7 +221,7 @@ sim::Scenario load_scenario(const std::string& path) {
     r.keys(k, {"t", "position", "yaw_deg", "pitch_deg"}, "a keyframe");
     sim::Keyframe key;
     r.get(k, "t", key.t_s);
-    if (k["position"]) key.position = r.vec3(k["position"], "position");
+    if (k["position"]) key.position = r.vec3(k, "position");
     r.get(k, "yaw_deg", key.yaw_deg);
     r.get(k, "pitch_deg", key.pitch_deg);
     if (!s.keyframes.empty() && key.t_s < s.keyframes.back().t_s) r.fail(k, "keyframes must be in time order");
@@ -257,11 +257,11 @@ sim::Scenario load_scenario(const std::string& path) {
       if (!(object.reflectance > 0 && object.reflectance <= 1)) r.fail(o["reflectance"], "reflectance must be in (0, 1]");
     }
     if (!o["centre"] || !o["size"]) r.fail(o, "an object needs centre and size");
-    object.centre = r.vec3(o["centre"], "centre");
+    object.centre = r.vec3(o, "centre");
     if (object.kind == sim::SceneObject::Kind::kBox) {
-      object.size = r.vec3(o["size"], "size");
+      object.size = r.vec3(o, "size");
     } else {
-      const Eigen::Vector2d size = r.vec2(o["size"], "size");
+      const Eigen::Vector2d size = r.vec2(o, "size");
       object.size = Eigen::Vector3d(size.x(), size.y(), 0);
     }
     r.get(o, "yaw_deg", object.yaw_deg);
@@ -271,8 +271,8 @@ sim::Scenario load_scenario(const std::string& path) {
       for (const auto& st : list) {
         r.keys(st, {"centre", "size"}, "a sticker");
         sim::Sticker sticker;
-        sticker.centre = r.vec2(st["centre"], "centre");
-        sticker.size = r.vec2(st["size"], "size");
+        sticker.centre = r.vec2(st, "centre");
+        sticker.size = r.vec2(st, "size");
         out.push_back(sticker);
       }
       return out;
@@ -283,8 +283,8 @@ sim::Scenario load_scenario(const std::string& path) {
       for (const auto& op : o["openings"]) {
         r.keys(op, {"offset", "size", "frame", "stickers"}, "an opening");
         Opening opening;
-        opening.offset = r.vec2(op["offset"], "offset");
-        opening.size = r.vec2(op["size"], "size");
+        opening.offset = r.vec2(op, "offset");
+        opening.size = r.vec2(op, "size");
         r.get(op, "frame", opening.frame);
         if (const auto stickers = op["stickers"]) opening.stickers = read_stickers(stickers);
         openings.push_back(opening);
@@ -298,6 +298,26 @@ sim::Scenario load_scenario(const std::string& path) {
     if (frame > 0) add_frame(object, frame, s.objects);
   }
   return s;
+}
+
+}  // namespace
+
+sim::Scenario load_scenario(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw ScenarioError(path + ": cannot open scenario file");
+  YAML::Node root;
+  try {
+    root = load_yaml_file(path);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  // The reader names every shape it checks; a yaml-cpp exception that still escapes it (a node shape
+  // no check foresaw) is the file's fault too, and is said as such rather than ending the program.
+  try {
+    return read_scenario(path, root);
+  } catch (const YAML::Exception& e) {
+    const std::string line = e.mark.is_null() ? "" : std::to_string(e.mark.line + 1) + ":";
+    throw ScenarioError(path + ":" + line + " unreadable scenario: " + e.msg);
+  }
 }
 
 }  // namespace glassfuse::io

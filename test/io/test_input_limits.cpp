@@ -110,6 +110,23 @@ TEST(YamlLimits, ScenarioVectorOfNonNumbersIsRefusedWithItsLine) {
   }
 }
 
+// Found by fuzz_scenario_file in CI: a wall opening without `size` (an absent key is an invalid node
+// in yaml-cpp, whose type query throws) ended the program instead of naming the opening's line.
+TEST(YamlLimits, ScenarioOpeningWithoutSizeIsRefusedWithItsLine) {
+  const fs::path dir = fresh_dir("scenario_opening");
+  std::ofstream(dir / "s.yaml") << "name: s\nframes: 1\nrate_hz: 10\ntrajectory:\n  keyframes:\n"
+                                   "    - {t: 0.0, position: [0, 0, 0]}\nobjects:\n"
+                                   "  - type: wall\n    centre: [0, 0, 4]\n    size: [8, 3]\n    openings:\n"
+                                   "      - {offset: [0, 0]}\n";
+  try {
+    load_scenario((dir / "s.yaml").string());
+    FAIL() << "accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing 'size'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(":12"), std::string::npos) << e.what();
+  }
+}
+
 TEST(YamlLimits, DeepNestingAndNodeBudgetAreRefused) {
   EXPECT_NE(yaml_refusal(std::string(100, '[') + std::string(100, ']')).find("nested deeper than 64"), std::string::npos);
   YamlLimits small;
