@@ -20,6 +20,7 @@
 #include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/components/parameter_service.hpp"
+#include "glassfuse/components/ros2_wire.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
@@ -104,6 +105,15 @@ struct GlassFusionComponent::Impl {
     worker = std::thread([this] { run(); });
     request_reader = std::make_unique<RequestReader>(*participant, topic(c.parameter_request_topic), "service_reader",
                                                      [this](msg::ParameterRequest&& r) { on_request(std::move(r)); });
+    if (options.ros2) {
+      ros2_outputs = std::make_unique<Ros2Outputs>(*participant, *options.ros2, ns);
+      ros2_inputs = std::make_unique<Ros2Inputs>(
+          *participant, *options.ros2, ns,
+          Ros2InputCallbacks{[this](msg::DepthFrame& f) { on_frame(f); }, [this](const msg::Range& r) { on_range(r); },
+                             [this](const msg::PoseStamped& p) { on_pose(p); },
+                             [this](const std::string& reason) { on_frame_rejected(reason); }});
+      return;
+    }
     range_reader = std::make_unique<RangeReader>(*participant, topic(c.range_topic), "range_reader",
                                                  [this](msg::Range&& r) { on_range(r); });
     pose_reader = std::make_unique<PoseReader>(*participant, topic(c.pose_topic), "pose_reader",
@@ -115,6 +125,7 @@ struct GlassFusionComponent::Impl {
 
   ~Impl() {
     // Readers first, so no callback runs into a stopping worker.
+    ros2_inputs.reset();
     depth_reader.reset();
     pose_reader.reset();
     range_reader.reset();
@@ -165,6 +176,12 @@ struct GlassFusionComponent::Impl {
     ++stats.frames_in;
     ++stats.rejected["too_large"];
     return true;
+  }
+
+  void on_frame_rejected(const std::string& reason) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ++stats.frames_in;
+    ++stats.rejected[reason];
   }
 
   void on_range(const msg::Range& range) {
@@ -309,7 +326,8 @@ struct GlassFusionComponent::Impl {
 
   // Raw frame to every reader; compressed copy only while a remote reader listens, every n-th.
   void publish(const msg::FusedDepth& out) {
-    const bool written = fused_writer->write(out);
+    bool written = fused_writer->write(out);
+    if (ros2_outputs) written = ros2_outputs->write(out) && written;
     int remote = 0;  // 0 not due, 1 written, -1 refused
     if (compressed_writer->matched() > 0 && remote_frames++ % static_cast<uint64_t>(remote_every_nth.load()) == 0) {
       const size_t not_binary = compressor.compress(out, compressed_seq, compressed);
@@ -364,7 +382,7 @@ struct GlassFusionComponent::Impl {
     std::lock_guard<std::mutex> lock(mutex);
     DiagnosticsSnapshot s = stats;
     s.deadline_misses = deadline_misses.load();
-    const unsigned long long lost = depth_reader ? depth_reader->lost() : 0;
+    const unsigned long long lost = depth_reader ? depth_reader->lost() : ros2_inputs ? ros2_inputs->depth_lost() : 0;
     if (lost > 0) s.dropped["lost_in_transport"] = lost;
     // What Fast DDS reports per reader of this node (sample lost / rejected status); the writers'
     // remote readers report their own loss (echo, record), Fast DDS 2.9 does not tell the writer.
@@ -373,9 +391,10 @@ struct GlassFusionComponent::Impl {
       if (rejected_count > 0) s.readers[std::string(name) + ".sample_rejected"] = rejected_count;
     };
     if (depth_reader) reader_status("depth", depth_reader->lost(), depth_reader->rejected());
+    if (ros2_inputs) reader_status("depth", ros2_inputs->depth_lost(), ros2_inputs->depth_rejected());
     if (range_reader) reader_status("range", range_reader->lost(), range_reader->rejected());
     if (request_reader) reader_status("parameter_request", request_reader->lost(), request_reader->rejected());
-    s.fused_readers = fused_writer ? fused_writer->matched() : 0;
+    s.fused_readers = (fused_writer ? fused_writer->matched() : 0) + (ros2_outputs ? ros2_outputs->fused_readers() : 0);
     s.remote_readers = compressed_writer ? compressed_writer->matched() : 0;
     s.processing_p50_ms = latencies.quantile(0.5);
     s.processing_p99_ms = latencies.quantile(0.99);
@@ -451,6 +470,8 @@ struct GlassFusionComponent::Impl {
   std::unique_ptr<RequestReader> request_reader;
   std::unique_ptr<RangeReader> range_reader;
   std::unique_ptr<DepthReader> depth_reader;
+  std::unique_ptr<Ros2Inputs> ros2_inputs;    // the ROS 2 wire, instead of the readers above
+  std::unique_ptr<Ros2Outputs> ros2_outputs;  // beside fused_writer
 
   std::mutex mutex;  // guards everything below up to `worker`
   std::condition_variable wake;
@@ -505,6 +526,10 @@ DiagnosticsSnapshot GlassFusionComponent::diagnostics() const { return impl_->sn
 
 bool GlassFusionComponent::wait_for_peers(int depth_writers, int fused_readers, int timeout_ms) const {
   const auto timeout = std::chrono::milliseconds(timeout_ms);
+  if (impl_->ros2_inputs) {
+    return impl_->ros2_inputs->wait_for_depth_writers(depth_writers, timeout) &&
+           impl_->ros2_outputs->wait_for_readers(fused_readers, timeout);
+  }
   return impl_->depth_reader->wait_for_writers(depth_writers, timeout) &&
          impl_->fused_writer->wait_for_readers(fused_readers, timeout);
 }

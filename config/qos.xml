@@ -210,5 +210,41 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
+    <!-- The ROS 2 wire (the ros2 option of node, replay, echo and record; docs/ros2.md), as ROS 2's own
+         profiles: rclcpp's SensorDataQoS for the sensors (best effort, volatile, keep last 5); a
+         best-effort reader matches a driver publishing either way. No deadline: a ROS 2 publisher
+         offers none, and a reader asking for one would never match it. -->
+    <data_writer profile_name="ros2_sensor_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="ros2_sensor_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- Outputs: RELIABLE + VOLATILE, so rviz2 and `ros2 topic echo` with their default QoS
+         (reliable, volatile, keep last 10) match, and so do sensor-QoS subscribers. KEEP_LAST 2 as
+         fused_writer: a slow reader never holds the node. -->
+    <data_writer profile_name="ros2_output_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <!-- ROS 2's default QoS profile, as record and echo subscribe in ROS 2 mode. -->
+    <data_reader profile_name="ros2_output_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

@@ -51,6 +51,11 @@ glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros
   LIBS glassfuse_ros glassfuse_tools GTest::gtest_main)
 target_compile_definitions(test_ros PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs")
+glassfuse_test(test_ros2_wire SOURCES ros/test_ros2_wire.cpp LIBS glassfuse_dds_tools glassfuse_tools GTest::gtest_main)
+target_include_directories(test_ros2_wire PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+# The shipped ROS 2 package (ros2/glassfuse_msgs, built only by colcon) against the IDL we compile.
+glassfuse_test(test_glassfuse_msgs SOURCES ros/test_glassfuse_msgs.cpp LIBS GTest::gtest_main)
+target_compile_definitions(test_glassfuse_msgs PRIVATE GLASSFUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 glassfuse_test(test_ros_dds SOURCES ros/test_mcap_recorder.cpp LIBS glassfuse_dds_tools GTest::gtest_main)
 target_include_directories(test_ros_dds PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_ros_dds PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

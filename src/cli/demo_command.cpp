@@ -31,6 +31,7 @@ struct DemoOptions {
   std::string qos;
   int frames = 0;
   double rate_hz = 0;
+  bool ros2 = false;
 };
 
 int run_demo(const DemoOptions& o) {
@@ -66,18 +67,29 @@ int run_demo(const DemoOptions& o) {
   GlassFusionOptions node_options;
   node_options.participant = &onboard;
   node_options.overrides.push_back({"preset", ParameterValue(o.preset)});
+  if (o.ros2) node_options.ros2 = ros::Ros2Topics{};
   GlassFusionComponent node(node_options);
   const ComponentParameters topics = node.parameters().component;
-  dds_tools::FusedRecorder recorder(ground, topics.fused_topic, recorded_dir);
+  dds_tools::FusedSubscriptionOptions source{topics.fused_topic, false, true};
+  source.ros2 = node_options.ros2;
+  dds_tools::FusedRecorder recorder(ground, source, recorded_dir);
   if (!node.wait_for_peers(0, 1, 5000) || !recorder.wait_for_publisher(5s)) {
     std::fprintf(stderr, "demo: the node and the recorder did not match within 5 s (domain %d)\n", o.domain);
     return 1;
   }
-  std::printf("2. replay    DepthFrame '%s' + Range '%s' over loopback DDS (domain %d) -> node %s (%s)\n",
-              topics.depth_topic.c_str(), topics.range_topic.c_str(), o.domain, node.fully_qualified_name().c_str(),
-              o.preset.c_str());
+  if (o.ros2) {
+    std::printf("2. replay    ROS 2 sensor_msgs Image '%s' + CameraInfo + Range '%s' over loopback DDS (domain %d) -> "
+                "node %s (%s)\n",
+                node_options.ros2->depth.c_str(), node_options.ros2->range.c_str(), o.domain,
+                node.fully_qualified_name().c_str(), o.preset.c_str());
+  } else {
+    std::printf("2. replay    DepthFrame '%s' + Range '%s' over loopback DDS (domain %d) -> node %s (%s)\n",
+                topics.depth_topic.c_str(), topics.range_topic.c_str(), o.domain, node.fully_qualified_name().c_str(),
+                o.preset.c_str());
+  }
   dds_tools::ReplayOptions replay;
   replay.rate_hz = o.rate_hz;
+  replay.ros2 = node_options.ros2;
   const auto replayed = dds_tools::replay_dataset(sensors, dataset, replay);
   if (!replayed.subscriber_matched) {
     std::fprintf(stderr, "demo: the node's depth reader did not match within 5 s\n");
@@ -131,6 +143,7 @@ void add_demo_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   demo->add_option("--frames", o->frames, "At most this many frames (0 = the scenario's)")->check(CLI::NonNegativeNumber);
   demo->add_option("--rate", o->rate_hz, "Replay rate in Hz (default: as simulated, 10 Hz)")->check(CLI::PositiveNumber);
+  demo->add_flag("--ros2", o->ros2, "Over the ROS 2 wire: sensor_msgs in, sensor_msgs + glassfuse_msgs out (docs/ros2.md)");
   demo->callback([o] {
     const int rc = run_demo(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -14,12 +14,14 @@
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds_tools/fused_subscription.hpp"
+#include "ros2_options.hpp"
 
 namespace glassfuse::cli {
 
 void add_echo_command(CLI::App& app) {
   struct Options {
     DdsOptions dds;
+    Ros2Options ros2;
     std::string topic = ComponentParameters{}.fused_topic;
     int count = 0;
     double timeout_s = 0;
@@ -30,6 +32,7 @@ void add_echo_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("echo", "Print one line per FusedDepth: seq, detections, sonar, latency");
   o->dds.add_to(*cmd);
+  o->ros2.add_to(*cmd, false, true);
   cmd->add_option("--topic", o->topic, "FusedDepth topic")->capture_default_str();
   cmd->add_option("--count", o->count, "Exit after this many messages (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--timeout", o->timeout_s, "Exit non-zero if nothing arrives for this many seconds (0 = wait forever)")
@@ -42,6 +45,10 @@ void add_echo_command(CLI::App& app) {
                     ComponentParameters{}.compressed_topic + " unless --topic is given)");
   cmd->add_flag("--no-loss-lines", o->quiet_loss, "No once-a-second received/missing/late line");
   cmd->callback([o] {
+    const auto ros2 = o->ros2.selected(o->dds.node_namespace);
+    if (ros2 && (o->compressed || o->map)) {
+      throw CLI::ValidationError("echo", "--ros2 reads the ROS 2 output topics; --compressed and --map are glassfuse's own");
+    }
     dds::Participant participant(o->dds.transport("glassfuse_echo"));
     std::mutex mutex;
     int received = 0;
@@ -64,13 +71,17 @@ void add_echo_command(CLI::App& app) {
           });
     }
     const bool default_topic = o->topic == ComponentParameters{}.fused_topic;
-    const std::string topic = o->dds.topic(o->map                           ? o->map_topic
-                                           : o->compressed && default_topic ? ComponentParameters{}.compressed_topic
-                                                                            : o->topic);
+    const std::string topic = ros2 ? ros2->fused
+                                   : o->dds.topic(o->map                           ? o->map_topic
+                                                  : o->compressed && default_topic ? ComponentParameters{}.compressed_topic
+                                                                                   : o->topic);
+    dds_tools::FusedSubscriptionOptions source{topic, o->compressed, o->reliable};
+    source.ros2 = ros2;
+    source.node_namespace = o->dds.node_namespace;
     std::unique_ptr<dds_tools::FusedSubscription> reader;
     if (!o->map) {
       reader = std::make_unique<dds_tools::FusedSubscription>(
-        participant, dds_tools::FusedSubscriptionOptions{topic, o->compressed, o->reliable},
+        participant, source,
         [&](msg::FusedDepth&& f, size_t wire_bytes, const std::string&) {
           const double latency_ms =
               static_cast<double>(msg_conversion::wall_clock_ns() - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;

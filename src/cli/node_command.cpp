@@ -9,12 +9,14 @@
 #include "dds_options.hpp"
 #include "glassfuse/components/glass_fusion_component.hpp"
 #include "glassfuse/io/parameter_file.hpp"
+#include "ros2_options.hpp"
 
 namespace glassfuse::cli {
 
 void add_node_command(CLI::App& app) {
   struct Options {
     DdsOptions dds;
+    Ros2Options ros2;
     std::string params, name = "glassfuse";
     std::vector<std::string> overrides;
     double duration_s = 0;
@@ -23,6 +25,7 @@ void add_node_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("node", "Run the onboard glass-fusion component: DepthFrame + Range in, FusedDepth out");
   o->dds.add_to(*cmd);
+  o->ros2.add_to(*cmd, true, true);
   cmd->add_option("--params", o->params, "Parameter file, ROS 2 layout (e.g. config/presets/preset2.yaml)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", o->overrides, "Override one parameter at start, NAME=VALUE (repeatable)");
@@ -40,14 +43,21 @@ void add_node_command(CLI::App& app) {
     options.node_namespace = o->dds.node_namespace;
     options.parameter_file = o->params;
     options.publisher_thread = !o->publish_inline;
+    options.ros2 = o->ros2.selected(o->dds.node_namespace);
     for (const auto& text : o->overrides) options.overrides.push_back(io::parse_assignment(text));
     install_stop_handler();
     GlassFusionComponent node(options);
     const auto p = node.parameters();
     std::cout << "node " << node.fully_qualified_name() << " on domain " << o->dds.domain
-              << (o->dds.localhost ? " (localhost only)" : "") << ": " << node.topic(p.component.depth_topic) << " + "
-              << node.topic(p.component.range_topic) << " -> " << node.topic(p.component.fused_topic) << ", preset "
-              << p.pipeline.preset << std::endl;
+              << (o->dds.localhost ? " (localhost only)" : "") << ": ";
+    if (const auto& t = options.ros2) {
+      std::cout << "ROS 2 " << t->depth << " + " << t->camera_info << " + " << t->range << " -> " << t->fused << ", "
+                << t->mask << ", " << t->detections;
+    } else {
+      std::cout << node.topic(p.component.depth_topic) << " + " << node.topic(p.component.range_topic) << " -> "
+                << node.topic(p.component.fused_topic);
+    }
+    std::cout << ", preset " << p.pipeline.preset << std::endl;
     const auto start = std::chrono::steady_clock::now();
     auto last_status = start;
     while (!stop_requested().load()) {

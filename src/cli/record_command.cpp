@@ -13,12 +13,14 @@
 #include "glassfuse/dds_tools/map_recorder.hpp"
 #include "glassfuse/dds_tools/mcap_recorder.hpp"
 #include "glassfuse/io/safe_paths.hpp"
+#include "ros2_options.hpp"
 
 namespace glassfuse::cli {
 
 void add_record_command(CLI::App& app) {
   struct Options {
     DdsOptions dds;
+    Ros2Options ros2;
     std::string dir, topic = ComponentParameters{}.fused_topic, map_topic = ComponentParameters{}.map_topic;
     std::string mcap, mcap_compression = "zstd";
     std::string depth_topic = ComponentParameters{}.depth_topic, range_topic = ComponentParameters{}.range_topic;
@@ -37,6 +39,7 @@ void add_record_command(CLI::App& app) {
   cmd->add_option("--depth-topic", o->depth_topic, "DepthFrame topic recorded into the MCAP file")->capture_default_str();
   cmd->add_option("--range-topic", o->range_topic, "Range topic recorded into the MCAP file")->capture_default_str();
   o->dds.add_to(*cmd);
+  o->ros2.add_to(*cmd, false, true);
   cmd->add_option("--topic", o->topic, "FusedDepth topic (with --compressed: the compressed topic)")->capture_default_str();
   cmd->add_flag("--compressed", o->compressed,
                 "Record the compressed radio-link stream (CompressedFusedDepth on " +
@@ -54,6 +57,12 @@ void add_record_command(CLI::App& app) {
     if (o->compressed && !o->mcap.empty()) {
       throw CLI::ValidationError("record", "--compressed records DIR from the radio link; --mcap records the raw topics: use one");
     }
+    const auto ros2 = o->ros2.selected(o->dds.node_namespace);
+    if (ros2 && (o->compressed || !o->mcap.empty())) {
+      throw CLI::ValidationError("record", "--ros2 records DIR from the ROS 2 topics; --compressed and --mcap read "
+                                           "glassfuse's own topics: use one");
+    }
+    if (ros2 && o->dir.empty()) throw CLI::ValidationError("record", "--ros2 needs a result folder DIR");
     if (!o->dir.empty()) io::prepare_output_dir(o->dir, {}, o->overwrite);
     if (!o->mcap.empty()) {
       io::check_not_an_input(o->mcap, o->dir.empty() ? std::vector<std::string>{} : std::vector<std::string>{o->dir});
@@ -63,11 +72,14 @@ void add_record_command(CLI::App& app) {
     }
     dds::Participant participant(o->dds.transport("glassfuse_record"));
     const bool default_topic = o->topic == ComponentParameters{}.fused_topic;
-    const std::string topic = o->compressed && default_topic ? ComponentParameters{}.compressed_topic : o->topic;
+    const std::string topic = ros2 ? ros2->fused : o->compressed && default_topic ? ComponentParameters{}.compressed_topic : o->topic;
     std::unique_ptr<dds_tools::FusedRecorder> folder;
     std::unique_ptr<dds_tools::MapRecorder> map_recorder;
     if (!o->dir.empty()) {
-      folder = std::make_unique<dds_tools::FusedRecorder>(participant, o->dds.topic(topic), o->dir, true, o->compressed);
+      dds_tools::FusedSubscriptionOptions source{o->dds.topic(topic), o->compressed, true};
+      source.ros2 = ros2;
+      source.node_namespace = o->dds.node_namespace;
+      folder = std::make_unique<dds_tools::FusedRecorder>(participant, source, o->dir);
       map_recorder = std::make_unique<dds_tools::MapRecorder>(participant, o->dds.topic(o->map_topic), o->dir);
     }
     std::unique_ptr<dds_tools::McapRecorder> mcap;
@@ -108,7 +120,7 @@ void add_record_command(CLI::App& app) {
       std::cout << "recorded " << folder->recorded() << " frames into " << o->dir << " (" << folder->refused()
                 << " malformed refused; " << folder->runs() << "); " << map_recorder->received()
                 << " map updates kept as map.yaml\n"
-                << "loss on " << o->dds.topic(topic) << ": " << dds_tools::describe_loss(folder->loss()) << "\n";
+                << "loss on " << (ros2 ? topic : o->dds.topic(topic)) << ": " << dds_tools::describe_loss(folder->loss()) << "\n";
     }
     if (mcap) {
       mcap->close();

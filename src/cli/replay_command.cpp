@@ -5,12 +5,15 @@
 #include "dds_options.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds_tools/dataset_replayer.hpp"
+#include "glassfuse/ros/ros2_topics.hpp"
+#include "ros2_options.hpp"
 
 namespace glassfuse::cli {
 
 void add_replay_command(CLI::App& app) {
   struct Options {
     DdsOptions dds;
+    Ros2Options ros2;
     std::string dataset;
     dds_tools::ReplayOptions replay;
     double wait_s = 5;
@@ -19,6 +22,7 @@ void add_replay_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("replay", "Publish a dataset's DepthFrames and sonar Ranges at their recorded rate");
   cmd->add_option("dataset", o->dataset, "Dataset folder (docs/dataset.md)")->required()->check(CLI::ExistingDirectory);
   o->dds.add_to(*cmd);
+  o->ros2.add_to(*cmd, true, false);
   cmd->add_option("--rate", o->replay.rate_hz, "Frame rate in Hz (default: as recorded; sonar scaled alike)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--loop", o->replay.loop, "Start over after the last frame, until Ctrl-C");
@@ -36,8 +40,12 @@ void add_replay_command(CLI::App& app) {
     o->replay.range_topic = o->dds.topic(o->replay.range_topic);
     o->replay.pose_topic = o->dds.topic(o->replay.pose_topic);
     o->replay.wait_for_subscriber_ms = static_cast<int>(o->wait_s * 1000);
+    o->replay.ros2 = o->ros2.selected(o->dds.node_namespace);
+    o->replay.node_namespace = o->dds.node_namespace;
+    // What a subscriber must listen to, as the user named it.
+    const std::string depth_name = o->replay.ros2 ? o->replay.ros2->depth : o->replay.depth_topic;
     if (o->wait_s > 0) {
-      std::cerr << "replay: waiting up to " << o->wait_s << " s for a subscriber on '" << o->replay.depth_topic << "'"
+      std::cerr << "replay: waiting up to " << o->wait_s << " s for a subscriber on '" << depth_name << "'"
                 << std::endl;
     }
     const auto stats = dds_tools::replay_dataset(participant, dataset, o->replay);
@@ -46,14 +54,20 @@ void add_replay_command(CLI::App& app) {
       throw CLI::RuntimeError(1);
     }
     if (!stats.subscriber_matched) {
-      std::cerr << "replay: no subscriber on '" << o->replay.depth_topic << "' within " << o->wait_s
-                << " s (is `glassfuse node` running on domain " << o->dds.domain << "?)\n";
+      std::cerr << "replay: no subscriber on '" << depth_name << "' within " << o->wait_s
+                << " s (is `glassfuse node" << (o->replay.ros2 ? " --ros2" : "")
+                << "` running on domain " << o->dds.domain << "?)\n";
       throw CLI::RuntimeError(1);
     }
     std::cout << "replayed " << stats.frames << " frames, " << stats.sonar << " sonar readings and " << stats.poses
               << " poses from " << o->dataset
               << " (" << stats.loops << " loop" << (stats.loops == 1 ? "" : "s") << ", " << stats.write_failures
-              << " write failures)\n";
+              << " write failures; frame writes: first " << stats.first_write_ms << " ms, slowest "
+              << stats.slowest_write_ms << " ms)\n";
+    if (stats.stalls > 0) {
+      std::cout << "stalled " << stats.stalls << " time" << (stats.stalls == 1 ? "" : "s") << " (a write held the replay back; "
+                << stats.stalled_s * 1e3 << " ms in all, the timeline moved on rather than bursting)\n";
+    }
     if (stats.gaps_skipped > 0) {
       std::cout << "skipped " << stats.gaps_skipped << " stamp gap" << (stats.gaps_skipped == 1 ? "" : "s")
                 << " above --max-gap " << o->replay.max_gap_s << " s (largest " << stats.largest_gap_s << " s)\n";

@@ -1,6 +1,6 @@
 # DDS tools around the node: dataset replay (the sensors' side), FusedDepth recording (the ground station's).
 add_library(glassfuse_dds_tools STATIC dataset_replayer.cpp fused_recorder.cpp map_recorder.cpp mcap_recorder.cpp
-  run_tracker.cpp fused_subscription.cpp seq_gap_counter.cpp)
+  run_tracker.cpp fused_subscription.cpp seq_gap_counter.cpp sensor_outlet.cpp)
 target_include_directories(glassfuse_dds_tools PUBLIC "${PROJECT_SOURCE_DIR}/include")
 target_link_libraries(glassfuse_dds_tools PUBLIC glassfuse_component glassfuse_io glassfuse_ros)
 glassfuse_strict(glassfuse_dds_tools)

@@ -6,12 +6,9 @@
 #include <thread>
 #include <vector>
 
-#include "DepthFramePubSubTypes.h"
-#include "PoseStampedPubSubTypes.h"
-#include "RangePubSubTypes.h"
 #include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
-#include "glassfuse/dds/writer.hpp"
+#include "glassfuse/dds_tools/sensor_outlet.hpp"
 
 namespace glassfuse::dds_tools {
 
@@ -87,20 +84,16 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
   using namespace std::chrono;
   ReplayStats stats;
   auto stopped = [&] { return options.stop != nullptr && options.stop->load(); };
-  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth_writer(participant, options.depth_topic, "depth_writer");
-  dds::Writer<msg::Range, msg::RangePubSubType> range_writer(participant, options.range_topic, "range_writer");
-  std::unique_ptr<dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType>> pose_writer;
-  if (!dataset.poses().empty()) {
-    pose_writer = std::make_unique<dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType>>(participant, options.pose_topic,
-                                                                                               "pose_writer");
-  }
+  const auto outlet = make_sensor_outlet(
+      participant, SensorTopics{options.depth_topic, options.range_topic, options.pose_topic, options.ros2, options.node_namespace},
+      !dataset.poses().empty());
   if (options.wait_for_subscriber_ms <= 0) {
     stats.subscriber_matched = true;
   } else {
     // In slices, so a stop request ends the wait at once.
     const auto until = steady_clock::now() + milliseconds(options.wait_for_subscriber_ms);
     while (!stats.subscriber_matched && !stopped() && steady_clock::now() < until) {
-      stats.subscriber_matched = depth_writer.wait_for_readers(1, milliseconds(50));
+      stats.subscriber_matched = outlet->wait_for_readers(milliseconds(50));
     }
   }
   if (!stats.subscriber_matched || dataset.frames().empty()) return stats;
@@ -113,6 +106,8 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
   const auto start_steady = steady_clock::now();
   const int64_t start_wall = msg_conversion::wall_clock_ns();
   const size_t frames_per_loop = dataset.frames().size();
+  constexpr double kStallThreshold = 0.5;  // of a frame period
+  double stall_s = 0;                      // how far the timeline has moved for stalls so far
 
   msg::DepthFrame frame;
   msg::Range range;
@@ -125,22 +120,37 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
   for (int loop = 0; !stopped(); ++loop) {
     for (const Event& e : events) {
       if (stopped()) break;
-      const double offset_s = (e.offset_s + span_s * loop) / speed;
-      const int64_t stamp = start_wall + static_cast<int64_t>(offset_s * 1e9);
+      double offset_s = (e.offset_s + span_s * loop) / speed + stall_s;
       cv::Mat depth;
       if (e.kind == Event::kFrame) depth = dataset.load_depth(e.index);  // decoded before the wait, not after
       if (!sleep_until_or_stopped(start_steady + duration_cast<steady_clock::duration>(duration<double>(offset_s)), stopped)) {
         break;
       }
+      // A sensor that stalls does not burst: when a write held us back (Fast DDS's first send to a
+      // new process over shared memory can take ~300 ms), the rest of the timeline moves with it
+      // instead of being sent at once to catch up, which would make the node drop the burst.
+      const double late_s = duration<double>(steady_clock::now() - start_steady).count() - offset_s;
+      if (late_s > kStallThreshold * period_s / speed) {
+        stall_s += late_s;
+        offset_s += late_s;
+        ++stats.stalls;
+        stats.stalled_s += late_s;
+      }
+      const int64_t stamp = start_wall + static_cast<int64_t>(offset_s * 1e9);
       if (e.kind == Event::kPose) {
         CameraPose pose = dataset.poses()[e.index];
         pose.stamp_ns = stamp;
         map_messages::fill_pose(pose, "world", ++stats.poses, pose_message);
-        if (!pose_writer->write(pose_message)) ++stats.write_failures;
+        if (!outlet->write_pose(pose_message)) ++stats.write_failures;
       } else if (e.kind == Event::kFrame) {
         const uint64_t seq = static_cast<uint64_t>(loop) * frames_per_loop + static_cast<uint64_t>(dataset.frames()[e.index].index);
         msg_conversion::fill_depth_frame(depth, dataset.info().intrinsics, stamp, seq, "tof", frame);
-        if (depth_writer.write(frame)) {
+        const auto write_start = steady_clock::now();
+        const bool written = outlet->write_frame(frame);
+        const double write_ms = duration<double, std::milli>(steady_clock::now() - write_start).count();
+        if (stats.frames == 0) stats.first_write_ms = write_ms;
+        stats.slowest_write_ms = std::max(stats.slowest_write_ms, write_ms);
+        if (written) {
           ++stats.frames;
         } else {
           ++stats.write_failures;
@@ -150,7 +160,7 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
         range.header().stamp(msg_conversion::to_time(stamp));
         range.header().seq(range.header().seq() + 1);
         range.range(static_cast<float>(dataset.sonar()[e.index].range_m));
-        if (range_writer.write(range)) {
+        if (outlet->write_range(range)) {
           ++stats.sonar;
         } else {
           ++stats.write_failures;

@@ -16,11 +16,11 @@
 namespace glassfuse::dds_tools {
 
 struct FusedRecorder::Impl {
-  Impl(dds::Participant& participant, const std::string& topic, const std::string& dir, bool reliable, bool compressed)
+  Impl(dds::Participant& participant, const FusedSubscriptionOptions& source, const std::string& dir)
       : writer(dir, {"seq", "run", "writer"}), writer_thread([this] { write_loop(); }) {
     try {
       reader = std::make_unique<FusedSubscription>(
-          participant, FusedSubscriptionOptions{topic, compressed, reliable},
+          participant, source,
           [this](msg::FusedDepth&& fused, size_t, const std::string& guid) { enqueue(std::move(fused), guid); });
     } catch (...) {
       close();  // the writer thread must not outlive a failed construction
@@ -104,7 +104,10 @@ struct FusedRecorder::Impl {
 
 FusedRecorder::FusedRecorder(dds::Participant& participant, const std::string& topic, const std::string& dir,
                              bool reliable, bool compressed)
-    : impl_(std::make_unique<Impl>(participant, topic, dir, reliable, compressed)) {}
+    : FusedRecorder(participant, FusedSubscriptionOptions{topic, compressed, reliable}, dir) {}
+
+FusedRecorder::FusedRecorder(dds::Participant& participant, const FusedSubscriptionOptions& source, const std::string& dir)
+    : impl_(std::make_unique<Impl>(participant, source, dir)) {}
 
 FusedRecorder::~FusedRecorder() { impl_->close(); }
 

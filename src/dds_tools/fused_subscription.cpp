@@ -6,16 +6,34 @@
 #include "FusedDepthPubSubTypes.h"
 #include "glassfuse/components/compressed_conversion.hpp"
 #include "glassfuse/dds/reader.hpp"
+#include "glassfuse/ros/fused_join.hpp"
+#include "glassfuse_msgs_GlassDetectionsPubSubTypes.h"
+#include "sensor_msgs_ImagePubSubTypes.h"
 
 namespace glassfuse::dds_tools {
 
 struct FusedSubscription::Impl {
   using RawReader = dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>;
   using CompressedReader = dds::Reader<msg::CompressedFusedDepth, msg::CompressedFusedDepthPubSubType>;
+  using ImageReader = dds::Reader<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
+  using DetectionsReader = dds::Reader<glassfuse_msgs::msg::GlassDetections, glassfuse_msgs::msg::GlassDetectionsPubSubType>;
 
   Impl(dds::Participant& participant, const FusedSubscriptionOptions& options, Callback on_frame)
       : callback(std::move(on_frame)) {
-    if (options.compressed) {
+    if (options.ros2) {
+      const auto& t = *options.ros2;
+      const std::string& ns = options.node_namespace;
+      ros2_depth = std::make_unique<ImageReader>(participant, ros::ros2_dds_topic(t.fused, ns), "ros2_output_reader",
+                                                 [this](sensor_msgs::msg::Image&& m) { on_part([&] { return join.add_depth(std::move(m)); }, {}); });
+      ros2_mask = std::make_unique<ImageReader>(participant, ros::ros2_dds_topic(t.mask, ns), "ros2_output_reader",
+                                                [this](sensor_msgs::msg::Image&& m) { on_part([&] { return join.add_mask(std::move(m)); }, {}); });
+      // The detections' writer names the run (a second node, a restarted one).
+      ros2_detections = std::make_unique<DetectionsReader>(
+          participant, ros::ros2_dds_topic(t.detections, ns), "ros2_output_reader",
+          [this](glassfuse_msgs::msg::GlassDetections&& m, const std::string& guid) {
+            on_part([&] { return join.add_detections(std::move(m)); }, guid);
+          });
+    } else if (options.compressed) {
       compressed = std::make_unique<CompressedReader>(participant, options.topic, "fused_compressed_reader",
                                                       [this](msg::CompressedFusedDepth&& m, const std::string& guid) { on_compressed(m, guid); });
     } else {
@@ -49,7 +67,30 @@ struct FusedSubscription::Impl {
     if (callback) callback(std::move(fused), m.depth().size() + m.glass_mask().size(), guid);
   }
 
+  // One part of a ROS 2 frame, from any of the three listeners; the frame goes out when complete.
+  template <class Add>
+  void on_part(Add&& add, const std::string& guid) {
+    std::optional<msg::FusedDepth> fused;
+    std::string writer;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!guid.empty()) ros2_writer = guid;
+      const uint64_t mismatched = join.mismatched();
+      fused = add();
+      if (join.mismatched() > mismatched && undecodable++ == 0) {
+        std::fprintf(stderr, "ROS 2 frame refused: %s\n", join.last_error().c_str());
+      }
+      if (!fused) return;
+      gaps.add(fused->header().seq());
+      writer = ros2_writer;
+    }
+    const size_t bytes = fused->depth().size() + fused->glass_mask().size();
+    if (callback) callback(std::move(*fused), bytes, writer);
+  }
+
   Callback callback;
+  ros::FusedJoin join;      // under mutex
+  std::string ros2_writer;  // under mutex: the detections' writer GUID
   msg_conversion::FusedDecompressor decompressor;  // listener thread only
   mutable std::mutex mutex;
   SeqGapCounter gaps;
@@ -57,6 +98,8 @@ struct FusedSubscription::Impl {
   // Last: destroyed first, so no callback runs into the members above.
   std::unique_ptr<RawReader> raw;
   std::unique_ptr<CompressedReader> compressed;
+  std::unique_ptr<ImageReader> ros2_depth, ros2_mask;
+  std::unique_ptr<DetectionsReader> ros2_detections;
 };
 
 FusedSubscription::FusedSubscription(dds::Participant& participant, const FusedSubscriptionOptions& options,
@@ -81,6 +124,10 @@ size_t FusedSubscription::undecodable() const {
 }
 
 bool FusedSubscription::wait_for_publisher(std::chrono::milliseconds timeout) const {
+  if (impl_->ros2_detections) {
+    return impl_->ros2_depth->wait_for_writers(1, timeout) && impl_->ros2_mask->wait_for_writers(1, timeout) &&
+           impl_->ros2_detections->wait_for_writers(1, timeout);
+  }
   return impl_->raw ? impl_->raw->wait_for_writers(1, timeout) : impl_->compressed->wait_for_writers(1, timeout);
 }
 

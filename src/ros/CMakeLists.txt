@@ -4,7 +4,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ROS_DEPS REQUIRED IMPORTED_TARGET sqlite3 libzstd liblz4)
 find_package(BZip2 REQUIRED)
 find_package(ZLIB REQUIRED)
+# The message layer alone (ROS 2 types <-> the library's and glassfuse's own), for the node's ROS 2
+# wire mode without the bag readers' dependencies.
+add_library(glassfuse_ros_messages STATIC messages.cpp conversion.cpp glassfuse_messages.cpp ros2_topics.cpp
+  fused_join.cpp)
+target_include_directories(glassfuse_ros_messages PUBLIC "${PROJECT_SOURCE_DIR}/include")
+target_link_libraries(glassfuse_ros_messages PUBLIC glassfuse_core glassfuse_ros2_msgs glassfuse_msgs opencv_imgcodecs)
+glassfuse_strict(glassfuse_ros_messages)
 add_library(glassfuse_ros STATIC bag_reader.cpp ros1_bag_reader.cpp rosbag2_sqlite_reader.cpp mcap_reader.cpp
-  messages.cpp conversion.cpp bag_import.cpp mcap_writer.cpp ros2_definitions.cpp dataset_export.cpp glassfuse_messages.cpp)
-target_link_libraries(glassfuse_ros PUBLIC glassfuse_io glassfuse_ros2_msgs glassfuse_msgs PRIVATE PkgConfig::ROS_DEPS BZip2::BZip2 ZLIB::ZLIB)
+  bag_import.cpp mcap_writer.cpp ros2_definitions.cpp dataset_export.cpp)
+target_link_libraries(glassfuse_ros PUBLIC glassfuse_io glassfuse_ros_messages PRIVATE PkgConfig::ROS_DEPS BZip2::BZip2 ZLIB::ZLIB)
 glassfuse_strict(glassfuse_ros)

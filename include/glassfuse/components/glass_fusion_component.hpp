@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "glassfuse/components/node_parameters.hpp"
 #include "glassfuse/dds/transport_options.hpp"
 #include "glassfuse/parameter_table.hpp"
+#include "glassfuse/ros/ros2_topics.hpp"
 
 namespace glassfuse {
 
@@ -36,6 +38,11 @@ struct GlassFusionOptions {
   // Publish from a thread of its own (one-slot, newest wins), so the pipeline never waits on the
   // network. Off: the worker writes itself, as before; kept to measure the two (docs/qos.md).
   bool publisher_thread = true;
+  // The ROS 2 wire (docs/ros2.md): set, the inputs are ROS 2's sensor topics instead of glassfuse's
+  // (never both, so a frame is never taken twice) and the output also goes out as ROS 2 images and
+  // glassfuse_msgs/GlassDetections; parameters, diagnostics, the compressed stream and the map stay
+  // on glassfuse's topics, for its own tools.
+  std::optional<ros::Ros2Topics> ros2;
 };
 
 using Counters = std::map<std::string, uint64_t>;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "glassfuse/dds_tools/fused_subscription.hpp"
 #include "glassfuse/dds_tools/seq_gap_counter.hpp"
 
 namespace glassfuse::dds {
@@ -22,6 +23,8 @@ class FusedRecorder {
   // `compressed`: `topic` is a CompressedFusedDepth topic (the radio link), decoded before writing.
   FusedRecorder(dds::Participant& participant, const std::string& topic, const std::string& dir, bool reliable = true,
                 bool compressed = false);
+  // Any source FusedSubscription reads, e.g. the ROS 2 wire.
+  FusedRecorder(dds::Participant& participant, const FusedSubscriptionOptions& source, const std::string& dir);
   ~FusedRecorder();  // closes the folder
 
   size_t recorded() const;

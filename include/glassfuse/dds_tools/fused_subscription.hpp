@@ -1,15 +1,19 @@
 #pragma once
-// A ground station's subscription to the fused output: the raw FusedDepth topic or the compressed
-// radio-link topic (decoded back to FusedDepth), with its loss counted from sequence numbers
-// (header seq on the raw topic, publish_seq on the compressed one, where decimation leaves no gap).
+// A ground station's subscription to the fused output: the raw FusedDepth topic, the compressed
+// radio-link topic (decoded back to FusedDepth) or the ROS 2 wire (fused image, mask and
+// detections joined by stamp), with its loss counted from sequence numbers (header seq on the raw
+// topic, publish_seq on the compressed one, where decimation leaves no gap; the detections' seq on
+// the ROS 2 wire).
 #include <chrono>
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "FusedDepth.h"
 #include "glassfuse/dds_tools/seq_gap_counter.hpp"
+#include "glassfuse/ros/ros2_topics.hpp"
 
 namespace glassfuse::dds {
 class Participant;
@@ -21,6 +25,8 @@ struct FusedSubscriptionOptions {
   std::string topic;
   bool compressed = false;  // CompressedFusedDepth (profile fused_compressed_reader, always reliable)
   bool reliable = false;    // raw topic: fused_reader_reliable instead of fused_reader
+  std::optional<ros::Ros2Topics> ros2 = std::nullopt;  // set: the ROS 2 wire (profile ros2_output_reader), `topic` unused
+  std::string node_namespace = "";      // for relative ROS 2 names
 };
 
 class FusedSubscription {
@@ -35,7 +41,8 @@ class FusedSubscription {
 
   SeqGapTotals loss() const;
   SeqGapCounter::Interval take_loss_interval();
-  size_t undecodable() const;  // compressed messages that did not decode (corrupt, unknown format)
+  size_t undecodable() const;  // compressed messages that did not decode (corrupt, unknown format);
+                               // ROS 2 frames whose three parts did not fit together
   bool wait_for_publisher(std::chrono::milliseconds timeout) const;
 
  private:

@@ -1,0 +1,128 @@
+#include "glassfuse/components/ros2_wire.hpp"
+
+#include <mutex>
+#include <optional>
+
+#include "geometry_msgs_PoseStampedPubSubTypes.h"
+#include "glassfuse/dds/participant.hpp"
+#include "glassfuse/dds/reader.hpp"
+#include "glassfuse/dds/writer.hpp"
+#include "glassfuse/ros/glassfuse_messages.hpp"
+#include "glassfuse_msgs_GlassDetectionsPubSubTypes.h"
+#include "sensor_msgs_CameraInfoPubSubTypes.h"
+#include "sensor_msgs_ImagePubSubTypes.h"
+#include "sensor_msgs_RangePubSubTypes.h"
+
+namespace glassfuse {
+
+namespace {
+
+using ImageReader = dds::Reader<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
+using CameraInfoReader = dds::Reader<sensor_msgs::msg::CameraInfo, sensor_msgs::msg::CameraInfoPubSubType>;
+using RangeReader = dds::Reader<sensor_msgs::msg::Range, sensor_msgs::msg::RangePubSubType>;
+using PoseReader = dds::Reader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>;
+using ImageWriter = dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
+using DetectionsWriter = dds::Writer<glassfuse_msgs::msg::GlassDetections, glassfuse_msgs::msg::GlassDetectionsPubSubType>;
+
+}  // namespace
+
+struct Ros2Inputs::Impl {
+  Impl(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& ns, Ros2InputCallbacks cb)
+      : callbacks(std::move(cb)) {
+    // CameraInfo first: an image is only a frame once its intrinsics are known.
+    camera_info = std::make_unique<CameraInfoReader>(
+        participant, ros::ros2_dds_topic(topics.camera_info, ns), "ros2_sensor_reader",
+        [this](sensor_msgs::msg::CameraInfo&& info) {
+          std::lock_guard<std::mutex> lock(info_mutex);
+          latest_info = std::move(info);
+        });
+    range = std::make_unique<RangeReader>(participant, ros::ros2_dds_topic(topics.range, ns), "ros2_sensor_reader",
+                                          [this](sensor_msgs::msg::Range&& r) {
+                                            callbacks.range(ros::range_from(r, ++range_seq));
+                                          });
+    pose = std::make_unique<PoseReader>(participant, ros::ros2_dds_topic(topics.pose, ns), "ros2_sensor_reader",
+                                        [this](geometry_msgs::msg::PoseStamped&& p) {
+                                          callbacks.pose(ros::pose_from(p, ++pose_seq));
+                                        });
+    depth = std::make_unique<ImageReader>(participant, ros::ros2_dds_topic(topics.depth, ns), "ros2_sensor_reader",
+                                          [this](sensor_msgs::msg::Image&& image) { on_image(image); });
+  }
+
+  void on_image(const sensor_msgs::msg::Image& image) {
+    std::optional<sensor_msgs::msg::CameraInfo> info;
+    {
+      std::lock_guard<std::mutex> lock(info_mutex);
+      info = latest_info;
+    }
+    if (!info) {
+      callbacks.frame_rejected("no_camera_info");
+      return;
+    }
+    try {
+      ros::depth_frame_from(image, *info, frame_seq++, frame);
+    } catch (const ros::MessageError&) {
+      callbacks.frame_rejected("camera_info_invalid");
+      return;
+    }
+    callbacks.frame(frame);
+  }
+
+  Ros2InputCallbacks callbacks;
+  std::mutex info_mutex;
+  std::optional<sensor_msgs::msg::CameraInfo> latest_info;
+  msg::DepthFrame frame;  // depth listener only; swapped into the component's slot, so buffers cycle
+  uint64_t frame_seq = 0, range_seq = 0, pose_seq = 0;
+  std::unique_ptr<CameraInfoReader> camera_info;
+  std::unique_ptr<RangeReader> range;
+  std::unique_ptr<PoseReader> pose;
+  std::unique_ptr<ImageReader> depth;
+};
+
+Ros2Inputs::Ros2Inputs(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& node_namespace,
+                       Ros2InputCallbacks callbacks)
+    : impl_(std::make_unique<Impl>(participant, topics, node_namespace, std::move(callbacks))) {}
+
+Ros2Inputs::~Ros2Inputs() {
+  // The depth reader first: its callback reads the camera info.
+  impl_->depth.reset();
+  impl_->pose.reset();
+  impl_->range.reset();
+  impl_->camera_info.reset();
+}
+
+bool Ros2Inputs::wait_for_depth_writers(int count, std::chrono::milliseconds timeout) const {
+  return impl_->depth->wait_for_writers(count, timeout);
+}
+unsigned long long Ros2Inputs::depth_lost() const { return impl_->depth->lost(); }
+unsigned long long Ros2Inputs::depth_rejected() const { return impl_->depth->rejected(); }
+
+struct Ros2Outputs::Impl {
+  Impl(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& ns)
+      : fused(participant, ros::ros2_dds_topic(topics.fused, ns), "ros2_output_writer"),
+        mask(participant, ros::ros2_dds_topic(topics.mask, ns), "ros2_output_writer"),
+        detections(participant, ros::ros2_dds_topic(topics.detections, ns), "ros2_output_writer") {}
+  ImageWriter fused;
+  ImageWriter mask;
+  DetectionsWriter detections;
+};
+
+Ros2Outputs::Ros2Outputs(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& node_namespace)
+    : impl_(std::make_unique<Impl>(participant, topics, node_namespace)) {}
+
+Ros2Outputs::~Ros2Outputs() = default;
+
+bool Ros2Outputs::write(const msg::FusedDepth& fused) {
+  // Detections last: a subscriber joining the three topics completes a frame when they arrive.
+  const bool depth_ok = impl_->fused.write(ros::fused_depth_image_of(fused));
+  const bool mask_ok = impl_->mask.write(ros::glass_mask_image_of(fused));
+  const bool detections_ok = impl_->detections.write(ros::detections_of(fused));
+  return depth_ok && mask_ok && detections_ok;
+}
+
+int Ros2Outputs::fused_readers() const { return impl_->fused.matched(); }
+
+bool Ros2Outputs::wait_for_readers(int count, std::chrono::milliseconds timeout) const {
+  return impl_->fused.wait_for_readers(count, timeout);
+}
+
+}  // namespace glassfuse
