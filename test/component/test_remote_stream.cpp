@@ -96,11 +96,14 @@ TEST_F(RemoteStreamTest, TheBandwidthCapIsFixedAtStartAndItsRangeIsChecked) {
   reply = client->set({{"remote.every_nth", int64_t{0}}}, 3s);
   EXPECT_FALSE(reply.successful());
   EXPECT_NE(reply.reason().find("remote.every_nth"), std::string::npos) << reply.reason();
-  // Capped (asynchronous, flow-controlled) publishing still delivers.
+  // Capped (asynchronous, flow-controlled) publishing still delivers: every frame, one at a time
+  // (back to back, newest-wins may rightly skip one on a loaded machine; seen in a run at load 5).
   subscribe_compressed();
   const cv::Mat depth = pane_frame_mm();
-  for (int i = 0; i < 4; ++i) send_paced(depth, (i + 1) * kFramePeriodNs, i);
-  EXPECT_EQ(decoded.wait_for(4, 3s), 4u);
+  for (int i = 0; i < 4; ++i) {
+    send(depth, (i + 1) * kFramePeriodNs, i);
+    ASSERT_EQ(decoded.wait_for(i + 1, 3s), static_cast<size_t>(i + 1)) << "frame " << i;
+  }
 }
 
 // The measurement: the first write to a newly matched reader took ~320 ms on the
