@@ -7,6 +7,7 @@
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
+#include "glassfuse/ros/conversion.hpp"
 #include "glassfuse/ros/glassfuse_messages.hpp"
 #include "glassfuse_msgs_GlassDetectionsPubSubTypes.h"
 #include "sensor_msgs_CameraInfoPubSubTypes.h"
@@ -32,10 +33,7 @@ struct Ros2Inputs::Impl {
     // CameraInfo first: an image is only a frame once its intrinsics are known.
     camera_info = std::make_unique<CameraInfoReader>(
         participant, ros::ros2_dds_topic(topics.camera_info, ns), "ros2_sensor_reader",
-        [this](sensor_msgs::msg::CameraInfo&& info) {
-          std::lock_guard<std::mutex> lock(info_mutex);
-          latest_info = std::move(info);
-        });
+        [this](sensor_msgs::msg::CameraInfo&& info) { on_camera_info(info); });
     range = std::make_unique<RangeReader>(participant, ros::ros2_dds_topic(topics.range, ns), "ros2_sensor_reader",
                                           [this](sensor_msgs::msg::Range&& r) {
                                             callbacks.range(ros::range_from(r, ++range_seq));
@@ -48,28 +46,44 @@ struct Ros2Inputs::Impl {
                                           [this](sensor_msgs::msg::Image&& image) { on_image(image); });
   }
 
-  void on_image(const sensor_msgs::msg::Image& image) {
-    std::optional<sensor_msgs::msg::CameraInfo> info;
-    {
-      std::lock_guard<std::mutex> lock(info_mutex);
-      info = latest_info;
+  // Read once per CameraInfo, not per image: a driver sends the same one with every frame.
+  void on_camera_info(const sensor_msgs::msg::CameraInfo& info) {
+    Camera camera{info.width(), info.height(), std::nullopt};
+    try {
+      camera.intrinsics = ros::intrinsics_of(info);
+    } catch (const ros::MessageError&) {
+      // kept as invalid: the images it describes are refused and counted
     }
-    if (!info) {
+    std::lock_guard<std::mutex> lock(camera_mutex);
+    latest_camera = camera;
+  }
+
+  void on_image(const sensor_msgs::msg::Image& image) {
+    std::optional<Camera> camera;
+    {
+      std::lock_guard<std::mutex> lock(camera_mutex);
+      camera = latest_camera;
+    }
+    if (!camera) {
       callbacks.frame_rejected("no_camera_info");
       return;
     }
-    try {
-      ros::depth_frame_from(image, *info, frame_seq++, frame);
-    } catch (const ros::MessageError&) {
+    if (!camera->intrinsics || camera->width != image.width() || camera->height != image.height()) {
       callbacks.frame_rejected("camera_info_invalid");
       return;
     }
+    ros::depth_frame_from(image, *camera->intrinsics, frame_seq++, frame);
     callbacks.frame(frame);
   }
 
+  struct Camera {
+    uint32_t width = 0, height = 0;
+    std::optional<CameraIntrinsics> intrinsics;  // none: K uncalibrated
+  };
+
   Ros2InputCallbacks callbacks;
-  std::mutex info_mutex;
-  std::optional<sensor_msgs::msg::CameraInfo> latest_info;
+  std::mutex camera_mutex;
+  std::optional<Camera> latest_camera;
   msg::DepthFrame frame;  // depth listener only; swapped into the component's slot, so buffers cycle
   uint64_t frame_seq = 0, range_seq = 0, pose_seq = 0;
   std::unique_ptr<CameraInfoReader> camera_info;
@@ -104,6 +118,9 @@ struct Ros2Outputs::Impl {
   ImageWriter fused;
   ImageWriter mask;
   DetectionsWriter detections;
+  // Publisher thread only: kept, so their buffers are reused frame after frame.
+  sensor_msgs::msg::Image fused_message, mask_message;
+  glassfuse_msgs::msg::GlassDetections detections_message;
 };
 
 Ros2Outputs::Ros2Outputs(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& node_namespace)
@@ -113,9 +130,13 @@ Ros2Outputs::~Ros2Outputs() = default;
 
 bool Ros2Outputs::write(const msg::FusedDepth& fused) {
   // Detections last: a subscriber joining the three topics completes a frame when they arrive.
-  const bool depth_ok = impl_->fused.write(ros::fused_depth_image_of(fused));
-  const bool mask_ok = impl_->mask.write(ros::glass_mask_image_of(fused));
-  const bool detections_ok = impl_->detections.write(ros::detections_of(fused));
+  Impl& w = *impl_;
+  ros::fill_fused_depth_image(fused, w.fused_message);
+  ros::fill_glass_mask_image(fused, w.mask_message);
+  ros::fill_detections(fused, w.detections_message);
+  const bool depth_ok = w.fused.write(w.fused_message);
+  const bool mask_ok = w.mask.write(w.mask_message);
+  const bool detections_ok = w.detections.write(w.detections_message);
   return depth_ok && mask_ok && detections_ok;
 }
 

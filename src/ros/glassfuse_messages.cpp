@@ -17,16 +17,24 @@ std_msgs::msg::Header header_of(const msg::Header& h) {
   return out;
 }
 
-sensor_msgs::msg::Image image(const msg::Header& h, uint32_t width, uint32_t height, const std::string& encoding,
-                              uint32_t step, const std::vector<uint8_t>& data) {
-  sensor_msgs::msg::Image m;
-  m.header(header_of(h));
+// Into `m`, so a writer that keeps its message reuses the pixel buffer frame after frame.
+void fill_image(const msg::Header& h, uint32_t width, uint32_t height, const std::string& encoding, uint32_t step,
+                const std::vector<uint8_t>& data, sensor_msgs::msg::Image& m) {
+  m.header().stamp().sec(h.stamp().sec());
+  m.header().stamp().nanosec(h.stamp().nanosec());
+  m.header().frame_id(h.frame_id());
   m.width(width);
   m.height(height);
   m.encoding(encoding);
   m.is_bigendian(0);
   m.step(step);
-  m.data(data);
+  m.data().assign(data.begin(), data.end());
+}
+
+sensor_msgs::msg::Image image(const msg::Header& h, uint32_t width, uint32_t height, const std::string& encoding,
+                              uint32_t step, const std::vector<uint8_t>& data) {
+  sensor_msgs::msg::Image m;
+  fill_image(h, width, height, encoding, step, data, m);
   return m;
 }
 
@@ -107,11 +115,23 @@ sensor_msgs::msg::Range range_of(const msg::Range& r) {
 }
 
 sensor_msgs::msg::Image fused_depth_image_of(const msg::FusedDepth& f) {
-  return image(f.header(), f.width(), f.height(), f.encoding(), f.step(), f.depth());
+  sensor_msgs::msg::Image m;
+  fill_fused_depth_image(f, m);
+  return m;
 }
 
 sensor_msgs::msg::Image glass_mask_image_of(const msg::FusedDepth& f) {
-  return image(f.header(), f.width(), f.height(), "mono8", f.width(), f.glass_mask());
+  sensor_msgs::msg::Image m;
+  fill_glass_mask_image(f, m);
+  return m;
+}
+
+void fill_fused_depth_image(const msg::FusedDepth& f, sensor_msgs::msg::Image& out) {
+  fill_image(f.header(), f.width(), f.height(), f.encoding(), f.step(), f.depth(), out);
+}
+
+void fill_glass_mask_image(const msg::FusedDepth& f, sensor_msgs::msg::Image& out) {
+  fill_image(f.header(), f.width(), f.height(), "mono8", f.width(), f.glass_mask(), out);
 }
 
 geometry_msgs::msg::PoseStamped pose_of(const msg::PoseStamped& p) {
@@ -123,17 +143,18 @@ geometry_msgs::msg::PoseStamped pose_of(const msg::PoseStamped& p) {
 
 glassfuse_msgs::msg::GlassDetections detections_of(const msg::FusedDepth& f) {
   glassfuse_msgs::msg::GlassDetections m;
+  fill_detections(f, m);
+  return m;
+}
+
+void fill_detections(const msg::FusedDepth& f, glassfuse_msgs::msg::GlassDetections& m) {
   m.header(header_of(f.header()));
   m.seq(f.header().seq());
   m.sonar_used(f.sonar_used());
   m.sonar_range(f.sonar_range());
   m.processing_us(f.processing_us());
-  m.detections().reserve(f.detections().size());
-  for (const msg::GlassDetection& d : f.detections()) {
-    m.detections().emplace_back();
-    copy_detection(d, m.detections().back());
-  }
-  return m;
+  m.detections().resize(f.detections().size());
+  for (size_t i = 0; i < f.detections().size(); ++i) copy_detection(f.detections()[i], m.detections()[i]);
 }
 
 void depth_frame_from(const sensor_msgs::msg::Image& image, const sensor_msgs::msg::CameraInfo& info, uint64_t seq,
@@ -142,7 +163,11 @@ void depth_frame_from(const sensor_msgs::msg::Image& image, const sensor_msgs::m
     throw MessageError("CameraInfo is " + std::to_string(info.width()) + "x" + std::to_string(info.height()) +
                        " but the image is " + std::to_string(image.width()) + "x" + std::to_string(image.height()));
   }
-  const CameraIntrinsics k = intrinsics_of(info);
+  depth_frame_from(image, intrinsics_of(info), seq, out);
+}
+
+void depth_frame_from(const sensor_msgs::msg::Image& image, const CameraIntrinsics& k, uint64_t seq,
+                      msg::DepthFrame& out) {
   out.header(header_from(image.header(), seq));
   out.width(image.width());
   out.height(image.height());
@@ -152,7 +177,7 @@ void depth_frame_from(const sensor_msgs::msg::Image& image, const sensor_msgs::m
   out.fy(static_cast<float>(k.fy));
   out.cx(static_cast<float>(k.cx));
   out.cy(static_cast<float>(k.cy));
-  out.data(image.data());
+  out.data().assign(image.data().begin(), image.data().end());
   const size_t pixel = depth_pixel_bytes(image.encoding());
   if (image.is_bigendian() != 0 && pixel > 1) {
     auto& bytes = out.data();

@@ -18,6 +18,7 @@
 #include "glassfuse/ros/glassfuse_messages.hpp"
 #include "glassfuse/tools/evaluation.hpp"
 #include "glassfuse/tools/offline.hpp"
+#include "sensor_msgs_CameraInfoPubSubTypes.h"
 #include "sensor_msgs_ImagePubSubTypes.h"
 
 namespace glassfuse {
@@ -192,8 +193,9 @@ TEST(Ros2Wire, ReplayNodeAndRecordLoseNoFrameAndMatchTheOfflineRun) {
 }
 
 // Outputs are readable by a subscriber with ROS 2's default QoS (reliable, volatile), as rviz2 and
-// `ros2 topic echo` subscribe; images before any CameraInfo are refused and counted.
-TEST(Ros2Wire, DefaultQosSubscriberMatchesAndAnImageWithoutCameraInfoIsCounted) {
+// `ros2 topic echo` subscribe; images before any CameraInfo, or of another size than it, are
+// refused and counted.
+TEST(Ros2Wire, DefaultQosSubscriberMatchesAndImagesWithoutFittingCameraInfoAreCounted) {
   constexpr int kDomain = 191;
   auto transport = test::loopback_options(kDomain);
   dds::Participant onboard(transport), viewer(transport);
@@ -219,9 +221,20 @@ TEST(Ros2Wire, DefaultQosSubscriberMatchesAndAnImageWithoutCameraInfoIsCounted) 
   while (node.diagnostics().rejected.count("no_camera_info") == 0 && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(10ms);
   }
+  // Then a CameraInfo of another size than the images: those are refused as camera_info_invalid.
+  dds::Writer<sensor_msgs::msg::CameraInfo, sensor_msgs::msg::CameraInfoPubSubType> info(
+      viewer, "rt/tof/depth/camera_info", "ros2_sensor_writer");
+  ASSERT_TRUE(info.wait_for_readers(1, 5s));
+  ASSERT_TRUE(info.write(camera_info(640, 480)));
+  std::this_thread::sleep_for(100ms);  // the CameraInfo before the image, as a driver sends them
+  ASSERT_TRUE(camera.write(image));
+  while (node.diagnostics().rejected.count("camera_info_invalid") == 0 && std::chrono::steady_clock::now() < until + 3s) {
+    std::this_thread::sleep_for(10ms);
+  }
   const DiagnosticsSnapshot d = node.diagnostics();
   EXPECT_EQ(d.rejected.count("no_camera_info") ? d.rejected.at("no_camera_info") : 0, 1u);
-  EXPECT_EQ(d.frames_in, 1u);
+  EXPECT_EQ(d.rejected.count("camera_info_invalid") ? d.rejected.at("camera_info_invalid") : 0, 1u);
+  EXPECT_EQ(d.frames_in, 2u);
   EXPECT_EQ(d.frames_out, 0u);
 }
 

@@ -7,6 +7,7 @@
 #include "FusedDepth.h"
 #include "PoseStamped.h"
 #include "Range.h"
+#include "glassfuse/depth_image.hpp"
 #include "glassfuse/ros/messages.hpp"
 #include "glassfuse_msgs_GlassDetections.h"
 
@@ -20,12 +21,19 @@ geometry_msgs::msg::PoseStamped pose_of(const msg::PoseStamped& pose);
 sensor_msgs::msg::Image fused_depth_image_of(const msg::FusedDepth& fused);      // the input's encoding
 sensor_msgs::msg::Image glass_mask_image_of(const msg::FusedDepth& fused);       // mono8, 255 = glass
 glassfuse_msgs::msg::GlassDetections detections_of(const msg::FusedDepth& fused);
+// The same into a kept message, reusing its buffers (the node's writers, every frame).
+void fill_fused_depth_image(const msg::FusedDepth& fused, sensor_msgs::msg::Image& out);
+void fill_glass_mask_image(const msg::FusedDepth& fused, sensor_msgs::msg::Image& out);
+void fill_detections(const msg::FusedDepth& fused, glassfuse_msgs::msg::GlassDetections& out);
 
 // ROS 2 -> glassfuse. ROS 2 headers carry no sequence number: the receiver numbers what it got.
 // The image's bytes as they are (a big-endian 16UC1 or 32FC1 image is swapped to little-endian);
 // intrinsics from K. MessageError if the CameraInfo's size is not the image's or K is uncalibrated.
 // Into `out`, so a listener reuses its buffers frame after frame.
 void depth_frame_from(const sensor_msgs::msg::Image& image, const sensor_msgs::msg::CameraInfo& info, uint64_t seq,
+                      msg::DepthFrame& out);
+// With intrinsics already read from a CameraInfo of the image's size (the node reads each once).
+void depth_frame_from(const sensor_msgs::msg::Image& image, const CameraIntrinsics& intrinsics, uint64_t seq,
                       msg::DepthFrame& out);
 msg::Range range_from(const sensor_msgs::msg::Range& range, uint64_t seq);
 msg::PoseStamped pose_from(const geometry_msgs::msg::PoseStamped& pose, uint64_t seq);
