@@ -58,11 +58,10 @@ void add_record_command(CLI::App& app) {
       throw CLI::ValidationError("record", "--compressed records DIR from the radio link; --mcap records the raw topics: use one");
     }
     const auto ros2 = o->ros2.selected(o->dds.node_namespace);
-    if (ros2 && (o->compressed || !o->mcap.empty())) {
-      throw CLI::ValidationError("record", "--ros2 records DIR from the ROS 2 topics; --compressed and --mcap read "
-                                           "glassfuse's own topics: use one");
+    if (ros2 && o->compressed) {
+      throw CLI::ValidationError("record", "--ros2 records the ROS 2 topics; --compressed is glassfuse's radio-link "
+                                           "topic: use one");
     }
-    if (ros2 && o->dir.empty()) throw CLI::ValidationError("record", "--ros2 needs a result folder DIR");
     if (!o->dir.empty()) io::prepare_output_dir(o->dir, {}, o->overwrite);
     if (!o->mcap.empty()) {
       io::check_not_an_input(o->mcap, o->dir.empty() ? std::vector<std::string>{} : std::vector<std::string>{o->dir});
@@ -84,10 +83,12 @@ void add_record_command(CLI::App& app) {
     }
     std::unique_ptr<dds_tools::McapRecorder> mcap;
     if (!o->mcap.empty()) {
-      mcap = std::make_unique<dds_tools::McapRecorder>(
-          participant,
-          dds_tools::McapRecorderTopics{o->dds.topic(o->depth_topic), o->dds.topic(o->range_topic), o->dds.topic(o->topic)},
-          o->mcap, ros::parse_mcap_compression(o->mcap_compression));
+      dds_tools::McapRecorderTopics sources{o->dds.topic(o->depth_topic), o->dds.topic(o->range_topic), o->dds.topic(o->topic)};
+      sources.ros2 = ros2;
+      sources.node_namespace = o->dds.node_namespace;
+      mcap = std::make_unique<dds_tools::McapRecorder>(participant, sources, o->mcap,
+                                                       ros::parse_mcap_compression(o->mcap_compression),
+                                                       ros2 ? *ros2 : ros::Ros2Topics{});
     }
     const auto recorded = [&] { return folder ? folder->recorded() : mcap->fused_frames(); };
     std::cout << "recording into " << (o->dir.empty() ? o->mcap : o->dir) << " (Ctrl-C to stop)" << std::endl;
@@ -125,7 +126,11 @@ void add_record_command(CLI::App& app) {
     if (mcap) {
       mcap->close();
       std::cout << "recorded " << mcap->fused_frames() << " fused frames, " << mcap->depth_frames() << " depth frames and "
-                << mcap->ranges() << " ranges into " << o->mcap << "\n";
+                << mcap->ranges() << " ranges into " << o->mcap;
+      if (mcap->images_refused() > 0) {
+        std::cout << " (" << mcap->images_refused() << " depth images without a fitting CameraInfo not written)";
+      }
+      std::cout << "\n";
     }
   });
 }

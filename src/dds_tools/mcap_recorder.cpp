@@ -10,7 +10,9 @@
 #include "FusedDepthPubSubTypes.h"
 #include "RangePubSubTypes.h"
 #include "glassfuse/components/message_conversion.hpp"
+#include "glassfuse/components/ros2_wire.hpp"
 #include "glassfuse/dds/reader.hpp"
+#include "glassfuse/dds_tools/fused_subscription.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
 #include "glassfuse/ros/glassfuse_messages.hpp"
 
@@ -33,6 +35,10 @@ struct McapRecorder::Impl {
         mask_channel(mcap.add_ros2_channel(names.mask, "sensor_msgs/msg/Image")),
         writer_thread([this] { write_loop(); }) {
     try {
+      if (topics.ros2) {
+        subscribe_ros2(participant, topics);
+        return;
+      }
       depth_reader = std::make_unique<dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType>>(
           participant, topics.depth, "depth_reader", [this](msg::DepthFrame&& m) { enqueue(std::move(m)); });
       range_reader = std::make_unique<dds::Reader<msg::Range, msg::RangePubSubType>>(
@@ -43,6 +49,21 @@ struct McapRecorder::Impl {
       close();
       throw;
     }
+  }
+
+  // The ROS 2 wire's messages become glassfuse's on arrival, as the node reads them (an image with
+  // its CameraInfo, the three outputs joined by stamp), and are written as in the native mode.
+  void subscribe_ros2(dds::Participant& participant, const McapRecorderTopics& topics) {
+    ros2_inputs = std::make_unique<Ros2Inputs>(
+        participant, *topics.ros2, topics.node_namespace,
+        Ros2InputCallbacks{[this](msg::DepthFrame& f) { enqueue(msg::DepthFrame(f)); },
+                           [this](const msg::Range& r) { enqueue(msg::Range(r)); }, [](const msg::PoseStamped&) {},
+                           [this](const std::string&) { count(images_refused); }});
+    FusedSubscriptionOptions source;
+    source.ros2 = topics.ros2;
+    source.node_namespace = topics.node_namespace;
+    ros2_fused = std::make_unique<FusedSubscription>(
+        participant, source, [this](msg::FusedDepth&& f, size_t, const std::string&) { enqueue(std::move(f)); });
   }
 
   // Listener threads: hand over and return; CDR encoding and compression happen on the writer thread.
@@ -101,6 +122,8 @@ struct McapRecorder::Impl {
     depth_reader.reset();  // no callbacks after these
     range_reader.reset();
     fused_reader.reset();
+    ros2_inputs.reset();
+    ros2_fused.reset();
     {
       std::lock_guard<std::mutex> lock(mutex);
       if (closed) return;
@@ -117,6 +140,7 @@ struct McapRecorder::Impl {
   std::condition_variable wake;
   std::deque<Received> queue;
   size_t depth_frames = 0, ranges = 0, fused_frames = 0;
+  size_t images_refused = 0;  // ROS 2 wire: images without a fitting CameraInfo (not written)
   bool closing = false, closed = false;
   std::string error;  // the first write failure
   ros::McapWriter mcap;  // writer thread only, until close()
@@ -125,6 +149,8 @@ struct McapRecorder::Impl {
   std::unique_ptr<dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType>> depth_reader;
   std::unique_ptr<dds::Reader<msg::Range, msg::RangePubSubType>> range_reader;
   std::unique_ptr<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>> fused_reader;
+  std::unique_ptr<Ros2Inputs> ros2_inputs;          // the ROS 2 wire, instead of the three above
+  std::unique_ptr<FusedSubscription> ros2_fused;
 };
 
 McapRecorder::McapRecorder(dds::Participant& participant, const McapRecorderTopics& topics, const std::string& path,
@@ -144,6 +170,9 @@ bool McapRecorder::wait_for_publishers(std::chrono::milliseconds timeout) const 
   const auto left = [&] {
     return std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
   };
+  if (impl_->ros2_inputs) {
+    return impl_->ros2_inputs->wait_for_depth_writers(1, left()) && impl_->ros2_fused->wait_for_publisher(left());
+  }
   return impl_->depth_reader && impl_->depth_reader->wait_for_writers(1, left()) &&
          impl_->range_reader->wait_for_writers(1, left()) && impl_->fused_reader->wait_for_writers(1, left());
 }
@@ -159,6 +188,10 @@ size_t McapRecorder::ranges() const {
 size_t McapRecorder::fused_frames() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->fused_frames;
+}
+size_t McapRecorder::images_refused() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->images_refused;
 }
 void McapRecorder::close() { impl_->close(); }
 

@@ -13,7 +13,12 @@
 #include "glassfuse/dds_tools/mcap_recorder.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
 #include "glassfuse/ros/conversion.hpp"
+#include "glassfuse/ros/glassfuse_messages.hpp"
+#include "glassfuse_msgs_GlassDetectionsPubSubTypes.h"
 #include "ros_test_data.hpp"
+#include "sensor_msgs_CameraInfoPubSubTypes.h"
+#include "sensor_msgs_ImagePubSubTypes.h"
+#include "sensor_msgs_RangePubSubTypes.h"
 
 namespace glassfuse {
 namespace {
@@ -27,6 +32,64 @@ cv::Mat frame_depth(int i) {
     for (int x = 0; x < mm.cols; ++x) mm.at<uint16_t>(y, x) = static_cast<uint16_t>(1000 + 3 * x + 5 * y + 17 * i);
   }
   return mm;
+}
+
+msg::FusedDepth fused_of(const msg::DepthFrame& frame, int i) {
+  msg::FusedDepth out;
+  out.header(frame.header());
+  out.width(64);
+  out.height(48);
+  out.encoding("16UC1");
+  out.step(128);
+  out.depth(frame.data());
+  out.glass_mask(std::vector<uint8_t>(64 * 48, static_cast<uint8_t>(i % 2 ? 255 : 0)));
+  return out;
+}
+
+// Waits (bounded) for every frame to arrive, closes the file, and checks the counts.
+void close_after_every_frame(dds_tools::McapRecorder& recorder) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while ((recorder.depth_frames() < kFrames || recorder.ranges() < kFrames || recorder.fused_frames() < kFrames) &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  recorder.close();
+  EXPECT_EQ(recorder.depth_frames(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(recorder.ranges(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(recorder.fused_frames(), static_cast<size_t>(kFrames));
+}
+
+// Every one of the kFrames frames on each of the five topics, with its pixels and stamp.
+void expect_every_frame_in(const std::string& path, int64_t t0) {
+  auto bag = ros::open_bag(path);
+  std::map<std::string, int> per_topic;
+  ros::BagMessage m;
+  while (bag->next(m)) {
+    const int n = per_topic[m.topic->name]++;
+    if (m.topic->name == "/tof/depth/image_raw") {
+      sensor_msgs::msg::Image image;
+      ros::decode(m.data, m.topic->serialization, image);
+      ros::DepthConversionStats stats;
+      EXPECT_EQ(cv::countNonZero(ros::depth_to_millimetres(image, stats) != frame_depth(n)), 0) << "frame " << n;
+      EXPECT_EQ(ros::to_nanoseconds(image.header().stamp()), t0 + n * 100000000LL);
+    } else if (m.topic->name == "/tof/depth/camera_info") {
+      sensor_msgs::msg::CameraInfo info;
+      ros::decode(m.data, m.topic->serialization, info);
+      EXPECT_DOUBLE_EQ(info.k()[0], 50.0);
+      EXPECT_DOUBLE_EQ(info.k()[5], 24.0);
+    } else if (m.topic->name == "/sonar/range") {
+      sensor_msgs::msg::Range r;
+      ros::decode(m.data, m.topic->serialization, r);
+      EXPECT_FLOAT_EQ(r.range(), 1.0f + 0.1f * n);
+    } else if (m.topic->name == "/glassfuse/glass_mask") {
+      sensor_msgs::msg::Image mask;
+      ros::decode(m.data, m.topic->serialization, mask);
+      EXPECT_EQ(mask.encoding(), "mono8");
+      EXPECT_EQ(mask.data().at(100), n % 2 ? 255 : 0);
+    }
+  }
+  EXPECT_EQ(per_topic.size(), 5u);
+  for (const auto& [topic, n] : per_topic) EXPECT_EQ(n, kFrames) << topic;
 }
 
 TEST(McapRecorder, WritesEveryPublishedInputAndOutputAsRos2Messages) {
@@ -57,57 +120,14 @@ TEST(McapRecorder, WritesEveryPublishedInputAndOutputAsRos2Messages) {
     r.field_of_view(0.35f);
     r.range(1.0f + 0.1f * i);
     range.write(r);
-    msg::FusedDepth out;
-    out.header(frame.header());
-    out.width(64);
-    out.height(48);
-    out.encoding("16UC1");
-    out.step(128);
-    out.depth(frame.data());
-    out.glass_mask(std::vector<uint8_t>(64 * 48, static_cast<uint8_t>(i % 2 ? 255 : 0)));
+    const msg::FusedDepth out = fused_of(frame, i);
     fused.write(out);
     std::this_thread::sleep_for(std::chrono::milliseconds(30));  // well inside the depth deadline
   }
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while ((recorder.depth_frames() < kFrames || recorder.ranges() < kFrames || recorder.fused_frames() < kFrames) &&
-         std::chrono::steady_clock::now() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  recorder.close();
-  EXPECT_EQ(recorder.depth_frames(), static_cast<size_t>(kFrames));
-  EXPECT_EQ(recorder.ranges(), static_cast<size_t>(kFrames));
-  EXPECT_EQ(recorder.fused_frames(), static_cast<size_t>(kFrames));
+  close_after_every_frame(recorder);
   EXPECT_FALSE(std::filesystem::exists(path + ".part"));
 
-  auto bag = ros::open_bag(path);
-  std::map<std::string, int> per_topic;
-  ros::BagMessage m;
-  while (bag->next(m)) {
-    const int n = per_topic[m.topic->name]++;
-    if (m.topic->name == "/tof/depth/image_raw") {
-      sensor_msgs::msg::Image image;
-      ros::decode(m.data, m.topic->serialization, image);
-      ros::DepthConversionStats stats;
-      EXPECT_EQ(cv::countNonZero(ros::depth_to_millimetres(image, stats) != frame_depth(n)), 0) << "frame " << n;
-      EXPECT_EQ(ros::to_nanoseconds(image.header().stamp()), t0 + n * 100000000LL);
-    } else if (m.topic->name == "/tof/depth/camera_info") {
-      sensor_msgs::msg::CameraInfo info;
-      ros::decode(m.data, m.topic->serialization, info);
-      EXPECT_DOUBLE_EQ(info.k()[0], 50.0);
-      EXPECT_DOUBLE_EQ(info.k()[5], 24.0);
-    } else if (m.topic->name == "/sonar/range") {
-      sensor_msgs::msg::Range r;
-      ros::decode(m.data, m.topic->serialization, r);
-      EXPECT_FLOAT_EQ(r.range(), 1.0f + 0.1f * n);
-    } else if (m.topic->name == "/glassfuse/glass_mask") {
-      sensor_msgs::msg::Image mask;
-      ros::decode(m.data, m.topic->serialization, mask);
-      EXPECT_EQ(mask.encoding(), "mono8");
-      EXPECT_EQ(mask.data().at(100), n % 2 ? 255 : 0);
-    }
-  }
-  EXPECT_EQ(per_topic.size(), 5u);
-  for (const auto& [topic, n] : per_topic) EXPECT_EQ(n, kFrames) << topic;
+  expect_every_frame_in(path, t0);
 
   // The independent reader decodes every message from its schema: 5 topics x kFrames, plus the summary line.
   std::string out;
@@ -116,6 +136,57 @@ TEST(McapRecorder, WritesEveryPublishedInputAndOutputAsRos2Messages) {
   ASSERT_EQ(rows.size(), 5u * kFrames + 1) << out.substr(0, 500);
   EXPECT_NE(rows[0].find("\"messages\":\"" + std::to_string(5 * kFrames) + "\""), std::string::npos) << rows[0];
   EXPECT_NE(out.find("\"encoding\":\"mono8\""), std::string::npos);
+}
+
+
+// `record --ros2 --mcap`: the same file from the ROS 2 wire, a camera driver's Image + CameraInfo and
+// the node's three output topics, joined back by stamp before writing.
+TEST(McapRecorder, RecordsTheRos2WireAsTheSameFiveTopics) {
+  const auto dir = test::scratch_dir("mcap_recorder_ros2");
+  const std::string path = (dir / "live.mcap").string();
+  constexpr int kRos2Domain = 192;  // this test's own
+  dds::Participant sender(test::loopback_options(kRos2Domain));
+  dds::Participant receiver(test::loopback_options(kRos2Domain));
+  using ImageWriter = dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
+  ImageWriter depth(sender, "rt/tof/depth/image_raw", "ros2_sensor_writer");
+  dds::Writer<sensor_msgs::msg::CameraInfo, sensor_msgs::msg::CameraInfoPubSubType> info(sender, "rt/tof/depth/camera_info",
+                                                                                         "ros2_sensor_writer");
+  dds::Writer<sensor_msgs::msg::Range, sensor_msgs::msg::RangePubSubType> range(sender, "rt/sonar/range", "ros2_sensor_writer");
+  ImageWriter fused(sender, "rt/glassfuse/fused_depth", "ros2_output_writer");
+  ImageWriter mask(sender, "rt/glassfuse/glass_mask", "ros2_output_writer");
+  dds::Writer<glassfuse_msgs::msg::GlassDetections, glassfuse_msgs::msg::GlassDetectionsPubSubType> detections(
+      sender, "rt/glassfuse/detections", "ros2_output_writer");
+  dds_tools::McapRecorderTopics topics;
+  topics.ros2 = ros::Ros2Topics{};
+  dds_tools::McapRecorder recorder(receiver, topics, path, ros::McapCompression::zstd);
+  ASSERT_TRUE(recorder.wait_for_publishers(std::chrono::seconds(5)));
+  for (auto* w : {&depth, &fused, &mask}) ASSERT_TRUE(w->wait_for_readers(1, std::chrono::seconds(5)));
+  ASSERT_TRUE(info.wait_for_readers(1, std::chrono::seconds(5)));
+  ASSERT_TRUE(range.wait_for_readers(1, std::chrono::seconds(5)));
+  ASSERT_TRUE(detections.wait_for_readers(1, std::chrono::seconds(5)));
+
+  const int64_t t0 = 1700000000000000000LL;
+  for (int i = 0; i < kFrames; ++i) {
+    const int64_t stamp = t0 + i * 100000000LL;
+    msg::DepthFrame frame;
+    msg_conversion::fill_depth_frame(frame_depth(i), CameraIntrinsics{50, 51, 32, 24}, stamp, i, "tof", frame);
+    info.write(ros::camera_info_of(frame));
+    depth.write(ros::depth_image_of(frame));
+    msg::Range r;
+    r.header().stamp(msg_conversion::to_time(stamp));
+    r.min_range(0.15f);
+    r.max_range(6.45f);
+    r.range(1.0f + 0.1f * i);
+    range.write(ros::range_of(r));
+    const msg::FusedDepth out = fused_of(frame, i);
+    detections.write(ros::detections_of(out));  // first: the join completes on whichever part is last
+    fused.write(ros::fused_depth_image_of(out));
+    mask.write(ros::glass_mask_image_of(out));
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  }
+  close_after_every_frame(recorder);
+
+  expect_every_frame_in(path, t0);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // Log time = when the message arrived here, publish time = its header stamp.
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "glassfuse/ros/mcap_writer.hpp"
@@ -18,6 +19,10 @@ namespace glassfuse::dds_tools {
 
 struct McapRecorderTopics {
   std::string depth, range, fused;  // the DDS topics to subscribe (namespace applied)
+  // Set: subscribe the ROS 2 wire instead (docs/ros2.md): the camera's Image + CameraInfo, the
+  // Range, and the node's three output topics joined by stamp. `depth`, `range`, `fused` unused.
+  std::optional<ros::Ros2Topics> ros2 = std::nullopt;
+  std::string node_namespace = "";  // for relative ROS 2 names
 };
 
 class McapRecorder {
@@ -31,6 +36,8 @@ class McapRecorder {
   size_t depth_frames() const;
   size_t ranges() const;
   size_t fused_frames() const;
+  // ROS 2 wire: images that arrived before any CameraInfo, or unlike it in size (not written).
+  size_t images_refused() const;
   void close();  // writes the summary and renames FILE.part onto FILE
 
  private:
