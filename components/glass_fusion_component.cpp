@@ -106,12 +106,16 @@ struct GlassFusionComponent::Impl {
     request_reader = std::make_unique<RequestReader>(*participant, topic(c.parameter_request_topic), "service_reader",
                                                      [this](msg::ParameterRequest&& r) { on_request(std::move(r)); });
     if (options.ros2) {
+      ros::check_topics(*options.ros2, ns);
       ros2_outputs = std::make_unique<Ros2Outputs>(*participant, *options.ros2, ns);
       ros2_inputs = std::make_unique<Ros2Inputs>(
           *participant, *options.ros2, ns,
           Ros2InputCallbacks{[this](msg::DepthFrame& f) { on_frame(f); }, [this](const msg::Range& r) { on_range(r); },
                              [this](const msg::PoseStamped& p) { on_pose(p); },
-                             [this](const std::string& reason) { on_frame_rejected(reason); }});
+                             [this](const std::string& reason) { on_frame_rejected(reason); },
+                             [this](uint32_t width, uint32_t height, size_t bytes) {
+                               return refuse_too_large(width, height, bytes);
+                             }});
       return;
     }
     range_reader = std::make_unique<RangeReader>(*participant, topic(c.range_topic), "range_reader",
@@ -164,14 +168,20 @@ struct GlassFusionComponent::Impl {
   // Above input.max_width/max_height (or carrying more bytes than such a frame could): counted as
   // too_large and its buffer freed here, so the node's memory returns to its steady state.
   bool refuse_too_large(msg::DepthFrame& frame) {
+    if (!refuse_too_large(frame.width(), frame.height(), frame.data().size())) return false;
+    msg_conversion::release_buffers(frame);
+    return true;
+  }
+
+  // Counts the refusal; the caller frees the buffer.
+  bool refuse_too_large(uint32_t width, uint32_t height, size_t bytes) {
     int max_width = 0, max_height = 0;
     {
       std::lock_guard<std::mutex> lock(params_mutex);
       max_width = params.component.max_width;
       max_height = params.component.max_height;
     }
-    if (!msg_conversion::exceeds_size_limit(frame, max_width, max_height)) return false;
-    msg_conversion::release_buffers(frame);
+    if (!msg_conversion::exceeds_size_limit(width, height, bytes, max_width, max_height)) return false;
     std::lock_guard<std::mutex> lock(mutex);
     ++stats.frames_in;
     ++stats.rejected["too_large"];

@@ -69,9 +69,12 @@ FrameCheck view_depth_frame(const msg::DepthFrame& frame) {
 }
 
 bool exceeds_size_limit(const msg::DepthFrame& frame, int max_width, int max_height) {
+  return exceeds_size_limit(frame.width(), frame.height(), frame.data().size(), max_width, max_height);
+}
+
+bool exceeds_size_limit(uint32_t width, uint32_t height, size_t bytes, int max_width, int max_height) {
   const uint64_t max_bytes = static_cast<uint64_t>(max_width) * static_cast<uint64_t>(max_height) * 4u;
-  return frame.width() > static_cast<uint32_t>(max_width) || frame.height() > static_cast<uint32_t>(max_height) ||
-         frame.data().size() > max_bytes;
+  return width > static_cast<uint32_t>(max_width) || height > static_cast<uint32_t>(max_height) || bytes > max_bytes;
 }
 
 void release_buffers(msg::DepthFrame& frame) { std::vector<uint8_t>().swap(frame.data()); }

@@ -58,7 +58,11 @@ struct Ros2Inputs::Impl {
     latest_camera = camera;
   }
 
-  void on_image(const sensor_msgs::msg::Image& image) {
+  void on_image(sensor_msgs::msg::Image& image) {
+    if (callbacks.too_large(image.width(), image.height(), image.data().size())) {
+      std::vector<uint8_t>().swap(image.data());  // the reader's sample: its capacity would stay
+      return;
+    }
     std::optional<Camera> camera;
     {
       std::lock_guard<std::mutex> lock(camera_mutex);
@@ -68,8 +72,12 @@ struct Ros2Inputs::Impl {
       callbacks.frame_rejected("no_camera_info");
       return;
     }
-    if (!camera->intrinsics || camera->width != image.width() || camera->height != image.height()) {
-      callbacks.frame_rejected("camera_info_invalid");
+    if (camera->width != image.width() || camera->height != image.height()) {
+      callbacks.frame_rejected("camera_info_size");
+      return;
+    }
+    if (!camera->intrinsics) {
+      callbacks.frame_rejected("camera_info_uncalibrated");
       return;
     }
     ros::depth_frame_from(image, *camera->intrinsics, frame_seq++, frame);

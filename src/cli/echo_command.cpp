@@ -46,8 +46,11 @@ void add_echo_command(CLI::App& app) {
   cmd->add_flag("--no-loss-lines", o->quiet_loss, "No once-a-second received/missing/late line");
   cmd->callback([o] {
     const auto ros2 = o->ros2.selected(o->dds.node_namespace);
-    if (ros2 && (o->compressed || o->map)) {
-      throw CLI::ValidationError("echo", "--ros2 reads the ROS 2 output topics; --compressed and --map are glassfuse's own");
+    const bool default_topic_given = o->topic == ComponentParameters{}.fused_topic;
+    if (ros2 && (o->compressed || o->map || o->reliable || !default_topic_given)) {
+      throw CLI::ValidationError("echo", "--ros2 reads the ROS 2 output topics (reliable; names by --ros2-fused, "
+                                         "--ros2-mask, --ros2-detections); --compressed, --map, --reliable and --topic "
+                                         "are for glassfuse's own topics");
     }
     dds::Participant participant(o->dds.transport("glassfuse_echo"));
     std::mutex mutex;

@@ -51,8 +51,9 @@ void add_node_command(CLI::App& app) {
     std::cout << "node " << node.fully_qualified_name() << " on domain " << o->dds.domain
               << (o->dds.localhost ? " (localhost only)" : "") << ": ";
     if (const auto& t = options.ros2) {
-      std::cout << "ROS 2 " << t->depth << " + " << t->camera_info << " + " << t->range << " -> " << t->fused << ", "
-                << t->mask << ", " << t->detections;
+      const auto dds = [&](const std::string& name) { return ros::ros2_dds_topic(name, options.node_namespace); };
+      std::cout << "ROS 2 (DDS topics) " << dds(t->depth) << " + " << dds(t->camera_info) << " + " << dds(t->range)
+                << " -> " << dds(t->fused) << ", " << dds(t->mask) << ", " << dds(t->detections);
     } else {
       std::cout << node.topic(p.component.depth_topic) << " + " << node.topic(p.component.range_topic) << " -> "
                 << node.topic(p.component.fused_topic);

@@ -58,9 +58,9 @@ void add_record_command(CLI::App& app) {
       throw CLI::ValidationError("record", "--compressed records DIR from the radio link; --mcap records the raw topics: use one");
     }
     const auto ros2 = o->ros2.selected(o->dds.node_namespace);
-    if (ros2 && o->compressed) {
-      throw CLI::ValidationError("record", "--ros2 records the ROS 2 topics; --compressed is glassfuse's radio-link "
-                                           "topic: use one");
+    if (ros2 && (o->compressed || o->topic != ComponentParameters{}.fused_topic)) {
+      throw CLI::ValidationError("record", "--ros2 records the ROS 2 topics (names by --ros2-fused, --ros2-mask, "
+                                           "--ros2-detections); --compressed and --topic are for glassfuse's own");
     }
     if (!o->dir.empty()) io::prepare_output_dir(o->dir, {}, o->overwrite);
     if (!o->mcap.empty()) {

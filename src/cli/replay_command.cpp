@@ -55,8 +55,9 @@ void add_replay_command(CLI::App& app) {
     }
     if (!stats.subscriber_matched) {
       std::cerr << "replay: no subscriber on '" << depth_name << "' within " << o->wait_s
-                << " s (is `glassfuse node" << (o->replay.ros2 ? " --ros2" : "")
-                << "` running on domain " << o->dds.domain << "?)\n";
+                << " s (is `glassfuse node" << (o->replay.ros2 ? " --ros2" : "") << "` running on domain "
+                << o->dds.domain << "? A node started " << (o->replay.ros2 ? "without" : "with")
+                << " --ros2 reads other topics: replay " << (o->replay.ros2 ? "without" : "with") << " --ros2 then)\n";
       throw CLI::RuntimeError(1);
     }
     std::cout << "replayed " << stats.frames << " frames, " << stats.sonar << " sonar readings and " << stats.poses

@@ -3,11 +3,13 @@
 namespace glassfuse::cli {
 
 void Ros2Options::add_to(CLI::App& command, bool inputs, bool outputs) {
-  command.add_flag("--ros2", enabled,
-                   "ROS 2 wire: sensor_msgs/glassfuse_msgs types on ROS 2 topics (DDS name rt/ + the ROS name), "
-                   "ROS 2's QoS conventions; see docs/ros2.md");
+  CLI::Option* ros2 = command.add_flag("--ros2", enabled,
+                                       "ROS 2 wire: sensor_msgs/glassfuse_msgs types on ROS 2 topics (DDS name rt/ + "
+                                       "the ROS name), ROS 2's QoS conventions; see docs/ros2.md");
   auto topic = [&](const char* flag, std::string& name, const char* what) {
-    command.add_option(flag, name, std::string("ROS 2 topic of ") + what + " (with --ros2)")->capture_default_str();
+    command.add_option(flag, name, std::string("ROS 2 topic of ") + what + " (with --ros2)")
+        ->capture_default_str()
+        ->needs(ros2);  // without --ros2 it would be ignored in silence
   };
   if (inputs) {
     topic("--ros2-depth", topics.depth, "the depth image (sensor_msgs/Image 16UC1 or 32FC1)");
@@ -24,10 +26,7 @@ void Ros2Options::add_to(CLI::App& command, bool inputs, bool outputs) {
 
 std::optional<ros::Ros2Topics> Ros2Options::selected(const std::string& node_namespace) const {
   if (!enabled) return std::nullopt;
-  for (const std::string* name : {&topics.depth, &topics.camera_info, &topics.range, &topics.pose, &topics.fused,
-                                  &topics.mask, &topics.detections}) {
-    ros::ros2_dds_topic(*name, node_namespace);  // refuses a bad name before any DDS entity exists
-  }
+  ros::check_topics(topics, node_namespace);  // refuses a bad name before any DDS entity exists
   return topics;
 }
 

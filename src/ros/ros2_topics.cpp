@@ -1,6 +1,8 @@
 #include "glassfuse/ros/ros2_topics.hpp"
 
 #include <cctype>
+#include <map>
+#include <utility>
 
 namespace glassfuse::ros {
 
@@ -37,6 +39,21 @@ std::string ros2_dds_topic(const std::string& ros_name, const std::string& node_
     if (ns.front() != '/') ns = "/" + ns;
   }
   return "rt" + ns + "/" + ros_name;
+}
+
+void check_topics(const Ros2Topics& t, const std::string& node_namespace) {
+  const std::pair<const char*, const std::string*> named[] = {
+      {"depth", &t.depth}, {"camera_info", &t.camera_info}, {"range", &t.range}, {"pose", &t.pose},
+      {"fused", &t.fused}, {"mask", &t.mask},               {"detections", &t.detections}};
+  std::map<std::string, const char*> seen;
+  for (const auto& [role, name] : named) {
+    const std::string dds = ros2_dds_topic(*name, node_namespace);
+    const auto [it, fresh] = seen.emplace(dds, role);
+    if (!fresh) {
+      throw TopicNameError(std::string("the ") + it->second + " and " + role + " topics are both '" + dds.substr(2) +
+                           "': each ROS 2 topic must be its own");
+    }
+  }
 }
 
 }  // namespace glassfuse::ros

@@ -1,21 +1,11 @@
 // The node refuses frames above input.max_width/max_height as "too_large" before copying them,
 // and its memory returns to its steady state afterwards (an 8192x8192 32FC1 frame used to take
 // the node to 2.7 GB and leave it at 1.9 GB).
-#include <unistd.h>
-
-#include <fstream>
-
 #include "component/component_fixture.hpp"
+#include "support/resident_memory.hpp"
 
 namespace glassfuse::test {
 namespace {
-
-double resident_mb() {
-  std::ifstream statm("/proc/self/statm");
-  long pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
-}
 
 TEST_F(ComponentTest, FramesAboveTheSizeLimitAreRefusedAsTooLargeAndTheirMemoryFreed) {
   start(135);

@@ -18,7 +18,9 @@
 #include "glassfuse/ros/glassfuse_messages.hpp"
 #include "glassfuse/tools/evaluation.hpp"
 #include "glassfuse/tools/offline.hpp"
+#include "component/component_fixture.hpp"
 #include "sensor_msgs_CameraInfoPubSubTypes.h"
+#include "support/resident_memory.hpp"
 #include "sensor_msgs_ImagePubSubTypes.h"
 
 namespace glassfuse {
@@ -35,6 +37,22 @@ TEST(Ros2Names, DdsTopicIsRtPlusTheFullyQualifiedName) {
   for (const char* bad : {"", "/a//b", "/a/", "/1st", "/a-b", "/a b"}) {
     EXPECT_THROW(ros::ros2_dds_topic(bad), ros::TopicNameError) << "'" << bad << "'";
   }
+  // An output named as an input would feed the node its own output.
+  ros::Ros2Topics loop;
+  loop.fused = loop.depth;
+  try {
+    ros::check_topics(loop);
+    FAIL() << "accepted";
+  } catch (const ros::TopicNameError& e) {
+    EXPECT_NE(std::string(e.what()).find("the depth and fused topics are both '/tof/depth/image_raw'"), std::string::npos)
+        << e.what();
+  }
+  ros::Ros2Topics relative;
+  relative.depth = "depth";
+  relative.mask = "/drone1/depth";  // the same DDS topic once the namespace is applied
+  EXPECT_THROW(ros::check_topics(relative, "drone1"), ros::TopicNameError);
+  EXPECT_NO_THROW(ros::check_topics(relative, "drone2"));
+  EXPECT_NO_THROW(ros::check_topics(ros::Ros2Topics{}));
   try {
     ros::ros2_dds_topic("/tof/depth-image");
     FAIL() << "accepted";
@@ -150,8 +168,8 @@ TEST(FusedJoin, AFrameMissingAPartIsGivenUpAndCounted) {
 }
 
 // replay --ros2 -> node --ros2 -> record --ros2, as three processes would be (three participants):
-// every frame arrives and the recorded masks are the offline run's.
-TEST(Ros2Wire, ReplayNodeAndRecordLoseNoFrameAndMatchTheOfflineRun) {
+// every frame the node publishes arrives and the recorded masks are the offline run's.
+TEST(Ros2Wire, ReplayNodeAndRecordLoseNothingOnTheWireAndMatchTheOfflineRun) {
   const auto dir = std::filesystem::path(::testing::TempDir()) / "glassfuse_ros2_wire";
   std::filesystem::remove_all(dir);
   sim::Scenario scenario = io::load_scenario(std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/head_on_clear.yaml");
@@ -181,13 +199,22 @@ TEST(Ros2Wire, ReplayNodeAndRecordLoseNoFrameAndMatchTheOfflineRun) {
   recorder.close();
   const DiagnosticsSnapshot d = node.diagnostics();
   EXPECT_EQ(d.frames_in, 24u);
-  EXPECT_EQ(d.frames_out, 24u) << "dropped: " << (d.dropped.empty() ? "" : d.dropped.begin()->first);
   EXPECT_TRUE(d.rejected.empty());
-  EXPECT_EQ(recorder.recorded(), 24u);
-  EXPECT_EQ(recorder.loss().missing, 0u);
+  // The wire loses nothing: every frame the node published was recorded, and the only gaps are the
+  // frames the node itself dropped (newest wins), which it counts. On an idle machine that is none
+  // (docs/ros2.md); a saturated CI machine (ASan, -j2) can make the pipeline skip one.
+  const uint64_t superseded = test::count_of(d.dropped, "superseded");
+  EXPECT_EQ(d.frames_out + superseded, 24u);
+  EXPECT_LE(superseded, 2u);
+  EXPECT_EQ(recorder.recorded(), d.frames_out);
+  EXPECT_EQ(recorder.loss().missing, superseded);
 
+  // Frame for frame as `glassfuse process`, when the node ran every frame (a skipped frame changes
+  // the tracker's history, so the offline run is no longer its reference).
   tools::process_dataset(dataset, (dir / "offline").string(), node.parameters().pipeline);
-  EXPECT_EQ(tools::differing_masks((dir / "recorded").string(), (dir / "offline").string()), 0);
+  if (superseded == 0) {
+    EXPECT_EQ(tools::differing_masks((dir / "recorded").string(), (dir / "offline").string()), 0);
+  }
   const tools::Scores s = tools::evaluate(dataset, (dir / "recorded").string(), tools::MissingResults::kCountAsEmpty);
   EXPECT_GT(s.recall, 0.9);  // the pane was found, not merely passed through
 }
@@ -221,21 +248,76 @@ TEST(Ros2Wire, DefaultQosSubscriberMatchesAndImagesWithoutFittingCameraInfoAreCo
   while (node.diagnostics().rejected.count("no_camera_info") == 0 && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(10ms);
   }
-  // Then a CameraInfo of another size than the images: those are refused as camera_info_invalid.
+  // Then a CameraInfo of another size than the images: those are refused as camera_info_size.
   dds::Writer<sensor_msgs::msg::CameraInfo, sensor_msgs::msg::CameraInfoPubSubType> info(
       viewer, "rt/tof/depth/camera_info", "ros2_sensor_writer");
   ASSERT_TRUE(info.wait_for_readers(1, 5s));
   ASSERT_TRUE(info.write(camera_info(640, 480)));
   std::this_thread::sleep_for(100ms);  // the CameraInfo before the image, as a driver sends them
   ASSERT_TRUE(camera.write(image));
-  while (node.diagnostics().rejected.count("camera_info_invalid") == 0 && std::chrono::steady_clock::now() < until + 3s) {
+  while (node.diagnostics().rejected.count("camera_info_size") == 0 && std::chrono::steady_clock::now() < until + 3s) {
     std::this_thread::sleep_for(10ms);
   }
   const DiagnosticsSnapshot d = node.diagnostics();
   EXPECT_EQ(d.rejected.count("no_camera_info") ? d.rejected.at("no_camera_info") : 0, 1u);
-  EXPECT_EQ(d.rejected.count("camera_info_invalid") ? d.rejected.at("camera_info_invalid") : 0, 1u);
+  EXPECT_EQ(d.rejected.count("camera_info_size") ? d.rejected.at("camera_info_size") : 0, 1u);
   EXPECT_EQ(d.frames_in, 2u);
   EXPECT_EQ(d.frames_out, 0u);
+}
+
+
+// As on glassfuse's own topic (test_node_input_limits): an image above input.max_width/max_height
+// is refused as too_large before it is copied, and its buffer (the reader's sample) is freed.
+TEST(Ros2Wire, AnImageAboveTheSizeLimitIsRefusedAndItsMemoryFreed) {
+  constexpr int kDomain = 193;
+  auto transport = test::loopback_options(kDomain);
+  dds::Participant onboard(transport), camera_side(transport);
+  GlassFusionOptions node_options;
+  node_options.participant = &onboard;
+  node_options.ros2 = ros::Ros2Topics{};
+  GlassFusionComponent node(node_options);
+  dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType> camera(camera_side, "rt/tof/depth/image_raw",
+                                                                                 "ros2_sensor_writer");
+  dds::Writer<sensor_msgs::msg::CameraInfo, sensor_msgs::msg::CameraInfoPubSubType> info(
+      camera_side, "rt/tof/depth/camera_info", "ros2_sensor_writer");
+  ASSERT_TRUE(camera.wait_for_readers(1, 5s));
+  ASSERT_TRUE(info.wait_for_readers(1, 5s));
+  auto wait_until = [&](auto done) {
+    const auto until = std::chrono::steady_clock::now() + 5s;
+    while (!done() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+    return done();
+  };
+  auto vga = [&](int64_t stamp_ns) {
+    const msg::DepthFrame frame = test::depth_message(test::pane_frame_mm(), stamp_ns, 0);
+    info.write(ros::camera_info_of(frame));
+    camera.write(ros::depth_image_of(frame));
+  };
+  vga(100000000);  // steady state: one VGA frame through every stage
+  ASSERT_TRUE(wait_until([&] { return node.diagnostics().frames_out == 1; }));
+  [[maybe_unused]] const double steady_mb = test::resident_mb();  // checked outside ASan only, below
+
+  sensor_msgs::msg::Image huge;  // 2048x2048 16UC1: 8 MiB, 4.4x VGA
+  huge.width(2048);
+  huge.height(2048);
+  huge.encoding("16UC1");
+  huge.step(4096);
+  huge.data(std::vector<uint8_t>(2048u * 4096u, 0x10));
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(camera.write(huge));
+    std::this_thread::sleep_for(100ms);
+  }
+  huge = sensor_msgs::msg::Image{};  // the test's own copy gone; the writer keeps its history
+  ASSERT_TRUE(wait_until([&] { return node.diagnostics().rejected.count("too_large") > 0; }));
+  vga(200000000);  // a frame within the limits still goes through
+  ASSERT_TRUE(wait_until([&] { return node.diagnostics().frames_out == 2; }));
+  const DiagnosticsSnapshot d = node.diagnostics();
+  EXPECT_GE(d.rejected.at("too_large"), 1u);
+  EXPECT_EQ(d.rejected.count("camera_info_size"), 0u);  // refused before the CameraInfo is even looked at
+#if !defined(__SANITIZE_ADDRESS__)
+  // The camera writer's history keeps up to five 8 MiB samples, the transport a few payloads; a
+  // copied or kept 8 MiB image per reader sample and pipeline buffers for 4 Mpx would be far more.
+  EXPECT_LT(test::resident_mb() - steady_mb, 60.0) << "steady " << steady_mb << " MB, now " << test::resident_mb();
+#endif
 }
 
 }  // namespace

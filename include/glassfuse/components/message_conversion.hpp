@@ -36,6 +36,7 @@ FrameCheck view_depth_frame(const msg::DepthFrame& frame);
 // True if the frame is wider or taller than the limits, or holds more data than a frame within
 // them could (4 bytes per pixel, the widest encoding), whatever its header claims.
 bool exceeds_size_limit(const msg::DepthFrame& frame, int max_width, int max_height);
+bool exceeds_size_limit(uint32_t width, uint32_t height, size_t bytes, int max_width, int max_height);
 // Frees the frame's pixel buffer (clear() would keep its capacity).
 void release_buffers(msg::DepthFrame& frame);
 

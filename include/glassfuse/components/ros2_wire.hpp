@@ -24,9 +24,14 @@ struct Ros2InputCallbacks {
   std::function<void(msg::DepthFrame&)> frame;  // on the listener thread; may swap the frame out
   std::function<void(const msg::Range&)> range;
   std::function<void(const msg::PoseStamped&)> pose;
-  // An image that cannot become a frame: "no_camera_info" (none seen yet), "camera_info_invalid"
-  // (size differs from the image's, or K is uncalibrated).
+  // An image that cannot become a frame: "no_camera_info" (none seen yet), "camera_info_size" (its
+  // size is not the image's), "camera_info_uncalibrated" (K has fx or fy 0).
   std::function<void(const std::string& reason)> frame_rejected;
+  // Asked first, before anything is copied: true refuses the image (the callee counts it) and its
+  // buffer is freed at once, so one oversized image does not stay in the reader's sample.
+  std::function<bool(uint32_t width, uint32_t height, size_t bytes)> too_large = [](uint32_t, uint32_t, size_t) {
+    return false;
+  };
 };
 
 // Sensor-data QoS readers (best effort, volatile: what ROS 2 drivers publish matches). Frames are

@@ -28,4 +28,8 @@ class TopicNameError : public std::invalid_argument {
 // (empty, "//", a trailing "/", characters outside [A-Za-z0-9_/], a token starting with a digit).
 std::string ros2_dds_topic(const std::string& ros_name, const std::string& node_namespace = "");
 
+// Every topic checked as above, and no two resolving to the same DDS topic: an output named as an
+// input would feed the node its own output (found by probing: 483 frames in from 3 sent).
+void check_topics(const Ros2Topics& topics, const std::string& node_namespace = "");
+
 }  // namespace glassfuse::ros
