@@ -167,6 +167,14 @@ TEST(FusedJoin, AFrameMissingAPartIsGivenUpAndCounted) {
   EXPECT_NE(join.last_error().find("mono8 image of the depth's size"), std::string::npos) << join.last_error();
 }
 
+// Each DDS test below has a domain of its own (190, 191, 193).
+GlassFusionOptions ros2_node_on(dds::Participant& participant) {
+  GlassFusionOptions options;
+  options.participant = &participant;
+  options.ros2 = ros::Ros2Topics{};
+  return options;
+}
+
 // replay --ros2 -> node --ros2 -> record --ros2, as three processes would be (three participants):
 // every frame the node publishes arrives and the recorded masks are the offline run's.
 TEST(Ros2Wire, ReplayNodeAndRecordLoseNothingOnTheWireAndMatchTheOfflineRun) {
@@ -177,13 +185,9 @@ TEST(Ros2Wire, ReplayNodeAndRecordLoseNothingOnTheWireAndMatchTheOfflineRun) {
   tools::simulate_to_dataset(scenario, (dir / "dataset").string());
   const io::Dataset dataset = io::Dataset::open((dir / "dataset").string());
 
-  constexpr int kDomain = 190;  // this test's own
-  auto transport = test::loopback_options(kDomain);
+  const auto transport = test::loopback_options(190);
   dds::Participant sensors(transport), onboard(transport), ground(transport);
-  GlassFusionOptions node_options;
-  node_options.participant = &onboard;
-  node_options.ros2 = ros::Ros2Topics{};
-  GlassFusionComponent node(node_options);
+  GlassFusionComponent node(ros2_node_on(onboard));
   dds_tools::FusedSubscriptionOptions source;
   source.ros2 = ros::Ros2Topics{};
   dds_tools::FusedRecorder recorder(ground, source, (dir / "recorded").string());
@@ -223,13 +227,8 @@ TEST(Ros2Wire, ReplayNodeAndRecordLoseNothingOnTheWireAndMatchTheOfflineRun) {
 // `ros2 topic echo` subscribe; images before any CameraInfo, or of another size than it, are
 // refused and counted.
 TEST(Ros2Wire, DefaultQosSubscriberMatchesAndImagesWithoutFittingCameraInfoAreCounted) {
-  constexpr int kDomain = 191;
-  auto transport = test::loopback_options(kDomain);
-  dds::Participant onboard(transport), viewer(transport);
-  GlassFusionOptions node_options;
-  node_options.participant = &onboard;
-  node_options.ros2 = ros::Ros2Topics{};
-  GlassFusionComponent node(node_options);
+  dds::Participant onboard(test::loopback_options(191)), viewer(test::loopback_options(191));
+  GlassFusionComponent node(ros2_node_on(onboard));
   dds::Reader<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType> rviz(
       viewer, "rt/glassfuse/glass_mask", "ros2_output_reader", [](sensor_msgs::msg::Image&&) {});
   EXPECT_TRUE(rviz.wait_for_writers(1, 5s));
@@ -265,17 +264,11 @@ TEST(Ros2Wire, DefaultQosSubscriberMatchesAndImagesWithoutFittingCameraInfoAreCo
   EXPECT_EQ(d.frames_out, 0u);
 }
 
-
 // As on glassfuse's own topic (test_node_input_limits): an image above input.max_width/max_height
 // is refused as too_large before it is copied, and its buffer (the reader's sample) is freed.
 TEST(Ros2Wire, AnImageAboveTheSizeLimitIsRefusedAndItsMemoryFreed) {
-  constexpr int kDomain = 193;
-  auto transport = test::loopback_options(kDomain);
-  dds::Participant onboard(transport), camera_side(transport);
-  GlassFusionOptions node_options;
-  node_options.participant = &onboard;
-  node_options.ros2 = ros::Ros2Topics{};
-  GlassFusionComponent node(node_options);
+  dds::Participant onboard(test::loopback_options(193)), camera_side(test::loopback_options(193));
+  GlassFusionComponent node(ros2_node_on(onboard));
   dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType> camera(camera_side, "rt/tof/depth/image_raw",
                                                                                  "ros2_sensor_writer");
   dds::Writer<sensor_msgs::msg::CameraInfo, sensor_msgs::msg::CameraInfoPubSubType> info(
