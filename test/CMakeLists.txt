@@ -46,11 +46,17 @@ target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FI
 add_dependencies(test_two_processes glassfuse)
 
 # ROS interop: bag readers on real recordings (test/data/ros), import, MCAP round trips and an
-# independent MCAP reader/writer (node + npm packages in tools/mcap-check, test-only).
+# independent MCAP reader/writer (node + npm packages in tools/mcap-check, test-only), and ROS 1 bags
+# written by Debian's python3-rosbag (tools/rosbag-write, test-only).
+# Debian's python, whose dist-packages hold python3-rosbag (a pyenv or venv python3 on PATH does not).
+set(GLASSFUSE_SYSTEM_PYTHON "/usr/bin/python3" CACHE FILEPATH "Debian's python3 for test-only interop tools")
 glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros/test_mcap_interop.cpp
+          ros/test_rosbag_interop.cpp
   LIBS glassfuse_ros glassfuse_tools GTest::gtest_main)
 target_compile_definitions(test_ros PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs")
+  GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs"
+  GLASSFUSE_ROSBAG_WRITE="${PROJECT_SOURCE_DIR}/tools/rosbag-write/write_bag.py"
+  GLASSFUSE_SYSTEM_PYTHON="${GLASSFUSE_SYSTEM_PYTHON}")
 glassfuse_test(test_ros2_wire SOURCES ros/test_ros2_wire.cpp LIBS glassfuse_dds_tools glassfuse_tools GTest::gtest_main)
 target_include_directories(test_ros2_wire PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 # The shipped ROS 2 package (ros2/glassfuse_msgs, built only by colcon) against the IDL we compile.

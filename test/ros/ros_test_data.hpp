@@ -3,6 +3,8 @@
 // the independent MCAP checker (tools/mcap-check, run by node).
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -40,18 +42,23 @@ inline std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
+// Runs a shell command; appends its stdout and stderr to `out`; its exit status (-1 if it did not start).
+inline int run_command(const std::string& command, std::string& out) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return -1;
+  char buffer[65536];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) out.append(buffer, n);
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 // Runs mcap-check.mjs; its stdout, or skips the test when node or the npm packages are missing.
 inline bool run_mcap_check(const std::string& args, std::string& out) {
   namespace fs = std::filesystem;
   const fs::path script = GLASSFUSE_MCAP_CHECK;
   if (!fs::exists(script.parent_path() / "node_modules" / "@mcap" / "core")) return false;
-  const std::string command = "node '" + script.string() + "' " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return false;
-  char buffer[65536];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) out.append(buffer, n);
-  const int status = pclose(pipe);
+  const int status = run_command("node '" + script.string() + "' " + args, out);
   EXPECT_EQ(status, 0) << out;
   return true;
 }
