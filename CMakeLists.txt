@@ -59,5 +59,13 @@ endif()
 if(GLASSFUSE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
+  # Test-only: a ROS 2 driver + viewer on Cyclone DDS for the interop test test_ros2_cyclone.
+  find_package(CycloneDDS QUIET)
+  if(CycloneDDS_FOUND)
+    add_subdirectory(tools/cyclone-ros2-check)
+  else()
+    message(WARNING "Cyclone DDS not found (Debian 12: cyclonedds-dev cyclonedds-tools; scripts/install-deps "
+                    "installs them): tools/cyclone-ros2-check and the ROS 2 interop test test_ros2_cyclone are NOT built")
+  endif()
   add_subdirectory(test)
 endif()
