@@ -60,6 +60,14 @@ glassfuse_test(test_ros_dds SOURCES ros/test_mcap_recorder.cpp LIBS glassfuse_dd
 target_include_directories(test_ros_dds PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_ros_dds PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs")
+# The ROS 2 wire against Cyclone DDS: the node in a child process, tools/cyclone-ros2-check (built
+# when Cyclone DDS is found, see the top CMakeLists) as a ROS 2 driver + viewer in another.
+if(TARGET cyclone-ros2-check)
+  glassfuse_test(test_ros2_cyclone SOURCES ros/test_ros2_cyclone.cpp LIBS GTest::gtest_main)
+  target_compile_definitions(test_ros2_cyclone PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>"
+    CYCLONE_ROS2_CHECK="$<TARGET_FILE:cyclone-ros2-check>")
+  add_dependencies(test_ros2_cyclone glassfuse cyclone-ros2-check)
+endif()
 # Crash-safe recording and stoppable replay, with real child processes (the `glassfuse` binary).
 glassfuse_test(test_dds_tools_safety SOURCES dds_tools/test_recording_safety.cpp dds_tools/test_replay_safety.cpp
           dds_tools/test_cli_refusals.cpp

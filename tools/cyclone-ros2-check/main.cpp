@@ -32,6 +32,9 @@ struct Options {
   double match_timeout_s = 10;
   double drain_timeout_s = 5;
   double settle_s = 0.5;
+  bool lockstep = false;
+  double frame_timeout_s = 3;
+  double sync_wait_s = 3.5;
   int expect_glass_from = 1;
   std::string config = CYCLONE_CHECK_DEFAULT_CONFIG;
 };
@@ -209,17 +212,24 @@ int run(const Options& o) {
   }
   const Scene scene;
   OutputCheck check(scene);
-  auto drain_until = [&](dds_time_t until) {
+  // Waits for outputs until `until` at most (returns on the first), and takes all there are.
+  auto take_some = [&](dds_time_t until) {
     dds_waitset_wait_until(waitset, nullptr, 0, until);
     take_all<sensor_msgs_msg_dds__Image_>(fused_reader, [&](const auto& m) { check.on_fused(m); });
     take_all<sensor_msgs_msg_dds__Image_>(mask_reader, [&](const auto& m) { check.on_mask(m); });
     take_all<glassfuse_msgs_msg_dds__GlassDetections_>(detections_reader, [&](const auto& m) { check.on_detections(m); });
   };
+  auto take_until = [&](dds_time_t until) {
+    do take_some(until);
+    while (dds_time() < until);
+  };
+
 
   std::vector<uint8_t> depth = scene.depth_16uc1();
   double no_distortion[5] = {0, 0, 0, 0, 0};
   const dds_duration_t period = static_cast<dds_duration_t>(1e9 / o.rate_hz);
   const dds_time_t first_stamp = dds_time();
+  dds_duration_t pause = 0;  // the sync wait, shifting the send times (the stamps stay 1/rate apart)
   for (int i = 0; i < o.frames; ++i) {
     const dds_time_t stamp = first_stamp + i * period;
     sensor_msgs_msg_dds__Range_ range{};
@@ -245,10 +255,22 @@ int run(const Options& o) {
       std::fprintf(stderr, "cyclone-ros2-check: write of frame %d failed\n", i);
       return 3;
     }
-    drain_until(first_stamp + (i + 1) * period);
+    if (o.lockstep || (i == 0 && o.sync_wait_s > 0)) {
+      const dds_time_t give_up = dds_time() + static_cast<dds_duration_t>(o.frame_timeout_s * 1e9);
+      while (!check.back(range.header_.stamp_.sec_, range.header_.stamp_.nanosec_) && dds_time() < give_up) {
+        take_some(give_up);
+      }
+    }
+    if (i == 0 && o.sync_wait_s > 0) {
+      // See --sync-wait: frame 0 is back; the node's writers' periodic heartbeat comes before frame 1.
+      const dds_time_t synced = dds_time() + static_cast<dds_duration_t>(o.sync_wait_s * 1e9);
+      take_until(synced);
+      pause = synced - (first_stamp + period);
+    }
+    take_until(first_stamp + (i + 1) * period + pause);  // the frame rate
   }
   const auto drain_deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.drain_timeout_s);
-  while (!check.all_back() && std::chrono::steady_clock::now() < drain_deadline) drain_until(dds_time() + DDS_MSECS(50));
+  while (!check.all_back() && std::chrono::steady_clock::now() < drain_deadline) take_some(dds_time() + DDS_MSECS(50));
 
   for (const auto& [stamp, f] : check.frames()) {
     std::printf("frame %d stamp %d.%09u: fused %s mask %s detections %s seq %llu panes %u depth %.3f m region %s, "
@@ -278,6 +300,11 @@ int run(const Options& o) {
 }  // namespace
 }  // namespace cyclone_check
 
+// A duration option in seconds within [low, high].
+static void seconds_option(CLI::App& app, const char* flag, double& seconds, const std::string& help, double low, double high) {
+  app.add_option(flag, seconds, help)->check(CLI::Range(low, high))->capture_default_str();
+}
+
 int main(int argc, char** argv) {
   cyclone_check::Options o;
   CLI::App app{
@@ -290,15 +317,25 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--frames", o.frames, "Frames to send")->check(CLI::Range(1, 100000))->capture_default_str();
   app.add_option("--rate", o.rate_hz, "Frame rate, Hz")->check(CLI::Range(0.1, 100.0))->capture_default_str();
-  app.add_option("--match-timeout", o.match_timeout_s, "Seconds to wait for the node's six endpoints")
-      ->check(CLI::Range(0.1, 600.0))
-      ->capture_default_str();
-  app.add_option("--drain-timeout", o.drain_timeout_s, "Seconds to wait for the last outputs after the last frame")
-      ->check(CLI::Range(0.0, 600.0))
-      ->capture_default_str();
-  app.add_option("--settle", o.settle_s, "Seconds between matching and the first frame (the node's side of each match)")
-      ->check(CLI::Range(0.0, 60.0))
-      ->capture_default_str();
+  seconds_option(app, "--match-timeout", o.match_timeout_s,
+                 "Seconds to wait for the node's six endpoints", 0.1, 600);
+  seconds_option(app, "--drain-timeout", o.drain_timeout_s,
+                 "Seconds to wait for the last outputs after the last frame", 0, 600);
+  seconds_option(app, "--settle", o.settle_s,
+                 "Seconds between matching and the first frame (the node's side of each match)", 0, 60);
+  app.add_flag("--lockstep", o.lockstep,
+               "Send the next frame only once the last one's three outputs are in (or --frame-timeout passed): "
+               "a busy node then never replaces a waiting frame by a newer one, so every frame must come back "
+               "however loaded the machine is");
+  seconds_option(app, "--frame-timeout", o.frame_timeout_s,
+                 "With --lockstep (and for frame 0 with --sync-wait): seconds to wait for one frame's outputs", 0.01, 600);
+  seconds_option(app, "--sync-wait", o.sync_wait_s,
+                 "Seconds to wait after frame 0 is back before frame 1 (0 = none). Cyclone DDS 0.10 drops a "
+                 "heartbeat from a writer it has not discovered yet, and takes the samples that the first heartbeat "
+                 "it accepts announces as history a volatile reader skips: a fragmented sample in flight then (the "
+                 "node's second fused depth and mask) is lost. Fast DDS repeats the heartbeat every 3 s while a "
+                 "sample is unacknowledged, so after frame 0 one comes within 3 s (docs/ros2-cyclone.md)",
+                 0, 60);
   app.add_option("--expect-glass-from", o.expect_glass_from,
                  "First frame index that must come back with the pane found (the node confirms a speckle on its "
                  "second sighting)")

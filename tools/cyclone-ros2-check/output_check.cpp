@@ -168,6 +168,11 @@ bool OutputCheck::all_back() const {
                      [](const auto& f) { return f.second.fused && f.second.mask && f.second.detections; });
 }
 
+bool OutputCheck::back(int32_t sec, uint32_t nanosec) const {
+  const auto f = frames_.find(stamp_ns(sec, nanosec));
+  return f != frames_.end() && f->second.fused && f->second.mask && f->second.detections;
+}
+
 CheckSummary OutputCheck::summary(int expect_glass_from) const {
   CheckSummary s;
   s.unknown_stamps = unknown_stamps_;

@@ -56,8 +56,9 @@ class OutputCheck {
   void on_mask(const sensor_msgs_msg_dds__Image_& image);
   void on_detections(const glassfuse_msgs_msg_dds__GlassDetections_& message);
 
-  // True once every sent frame has all three outputs.
+  // True once every sent frame has all three outputs; once the frame of this stamp has.
   bool all_back() const;
+  bool back(int32_t sec, uint32_t nanosec) const;
   CheckSummary summary(int expect_glass_from) const;
   const std::map<int64_t, FrameOutcome>& frames() const { return frames_; }
 
