@@ -64,11 +64,15 @@ OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
 IntegrationStats OccupancyMap::integrate(const cv::Mat& depth_m, const cv::Mat& glass_mask,
-                                         const CameraIntrinsics& intrinsics, const CameraPose& pose) {
+                                         const CameraIntrinsics& intrinsics, const CameraPose& pose,
+                                         const cv::Mat& through_glass_m) {
   const auto start = std::chrono::steady_clock::now();
   if (depth_m.type() != CV_32FC1 || depth_m.empty()) throw std::invalid_argument("occupancy: depth must be CV_32FC1 metres");
   if (!glass_mask.empty() && (glass_mask.type() != CV_8UC1 || glass_mask.size() != depth_m.size())) {
     throw std::invalid_argument("occupancy: glass mask must be CV_8UC1 of the depth's size");
+  }
+  if (!through_glass_m.empty() && (through_glass_m.type() != CV_32FC1 || through_glass_m.size() != depth_m.size())) {
+    throw std::invalid_argument("occupancy: the through-glass depth must be CV_32FC1 of the depth's size");
   }
   if (!(intrinsics.fx > 0 && intrinsics.fy > 0) || !valid_pose(pose)) {
     throw std::invalid_argument("occupancy: intrinsics must be positive and the pose finite");
@@ -88,6 +92,7 @@ IntegrationStats OccupancyMap::integrate(const cv::Mat& depth_m, const cv::Mat& 
   for (int v = first, row_index = 0; v < depth_m.rows; v += params_.stride, ++row_index) {
     const float* row = depth_m.ptr<float>(v);
     const uint8_t* glass_row = glass_mask.empty() ? nullptr : glass_mask.ptr<uint8_t>(v);
+    const float* behind_row = through_glass_m.empty() || glass_row == nullptr ? nullptr : through_glass_m.ptr<float>(v);
     for (int u = first, column_index = 0; u < depth_m.cols; u += params_.stride, ++column_index) {
       const Eigen::Vector3d ray((u - intrinsics.cx) / intrinsics.fx, (v - intrinsics.cy) / intrinsics.fy, 1.0);
       const float z = row[u];
@@ -109,6 +114,17 @@ IntegrationStats OccupancyMap::integrate(const cv::Mat& depth_m, const cv::Mat& 
         ends.emplace_back(p, glass);
         ++stats.returns;
         stats.glass_returns += glass ? 1 : 0;
+        // The raw return seen through the pane: more than a cell behind it and within range.
+        const float behind = glass && behind_row != nullptr ? behind_row[u] : 0.f;
+        if (std::isfinite(behind) && behind > z + params_.resolution_m) {
+          const Eigen::Vector3d far = origin + rotation * (ray * static_cast<double>(behind));
+          if ((far - origin).norm() <= max_range) {
+            const octomap::point3d q(static_cast<float>(far.x()), static_cast<float>(far.y()), static_cast<float>(far.z()));
+            cloud.push_back(q);
+            ends.emplace_back(q, false);
+            ++stats.through_glass;
+          }
+        }
       } else {
         ++stats.free_rays;
       }

@@ -56,7 +56,7 @@ OccupancyMaps build_occupancy_maps(const io::Dataset& dataset, const std::string
       throw io::DatasetError(result_dir + ": frame " + std::to_string(frames[i].index) + " differs in size from the dataset's");
     }
     integrate_us.push_back(maps.baseline.integrate(raw, cv::Mat(), info.intrinsics, *pose).elapsed_us);
-    maps.fused.integrate(fused, mask, info.intrinsics, *pose);
+    maps.fused.integrate(fused, mask, info.intrinsics, *pose, raw);
     if (reference) reference->observe(info.intrinsics, info.width, info.height, *pose, options.params.max_range_m);
     ++maps.frames;
   }

@@ -73,6 +73,42 @@ TEST(OccupancyMap, APaneIsOccupiedOnlyFromTheFusedDepthAndRememberedAsGlass) {
   }
 }
 
+// Issue 11's extra false cells on the Vicon handheld flight: a mixed pixel behind a pane (frame 0,
+// before the pane was filled), then frames that fill the pane while the raw depth sees the wall
+// behind it through the glass. Without the raw depth the fill hides the stray cell from every later
+// ray and it stays occupied; with it the rays through the glass free it, as in the raw map.
+TEST(OccupancyMap, ReturnsSeenThroughAFilledPaneFreeTheSpaceBehindIt) {
+  cv::Mat stray = plane(3.0f);
+  stray(cv::Rect(kWidth / 2 - 4, kHeight / 2 - 4, 8, 8)).setTo(2.27f);  // a flying pixel between pane and wall
+  const cv::Mat raw = plane(3.0f);  // the wall behind, through the glass
+  cv::Mat fused = raw.clone(), mask = cv::Mat::zeros(raw.size(), CV_8UC1);
+  const cv::Rect pane(kWidth / 2 - 20, kHeight / 2 - 20, 40, 40);
+  fused(pane).setTo(1.52f);
+  mask(pane).setTo(255);
+  OccupancyMap hidden(params()), through(params());
+  for (OccupancyMap* map : {&hidden, &through}) map->integrate(stray, cv::Mat(), kIntrinsics, CameraPose{});
+  ASSERT_TRUE(hidden.occupied_at(0.0, 0.0, 2.27));
+  IntegrationStats stats;
+  for (int i = 0; i < 5; ++i) {
+    hidden.integrate(fused, mask, kIntrinsics, CameraPose{});
+    stats = through.integrate(fused, mask, kIntrinsics, CameraPose{}, raw);
+  }
+  EXPECT_EQ(stats.through_glass, stats.glass_returns) << "every glass pixel has the wall behind it";
+  EXPECT_EQ(stats.glass_returns, 20u * 20u);
+  EXPECT_TRUE(hidden.occupied_at(0.0, 0.0, 2.27)) << "the cause: the fill occludes the stray cell";
+  EXPECT_FALSE(through.occupied_at(0.0, 0.0, 2.27)) << "the rays through the glass free it";
+  EXPECT_TRUE(through.occupied_at(0.0, 0.0, 1.52)) << "the pane stays occupied";
+  EXPECT_TRUE(through.occupied_at(0.0, 0.0, 3.0)) << "and the wall behind it is mapped";
+  for (const auto& c : through.occupied_cells()) {
+    if (std::abs(c.z - 1.52) < 0.05 && std::abs(c.x) < 0.1 && std::abs(c.y) < 0.1) {
+      EXPECT_TRUE(c.glass);
+    }
+  }
+  // A raw depth of another size is refused.
+  EXPECT_THROW(through.integrate(fused, mask, kIntrinsics, CameraPose{}, cv::Mat(10, 10, CV_32FC1, cv::Scalar(1.f))),
+               std::invalid_argument);
+}
+
 TEST(OccupancyMap, NoReturnFreesUpToTheRangeAndBeyondRangeMarksNothing) {
   OccupancyParams p = params();
   p.max_range_m = 3.0;

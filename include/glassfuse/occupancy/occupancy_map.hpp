@@ -24,6 +24,7 @@ struct IntegrationStats {
   size_t returns = 0;       // rays ending in an occupied cell
   size_t glass_returns = 0; // of those, glass pixels
   size_t free_rays = 0;     // rays that only free space (no return, or beyond max_range_m)
+  size_t through_glass = 0; // glass pixels whose raw return behind the pane was cast too
   double elapsed_us = 0;
 };
 
@@ -44,8 +45,14 @@ class OccupancyMap {
   // `depth_m`: CV_32FC1 metres along the optical axis (0 or non-finite = no return). `glass_mask`:
   // CV_8UC1 of the same size (non-zero = glass) or empty. `pose`: camera to world, camera axes x
   // right, y down, z forward. Throws std::invalid_argument for a wrong type or size.
+  // `through_glass_m` (optional, CV_32FC1 metres of the same size): what the ToF measured at each
+  // pixel, i.e. the raw frame of a fused one. Where a glass pixel's raw return lies behind the pane,
+  // the light passed through the pane: that ray also frees the space behind the pane up to the raw
+  // return and marks the return occupied (the pane's cell stays occupied), as the raw map would. Without
+  // it a filled pane hides everything behind it from later frames, and a stray return there (a mixed
+  // pixel at the rim of the opening) is never freed again (docs/mapping.md, "Where it fails").
   IntegrationStats integrate(const cv::Mat& depth_m, const cv::Mat& glass_mask, const CameraIntrinsics& intrinsics,
-                             const CameraPose& pose);
+                             const CameraPose& pose, const cv::Mat& through_glass_m = cv::Mat());
 
   const OccupancyParams& parameters() const { return params_; }
   size_t frames() const { return frames_; }
