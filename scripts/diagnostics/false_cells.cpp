@@ -80,6 +80,12 @@ int main(int argc, char** argv) {
       }
     }
   }
+  for (const auto* score : {&*maps.baseline_score, &*maps.fused_score}) {
+    std::printf("%s: glass coverage %.1f %% (%zu of %zu) opaque coverage %.1f %% (%zu of %zu) false occupancy %.3f %% (%zu of %zu)\n",
+                score == &*maps.baseline_score ? "baseline" : "fused", 100 * score->glass_coverage(), score->glass_covered,
+                score->glass_cells, 100 * score->opaque_coverage(), score->opaque_covered, score->opaque_cells,
+                100 * score->false_occupancy(), score->false_occupied, score->occupied);
+  }
   std::printf("false cells: %zu\n", cells.size());
   for (const auto& c : maps.baseline.occupied_cells()) {
     const double d = all.distance_to_surface({c.x, c.y, c.z});

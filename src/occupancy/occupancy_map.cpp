@@ -114,14 +114,23 @@ IntegrationStats OccupancyMap::integrate(const cv::Mat& depth_m, const cv::Mat& 
         ends.emplace_back(p, glass);
         ++stats.returns;
         stats.glass_returns += glass ? 1 : 0;
-        // The raw return seen through the pane: more than a cell behind it and within range.
-        const float behind = glass && behind_row != nullptr ? behind_row[u] : 0.f;
-        if (std::isfinite(behind) && behind > z + params_.resolution_m) {
-          const Eigen::Vector3d far = origin + rotation * (ray * static_cast<double>(behind));
-          if ((far - origin).norm() <= max_range) {
+        // What the raw depth saw through the pane, cast as the raw map casts it: a return more than a
+        // cell behind the pane (occupied within range, else a free ray to the range), or no return
+        // (a free ray to the range on the no-return grid). The fused map is the raw map plus the panes.
+        if (glass && behind_row != nullptr) {
+          const float behind = behind_row[u];
+          const bool behind_return = std::isfinite(behind) && behind > 0.f;
+          const bool on_free_grid = params_.free_no_return && row_index % free_every == 0 && column_index % free_every == 0;
+          Eigen::Vector3d far = origin + rotation * (ray * static_cast<double>(behind));
+          bool occupied = behind_return && behind > z + params_.resolution_m;
+          bool cast = occupied;
+          if (occupied && (far - origin).norm() > max_range) occupied = false;  // beyond the range: frees only
+          if (!behind_return && on_free_grid) cast = true;
+          if (cast && !occupied) far = origin + rotation * (ray.normalized() * beyond);
+          if (cast) {
             const octomap::point3d q(static_cast<float>(far.x()), static_cast<float>(far.y()), static_cast<float>(far.z()));
             cloud.push_back(q);
-            ends.emplace_back(q, false);
+            if (occupied) ends.emplace_back(q, false);
             ++stats.through_glass;
           }
         }

@@ -104,6 +104,12 @@ TEST(OccupancyMap, ReturnsSeenThroughAFilledPaneFreeTheSpaceBehindIt) {
       EXPECT_TRUE(c.glass);
     }
   }
+  // A wall behind the glass beyond the range (5 m, range 4 m) frees up to the range, as in the raw map.
+  OccupancyMap beyond_range(params());
+  beyond_range.integrate(stray, cv::Mat(), kIntrinsics, CameraPose{});
+  for (int i = 0; i < 5; ++i) beyond_range.integrate(fused, mask, kIntrinsics, CameraPose{}, plane(5.0f));
+  EXPECT_FALSE(beyond_range.occupied_at(0.0, 0.0, 2.27));
+  EXPECT_TRUE(beyond_range.occupied_at(0.0, 0.0, 1.52));
   // A raw depth of another size is refused.
   EXPECT_THROW(through.integrate(fused, mask, kIntrinsics, CameraPose{}, cv::Mat(10, 10, CV_32FC1, cv::Scalar(1.f))),
                std::invalid_argument);

@@ -24,7 +24,7 @@ struct IntegrationStats {
   size_t returns = 0;       // rays ending in an occupied cell
   size_t glass_returns = 0; // of those, glass pixels
   size_t free_rays = 0;     // rays that only free space (no return, or beyond max_range_m)
-  size_t through_glass = 0; // glass pixels whose raw return behind the pane was cast too
+  size_t through_glass = 0; // glass pixels whose raw ray behind the pane was cast too (a return or a free ray)
   double elapsed_us = 0;
 };
 
@@ -48,7 +48,8 @@ class OccupancyMap {
   // `through_glass_m` (optional, CV_32FC1 metres of the same size): what the ToF measured at each
   // pixel, i.e. the raw frame of a fused one. Where a glass pixel's raw return lies behind the pane,
   // the light passed through the pane: that ray also frees the space behind the pane up to the raw
-  // return and marks the return occupied (the pane's cell stays occupied), as the raw map would. Without
+  // return and marks the return occupied (the pane's cell stays occupied), as the raw map would; a raw
+  // return beyond max_range_m, or none (on the no-return grid), frees up to the range, likewise. Without
   // it a filled pane hides everything behind it from later frames, and a stray return there (a mixed
   // pixel at the rim of the opening) is never freed again (docs/mapping.md, "Where it fails").
   IntegrationStats integrate(const cv::Mat& depth_m, const cv::Mat& glass_mask, const CameraIntrinsics& intrinsics,
