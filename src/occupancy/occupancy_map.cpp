@@ -124,7 +124,9 @@ IntegrationStats OccupancyMap::integrate(const cv::Mat& depth_m, const cv::Mat& 
           Eigen::Vector3d far = origin + rotation * (ray * static_cast<double>(behind));
           bool occupied = behind_return && behind > z + params_.resolution_m;
           bool cast = occupied;
-          if (occupied && (far - origin).norm() > max_range) occupied = false;  // beyond the range: frees only
+          // Beyond the range, or no return: a free ray to the full range, thinned to the no-return grid
+          // as the raw map's no-return rays are (each costs a cell update per cell it crosses).
+          if (occupied && (far - origin).norm() > max_range) occupied = false, cast = on_free_grid;
           if (!behind_return && on_free_grid) cast = true;
           if (cast && !occupied) far = origin + rotation * (ray.normalized() * beyond);
           if (cast) {

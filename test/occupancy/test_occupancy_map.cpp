@@ -104,8 +104,11 @@ TEST(OccupancyMap, ReturnsSeenThroughAFilledPaneFreeTheSpaceBehindIt) {
       EXPECT_TRUE(c.glass);
     }
   }
-  // A wall behind the glass beyond the range (5 m, range 4 m) frees up to the range, as in the raw map.
-  OccupancyMap beyond_range(params());
+  // A wall behind the glass beyond the range (5 m, range 4 m) frees up to the range, as in the raw map
+  // (on the no-return grid: every ray here).
+  OccupancyParams every_ray = params();
+  every_ray.no_return_stride = every_ray.stride;
+  OccupancyMap beyond_range(every_ray);
   beyond_range.integrate(stray, cv::Mat(), kIntrinsics, CameraPose{});
   for (int i = 0; i < 5; ++i) beyond_range.integrate(fused, mask, kIntrinsics, CameraPose{}, plane(5.0f));
   EXPECT_FALSE(beyond_range.occupied_at(0.0, 0.0, 2.27));

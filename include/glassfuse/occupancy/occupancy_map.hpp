@@ -49,7 +49,7 @@ class OccupancyMap {
   // pixel, i.e. the raw frame of a fused one. Where a glass pixel's raw return lies behind the pane,
   // the light passed through the pane: that ray also frees the space behind the pane up to the raw
   // return and marks the return occupied (the pane's cell stays occupied), as the raw map would; a raw
-  // return beyond max_range_m, or none (on the no-return grid), frees up to the range, likewise. Without
+  // return beyond max_range_m, or none, frees up to the range on the no-return grid, likewise. Without
   // it a filled pane hides everything behind it from later frames, and a stray return there (a mixed
   // pixel at the rim of the opening) is never freed again (docs/mapping.md, "Where it fails").
   IntegrationStats integrate(const cv::Mat& depth_m, const cv::Mat& glass_mask, const CameraIntrinsics& intrinsics,
