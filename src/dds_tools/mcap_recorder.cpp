@@ -54,9 +54,10 @@ struct McapRecorder::Impl {
   // The ROS 2 wire's messages become glassfuse's on arrival, as the node reads them (an image with
   // its CameraInfo, the three outputs joined by stamp), and are written as in the native mode.
   void subscribe_ros2(dds::Participant& participant, const McapRecorderTopics& topics) {
+    // The frame is taken, not copied: the wire refills its buffer.
     ros2_inputs = std::make_unique<Ros2Inputs>(
         participant, *topics.ros2, topics.node_namespace,
-        Ros2InputCallbacks{[this](msg::DepthFrame& f) { enqueue(msg::DepthFrame(f)); },
+        Ros2InputCallbacks{[this](msg::DepthFrame& f) { enqueue(std::move(f)); },
                            [this](const msg::Range& r) { enqueue(msg::Range(r)); }, [](const msg::PoseStamped&) {},
                            [this](const std::string&) { count(images_refused); }});
     FusedSubscriptionOptions source;

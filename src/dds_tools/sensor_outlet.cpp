@@ -52,7 +52,8 @@ class Ros2Outlet : public SensorOutlet {
   bool write_frame(const msg::DepthFrame& frame) override {
     // The intrinsics first: a subscriber makes a frame of an image only once it knows them.
     const bool info_ok = info_.write(ros::camera_info_of(frame));
-    return depth_.write(ros::depth_image_of(frame)) && info_ok;
+    ros::fill_depth_image(frame, image_);
+    return depth_.write(image_) && info_ok;
   }
   bool write_range(const msg::Range& range) override { return range_.write(ros::range_of(range)); }
   bool write_pose(const msg::PoseStamped& pose) override { return pose_ && pose_->write(ros::pose_of(pose)); }
@@ -62,6 +63,7 @@ class Ros2Outlet : public SensorOutlet {
   dds::Writer<sensor_msgs::msg::CameraInfo, sensor_msgs::msg::CameraInfoPubSubType> info_;
   dds::Writer<sensor_msgs::msg::Range, sensor_msgs::msg::RangePubSubType> range_;
   WriterPtr<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType> pose_;
+  sensor_msgs::msg::Image image_;  // kept: its pixel buffer is reused frame after frame
 };
 
 }  // namespace

@@ -31,28 +31,25 @@ std::optional<msg::FusedDepth> FusedJoin::complete(int64_t stamp_ns) {
   }
 }
 
-std::optional<msg::FusedDepth> FusedJoin::add_depth(sensor_msgs::msg::Image&& depth) {
-  const int64_t stamp = to_nanoseconds(depth.header().stamp());
-  Parts* parts = slot(depth.header());
+template <class Part>
+std::optional<msg::FusedDepth> FusedJoin::add(Part&& part, std::optional<Part> Parts::*member) {
+  const int64_t stamp = to_nanoseconds(part.header().stamp());
+  Parts* parts = slot(part.header());
   if (parts == nullptr) return std::nullopt;
-  parts->depth = std::move(depth);
+  parts->*member = std::move(part);
   return complete(stamp);
+}
+
+std::optional<msg::FusedDepth> FusedJoin::add_depth(sensor_msgs::msg::Image&& depth) {
+  return add(std::move(depth), &Parts::depth);
 }
 
 std::optional<msg::FusedDepth> FusedJoin::add_mask(sensor_msgs::msg::Image&& mask) {
-  const int64_t stamp = to_nanoseconds(mask.header().stamp());
-  Parts* parts = slot(mask.header());
-  if (parts == nullptr) return std::nullopt;
-  parts->mask = std::move(mask);
-  return complete(stamp);
+  return add(std::move(mask), &Parts::mask);
 }
 
 std::optional<msg::FusedDepth> FusedJoin::add_detections(glassfuse_msgs::msg::GlassDetections&& detections) {
-  const int64_t stamp = to_nanoseconds(detections.header().stamp());
-  Parts* parts = slot(detections.header());
-  if (parts == nullptr) return std::nullopt;
-  parts->detections = std::move(detections);
-  return complete(stamp);
+  return add(std::move(detections), &Parts::detections);
 }
 
 }  // namespace glassfuse::ros

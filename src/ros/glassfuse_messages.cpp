@@ -31,13 +31,6 @@ void fill_image(const msg::Header& h, uint32_t width, uint32_t height, const std
   m.data().assign(data.begin(), data.end());
 }
 
-sensor_msgs::msg::Image image(const msg::Header& h, uint32_t width, uint32_t height, const std::string& encoding,
-                              uint32_t step, const std::vector<uint8_t>& data) {
-  sensor_msgs::msg::Image m;
-  fill_image(h, width, height, encoding, step, data, m);
-  return m;
-}
-
 msg::Header header_from(const std_msgs::msg::Header& h, uint64_t seq) {
   msg::Header out;
   out.stamp().sec(h.stamp().sec());
@@ -93,7 +86,13 @@ size_t depth_pixel_bytes(const std::string& encoding) {
 }  // namespace
 
 sensor_msgs::msg::Image depth_image_of(const msg::DepthFrame& f) {
-  return image(f.header(), f.width(), f.height(), f.encoding(), f.step(), f.data());
+  sensor_msgs::msg::Image m;
+  fill_depth_image(f, m);
+  return m;
+}
+
+void fill_depth_image(const msg::DepthFrame& f, sensor_msgs::msg::Image& out) {
+  fill_image(f.header(), f.width(), f.height(), f.encoding(), f.step(), f.data(), out);
 }
 
 sensor_msgs::msg::CameraInfo camera_info_of(const msg::DepthFrame& f) {

@@ -34,6 +34,8 @@ class FusedJoin {
   };
   Parts* slot(const std_msgs::msg::Header& header);  // null: a part of a frame given up already
   std::optional<msg::FusedDepth> complete(int64_t stamp_ns);
+  template <class Part>
+  std::optional<msg::FusedDepth> add(Part&& part, std::optional<Part> Parts::*member);  // one part, by stamp
 
   size_t max_pending_;
   std::map<int64_t, Parts> pending_;  // by stamp, oldest first

@@ -21,7 +21,8 @@ geometry_msgs::msg::PoseStamped pose_of(const msg::PoseStamped& pose);
 sensor_msgs::msg::Image fused_depth_image_of(const msg::FusedDepth& fused);      // the input's encoding
 sensor_msgs::msg::Image glass_mask_image_of(const msg::FusedDepth& fused);       // mono8, 255 = glass
 glassfuse_msgs::msg::GlassDetections detections_of(const msg::FusedDepth& fused);
-// The same into a kept message, reusing its buffers (the node's writers, every frame).
+// The same into a kept message, reusing its buffers (the node's and replay's writers, every frame).
+void fill_depth_image(const msg::DepthFrame& frame, sensor_msgs::msg::Image& out);
 void fill_fused_depth_image(const msg::FusedDepth& fused, sensor_msgs::msg::Image& out);
 void fill_glass_mask_image(const msg::FusedDepth& fused, sensor_msgs::msg::Image& out);
 void fill_detections(const msg::FusedDepth& fused, glassfuse_msgs::msg::GlassDetections& out);
