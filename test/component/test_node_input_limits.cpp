@@ -27,7 +27,7 @@ TEST_F(ComponentTest, FramesAboveTheSizeLimitAreRefusedAsTooLargeAndTheirMemoryF
   send(depth, 100 * kFramePeriodNs, 100);  // a frame within the limits still goes through
   ASSERT_EQ(fused.wait_for(2, 5s), 2u);
   EXPECT_EQ(fused.messages()[1].header().seq(), 100u);
-  const auto d = node->diagnostics();
+  const auto d = wait_until_accounted(2, 2s);  // frames_out counts after the publisher's write returns
   EXPECT_EQ(d.frames_out, 2u);
   EXPECT_EQ(count_of(d.rejected, "size_mismatch"), 0u);
   // The test's own writer keeps two 8 MiB samples and the transport a few payloads; the node's

@@ -201,6 +201,12 @@ TEST(Ros2Wire, ReplayNodeAndRecordLoseNothingOnTheWireAndMatchTheOfflineRun) {
   ASSERT_EQ(sent.frames, 24u);
   recorder.wait_for(24, 5s);
   recorder.close();
+  // frames_out counts after the publisher's write returns, so the recorder can see a frame first.
+  for (const auto until = std::chrono::steady_clock::now() + 2s; std::chrono::steady_clock::now() < until;) {
+    const DiagnosticsSnapshot now = node.diagnostics();
+    if (now.frames_out + test::count_of(now.dropped, "superseded") >= 24) break;
+    std::this_thread::sleep_for(10ms);
+  }
   const DiagnosticsSnapshot d = node.diagnostics();
   EXPECT_EQ(d.frames_in, 24u);
   EXPECT_TRUE(d.rejected.empty());
