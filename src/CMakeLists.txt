@@ -7,6 +7,7 @@ add_library(glassfuse_core STATIC
   speckle_scales.cpp
   plane_cut.cpp
   circularity.cpp
+  speckle_incidence.cpp
   empty_space.cpp
   tracker.cpp
   empty_regions.cpp

@@ -118,6 +118,11 @@ std::vector<Entry> build_table() {
   t.push_back(field("circularity.close_fraction", &P::circularity, &CircularityParams::close_fraction, 0.0, 0.5,
                     "The blob is closed by this fraction of its kernel's radius before its outline is measured "
                     "(rim dropouts; 0 = the paper's raw outline)"));
+  t.push_back(field("incidence.max_angle_deg", &P::incidence, &IncidenceParams::max_angle_deg, 0.0, 90.0,
+                    "Largest angle between the plane of a speckle's returns and its ray, deg (a specular "
+                    "spot faces the camera; 90 = off, the paper has no such check)"));
+  t.push_back(field("incidence.min_returns", &P::incidence, &IncidenceParams::min_returns, 3, 100000,
+                    "A blob with fewer returns is not measured and passes"));
   t.push_back(field("empty_space.threshold", &P::empty_space, &EmptySpaceParams::threshold, 0.0, 1.0,
                     "Highest filled ratio of the 8 rectangles around a speckle (preset 3: 0.3, preset 2: 0.07)"));
   t.push_back(field("empty_space.cell_scale", &P::empty_space, &EmptySpaceParams::cell_scale, 0.25, 8.0,

@@ -47,6 +47,7 @@ const char* candidate_outcome_name(CandidateOutcome outcome) {
   switch (outcome) {
     case CandidateOutcome::kNoBlob: return "no_blob";
     case CandidateOutcome::kNotCircular: return "not_circular";
+    case CandidateOutcome::kOblique: return "oblique";
     case CandidateOutcome::kNotEmpty: return "not_empty";
     case CandidateOutcome::kTentative: return "tentative";
     case CandidateOutcome::kConfirmed: return "confirmed";
@@ -182,6 +183,10 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
         record.outcome = CandidateOutcome::kNoBlob;
       } else if (!circularity_.passes(record.blob)) {
         record.outcome = CandidateOutcome::kNotCircular;
+      } else if (record.incidence = measure_incidence(metric_, record.blob, params_.circularity.depth_band_m,
+                                                      frame.intrinsics, params_.incidence);
+                 !incidence_passes(record.incidence, params_.incidence)) {
+        record.outcome = CandidateOutcome::kOblique;
       } else {
         record.empty_ratio = static_cast<float>(empty_space_.filled_ratio(record.blob.bbox));
         record.outcome = empty_space_.passes(record.empty_ratio) ? CandidateOutcome::kTentative

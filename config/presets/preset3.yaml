@@ -32,6 +32,9 @@ glassfuse:
       depth_band_m: 0.15  # m
       patch_radius: 42  # px
       close_fraction: 0.1  # outline closed by this fraction of the kernel radius (0 = paper)
+    incidence:  # a speckle's returns face the camera (docs/pipeline.md); the same in every preset
+      max_angle_deg: 30.0  # deg between the blob's plane and its ray; 90 = off
+      min_returns: 12  # fewer: not measured, passes
     empty_space:
       threshold: 0.3  # filled ratio of the 8 rectangles must be below
       cell_scale: 1.0

@@ -32,7 +32,7 @@ struct GlassDetection {
 };
 
 // What became of each candidate; tests and tools read this to see why one was dropped.
-enum class CandidateOutcome { kNoBlob, kNotCircular, kNotEmpty, kTentative, kConfirmed, kNoRegion };
+enum class CandidateOutcome { kNoBlob, kNotCircular, kOblique, kNotEmpty, kTentative, kConfirmed, kNoRegion };
 const char* candidate_outcome_name(CandidateOutcome outcome);
 
 struct CandidateRecord {
@@ -40,6 +40,7 @@ struct CandidateRecord {
   float disk_score = 0, ring_score = 0;
   int kernel_radius = 0;   // r_B of the scale that found it, image pixels
   SpeckleBlob blob;
+  BlobIncidence incidence;
   float empty_ratio = 1;
   CandidateOutcome outcome = CandidateOutcome::kNoBlob;
 };

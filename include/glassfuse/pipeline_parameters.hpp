@@ -11,6 +11,7 @@
 #include "glassfuse/roi.hpp"
 #include "glassfuse/sonar_filter.hpp"
 #include "glassfuse/speckle_detector.hpp"
+#include "glassfuse/speckle_incidence.hpp"
 #include "glassfuse/tracker.hpp"
 
 namespace glassfuse {
@@ -21,6 +22,7 @@ struct PipelineParameters {
   RoiParams roi;
   SpeckleParams speckle;
   CircularityParams circularity;
+  IncidenceParams incidence;
   EmptySpaceParams empty_space;
   TrackerParams tracker;
   EmptyRegionParams regions;

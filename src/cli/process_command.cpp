@@ -38,9 +38,11 @@ void add_process_command(CLI::App& app) {
                     static_cast<long long>(frame.index), sonar_status_name(r.sonar), r.sonar_range_m,
                     r.expected_radius_px, r.scales_scored, r.candidates.size(), r.detections.size());
         for (const auto& c : r.candidates) {
-          std::printf("  (%6.1f, %6.1f) r_B %2d disk %.2f ring %.2f C %.2f empty %.2f depth %.2f -> %s\n", c.pixel.x,
-                      c.pixel.y, c.kernel_radius, c.disk_score, c.ring_score, c.blob.circularity, c.empty_ratio,
-                      c.blob.depth_m, candidate_outcome_name(c.outcome));
+          char tilt[16] = "-";  // the incidence angle, when the blob's returns fixed a plane
+          if (c.incidence.measured) std::snprintf(tilt, sizeof tilt, "%.0f", c.incidence.angle_deg);
+          std::printf("  (%6.1f, %6.1f) r_B %2d disk %.2f ring %.2f C %.2f tilt %s empty %.2f depth %.2f -> %s\n",
+                      c.pixel.x, c.pixel.y, c.kernel_radius, c.disk_score, c.ring_score, c.blob.circularity, tilt,
+                      c.empty_ratio, c.blob.depth_m, candidate_outcome_name(c.outcome));
         }
       };
     }
