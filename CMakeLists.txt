@@ -18,6 +18,11 @@ if(GLASSFUSE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(GLASSFUSE_SANITIZE OR GLASSFUSE_FUZZ)
+  # GCC defines __SANITIZE_ADDRESS__ under ASan, clang 14 does not: tests that relax a timing or
+  # memory bound under ASan read this instead.
+  add_compile_definitions(GLASSFUSE_ASAN=1)
+endif()
 if(GLASSFUSE_FUZZ)
   # Coverage feedback on all our code, ASan + UBSan to turn silent corruption into a crash.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -37,7 +42,7 @@ set(GLASSFUSE_WARNINGS -Wall -Wextra -Wpedantic -Werror)
 if(GLASSFUSE_FUZZ)
   set(GLASSFUSE_WARNINGS -Wall)  # clang's warning set differs from GCC's; the GCC build keeps -Werror
 endif()
-if(GLASSFUSE_SANITIZE)
+if(GLASSFUSE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 with ASan at -O2 reports std::variant/std::optional<std::string> moves as "maybe
   # uninitialized" (false positives inside libstdc++); the plain build keeps the warning.
   list(APPEND GLASSFUSE_WARNINGS -Wno-maybe-uninitialized)

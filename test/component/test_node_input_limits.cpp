@@ -34,7 +34,7 @@ TEST_F(ComponentTest, FramesAboveTheSizeLimitAreRefusedAsTooLargeAndTheirMemoryF
   // pipeline buffers for a 4 Mpx frame alone would be over 100 MB. Under AddressSanitizer freed
   // memory stays in its quarantine (256 MB by default), so RSS cannot show it returned: the plain
   // build checks it (CI runs both).
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(GLASSFUSE_ASAN)
   EXPECT_LT(resident_mb() - steady_mb, 60.0) << "steady " << steady_mb << " MB, now " << resident_mb() << " MB";
 #endif
 }

@@ -14,7 +14,7 @@ namespace {
 // Under ASan the pipeline runs several times slower: the latency bound and "the node dropped
 // nothing" (a frame superseded because the worker was slow) are then the sanitizer's, not the
 // link's, so those two are only checked in the plain build; the counts are checked in both.
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(GLASSFUSE_ASAN)
 constexpr bool kTimingChecked = false;
 #else
 constexpr bool kTimingChecked = true;

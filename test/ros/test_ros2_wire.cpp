@@ -312,7 +312,7 @@ TEST(Ros2Wire, AnImageAboveTheSizeLimitIsRefusedAndItsMemoryFreed) {
   const DiagnosticsSnapshot d = node.diagnostics();
   EXPECT_GE(d.rejected.at("too_large"), 1u);
   EXPECT_EQ(d.rejected.count("camera_info_size"), 0u);  // refused before the CameraInfo is even looked at
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(GLASSFUSE_ASAN)
   // The camera writer's history keeps up to five 8 MiB samples, the transport a few payloads; a
   // copied or kept 8 MiB image per reader sample and pipeline buffers for 4 Mpx would be far more.
   EXPECT_LT(test::resident_mb() - steady_mb, 60.0) << "steady " << steady_mb << " MB, now " << test::resident_mb();
