@@ -25,7 +25,9 @@ if(GLASSFUSE_SANITIZE OR GLASSFUSE_FUZZ)
 endif()
 if(GLASSFUSE_FUZZ)
   # Coverage feedback on all our code, ASan + UBSan to turn silent corruption into a crash.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Coverage for C++ only: the test-only Cyclone tool's C type support is built by the C compiler.
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=fuzzer-no-link> -fsanitize=address,undefined
+                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
