@@ -5,9 +5,13 @@
 #include <bzlib.h>
 #include <lz4frame.h>
 
+#include <algorithm>
+#include <deque>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
+#include <thread>
 
 #include "byte_cursor.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
@@ -63,6 +67,20 @@ std::vector<uint8_t> decompress_bz2(std::vector<uint8_t>& in, size_t size) {
   if (r != BZ_OK || out_size != size) throw ShortRead("bz2 chunk does not decompress to its stated size");
   return out;
 }
+
+// A chunk's records, uncompressed. Pure (no reader state), so chunks ahead decompress on other threads.
+std::vector<uint8_t> chunk_records(const Fields& fields, std::vector<uint8_t>& data) {
+  const std::string compression = fields.count("compression") ? fields.at("compression") : "";
+  const uint32_t size = field_value<uint32_t>(fields, "size");
+  if (compression == "none") return std::move(data);
+  if (compression == "lz4") return decompress_lz4(data, size);
+  if (compression == "bz2") return decompress_bz2(data, size);
+  throw ShortRead("unknown chunk compression '" + compression + "'");
+}
+
+// bz2 decompresses at ~30 MB/s: a VGA flight's chunks took 1.7 s of a 3 s import on one thread.
+// Up to this many chunks ahead of the one being read are decompressed in parallel.
+size_t chunks_ahead() { return std::clamp<size_t>(std::thread::hardware_concurrency(), 2, 8); }
 
 class Ros1BagReader : public BagReader {
  public:
@@ -127,22 +145,27 @@ class Ros1BagReader : public BagReader {
       }
       pending_.clear();
       pending_pos_ = 0;
-      if (finished_) return false;
-      Record r;
-      if ((index_pos_ > data_start_ && static_cast<uint64_t>(in_.tellg()) >= index_pos_) || !read_record(r)) {
-        finished_ = true;  // the index section follows the last chunk: no messages there
-        return false;
-      }
-      if (r.op == kOpChunk) {
-        for_each_in_chunk(r, [&](Record& inner) { take_message(inner); });
+      read_ahead();
+      if (ahead_.empty()) return false;
+      Ahead next = std::move(ahead_.front());
+      ahead_.pop_front();
+      if (next.damage) std::rethrow_exception(next.damage);
+      if (next.record.op == kOpChunk) {
+        std::vector<uint8_t> raw;
+        try {
+          raw = next.records.get();
+        } catch (const ShortRead& e) {
+          throw corrupt_chunk(next.record.offset, e);
+        }
+        for_each_record(raw, next.record.offset, [&](Record& inner) { take_message(inner); });
       } else {
-        take_message(r);
+        take_message(next.record);
       }
     }
   }
 
   double progress() const override {
-    if (finished_) return 1.0;
+    if (finished_ && ahead_.empty()) return 1.0;
     const auto pos = const_cast<std::ifstream&>(in_).tellg();
     return pos < 0 ? 1.0 : static_cast<double>(pos) / static_cast<double>(file_size_);
   }
@@ -159,6 +182,37 @@ class Ros1BagReader : public BagReader {
     int64_t time_ns;
     std::vector<uint8_t> data;
   };
+  // A record read ahead; a chunk's records are being decompressed on another thread.
+  struct Ahead {
+    Record record;
+    std::future<std::vector<uint8_t>> records;  // chunks only; the task owns its input
+    std::exception_ptr damage;                  // the record could not be read
+  };
+
+  // Keeps chunks_ahead() records read, their chunks decompressing, in file order. A damaged record
+  // is thrown when the reader reaches it, after every message before it.
+  void read_ahead() {
+    while (!finished_ && ahead_.size() < chunks_ahead()) {
+      Ahead a;
+      try {
+        if ((index_pos_ > data_start_ && static_cast<uint64_t>(in_.tellg()) >= index_pos_) || !read_record(a.record)) {
+          finished_ = true;  // the index section follows the last chunk: no messages there
+          return;
+        }
+      } catch (const BagError&) {
+        a.damage = std::current_exception();
+        finished_ = true;
+        ahead_.push_back(std::move(a));
+        return;
+      }
+      if (a.record.op == kOpChunk) {
+        a.records = std::async(std::launch::async, [fields = a.record.fields, data = std::move(a.record.data)]() mutable {
+          return chunk_records(fields, data);
+        });
+      }
+      ahead_.push_back(std::move(a));
+    }
+  }
 
   // One record from the file; false at a clean end. A record cut short is a BagError.
   bool read_record(Record& r) {
@@ -190,23 +244,22 @@ class Ros1BagReader : public BagReader {
 
   template <class F>
   void for_each_in_chunk(Record& chunk, F&& f) {
+    std::vector<uint8_t> raw;
     try {
-      const std::string compression = chunk.fields.count("compression") ? chunk.fields.at("compression") : "";
-      const uint32_t size = field_value<uint32_t>(chunk.fields, "size");
-      std::vector<uint8_t> raw;
-      if (compression == "none") {
-        raw = std::move(chunk.data);
-      } else if (compression == "lz4") {
-        raw = decompress_lz4(chunk.data, size);
-      } else if (compression == "bz2") {
-        raw = decompress_bz2(chunk.data, size);
-      } else {
-        throw ShortRead("unknown chunk compression '" + compression + "'");
-      }
+      raw = chunk_records(chunk.fields, chunk.data);
+    } catch (const ShortRead& e) {
+      throw corrupt_chunk(chunk.offset, e);
+    }
+    for_each_record(raw, chunk.offset, f);
+  }
+
+  template <class F>
+  void for_each_record(const std::vector<uint8_t>& raw, uint64_t chunk_offset, F&& f) {
+    try {
       ByteCursor c(raw.data(), raw.size());
       while (!c.done()) {
         Record inner;
-        inner.offset = chunk.offset;
+        inner.offset = chunk_offset;
         const uint32_t header_len = c.read<uint32_t>();
         const uint8_t* header = c.take(header_len, "record header");
         inner.fields = parse_fields(header, header_len);
@@ -217,8 +270,12 @@ class Ros1BagReader : public BagReader {
         f(inner);
       }
     } catch (const ShortRead& e) {
-      throw BagError(path_ + ": corrupt chunk at byte " + std::to_string(chunk.offset) + " (" + e.what() + ")");
+      throw corrupt_chunk(chunk_offset, e);
     }
+  }
+
+  BagError corrupt_chunk(uint64_t offset, const ShortRead& e) const {
+    return BagError(path_ + ": corrupt chunk at byte " + std::to_string(offset) + " (" + e.what() + ")");
   }
 
   void add_connection(const Record& r) {
@@ -261,6 +318,7 @@ class Ros1BagReader : public BagReader {
   std::map<uint32_t, size_t> connection_topic_;
   std::vector<Message> pending_;
   size_t pending_pos_ = 0;
+  std::deque<Ahead> ahead_;
 };
 
 }  // namespace
