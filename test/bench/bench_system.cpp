@@ -19,9 +19,11 @@
 
 #include "DepthFramePubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
+#include "PoseStampedPubSubTypes.h"
 #include "RangePubSubTypes.h"
 #include "bench_frames.hpp"
 #include "glassfuse/components/glass_fusion_component.hpp"
+#include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds/reader.hpp"
@@ -53,10 +55,13 @@ dds::TransportOptions localhost(int domain, const char* name) {
 // that records each frame's latency (receive wall time - the stamp written into the frame).
 class Driver {
  public:
-  explicit Driver(int domain)
-      : participant_(localhost(domain, "bench_driver")),
+  // `with_poses`: also odometry on the pose topic, for the pane map and the mapper.
+  explicit Driver(int domain, bool with_poses = false)
+      : with_poses_(with_poses),
+        participant_(localhost(domain, "bench_driver")),
         depth_(participant_, ComponentParameters{}.depth_topic, "depth_writer"),
         range_(participant_, ComponentParameters{}.range_topic, "range_writer"),
+        pose_(participant_, ComponentParameters{}.pose_topic, "pose_writer"),
         fused_(participant_, ComponentParameters{}.fused_topic, "fused_reader_reliable", [this](msg::FusedDepth&& f) {
           const double ms = static_cast<double>(msg_conversion::wall_clock_ns() - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;
           std::lock_guard<std::mutex> lock(mutex_);
@@ -98,6 +103,13 @@ class Driver {
       range.header().stamp(msg_conversion::to_time(stamp));
       range.range(ranges_[static_cast<size_t>(i) % ranges_.size()]);
       range_.write(range);
+      if (with_poses_) {  // the camera creeping forwards, 1 mm per frame
+        CameraPose pose;
+        pose.stamp_ns = stamp;
+        pose.position.z() = 1e-3 * static_cast<double>(i % 200);
+        map_messages::fill_pose(pose, "world", seq_ + 1, pose_message_);
+        pose_.write(pose_message_);
+      }
       frame.header().stamp(msg_conversion::to_time(stamp));
       frame.header().seq(++seq_);
       depth_.write(frame);
@@ -108,9 +120,12 @@ class Driver {
   }
 
  private:
+  bool with_poses_;
   dds::Participant participant_;
   dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth_;
   dds::Writer<msg::Range, msg::RangePubSubType> range_;
+  dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType> pose_;
+  msg::PoseStamped pose_message_;
   dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType> fused_;
   std::vector<msg::DepthFrame> frames_;
   std::vector<float> ranges_;
@@ -122,6 +137,22 @@ class Driver {
 pid_t spawn_node(int domain) {
   return test::spawn_process(
       {GLASSFUSE_CLI, "node", "--localhost", "--domain", std::to_string(domain), "--quiet", "--set", "preset=preset1"});
+}
+
+pid_t spawn_mapper(int domain) {
+  return test::spawn_process({GLASSFUSE_CLI, "mapper", "--localhost", "--domain", std::to_string(domain), "--quiet"});
+}
+
+// CPU share (% of one core) of a child over `wall_s`, from getrusage once it has exited on SIGTERM.
+double cpu_share_of(pid_t child, double wall_s, double* peak_rss_mb = nullptr) {
+  kill(child, SIGTERM);
+  int status = 0;
+  struct rusage usage {};
+  wait4(child, &status, 0, &usage);
+  const double cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                       static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
+  if (peak_rss_mb != nullptr) *peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  return 100.0 * cpu_s / wall_s;
 }
 
 struct Row {
@@ -237,19 +268,12 @@ int run(int argc, char** argv) {
       const auto at10 = driver.run(10, frames);
       add(rows, "two-process latency p50 at 10 Hz (ms)", quantile(at10, 0.5), "%.2f", "", true);
       add(rows, "two-process latency p99 at 10 Hz (ms)", quantile(at10, 0.99), "%.2f", "", true);
-      // CPU: the node process alone, fed 10 Hz; getrusage of the child once it has exited.
+      // CPU: the node process alone, fed 10 Hz; getrusage of the child once it has exited. Its
+      // whole life, start-up and matching included (~1.5 s added to the wall time): slightly over.
       const auto start = Clock::now();
       driver.run(10, cpu_seconds * 10);
       const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-      kill(node, SIGTERM);
-      int status = 0;
-      struct rusage usage {};
-      wait4(node, &status, 0, &usage);
-      const double cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-                           static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
-      // The node's whole life: start-up and matching included, so this slightly overstates.
-      cpu_share = 100.0 * cpu_s / (wall_s + 1.5);
-      peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+      cpu_share = cpu_share_of(node, wall_s + 1.5, &peak_rss_mb);
       remote_frames = remote_count.load();
       remote_kb = remote_frames ? static_cast<double>(remote_bytes.load()) / 1024.0 / static_cast<double>(remote_frames) : 0;
     }
@@ -257,6 +281,30 @@ int run(int argc, char** argv) {
     add(rows, "compressed frame, clear glass (KB)", remote_kb, "%.1f", "<= 150", remote_kb > 0 && remote_kb <= 150);
     add(rows, "node CPU at 10 Hz, raw + compressed subscriber (%)", cpu_share, "%.1f", "<= 5", cpu_share >= 0 && cpu_share <= 5);
     add(rows, "node peak RSS (MiB)", peak_rss_mb, "%.0f", "", true);
+  }
+
+  {  // The live mapper: `glassfuse node` and `glassfuse mapper` processes, fed 10 Hz with poses.
+    // Its own run, so the mapper's subscription does not count in the node's CPU above.
+    const pid_t node = spawn_node(domain + 2);
+    const pid_t mapper = spawn_mapper(domain + 2);
+    if (node < 0 || mapper < 0) {
+      std::fprintf(stderr, "bench_system: cannot start %s\n", GLASSFUSE_CLI);
+      return 1;
+    }
+    Driver driver(domain + 2, true);
+    if (!driver.wait_matched(10s)) {
+      std::fprintf(stderr, "bench_system: node process did not match\n");
+      kill(node, SIGKILL);
+      kill(mapper, SIGKILL);
+      return 1;
+    }
+    std::this_thread::sleep_for(1s);  // the mapper's FusedDepth and pose matches
+    const auto start = Clock::now();
+    driver.run(10, cpu_seconds * 10);
+    const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+    const double mapper_share = cpu_share_of(mapper, wall_s + 2.5);
+    cpu_share_of(node, wall_s + 2.5);
+    add(rows, "mapper CPU at 10 Hz, 5 cm, defaults (%)", mapper_share, "%.1f", "", true);
   }
 
   std::printf("\n%-46s %10s %8s %7s\n", "metric", "measured", "target", "");
