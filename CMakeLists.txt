@@ -24,12 +24,20 @@ if(GLASSFUSE_SANITIZE OR GLASSFUSE_FUZZ)
   add_compile_definitions(GLASSFUSE_ASAN=1)
 endif()
 if(GLASSFUSE_FUZZ)
-  # Coverage feedback on all our code, ASan + UBSan to turn silent corruption into a crash.
-  # Coverage for C++ only: the test-only Cyclone tool's C type support is built by the C compiler.
-  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fsanitize=fuzzer-no-link> -fsanitize=address,undefined
-                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # ASan + UBSan everywhere, to turn silent corruption into a crash; coverage feedback only where
+  # glassfuse_fuzz_coverage() asks for it (below).
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer's coverage (8-bit counters and a hook on every comparison) on the code that parses
+# outside bytes: the fuzzers' feedback. Not on the pipeline, map and simulator loops: the same tree
+# runs the test suite in CI, and there the hooks made the simulator-driven tests time out (MapStage
+# past 120 s).
+function(glassfuse_fuzz_coverage target)
+  if(GLASSFUSE_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)

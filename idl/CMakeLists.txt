@@ -22,6 +22,7 @@ foreach(name IN LISTS GLASSFUSE_IDL)
 endforeach()
 
 add_library(glassfuse_msgs STATIC ${gen_sources})
+glassfuse_fuzz_coverage(glassfuse_msgs)  # the message fuzzers' deserialisation
 # Generated headers include each other by bare name; users include <glassfuse/msg/X.h>.
 target_include_directories(glassfuse_msgs PUBLIC "${CMAKE_CURRENT_BINARY_DIR}" PUBLIC "${gen_dir}")
 target_link_libraries(glassfuse_msgs PUBLIC fastrtps fastcdr)

@@ -19,6 +19,10 @@ add_library(glassfuse_core STATIC
 target_include_directories(glassfuse_core PUBLIC "${PROJECT_SOURCE_DIR}/include")
 target_link_libraries(glassfuse_core PUBLIC opencv_core opencv_imgproc Eigen3::Eigen)
 glassfuse_strict(glassfuse_core)
+# The parameter files' fuzzer reaches the parameter table and its validation, not the pipeline.
+if(GLASSFUSE_FUZZ)
+  set_source_files_properties(parameter_table.cpp pipeline_parameters.cpp PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 # The scoring loops are written to vectorise; GCC does so at -O3 (RelWithDebInfo's -O2 is 5x slower
 # here: 3.0 ms against 0.64 ms per frame for the disk/ring responses).
 target_compile_options(glassfuse_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)

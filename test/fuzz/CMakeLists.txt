@@ -5,6 +5,7 @@ function(glassfuse_fuzzer name)
   add_executable(fuzz_${name} ${F_SOURCES})
   target_link_libraries(fuzz_${name} PRIVATE ${F_LIBS})
   target_compile_definitions(fuzz_${name} PRIVATE ${F_DEFINES})
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 
