@@ -13,6 +13,12 @@ option(GLASSFUSE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(GLASSFUSE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GLASSFUSE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(GLASSFUSE_FUZZ "Build the libFuzzer targets (clang only; see scripts/fuzz)" OFF)
+option(GLASSFUSE_UNITY_BUILD "Compile each target's sources in batches of 8 (a CMake unity build): every file
+  parses OpenCV, Eigen and Fast DDS once per batch instead of once per file" ON)
+if(GLASSFUSE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 if(GLASSFUSE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -15,3 +15,6 @@ target_include_directories(glassfuse_component PUBLIC "${PROJECT_SOURCE_DIR}/inc
 target_link_libraries(glassfuse_component PUBLIC glassfuse_core glassfuse_map glassfuse_dds glassfuse_io glassfuse_codec glassfuse_occupancy
   glassfuse_ros_messages)
 glassfuse_strict(glassfuse_component)
+# Each builds its parameter table from file-local helpers of the same names (field, number, ...).
+set_source_files_properties(node_parameters.cpp mapper_parameters.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+glassfuse_fuzz_coverage(glassfuse_component)

@@ -6,7 +6,7 @@
 namespace glassfuse::msg_conversion {
 
 namespace {
-constexpr uint32_t kMaxSide = 8192;  // as for DepthFrame: guards the size products
+constexpr uint32_t kMaxCompressedSide = 8192;  // as for DepthFrame: guards the size products
 }
 
 size_t FusedCompressor::compress(const msg::FusedDepth& fused, uint64_t publish_seq, msg::CompressedFusedDepth& out) {
@@ -40,7 +40,7 @@ bool FusedDecompressor::decompress(const msg::CompressedFusedDepth& in, msg::Fus
     return false;
   }
   const size_t w = in.width(), h = in.height();
-  if (w == 0 || h == 0 || w > kMaxSide || h > kMaxSide) {
+  if (w == 0 || h == 0 || w > kMaxCompressedSide || h > kMaxCompressedSide) {
     reason = "bad size " + std::to_string(w) + "x" + std::to_string(h);
     return false;
   }

@@ -18,12 +18,12 @@ namespace glassfuse {
 
 namespace {
 
-using ImageReader = dds::Reader<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
-using CameraInfoReader = dds::Reader<sensor_msgs::msg::CameraInfo, sensor_msgs::msg::CameraInfoPubSubType>;
-using RangeReader = dds::Reader<sensor_msgs::msg::Range, sensor_msgs::msg::RangePubSubType>;
-using PoseReader = dds::Reader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>;
-using ImageWriter = dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
-using DetectionsWriter = dds::Writer<glassfuse_msgs::msg::GlassDetections, glassfuse_msgs::msg::GlassDetectionsPubSubType>;
+using Ros2ImageReader = dds::Reader<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
+using Ros2CameraInfoReader = dds::Reader<sensor_msgs::msg::CameraInfo, sensor_msgs::msg::CameraInfoPubSubType>;
+using Ros2RangeReader = dds::Reader<sensor_msgs::msg::Range, sensor_msgs::msg::RangePubSubType>;
+using Ros2PoseReader = dds::Reader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>;
+using Ros2ImageWriter = dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
+using Ros2DetectionsWriter = dds::Writer<glassfuse_msgs::msg::GlassDetections, glassfuse_msgs::msg::GlassDetectionsPubSubType>;
 
 }  // namespace
 
@@ -31,18 +31,18 @@ struct Ros2Inputs::Impl {
   Impl(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& ns, Ros2InputCallbacks cb)
       : callbacks(std::move(cb)) {
     // CameraInfo first: an image is only a frame once its intrinsics are known.
-    camera_info = std::make_unique<CameraInfoReader>(
+    camera_info = std::make_unique<Ros2CameraInfoReader>(
         participant, ros::ros2_dds_topic(topics.camera_info, ns), "ros2_sensor_reader",
         [this](sensor_msgs::msg::CameraInfo&& info) { on_camera_info(info); });
-    range = std::make_unique<RangeReader>(participant, ros::ros2_dds_topic(topics.range, ns), "ros2_sensor_reader",
+    range = std::make_unique<Ros2RangeReader>(participant, ros::ros2_dds_topic(topics.range, ns), "ros2_sensor_reader",
                                           [this](sensor_msgs::msg::Range&& r) {
                                             callbacks.range(ros::range_from(r, ++range_seq));
                                           });
-    pose = std::make_unique<PoseReader>(participant, ros::ros2_dds_topic(topics.pose, ns), "ros2_sensor_reader",
+    pose = std::make_unique<Ros2PoseReader>(participant, ros::ros2_dds_topic(topics.pose, ns), "ros2_sensor_reader",
                                         [this](geometry_msgs::msg::PoseStamped&& p) {
                                           callbacks.pose(ros::pose_from(p, ++pose_seq));
                                         });
-    depth = std::make_unique<ImageReader>(participant, ros::ros2_dds_topic(topics.depth, ns), "ros2_sensor_reader",
+    depth = std::make_unique<Ros2ImageReader>(participant, ros::ros2_dds_topic(topics.depth, ns), "ros2_sensor_reader",
                                           [this](sensor_msgs::msg::Image&& image) { on_image(image); });
   }
 
@@ -94,10 +94,10 @@ struct Ros2Inputs::Impl {
   std::optional<Camera> latest_camera;
   msg::DepthFrame frame;  // depth listener only; swapped into the component's slot, so buffers cycle
   uint64_t frame_seq = 0, range_seq = 0, pose_seq = 0;
-  std::unique_ptr<CameraInfoReader> camera_info;
-  std::unique_ptr<RangeReader> range;
-  std::unique_ptr<PoseReader> pose;
-  std::unique_ptr<ImageReader> depth;
+  std::unique_ptr<Ros2CameraInfoReader> camera_info;
+  std::unique_ptr<Ros2RangeReader> range;
+  std::unique_ptr<Ros2PoseReader> pose;
+  std::unique_ptr<Ros2ImageReader> depth;
 };
 
 Ros2Inputs::Ros2Inputs(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& node_namespace,
@@ -123,9 +123,9 @@ struct Ros2Outputs::Impl {
       : fused(participant, ros::ros2_dds_topic(topics.fused, ns), "ros2_output_writer"),
         mask(participant, ros::ros2_dds_topic(topics.mask, ns), "ros2_output_writer"),
         detections(participant, ros::ros2_dds_topic(topics.detections, ns), "ros2_output_writer") {}
-  ImageWriter fused;
-  ImageWriter mask;
-  DetectionsWriter detections;
+  Ros2ImageWriter fused;
+  Ros2ImageWriter mask;
+  Ros2DetectionsWriter detections;
   // Publisher thread only: kept, so their buffers are reused frame after frame.
   sensor_msgs::msg::Image fused_message, mask_message;
   glassfuse_msgs::msg::GlassDetections detections_message;

@@ -22,6 +22,9 @@ foreach(name IN LISTS GLASSFUSE_IDL)
 endforeach()
 
 add_library(glassfuse_msgs STATIC ${gen_sources})
+# Not batched: with the Make generator a unity batch of generated sources was compiled before
+# every fastddsgen run it needs had written its headers ("DepthFrame.h: No such file").
+set_target_properties(glassfuse_msgs PROPERTIES UNITY_BUILD OFF)
 glassfuse_fuzz_coverage(glassfuse_msgs)  # the message fuzzers' deserialisation
 # Generated headers include each other by bare name; users include <glassfuse/msg/X.h>.
 target_include_directories(glassfuse_msgs PUBLIC "${CMAKE_CURRENT_BINARY_DIR}" PUBLIC "${gen_dir}")

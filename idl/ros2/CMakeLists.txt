@@ -27,5 +27,6 @@ foreach(name IN LISTS GLASSFUSE_ROS2_IDL)
 endforeach()
 
 add_library(glassfuse_ros2_msgs STATIC ${ros2_sources})
+set_target_properties(glassfuse_ros2_msgs PROPERTIES UNITY_BUILD OFF)  # as glassfuse_msgs (../CMakeLists.txt)
 target_include_directories(glassfuse_ros2_msgs PUBLIC "${CMAKE_CURRENT_BINARY_DIR}" PUBLIC "${ros2_gen}")
 target_link_libraries(glassfuse_ros2_msgs PUBLIC fastrtps fastcdr)

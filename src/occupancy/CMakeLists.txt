@@ -6,4 +6,6 @@ target_include_directories(glassfuse_occupancy PUBLIC "${PROJECT_SOURCE_DIR}/inc
 target_include_directories(glassfuse_occupancy SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(glassfuse_occupancy PUBLIC glassfuse_core glassfuse_map glassfuse_sim ${OCTOMAP_LIBRARIES})
 glassfuse_strict(glassfuse_occupancy)
+# Its Impl holds file-local types, which GCC refuses (-Wsubobject-linkage) once batched with others.
+set_source_files_properties(map_metric.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_compile_options(glassfuse_occupancy PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)

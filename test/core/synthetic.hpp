@@ -35,6 +35,13 @@ inline void draw_speckle(cv::Mat& depth, cv::Point2f centre, float radius, float
   }
 }
 
+// The validity map (1 = a return) of a metric depth image, as the pipeline builds it.
+inline cv::Mat valid_of(const cv::Mat& metres) {
+  cv::Mat valid;
+  cv::compare(metres, 0.f, valid, cv::CMP_GT);
+  return valid / 255;
+}
+
 inline cv::Mat to_millimetres(const cv::Mat& metres) {
   cv::Mat mm(metres.size(), CV_16UC1);
   for (int y = 0; y < metres.rows; ++y)

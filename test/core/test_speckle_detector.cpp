@@ -9,12 +9,6 @@
 namespace glassfuse::test {
 namespace {
 
-cv::Mat valid_of(const cv::Mat& metres) {
-  cv::Mat valid;
-  cv::compare(metres, 0.f, valid, cv::CMP_GT);
-  return valid / 255;
-}
-
 void expect_equal_to_filter2d(const cv::Mat& valid, const SpeckleParams& params, const cv::Rect& roi) {
   SpeckleDetector detector(params);
   detector.compute_responses(valid, roi);

@@ -8,12 +8,6 @@
 namespace glassfuse::test {
 namespace {
 
-cv::Mat valid_of(const cv::Mat& metres) {
-  cv::Mat valid;
-  cv::compare(metres, 0.f, valid, cv::CMP_GT);
-  return valid / 255;
-}
-
 TEST(Circularity, RoundSpeckleWithSaturatedCorePasses) {
   cv::Mat depth = framed_pane(cv::Rect(100, 60, 440, 360));
   draw_speckle(depth, {320.f, 240.f}, 16.f, 2.0f, 6.f);

@@ -22,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-constexpr int kDomain = 139;  // this file's own
+constexpr int kReplayDomain = 139;  // this file's own
 
 fs::path temp(const std::string& name) { return fs::path(::testing::TempDir()) / ("glassfuse_replay_" + name); }
 
@@ -35,7 +35,7 @@ struct ReplayRun {
 
 ReplayRun replay_with_reader(const io::Dataset& dataset, dds_tools::ReplayOptions options,
                              std::chrono::milliseconds stop_after) {
-  dds::Participant sensors(loopback_options(kDomain)), node(loopback_options(kDomain));
+  dds::Participant sensors(loopback_options(kReplayDomain)), node(loopback_options(kReplayDomain));
   Inbox<msg::DepthFrame> inbox;
   dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType> reader(node, options.depth_topic, "depth_reader",
                                                                  [&](msg::DepthFrame&& f) { inbox.push(std::move(f)); });
@@ -85,7 +85,7 @@ TEST(ReplaySafety, SlowRateStopsWithinASliceWhenAsked) {
 TEST(ReplaySafety, CtrlCEndsTheWaitForASubscriber) {
   const std::string dataset = make_small_dataset(temp("wait"), {0, 100000000});
   const std::string log = temp("wait.log").string();
-  const pid_t pid = spawn_process({GLASSFUSE_CLI, "replay", dataset, "--localhost", "--domain", std::to_string(kDomain + 1),
+  const pid_t pid = spawn_process({GLASSFUSE_CLI, "replay", dataset, "--localhost", "--domain", std::to_string(kReplayDomain + 1),
                                    "--wait", "20"}, log);
   ASSERT_GT(pid, 0);
   // Started and waiting (start-up takes 0.1 s idle, seconds on a loaded machine).

@@ -13,7 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) { return test::fresh_folder("out_" + name); }
+fs::path fresh_out_dir(const std::string& name) { return test::fresh_folder("out_" + name); }
 
 std::string output_refusal(const fs::path& out, const std::vector<std::string>& inputs, bool overwrite = false) {
   try {
@@ -25,7 +25,7 @@ std::string output_refusal(const fs::path& out, const std::vector<std::string>& 
 }
 
 TEST(OutputFolder, ThatIsContainsOrLiesInsideAnInputIsRefused) {
-  const fs::path root = fresh_dir("inputs");
+  const fs::path root = fresh_out_dir("inputs");
   const fs::path dataset = root / "flight";
   fs::create_directories(dataset);
   std::ofstream(dataset / "dataset.yaml") << "format: glassfuse-dataset\n";
@@ -43,13 +43,13 @@ TEST(OutputFolder, ThatIsContainsOrLiesInsideAnInputIsRefused) {
 
 TEST(OutputFolder, EmptyPathAndNonFolderAreRefused) {
   EXPECT_NE(output_refusal("", {}).find("empty path"), std::string::npos);
-  const fs::path root = fresh_dir("file");
+  const fs::path root = fresh_out_dir("file");
   std::ofstream(root / "plain") << "x";
   EXPECT_NE(output_refusal(root / "plain", {}).find("not a folder"), std::string::npos);
 }
 
 TEST(OutputFolder, NonEmptyIsRefusedUnlessOverwriteWhichEmptiesIt) {
-  const fs::path out = fresh_dir("stale");
+  const fs::path out = fresh_out_dir("stale");
   std::ofstream(out / "frames.csv") << "index,stamp_ns,fused,mask,detections,processing_us\n";
   fs::create_directories(out / "fused");
   std::ofstream(out / "fused" / "000099.png") << "stale";
@@ -61,14 +61,14 @@ TEST(OutputFolder, NonEmptyIsRefusedUnlessOverwriteWhichEmptiesIt) {
 }
 
 TEST(OutputFolder, OverwriteNeverEmptiesAFolderThatIsNotGlassfuses) {
-  const fs::path out = fresh_dir("home");
+  const fs::path out = fresh_out_dir("home");
   std::ofstream(out / "thesis.tex") << "years of work";
   EXPECT_NE(output_refusal(out, {}, true).find("not a glassfuse dataset or result folder"), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "thesis.tex"));
 }
 
 TEST(ResultFolder, RowsAppearOnlyAfterTheirFilesAndDuplicatesAreRefused) {
-  const fs::path out = fresh_dir("writer") / "result";
+  const fs::path out = fresh_out_dir("writer") / "result";
   ResultWriter writer(out.string(), {"seq"});
   // Whole from the start: eval can read an empty result.
   EXPECT_TRUE(read_result(out.string()).empty());
@@ -91,7 +91,7 @@ TEST(ResultFolder, RowsAppearOnlyAfterTheirFilesAndDuplicatesAreRefused) {
 }
 
 TEST(ResultFolder, TrailingSlashAndAnEmptyExistingFolderWork) {
-  const fs::path root = fresh_dir("slash");
+  const fs::path root = fresh_out_dir("slash");
   ResultWriter slash((root / "a").string() + "/");
   fs::create_directories(root / "b");
   ResultWriter existing((root / "b").string());
@@ -101,7 +101,7 @@ TEST(ResultFolder, TrailingSlashAndAnEmptyExistingFolderWork) {
 }
 
 TEST(ResultFolder, IsNeverWrittenIntoANonEmptyFolder) {
-  const fs::path out = fresh_dir("occupied");
+  const fs::path out = fresh_out_dir("occupied");
   std::ofstream(out / "frames.csv") << "index,stamp_ns,depth,gt_mask\n";
   EXPECT_THROW(ResultWriter(out.string()), DatasetError);
   std::ifstream in(out / "frames.csv");
