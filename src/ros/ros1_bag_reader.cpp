@@ -21,7 +21,7 @@ namespace glassfuse::ros {
 namespace {
 
 constexpr char kMagic[] = "#ROSBAG V2.0\n";
-constexpr uint8_t kOpMessageData = 0x02, kOpBagHeader = 0x03, kOpConnection = 0x07, kOpChunk = 0x05;
+constexpr uint8_t kOpMessageData = 0x02, kOpBagHeader = 0x03, kOpIndexData = 0x04, kOpChunk = 0x05, kOpConnection = 0x07;
 
 using Fields = std::map<std::string, std::string>;
 
@@ -151,6 +151,7 @@ class Ros1BagReader : public BagReader {
       ahead_.pop_front();
       if (next.damage) std::rethrow_exception(next.damage);
       if (next.record.op == kOpChunk) {
+        --chunks_ahead_;
         std::vector<uint8_t> raw;
         try {
           raw = next.records.get();
@@ -189,10 +190,11 @@ class Ros1BagReader : public BagReader {
     std::exception_ptr damage;                  // the record could not be read
   };
 
-  // Keeps chunks_ahead() records read, their chunks decompressing, in file order. A damaged record
-  // is thrown when the reader reaches it, after every message before it.
+  // Keeps chunks_ahead() chunks read and decompressing, with the records between them, in file
+  // order. A damaged record is thrown when the reader reaches it, after every message before it.
   void read_ahead() {
-    while (!finished_ && ahead_.size() < chunks_ahead()) {
+    // The second bound: a bag with messages outside chunks must not be read whole into memory.
+    while (!finished_ && chunks_ahead_ < chunks_ahead() && ahead_.size() < 4 * chunks_ahead()) {
       Ahead a;
       try {
         if ((index_pos_ > data_start_ && static_cast<uint64_t>(in_.tellg()) >= index_pos_) || !read_record(a.record)) {
@@ -205,7 +207,11 @@ class Ros1BagReader : public BagReader {
         ahead_.push_back(std::move(a));
         return;
       }
+      // Each chunk is followed by an index record per connection: nothing to read there, and queued
+      // they would count against the chunks ahead (one chunk in flight, not two: measured).
+      if (a.record.op == kOpIndexData) continue;
       if (a.record.op == kOpChunk) {
+        ++chunks_ahead_;
         a.records = std::async(std::launch::async, [fields = a.record.fields, data = std::move(a.record.data)]() mutable {
           return chunk_records(fields, data);
         });
@@ -319,6 +325,7 @@ class Ros1BagReader : public BagReader {
   std::vector<Message> pending_;
   size_t pending_pos_ = 0;
   std::deque<Ahead> ahead_;
+  size_t chunks_ahead_ = 0;  // chunks in ahead_
 };
 
 }  // namespace
