@@ -23,7 +23,7 @@ BlobIncidence measure_incidence(const cv::Mat& metric, const SpeckleBlob& blob, 
     const double ray_y = (y - k.cy) / k.fy;
     for (int x = box.x; x < box.br().x; ++x) {
       const float z = row[x];
-      if (z <= 0.f || std::abs(z - blob.depth_m) > band) continue;
+      if (!(z > 0.f) || !(std::abs(z - blob.depth_m) <= band)) continue;  // NaN is no return either
       const Eigen::Vector3d p(z * (x - k.cx) / k.fx, z * ray_y, z - blob.depth_m);
       sum += p;
       outer += p * p.transpose();

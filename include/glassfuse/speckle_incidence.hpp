@@ -23,8 +23,11 @@ struct BlobIncidence {
   int returns = 0;
 };
 
-// `metric`: depth along the optical axis, CV_32FC1 metres, 0 = none. The blob's returns are the
-// pixels of its bounding box within `band_m` of its depth (as the circularity check segments it).
+// `metric`: depth along the optical axis, CV_32FC1 metres, 0 (or NaN) = none. The blob's returns
+// are taken as the pixels of its bounding box within `band_m` of its mean depth: this also takes a
+// return in the box's corners, outside the blob's outline, if one lies within the band (a frame
+// edge at the pane's depth); the empty-space check around the box makes that rare. Not yet fitted
+// to the outline's own pixels.
 BlobIncidence measure_incidence(const cv::Mat& metric, const SpeckleBlob& blob, double band_m,
                                 const CameraIntrinsics& intrinsics, const IncidenceParams& params);
 

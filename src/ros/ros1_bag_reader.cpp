@@ -11,7 +11,10 @@
 #include <fstream>
 #include <future>
 #include <map>
+#include <memory>
+#include <system_error>
 #include <thread>
+#include <utility>
 
 #include "byte_cursor.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
@@ -68,11 +71,19 @@ std::vector<uint8_t> decompress_bz2(std::vector<uint8_t>& in, size_t size) {
   return out;
 }
 
+// The uncompressed size a chunk may state: its buffer is allocated before a byte is decompressed.
+constexpr uint32_t kMaxChunkBytes = 1u << 30;
+// Stated bytes of the chunks decompressing ahead at once (at least one chunk always is).
+constexpr uint64_t kMaxBytesAhead = uint64_t{256} << 20;
+
 // A chunk's records, uncompressed. Pure (no reader state), so chunks ahead decompress on other threads.
 std::vector<uint8_t> chunk_records(const Fields& fields, std::vector<uint8_t>& data) {
   const std::string compression = fields.count("compression") ? fields.at("compression") : "";
   const uint32_t size = field_value<uint32_t>(fields, "size");
   if (compression == "none") return std::move(data);
+  if (size > kMaxChunkBytes) {
+    throw ShortRead("chunk states " + std::to_string(size) + " uncompressed bytes, over the reader's 1 GiB");
+  }
   if (compression == "lz4") return decompress_lz4(data, size);
   if (compression == "bz2") return decompress_bz2(data, size);
   throw ShortRead("unknown chunk compression '" + compression + "'");
@@ -80,7 +91,10 @@ std::vector<uint8_t> chunk_records(const Fields& fields, std::vector<uint8_t>& d
 
 // bz2 decompresses at ~30 MB/s: a VGA flight's chunks took 1.7 s of a 3 s import on one thread.
 // Up to this many chunks ahead of the one being read are decompressed in parallel.
-size_t chunks_ahead() { return std::clamp<size_t>(std::thread::hardware_concurrency(), 2, 8); }
+size_t chunks_ahead() {
+  static const size_t n = std::clamp<size_t>(std::thread::hardware_concurrency(), 2, 8);
+  return n;
+}
 
 class Ros1BagReader : public BagReader {
  public:
@@ -145,30 +159,39 @@ class Ros1BagReader : public BagReader {
       }
       pending_.clear();
       pending_pos_ = 0;
+      // A chunk damaged part-way is reported once the messages before the damage are delivered.
+      if (damage_after_pending_) std::rethrow_exception(std::exchange(damage_after_pending_, nullptr));
       read_ahead();
       if (ahead_.empty()) return false;
       Ahead next = std::move(ahead_.front());
       ahead_.pop_front();
+      delivered_offset_ = next.record.offset;
       if (next.damage) std::rethrow_exception(next.damage);
-      if (next.record.op == kOpChunk) {
-        --chunks_ahead_;
-        std::vector<uint8_t> raw;
-        try {
-          raw = next.records.get();
-        } catch (const ShortRead& e) {
-          throw corrupt_chunk(next.record.offset, e);
+      try {
+        if (next.record.op == kOpChunk) {
+          --chunks_ahead_;
+          bytes_ahead_ -= next.stated_bytes;
+          std::vector<uint8_t> raw;
+          try {
+            raw = next.records.get();
+          } catch (const ShortRead& e) {
+            throw corrupt_chunk(next.record.offset, e);
+          }
+          for_each_record(raw, next.record.offset, [&](Record& inner) { take_message(inner); });
+        } else {
+          take_message(next.record);
         }
-        for_each_record(raw, next.record.offset, [&](Record& inner) { take_message(inner); });
-      } else {
-        take_message(next.record);
+      } catch (const BagError&) {
+        if (pending_.empty()) throw;
+        damage_after_pending_ = std::current_exception();
       }
     }
   }
 
+  // How far the delivered messages are into the file (the reader itself runs a few chunks ahead).
   double progress() const override {
-    if (finished_ && ahead_.empty()) return 1.0;
-    const auto pos = const_cast<std::ifstream&>(in_).tellg();
-    return pos < 0 ? 1.0 : static_cast<double>(pos) / static_cast<double>(file_size_);
+    if (finished_ && ahead_.empty() && pending_pos_ >= pending_.size()) return 1.0;
+    return static_cast<double>(delivered_offset_) / static_cast<double>(file_size_);
   }
 
  private:
@@ -187,6 +210,7 @@ class Ros1BagReader : public BagReader {
   struct Ahead {
     Record record;
     std::future<std::vector<uint8_t>> records;  // chunks only; the task owns its input
+    uint64_t stated_bytes = 0;                  // chunks only: the uncompressed size it states
     std::exception_ptr damage;                  // the record could not be read
   };
 
@@ -194,7 +218,8 @@ class Ros1BagReader : public BagReader {
   // order. A damaged record is thrown when the reader reaches it, after every message before it.
   void read_ahead() {
     // The second bound: a bag with messages outside chunks must not be read whole into memory.
-    while (!finished_ && chunks_ahead_ < chunks_ahead() && ahead_.size() < 4 * chunks_ahead()) {
+    while (!finished_ && chunks_ahead_ < chunks_ahead() && ahead_.size() < 4 * chunks_ahead() &&
+           (chunks_ahead_ == 0 || bytes_ahead_ < kMaxBytesAhead)) {
       Ahead a;
       try {
         if ((index_pos_ > data_start_ && static_cast<uint64_t>(in_.tellg()) >= index_pos_) || !read_record(a.record)) {
@@ -211,10 +236,20 @@ class Ros1BagReader : public BagReader {
       // they would count against the chunks ahead (one chunk in flight, not two: measured).
       if (a.record.op == kOpIndexData) continue;
       if (a.record.op == kOpChunk) {
+        const auto size = a.record.fields.find("size");  // checked when decompressed
+        if (size != a.record.fields.end() && size->second.size() == sizeof(uint32_t)) {
+          a.stated_bytes = field_value<uint32_t>(a.record.fields, "size");
+        }
         ++chunks_ahead_;
-        a.records = std::async(std::launch::async, [fields = a.record.fields, data = std::move(a.record.data)]() mutable {
-          return chunk_records(fields, data);
-        });
+        bytes_ahead_ += a.stated_bytes;
+        // Shared, so the task is cheap to copy: a failed std::async may have consumed what it was given.
+        auto input = std::make_shared<std::pair<Fields, std::vector<uint8_t>>>(a.record.fields, std::move(a.record.data));
+        auto task = [input] { return chunk_records(input->first, input->second); };
+        try {
+          a.records = std::async(std::launch::async, task);
+        } catch (const std::system_error&) {
+          a.records = std::async(std::launch::deferred, task);  // no thread to be had: decompressed when reached
+        }
       }
       ahead_.push_back(std::move(a));
     }
@@ -325,7 +360,10 @@ class Ros1BagReader : public BagReader {
   std::vector<Message> pending_;
   size_t pending_pos_ = 0;
   std::deque<Ahead> ahead_;
-  size_t chunks_ahead_ = 0;  // chunks in ahead_
+  size_t chunks_ahead_ = 0;   // chunks in ahead_
+  uint64_t bytes_ahead_ = 0;  // the uncompressed bytes they state
+  uint64_t delivered_offset_ = 0;
+  std::exception_ptr damage_after_pending_;
 };
 
 }  // namespace
