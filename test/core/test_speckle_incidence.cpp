@@ -44,8 +44,8 @@ BlobIncidence incidence_of(const cv::Mat& depth, cv::Point2f centre, IncidencePa
 }
 
 TEST(SpeckleIncidence, ASpotFacingTheCameraOffAxisMeasuresNearZero) {
-  // 150 px right of and 80 px below the centre: the spot's ray is ~18 deg off the optical axis, so a
-  // constant-depth blob would measure ~18 deg; the pane perpendicular to the ray measures ~0.
+  // 150 px right of and 80 px below the centre: the spot's ray is ~16 deg off the optical axis, so a
+  // constant-depth blob would measure ~16 deg; the pane perpendicular to the ray measures ~0.
   cv::Mat depth = framed_pane(cv::Rect(60, 40, 520, 400));
   draw_tilted_speckle(depth, {470.f, 320.f}, 18.f, 2.0, 0.0, 0.01);
   const BlobIncidence facing = incidence_of(depth, {470.f, 320.f});
