@@ -28,6 +28,14 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// True once `done()` holds, polled every 10 ms for at most `timeout`.
+template <class Done>
+bool wait_until(Done done, std::chrono::milliseconds timeout = 5s) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (!done() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+  return done();
+}
+
 TEST(Ros2Names, DdsTopicIsRtPlusTheFullyQualifiedName) {
   EXPECT_EQ(ros::ros2_dds_topic("/tof/depth/image_raw"), "rt/tof/depth/image_raw");
   EXPECT_EQ(ros::ros2_dds_topic("/tof/depth/image_raw", "drone1"), "rt/tof/depth/image_raw");  // absolute stays
@@ -202,11 +210,12 @@ TEST(Ros2Wire, ReplayNodeAndRecordLoseNothingOnTheWireAndMatchTheOfflineRun) {
   recorder.wait_for(24, 5s);
   recorder.close();
   // frames_out counts after the publisher's write returns, so the recorder can see a frame first.
-  for (const auto until = std::chrono::steady_clock::now() + 2s; std::chrono::steady_clock::now() < until;) {
-    const DiagnosticsSnapshot now = node.diagnostics();
-    if (now.frames_out + test::count_of(now.dropped, "superseded") >= 24) break;
-    std::this_thread::sleep_for(10ms);
-  }
+  wait_until(
+      [&] {
+        const DiagnosticsSnapshot now = node.diagnostics();
+        return now.frames_out + test::count_of(now.dropped, "superseded") >= 24;
+      },
+      2s);
   const DiagnosticsSnapshot d = node.diagnostics();
   EXPECT_EQ(d.frames_in, 24u);
   EXPECT_TRUE(d.rejected.empty());
@@ -281,11 +290,6 @@ TEST(Ros2Wire, AnImageAboveTheSizeLimitIsRefusedAndItsMemoryFreed) {
       camera_side, "rt/tof/depth/camera_info", "ros2_sensor_writer");
   ASSERT_TRUE(camera.wait_for_readers(1, 5s));
   ASSERT_TRUE(info.wait_for_readers(1, 5s));
-  auto wait_until = [&](auto done) {
-    const auto until = std::chrono::steady_clock::now() + 5s;
-    while (!done() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
-    return done();
-  };
   auto vga = [&](int64_t stamp_ns) {
     const msg::DepthFrame frame = test::depth_message(test::pane_frame_mm(), stamp_ns, 0);
     info.write(ros::camera_info_of(frame));

@@ -155,30 +155,20 @@ int run(const Options& o) {
   Qos sensor, viewer;
   sensor_data_qos(sensor);
   default_qos(viewer);
-  // ROS 2's DDS names: "rt/" + the ROS topic name.
-  const dds_entity_t image_writer = checked(
-      dds_create_writer(participant, topic(&sensor_msgs_msg_dds__Image__desc, "rt/tof/depth/image_raw"), sensor.q, nullptr),
-      "image writer");
-  const dds_entity_t info_writer = checked(
-      dds_create_writer(participant, topic(&sensor_msgs_msg_dds__CameraInfo__desc, "rt/tof/depth/camera_info"), sensor.q,
-                        nullptr),
-      "camera_info writer");
-  const dds_entity_t range_writer = checked(
-      dds_create_writer(participant, topic(&sensor_msgs_msg_dds__Range__desc, "rt/sonar/range"), sensor.q, nullptr),
-      "range writer");
-  const dds_entity_t fused_reader = checked(
-      dds_create_reader(participant, topic(&sensor_msgs_msg_dds__Image__desc, "rt/glassfuse/fused_depth"), viewer.q,
-                        nullptr),
-      "fused_depth reader");
-  const dds_entity_t mask_reader = checked(
-      dds_create_reader(participant, topic(&sensor_msgs_msg_dds__Image__desc, "rt/glassfuse/glass_mask"), viewer.q,
-                        nullptr),
-      "glass_mask reader");
-  const dds_entity_t detections_reader = checked(
-      dds_create_reader(participant,
-                        topic(&glassfuse_msgs_msg_dds__GlassDetections__desc, "rt/glassfuse/detections"), viewer.q,
-                        nullptr),
-      "detections reader");
+  // ROS 2's DDS names: "rt/" + the ROS topic name. Sensors write with sensor-data QoS, the viewer
+  // reads with the default QoS, as rviz2 does.
+  auto writer = [&](const dds_topic_descriptor_t* type, const char* name) {
+    return checked(dds_create_writer(participant, topic(type, name), sensor.q, nullptr), std::string("writer ") + name);
+  };
+  auto reader = [&](const dds_topic_descriptor_t* type, const char* name) {
+    return checked(dds_create_reader(participant, topic(type, name), viewer.q, nullptr), std::string("reader ") + name);
+  };
+  const dds_entity_t image_writer = writer(&sensor_msgs_msg_dds__Image__desc, "rt/tof/depth/image_raw");
+  const dds_entity_t info_writer = writer(&sensor_msgs_msg_dds__CameraInfo__desc, "rt/tof/depth/camera_info");
+  const dds_entity_t range_writer = writer(&sensor_msgs_msg_dds__Range__desc, "rt/sonar/range");
+  const dds_entity_t fused_reader = reader(&sensor_msgs_msg_dds__Image__desc, "rt/glassfuse/fused_depth");
+  const dds_entity_t mask_reader = reader(&sensor_msgs_msg_dds__Image__desc, "rt/glassfuse/glass_mask");
+  const dds_entity_t detections_reader = reader(&glassfuse_msgs_msg_dds__GlassDetections__desc, "rt/glassfuse/detections");
 
   // Discovery, bounded.
   const auto start = std::chrono::steady_clock::now();
