@@ -6,10 +6,13 @@ add_library(glassfuse_core STATIC
   speckle_detector.cpp
   speckle_scales.cpp
   plane_cut.cpp
+  binary_closing.cpp
+  outer_contours.cpp
   circularity.cpp
   speckle_incidence.cpp
   empty_space.cpp
   tracker.cpp
+  run_labels.cpp
   empty_regions.cpp
   reprojection.cpp
   pipeline_parameters.cpp

@@ -1,7 +1,6 @@
 #include "glassfuse/circularity.hpp"
 
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 
 namespace glassfuse {
 
@@ -31,7 +30,7 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
 
   // Segment: returns within the depth band of the blob; everything else is background.
   const float band = static_cast<float>(params_.depth_band_m);
-  binary_.create(patch.height, patch.width, CV_8UC1);
+  binary_ = binary_buffer_.view(patch.size(), CV_8UC1);
   for (int y = 0; y < patch.height; ++y) {
     const float* row = metric.ptr<float>(patch.y + y);
     uint8_t* out = binary_.ptr<uint8_t>(y);
@@ -43,42 +42,31 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   // The outline is read at the blob's own scale: a closing of `close_radius` (a fraction of the
   // kernel that found it) fills the pixel-sized notches that low-SNR dropouts cut into a rim, which
   // would otherwise lengthen the perimeter of a large speckle far more than that of a small one.
-  const cv::Mat* outline = &binary_;
-  if (close_radius > 0) {
-    if (close_kernel_.rows != 2 * close_radius + 1) {
-      close_kernel_ = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * close_radius + 1, 2 * close_radius + 1});
-    }
-    cv::morphologyEx(binary_, closed_, cv::MORPH_CLOSE, close_kernel_, {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
-    outline = &closed_;
-  }
-  cv::findContours(*outline, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  contours_.find(close_radius > 0 ? closing_.apply(binary_, close_radius) : binary_);
 
   // The contour that encloses the candidate, else the one closest to it.
   const cv::Point2f local(candidate.x - static_cast<float>(patch.x), candidate.y - static_cast<float>(patch.y));
   int chosen = -1;
   double chosen_distance = -1e18;
-  for (size_t i = 0; i < contours_.size(); ++i) {
-    const double signed_distance = cv::pointPolygonTest(contours_[i], local, true);
+  for (int i = 0; i < contours_.count(); ++i) {
+    const double signed_distance = contours_.signed_distance(i, local);
     if (signed_distance > chosen_distance) {
       chosen_distance = signed_distance;
-      chosen = static_cast<int>(i);
+      chosen = i;
     }
   }
   if (chosen < 0) return blob;
-  const std::vector<cv::Point>& contour = contours_[static_cast<size_t>(chosen)];
-  const double perimeter = cv::arcLength(contour, true);
-  const double area = cv::contourArea(contour);
+  const double perimeter = contours_.perimeter(chosen);
+  const double area = contours_.area(chosen);
   if (perimeter <= 0 || area <= 0) return blob;
 
   // Centroid and depth over everything inside the outer contour (the saturated core included).
-  filled_.create(patch.height, patch.width, CV_8UC1);
-  filled_.setTo(0);
-  cv::drawContours(filled_, contours_, chosen, cv::Scalar(255), cv::FILLED);
-  const cv::Rect local_box = cv::boundingRect(contour);
+  const cv::Mat& filled = contours_.fill(chosen);
+  const cv::Rect local_box = contours_.bounding_box(chosen);
   double sum_x = 0, sum_y = 0, sum_depth = 0;
   int inside = 0, returns = 0;
   for (int y = local_box.y; y < local_box.br().y; ++y) {
-    const uint8_t* in = filled_.ptr<uint8_t>(y);
+    const uint8_t* in = filled.ptr<uint8_t>(y);
     const uint8_t* ret = binary_.ptr<uint8_t>(y);
     const float* depth = metric.ptr<float>(patch.y + y) + patch.x;
     for (int x = local_box.x; x < local_box.br().x; ++x) {

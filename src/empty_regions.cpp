@@ -1,7 +1,6 @@
 #include "glassfuse/empty_regions.hpp"
 
 #include <algorithm>
-#include <opencv2/imgproc.hpp>
 
 namespace glassfuse {
 
@@ -12,28 +11,19 @@ int EmptyRegionSegmenter::find(int label) const {
 
 void EmptyRegionSegmenter::segment(const cv::Mat& valid) {
   CV_Assert(valid.type() == CV_8UC1);
-  // Empty = no return; 4-connectivity so that a pane does not leak through a diagonal gap.
-  empty_.create(valid.size(), CV_8UC1);
-  cv::compare(valid, 0, empty_, cv::CMP_EQ);
-  // Plain labelling plus our own one-pass box/area: OpenCV's WithStats variant also accumulates
-  // centroids in doubles and costs 4x as much here (1.27 ms against 0.29 ms + 0.1 ms at VGA).
-  const int count = cv::connectedComponents(empty_, labels_, 4, CV_32S);
+  // Empty = no return; 4-connectivity so that a pane does not leak through a diagonal gap. Our own
+  // labelling (glassfuse/run_labels.hpp): no allocation per frame, and the boxes come per run.
+  runs_.label(valid, false, RunLabels::Connectivity::kFour);
+  runs_.write(labels_, valid.size());
+  const int count = runs_.count() + 1;
   stats_.assign(static_cast<size_t>(count), ComponentStats{});
-  for (int y = 0; y < labels_.rows; ++y) {
-    const int* row = labels_.ptr<int>(y);
-    // Per run of one label, not per pixel: a per-pixel update chains through memory (3x slower).
-    for (int x = 0; x < labels_.cols;) {
-      const int label = row[x];
-      const int start = x;
-      while (x < labels_.cols && row[x] == label) ++x;
-      if (label == 0) continue;
-      ComponentStats& c = stats_[static_cast<size_t>(label)];
-      c.area += x - start;
-      c.x0 = std::min(c.x0, start);
-      c.x1 = std::max(c.x1, x - 1);
-      c.y0 = std::min(c.y0, y);
-      c.y1 = std::max(c.y1, y);
-    }
+  for (const RunLabels::Run& run : runs_.runs()) {
+    ComponentStats& c = stats_[static_cast<size_t>(run.label)];
+    c.area += run.x1 - run.x0;
+    c.x0 = std::min(c.x0, run.x0);
+    c.x1 = std::max(c.x1, run.x1 - 1);
+    c.y0 = std::min(c.y0, run.y);
+    c.y1 = std::max(c.y1, run.y);
   }
 
   // Non-maximum suppression on the components' boxes: boxes whose IoU reaches nms_overlap describe

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "glassfuse/errors.hpp"
+#include "glassfuse/mat_buffer.hpp"
 #include "glassfuse/pixel_bounds.hpp"
 #include "glassfuse/roi.hpp"
 
@@ -207,7 +208,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
 
   // Confirmed speckles: find their empty regions and fill them with the pane.
   r.mask.create(raw.size(), CV_8UC1);
-  r.mask.setTo(0);
+  set_zero(r.mask);
   fill_.create(raw.size(), CV_32FC1);
   bool segmented = false;
   bool unfiltered_ready = false;  // the raw frame in metres, converted only if a speckle is confirmed

@@ -4,6 +4,8 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#include "glassfuse/mat_buffer.hpp"
+
 namespace glassfuse {
 
 namespace {
@@ -112,7 +114,7 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
   ring_response_.create(roi_.height, roi_.width, CV_32FC1);
   if (visited_.size() != disk_response_.size()) {
     visited_.create(disk_response_.size(), CV_32SC1);
-    visited_.setTo(0);
+    set_zero(visited_);
     visit_generation_ = 0;
   }
   for (int y = 0; y < roi_.height; ++y) {
@@ -199,7 +201,7 @@ void SpeckleDetector::find_peaks(const cv::Mat& response, std::vector<Peak>& pea
   size_t kept = 0;
   const int rp = params_.peak_radius;
   claimed_.create(response.size(), CV_8UC1);
-  claimed_.setTo(0);
+  set_zero(claimed_);
   for (size_t i = 0; i < peaks.size(); ++i) {
     const int cx = peaks[i].x - roi_.x, cy = peaks[i].y - roi_.y;
     if (claimed_.at<uint8_t>(cy, cx) != 0) continue;
@@ -223,7 +225,7 @@ cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
   const int r = params_.r_bright;
   const int px = peak.x - roi_.x, py = peak.y - roi_.y;
   if (++visit_generation_ == 0) {  // wrapped: start the marks afresh
-    visited_.setTo(0);
+    set_zero(visited_);
     visit_generation_ = 1;
   }
   double sx = 0, sy = 0;

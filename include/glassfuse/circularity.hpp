@@ -4,6 +4,10 @@
 #include <vector>
 #include <opencv2/core.hpp>
 
+#include "glassfuse/binary_closing.hpp"
+#include "glassfuse/mat_buffer.hpp"
+#include "glassfuse/outer_contours.hpp"
+
 namespace glassfuse {
 
 struct CircularityParams {
@@ -34,8 +38,10 @@ class CircularityCheck {
 
  private:
   CircularityParams params_;
-  cv::Mat binary_, closed_, filled_, close_kernel_;
-  std::vector<std::vector<cv::Point>> contours_;
+  MatBuffer binary_buffer_;
+  cv::Mat binary_;  // the patch's returns within the depth band: 255, else 0
+  BinaryClosing closing_;
+  OuterContours contours_;
 };
 
 }  // namespace glassfuse

@@ -5,6 +5,8 @@
 #include <vector>
 #include <opencv2/core.hpp>
 
+#include "glassfuse/run_labels.hpp"
+
 namespace glassfuse {
 
 struct EmptyRegionParams {
@@ -18,7 +20,7 @@ class EmptyRegionSegmenter {
  public:
   explicit EmptyRegionSegmenter(const EmptyRegionParams& params = {}) : params_(params) {}
 
-  // Labels the empty (0) pixels of `valid` (CV_8UC1, 0/1) and merges redundant regions.
+  // Labels the empty (0) pixels of `valid` (CV_8UC1, 0 = empty) and merges redundant regions.
   void segment(const cv::Mat& valid);
   // The merged region around `speckle_bbox`; -1 if the speckle borders no large empty region.
   int region_around(const cv::Rect& speckle_bbox) const;
@@ -35,7 +37,8 @@ class EmptyRegionSegmenter {
   };
   int find(int label) const;
   EmptyRegionParams params_;
-  cv::Mat empty_, labels_;
+  cv::Mat labels_;
+  RunLabels runs_;
   std::vector<ComponentStats> stats_;  // per label
   std::vector<int> parent_;      // union-find over labels
   std::vector<int> group_;       // label -> merged region index, -1 = too small

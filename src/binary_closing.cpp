@@ -1,0 +1,87 @@
+#include "glassfuse/binary_closing.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glassfuse {
+
+void BinaryClosing::set_radius(int radius) {
+  if (radius == radius_) return;
+  // cv::getStructuringElement(MORPH_ELLIPSE)'s rows: each a span centred on the anchor, of half
+  // width round(r sqrt(1 - dy^2 / r^2)) (test_outer_contours checks the closing against OpenCV's).
+  half_width_.resize(static_cast<size_t>(2 * radius + 1));
+  for (int row = 0; row <= 2 * radius; ++row) {
+    const int dy = row - radius;
+    const double fraction = radius > 0 ? static_cast<double>(radius * radius - dy * dy) / (radius * radius) : 0.0;
+    half_width_[static_cast<size_t>(row)] = cvRound(radius * std::sqrt(fraction));
+  }
+  radius_ = radius;
+}
+
+void BinaryClosing::filter(const cv::Mat& in, bool erode, MatBuffer& buffer, cv::Mat& out) {
+  // Row spans first: rows_[w] is `in` dilated (eroded) along x by [-w, w], grown one pixel at a
+  // time; then each output row combines the 2r+1 rows under the kernel, each by its own span.
+  // Byte-wise OR / AND over whole rows, which the compiler vectorises.
+  const int w = in.cols, h = in.rows;
+  // Grown, never shrunk: a smaller radius must not free the buffers a larger one will need again.
+  if (rows_.size() < static_cast<size_t>(radius_) + 1) {
+    rows_.resize(static_cast<size_t>(radius_) + 1);
+    row_buffers_.resize(rows_.size());
+  }
+  rows_[0] = row_buffers_[0].view(in.size(), CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* src = in.ptr<uint8_t>(y);
+    uint8_t* dst = rows_[0].ptr<uint8_t>(y);
+    for (int x = 0; x < w; ++x) dst[x] = src[x] != 0 ? 255 : 0;
+  }
+  for (int span = 1; span <= radius_; ++span) {
+    const cv::Mat& narrower = rows_[static_cast<size_t>(span) - 1];
+    cv::Mat& wider = rows_[static_cast<size_t>(span)];
+    wider = row_buffers_[static_cast<size_t>(span)].view(in.size(), CV_8UC1);
+    for (int y = 0; y < h; ++y) {
+      const uint8_t* n = narrower.ptr<uint8_t>(y);
+      uint8_t* o = wider.ptr<uint8_t>(y);
+      if (erode) {  // outside the patch is empty, so the end pixels erode away
+        o[0] = 0;
+        for (int x = 1; x + 1 < w; ++x) o[x] = n[x - 1] & n[x] & n[x + 1];
+        if (w > 1) o[w - 1] = 0;
+      } else {
+        if (w == 1) {
+          o[0] = n[0];
+          continue;
+        }
+        o[0] = n[0] | n[1];
+        for (int x = 1; x + 1 < w; ++x) o[x] = n[x - 1] | n[x] | n[x + 1];
+        o[w - 1] = n[w - 2] | n[w - 1];
+      }
+    }
+  }
+  out = buffer.view(in.size(), CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    uint8_t* o = out.ptr<uint8_t>(y);
+    std::fill(o, o + w, erode ? 255 : 0);
+    for (int row = 0; row <= 2 * radius_; ++row) {
+      const int yy = y + row - radius_;
+      if (yy < 0 || yy >= h) {
+        if (erode) std::fill(o, o + w, 0);  // the kernel reaches outside the patch
+        continue;
+      }
+      const uint8_t* r = rows_[static_cast<size_t>(half_width_[static_cast<size_t>(row)])].ptr<uint8_t>(yy);
+      if (erode) {
+        for (int x = 0; x < w; ++x) o[x] &= r[x];
+      } else {
+        for (int x = 0; x < w; ++x) o[x] |= r[x];
+      }
+    }
+  }
+}
+
+const cv::Mat& BinaryClosing::apply(const cv::Mat& in, int radius) {
+  CV_Assert(in.type() == CV_8UC1 && radius >= 0);
+  set_radius(radius);
+  filter(in, false, dilated_buffer_, dilated_);
+  filter(dilated_, true, closed_buffer_, closed_);
+  return closed_;
+}
+
+}  // namespace glassfuse

@@ -1,0 +1,82 @@
+// The run-based labelling of empty regions against cv::connectedComponents (4-connectivity): the
+// same partition of the empty pixels, the same numbering, and the same boxes after the NMS.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <opencv2/imgproc.hpp>
+
+#include "glassfuse/empty_regions.hpp"
+
+namespace glassfuse {
+namespace {
+
+// Occupied (1) pixels with density `p`, plus solid bars and a few rectangles of empty space, so that
+// components range from single pixels to large, nested and diagonal-touching shapes.
+cv::Mat random_validity(cv::RNG& rng, cv::Size size, double p) {
+  cv::Mat noise(size, CV_32FC1);
+  rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+  cv::Mat valid = noise < p;  // 255 where occupied
+  for (int k = 0; k < 6; ++k) {
+    const cv::Point a(rng.uniform(0, size.width), rng.uniform(0, size.height));
+    const cv::Point b(rng.uniform(0, size.width), rng.uniform(0, size.height));
+    cv::rectangle(valid, a, b, cv::Scalar(rng.uniform(0, 2) * 255), k % 2 == 0 ? cv::FILLED : 2);
+  }
+  cv::line(valid, {0, 0}, {size.width - 1, size.height - 1}, cv::Scalar(255), 1);  // a diagonal wall
+  valid /= 255;
+  return valid;
+}
+
+TEST(EmptyRegions, LabelsEqualConnectedComponentsOnRandomMaps) {
+  cv::RNG rng(20261214);
+  int compared = 0;
+  for (const cv::Size size : {cv::Size(640, 480), cv::Size(7, 5), cv::Size(33, 17), cv::Size(1, 9), cv::Size(9, 1)}) {
+    for (const double p : {0.0, 0.05, 0.3, 0.5, 0.7, 1.0}) {
+      const cv::Mat valid = random_validity(rng, size, p);
+      EmptyRegionSegmenter segmenter;
+      segmenter.segment(valid);
+      cv::Mat reference;
+      cv::connectedComponents(valid == 0, reference, 4, CV_32S);
+      // Equal partitions (a one-to-one map between labels), and equal numbering.
+      std::map<int, int> ours_to_theirs, theirs_to_ours;
+      for (int y = 0; y < valid.rows; ++y) {
+        for (int x = 0; x < valid.cols; ++x) {
+          const int ours = segmenter.labels().at<int>(y, x), theirs = reference.at<int>(y, x);
+          ASSERT_EQ(ours == 0, theirs == 0) << "at " << x << "," << y;
+          ASSERT_EQ(ours_to_theirs.emplace(ours, theirs).first->second, theirs) << "at " << x << "," << y;
+          ASSERT_EQ(theirs_to_ours.emplace(theirs, ours).first->second, ours) << "at " << x << "," << y;
+        }
+      }
+      for (const auto& [ours, theirs] : ours_to_theirs) EXPECT_EQ(ours, theirs);
+      compared += static_cast<int>(ours_to_theirs.size());
+    }
+  }
+  EXPECT_GT(compared, 1000);  // the maps really had many components
+}
+
+TEST(EmptyRegions, ReusedSegmenterForgetsThePreviousFrame) {
+  cv::RNG rng(7);
+  EmptyRegionSegmenter reused;
+  reused.segment(random_validity(rng, {640, 480}, 0.05));
+  const cv::Mat second = random_validity(rng, {640, 480}, 0.6);
+  reused.segment(second);
+  EmptyRegionSegmenter fresh;
+  fresh.segment(second);
+  EXPECT_EQ(cv::norm(reused.labels(), fresh.labels(), cv::NORM_INF), 0.0);
+  ASSERT_EQ(reused.region_count(), fresh.region_count());
+  for (int i = 0; i < fresh.region_count(); ++i) EXPECT_EQ(reused.region_box(i), fresh.region_box(i));
+}
+
+TEST(EmptyRegions, NonBinaryReturnsCountAsOccupied) {
+  // Any non-zero pixel is a return, as cv::compare(valid, 0) read it: 255 and 7 as well as 1.
+  cv::Mat valid(40, 40, CV_8UC1, cv::Scalar(0));
+  valid.col(20).setTo(255);
+  valid.at<uint8_t>(5, 20) = 7;
+  EmptyRegionSegmenter segmenter;
+  segmenter.segment(valid);
+  ASSERT_EQ(segmenter.region_count(), 2);
+  EXPECT_EQ(segmenter.region_box(0), cv::Rect(0, 0, 20, 40));
+  EXPECT_EQ(segmenter.region_box(1), cv::Rect(21, 0, 19, 40));
+}
+
+}  // namespace
+}  // namespace glassfuse
