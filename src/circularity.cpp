@@ -1,8 +1,31 @@
 #include "glassfuse/circularity.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace glassfuse {
+
+namespace {
+
+// The least squared distance from (cx, cy) to a return within r of it, -1 if none: searched in
+// centred windows that double in size, so a speckle's nearby returns are found without a scan of
+// the whole patch. The least over a window of half size h bounds the global least (a pixel
+// outside the window lies farther than h), so the caller then scans only that disk.
+int nearest_return_d2(const cv::Mat& metric, const cv::Rect& patch, int cx, int cy, int r) {
+  for (int h = std::min(4, r);; h = std::min(2 * h, r)) {
+    int least = -1;
+    for (int y = std::max(patch.y, cy - h); y < std::min(patch.br().y, cy + h + 1); ++y) {
+      const float* row = metric.ptr<float>(y);
+      for (int x = std::max(patch.x, cx - h); x < std::min(patch.br().x, cx + h + 1); ++x) {
+        const int d2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
+        if (row[x] > 0.f && d2 <= r * r && (least < 0 || d2 < least)) least = d2;
+      }
+    }
+    if (least >= 0 || h == r) return least;
+  }
+}
+
+}  // namespace
 
 SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius,
                                       int close_radius) {
@@ -13,12 +36,16 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   const cv::Rect patch = cv::Rect(cx - r, cy - r, 2 * r + 1, 2 * r + 1) & cv::Rect(0, 0, metric.cols, metric.rows);
   if (patch.empty()) return blob;
 
-  // The blob's depth: the nearest return to the candidate (the core may be saturated, i.e. empty).
+  // The blob's depth: the nearest return to the candidate within r (the core may be saturated,
+  // i.e. empty); of equally near ones the first in raster order.
+  const int found_d2 = nearest_return_d2(metric, patch, cx, cy, r);
+  if (found_d2 < 0) return blob;
   float reference = 0.f;
-  int best = r * r + 1;
-  for (int y = patch.y; y < patch.br().y; ++y) {
+  int best = found_d2 + 1;
+  const int reach = static_cast<int>(std::sqrt(static_cast<double>(found_d2)));
+  for (int y = std::max(patch.y, cy - reach); y < std::min(patch.br().y, cy + reach + 1); ++y) {
     const float* row = metric.ptr<float>(y);
-    for (int x = patch.x; x < patch.br().x; ++x) {
+    for (int x = std::max(patch.x, cx - reach); x < std::min(patch.br().x, cx + reach + 1); ++x) {
       const int d2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
       if (row[x] > 0.f && d2 < best) {
         best = d2;
@@ -26,17 +53,17 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
       }
     }
   }
-  if (reference <= 0.f) return blob;
 
   // Segment: returns within the depth band of the blob; everything else is background.
   const float band = static_cast<float>(params_.depth_band_m);
   binary_ = binary_buffer_.view(patch.size(), CV_8UC1);
+  const int width = patch.width;  // a local: the byte rows may alias the Mat's fields
   for (int y = 0; y < patch.height; ++y) {
-    const float* row = metric.ptr<float>(patch.y + y);
+    const float* row = metric.ptr<float>(patch.y + y) + patch.x;
     uint8_t* out = binary_.ptr<uint8_t>(y);
-    for (int x = 0; x < patch.width; ++x) {
-      const float d = row[patch.x + x];
-      out[x] = (d > 0.f && std::abs(d - reference) <= band) ? 255 : 0;
+    for (int x = 0; x < width; ++x) {
+      const bool in_band = (row[x] > 0.f) & (std::abs(row[x] - reference) <= band);
+      out[x] = static_cast<uint8_t>(-static_cast<int>(in_band));  // 255 or 0, branch-free
     }
   }
   // The outline is read at the blob's own scale: a closing of `close_radius` (a fraction of the

@@ -1,6 +1,7 @@
 // The circularity check's own outline tools against the OpenCV calls they replace, on random
 // patches: closing (cv::morphologyEx), outer contours (cv::findContours RETR_EXTERNAL with
-// CHAIN_APPROX_NONE) and their measures (pointPolygonTest, arcLength, contourArea, drawContours).
+// CHAIN_APPROX_NONE) and their measures (pointPolygonTest, arcLength, contourArea, drawContours),
+// and the whole check against the same check written on those calls.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "glassfuse/binary_closing.hpp"
+#include "glassfuse/circularity.hpp"
 #include "glassfuse/outer_contours.hpp"
 
 namespace glassfuse {
@@ -89,6 +91,121 @@ TEST(OuterContours, EqualFindContoursAndItsMeasures) {
     }
   }
   EXPECT_GT(contours_compared, 1000);
+}
+
+
+// The circularity check as it was written on OpenCV's calls (before it had its own outline tools):
+// the reference its fields must equal.
+SpeckleBlob reference_measure(const cv::Mat& metric, cv::Point2f candidate, int r, int close_radius, double band_m) {
+  SpeckleBlob blob;
+  const int cx = cvRound(candidate.x), cy = cvRound(candidate.y);
+  const cv::Rect patch = cv::Rect(cx - r, cy - r, 2 * r + 1, 2 * r + 1) & cv::Rect(0, 0, metric.cols, metric.rows);
+  if (patch.empty()) return blob;
+  float reference = 0.f;
+  int best = r * r + 1;
+  for (int y = patch.y; y < patch.br().y; ++y) {
+    for (int x = patch.x; x < patch.br().x; ++x) {
+      const int d2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
+      if (metric.at<float>(y, x) > 0.f && d2 < best) {
+        best = d2;
+        reference = metric.at<float>(y, x);
+      }
+    }
+  }
+  if (reference <= 0.f) return blob;
+  cv::Mat binary(patch.size(), CV_8UC1);
+  for (int y = 0; y < patch.height; ++y) {
+    for (int x = 0; x < patch.width; ++x) {
+      const float d = metric.at<float>(patch.y + y, patch.x + x);
+      binary.at<uint8_t>(y, x) = (d > 0.f && std::abs(d - reference) <= static_cast<float>(band_m)) ? 255 : 0;
+    }
+  }
+  cv::Mat outline = binary.clone();
+  if (close_radius > 0) {
+    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * close_radius + 1, 2 * close_radius + 1});
+    cv::morphologyEx(binary, outline, cv::MORPH_CLOSE, kernel, {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+  }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(outline, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  const cv::Point2f local(candidate.x - static_cast<float>(patch.x), candidate.y - static_cast<float>(patch.y));
+  int chosen = -1;
+  double chosen_distance = -1e18;
+  for (size_t i = 0; i < contours.size(); ++i) {
+    const double distance = cv::pointPolygonTest(contours[i], local, true);
+    if (distance > chosen_distance) {
+      chosen_distance = distance;
+      chosen = static_cast<int>(i);
+    }
+  }
+  if (chosen < 0) return blob;
+  const double perimeter = cv::arcLength(contours[static_cast<size_t>(chosen)], true);
+  const double area = cv::contourArea(contours[static_cast<size_t>(chosen)]);
+  if (perimeter <= 0 || area <= 0) return blob;
+  cv::Mat filled(patch.size(), CV_8UC1, cv::Scalar(0));
+  cv::drawContours(filled, contours, chosen, cv::Scalar(255), cv::FILLED);
+  const cv::Rect box = cv::boundingRect(contours[static_cast<size_t>(chosen)]);
+  double sum_x = 0, sum_y = 0, sum_depth = 0;
+  int inside = 0, returns = 0;
+  for (int y = box.y; y < box.br().y; ++y) {
+    for (int x = box.x; x < box.br().x; ++x) {
+      if (filled.at<uint8_t>(y, x) == 0) continue;
+      ++inside;
+      sum_x += x;
+      sum_y += y;
+      if (binary.at<uint8_t>(y, x) != 0) {
+        sum_depth += metric.at<float>(patch.y + y, patch.x + x);
+        ++returns;
+      }
+    }
+  }
+  if (returns == 0) return blob;
+  blob.found = true;
+  blob.bbox = box + patch.tl();
+  blob.centroid = cv::Point2f(static_cast<float>(sum_x / inside) + static_cast<float>(patch.x),
+                              static_cast<float>(sum_y / inside) + static_cast<float>(patch.y));
+  blob.depth_m = static_cast<float>(sum_depth / returns);
+  blob.area_px = static_cast<float>(area);
+  blob.circularity = static_cast<float>(4.0 * M_PI * area / (perimeter * perimeter));
+  return blob;
+}
+
+TEST(CircularityCheck, EqualsTheOpenCvReferenceOnRandomDepthPatches) {
+  // Depth images of speckle-like blobs at one depth, clutter at others, dropouts; candidates on,
+  // near and away from the blobs, near the image border, with and without the closing.
+  cv::RNG rng(3);
+  int found = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const cv::Size size(rng.uniform(20, 200), rng.uniform(20, 160));
+    cv::Mat metric(size, CV_32FC1, cv::Scalar(0));
+    for (int k = rng.uniform(1, 6); k > 0; --k) {
+      const cv::Mat shape = random_patch(rng, rng.uniform(5, 80), 0.05);
+      const cv::Point at(rng.uniform(-10, size.width), rng.uniform(-10, size.height));
+      const cv::Rect where = cv::Rect(at, shape.size()) & cv::Rect({0, 0}, size);
+      if (where.empty()) continue;
+      const float depth = static_cast<float>(rng.uniform(0.5, 3.0));
+      cv::Mat noise(where.size(), CV_32FC1);
+      rng.fill(noise, cv::RNG::NORMAL, 0.0, 0.03);
+      cv::Mat layer = noise + depth;
+      layer.copyTo(metric(where), shape(where - at));
+    }
+    CircularityParams params;
+    CircularityCheck ours(params);
+    for (int c = 0; c < 8; ++c) {
+      const cv::Point2f candidate(rng.uniform(-5.f, size.width + 5.f), rng.uniform(-5.f, size.height + 5.f));
+      const int radius = rng.uniform(4, 60), close = rng.uniform(0, 5);
+      const SpeckleBlob a = ours.measure(metric, candidate, radius, close);
+      const SpeckleBlob b = reference_measure(metric, candidate, radius, close, params.depth_band_m);
+      ASSERT_EQ(a.found, b.found) << "trial " << trial << ", candidate " << c;
+      if (!a.found) continue;
+      ++found;
+      EXPECT_EQ(a.bbox, b.bbox);
+      EXPECT_EQ(a.centroid, b.centroid);
+      EXPECT_EQ(a.depth_m, b.depth_m);
+      EXPECT_EQ(a.area_px, b.area_px);
+      EXPECT_NEAR(a.circularity, b.circularity, 1e-5f);  // OpenCV's perimeter takes float roots
+    }
+  }
+  EXPECT_GT(found, 300);
 }
 
 }  // namespace
