@@ -79,8 +79,28 @@ void BinaryClosing::filter(const cv::Mat& in, bool erode, MatBuffer& buffer, cv:
 const cv::Mat& BinaryClosing::apply(const cv::Mat& in, int radius) {
   CV_Assert(in.type() == CV_8UC1 && radius >= 0);
   set_radius(radius);
-  filter(in, false, dilated_buffer_, dilated_);
-  filter(dilated_, true, closed_buffer_, closed_);
+  closed_ = closed_buffer_.view(in.size(), CV_8UC1);
+  set_zero(closed_);
+  // Only the set pixels' box grown by the radius can change: outside it the dilation is empty, so
+  // is the closing, and the erosion inside reads the empty rim exactly as the whole patch's would.
+  int x0 = in.cols, x1 = -1, y0 = in.rows, y1 = -1;
+  for (int y = 0; y < in.rows; ++y) {
+    const uint8_t* row = in.ptr<uint8_t>(y);
+    int first = 0, last = in.cols - 1;
+    while (first < in.cols && row[first] == 0) ++first;
+    if (first == in.cols) continue;
+    while (row[last] == 0) --last;
+    x0 = std::min(x0, first);
+    x1 = std::max(x1, last);
+    y0 = std::min(y0, y);
+    y1 = y;
+  }
+  if (x1 < 0) return closed_;
+  const cv::Rect box = cv::Rect(x0 - radius, y0 - radius, x1 - x0 + 1 + 2 * radius, y1 - y0 + 1 + 2 * radius) &
+                       cv::Rect(0, 0, in.cols, in.rows);
+  filter(in(box), false, dilated_buffer_, dilated_);
+  filter(dilated_, true, box_buffer_, closed_box_);
+  closed_box_.copyTo(closed_(box));
   return closed_;
 }
 

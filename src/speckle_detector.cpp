@@ -1,6 +1,7 @@
 #include "glassfuse/speckle_detector.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
@@ -185,11 +186,24 @@ void SpeckleDetector::find_peaks(const cv::Mat& response, std::vector<Peak>& pea
   peaks.clear();
   window_max(response, dilated_);
   const float lo = static_cast<float>(params_.score_min), hi = static_cast<float>(params_.score_max);
+  // A vectorised pass marks the row's peaks in bytes; the marks are then read eight at a time, as
+  // most of a row holds none.
+  const int cols = response.cols;
+  peak_marks_.resize(static_cast<size_t>(cols) + 8);
+  uint8_t* __restrict marks = peak_marks_.data();
   for (int y = 0; y < response.rows; ++y) {
-    const float* r = response.ptr<float>(y);
-    const float* d = dilated_.ptr<float>(y);
-    for (int x = 0; x < response.cols; ++x) {
-      if (r[x] >= lo && r[x] <= hi && r[x] >= d[x]) peaks.push_back({r[x], x + roi_.x, y + roi_.y});
+    const float* __restrict r = response.ptr<float>(y);
+    const float* __restrict d = dilated_.ptr<float>(y);
+    for (int x = 0; x < cols; ++x) marks[x] = static_cast<uint8_t>((r[x] >= lo) & (r[x] <= hi) & (r[x] >= d[x]));
+    std::fill(marks + cols, marks + cols + 8, uint8_t{0});
+    for (int x = 0; x < cols; x += 8) {
+      uint64_t word;
+      std::memcpy(&word, marks + x, sizeof word);
+      while (word != 0) {
+        const int at = x + __builtin_ctzll(word) / 8;
+        peaks.push_back({r[at], at + roi_.x, y + roi_.y});
+        word &= word - 1;  // each mark is one set bit (bit 0 of its byte)
+      }
     }
   }
   // Plateaus of a 0/1 image give runs of equal maxima: keep the strongest, one per window.
@@ -228,25 +242,38 @@ cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
     set_zero(visited_);
     visit_generation_ = 1;
   }
+  // Span by span (scanline flood fill): each popped seed grows into its whole row run, and the
+  // rows above and below are seeded once per run they share with it. Same pixels as a per-pixel
+  // fill, a fraction of the pushes and checks.
+  const int r2 = r * r;
+  auto on_plateau = [&](int x, int y) {
+    return (x - px) * (x - px) + (y - py) * (y - py) <= r2 &&
+           visited_.at<int>(y, x) != visit_generation_ && disk_response_.at<float>(y, x) >= level;
+  };
   double sx = 0, sy = 0;
-  int n = 0;
+  int64_t n = 0;
   flood_.clear();
   flood_.push_back({px, py});
-  visited_.at<int>(py, px) = visit_generation_;
   while (!flood_.empty()) {
-    const cv::Point p = flood_.back();
+    const cv::Point seed = flood_.back();
     flood_.pop_back();
-    sx += p.x;
-    sy += p.y;
-    ++n;
-    const cv::Point next[4] = {{p.x + 1, p.y}, {p.x - 1, p.y}, {p.x, p.y + 1}, {p.x, p.y - 1}};
-    for (const cv::Point& q : next) {
-      if (q.x < 0 || q.y < 0 || q.x >= roi_.width || q.y >= roi_.height) continue;
-      if ((q.x - px) * (q.x - px) + (q.y - py) * (q.y - py) > r * r) continue;
-      int& mark = visited_.at<int>(q.y, q.x);
-      if (mark == visit_generation_ || disk_response_.at<float>(q.y, q.x) < level) continue;
-      mark = visit_generation_;
-      flood_.push_back(q);
+    if (visited_.at<int>(seed.y, seed.x) == visit_generation_) continue;
+    int x0 = seed.x, x1 = seed.x;
+    while (x0 > 0 && on_plateau(x0 - 1, seed.y)) --x0;
+    while (x1 + 1 < roi_.width && on_plateau(x1 + 1, seed.y)) ++x1;
+    int* mark = visited_.ptr<int>(seed.y);
+    for (int x = x0; x <= x1; ++x) mark[x] = visit_generation_;
+    const int64_t span = x1 - x0 + 1;
+    sx += static_cast<double>(span * (x0 + x1) / 2);
+    sy += static_cast<double>(span * seed.y);
+    n += span;
+    for (const int y : {seed.y - 1, seed.y + 1}) {
+      if (y < 0 || y >= roi_.height) continue;
+      for (int x = x0; x <= x1; ++x) {
+        if (!on_plateau(x, y)) continue;
+        flood_.push_back({x, y});  // one seed per run: skip the rest of this run
+        while (x + 1 <= x1 && on_plateau(x + 1, y)) ++x;
+      }
     }
   }
   return {static_cast<float>(sx / n) + static_cast<float>(roi_.x), static_cast<float>(sy / n) + static_cast<float>(roi_.y)};

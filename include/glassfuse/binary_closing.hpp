@@ -24,8 +24,8 @@ class BinaryClosing {
   std::vector<int> half_width_;  // per kernel row (dy = row - radius), the span's half width
   std::vector<MatBuffer> row_buffers_;
   std::vector<cv::Mat> rows_;    // per half width w, the patch filtered along x by [-w, w]
-  MatBuffer dilated_buffer_, closed_buffer_;
-  cv::Mat dilated_, closed_;
+  MatBuffer dilated_buffer_, box_buffer_, closed_buffer_;
+  cv::Mat dilated_, closed_box_, closed_;
 };
 
 }  // namespace glassfuse
