@@ -14,7 +14,7 @@ void EmptyRegionSegmenter::segment(const cv::Mat& valid) {
   // Empty = no return; 4-connectivity so that a pane does not leak through a diagonal gap. Our own
   // labelling (glassfuse/run_labels.hpp): no allocation per frame, and the boxes come per run.
   runs_.label(valid, false, RunLabels::Connectivity::kFour);
-  runs_.write(labels_, valid.size());
+  size_ = valid.size();
   const int count = runs_.count() + 1;
   stats_.assign(static_cast<size_t>(count), ComponentStats{});
   for (const RunLabels::Run& run : runs_.runs()) {
@@ -75,14 +75,14 @@ void EmptyRegionSegmenter::segment(const cv::Mat& valid) {
 
 int EmptyRegionSegmenter::region_around(const cv::Rect& speckle_bbox) const {
   // Vote over the ring of pixels just outside the speckle: the pane surrounds its speckle.
-  const cv::Rect image(0, 0, labels_.cols, labels_.rows);
+  const cv::Rect image(0, 0, size_.width, size_.height);
   const int g = params_.probe_gap_px;
   const cv::Rect probe(speckle_bbox.x - g, speckle_bbox.y - g, speckle_bbox.width + 2 * g, speckle_bbox.height + 2 * g);
   int votes[8] = {0};
   int regions[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
   auto vote = [&](int x, int y) {
     if (!image.contains(cv::Point(x, y))) return;
-    const int label = labels_.at<int>(y, x);
+    const int label = runs_.label_at(x, y);
     const int region = label > 0 ? group_[static_cast<size_t>(label)] : -1;
     if (region < 0) return;
     for (int k = 0; k < 8; ++k) {

@@ -263,7 +263,6 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
 void Pipeline::fill_region(const GlassDetection& detection, int region, const CameraIntrinsics& intrinsics,
                            GlassDetection& out) {
   const PaneDepth pane(detection.pixel, detection.depth_m, intrinsics, params_.reprojection);
-  const cv::Mat& labels = regions_.labels();
   uint32_t filled = 0;
   PixelBounds bounds;
   // Counts each pixel once: the speckle's empty core is also part of the region.
@@ -276,21 +275,28 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
     ++filled;
     bounds.add(x, y);
   };
+  // Run by run of the region's components: the pane's depth for a whole run at once, then the
+  // pixels not yet filled take it.
   const cv::Rect box = regions_.region_box(region);
+  const RunLabels& runs = regions_.runs();
+  span_depth_.resize(static_cast<size_t>(result_.mask.cols));
   for (int y = box.y; y < box.br().y; ++y) {
-    const int* l = labels.ptr<int>(y);
     uint8_t* m = result_.mask.ptr<uint8_t>(y);
     float* f = fill_.ptr<float>(y);
     int first = -1, last = -1;
-    for (int x = box.x; x < box.br().x; ++x) {
-      if (!regions_.in_region(l[x], region) || m[x] != 0) continue;
-      const float z = pane.at(x, y);
-      if (z <= 0.f) continue;
-      m[x] = 255;
-      f[x] = z;
-      ++filled;
-      if (first < 0) first = x;
-      last = x;
+    for (int i = runs.row_begin(y); i < runs.row_begin(y + 1); ++i) {
+      const RunLabels::Run& run = runs.runs()[static_cast<size_t>(i)];
+      if (!regions_.in_region(run.label, region)) continue;
+      pane.span(y, run.x0, run.x1, span_depth_.data());
+      for (int x = run.x0; x < run.x1; ++x) {
+        const float z = span_depth_[static_cast<size_t>(x - run.x0)];
+        if (m[x] != 0 || z <= 0.f) continue;
+        m[x] = 255;
+        f[x] = z;
+        ++filled;
+        if (first < 0) first = x;
+        last = x;
+      }
     }
     if (first >= 0) bounds.add_span(y, first, last);
   }

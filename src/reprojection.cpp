@@ -33,5 +33,24 @@ PaneDepth::PaneDepth(cv::Point2f speckle, double depth_m, const CameraIntrinsics
       cx_(k.cx),
       cy_(k.cy) {}
 
+void PaneDepth::span(int v, int u0, int u1, float* out) const {
+  const int n = u1 - u0;
+  if (mode_ == FillMode::kPlane) {
+    const double y = (v - cy_) * inv_fy_;
+    const double numerator = depth_ * (xs_ * xs_ + ys_ * ys_ + 1.0);
+    for (int i = 0; i < n; ++i) {
+      const double x = (u0 + i - cx_) * inv_fx_;
+      const double denominator = xs_ * x + ys_ * y + 1.0;
+      const double z = numerator / denominator;
+      out[i] = (denominator > 1e-3) & (z > 0.0) & (z <= max_depth_) ? static_cast<float>(z) : 0.f;
+    }
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const double x = (u0 + i - cx_) * inv_fx_;
+      const double z = depth_ * (1.0 - gain_ * xs_ * (x - xs_));
+      out[i] = (z > 0.0) & (z <= max_depth_) ? static_cast<float>(z) : 0.f;
+    }
+  }
+}
 
 }  // namespace glassfuse

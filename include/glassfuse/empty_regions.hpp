@@ -26,7 +26,8 @@ class EmptyRegionSegmenter {
   int region_around(const cv::Rect& speckle_bbox) const;
   // True where a pixel belongs to merged region `region`.
   bool in_region(int label, int region) const { return label > 0 && group_[label] == region; }
-  const cv::Mat& labels() const { return labels_; }  // CV_32SC1
+  // The empty pixels' components, by runs (labels as cv::connectedComponents numbers them).
+  const RunLabels& runs() const { return runs_; }
   cv::Rect region_box(int region) const { return group_box_[region]; }
   int region_count() const { return static_cast<int>(group_box_.size()); }
 
@@ -37,8 +38,8 @@ class EmptyRegionSegmenter {
   };
   int find(int label) const;
   EmptyRegionParams params_;
-  cv::Mat labels_;
   RunLabels runs_;
+  cv::Size size_;
   std::vector<ComponentStats> stats_;  // per label
   std::vector<int> parent_;      // union-find over labels
   std::vector<int> group_;       // label -> merged region index, -1 = too small

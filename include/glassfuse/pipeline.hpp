@@ -102,6 +102,7 @@ class Pipeline {
   cv::Mat unfiltered_; // CV_32FC1 metres before the sonar filter, on frames with a confirmed speckle
   cv::Mat occupied_;   // CV_8UC1 1 where a pixel bounds the pane (plane_cut.hpp)
   cv::Mat fill_;       // CV_32FC1 fill depth where mask_ is set
+  std::vector<float> span_depth_;  // the pane's depth along one run of a region
   std::vector<TrackObservation> observations_;
   std::vector<int> observation_candidate_;
   std::vector<std::pair<double, size_t>> ranked_;  // (isolation, pair index)

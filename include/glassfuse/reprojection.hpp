@@ -35,6 +35,9 @@ class PaneDepth {
  public:
   PaneDepth(cv::Point2f speckle, double depth_m, const CameraIntrinsics& intrinsics, const ReprojectionParams& params);
   float at(int u, int v) const;  // inline below: called once per filled pixel
+  // at(u, v) for u in [u0, u1) into out[0 .. u1 - u0): the same arithmetic, one loop per mode
+  // without branches, so that it vectorises.
+  void span(int v, int u0, int u1, float* out) const;
 
  private:
   FillMode mode_;

@@ -34,13 +34,15 @@ TEST(EmptyRegions, LabelsEqualConnectedComponentsOnRandomMaps) {
       const cv::Mat valid = random_validity(rng, size, p);
       EmptyRegionSegmenter segmenter;
       segmenter.segment(valid);
-      cv::Mat reference;
+      cv::Mat labels, reference;
+      segmenter.runs().write(labels, valid.size());
       cv::connectedComponents(valid == 0, reference, 4, CV_32S);
       // Equal partitions (a one-to-one map between labels), and equal numbering.
       std::map<int, int> ours_to_theirs, theirs_to_ours;
       for (int y = 0; y < valid.rows; ++y) {
         for (int x = 0; x < valid.cols; ++x) {
-          const int ours = segmenter.labels().at<int>(y, x), theirs = reference.at<int>(y, x);
+          const int ours = labels.at<int>(y, x), theirs = reference.at<int>(y, x);
+          ASSERT_EQ(segmenter.runs().label_at(x, y), ours);
           ASSERT_EQ(ours == 0, theirs == 0) << "at " << x << "," << y;
           ASSERT_EQ(ours_to_theirs.emplace(ours, theirs).first->second, theirs) << "at " << x << "," << y;
           ASSERT_EQ(theirs_to_ours.emplace(theirs, ours).first->second, ours) << "at " << x << "," << y;
@@ -61,7 +63,10 @@ TEST(EmptyRegions, ReusedSegmenterForgetsThePreviousFrame) {
   reused.segment(second);
   EmptyRegionSegmenter fresh;
   fresh.segment(second);
-  EXPECT_EQ(cv::norm(reused.labels(), fresh.labels(), cv::NORM_INF), 0.0);
+  cv::Mat reused_labels, fresh_labels;
+  reused.runs().write(reused_labels, second.size());
+  fresh.runs().write(fresh_labels, second.size());
+  EXPECT_EQ(cv::norm(reused_labels, fresh_labels, cv::NORM_INF), 0.0);
   ASSERT_EQ(reused.region_count(), fresh.region_count());
   for (int i = 0; i < fresh.region_count(); ++i) EXPECT_EQ(reused.region_box(i), fresh.region_box(i));
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <cmath>
 
 #include "glassfuse/reprojection.hpp"
@@ -75,6 +77,33 @@ TEST(Reprojection, RaysThatMissThePaneAreLeftEmpty) {
   const cv::Point2f speckle(static_cast<float>(k.cx + k.fx * std::tan(60.0 * M_PI / 180.0)), 240.f);
   const PaneDepth fill(speckle, 1.0, k, params);
   EXPECT_EQ(fill.at(0, 240), 0.f);
+}
+
+TEST(Reprojection, SpanEqualsThePixelByPixelDepth) {
+  // The fill's vectorised row equals at() bit for bit, in both modes, with rays that miss the pane
+  // (60 deg off axis) and pixels beyond max_depth_m.
+  const CameraIntrinsics k = vga_intrinsics();
+  for (const FillMode mode : {FillMode::kPlane, FillMode::kPaper}) {
+    ReprojectionParams params;
+    params.mode = mode;
+    params.max_depth_m = 3.0;
+    for (const cv::Point2f speckle : {cv::Point2f(320.f, 240.f), cv::Point2f(600.f, 30.f),
+                                      cv::Point2f(static_cast<float>(k.cx + k.fx * std::tan(60.0 * M_PI / 180.0)), 240.f)}) {
+      const PaneDepth fill(speckle, 1.7, k, params);
+      std::vector<float> row(640);
+      int empty = 0;
+      for (int v = 0; v < 480; v += 7) {
+        fill.span(v, 3, 640, row.data());
+        for (int u = 3; u < 640; ++u) {
+          ASSERT_EQ(row[static_cast<size_t>(u - 3)], fill.at(u, v)) << "mode " << fill_mode_name(mode) << " at " << u << "," << v;
+          empty += fill.at(u, v) == 0.f ? 1 : 0;
+        }
+      }
+      if (mode == FillMode::kPlane && speckle.x > 640.f) {
+        EXPECT_GT(empty, 1000);  // the misses were exercised
+      }
+    }
+  }
 }
 
 }  // namespace
