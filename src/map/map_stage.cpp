@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <type_traits>
 
 #include "glassfuse/errors.hpp"
 #include "glassfuse/pixel_bounds.hpp"
@@ -29,6 +32,94 @@ void copy_result(const PipelineResult& in, PipelineResult& out) {
 Eigen::Vector3d pixel_ray(double u, double v, const CameraIntrinsics& k) {
   return {(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0};
 }
+
+// DepthTraits<T>::from_metres for metres >= 0 without a branch, so the row loop vectorises; it is
+// evaluated for every pixel of a span and kept only where the pixel is filled (metres > 0).
+inline float encode_depth(float metres, float) { return metres; }
+inline uint16_t encode_depth(float metres, uint16_t) {
+  const float mm = std::min(metres * 1000.f + 0.5f, 65535.f);
+  return mm >= 65535.f ? uint16_t{0} : static_cast<uint16_t>(static_cast<int>(mm));
+}
+
+// `value` where `take` (0/1), else `old`, bit by bit: a store that always happens, which the
+// compiler vectorises (it does not turn a conditional store into a vector one).
+template <class T>
+T select_bits(T old, T value, int take) {
+  using Bits = std::conditional_t<sizeof(T) == 2, uint16_t, uint32_t>;
+  static_assert(sizeof(T) == sizeof(Bits), "a 16- or 32-bit depth");
+  Bits o, v;
+  std::memcpy(&o, &old, sizeof o);
+  std::memcpy(&v, &value, sizeof v);
+  const auto keep = static_cast<Bits>(-take);
+  const auto bits = static_cast<Bits>((o & static_cast<Bits>(~keep)) | (v & keep));
+  T out;
+  std::memcpy(&out, &bits, sizeof out);
+  return out;
+}
+
+struct RowFill {
+  int drawn = 0, blocked = 0, filled = 0;
+  int first = 0, last = -1;  // filled pixels lie in [first, last], relative to the span
+};
+
+// One row span of a pane: `count` pixels whose inverse depth runs from `w0` by `dw` per pixel; the
+// rules of docs/map.md. Two branch-free passes that GCC vectorises (-fopt-info-vec): the first has
+// only 32-bit lanes (depth: one float division per pixel; the return's verdict), the second writes
+// mask and depth. Fused into one loop the lanes' mixed widths (8, 16, 32 bits) cost as much as the
+// scalar loop did. `depth` is scratch of `count` floats: after the call, the depth of each pixel
+// filled, 0 elsewhere. Inlined into fill_span, once per instruction set.
+template <class T>
+inline __attribute__((always_inline)) RowFill fill_row(const float* __restrict metric, uint8_t* __restrict mask,
+                                                       T* __restrict fused, float* __restrict depth, int count, float w0,
+                                                       float dw, float max_depth, float margin) {
+  RowFill row;
+  int drawn = 0, blocked = 0, filled = 0;
+  for (int i = 0; i < count; ++i) {
+    const float z = 1.f / (w0 + dw * static_cast<float>(i));
+    const float r = metric[i];
+    const int in_view = (z > 0.f) & (z <= max_depth);
+    const int has_return = r > 0.f;
+    const int before = has_return & (r < z - margin);   // something stands before the pane: blocked
+    const int at_pane = has_return & (r <= z + margin);  // before it or within the margin: left
+    drawn += in_view;
+    blocked += in_view & before;
+    depth[i] = (in_view & (at_pane ^ 1)) != 0 ? z : 0.f;
+  }
+  for (int i = 0; i < count; ++i) {
+    const float z = depth[i];
+    const int fill = (z > 0.f) & (mask[i] == 0);  // glass already in the mask stays
+    mask[i] = static_cast<uint8_t>(mask[i] | -fill);
+    fused[i] = select_bits(fused[i], encode_depth(z, T{}), fill);
+    depth[i] = fill != 0 ? z : 0.f;
+    filled += fill;
+  }
+  row.drawn = drawn;
+  row.blocked = blocked;
+  row.filled = filled;
+  if (filled > 0) {
+    while (!(depth[row.first] > 0.f)) ++row.first;
+    row.last = count - 1;
+    while (!(depth[row.last] > 0.f)) --row.last;
+  }
+  return row;
+}
+
+// x86-64: the row loop also compiled for AVX2 (8 lanes instead of SSE2's 4: half the time in
+// bench_map), chosen at load time by the CPU (an ifunc); every other target gets the plain build.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define GLASSFUSE_ROW_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define GLASSFUSE_ROW_CLONES
+#endif
+GLASSFUSE_ROW_CLONES RowFill fill_span(const float* metric, uint8_t* mask, uint16_t* fused, float* depth, int count,
+                                       float w0, float dw, float max_depth, float margin) {
+  return fill_row(metric, mask, fused, depth, count, w0, dw, max_depth, margin);
+}
+GLASSFUSE_ROW_CLONES RowFill fill_span(const float* metric, uint8_t* mask, float* fused, float* depth, int count,
+                                       float w0, float dw, float max_depth, float margin) {
+  return fill_row(metric, mask, fused, depth, count, w0, dw, max_depth, margin);
+}
+#undef GLASSFUSE_ROW_CLONES
 
 }  // namespace
 
@@ -139,20 +230,30 @@ template <class T>
 void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult& out, int& drawn, int& blocked,
                     GlassDetection& detection) {
   const cv::Mat& metric = *metric_;
-  const double margin = params_.depth_margin_m, max_depth = params_.max_depth_m;
+  const float margin = static_cast<float>(params_.depth_margin_m), max_depth = static_cast<float>(params_.max_depth_m);
   // Depth along the optical axis of pixel (u, v): offset / (normal . ray), ray = ((u-cx)/fx, (v-cy)/fy, 1).
-  const double a = view.normal.x() / k.fx;
+  // Its inverse is linear in u along a row: w = (a u + b) / offset.
+  // Per row only multiplications: each division here is a frame constant.
+  const double inverse_offset = 1.0 / view.offset;
+  const double a = view.normal.x() / k.fx, ay = view.normal.y() / k.fy;
+  const double dw = a * inverse_offset;
   uint32_t filled = 0;
   PixelBounds bounds;
   const size_t n = view.polygon.size();
+  edge_slope_.resize(n);
+  for (size_t i = 0, previous = n - 1; i < n; previous = i++) {  // edge (previous, i): dx/dy
+    const Eigen::Vector2d& p = view.polygon[i];
+    const Eigen::Vector2d& q = view.polygon[previous];
+    edge_slope_[i] = p.y() != q.y() ? (q.x() - p.x()) / (q.y() - p.y()) : 0.0;  // a flat edge spans no row
+  }
   for (int y = view.y0; y <= view.y1; ++y) {
     // The convex polygon's span on this row.
     double lo = 1e30, hi = -1e30;
-    for (size_t i = 0; i < n; ++i) {
+    for (size_t i = 0, previous = n - 1; i < n; previous = i++) {
       const Eigen::Vector2d& p = view.polygon[i];
-      const Eigen::Vector2d& q = view.polygon[(i + 1) % n];
+      const Eigen::Vector2d& q = view.polygon[previous];
       if ((p.y() <= y && y < q.y()) || (q.y() <= y && y < p.y())) {
-        const double x = p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
+        const double x = p.x() + (y - p.y()) * edge_slope_[i];
         lo = std::min(lo, x);
         hi = std::max(hi, x);
       }
@@ -160,28 +261,17 @@ void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult&
     if (lo > hi) continue;
     const int from = std::max(0, static_cast<int>(std::ceil(lo)));
     const int to = std::min(out.mask.cols - 1, static_cast<int>(std::floor(hi)));
-    const double b = view.normal.y() * (y - k.cy) / k.fy + view.normal.z() - a * k.cx;
-    const float* m = metric.ptr<float>(y);
-    uint8_t* mask = out.mask.ptr<uint8_t>(y);
-    T* fused = out.fused.ptr<T>(y);
-    int first = -1, last = -1;
-    for (int x = from; x <= to; ++x) {
-      const double z = view.offset / (a * x + b);
-      if (!(z > 0.0 && z <= max_depth)) continue;
-      ++drawn;
-      const float r = m[x];
-      if (r > 0.f && r < z - margin) {  // something stands before the pane: it stays
-        ++blocked;
-        continue;
-      }
-      if ((r > 0.f && r <= z + margin) || mask[x] != 0) continue;  // the pane's own frame, or glass already
-      mask[x] = 255;
-      fused[x] = DepthTraits<T>::from_metres(static_cast<float>(z));
-      ++filled;
-      if (first < 0) first = x;
-      last = x;
-    }
-    if (first >= 0) bounds.add_span(y, first, last);
+    if (from > to) continue;
+    const double b = ay * (y - k.cy) + view.normal.z() - a * k.cx;
+    const auto w_from = static_cast<float>((a * from + b) * inverse_offset);
+    const int count = to - from + 1;
+    if (row_depth_.size() < static_cast<size_t>(count)) row_depth_.resize(static_cast<size_t>(count));
+    const RowFill row = fill_span(metric.ptr<float>(y) + from, out.mask.ptr<uint8_t>(y) + from, out.fused.ptr<T>(y) + from,
+                                 row_depth_.data(), count, w_from, static_cast<float>(dw), max_depth, margin);
+    drawn += row.drawn;
+    blocked += row.blocked;
+    filled += static_cast<uint32_t>(row.filled);
+    if (row.filled > 0) bounds.add_span(y, from + row.first, from + row.last);
   }
   detection.filled_pixels = filled;
   if (filled == 0) return;

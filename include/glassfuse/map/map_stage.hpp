@@ -64,6 +64,8 @@ class MapStage {
   std::vector<uint32_t> observed_ids_;
   std::vector<Eigen::Vector3d> outline_;
   std::vector<Eigen::Vector2d> polygon_px_;
+  std::vector<float> row_depth_;    // draw's scratch: one row span's depths
+  std::vector<double> edge_slope_;  // draw's scratch: dx/dy of the polygon's edges
 };
 
 }  // namespace glassfuse
