@@ -278,8 +278,11 @@ struct GlassFusionComponent::Impl {
     }
     const PipelineResult* result = nullptr;
     try {
-      result = &pipeline.process(*check.view, reading);
-      result = &map_stage.apply(*result, pipeline.filtered_metres(), check.view->intrinsics, check.view->stamp_ns, pose);
+      pipeline.process(*check.view, reading);
+      // The map draws into the pipeline's own result: no copy of the images when a pane is in view.
+      map_stage.apply_in_place(pipeline.last_result(), pipeline.filtered_metres(), check.view->intrinsics,
+                               check.view->stamp_ns, pose);
+      result = &pipeline.last_result();
     } catch (const InputError& e) {
       count_rejected(input_error_name(e.code()));
       return;

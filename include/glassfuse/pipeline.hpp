@@ -81,6 +81,9 @@ class Pipeline {
   // The last frame's depth in metres after the sonar filter (CV_32FC1, 0 = no return): what later
   // stages (the pane map) judge returns by. Valid until the next call.
   const cv::Mat& filtered_metres() const { return metric_; }
+  // The last frame's result, writable: for a later stage that adds to it in place (the pane map,
+  // MapStage::apply_in_place) instead of copying it. The next call overwrites it as always.
+  PipelineResult& last_result() { return result_; }
 
  private:
   void check_input(const DepthFrameView& frame) const;

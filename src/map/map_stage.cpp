@@ -291,12 +291,24 @@ void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult&
 const PipelineResult& MapStage::apply(const PipelineResult& result, const cv::Mat& filtered_metres,
                                       const CameraIntrinsics& intrinsics, int64_t stamp_ns,
                                       const std::optional<CameraPose>& pose) {
+  return *run(result, nullptr, filtered_metres, intrinsics, stamp_ns, pose);
+}
+
+void MapStage::apply_in_place(PipelineResult& result, const cv::Mat& filtered_metres,
+                              const CameraIntrinsics& intrinsics, int64_t stamp_ns,
+                              const std::optional<CameraPose>& pose) {
+  run(result, &result, filtered_metres, intrinsics, stamp_ns, pose);
+}
+
+const PipelineResult* MapStage::run(const PipelineResult& result, PipelineResult* target,
+                                    const cv::Mat& filtered_metres, const CameraIntrinsics& intrinsics,
+                                    int64_t stamp_ns, const std::optional<CameraPose>& pose) {
   const auto start = std::chrono::steady_clock::now();
   stats_ = {};
-  if (!params_.enabled) return result;
+  if (!params_.enabled) return &result;
   if (!pose) {
     stats_.status = MapFrameStatus::kNoPose;
-    return result;
+    return &result;
   }
   if (filtered_metres.type() != CV_32FC1 || filtered_metres.size() != result.mask.size() ||
       result.fused.size() != result.mask.size()) {
@@ -304,27 +316,27 @@ const PipelineResult& MapStage::apply(const PipelineResult& result, const cv::Ma
   }
   stats_.status = MapFrameStatus::kUsed;
   metric_ = &filtered_metres;
+  // Reads the speckle detections and their mask: before anything is drawn into `target`.
   observe(result, intrinsics, *pose, stamp_ns);
 
   const Eigen::Matrix3d world_to_camera = pose->orientation.toRotationMatrix().transpose();
-  bool copied = false;
   View view;
   for (const MapPane& pane : map_.panes()) {
     if (!pane.confirmed || !project(pane, world_to_camera, pose->position, intrinsics, result.mask.size(), view)) continue;
-    if (!copied) {
+    if (target == nullptr) {  // the copying path: copy once, when the first pane is in view
       copy_result(result, out_);
-      copied = true;
+      target = &out_;
     }
     GlassDetection detection;
     int drawn = 0, blocked = 0;
-    if (out_.fused.type() == CV_16UC1) draw<uint16_t>(view, intrinsics, out_, drawn, blocked, detection);
-    else draw<float>(view, intrinsics, out_, drawn, blocked, detection);
+    if (target->fused.type() == CV_16UC1) draw<uint16_t>(view, intrinsics, *target, drawn, blocked, detection);
+    else draw<float>(view, intrinsics, *target, drawn, blocked, detection);
     // A pane with a speckle on it this frame is not judged by the same frame.
     if (std::find(observed_ids_.begin(), observed_ids_.end(), pane.id) == observed_ids_.end()) {
       map_.judge(pane.id, drawn, blocked);
     }
     if (detection.filled_pixels > 0) {
-      out_.detections.push_back(detection);
+      target->detections.push_back(detection);
       stats_.filled_pixels += detection.filled_pixels;
       ++stats_.panes_drawn;
     }
@@ -332,7 +344,7 @@ const PipelineResult& MapStage::apply(const PipelineResult& result, const cv::Ma
   map_.prune(stamp_ns);
   metric_ = nullptr;
   stats_.elapsed_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-  return copied ? out_ : result;
+  return target != nullptr ? target : &result;
 }
 
 }  // namespace glassfuse

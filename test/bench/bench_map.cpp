@@ -1,7 +1,8 @@
 // Google Benchmark: the map stage per frame (docs/map.md). Target: <= 0.5 ms with 20 panes in the
 // map, nothing when map.enabled is false. The camera turns 7 deg per frame inside a ring of 20
 // confirmed panes (3-4 in view); the frame has no return at all, so every pane pixel in view is
-// filled: the stage's worst case. Arguments: panes in the map, 0/1 map.enabled.
+// filled: the stage's worst case. Arguments: panes in the map, 0/1 map.enabled, 0/1 in place (the
+// node's path, MapStage::apply_in_place; 0: apply, which copies the result when a pane is in view).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -45,6 +46,7 @@ void fill_ring(MapStage& stage, int panes) {
 
 void BM_MapStage(benchmark::State& state) {
   const int panes = static_cast<int>(state.range(0));
+  const bool in_place = state.range(2) != 0;
   MapParams params;
   params.enabled = state.range(1) != 0;
   params.drop_count = 1 << 20;  // nothing contradicts here; keep the ring intact
@@ -71,8 +73,18 @@ void BM_MapStage(benchmark::State& state) {
     CameraPose pose;
     pose.stamp_ns = stamp += 100'000'000;
     pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw += 7 * M_PI / 180, Eigen::Vector3d::UnitY()));
-    const PipelineResult& out = stage.apply(frame, metric, k, pose.stamp_ns, pose);
-    benchmark::DoNotOptimize(out.mask.data);
+    if (in_place) {
+      // What the pipeline does to its own result every frame before the map draws into it.
+      state.PauseTiming();
+      frame.mask.setTo(0);
+      frame.detections.clear();
+      state.ResumeTiming();
+      stage.apply_in_place(frame, metric, k, pose.stamp_ns, pose);
+      benchmark::DoNotOptimize(frame.mask.data);
+    } else {
+      const PipelineResult& out = stage.apply(frame, metric, k, pose.stamp_ns, pose);
+      benchmark::DoNotOptimize(out.mask.data);
+    }
     filled += stage.last_frame().filled_pixels;
     drawn += static_cast<uint64_t>(stage.last_frame().panes_drawn);
   }
@@ -80,7 +92,12 @@ void BM_MapStage(benchmark::State& state) {
   state.counters["panes_drawn"] = benchmark::Counter(static_cast<double>(drawn), benchmark::Counter::kAvgIterations);
 }
 
-BENCHMARK(BM_MapStage)->Args({20, 0})->Args({0, 1})->Args({20, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MapStage)
+    ->Args({20, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({20, 1, 0})
+    ->Args({20, 1, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace glassfuse::bench

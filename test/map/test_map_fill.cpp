@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/synthetic.hpp"
+#include "glassfuse/errors.hpp"
 #include "glassfuse/map/map_stage.hpp"
 
 namespace glassfuse {
@@ -278,6 +279,24 @@ TEST_P(MapFill, EqualsARayCastPerPixel) {
   }
   EXPECT_EQ(stage.last_frame().filled_pixels, filled_total);
   EXPECT_EQ(stage.last_frame().panes_drawn, 3);
+
+  // In place (the node's path): the same pixels and detections, written into the result itself.
+  PipelineResult in_place;
+  in_place.mask = speckle_mask.clone();
+  in_place.fused = speckle_fused.clone();
+  stage.apply_in_place(in_place, metric, k, pose.stamp_ns, pose);
+  EXPECT_EQ(cv::norm(in_place.mask, out.mask, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(in_place.fused, out.fused, cv::NORM_INF), 0.0);
+  ASSERT_EQ(in_place.detections.size(), out.detections.size());
+  for (size_t p = 0; p < out.detections.size(); ++p) {
+    EXPECT_EQ(in_place.detections[p].filled_pixels, out.detections[p].filled_pixels);
+    EXPECT_EQ(in_place.detections[p].region, out.detections[p].region);
+  }
+  // Refused input leaves the result as it was.
+  const cv::Mat before = in_place.mask.clone();
+  EXPECT_THROW(stage.apply_in_place(in_place, cv::Mat(10, 10, CV_32FC1), k, pose.stamp_ns, pose), InputError);
+  EXPECT_EQ(cv::norm(in_place.mask, before, cv::NORM_INF), 0.0);
+  EXPECT_EQ(in_place.detections.size(), out.detections.size());
 }
 
 INSTANTIATE_TEST_SUITE_P(Encodings, MapFill, ::testing::Values(CV_16UC1, CV_32FC1),

@@ -42,6 +42,11 @@ class MapStage {
   const PipelineResult& apply(const PipelineResult& result, const cv::Mat& filtered_metres,
                               const CameraIntrinsics& intrinsics, int64_t stamp_ns,
                               const std::optional<CameraPose>& pose);
+  // The same fill written into `result` itself: no copy of the images (0.9 MB at VGA) whenever a
+  // pane is in view. For a caller that has no further use for the speckle-only result (the node,
+  // on Pipeline::last_result()). Same errors as apply(); `result` is untouched when it throws.
+  void apply_in_place(PipelineResult& result, const cv::Mat& filtered_metres, const CameraIntrinsics& intrinsics,
+                      int64_t stamp_ns, const std::optional<CameraPose>& pose);
 
   const MapFrameStats& last_frame() const { return stats_; }
   const PaneMap& map() const { return map_; }
@@ -49,6 +54,9 @@ class MapStage {
 
  private:
   struct View;  // a pane transformed into the frame
+  // Both paths: draws into `target`, or (null) into a copy of `result` made when a pane is in view.
+  const PipelineResult* run(const PipelineResult& result, PipelineResult* target, const cv::Mat& filtered_metres,
+                            const CameraIntrinsics& intrinsics, int64_t stamp_ns, const std::optional<CameraPose>& pose);
   void observe(const PipelineResult& result, const CameraIntrinsics& k, const CameraPose& pose, int64_t stamp_ns);
   bool project(const MapPane& pane, const Eigen::Matrix3d& world_to_camera, const Eigen::Vector3d& position,
                const CameraIntrinsics& k, cv::Size size, View& view) const;
