@@ -4,7 +4,8 @@
 // Three oblique, overlapping panes (one reaching past 4 m), seen from a rolled and yawed pose, over
 // returns behind, at and before the panes and a speckle fill already in the mask: so the stage's
 // row loop (depth along a row, span clipping, thresholds) is checked at every pixel, in both depth
-// encodings and on both of the stage's paths (copy and in place).
+// encodings and on both of the stage's paths (copy and in place); and the in-place path's contract
+// with the pipeline.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -15,6 +16,7 @@
 #include "core/synthetic.hpp"
 #include "glassfuse/errors.hpp"
 #include "glassfuse/map/map_stage.hpp"
+#include "glassfuse/pipeline.hpp"
 
 namespace glassfuse {
 namespace {
@@ -297,6 +299,33 @@ TEST_P(MapFill, EqualsARayCastPerPixel) {
   EXPECT_THROW(stage.apply_in_place(in_place, cv::Mat(10, 10, CV_32FC1), k, pose.stamp_ns, pose), InputError);
   EXPECT_EQ(cv::norm(in_place.mask, before, cv::NORM_INF), 0.0);
   EXPECT_EQ(in_place.detections.size(), out.detections.size());
+}
+
+// The in-place path relies on the pipeline rewriting its whole result every frame: a map fill drawn
+// into Pipeline::last_result() must leave no trace in the next frame's result.
+TEST(MapFillInPlace, LeavesNoTraceInThePipelinesNextFrame) {
+  const CameraIntrinsics k = test::vga_intrinsics();
+  MapStage stage;
+  int64_t stamp = 0;
+  observe_pane(stage, {0.0, 0.0, 2.0}, camera_facing_normal(20, 0), {120, 90, 400, 300}, stamp);
+  ASSERT_EQ(stage.map().confirmed_count(), 1u);
+  // A wall at 3 m with an empty pane-sized hole: no speckle, so only the map can fill.
+  const cv::Mat depth = test::to_millimetres(test::framed_pane({120, 90, 400, 300}, 3.0f));
+  Pipeline mapped, plain;
+  CameraPose pose;
+  pose.stamp_ns = stamp += 100'000'000;
+  mapped.process(test::frame_of(depth, pose.stamp_ns), std::nullopt);
+  stage.apply_in_place(mapped.last_result(), mapped.filtered_metres(), k, pose.stamp_ns, pose);
+  ASSERT_GT(stage.last_frame().filled_pixels, 50000u);
+  ASSERT_GT(cv::countNonZero(mapped.last_result().mask), 50000);
+  plain.process(test::frame_of(depth, pose.stamp_ns), std::nullopt);
+
+  const PipelineResult& next = mapped.process(test::frame_of(depth, stamp + 100'000'000), std::nullopt);
+  const PipelineResult& reference = plain.process(test::frame_of(depth, stamp + 100'000'000), std::nullopt);
+  EXPECT_EQ(cv::norm(next.mask, reference.mask, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(next.fused, reference.fused, cv::NORM_INF), 0.0);
+  EXPECT_EQ(next.detections.size(), reference.detections.size());
+  for (const GlassDetection& d : next.detections) EXPECT_EQ(d.source, DetectionSource::kSpeckle);
 }
 
 INSTANTIATE_TEST_SUITE_P(Encodings, MapFill, ::testing::Values(CV_16UC1, CV_32FC1),
