@@ -16,7 +16,8 @@ size_t FusedCompressor::compress(const msg::FusedDepth& fused, uint64_t publish_
   out.height(fused.height());
   out.encoding(fused.encoding());
   // Compared first: assigning from a char pointer would build (and allocate) a string each frame.
-  if (out.depth_format() != codec::kDepthFormat) out.depth_format(codec::kDepthFormat);
+  const char* depth_format = codec::depth_format_name(depth_.format());
+  if (out.depth_format() != depth_format) out.depth_format(depth_format);
   const size_t w = fused.width(), h = fused.height();
   const size_t bpp = w > 0 ? fused.step() / w : 0;
   depth_.compress(fused.depth().data(), w, h, fused.step(), bpp, out.depth());
@@ -35,7 +36,8 @@ bool FusedDecompressor::decompress(const msg::CompressedFusedDepth& in, msg::Fus
     reason = "unsupported encoding '" + in.encoding() + "'";
     return false;
   }
-  if (in.depth_format() != codec::kDepthFormat || in.mask_format() != codec::kMaskFormat) {
+  const auto depth_format = codec::parse_depth_format(in.depth_format());
+  if (!depth_format || in.mask_format() != codec::kMaskFormat) {
     reason = "unknown format depth '" + in.depth_format() + "' mask '" + in.mask_format() + "'";
     return false;
   }
@@ -45,7 +47,7 @@ bool FusedDecompressor::decompress(const msg::CompressedFusedDepth& in, msg::Fus
     return false;
   }
   const size_t bpp = static_cast<size_t>(encoding_bytes_per_pixel(*encoding));
-  if (!depth_.decompress(in.depth().data(), in.depth().size(), w, h, bpp, out.depth(), reason)) return false;
+  if (!depth_.decompress(in.depth().data(), in.depth().size(), w, h, bpp, out.depth(), reason, *depth_format)) return false;
   if (!codec::decode_mask_rle(in.glass_mask().data(), in.glass_mask().size(), w * h, out.glass_mask(), reason)) return false;
   out.header(in.header());
   out.width(in.width());

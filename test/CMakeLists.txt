@@ -29,7 +29,7 @@ glassfuse_test(test_map SOURCES map/test_pane_map.cpp map/test_map_stage.cpp LIB
 glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp tools/test_eval_bins.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp LIBS glassfuse_io GTest::gtest_main)
 
-glassfuse_test(test_codec SOURCES codec/test_codec.cpp LIBS glassfuse_codec glassfuse_sim glassfuse_io GTest::gtest_main)
+glassfuse_test(test_codec SOURCES codec/test_codec.cpp LIBS glassfuse_codec glassfuse_sim glassfuse_io PkgConfig::ZSTD GTest::gtest_main)
 glassfuse_test(test_seq_gap_counter SOURCES dds_tools/test_seq_gap_counter.cpp LIBS glassfuse_dds_tools GTest::gtest_main)
 
 # The ground link under Fast DDS's fault injection (10 % / 30 % loss, 20 ms delay): ~25 s.

@@ -54,10 +54,13 @@ const Processed& processed(int kind_index) {
   return all[static_cast<size_t>(kind_index)];
 }
 
+// Second argument: the depth format, 0 the one the node sends, 1 the older one (side by side).
 void BM_Compress(benchmark::State& state) {
   const Processed& p = processed(static_cast<int>(state.range(0)));
-  state.SetLabel(bench_frames()[static_cast<size_t>(state.range(0))].kind);
-  msg_conversion::FusedCompressor compressor;
+  const auto format = state.range(1) == 0 ? codec::DepthFormat::kZigzagDeltaPlanes : codec::DepthFormat::kDeltaPlanes;
+  state.SetLabel(bench_frames()[static_cast<size_t>(state.range(0))].kind + std::string(" ") +
+                 codec::depth_format_name(format));
+  msg_conversion::FusedCompressor compressor(format);
   msg::CompressedFusedDepth out;
   for (const auto& f : p.fused) compressor.compress(f, 0, out);  // warm: buffers at their size
   size_t i = 0, bytes = 0, largest = 0;
@@ -171,7 +174,7 @@ void BM_WriteCompressed(benchmark::State& state) {
 }
 
 #define GLASSFUSE_KINDS ->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)
-BENCHMARK(BM_Compress) GLASSFUSE_KINDS;
+BENCHMARK(BM_Compress)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Decompress) GLASSFUSE_KINDS;
 BENCHMARK(BM_FillFusedDepth) GLASSFUSE_KINDS;
 BENCHMARK(BM_WriteRaw)->Unit(benchmark::kMicrosecond)->Iterations(200);
