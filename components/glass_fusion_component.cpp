@@ -1,5 +1,7 @@
 #include "glassfuse/components/glass_fusion_component.hpp"
 
+#include <pthread.h>
+
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -101,8 +103,17 @@ struct GlassFusionComponent::Impl {
                              [this](const std::vector<ParameterAssignment>& batch) { return set(batch); }},
         *reply_writer, *event_writer);
     map_writer = std::make_unique<MapWriter>(*participant, topic(c.map_topic), "map_writer");
-    if (!publish_inline) publisher = std::thread([this] { publish_loop(); });
-    worker = std::thread([this] { run(); });
+    // Named, so per-thread CPU (bench_system, top -H, perf) tells them from Fast DDS's threads.
+    if (!publish_inline) {
+      publisher = std::thread([this] {
+        pthread_setname_np(pthread_self(), "gf_publisher");
+        publish_loop();
+      });
+    }
+    worker = std::thread([this] {
+      pthread_setname_np(pthread_self(), "gf_worker");
+      run();
+    });
     request_reader = std::make_unique<RequestReader>(*participant, topic(c.parameter_request_topic), "service_reader",
                                                      [this](msg::ParameterRequest&& r) { on_request(std::move(r)); });
     if (options.ros2) {

@@ -14,11 +14,17 @@ void* __libc_memalign(size_t alignment, size_t size);
 
 namespace {
 std::atomic<uint64_t> g_allocations{0};
-void count() { g_allocations.fetch_add(1, std::memory_order_relaxed); }
+// Static TLS of the executable: reading it never allocates, so it is safe inside malloc.
+thread_local uint64_t t_allocations = 0;
+void count() {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
+}
 }  // namespace
 
 namespace glassfuse::bench {
 uint64_t allocations() { return g_allocations.load(std::memory_order_relaxed); }
+uint64_t allocations_on_this_thread() { return t_allocations; }
 }  // namespace glassfuse::bench
 
 extern "C" {

@@ -6,5 +6,7 @@
 namespace glassfuse::bench {
 
 uint64_t allocations();
+// Only those made by the calling thread (not the middleware's own threads meanwhile).
+uint64_t allocations_on_this_thread();
 
 }  // namespace glassfuse::bench

@@ -2,6 +2,7 @@
 // DepthFrame written -> FusedDepth received (one process, two processes), the highest rate the
 // node sustains without drops, the node's CPU share and peak RSS at 10 Hz, and (from Google
 // Benchmark's JSON) the per-frame pipeline cost. A measuring tool, not a test: it judges nothing.
+#include <dirent.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -13,7 +14,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <mutex>
 #include <thread>
 
@@ -155,6 +158,79 @@ double cpu_share_of(pid_t child, double wall_s, double* peak_rss_mb = nullptr) {
   return 100.0 * cpu_s / wall_s;
 }
 
+// utime + stime (clock ticks) of /proc/PID/stat or /proc/PID/task/TID/stat, and the thread's name.
+struct Ticks {
+  std::string name;
+  long long ticks = 0;
+};
+
+bool read_ticks(const std::string& stat_path, Ticks& out) {
+  std::ifstream in(stat_path);
+  std::string line;
+  if (!std::getline(in, line)) return false;
+  const size_t open = line.find('('), close = line.rfind(')');
+  if (open == std::string::npos || close == std::string::npos) return false;
+  out.name = line.substr(open + 1, close - open - 1);
+  std::istringstream fields(line.substr(close + 2));  // from field 3 (state) on
+  std::string field;
+  long long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {
+    if (i == 14) utime = std::stoll(field);
+    if (i == 15) stime = std::stoll(field);
+  }
+  out.ticks = utime + stime;
+  return true;
+}
+
+// Each live thread of `pid`, by tid.
+std::map<int, Ticks> thread_ticks(pid_t pid) {
+  std::map<int, Ticks> out;
+  const std::string task = "/proc/" + std::to_string(pid) + "/task";
+  DIR* dir = opendir(task.c_str());
+  if (dir == nullptr) return out;
+  while (const dirent* e = readdir(dir)) {
+    if (e->d_name[0] == '.') continue;
+    Ticks t;
+    if (read_ticks(task + "/" + e->d_name + "/stat", t)) out[std::atoi(e->d_name)] = t;
+  }
+  closedir(dir);
+  return out;
+}
+
+// The node's CPU over a window of steady streaming (no start-up, no matching, no latency runs),
+// as a whole and per thread (our threads are named gf_*; Fast DDS 2.9's carry the process name).
+class CpuWindow {
+ public:
+  explicit CpuWindow(pid_t pid) : pid_(pid), start_(Clock::now()), threads_(thread_ticks(pid)) {
+    read_ticks("/proc/" + std::to_string(pid) + "/stat", process_);
+  }
+
+  // % of one core since construction; prints the busiest threads to stdout.
+  double finish(const char* what) const {
+    const double wall_s = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double tick = static_cast<double>(sysconf(_SC_CLK_TCK));
+    Ticks now;
+    read_ticks("/proc/" + std::to_string(pid_) + "/stat", now);
+    std::vector<std::pair<double, std::string>> busiest;
+    for (const auto& [tid, t] : thread_ticks(pid_)) {
+      const auto before = threads_.find(tid);
+      const long long d = t.ticks - (before != threads_.end() ? before->second.ticks : 0);
+      if (d > 0) busiest.push_back({100.0 * static_cast<double>(d) / tick / wall_s, t.name + " " + std::to_string(tid)});
+    }
+    std::sort(busiest.rbegin(), busiest.rend());
+    std::printf("%s: %.1f s window, threads by CPU (%% of one core):", what, wall_s);
+    for (size_t i = 0; i < busiest.size() && i < 10; ++i) std::printf(" %s %.2f;", busiest[i].second.c_str(), busiest[i].first);
+    std::printf("\n");
+    return 100.0 * static_cast<double>(now.ticks - process_.ticks) / tick / wall_s;
+  }
+
+ private:
+  pid_t pid_;
+  Clock::time_point start_;
+  Ticks process_;
+  std::map<int, Ticks> threads_;
+};
+
 struct Row {
   std::string metric, measured, target, verdict;
 };
@@ -189,7 +265,11 @@ int run(int argc, char** argv) {
   app.add_option("--frames", frames, "Frames per latency run at 10 Hz")->capture_default_str();
   app.add_option("--cpu-seconds", cpu_seconds, "Seconds the node is fed at 10 Hz for the CPU share")->capture_default_str();
   app.add_option("--pipeline-json", pipeline_json, "Google Benchmark JSON of bench_pipeline, for the summary table");
+  std::vector<std::string> only;
+  app.add_option("--only", only, "Run only these parts: in-process, two-process, mapper (default: all)")
+      ->check(CLI::IsMember({"in-process", "two-process", "mapper"}));
   CLI11_PARSE(app, argc, argv);
+  auto wanted = [&](const char* part) { return only.empty() || std::find(only.begin(), only.end(), part) != only.end(); };
   std::vector<Row> rows;
 
   if (!pipeline_json.empty()) {
@@ -211,7 +291,7 @@ int run(int argc, char** argv) {
         clear > 0 && 100000.0 / clear >= 50);
   }
 
-  {  // One process: driver and component share the process, not the participant.
+  if (wanted("in-process")) {  // One process: driver and component share the process, not the participant.
     GlassFusionOptions options;
     options.transport = localhost(domain, "bench_node");
     options.overrides.push_back({"preset", ParameterValue(std::string("preset1"))});
@@ -238,13 +318,15 @@ int run(int argc, char** argv) {
     add(rows, "highest rate without drops, in-process (Hz)", sustained, "%.0f", ">= 200", sustained >= 200);
   }
 
-  {  // Two processes: `glassfuse node` and this one, over shared memory on one host.
+  if (wanted("two-process")) {  // Two processes: `glassfuse node` and this one, over shared memory on one host.
     const pid_t node = spawn_node(domain + 1);
     if (node < 0) {
       std::fprintf(stderr, "bench_system: cannot start %s\n", GLASSFUSE_CLI);
       return 1;
     }
-    double cpu_share = -1, peak_rss_mb = -1, remote_kb = 0;
+    std::printf("node process %d (two-process run)\n", static_cast<int>(node));
+    std::fflush(stdout);
+    double cpu_share = -1, steady_share = -1, peak_rss_mb = -1, remote_kb = 0;
     size_t remote_frames = 0;
     {
       Driver driver(domain + 1);
@@ -270,8 +352,12 @@ int run(int argc, char** argv) {
       add(rows, "two-process latency p99 at 10 Hz (ms)", quantile(at10, 0.99), "%.2f", "", true);
       // CPU: the node process alone, fed 10 Hz; getrusage of the child once it has exited. Its
       // whole life, start-up and matching included (~1.5 s added to the wall time): slightly over.
+      // Also the streaming window alone, from /proc, which excludes start-up and the latency runs
+      // above (about 11 s of frames the whole-life share counts over this window's wall time).
       const auto start = Clock::now();
+      const CpuWindow window(node);
       driver.run(10, cpu_seconds * 10);
+      steady_share = window.finish("node, raw + compressed subscriber");
       const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
       cpu_share = cpu_share_of(node, wall_s + 1.5, &peak_rss_mb);
       remote_frames = remote_count.load();
@@ -279,11 +365,13 @@ int run(int argc, char** argv) {
     }
     add(rows, "compressed remote frames received", static_cast<double>(remote_frames), "%.0f", "", true);
     add(rows, "compressed frame, clear glass (KB)", remote_kb, "%.1f", "<= 150", remote_kb > 0 && remote_kb <= 150);
-    add(rows, "node CPU at 10 Hz, raw + compressed subscriber (%)", cpu_share, "%.1f", "<= 5", cpu_share >= 0 && cpu_share <= 5);
+    add(rows, "node CPU at 10 Hz, raw + compressed subscriber (%)", steady_share, "%.1f", "<= 5",
+        steady_share >= 0 && steady_share <= 5);
+    add(rows, "  the same, whole life over the window (%)", cpu_share, "%.1f", "", true);
     add(rows, "node peak RSS (MiB)", peak_rss_mb, "%.0f", "", true);
   }
 
-  {  // The live mapper: `glassfuse node` and `glassfuse mapper` processes, fed 10 Hz with poses.
+  if (wanted("mapper")) {  // The live mapper: `glassfuse node` and `glassfuse mapper` processes, fed 10 Hz with poses.
     // Its own run, so the mapper's subscription does not count in the node's CPU above.
     const pid_t node = spawn_node(domain + 2);
     const pid_t mapper = spawn_mapper(domain + 2);
