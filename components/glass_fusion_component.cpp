@@ -57,9 +57,10 @@ NodeParameters initial_parameters(const GlassFusionOptions& options) {
   return apply_node_parameters(NodeParameters{}, batch, ReadOnly::kAllow);
 }
 
-// The radio-link writer: its profile, published asynchronously (Fast DDS's own thread sends, so a
-// slow or lossy link never holds the publisher thread), through the participant's flow controller
-// when a cap is set.
+// The radio-link writer: its profile (synchronous unless the profile says otherwise: the
+// publisher thread already keeps the write off the worker, and Fast DDS 2.9's asynchronous
+// sender thread cost the node about 1 % of a core at 10 Hz, docs/performance.md); with a bandwidth
+// cap, asynchronous through the participant's flow controller, which Fast DDS requires.
 std::unique_ptr<CompressedWriter> make_compressed_writer(dds::Participant& participant, const std::string& topic,
                                                          int64_t max_bytes_per_s) {
   auto qos = participant.writer_qos("fused_compressed_writer");
@@ -69,8 +70,8 @@ std::unique_ptr<CompressedWriter> make_compressed_writer(dds::Participant& parti
                           " needs a participant created with the same cap (TransportOptions::remote_max_bytes_per_s)");
     }
     qos.publish_mode().flow_controller_name = dds::kRemoteFlowController;
+    qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
   }
-  qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
   return std::make_unique<CompressedWriter>(participant, topic, qos, "profile 'fused_compressed_writer'");
 }
 

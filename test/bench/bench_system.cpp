@@ -18,6 +18,7 @@
 #include <map>
 #include <sstream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "DepthFramePubSubTypes.h"
@@ -265,6 +266,8 @@ int run(int argc, char** argv) {
   app.add_option("--frames", frames, "Frames per latency run at 10 Hz")->capture_default_str();
   app.add_option("--cpu-seconds", cpu_seconds, "Seconds the node is fed at 10 Hz for the CPU share")->capture_default_str();
   app.add_option("--pipeline-json", pipeline_json, "Google Benchmark JSON of bench_pipeline, for the summary table");
+  bool with_compressed = true;
+  app.add_flag("!--no-compressed", with_compressed, "Two-process run without the compressed (ground) subscriber");
   std::vector<std::string> only;
   app.add_option("--only", only, "Run only these parts: in-process, two-process, mapper (default: all)")
       ->check(CLI::IsMember({"in-process", "two-process", "mapper"}));
@@ -334,14 +337,19 @@ int run(int argc, char** argv) {
       // driver's raw reliable reader that is one raw local and one compressed remote subscriber.
       dds::TransportOptions udp = localhost(domain + 1, "bench_ground");
       udp.mode = dds::TransportMode::kUdpLoopbackOnly;
-      dds::Participant ground(udp);
+      // --no-compressed: the raw subscriber alone, to see what the compressed stream costs.
+      std::optional<dds::Participant> ground;
+      std::optional<dds_tools::FusedSubscription> remote;
       std::atomic<size_t> remote_bytes{0}, remote_count{0};
-      dds_tools::FusedSubscription remote(ground, {ComponentParameters{}.compressed_topic, true, true},
-                                          [&](msg::FusedDepth&&, size_t bytes, const std::string&) {
-                                            remote_bytes.fetch_add(bytes);
-                                            remote_count.fetch_add(1);
-                                          });
-      if (!driver.wait_matched(10s) || !remote.wait_for_publisher(10s)) {
+      if (with_compressed) {
+        ground.emplace(udp);
+        remote.emplace(*ground, dds_tools::FusedSubscriptionOptions{ComponentParameters{}.compressed_topic, true, true},
+                       [&](msg::FusedDepth&&, size_t bytes, const std::string&) {
+                         remote_bytes.fetch_add(bytes);
+                         remote_count.fetch_add(1);
+                       });
+      }
+      if (!driver.wait_matched(10s) || (remote && !remote->wait_for_publisher(10s))) {
         std::fprintf(stderr, "bench_system: node process did not match\n");
         kill(node, SIGKILL);
         return 1;
@@ -357,7 +365,7 @@ int run(int argc, char** argv) {
       const auto start = Clock::now();
       const CpuWindow window(node);
       driver.run(10, cpu_seconds * 10);
-      steady_share = window.finish("node, raw + compressed subscriber");
+      steady_share = window.finish(with_compressed ? "node, raw + compressed subscriber" : "node, raw subscriber only");
       const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
       cpu_share = cpu_share_of(node, wall_s + 1.5, &peak_rss_mb);
       remote_frames = remote_count.load();
@@ -365,7 +373,8 @@ int run(int argc, char** argv) {
     }
     add(rows, "compressed remote frames received", static_cast<double>(remote_frames), "%.0f", "", true);
     add(rows, "compressed frame, clear glass (KB)", remote_kb, "%.1f", "<= 150", remote_kb > 0 && remote_kb <= 150);
-    add(rows, "node CPU at 10 Hz, raw + compressed subscriber (%)", steady_share, "%.1f", "<= 5",
+    add(rows, with_compressed ? "node CPU at 10 Hz, raw + compressed subscriber (%)" : "node CPU at 10 Hz, raw subscriber only (%)",
+        steady_share, "%.1f", "<= 5",
         steady_share >= 0 && steady_share <= 5);
     add(rows, "  the same, whole life over the window (%)", cpu_share, "%.1f", "", true);
     add(rows, "node peak RSS (MiB)", peak_rss_mb, "%.0f", "", true);
