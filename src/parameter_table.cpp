@@ -138,6 +138,8 @@ std::vector<Entry> build_table() {
   t.push_back(field("tracker.gate_depth_m", &P::tracker, &TrackerParams::gate_depth_m, 0.01, 10.0,
                     "Largest depth difference between a detection and its track, m"));
   t.push_back(field("tracker.max_tracks", &P::tracker, &TrackerParams::max_tracks, 1, 256, "Tracks kept at once"));
+  t.push_back(field("tracker.sonar_agreement_m", &P::tracker, &TrackerParams::sonar_agreement_m, 0.0, 5.0,
+                    "A speckle whose distance is within this of a fresh sonar range is confirmed at once; 0 = off (the paper)"));
   t.push_back(field("regions.min_area_px", &P::regions, &EmptyRegionParams::min_area_px, 1, 1 << 24,
                     "Smallest empty region that can be a pane, px"));
   t.push_back(field("regions.nms_overlap", &P::regions, &EmptyRegionParams::nms_overlap, 0.0, 1.0,

@@ -197,7 +197,13 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       bool duplicate = false;
       for (int index : observation_candidate_) duplicate = duplicate || r.candidates[static_cast<size_t>(index)].blob.bbox == record.blob.bbox;
       if (record.outcome == CandidateOutcome::kTentative && !duplicate) {
-        observations_.push_back({record.blob.centroid, record.blob.depth_m});
+        // The sonar measures the nearest surface in its cone: for a pane facing the camera, the
+        // distance to the speckle's point (depth times the length of its ray per unit depth).
+        const double rx = (record.blob.centroid.x - frame.intrinsics.cx) / frame.intrinsics.fx;
+        const double ry = (record.blob.centroid.y - frame.intrinsics.cy) / frame.intrinsics.fy;
+        const double distance = record.blob.depth_m * std::sqrt(1.0 + rx * rx + ry * ry);
+        const bool sonar_agrees = sizing_range && std::abs(distance - *sizing_range) <= params_.tracker.sonar_agreement_m;
+        observations_.push_back({record.blob.centroid, record.blob.depth_m, sonar_agrees});
         observation_candidate_.push_back(static_cast<int>(r.candidates.size()));
       }
       r.candidates.push_back(record);

@@ -64,7 +64,8 @@ const std::vector<int>& SpeckleTracker::update(const std::vector<TrackObservatio
     track.depth_m = observations[o].depth_m;
     track.hits += 1;
     track.last_seen_ns = stamp_ns;
-    track.confirmed = track.hits > static_cast<uint32_t>(params_.required_count);
+    track.confirmed = track.confirmed || track.hits > static_cast<uint32_t>(params_.required_count) ||
+                      (params_.sonar_agreement_m > 0 && observations[o].sonar_agrees);
   }
   return assignment_;
 }

@@ -45,6 +45,7 @@ glassfuse:
       gate_px: 40.0  # px
       gate_depth_m: 0.3  # m
       max_tracks: 32
+      sonar_agreement_m: 0.1  # m: a speckle at the sonar's range is confirmed at once (not in the paper; 0 = off)
     regions:
       min_area_px: 400  # px
       nms_overlap: 0.5

@@ -50,6 +50,8 @@ rows:
      preset: preset3, set: {sonar.angle_gain: 1.0}}
   - {id: ablation_hallway_no_incidence, table: ablation, compare_map: true, label: "Glass hallway, no incidence check",
      scenario: glass_hallway.yaml, preset: preset2, set: {incidence.max_angle_deg: 90}}
+  - {id: ablation_no_sonar_agreement, table: ablation, compare_map: true, label: "Vicon auto, preset 3, no sonar agreement",
+     scenario: vicon_autonomous.yaml, preset: preset3, set: {tracker.sonar_agreement_m: 0}}
   # Issue 9, distance sweeps (distance = perpendicular to the pane, 0.5 m bins).
   - {id: sweep_exp050, table: sweep, label: "Head-on sweep, R ~ d^-0.5", scenario: sweep_head_on_exp050.yaml,
      preset: preset1, modes: scale_modes, bins: distance}

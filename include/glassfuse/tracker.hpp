@@ -1,6 +1,8 @@
 #pragma once
 // Stage 6: tracking by detection. A speckle is confirmed once its track's hits exceed
-// required_count; a track not seen for max_age is dropped (paper, Temporal Consistency).
+// required_count; a track not seen for max_age is dropped (paper, Temporal Consistency). Not in the
+// paper: a speckle that the sonar's echo corroborates (the pane at the speckle's distance) is
+// confirmed on its first frame, since two independent sensors agree where one frame of one did not.
 #include <cstdint>
 #include <vector>
 #include <opencv2/core.hpp>
@@ -13,6 +15,7 @@ struct TrackerParams {
   double gate_px = 40.0;    // a detection joins a track whose speckle is this close
   double gate_depth_m = 0.3;
   int max_tracks = 32;
+  double sonar_agreement_m = 0.1;  // > 0: an observation within this of the sonar range confirms its track
 };
 
 struct Track {
@@ -27,6 +30,7 @@ struct Track {
 struct TrackObservation {
   cv::Point2f pixel;
   float depth_m;
+  bool sonar_agrees = false;  // the sonar's range matches the speckle's distance (tracker.sonar_agreement_m)
 };
 
 class SpeckleTracker {

@@ -19,10 +19,17 @@ double iou(const cv::Mat& mask, const cv::Rect& truth) {
   return uni > 0 ? inter / uni : 0;
 }
 
+// The paper's temporal check alone: no confirmation by the sonar's agreement.
+PipelineParameters temporal_check_only() {
+  PipelineParameters params;
+  params.tracker.sonar_agreement_m = 0;
+  return params;
+}
+
 TEST(Pipeline, ConfirmsTheSpeckleOnTheSecondFrameAndFillsThePane) {
   cv::Mat depth = framed_pane(kPane, 2.0f);
   draw_speckle(depth, {330.f, 230.f}, 16.f, 2.0f, 5.f);
-  Pipeline pipeline;  // preset 3, required_count 1
+  Pipeline pipeline(temporal_check_only());  // preset 3, required_count 1
   const auto& first = pipeline.process(frame_of(depth, 0), sonar_at(2.0, 0));
   EXPECT_EQ(first.sonar, SonarStatus::kUsed);
   EXPECT_TRUE(first.detections.empty()) << "one hit does not exceed required_count 1";
@@ -157,10 +164,24 @@ TEST(Pipeline, StaleAndInvalidSonarSkipTheFilterAndSaySo) {
   EXPECT_EQ(pipeline.process(frame_of(depth, t + 3), sonar_at(1.0, t)).sonar, SonarStatus::kUsed);
 }
 
+TEST(Pipeline, SonarAgreementConfirmsTheSpeckleOnTheFirstFrame) {
+  cv::Mat depth = framed_pane(kPane, 2.0f);
+  draw_speckle(depth, {330.f, 230.f}, 16.f, 2.0f, 5.f);
+  Pipeline agreeing;  // the default: tracker.sonar_agreement_m 0.1
+  const auto& first = agreeing.process(frame_of(depth, 0), sonar_at(2.05, 0));
+  ASSERT_EQ(first.detections.size(), 1u);
+  EXPECT_EQ(first.detections.front().hits, 1u);
+  EXPECT_GT(iou(first.mask, kPane), 0.999);
+  // An echo 0.3 m farther than the speckle (the filter still keeps the pane) does not agree.
+  Pipeline disagreeing;
+  EXPECT_TRUE(disagreeing.process(frame_of(depth, 0), sonar_at(2.3, 0)).detections.empty());
+  EXPECT_EQ(disagreeing.process(frame_of(depth, kFramePeriodNs), sonar_at(2.3, kFramePeriodNs)).detections.size(), 1u);
+}
+
 TEST(Pipeline, StampGoingBackwardsResetsTheTracks) {
   cv::Mat depth = framed_pane(kPane, 2.0f);
   draw_speckle(depth, {330.f, 230.f}, 16.f, 2.0f, 5.f);
-  Pipeline pipeline;
+  Pipeline pipeline(temporal_check_only());
   pipeline.process(frame_of(depth, 10 * kFramePeriodNs), sonar_at(2.0, 10 * kFramePeriodNs));
   const auto& r = pipeline.process(frame_of(depth, 3 * kFramePeriodNs), sonar_at(2.0, 3 * kFramePeriodNs));
   EXPECT_TRUE(r.tracker_reset);

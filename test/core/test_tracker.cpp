@@ -53,5 +53,24 @@ TEST(Tracker, GateSeparatesDistantSpecklesAndDepths) {
   EXPECT_EQ(tracker.tracks()[static_cast<size_t>(assignment[1])].id, 1u);
 }
 
+TEST(Tracker, SonarAgreementConfirmsOnTheFirstSighting) {
+  TrackerParams params;
+  params.required_count = 1;
+  params.sonar_agreement_m = 0.1;
+  SpeckleTracker tracker(params);
+  // Two speckles in one frame: the one the sonar corroborates is confirmed at once, the other waits.
+  const auto& first = tracker.update({{{100.f, 100.f}, 2.0f, true}, {{400.f, 300.f}, 1.2f, false}}, 0);
+  EXPECT_TRUE(tracker.tracks()[static_cast<size_t>(first[0])].confirmed);
+  EXPECT_FALSE(tracker.tracks()[static_cast<size_t>(first[1])].confirmed);
+  // Confirmed stays confirmed when later frames' sonar no longer agrees (the pane left its cone).
+  const auto& second = tracker.update({{{101.f, 100.f}, 2.0f, false}}, 100 * kMs);
+  EXPECT_TRUE(tracker.tracks()[static_cast<size_t>(second[0])].confirmed);
+  // Off (0, the paper): agreement counts for nothing.
+  params.sonar_agreement_m = 0;
+  SpeckleTracker paper(params);
+  const auto& only = paper.update({{{100.f, 100.f}, 2.0f, true}}, 0);
+  EXPECT_FALSE(paper.tracks()[static_cast<size_t>(only[0])].confirmed);
+}
+
 }  // namespace
 }  // namespace glassfuse::test
