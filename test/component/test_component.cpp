@@ -33,7 +33,10 @@ TEST_F(ComponentTest, PublishesOneFusedDepthPerFrameWithTheInputsStampAndSeq) {
     EXPECT_TRUE(out[i].sonar_used());
     EXPECT_FLOAT_EQ(out[i].sonar_range(), 2.0f);
   }
-  EXPECT_TRUE(out[0].detections().empty()) << "one hit does not confirm a track";
+  // The sonar's 2 m agrees with the speckle's depth: confirmed on its first sighting
+  // (tracker.sonar_agreement_m; without it the first frame would have no detection).
+  ASSERT_EQ(out[0].detections().size(), 1u);
+  EXPECT_EQ(out[0].detections()[0].hits(), 1u);
   ASSERT_EQ(out[4].detections().size(), 1u);
   const auto& d = out[4].detections()[0];
   EXPECT_NEAR(d.u(), 330.f, 1.f);
