@@ -7,10 +7,10 @@ namespace glassfuse {
 
 namespace {
 
-// The least squared distance from (cx, cy) to a return within r of it, -1 if none: searched in
+// A squared distance from (cx, cy) to some return within r of it, -1 if none: the least over
 // centred windows that double in size, so a speckle's nearby returns are found without a scan of
-// the whole patch. The least over a window of half size h bounds the global least (a pixel
-// outside the window lies farther than h), so the caller then scans only that disk.
+// the whole patch. It is an upper bound on the least over the whole disk (a window's corner lies
+// up to h sqrt 2 away), so the caller then scans the square around the disk of that radius.
 int nearest_return_d2(const cv::Mat& metric, const cv::Rect& patch, int cx, int cy, int r) {
   for (int h = std::min(4, r);; h = std::min(2 * h, r)) {
     int least = -1;
@@ -77,7 +77,9 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   double chosen_distance = -1e18;
   for (int i = 0; i < contours_.count(); ++i) {
     const double signed_distance = contours_.signed_distance(i, local);
-    if (signed_distance > chosen_distance) {
+    // >=: of equally near contours the last traced wins, as with findContours, which lists its
+    // contours in the reverse of the order it traces them.
+    if (signed_distance >= chosen_distance) {
       chosen_distance = signed_distance;
       chosen = i;
     }

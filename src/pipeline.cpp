@@ -197,8 +197,9 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       bool duplicate = false;
       for (int index : observation_candidate_) duplicate = duplicate || r.candidates[static_cast<size_t>(index)].blob.bbox == record.blob.bbox;
       if (record.outcome == CandidateOutcome::kTentative && !duplicate) {
-        // The sonar measures the nearest surface in its cone: for a pane facing the camera, the
-        // distance to the speckle's point (depth times the length of its ray per unit depth).
+        // The sonar measures the nearest surface in its cone. A specular speckle lies on the pane's
+        // normal through the camera, so its point is the pane's nearest: its distance is the depth
+        // times the length of its ray per unit depth.
         const double rx = (record.blob.centroid.x - frame.intrinsics.cx) / frame.intrinsics.fx;
         const double ry = (record.blob.centroid.y - frame.intrinsics.cy) / frame.intrinsics.fy;
         const double distance = record.blob.depth_m * std::sqrt(1.0 + rx * rx + ry * ry);

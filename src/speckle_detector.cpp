@@ -238,10 +238,11 @@ cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
   const float level = peak.score - 1e-6f;
   const int r = params_.r_bright;
   const int px = peak.x - roi_.x, py = peak.y - roi_.y;
-  if (++visit_generation_ == 0) {  // wrapped: start the marks afresh
+  if (visit_generation_ == std::numeric_limits<int>::max()) {  // about to wrap: start the marks afresh
     set_zero(visited_);
-    visit_generation_ = 1;
+    visit_generation_ = 0;
   }
+  ++visit_generation_;
   // Span by span (scanline flood fill): each popped seed grows into its whole row run, and the
   // rows above and below are seeded once per run they share with it. Same pixels as a per-pixel
   // fill, a fraction of the pushes and checks.

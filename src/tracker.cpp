@@ -64,8 +64,10 @@ const std::vector<int>& SpeckleTracker::update(const std::vector<TrackObservatio
     track.depth_m = observations[o].depth_m;
     track.hits += 1;
     track.last_seen_ns = stamp_ns;
-    track.confirmed = track.confirmed || track.hits > static_cast<uint32_t>(params_.required_count) ||
-                      (params_.sonar_agreement_m > 0 && observations[o].sonar_agrees);
+    track.sonar_agreed = track.sonar_agreed || observations[o].sonar_agrees;
+    // Recomputed from the counts each time, so a parameter change applies to live tracks too.
+    track.confirmed = track.hits > static_cast<uint32_t>(params_.required_count) ||
+                      (params_.sonar_agreement_m > 0 && track.sonar_agreed);
   }
   return assignment_;
 }

@@ -15,9 +15,9 @@ rows:
   - {id: angled_background, table: detection, compare_map: true, label: "Angled (Background)", scenario: angled_5_background.yaml,
      preset: preset3, paper: {precision: 100.0, recall: 41.3, miou: 41.8}}
   - {id: head_on_background_no_sonar, table: detection, compare_map: true, label: "Head-on (Bg w/o Sonar)", scenario: head_on_background.yaml,
-     preset: preset3, set: {sonar.enabled: false}, paper: {precision: 80.2, recall: 65.7, miou: 40.4}}
+     preset: preset3, set: {sonar.enabled: false, tracker.sonar_agreement_m: 0}, paper: {precision: 80.2, recall: 65.7, miou: 40.4}}
   - {id: angled_background_no_sonar, table: detection, compare_map: true, label: "Angled (Bg w/o Sonar)", scenario: angled_5_background.yaml,
-     preset: preset3, set: {sonar.enabled: false}, paper: {precision: 100.0, recall: 41.3, miou: 36.6}}
+     preset: preset3, set: {sonar.enabled: false, tracker.sonar_agreement_m: 0}, paper: {precision: 100.0, recall: 41.3, miou: 36.6}}
   # Single-pane mapping at steeper angles (qualitative in the paper).
   - {id: angled_10, table: detection, compare_map: true, label: "Angled 10 deg (Clear)", scenario: angled_10_clear.yaml, preset: preset1}
   - {id: angled_15, table: detection, compare_map: true, label: "Angled 15 deg (Clear)", scenario: angled_15_clear.yaml, preset: preset1}
@@ -39,7 +39,7 @@ rows:
   - {id: ablation_preset2, table: ablation, label: "Vicon auto, preset 2", scenario: vicon_autonomous.yaml,
      preset: preset2, paper: {precision: 96.0, recall: 61.7, miou: 56.8}}
   - {id: ablation_preset3_no_sonar, table: ablation, label: "Vicon auto, preset 3 w/o sonar", scenario: vicon_autonomous.yaml,
-     preset: preset3, set: {sonar.enabled: false}, paper: {precision: 86.9, recall: 45.9, miou: 32.7}}
+     preset: preset3, set: {sonar.enabled: false, tracker.sonar_agreement_m: 0}, paper: {precision: 86.9, recall: 45.9, miou: 32.7}}
   - {id: ablation_preset3, table: ablation, label: "Vicon auto, preset 3", scenario: vicon_autonomous.yaml,
      preset: preset3, paper: {precision: 92.9, recall: 72.3, miou: 64.4}}
   - {id: ablation_paper_fill, table: ablation, label: "Vicon auto, preset 3, paper fill", scenario: vicon_autonomous.yaml,

@@ -3,7 +3,9 @@
 // CHAIN_APPROX_NONE) traces them (Suzuki and Abe's border following: 8-connected blobs, the
 // 4-connected background), with the measures the circularity check needs: the signed distance of a
 // point as cv::pointPolygonTest gives it, the closed perimeter (cv::arcLength), the area
-// (cv::contourArea) and the filled outline (cv::drawContours FILLED). Our own so that a candidate
+// (cv::contourArea) and the filled outline (cv::drawContours FILLED). The distance and perimeter
+// are computed in double where OpenCV uses float in places: they agree to ~1e-6, and the sign of
+// a point within ~4e-6 px of an edge may differ. Our own so that a candidate
 // costs no allocation once the buffers have grown: findContours allocates ~15 times per call.
 #include <vector>
 #include <opencv2/core.hpp>

@@ -25,6 +25,7 @@ struct Track {
   uint32_t hits = 0;
   int64_t last_seen_ns = 0;
   bool confirmed = false;
+  bool sonar_agreed = false;  // some sighting had the sonar's agreement
 };
 
 struct TrackObservation {

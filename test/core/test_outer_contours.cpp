@@ -208,5 +208,21 @@ TEST(CircularityCheck, EqualsTheOpenCvReferenceOnRandomDepthPatches) {
   EXPECT_GT(found, 300);
 }
 
+TEST(CircularityCheck, EquallyNearBlobsAreChosenAsOpenCvChoosesThem) {
+  // Two round-enough 3x3 blobs 6 px either side of the candidate: a tie in signed distance, which
+  // findContours' order decides (it lists the last traced contour first).
+  cv::Mat metric(21, 21, CV_32FC1, cv::Scalar(0));
+  metric(cv::Rect(2, 9, 3, 3)).setTo(2.0f);
+  metric(cv::Rect(16, 9, 3, 3)).setTo(2.0f);
+  CircularityParams params;
+  CircularityCheck ours(params);
+  const SpeckleBlob a = ours.measure(metric, {10.f, 10.f}, 10, 0);
+  const SpeckleBlob b = reference_measure(metric, {10.f, 10.f}, 10, 0, params.depth_band_m);
+  ASSERT_TRUE(b.found);
+  ASSERT_TRUE(a.found);
+  EXPECT_EQ(a.bbox, b.bbox);
+  EXPECT_EQ(a.centroid, b.centroid);
+}
+
 }  // namespace
 }  // namespace glassfuse

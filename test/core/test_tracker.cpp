@@ -65,6 +65,16 @@ TEST(Tracker, SonarAgreementConfirmsOnTheFirstSighting) {
   // Confirmed stays confirmed when later frames' sonar no longer agrees (the pane left its cone).
   const auto& second = tracker.update({{{101.f, 100.f}, 2.0f, false}}, 100 * kMs);
   EXPECT_TRUE(tracker.tracks()[static_cast<size_t>(second[0])].confirmed);
+  // Switched off at run time, a live track agreed by the sonar alone goes back to tentative.
+  TrackerParams off = params;
+  off.sonar_agreement_m = 0;
+  tracker.set_params(off);
+  const auto& third = tracker.update({{{400.f, 300.f}, 1.2f, false}}, 200 * kMs);  // the other's 2nd hit
+  EXPECT_TRUE(tracker.tracks()[static_cast<size_t>(third[0])].confirmed);
+  off.required_count = 3;
+  tracker.set_params(off);
+  const auto& fourth = tracker.update({{{101.f, 100.f}, 2.0f, false}}, 300 * kMs);  // 3 hits, none > 3
+  EXPECT_FALSE(tracker.tracks()[static_cast<size_t>(fourth[0])].confirmed);
   // Off (0, the paper): agreement counts for nothing.
   params.sonar_agreement_m = 0;
   SpeckleTracker paper(params);
