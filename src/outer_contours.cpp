@@ -137,28 +137,29 @@ double OuterContours::signed_distance(int contour, cv::Point2f point) const {
   return crossings % 2 == 0 ? -distance : distance;
 }
 
-double OuterContours::perimeter(int contour) const {
-  const cv::Point* first = begin(contour);
-  const cv::Point* last = end(contour);
-  double length = 0;
-  cv::Point previous = *(last - 1);
-  for (const cv::Point* it = first; it != last; ++it) {
-    const double dx = it->x - previous.x, dy = it->y - previous.y;
-    length += std::sqrt(dx * dx + dy * dy);
+template <class EdgeFn>
+void OuterContours::for_each_edge(int contour, EdgeFn&& edge) const {
+  cv::Point previous = *(end(contour) - 1);  // closed: the last point joins the first
+  for (const cv::Point* it = begin(contour); it != end(contour); ++it) {
+    edge(previous, *it);
     previous = *it;
   }
+}
+
+double OuterContours::perimeter(int contour) const {
+  double length = 0;
+  for_each_edge(contour, [&](cv::Point a, cv::Point b) {
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    length += std::sqrt(dx * dx + dy * dy);
+  });
   return length;
 }
 
 double OuterContours::area(int contour) const {
-  const cv::Point* first = begin(contour);
-  const cv::Point* last = end(contour);
-  double twice = 0;
-  cv::Point previous = *(last - 1);
-  for (const cv::Point* it = first; it != last; ++it) {
-    twice += static_cast<double>(previous.x) * it->y - static_cast<double>(previous.y) * it->x;
-    previous = *it;
-  }
+  double twice = 0;  // the shoelace sum
+  for_each_edge(contour, [&](cv::Point a, cv::Point b) {
+    twice += static_cast<double>(a.x) * b.y - static_cast<double>(a.y) * b.x;
+  });
   return std::abs(twice) * 0.5;
 }
 

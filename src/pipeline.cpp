@@ -198,11 +198,9 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       for (int index : observation_candidate_) duplicate = duplicate || r.candidates[static_cast<size_t>(index)].blob.bbox == record.blob.bbox;
       if (record.outcome == CandidateOutcome::kTentative && !duplicate) {
         // The sonar measures the nearest surface in its cone. A specular speckle lies on the pane's
-        // normal through the camera, so its point is the pane's nearest: its distance is the depth
-        // times the length of its ray per unit depth.
-        const double rx = (record.blob.centroid.x - frame.intrinsics.cx) / frame.intrinsics.fx;
-        const double ry = (record.blob.centroid.y - frame.intrinsics.cy) / frame.intrinsics.fy;
-        const double distance = record.blob.depth_m * std::sqrt(1.0 + rx * rx + ry * ry);
+        // normal through the camera, so the pane's distance (|offset| of its plane) is the speckle's.
+        const double distance =
+            std::abs(pane_from_speckle(record.blob.centroid, record.blob.depth_m, frame.intrinsics).offset);
         const bool sonar_agrees = sizing_range && std::abs(distance - *sizing_range) <= params_.tracker.sonar_agreement_m;
         observations_.push_back({record.blob.centroid, record.blob.depth_m, sonar_agrees});
         observation_candidate_.push_back(static_cast<int>(r.candidates.size()));

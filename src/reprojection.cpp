@@ -36,6 +36,8 @@ PaneDepth::PaneDepth(cv::Point2f speckle, double depth_m, const CameraIntrinsics
 void PaneDepth::span(int v, int u0, int u1, float* out) const {
   const int n = u1 - u0;
   if (mode_ == FillMode::kPlane) {
+    // Pane: ray_s . X = depth * |ray_s|^2 with ray_s = (xs, ys, 1); pixel ray X = z (x, y, 1).
+    // A denominator <= 1e-3: the ray runs parallel to or away from the pane, left empty.
     const double y = (v - cy_) * inv_fy_;
     const double numerator = depth_ * (xs_ * xs_ + ys_ * ys_ + 1.0);
     for (int i = 0; i < n; ++i) {
@@ -45,6 +47,8 @@ void PaneDepth::span(int v, int u0, int u1, float* out) const {
       out[i] = (denominator > 1e-3) & (z > 0.0) & (z <= max_depth_) ? static_cast<float>(z) : 0.f;
     }
   } else {
+    // The paper: speckle depth plus a horizontal gradient ~ depth * the speckle's horizontal
+    // offset; gain 1 is the plane's first-order slope dz/du = -depth * xs / fx.
     for (int i = 0; i < n; ++i) {
       const double x = (u0 + i - cx_) * inv_fx_;
       const double z = depth_ * (1.0 - gain_ * xs_ * (x - xs_));

@@ -5,12 +5,8 @@
 
 namespace glassfuse {
 
-namespace {
-
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the word scan reads pixel x + i from byte i");
 
-// The first x in [x, end) where (row[x] != 0) == nonzero, else end. Eight pixels at a time: most
-// words of a depth image's masks lie inside one run and are skipped whole.
 int next_of_kind(const uint8_t* row, int x, int end, bool nonzero) {
   constexpr uint64_t kLow = 0x0101010101010101ull, kHigh = 0x8080808080808080ull;
   while (x + 8 <= end) {
@@ -25,8 +21,6 @@ int next_of_kind(const uint8_t* row, int x, int end, bool nonzero) {
   while (x < end && (row[x] != 0) != nonzero) ++x;
   return x;
 }
-
-}  // namespace
 
 int RunLabels::find(int run) {
   while (parent_[static_cast<size_t>(run)] != run) {

@@ -1,11 +1,11 @@
 #include "glassfuse/speckle_detector.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "glassfuse/mat_buffer.hpp"
+#include "glassfuse/run_labels.hpp"
 
 namespace glassfuse {
 
@@ -186,24 +186,17 @@ void SpeckleDetector::find_peaks(const cv::Mat& response, std::vector<Peak>& pea
   peaks.clear();
   window_max(response, dilated_);
   const float lo = static_cast<float>(params_.score_min), hi = static_cast<float>(params_.score_max);
-  // A vectorised pass marks the row's peaks in bytes; the marks are then read eight at a time, as
-  // most of a row holds none.
+  // A vectorised pass marks the row's peaks in bytes; the marks are then read eight at a time
+  // (next_of_kind), as most of a row holds none.
   const int cols = response.cols;
-  peak_marks_.resize(static_cast<size_t>(cols) + 8);
+  peak_marks_.resize(static_cast<size_t>(cols));
   uint8_t* __restrict marks = peak_marks_.data();
   for (int y = 0; y < response.rows; ++y) {
     const float* __restrict r = response.ptr<float>(y);
     const float* __restrict d = dilated_.ptr<float>(y);
     for (int x = 0; x < cols; ++x) marks[x] = static_cast<uint8_t>((r[x] >= lo) & (r[x] <= hi) & (r[x] >= d[x]));
-    std::fill(marks + cols, marks + cols + 8, uint8_t{0});
-    for (int x = 0; x < cols; x += 8) {
-      uint64_t word;
-      std::memcpy(&word, marks + x, sizeof word);
-      while (word != 0) {
-        const int at = x + __builtin_ctzll(word) / 8;
-        peaks.push_back({r[at], at + roi_.x, y + roi_.y});
-        word &= word - 1;  // each mark is one set bit (bit 0 of its byte)
-      }
+    for (int x = next_of_kind(marks, 0, cols, true); x < cols; x = next_of_kind(marks, x + 1, cols, true)) {
+      peaks.push_back({r[x], x + roi_.x, y + roi_.y});
     }
   }
   // Plateaus of a 0/1 image give runs of equal maxima: keep the strongest, one per window.

@@ -37,6 +37,8 @@ class OuterContours {
 
  private:
   void trace(int x0, int y0);
+  template <class EdgeFn>
+  void for_each_edge(int contour, EdgeFn&& edge) const;  // edge(a, b) for each edge of the closed polygon
   int owner_of_blob(int blob) const;        // the outermost blob around blob `blob` (itself if outer)
   int owner_of_background(int part) const;  // the same for a background part; 0 = the outside
   MatBuffer padded_buffer_, filled_buffer_;

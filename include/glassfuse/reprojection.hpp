@@ -34,9 +34,9 @@ PanePlane pane_from_speckle(cv::Point2f pixel, double depth_m, const CameraIntri
 class PaneDepth {
  public:
   PaneDepth(cv::Point2f speckle, double depth_m, const CameraIntrinsics& intrinsics, const ReprojectionParams& params);
-  float at(int u, int v) const;  // inline below: called once per filled pixel
-  // at(u, v) for u in [u0, u1) into out[0 .. u1 - u0): the same arithmetic, one loop per mode
-  // without branches, so that it vectorises.
+  float at(int u, int v) const;
+  // at(u, v) for u in [u0, u1) into out[0 .. u1 - u0): one loop per mode without branches, so
+  // that it vectorises.
   void span(int v, int u0, int u1, float* out) const;
 
  private:
@@ -46,20 +46,9 @@ class PaneDepth {
 };
 
 inline float PaneDepth::at(int u, int v) const {
-  const double x = (u - cx_) * inv_fx_;
-  double z;
-  if (mode_ == FillMode::kPlane) {
-    // Pane: ray_s . X = depth * |ray_s|^2 with ray_s = (xs, ys, 1); pixel ray X = z (x, y, 1).
-    const double y = (v - cy_) * inv_fy_;
-    const double denominator = xs_ * x + ys_ * y + 1.0;
-    if (denominator <= 1e-3) return 0.f;  // the ray runs parallel to or away from the pane
-    z = depth_ * (xs_ * xs_ + ys_ * ys_ + 1.0) / denominator;
-  } else {
-    // The paper: speckle depth plus a horizontal gradient ~ depth * the speckle's horizontal
-    // offset; gain 1 is the plane's first-order slope dz/du = -depth * xs / fx.
-    z = depth_ * (1.0 - gain_ * xs_ * (x - xs_));
-  }
-  return (z > 0.0 && z <= max_depth_) ? static_cast<float>(z) : 0.f;
+  float z;
+  span(v, u, u + 1, &z);
+  return z;
 }
 
 }  // namespace glassfuse

@@ -9,6 +9,10 @@
 
 namespace glassfuse {
 
+// The first x in [x, end) where (row[x] != 0) == nonzero, else end. Eight pixels at a time: most
+// words of a mask lie inside one run and are skipped whole.
+int next_of_kind(const uint8_t* row, int x, int end, bool nonzero);
+
 class RunLabels {
  public:
   struct Run {

@@ -90,7 +90,7 @@ class SpeckleDetector {
   cv::Mat visited_;                  // CV_32SC1: plateau flood-fill marks, by generation
   int visit_generation_ = 0;
   std::vector<cv::Point> flood_;
-  std::vector<uint8_t> peak_marks_;  // one row of find_peaks, 8 bytes of padding
+  std::vector<uint8_t> peak_marks_;  // one row of find_peaks
   std::vector<float> padded_row_;     // window_max's horizontal pass
   std::vector<Peak> disk_peaks_, ring_peaks_;
   std::vector<int> ring_by_row_;      // ring peak indices sorted by row
