@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "glassfuse/simd_clones.hpp"
+
 namespace glassfuse {
 
 void BinaryClosing::set_radius(int radius) {
@@ -18,7 +20,7 @@ void BinaryClosing::set_radius(int radius) {
   radius_ = radius;
 }
 
-void BinaryClosing::filter(const cv::Mat& in, bool erode, MatBuffer& buffer, cv::Mat& out) {
+GLASSFUSE_SIMD_CLONES void BinaryClosing::filter(const cv::Mat& in, bool erode, MatBuffer& buffer, cv::Mat& out) {
   // Row spans first: rows_[w] is `in` dilated (eroded) along x by [-w, w], grown one pixel at a
   // time; then each output row combines the 2r+1 rows under the kernel, each by its own span.
   // Byte-wise OR / AND over whole rows, which the compiler vectorises.

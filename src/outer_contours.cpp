@@ -18,10 +18,11 @@ void OuterContours::find(const cv::Mat& binary) {
   CV_Assert(binary.type() == CV_8UC1);
   padded_ = padded_buffer_.view({binary.cols + 2, binary.rows + 2}, CV_8UC1);
   set_zero(padded_);
+  const int cols = binary.cols;  // a local: a byte store could alias the Mat's own field
   for (int y = 0; y < binary.rows; ++y) {
-    const uint8_t* in = binary.ptr<uint8_t>(y);
-    uint8_t* out = padded_.ptr<uint8_t>(y + 1) + 1;
-    for (int x = 0; x < binary.cols; ++x) out[x] = in[x] != 0 ? 1 : 0;
+    const uint8_t* __restrict in = binary.ptr<uint8_t>(y);
+    uint8_t* __restrict out = padded_.ptr<uint8_t>(y + 1) + 1;
+    for (int x = 0; x < cols; ++x) out[x] = in[x] != 0 ? 1 : 0;
   }
   blobs_.label(padded_, true, RunLabels::Connectivity::kEight);
   background_.label(padded_, false, RunLabels::Connectivity::kFour);

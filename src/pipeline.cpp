@@ -21,24 +21,28 @@ double micros_since(Clock::time_point& mark) {
   return us;
 }
 
+// The row loops below read their bounds into locals and mark their pointers __restrict: a store
+// through a byte pointer may alias anything, so GCC would otherwise reload `cols` from the Mat on
+// every pixel and not vectorise the loop (a scalar loop at 0.2 ms per frame for the validity map).
 template <class T>
 void to_metres(const cv::Mat& raw, cv::Mat& metric) {
+  const int cols = raw.cols;
   for (int y = 0; y < raw.rows; ++y) {
-    const T* in = raw.ptr<T>(y);
-    float* out = metric.ptr<float>(y);
-    for (int x = 0; x < raw.cols; ++x) out[x] = DepthTraits<T>::to_metres(in[x]);
+    const T* __restrict in = raw.ptr<T>(y);
+    float* __restrict out = metric.ptr<float>(y);
+    for (int x = 0; x < cols; ++x) out[x] = DepthTraits<T>::to_metres(in[x]);
   }
 }
 
 template <class T>
 void write_filled(const cv::Mat& mask, const cv::Mat& fill, cv::Mat fused) {
+  const int cols = fused.cols;
   for (int y = 0; y < fused.rows; ++y) {
-    const uint8_t* m = mask.ptr<uint8_t>(y);
-    const float* f = fill.ptr<float>(y);
-    T* out = fused.ptr<T>(y);
-    for (int x = 0; x < fused.cols; ++x) {
-      if (m[x] != 0) out[x] = DepthTraits<T>::from_metres(f[x]);
-    }
+    const uint8_t* __restrict m = mask.ptr<uint8_t>(y);
+    const float* __restrict f = fill.ptr<float>(y);
+    T* __restrict out = fused.ptr<T>(y);
+    // A select rather than a branch, so the row vectorises.
+    for (int x = 0; x < cols; ++x) out[x] = m[x] != 0 ? DepthTraits<T>::from_metres(f[x]) : out[x];
   }
 }
 
@@ -136,10 +140,11 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
     r.filtered_pixels = apply_sonar_filter(metric_, r.sonar_cutoff_m);
   }
   valid_.create(raw.size(), CV_8UC1);
+  const int cols = raw.cols;
   for (int y = 0; y < raw.rows; ++y) {
-    const float* m = metric_.ptr<float>(y);
-    uint8_t* v = valid_.ptr<uint8_t>(y);
-    for (int x = 0; x < raw.cols; ++x) v[x] = m[x] > 0.f ? 1 : 0;
+    const float* __restrict m = metric_.ptr<float>(y);
+    uint8_t* __restrict v = valid_.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) v[x] = m[x] > 0.f ? 1 : 0;
   }
   r.timings.sonar_us = micros_since(mark);
 

@@ -1,8 +1,10 @@
 #include "glassfuse/plane_cut.hpp"
 
+#include "glassfuse/simd_clones.hpp"
+
 namespace glassfuse {
 
-void plane_bounded_occupancy(const cv::Mat& unfiltered, const cv::Mat& sonar_filtered, cv::Point2f speckle,
+GLASSFUSE_SIMD_CLONES void plane_bounded_occupancy(const cv::Mat& unfiltered, const cv::Mat& sonar_filtered, cv::Point2f speckle,
                              double speckle_depth_m, const CameraIntrinsics& k, const PlaneCutParams& params,
                              cv::Mat& occupied) {
   CV_Assert(unfiltered.type() == CV_32FC1 && sonar_filtered.type() == CV_8UC1);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "glassfuse/simd_clones.hpp"
+
 namespace glassfuse {
 
 std::optional<FillMode> parse_fill_mode(std::string_view text) {
@@ -33,7 +35,7 @@ PaneDepth::PaneDepth(cv::Point2f speckle, double depth_m, const CameraIntrinsics
       cx_(k.cx),
       cy_(k.cy) {}
 
-void PaneDepth::span(int v, int u0, int u1, float* out) const {
+GLASSFUSE_SIMD_CLONES void PaneDepth::span(int v, int u0, int u1, float* out) const {
   const int n = u1 - u0;
   if (mode_ == FillMode::kPlane) {
     // Pane: ray_s . X = depth * |ray_s|^2 with ray_s = (xs, ys, 1); pixel ray X = z (x, y, 1).

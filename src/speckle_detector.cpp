@@ -6,6 +6,7 @@
 
 #include "glassfuse/mat_buffer.hpp"
 #include "glassfuse/run_labels.hpp"
+#include "glassfuse/simd_clones.hpp"
 
 namespace glassfuse {
 
@@ -57,7 +58,7 @@ SpeckleDetector::SpeckleDetector(const SpeckleParams& params, int cell_weight)
   candidates_.reserve(kMaxPairs);
 }
 
-void SpeckleDetector::disk_sums(int which, cv::Mat& sums) const {
+GLASSFUSE_SIMD_CLONES void SpeckleDetector::disk_sums(int which, cv::Mat& sums) const {
   const std::vector<int>& widths = half_widths_[which];
   const int r = static_cast<int>(widths.size()) - 1;
   sums.create(roi_.height, roi_.width, CV_16UC1);
@@ -78,27 +79,30 @@ void SpeckleDetector::disk_sums(int which, cv::Mat& sums) const {
   }
 }
 
-void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& roi) {
+GLASSFUSE_SIMD_CLONES void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& roi) {
   CV_Assert(valid.type() == CV_8UC1);
   roi_ = roi & cv::Rect(0, 0, valid.cols, valid.rows);
   // Row prefix sums over the ROI padded by the kernel radius; zero outside the image.
   const int rows = roi_.height + 2 * pad_, cols = roi_.width + 2 * pad_;
   prefix_.create(rows, cols + 1, CV_16UC1);
+  // Padded column px is image column x_first + px; [inside_begin, inside_end) lie in the image.
+  const int x_first = roi_.x - pad_;
+  const int inside_begin = std::clamp(-x_first, 0, cols), inside_end = std::clamp(valid.cols - x_first, inside_begin, cols);
   for (int py = 0; py < rows; ++py) {
-    uint16_t* p = prefix_.ptr<uint16_t>(py);
-    p[0] = 0;
+    uint16_t* __restrict p = prefix_.ptr<uint16_t>(py);
     const int y = roi_.y - pad_ + py;
     if (y < 0 || y >= valid.rows) {
       std::fill(p, p + cols + 1, uint16_t{0});
       continue;
     }
-    const uint8_t* v = valid.ptr<uint8_t>(y);
+    const uint8_t* __restrict v = valid.ptr<uint8_t>(y);
+    std::fill(p, p + inside_begin + 1, uint16_t{0});
     uint16_t running = 0;
-    for (int px = 0; px < cols; ++px) {
-      const int x = roi_.x - pad_ + px;
-      running = static_cast<uint16_t>(running + ((x >= 0 && x < valid.cols) ? v[x] : 0));
+    for (int px = inside_begin; px < inside_end; ++px) {
+      running = static_cast<uint16_t>(running + v[x_first + px]);
       p[px + 1] = running;
     }
+    std::fill(p + inside_end + 1, p + cols + 1, running);
   }
 
   disk_sums(0, sums_a_);  // r_bright
@@ -131,7 +135,7 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
   }
 }
 
-void SpeckleDetector::window_max(const cv::Mat& in, cv::Mat& out) {
+GLASSFUSE_SIMD_CLONES void SpeckleDetector::window_max(const cv::Mat& in, cv::Mat& out) {
   // The maximum over the (2k+1)^2 window clipped to the image, i.e. cv::dilate with a rectangle
   // (whose default border never wins), into reused buffers: cv::dilate allocates its filter engine
   // on every call. Separable, and each pass doubles the window, so a 11-wide window costs 4 passes.
@@ -182,7 +186,7 @@ void SpeckleDetector::window_max(const cv::Mat& in, cv::Mat& out) {
   }
 }
 
-void SpeckleDetector::find_peaks(const cv::Mat& response, std::vector<Peak>& peaks) {
+GLASSFUSE_SIMD_CLONES void SpeckleDetector::find_peaks(const cv::Mat& response, std::vector<Peak>& peaks) {
   peaks.clear();
   window_max(response, dilated_);
   const float lo = static_cast<float>(params_.score_min), hi = static_cast<float>(params_.score_max);

@@ -122,11 +122,12 @@ void ScaledSpeckleDetector::build_levels(const cv::Mat& valid, int top_level) {
     const cv::Mat& below = levels_[static_cast<size_t>(level - 1)];
     cv::Mat& cells = levels_[static_cast<size_t>(level)];
     cells.create(below.rows / 2, below.cols / 2, CV_8UC1);
+    const int cols = cells.cols;  // a local: a byte store could alias the Mat's own field
     for (int y = 0; y < cells.rows; ++y) {
-      const uint8_t* a = below.ptr<uint8_t>(2 * y);
-      const uint8_t* b = below.ptr<uint8_t>(2 * y + 1);
-      uint8_t* out = cells.ptr<uint8_t>(y);
-      for (int x = 0; x < cells.cols; ++x) {
+      const uint8_t* __restrict a = below.ptr<uint8_t>(2 * y);
+      const uint8_t* __restrict b = below.ptr<uint8_t>(2 * y + 1);
+      uint8_t* __restrict out = cells.ptr<uint8_t>(y);
+      for (int x = 0; x < cols; ++x) {
         out[x] = static_cast<uint8_t>(a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1]);
       }
     }

@@ -10,6 +10,7 @@
 
 #include "glassfuse/errors.hpp"
 #include "glassfuse/pixel_bounds.hpp"
+#include "glassfuse/simd_clones.hpp"
 
 namespace glassfuse {
 
@@ -104,22 +105,15 @@ inline __attribute__((always_inline)) RowFill fill_row(const float* __restrict m
   return row;
 }
 
-// x86-64: the row loop also compiled for AVX2 (8 lanes instead of SSE2's 4: half the time in
-// bench_map), chosen at load time by the CPU (an ifunc); every other target gets the plain build.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define GLASSFUSE_ROW_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define GLASSFUSE_ROW_CLONES
-#endif
-GLASSFUSE_ROW_CLONES RowFill fill_span(const float* metric, uint8_t* mask, uint16_t* fused, float* depth, int count,
+// The row loop in an AVX2 build too (8 lanes instead of SSE2's 4: half the time in bench_map).
+GLASSFUSE_SIMD_CLONES RowFill fill_span(const float* metric, uint8_t* mask, uint16_t* fused, float* depth, int count,
                                        float w0, float dw, float max_depth, float margin) {
   return fill_row(metric, mask, fused, depth, count, w0, dw, max_depth, margin);
 }
-GLASSFUSE_ROW_CLONES RowFill fill_span(const float* metric, uint8_t* mask, float* fused, float* depth, int count,
+GLASSFUSE_SIMD_CLONES RowFill fill_span(const float* metric, uint8_t* mask, float* fused, float* depth, int count,
                                        float w0, float dw, float max_depth, float margin) {
   return fill_row(metric, mask, fused, depth, count, w0, dw, max_depth, margin);
 }
-#undef GLASSFUSE_ROW_CLONES
 
 }  // namespace
 

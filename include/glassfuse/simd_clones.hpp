@@ -1,0 +1,10 @@
+#pragma once
+// GLASSFUSE_SIMD_CLONES on a function with a hot vectorised loop: on x86-64 it is also compiled
+// for AVX2 (twice SSE2's lanes) and the CPU picks the build at load time (an ifunc); every other
+// target gets the plain build. Both builds give the same bits: `avx2` does not enable FMA, so no
+// multiply-add is contracted differently, and the loops are integer, min/max or plain float ops.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define GLASSFUSE_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define GLASSFUSE_SIMD_CLONES
+#endif
