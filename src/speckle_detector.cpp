@@ -1,6 +1,8 @@
 #include "glassfuse/speckle_detector.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
@@ -55,7 +57,10 @@ SpeckleDetector::SpeckleDetector(const SpeckleParams& params, int cell_weight)
   disk_peaks_.reserve(4096);
   ring_peaks_.reserve(4096);
   ring_by_row_.reserve(4096);
+  sort_keys_.reserve(4096);
+  unsorted_peaks_.reserve(4096);
   candidates_.reserve(kMaxPairs);
+  duplicate_next_.reserve(kMaxPairs);
 }
 
 GLASSFUSE_SIMD_CLONES void SpeckleDetector::disk_sums(int which, cv::Mat& sums) const {
@@ -204,9 +209,18 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::find_peaks(const cv::Mat& response, 
     }
   }
   // Plateaus of a 0/1 image give runs of equal maxima: keep the strongest, one per window.
-  std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) {
-    return a.score != b.score ? a.score > b.score : (a.y != b.y ? a.y < b.y : a.x < b.x);
-  });
+  // Strongest first, ties in row-major order, which is the order they were found in: so one 64-bit
+  // key per peak, the score's bits inverted (a score is >= 0, where IEEE bits order as the values
+  // do) above its index, sorts them as (score desc, y, x) without a comparator's branches.
+  sort_keys_.resize(peaks.size());
+  for (size_t i = 0; i < peaks.size(); ++i) {
+    uint32_t bits;
+    std::memcpy(&bits, &peaks[i].score, sizeof bits);
+    sort_keys_[i] = (static_cast<uint64_t>(~bits) << 32) | static_cast<uint64_t>(i);
+  }
+  std::sort(sort_keys_.begin(), sort_keys_.end());
+  unsorted_peaks_.assign(peaks.begin(), peaks.end());
+  for (size_t i = 0; i < peaks.size(); ++i) peaks[i] = unsorted_peaks_[static_cast<uint32_t>(sort_keys_[i])];
   // Strongest first, each kept peak claims the disk of peak_radius around it. The claims live in a
   // map, so checking a peak is O(1) instead of a scan of every peak kept so far.
   size_t kept = 0;
@@ -282,45 +296,75 @@ const std::vector<SpeckleCandidate>& SpeckleDetector::detect(const cv::Mat& vali
   find_peaks(disk_response_, disk_peaks_);
   find_peaks(ring_response_, ring_peaks_);
   candidates_.clear();
+  // kDuplicateCell > 2 px: centres within 2 px lie in the same or a neighbouring cell.
+  duplicate_cols_ = roi_.width / kDuplicateCell + 1;
+  duplicate_rows_ = roi_.height / kDuplicateCell + 1;
+  duplicate_head_.assign(static_cast<size_t>(duplicate_cols_) * static_cast<size_t>(duplicate_rows_), -1);
+  duplicate_next_.clear();
   const int max_distance2 = params_.r_out * params_.r_out;
-  // Ring peaks by row, so each disk peak scans only the rows within r_out (edges give thousands
-  // of peaks); ties go to the stronger ring peak, as a scan in strength order would.
+  // Ring peaks bucketed by row (edges give thousands of peaks), so each disk peak visits the rows
+  // nearest first and stops at the first row farther than the best ring peak so far. The nearest
+  // ring peak strictly within r_out wins, ties to the stronger (lower index), as a scan in strength
+  // order would: the choice does not depend on the order rows are visited in.
+  ring_row_start_.assign(static_cast<size_t>(roi_.height) + 1, 0);
+  for (const Peak& ring : ring_peaks_) ++ring_row_start_[static_cast<size_t>(ring.y - roi_.y) + 1];
+  for (size_t row = 1; row < ring_row_start_.size(); ++row) ring_row_start_[row] += ring_row_start_[row - 1];
   ring_by_row_.resize(ring_peaks_.size());
-  for (size_t i = 0; i < ring_peaks_.size(); ++i) ring_by_row_[i] = static_cast<int>(i);
-  std::sort(ring_by_row_.begin(), ring_by_row_.end(), [this](int a, int b) {
-    return ring_peaks_[static_cast<size_t>(a)].y != ring_peaks_[static_cast<size_t>(b)].y
-               ? ring_peaks_[static_cast<size_t>(a)].y < ring_peaks_[static_cast<size_t>(b)].y
-               : a < b;
-  });
+  ring_row_fill_.assign(ring_row_start_.begin(), ring_row_start_.end() - 1);
+  for (size_t i = 0; i < ring_peaks_.size(); ++i) {
+    ring_by_row_[static_cast<size_t>(ring_row_fill_[static_cast<size_t>(ring_peaks_[i].y - roi_.y)]++)] = static_cast<int>(i);
+  }
   for (const Peak& disk : disk_peaks_) {
     if (candidates_.size() >= kMaxPairs) break;
     const Peak* nearest = nullptr;
     int best = max_distance2, best_rank = -1;  // strictly closer than r_out
-    auto first = std::lower_bound(ring_by_row_.begin(), ring_by_row_.end(), disk.y - params_.r_out + 1,
-                                  [this](int i, int y) { return ring_peaks_[static_cast<size_t>(i)].y < y; });
-    for (auto it = first; it != ring_by_row_.end(); ++it) {
-      const Peak& ring = ring_peaks_[static_cast<size_t>(*it)];
-      if (ring.y >= disk.y + params_.r_out) break;
-      const int dx = ring.x - disk.x, dy = ring.y - disk.y;
-      const int d2 = dx * dx + dy * dy;
-      if (d2 < best || (d2 == best && nearest != nullptr && *it < best_rank)) {
-        best = d2;
-        best_rank = *it;
-        nearest = &ring;
+    const int row = disk.y - roi_.y;
+    for (int step = 0; step < 2 * params_.r_out - 1; ++step) {
+      const int dy = (step + 1) / 2 * (step % 2 == 0 ? -1 : 1);  // 0, +1, -1, +2, -2, ...
+      if (dy * dy > best) break;  // every later row is farther still
+      const int y = row + dy;
+      if (y < 0 || y >= roi_.height) continue;
+      for (int k = ring_row_start_[static_cast<size_t>(y)]; k < ring_row_start_[static_cast<size_t>(y) + 1]; ++k) {
+        const int index = ring_by_row_[static_cast<size_t>(k)];
+        const Peak& ring = ring_peaks_[static_cast<size_t>(index)];
+        const int dx = ring.x - disk.x;
+        const int d2 = dx * dx + dy * dy;
+        if (d2 < best || (d2 == best && nearest != nullptr && index < best_rank)) {
+          best = d2;
+          best_rank = index;
+          nearest = &ring;
+        }
       }
     }
     if (nearest == nullptr) continue;
     const cv::Point2f centre = plateau_centre(disk);
+    // A centre within 2 px (L1) of a kept one is the same blob: the kept ones are bucketed in
+    // cells of kDuplicateCell px, so only the 3 x 3 cells around the centre can hold such a one.
+    const int cell_x = duplicate_cell(centre.x - static_cast<float>(roi_.x), duplicate_cols_);
+    const int cell_y = duplicate_cell(centre.y - static_cast<float>(roi_.y), duplicate_rows_);
     bool duplicate = false;
-    for (const SpeckleCandidate& c : candidates_) {
-      duplicate = duplicate || std::abs(c.pixel.x - centre.x) + std::abs(c.pixel.y - centre.y) <= 2.f;
+    for (int y = std::max(0, cell_y - 1); y <= std::min(duplicate_rows_ - 1, cell_y + 1) && !duplicate; ++y) {
+      for (int x = std::max(0, cell_x - 1); x <= std::min(duplicate_cols_ - 1, cell_x + 1) && !duplicate; ++x) {
+        for (int k = duplicate_head_[static_cast<size_t>(y * duplicate_cols_ + x)]; k >= 0 && !duplicate;
+             k = duplicate_next_[static_cast<size_t>(k)]) {
+          const cv::Point2f& c = candidates_[static_cast<size_t>(k)].pixel;
+          duplicate = std::abs(c.x - centre.x) + std::abs(c.y - centre.y) <= 2.f;
+        }
+      }
     }
     if (duplicate) continue;
+    int& head = duplicate_head_[static_cast<size_t>(cell_y * duplicate_cols_ + cell_x)];
+    duplicate_next_.push_back(head);
+    head = static_cast<int>(candidates_.size());
     candidates_.push_back({centre, disk.score, nearest->score,
                            cv::Point2f(static_cast<float>(nearest->x), static_cast<float>(nearest->y)),
                            params_.r_bright});
   }
   return candidates_;
+}
+
+int SpeckleDetector::duplicate_cell(float roi_coordinate, int cells) {
+  return std::clamp(static_cast<int>(std::floor(roi_coordinate / static_cast<float>(kDuplicateCell))), 0, cells - 1);
 }
 
 }  // namespace glassfuse

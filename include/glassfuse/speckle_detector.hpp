@@ -1,5 +1,6 @@
 #pragma once
 // Stage 3: speckle candidates from a bright-disk and a dark-ring kernel (paper, K_B and K_R).
+#include <cstdint>
 #include <string>
 #include <vector>
 #include <opencv2/core.hpp>
@@ -77,6 +78,8 @@ class SpeckleDetector {
   void find_peaks(const cv::Mat& response, std::vector<Peak>& peaks);
   void window_max(const cv::Mat& in, cv::Mat& out);
   cv::Point2f plateau_centre(const Peak& peak);
+  static constexpr int kDuplicateCell = 4;  // px, > the 2 px within which a centre is a duplicate
+  static int duplicate_cell(float roi_coordinate, int cells);
 
   SpeckleParams params_;
   int cell_weight_ = 1;
@@ -93,8 +96,15 @@ class SpeckleDetector {
   std::vector<uint8_t> peak_marks_;  // one row of find_peaks
   std::vector<float> padded_row_;     // window_max's horizontal pass
   std::vector<Peak> disk_peaks_, ring_peaks_;
-  std::vector<int> ring_by_row_;      // ring peak indices sorted by row
+  std::vector<uint64_t> sort_keys_;   // find_peaks' order: score and index in one key
+  std::vector<Peak> unsorted_peaks_;
+  std::vector<int> ring_by_row_;      // ring peak indices by row, strongest first within a row
+  std::vector<int> ring_row_start_;   // ring_by_row_[start[y], start[y + 1]) lie on ROI row y
+  std::vector<int> ring_row_fill_;
   std::vector<SpeckleCandidate> candidates_;
+  int duplicate_cols_ = 0, duplicate_rows_ = 0;
+  std::vector<int> duplicate_head_;   // per cell, the last kept candidate in it (-1: none) ...
+  std::vector<int> duplicate_next_;   // ... and per candidate, the one kept before it in its cell
 };
 
 }  // namespace glassfuse

@@ -77,5 +77,124 @@ TEST(SpeckleDetector, AFullWallGivesNoCandidate) {
   EXPECT_TRUE(detector.detect(valid_of(depth), cv::Rect(120, 90, 400, 300)).empty());
 }
 
+// The detector's pairing written out plainly from what it promises, on its own response maps:
+// peaks are the maxima of their (2 peak_radius + 1)^2 window with a score in [score_min,
+// score_max], strongest first (ties in row-major order), each kept one claiming the disk of
+// peak_radius around it; a disk peak pairs with the nearest ring peak strictly within r_out (ties
+// to the stronger); its centre is the centroid of its plateau (4-connected pixels within r_B of it
+// at its score); a centre within 2 px (L1) of a kept one is dropped.
+struct ReferencePeak {
+  float score;
+  int x, y;
+};
+
+std::vector<ReferencePeak> reference_peaks(const cv::Mat& response, const SpeckleParams& p) {
+  const int k = p.peak_radius;
+  cv::Mat window_max;
+  cv::dilate(response, window_max, cv::getStructuringElement(cv::MORPH_RECT, {2 * k + 1, 2 * k + 1}));
+  std::vector<ReferencePeak> peaks;
+  for (int y = 0; y < response.rows; ++y) {
+    for (int x = 0; x < response.cols; ++x) {
+      const float r = response.at<float>(y, x);
+      if (r >= p.score_min && r <= p.score_max && r >= window_max.at<float>(y, x)) peaks.push_back({r, x, y});
+    }
+  }
+  std::stable_sort(peaks.begin(), peaks.end(), [](const auto& a, const auto& b) { return a.score > b.score; });
+  std::vector<ReferencePeak> kept;
+  for (const auto& peak : peaks) {
+    bool claimed = false;
+    for (const auto& other : kept) {
+      claimed = claimed || (peak.x - other.x) * (peak.x - other.x) + (peak.y - other.y) * (peak.y - other.y) <= k * k;
+    }
+    if (!claimed) kept.push_back(peak);
+  }
+  return kept;
+}
+
+cv::Point2f reference_plateau_centre(const cv::Mat& disk, const ReferencePeak& peak, int r_bright) {
+  cv::Mat seen(disk.size(), CV_8UC1, cv::Scalar(0));
+  std::vector<cv::Point> todo{{peak.x, peak.y}};
+  seen.at<uint8_t>(peak.y, peak.x) = 1;
+  double sx = 0, sy = 0;
+  int n = 0;
+  while (!todo.empty()) {
+    const cv::Point q = todo.back();
+    todo.pop_back();
+    sx += q.x;
+    sy += q.y;
+    ++n;
+    for (const cv::Point d : {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
+      const cv::Point t = q + d;
+      if (t.x < 0 || t.y < 0 || t.x >= disk.cols || t.y >= disk.rows || seen.at<uint8_t>(t) != 0) continue;
+      if ((t.x - peak.x) * (t.x - peak.x) + (t.y - peak.y) * (t.y - peak.y) > r_bright * r_bright) continue;
+      if (disk.at<float>(t) < peak.score - 1e-6f) continue;
+      seen.at<uint8_t>(t) = 1;
+      todo.push_back(t);
+    }
+  }
+  return {static_cast<float>(sx / n), static_cast<float>(sy / n)};
+}
+
+TEST(SpeckleDetector, PairsEqualAPlainReferenceOnImagesWithManyPeaks) {
+  std::mt19937 random(11);
+  for (int trial = 0; trial < 6; ++trial) {
+    // Blobs of every size, bars (ridges of equal score: long plateaus), and noise: hundreds of peaks.
+    cv::Mat valid(240, 320, CV_8UC1, cv::Scalar(0));
+    for (int i = 0; i < 150; ++i) {
+      cv::circle(valid, {static_cast<int>(random() % 320), static_cast<int>(random() % 240)},
+                 static_cast<int>(2 + random() % 10), cv::Scalar(1), cv::FILLED);
+    }
+    for (int i = 0; i < 8; ++i) {
+      const cv::Point a(static_cast<int>(random() % 320), static_cast<int>(random() % 240));
+      cv::line(valid, a, a + cv::Point(static_cast<int>(random() % 120) - 60, static_cast<int>(random() % 120) - 60),
+               cv::Scalar(1), static_cast<int>(1 + random() % 4));
+    }
+    for (int i = 0; i < 400; ++i) valid.at<uint8_t>(static_cast<int>(random() % 240), static_cast<int>(random() % 320)) = 1;
+    SpeckleParams p;
+    if (trial % 2 == 1) {
+      p.r_bright = 8;
+      p.r_in = 4;
+      p.r_out = 8;
+      p.peak_radius = 2;
+    }
+    const cv::Rect roi(10 * trial, 5 * trial, 280, 200);
+    SpeckleDetector detector(p);
+    const std::vector<SpeckleCandidate> found = detector.detect(valid, roi);
+
+    const std::vector<ReferencePeak> disks = reference_peaks(detector.disk_response(), p);
+    const std::vector<ReferencePeak> rings = reference_peaks(detector.ring_response(), p);
+    std::vector<SpeckleCandidate> expected;
+    for (const auto& disk : disks) {
+      int best = p.r_out * p.r_out;
+      const ReferencePeak* nearest = nullptr;
+      for (const auto& ring : rings) {  // strongest first: a tie keeps the first
+        const int d2 = (ring.x - disk.x) * (ring.x - disk.x) + (ring.y - disk.y) * (ring.y - disk.y);
+        if (d2 < best) {
+          best = d2;
+          nearest = &ring;
+        }
+      }
+      if (nearest == nullptr) continue;
+      const cv::Point2f centre = reference_plateau_centre(detector.disk_response(), disk, p.r_bright) +
+                                 cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+      bool duplicate = false;
+      for (const auto& c : expected) duplicate = duplicate || std::abs(c.pixel.x - centre.x) + std::abs(c.pixel.y - centre.y) <= 2.f;
+      if (duplicate) continue;
+      expected.push_back({centre, disk.score, nearest->score,
+                          cv::Point2f(static_cast<float>(nearest->x + roi.x), static_cast<float>(nearest->y + roi.y)),
+                          p.r_bright});
+    }
+    ASSERT_GT(expected.size(), 20u) << "trial " << trial << ": the image should give many pairs";
+    ASSERT_EQ(found.size(), expected.size()) << "trial " << trial;
+    for (size_t i = 0; i < found.size(); ++i) {
+      EXPECT_NEAR(found[i].pixel.x, expected[i].pixel.x, 1e-3) << "trial " << trial << " pair " << i;
+      EXPECT_NEAR(found[i].pixel.y, expected[i].pixel.y, 1e-3) << "trial " << trial << " pair " << i;
+      EXPECT_EQ(found[i].disk_score, expected[i].disk_score) << "trial " << trial << " pair " << i;
+      EXPECT_EQ(found[i].ring_score, expected[i].ring_score) << "trial " << trial << " pair " << i;
+      EXPECT_EQ(found[i].ring_pixel, expected[i].ring_pixel) << "trial " << trial << " pair " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace glassfuse::test
