@@ -4,9 +4,13 @@
 
 namespace glassfuse {
 
-GLASSFUSE_SIMD_CLONES void plane_bounded_occupancy(const cv::Mat& unfiltered, const cv::Mat& sonar_filtered, cv::Point2f speckle,
-                             double speckle_depth_m, const CameraIntrinsics& k, const PlaneCutParams& params,
-                             cv::Mat& occupied) {
+namespace {
+
+// File-local, so that its AVX2 clone links under clang too (which exports no plain symbol for a
+// multiversioned function that other files call).
+GLASSFUSE_SIMD_CLONES void cut_by_plane(const cv::Mat& unfiltered, const cv::Mat& sonar_filtered, cv::Point2f speckle,
+                                        double speckle_depth_m, const CameraIntrinsics& k, const PlaneCutParams& params,
+                                        cv::Mat& occupied) {
   CV_Assert(unfiltered.type() == CV_32FC1 && sonar_filtered.type() == CV_8UC1);
   occupied.create(unfiltered.size(), CV_8UC1);
   // The pane through the speckle's point d_s (x_s, y_s, 1), perpendicular to that ray: a pixel ray
@@ -40,6 +44,14 @@ GLASSFUSE_SIMD_CLONES void plane_bounded_occupancy(const cv::Mat& unfiltered, co
       }
     }
   }
+}
+
+}  // namespace
+
+void plane_bounded_occupancy(const cv::Mat& unfiltered, const cv::Mat& sonar_filtered, cv::Point2f speckle,
+                             double speckle_depth_m, const CameraIntrinsics& k, const PlaneCutParams& params,
+                             cv::Mat& occupied) {
+  cut_by_plane(unfiltered, sonar_filtered, speckle, speckle_depth_m, k, params, occupied);
 }
 
 }  // namespace glassfuse

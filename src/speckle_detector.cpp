@@ -31,6 +31,17 @@ int disk_taps(const std::vector<int>& widths) {
   return taps;
 }
 
+// Public callers (tests, benchmarks) reach compute_responses from other files, so the clones sit on
+// this file-local row function: clang exports no plain symbol for a multiversioned function.
+GLASSFUSE_SIMD_CLONES void response_row(const uint16_t* __restrict disk_sum, const uint16_t* __restrict inner_sum,
+                                        const uint16_t* __restrict outer_sum, int cols, float disk_norm,
+                                        float ring_norm, float* __restrict disk, float* __restrict ring) {
+  for (int x = 0; x < cols; ++x) {
+    disk[x] = static_cast<float>(disk_sum[x]) * disk_norm;
+    ring[x] = static_cast<float>(static_cast<int>(outer_sum[x]) - static_cast<int>(inner_sum[x])) * ring_norm;
+  }
+}
+
 cv::Mat disk_indicator(int r, int r_exclude) {
   cv::Mat kernel(2 * r + 1, 2 * r + 1, CV_32FC1, cv::Scalar(0));
   for (int y = -r; y <= r; ++y) {
@@ -84,7 +95,7 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::disk_sums(int which, cv::Mat& sums) 
   }
 }
 
-GLASSFUSE_SIMD_CLONES void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& roi) {
+void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& roi) {
   CV_Assert(valid.type() == CV_8UC1);
   roi_ = roi & cv::Rect(0, 0, valid.cols, valid.rows);
   // Row prefix sums over the ROI padded by the kernel radius; zero outside the image.
@@ -128,15 +139,8 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::compute_responses(const cv::Mat& val
     visit_generation_ = 0;
   }
   for (int y = 0; y < roi_.height; ++y) {
-    const uint16_t* a = sums_a_.ptr<uint16_t>(y);
-    const uint16_t* b = sums_b_.ptr<uint16_t>(y);
-    const uint16_t* c = outer->ptr<uint16_t>(y);
-    float* disk = disk_response_.ptr<float>(y);
-    float* ring = ring_response_.ptr<float>(y);
-    for (int x = 0; x < roi_.width; ++x) {
-      disk[x] = static_cast<float>(a[x]) * disk_norm;
-      ring[x] = static_cast<float>(static_cast<int>(c[x]) - static_cast<int>(b[x])) * ring_norm;
-    }
+    response_row(sums_a_.ptr<uint16_t>(y), sums_b_.ptr<uint16_t>(y), outer->ptr<uint16_t>(y), roi_.width, disk_norm,
+                 ring_norm, disk_response_.ptr<float>(y), ring_response_.ptr<float>(y));
   }
 }
 
