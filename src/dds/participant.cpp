@@ -1,5 +1,6 @@
 #include "glassfuse/dds/participant.hpp"
 
+#include "counting_udp_transport.hpp"
 #include "link_faults.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -62,9 +63,9 @@ std::shared_ptr<rtps::SocketTransportDescriptor> loopback_udp_transport(const Li
 
 // Only this machine: no builtin transports, discovery by unicast to 127.0.0.1, so nothing is
 // multicast and no socket is bound to an external interface.
-void restrict_to_this_host(fdds::DomainParticipantQos& qos, TransportMode mode, const LinkFaults& faults,
-                           int domain_id) {
-  if (faults.any() && mode != TransportMode::kUdpLoopbackOnly) {
+void restrict_to_this_host(fdds::DomainParticipantQos& qos, const TransportOptions& options) {
+  const TransportMode mode = options.mode;
+  if (options.faults.any() && mode != TransportMode::kUdpLoopbackOnly) {
     // Fast DDS 2.9's test transport is also handed shared-memory destinations and asserts on them.
     throw DdsError("link faults need a UDP-only participant (TransportMode::kUdpLoopbackOnly)");
   }
@@ -72,7 +73,14 @@ void restrict_to_this_host(fdds::DomainParticipantQos& qos, TransportMode mode, 
   transport.use_builtin_transports = false;
   transport.user_transports.clear();
   if (mode != TransportMode::kUdpLoopbackOnly) transport.user_transports.push_back(shm_transport());
-  if (mode != TransportMode::kShmOnly) transport.user_transports.push_back(loopback_udp_transport(faults, domain_id));
+  if (mode != TransportMode::kShmOnly) {
+    auto udp = loopback_udp_transport(options.faults, options.domain_id);
+    if (options.udp_traffic) {
+      transport.user_transports.push_back(counting_udp_transport(std::move(udp), options.udp_traffic));
+    } else {
+      transport.user_transports.push_back(std::move(udp));
+    }
+  }
   // SHM-only discovers over its own default SHM locators; otherwise discovery is unicast on lo.
   auto& builtin = qos.wire_protocol().builtin;
   builtin.initialPeersList.clear();
@@ -95,8 +103,12 @@ Participant::Participant(const TransportOptions& options) : options_(options) {
     throw DdsError("no participant profile '" + options_.participant_profile + "' in '" + options_.qos_file + "'");
   }
   qos.name(options_.name);
+  if (options_.udp_traffic &&
+      (options_.mode == TransportMode::kProfile || options_.mode == TransportMode::kShmOnly)) {
+    throw DdsError("counting UDP traffic needs a participant with a loopback UDP transport (kLocalhost, kUdpLoopbackOnly)");
+  }
   if (options_.mode != TransportMode::kProfile) {
-    restrict_to_this_host(qos, options_.mode, options_.faults, options_.domain_id);
+    restrict_to_this_host(qos, options_);
   } else if (options_.faults.any()) {
     throw DdsError("link faults need a UDP-only participant (TransportMode::kUdpLoopbackOnly)");
   }

@@ -1,6 +1,8 @@
 #pragma once
 // How a glassfuse participant reaches its peers. Kept apart from the algorithm library.
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace glassfuse::dds {
@@ -37,6 +39,14 @@ struct LinkFaults {
   }
 };
 
+// What a participant's UDP transport received (TransportOptions::udp_traffic): which transport a
+// stream really took, for tests and measurements. Every datagram delivered, discovery and
+// heartbeats included. (Not what it sent: Fast DDS hands the transport shared-memory destinations
+// too, so a count there would not say what left by UDP.)
+struct UdpTraffic {
+  std::atomic<uint64_t> datagrams_received{0}, bytes_received{0};
+};
+
 // The flow controller a participant gets when TransportOptions::remote_max_bytes_per_s > 0.
 inline constexpr const char* kRemoteFlowController = "glassfuse_remote_link";
 
@@ -51,6 +61,9 @@ struct TransportOptions {
   int64_t remote_max_bytes_per_s = 0;
   LinkFaults faults;
   int participant_id = -1;  // fixed RTPS participant id (fixes its ports); -1 = the first free one
+  // Set: the UDP transport counts what it receives into it (kLocalhost and kUdpLoopbackOnly only, as they build the
+  // transports in code; a DdsError otherwise).
+  std::shared_ptr<UdpTraffic> udp_traffic;
 };
 
 // Sizes that let one 640x480 16-bit frame (614,400 B) and several in flight pass without loss
