@@ -57,11 +57,13 @@
       </rtps>
     </participant>
 
-    <!-- ToF depth: newest frame matters, a lost one is replaced 100 ms later. -->
+    <!-- ToF depth: newest frame matters, a lost one is replaced 100 ms later. The writer is RELIABLE
+         only because Fast DDS 2.9 sends a BEST_EFFORT writer's samples over UDP even to a reader on
+         the same host (docs/qos.md); towards the BEST_EFFORT depth_reader it repairs nothing. -->
     <data_writer profile_name="depth_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
       <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <!-- A writer must offer a deadline no longer than its readers request, or they never match. -->
         <deadline><period><sec>0</sec><nanosec>150000000</nanosec></period></deadline>

@@ -39,6 +39,8 @@ glassfuse_test(test_component SOURCES component/test_component.cpp component/tes
   component/test_remote_stream.cpp
   LIBS glassfuse_component glassfuse_dds_tools GTest::gtest_main)
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+# The node's streams through real transports on one host (intraprocess delivery off): ~5 s.
+glassfuse_test(test_node_transports SOURCES component/test_node_transports.cpp LIBS glassfuse_component glassfuse_dds_tools)
 glassfuse_test(test_component_map SOURCES component/test_component_map.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_component_map PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_mapper SOURCES component/test_mapper.cpp LIBS glassfuse_component GTest::gtest_main)

@@ -9,7 +9,7 @@
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
 #include "loopback.hpp"
-#include "support/intraprocess.hpp"
+#include "support/transports_test_main.hpp"
 
 namespace glassfuse::test {
 namespace {
@@ -23,6 +23,16 @@ struct StreamResult {
   double median_ms = 0;
   double max_ms = 0;
 };
+
+msg::DepthFrame vga_depth_frame() {
+  msg::DepthFrame frame;
+  frame.width(640);
+  frame.height(480);
+  frame.encoding("16UC1");
+  frame.step(1280);
+  frame.data(std::vector<uint8_t>(614400, 0x33));
+  return frame;
+}
 
 StreamResult stream_frames(dds::TransportMode mode, int domain, size_t count, std::chrono::milliseconds period) {
   dds::Participant sender(loopback_options(domain, mode));
@@ -45,12 +55,7 @@ StreamResult stream_frames(dds::TransportMode mode, int domain, size_t count, st
   EXPECT_TRUE(reader.wait_for_writers(1, 10s));
   std::this_thread::sleep_for(200ms);  // let discovery settle both directions
 
-  msg::DepthFrame frame;
-  frame.width(640);
-  frame.height(480);
-  frame.encoding("16UC1");
-  frame.step(1280);
-  frame.data(std::vector<uint8_t>(614400, 0x33));
+  msg::DepthFrame frame = vga_depth_frame();
   StreamResult result;
   auto next = std::chrono::steady_clock::now();
   for (size_t seq = 0; seq < count; ++seq) {
@@ -99,11 +104,62 @@ TEST(DdsTransport, LocalhostModeCarries10HzVgaFramesWithoutLoss) {
   EXPECT_EQ(result.received, 50u);
 }
 
+// A stream of 10 VGA depth frames between two `--localhost` participants (shared memory + UDP on
+// 127.0.0.1), each counting its UDP traffic: the UDP bytes the receiver got while streaming.
+struct DepthTraffic {
+  size_t received = 0;
+  uint64_t udp_bytes_in = 0;
+};
+
+DepthTraffic depth_traffic(int domain, eprosima::fastdds::dds::ReliabilityQosPolicyKind writer_reliability) {
+  auto options = loopback_options(domain);
+  auto sender_udp = std::make_shared<dds::UdpTraffic>(), receiver_udp = std::make_shared<dds::UdpTraffic>();
+  options.udp_traffic = sender_udp;
+  dds::Participant sender(options);
+  options.udp_traffic = receiver_udp;
+  dds::Participant receiver(options);
+  Inbox<msg::DepthFrame> inbox;
+  dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType> reader(receiver, "depth", "depth_reader",
+                                                                 [&](msg::DepthFrame&& f) { inbox.push(std::move(f)); });
+  auto qos = sender.writer_qos("depth_writer");
+  qos.reliability().kind = writer_reliability;
+  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> writer(sender, "depth", qos, "depth_writer, adjusted");
+  EXPECT_TRUE(writer.wait_for_readers(1, 10s));
+  EXPECT_TRUE(reader.wait_for_writers(1, 10s));
+  std::this_thread::sleep_for(200ms);
+  msg::DepthFrame frame = vga_depth_frame();
+  const uint64_t before = receiver_udp->bytes_received.load();
+  constexpr size_t kFrames = 10;
+  for (size_t seq = 0; seq < kFrames; ++seq) {
+    frame.header().seq(seq);
+    EXPECT_TRUE(writer.write(frame));
+    std::this_thread::sleep_for(50ms);
+  }
+  DepthTraffic traffic;
+  traffic.received = inbox.wait_for(kFrames, 3s);
+  traffic.udp_bytes_in = receiver_udp->bytes_received.load() - before;
+  return traffic;
+}
+
+// The camera's frames to the node on one host must take shared memory. Fast DDS 2.9 sends a
+// BEST_EFFORT writer's samples over UDP even when both sides have shared memory (measured here as
+// the control); a RELIABLE writer takes shared memory, and towards a BEST_EFFORT reader (the node's
+// depth_reader) it repairs nothing, so the shipped depth_writer is RELIABLE (docs/qos.md).
+TEST(DdsTransport, TheShippedDepthProfileCrossesOneHostThroughSharedMemory) {
+  const auto shipped = depth_traffic(230, eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS);
+  const auto best_effort = depth_traffic(231, eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS);
+  std::printf("[transport] 10 VGA depth frames over --localhost: RELIABLE writer %zu received, %llu B by UDP; "
+              "BEST_EFFORT writer %zu received, %llu B by UDP\n",
+              shipped.received, static_cast<unsigned long long>(shipped.udp_bytes_in), best_effort.received,
+              static_cast<unsigned long long>(best_effort.udp_bytes_in));
+  EXPECT_EQ(shipped.received, 10u);
+  EXPECT_LT(shipped.udp_bytes_in, 614400u) << "depth frames went over UDP: discovery and heartbeats are far less";
+  // The control: the counter sees a stream that does take UDP. If this fails with the frames
+  // received, Fast DDS now sends best effort through shared memory and depth_writer may go back to it.
+  EXPECT_GT(best_effort.udp_bytes_in, 5u * 614400u);
+}
+
 }  // namespace
 }  // namespace glassfuse::test
 
-int main(int argc, char** argv) {
-  glassfuse::test::switch_off_intraprocess_delivery();
-  testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}
+int main(int argc, char** argv) { return glassfuse::test::run_all_tests_through_the_transports(argc, argv); }
