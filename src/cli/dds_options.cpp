@@ -1,6 +1,12 @@
 #include "dds_options.hpp"
 
+#include <fcntl.h>
+#include <poll.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <csignal>
+#include <thread>
 
 #include "glassfuse/components/node_parameters.hpp"
 
@@ -36,12 +42,34 @@ std::atomic<bool>& stop_requested() {
 }
 
 namespace {
-extern "C" void on_stop_signal(int) { stop_requested().store(true); }
+// Written by the handler (write(2) is async-signal-safe), so wait_for_stop() sleeps in poll(2)
+// instead of waking every few milliseconds to look at the flag.
+int stop_pipe[2] = {-1, -1};
+
+extern "C" void on_stop_signal(int) {
+  stop_requested().store(true);
+  if (stop_pipe[1] >= 0) {
+    const char byte = 1;
+    [[maybe_unused]] const ssize_t written = write(stop_pipe[1], &byte, 1);  // full pipe: already woken
+  }
+}
 }  // namespace
 
 void install_stop_handler() {
+  if (stop_pipe[0] < 0 && pipe2(stop_pipe, O_NONBLOCK | O_CLOEXEC) != 0) stop_pipe[0] = stop_pipe[1] = -1;
   // SIGHUP: the ssh session of a ground station dropped; SIGQUIT: Ctrl-\. Both close files cleanly.
   for (int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) std::signal(signal, on_stop_signal);
+}
+
+bool wait_for_stop(std::chrono::milliseconds timeout) {
+  if (stop_requested().load()) return true;
+  if (stop_pipe[0] < 0) {  // no handler installed (or no pipe): sleep in slices
+    std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(50)));
+    return stop_requested().load();
+  }
+  pollfd fd{stop_pipe[0], POLLIN, 0};
+  poll(&fd, 1, static_cast<int>(std::max<int64_t>(0, timeout.count())));  // EINTR: the handler ran
+  return stop_requested().load();
 }
 
 }  // namespace glassfuse::cli

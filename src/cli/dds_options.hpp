@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <string>
 
 #include "glassfuse/dds/transport_options.hpp"
@@ -24,5 +25,7 @@ struct DdsOptions {
 // Set by SIGINT/SIGTERM/SIGHUP/SIGQUIT once install_stop_handler() ran; long-running commands poll it.
 std::atomic<bool>& stop_requested();
 void install_stop_handler();
+// Sleeps until a stop signal arrives or `timeout` passes, without polling; true once a stop was requested.
+bool wait_for_stop(std::chrono::milliseconds timeout);
 
 }  // namespace glassfuse::cli

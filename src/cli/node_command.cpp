@@ -1,4 +1,5 @@
 // `glassfuse node`: the onboard GlassFusionComponent, until SIGINT/SIGTERM.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -61,10 +62,16 @@ void add_node_command(CLI::App& app) {
     std::cout << ", preset " << p.pipeline.preset << std::endl;
     const auto start = std::chrono::steady_clock::now();
     auto last_status = start;
+    const auto end = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(o->duration_s));
     while (!stop_requested().load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      // Asleep until the next status line or the end (at most 1 s): no wake-ups in between.
+      auto next = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+      if (o->duration_s > 0) next = std::min(next, end);
+      if (!o->quiet) next = std::min(next, last_status + std::chrono::seconds(5));
+      if (wait_for_stop(std::chrono::ceil<std::chrono::milliseconds>(next - std::chrono::steady_clock::now()))) break;
       const auto now = std::chrono::steady_clock::now();
-      if (o->duration_s > 0 && now - start >= std::chrono::duration<double>(o->duration_s)) break;
+      if (o->duration_s > 0 && now >= end) break;
       if (!o->quiet && now - last_status >= std::chrono::seconds(5)) {
         last_status = now;
         const auto d = node.diagnostics();
