@@ -27,6 +27,7 @@
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
 #include "glassfuse/errors.hpp"
+#include "glassfuse/io/map_file.hpp"
 #include "glassfuse/io/parameter_file.hpp"
 #include "glassfuse/map/map_stage.hpp"
 #include "glassfuse/pipeline.hpp"
@@ -49,6 +50,9 @@ using PoseReader = dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>;
 using MapWriter = dds::Writer<msg::GlassMap, msg::GlassMapPubSubType>;
 
 using msg_conversion::to_counters;
+
+// A map.yaml's confirmed panes; throws io::DatasetError naming the file.
+std::vector<PriorPane> read_prior(const std::string& path) { return io::prior_panes(io::read_map_file(path)); }
 
 NodeParameters initial_parameters(const GlassFusionOptions& options) {
   std::vector<ParameterAssignment> batch;
@@ -82,6 +86,8 @@ struct GlassFusionComponent::Impl {
       : fqn(fqn), ns(options.node_namespace), params(initial_parameters(options)),
         pipeline(params.pipeline), map_stage(params.pipeline.map) {
     params.pipeline.map.reset = false;  // a trigger, done by constructing the stage
+    // Before any thread or entity exists: a bad prior map refuses the start (io::DatasetError).
+    if (!params.pipeline.map.prior_file.empty()) map_stage.load_prior(read_prior(params.pipeline.map.prior_file));
     const ComponentParameters& c = params.component;
     if (options.participant == nullptr) {
       dds::TransportOptions transport = options.transport;
@@ -456,8 +462,19 @@ struct GlassFusionComponent::Impl {
   std::vector<std::pair<std::string, ParameterValue>> set(const std::vector<ParameterAssignment>& batch) {
     const NodeParameters before = copy_parameters();
     NodeParameters after = apply_node_parameters(before, batch, ReadOnly::kRefuse);
+    // A new prior map is read before anything changes: a bad file refuses the whole batch.
+    std::optional<std::vector<PriorPane>> prior;
+    const std::string& prior_file = after.pipeline.map.prior_file;
+    if (!prior_file.empty() && prior_file != before.pipeline.map.prior_file) {
+      try {
+        prior = read_prior(prior_file);
+      } catch (const io::DatasetError& e) {
+        throw ParameterError("map.prior_file", e.what());
+      }
+    }
     pipeline.set_parameters(after.pipeline);  // validated already; throws nothing new
     map_stage.set_parameters(after.pipeline.map);  // map.reset true clears the map here
+    if (prior) map_stage.load_prior(*prior);  // replaces the map with the file's panes
     after.pipeline.map.reset = false;
     {
       std::lock_guard<std::mutex> lock(params_mutex);

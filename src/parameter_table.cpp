@@ -196,7 +196,12 @@ std::vector<Entry> build_table() {
   t.push_back(field("map.publish_period_s", &P::map, &MapParams::publish_period_s, 0.05, 3600.0,
                     "The node publishes the map this often, and when a pane is confirmed or dropped, s"));
   t.push_back(field("map.reset", &P::map, &MapParams::reset, 0, 1,
-                    "Set true to clear the map (a trigger: it reads false again)"));
+                    "Set true to clear the map, prior panes included (a trigger: it reads false again)"));
+  t.push_back(choice("map.prior_file",
+                     "A map.yaml of an earlier flight (glassfuse record/process) whose confirmed panes the map "
+                     "starts from; loaded at start and whenever this changes (a bad file is refused); \"\" = none",
+                     {}, [](const P& p) { return p.map.prior_file; },
+                     [](P& p, const std::string& v) { p.map.prior_file = v; }));
   return t;
 }
 

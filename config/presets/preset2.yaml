@@ -75,4 +75,5 @@ glassfuse:
       tentative_max_age_s: 5.0  # s
       max_weight: 20.0
       publish_period_s: 1.0  # s, the node's GlassMap
-      reset: false  # a trigger: true clears the map
+      reset: false  # a trigger: true clears the map (prior panes included)
+      prior_file: ""  # a map.yaml of an earlier flight to start from; "" = none (docs/map.md)

@@ -17,7 +17,7 @@ void add_node_command(CLI::App& app) {
   struct Options {
     DdsOptions dds;
     Ros2Options ros2;
-    std::string params, name = "glassfuse";
+    std::string params, name = "glassfuse", prior_map;
     std::vector<std::string> overrides;
     double duration_s = 0;
     bool quiet = false, publish_inline = false;
@@ -29,6 +29,9 @@ void add_node_command(CLI::App& app) {
   cmd->add_option("--params", o->params, "Parameter file, ROS 2 layout (e.g. config/presets/preset2.yaml)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", o->overrides, "Override one parameter at start, NAME=VALUE (repeatable)");
+  cmd->add_option("--prior-map", o->prior_map,
+                  "Start the pane map from this map.yaml of an earlier flight (sets map.prior_file; a bad file "
+                  "refuses the start, docs/map.md)");
   cmd->add_option("--name", o->name, "Node name (parameter requests address /NAMESPACE/NAME)")->capture_default_str();
   cmd->add_option("--duration", o->duration_s, "Stop after this many seconds (0 = until Ctrl-C)");
   cmd->add_flag("--quiet", o->quiet, "No status line every 5 s");
@@ -45,6 +48,7 @@ void add_node_command(CLI::App& app) {
     options.publisher_thread = !o->publish_inline;
     options.ros2 = o->ros2.selected(o->dds.node_namespace);
     for (const auto& text : o->overrides) options.overrides.push_back(io::parse_assignment(text));
+    if (!o->prior_map.empty()) options.overrides.push_back({"map.prior_file", o->prior_map});
     install_stop_handler();
     GlassFusionComponent node(options);
     const auto p = node.parameters();

@@ -1,10 +1,11 @@
-// `glassfuse process DATASET --out RESULT [--preset NAME | --config FILE] [--set NAME=VALUE]`
+// `glassfuse process DATASET --out RESULT [--preset NAME | --config FILE] [--set NAME=VALUE] [--prior-map MAP]`
 #include <cstdio>
 #include <iostream>
 
 #include "glassfuse/pipeline.hpp"
 
 #include "commands.hpp"
+#include "glassfuse/io/map_file.hpp"
 #include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/tools/offline.hpp"
 #include "parameter_options.hpp"
@@ -14,7 +15,7 @@ namespace glassfuse::cli {
 
 void add_process_command(CLI::App& app) {
   struct Options {
-    std::string dataset, out;
+    std::string dataset, out, prior_map;
     ParameterOptions parameters;
     bool explain = false, overwrite = false;
   };
@@ -24,12 +25,21 @@ void add_process_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "Result folder to write (created; must be new or empty, see --overwrite)")->required();
   o->parameters.add_to(*cmd);
   add_overwrite_flag(*cmd, o->overwrite);
+  cmd->add_option("--prior-map", o->prior_map,
+                  "Start the pane map from this map.yaml of an earlier flight (record's or process's; sets "
+                  "map.prior_file, docs/map.md)");
   cmd->add_flag("--explain", o->explain, "Print every frame's sonar status and speckle candidates with their fate");
   cmd->callback([o] {
-    const PipelineParameters params = o->parameters.resolve();
+    PipelineParameters params = o->parameters.resolve();
+    if (!o->prior_map.empty()) params = apply_parameters(params, {{"map.prior_file", o->prior_map}});
     const io::Dataset dataset = io::Dataset::open(o->dataset);
     // Every input is valid before the output folder is touched.
-    io::prepare_output_dir(o->out, {o->dataset, o->parameters.config}, o->overwrite);
+    std::vector<std::string> inputs{o->dataset, o->parameters.config};
+    if (!params.map.prior_file.empty()) {
+      io::read_map_file(params.map.prior_file);
+      inputs.push_back(params.map.prior_file);
+    }
+    io::prepare_output_dir(o->out, inputs, o->overwrite);
     ProgressBar bar("process");
     tools::FrameObserver explain;
     if (o->explain) {
@@ -52,7 +62,9 @@ void add_process_command(CLI::App& app) {
               << " us/frame -> " << o->out << "\n";
     if (summary.frames_with_pose > 0) {
       std::cout << "map: pose in " << summary.frames_with_pose << " frames, glass added in " << summary.frames_map_filled
-                << ", " << summary.panes_confirmed << " panes confirmed, median " << summary.median_map_us
+                << ", " << summary.panes_confirmed << " panes confirmed ("
+                << summary.prior_panes_loaded << " loaded from the prior map, " << summary.prior_panes_dropped
+                << " of them dropped), median " << summary.median_map_us
                 << " us/frame\n";
     }
   });

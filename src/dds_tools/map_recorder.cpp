@@ -10,26 +10,31 @@
 #include "GlassMapPubSubTypes.h"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/dds/reader.hpp"
+#include "glassfuse/io/map_file.hpp"
 
 namespace glassfuse::dds_tools {
 
 namespace fs = std::filesystem;
 
 std::string glass_map_yaml(const msg::GlassMap& map) {
-  std::ostringstream out;
-  out.precision(9);
-  out << "format: glassfuse-map\nversion: 1\nframe_id: " << map.header().frame_id()
-      << "\nstamp_ns: " << msg_conversion::to_nanoseconds(map.header().stamp()) << "\nrevision: " << map.revision()
-      << "\npanes:" << (map.panes().empty() ? " []\n" : "\n");
+  io::MapFile file;
+  file.frame_id = map.header().frame_id();
+  file.stamp_ns = msg_conversion::to_nanoseconds(map.header().stamp());
+  file.revision = map.revision();
   for (const auto& p : map.panes()) {
-    out << "  - id: " << p.id() << "\n    confirmed: " << (p.confirmed() ? "true" : "false")
-        << "\n    observations: " << p.observations() << "\n    confidence: " << p.confidence()
-        << "\n    first_seen_ns: " << msg_conversion::to_nanoseconds(p.first_seen())
-        << "\n    last_seen_ns: " << msg_conversion::to_nanoseconds(p.last_seen()) << "\n    normal: [" << p.normal()[0]
-        << ", " << p.normal()[1] << ", " << p.normal()[2] << "]\n    offset: " << p.offset() << "\n    polygon:\n";
-    for (const auto& x : p.polygon()) out << "      - [" << x.x() << ", " << x.y() << ", " << x.z() << "]\n";
+    io::MapFilePane pane;
+    pane.id = p.id();
+    pane.confirmed = p.confirmed();
+    pane.observations = p.observations();
+    pane.confidence = p.confidence();
+    pane.first_seen_ns = msg_conversion::to_nanoseconds(p.first_seen());
+    pane.last_seen_ns = msg_conversion::to_nanoseconds(p.last_seen());
+    pane.normal = {p.normal()[0], p.normal()[1], p.normal()[2]};
+    pane.offset = p.offset();
+    for (const auto& x : p.polygon()) pane.polygon.emplace_back(x.x(), x.y(), x.z());
+    file.panes.push_back(std::move(pane));
   }
-  return out.str();
+  return io::map_file_text(file);  // one writer of the format, which read_map_file reads back
 }
 
 struct MapRecorder::Impl {

@@ -217,6 +217,7 @@ void PaneMap::prune(int64_t stamp_ns) {
   const auto end = std::remove_if(panes_.begin(), panes_.end(), [&](const MapPane& p) {
     if (p.contradictions >= params_.drop_count) {
       ++counters_.dropped_contradicted;
+      if (p.prior) ++counters_.prior_dropped;
       if (p.confirmed) ++revision_;
       return true;
     }
@@ -232,6 +233,30 @@ void PaneMap::prune(int64_t stamp_ns) {
 void PaneMap::clear() {
   panes_.clear();
   ++revision_;
+}
+
+size_t PaneMap::load_prior(const std::vector<PriorPane>& prior) {
+  panes_.clear();
+  ++revision_;
+  for (const PriorPane& p : prior) {
+    if (static_cast<int>(panes_.size()) >= params_.max_panes) break;
+    MapPane pane;
+    pane.id = p.id;
+    pane.normal = p.normal.normalized();
+    pane.offset = p.offset / p.normal.norm();
+    set_outline(pane, p.outline);
+    if (pane.polygon.size() < 3) continue;
+    pane.observations = std::max<uint32_t>(1, p.observations);
+    pane.weight = std::min(static_cast<double>(pane.observations), params_.max_weight);
+    pane.first_seen_ns = p.first_seen_ns;
+    pane.last_seen_ns = p.last_seen_ns;
+    pane.confirmed = true;
+    pane.prior = true;
+    panes_.push_back(pane);
+    next_id_ = std::max(next_id_, pane.id + 1);
+    ++counters_.prior_loaded;
+  }
+  return panes_.size();
 }
 
 }  // namespace glassfuse

@@ -1,5 +1,7 @@
 #include <algorithm>
+#include <filesystem>
 
+#include "glassfuse/io/map_file.hpp"
 #include "glassfuse/map/map_stage.hpp"
 #include "glassfuse/pipeline.hpp"
 #include "glassfuse/tools/dataset_feed.hpp"
@@ -11,12 +13,17 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
                                const Progress& progress, const FrameObserver& observe) {
   Pipeline pipeline(params);
   MapStage map(params.map);
+  // The prior is read before the output folder exists: a bad file leaves nothing behind.
+  if (!params.map.prior_file.empty()) {
+    map.load_prior(io::prior_panes(io::read_map_file(params.map.prior_file)));
+  }
+  const bool save_map = params.map.enabled && !dataset.poses().empty();
   PoseHistory poses;
   size_t next_pose = 0;
   std::vector<double> map_us;
   cv::Mat source;
   // A source column only when the map can fill: poses and the map on.
-  io::ResultWriter writer(out_dir, {}, params.map.enabled && !dataset.poses().empty());
+  io::ResultWriter writer(out_dir, {}, save_map);
   DatasetFeed feed(dataset);
   ProcessSummary summary;
   std::vector<double> processing;
@@ -57,6 +64,11 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
     if (progress) progress(i + 1, frames.size());
   }
   writer.close();
+  // The map after the last frame, for a later flight's map.prior_file (the format record writes).
+  if (save_map) {
+    const int64_t last_stamp = frames.empty() ? 0 : frames.back().stamp_ns;
+    io::write_map_file((std::filesystem::path(out_dir) / "map.yaml").string(), io::map_file_of(map.map(), last_stamp));
+  }
   if (!processing.empty()) {
     std::nth_element(processing.begin(), processing.begin() + static_cast<long>(processing.size() / 2), processing.end());
     summary.median_processing_us = processing[processing.size() / 2];
@@ -66,6 +78,8 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
     summary.median_map_us = map_us[map_us.size() / 2];
   }
   summary.panes_confirmed = map.map().confirmed_count();
+  summary.prior_panes_loaded = map.map().counters().prior_loaded;
+  summary.prior_panes_dropped = map.map().counters().prior_dropped;
   return summary;
 }
 

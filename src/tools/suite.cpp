@@ -99,6 +99,7 @@ std::vector<SuiteRow> load_suite(const std::string& path) {
     row.table = node["table"] ? node["table"].as<std::string>() : "extra";
     row.scenario = (base / node["scenario"].as<std::string>()).string();
     if (node["preset"]) row.preset = node["preset"].as<std::string>();
+    if (node["prior_from"]) row.prior_scenario = (base / node["prior_from"].as<std::string>()).string();
     if (const auto set = node["set"]) row.overrides = assignments_of(set);
     row.compare_map = node["compare_map"] ? node["compare_map"].as<bool>() : row.table == "mapping";
     if (const auto odometry = node["odometry"]) {
@@ -184,27 +185,41 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
   for (const SuiteRow& row : rows) {
     if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), row.id) == options.only.end()) continue;
     // A row with its own odometry model gets its own dataset: the poses differ, the frames do not.
-    const std::string key = row.odometry ? row.scenario + "#" + row.id : row.scenario;
-    auto found = simulated.find(key);
-    if (found == simulated.end()) {
-      sim::Scenario scenario = io::load_scenario(row.scenario);
-      if (options.max_frames > 0) scenario.frames = std::min(scenario.frames, options.max_frames);
-      if (row.odometry) scenario.odometry = *row.odometry;
-      const std::string name = row.odometry ? scenario.name + "_" + row.id : scenario.name;
-      const std::string dir = (fs::path(options.out_dir) / "datasets" / name).string();
-      fs::remove_all(dir);
-      if (log) log("simulate " + name);
-      simulate_to_dataset(scenario, dir);
-      found = simulated.emplace(key, dir).first;
-    }
-    const io::Dataset dataset = io::Dataset::open(found->second);
+    auto simulate = [&](const std::string& path, const std::optional<sim::OdometryModel>& odometry) {
+      const std::string key = odometry ? path + "#" + row.id : path;
+      auto found = simulated.find(key);
+      if (found == simulated.end()) {
+        sim::Scenario scenario = io::load_scenario(path);
+        if (options.max_frames > 0) scenario.frames = std::min(scenario.frames, options.max_frames);
+        if (odometry) scenario.odometry = *odometry;
+        const std::string name = odometry ? scenario.name + "_" + row.id : scenario.name;
+        const std::string dir = (fs::path(options.out_dir) / "datasets" / name).string();
+        fs::remove_all(dir);
+        if (log) log("simulate " + name);
+        simulate_to_dataset(scenario, dir);
+        found = simulated.emplace(key, dir).first;
+      }
+      return found->second;
+    };
+    const io::Dataset dataset = io::Dataset::open(simulate(row.scenario, row.odometry));
     const std::vector<OverrideSet> modes = modes_of(row);
     for (size_t m = 0; m < modes.size(); ++m) {
-      const PipelineParameters params = parameters_of(row, modes[m]);
+      PipelineParameters params = parameters_of(row, modes[m]);
       // Folder and figure names: the row's id, with the mode's name when it has modes.
       const std::string name = row.modes.empty() ? row.id : row.id + "-" + slug(modes[m].name);
       const std::string result_dir = (fs::path(options.out_dir) / "results" / name).string();
       fs::remove_all(result_dir);
+      if (!row.prior_scenario.empty()) {
+        // The earlier flight, from scratch with the same parameters: its final map is this row's prior.
+        const io::Dataset earlier = io::Dataset::open(simulate(row.prior_scenario, std::nullopt));
+        const std::string prior_dir = result_dir + "_prior_flight";
+        fs::remove_all(prior_dir);
+        if (log) log("process " + name + ": the earlier flight " + earlier.dir());
+        PipelineParameters scratch = params;
+        scratch.map.prior_file.clear();
+        process_dataset(earlier, prior_dir, scratch);
+        params.map.prior_file = (fs::path(prior_dir) / "map.yaml").string();
+      }
       if (log) log("process " + row.id + (row.modes.empty() ? "" : " [" + modes[m].name + "]"));
       const ProcessSummary summary = process_dataset(dataset, result_dir, params);
       SuiteResult result;
@@ -214,6 +229,8 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
       result.median_processing_us = summary.median_processing_us;
       result.median_map_us = summary.median_map_us;
       result.panes_confirmed = summary.panes_confirmed;
+      result.prior_panes_loaded = summary.prior_panes_loaded;
+      result.prior_panes_dropped = summary.prior_panes_dropped;
       if (row.compare_map && params.map.enabled) {
         PipelineParameters without = params;
         without.map.enabled = false;
@@ -277,6 +294,11 @@ std::string format_table(const std::vector<SuiteResult>& results) {
                   r.row.preset.c_str(), 100 * s.precision, 100 * s.recall, 100 * s.miou, paper, fp,
                   1000 * s.depth_median_error_m);
     out << line;
+    if (!r.row.prior_scenario.empty()) {
+      std::snprintf(line, sizeof(line), "  ... prior map: %zu panes loaded, %zu of them dropped, %zu confirmed at the end\n",
+                    r.prior_panes_loaded, r.prior_panes_dropped, r.panes_confirmed);
+      out << line;
+    }
     if (r.without_map) {
       const auto& w = *r.without_map;
       std::snprintf(fp, sizeof(fp), "%d/%d", w.false_positive_frames, w.no_glass_frames);
@@ -359,7 +381,8 @@ std::string format_json(const std::vector<SuiteResult>& results) {
         << ", \"miou\": " << s.miou << ", \"frames\": " << s.frames << ", \"no_glass_frames\": " << s.no_glass_frames
         << ", \"false_positive_frames\": " << s.false_positive_frames
         << ", \"depth_median_error_m\": " << s.depth_median_error_m << ", \"median_processing_us\": " << r.median_processing_us
-        << ", \"median_map_us\": " << r.median_map_us << ", \"panes_confirmed\": " << r.panes_confirmed;
+        << ", \"median_map_us\": " << r.median_map_us << ", \"panes_confirmed\": " << r.panes_confirmed
+        << ", \"prior_panes_loaded\": " << r.prior_panes_loaded << ", \"prior_panes_dropped\": " << r.prior_panes_dropped;
     if (r.without_map) {
       const auto& w = *r.without_map;
       out << ", \"without_map\": {\"precision\": " << w.precision << ", \"recall\": " << w.recall << ", \"miou\": " << w.miou

@@ -1,6 +1,7 @@
 #pragma once
 // Tunables of the pane map (src/map/, docs/map.md). Part of PipelineParameters so one table, one
 // YAML layout and one parameter service cover them ("map.*").
+#include <string>
 
 namespace glassfuse {
 
@@ -22,6 +23,10 @@ struct MapParams {
   double max_weight = 20.0;        // observation weight cap: a pane keeps adapting to slow pose drift
   double publish_period_s = 1.0;   // the node publishes the map this often (and on change)
   bool reset = false;              // a trigger: setting it true clears the map (it reads false again)
+  // A map saved by an earlier flight (map.yaml, docs/map.md "A prior map"), loaded when the node
+  // starts or `process` begins, and again whenever this changes; "" = start from an empty map.
+  // Read by the callers (the map library does no I/O).
+  std::string prior_file;
 };
 
 }  // namespace glassfuse

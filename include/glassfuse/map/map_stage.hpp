@@ -51,6 +51,10 @@ class MapStage {
   const MapFrameStats& last_frame() const { return stats_; }
   const PaneMap& map() const { return map_; }
   void clear() { map_.clear(); }
+  // Replaces the map with an earlier flight's confirmed panes (PaneMap::load_prior): drawn from
+  // this frame on, merged with new observations and dropped by contradiction like any pane.
+  // `map.reset` clears them with the rest. The caller reads the file (io::read_map_file).
+  size_t load_prior(const std::vector<PriorPane>& panes) { return map_.load_prior(panes); }
 
  private:
   struct View;  // a pane transformed into the frame

@@ -24,6 +24,7 @@ struct MapPane {
   int64_t first_seen_ns = 0, last_seen_ns = 0;
   int contradictions = 0;                // consecutive contradicting frames
   bool confirmed = false;
+  bool prior = false;                    // loaded from a map of an earlier flight (load_prior)
 
   Eigen::Vector3d vertex(size_t i) const { return origin + polygon[i].x() * axis_u + polygon[i].y() * axis_v; }
   std::vector<Eigen::Vector3d> outline_world() const;
@@ -41,9 +42,21 @@ struct PaneObservation {
   int64_t stamp_ns = 0;
 };
 
+// A confirmed pane of an earlier flight's map (map.yaml), as io::read_map_file checked it: unit
+// normal, a polygon of >= 3 world points on its plane with an area.
+struct PriorPane {
+  uint32_t id = 0;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0;
+  std::vector<Eigen::Vector3d> outline;
+  uint32_t observations = 1;
+  int64_t first_seen_ns = 0, last_seen_ns = 0;
+};
+
 struct PaneMapCounters {
   uint64_t observations = 0, created = 0, merged = 0, confirmed = 0;
   uint64_t dropped_contradicted = 0, expired_tentative = 0, evicted = 0, refused_observations = 0;
+  uint64_t prior_loaded = 0, prior_dropped = 0;  // prior panes loaded, and of them dropped by contradiction
 };
 
 class PaneMap {
@@ -62,6 +75,11 @@ class PaneMap {
   // Drops contradicted panes and tentative ones not seen for map.tentative_max_age_s.
   void prune(int64_t stamp_ns);
   void clear();
+  // Replaces the map with an earlier flight's panes, each confirmed from the start with its saved
+  // observation count (weight capped at map.max_weight, so new observations refine it as they
+  // would a pane of this flight) and nothing against it. Ids are kept; new panes get higher ones.
+  // Returns the panes loaded (an outline whose hull is degenerate is skipped).
+  size_t load_prior(const std::vector<PriorPane>& panes);
 
   const std::vector<MapPane>& panes() const { return panes_; }
   const MapPane* find(uint32_t id) const;

@@ -29,11 +29,15 @@ struct ProcessSummary {
   size_t frames_map_filled = 0;     // ...of which the map added glass to
   double median_map_us = 0;         // the map stage alone, over frames_with_pose
   size_t panes_confirmed = 0;       // in the map after the last frame
+  size_t prior_panes_loaded = 0;    // from map.prior_file
+  size_t prior_panes_dropped = 0;   // ...of which contradicted and dropped during the flight
 };
 
 // Runs the pipeline over a dataset as the node would (each frame with the newest sonar reading at
 // or before its stamp; with poses.csv and map.enabled, the map stage after it, fed the poses up to
-// the frame's stamp) and writes a result folder.
+// the frame's stamp) and writes a result folder; with poses and the map on, also the final map as
+// RESULT/map.yaml. With map.prior_file set the map starts from that file's confirmed panes (a bad
+// file throws io::DatasetError before anything is written).
 // `observe`, if set, sees each frame's result (e.g. to explain candidates).
 using FrameObserver = std::function<void(const io::DatasetFrame&, const PipelineResult&)>;
 ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& out_dir, const PipelineParameters& params,

@@ -37,6 +37,9 @@ struct SuiteRow {
   double bin_width = 0;  // 0: 0.5 m for distance, 5 deg for angles
   bool compare_map = false;  // also run with map.enabled false (default for table "mapping")
   std::optional<sim::OdometryModel> odometry;  // replaces the scenario's (e.g. a drift ablation)
+  // A scenario flown first (same world frame), whose final map (map.yaml) this row starts from as
+  // map.prior_file; empty = a map from scratch. Never the scored flight's own frames.
+  std::string prior_scenario;
 };
 
 std::vector<SuiteRow> load_suite(const std::string& path);
@@ -52,6 +55,7 @@ struct SuiteResult {
   std::optional<Scores> without_map;  // compare_map rows
   double median_map_us = 0;
   size_t panes_confirmed = 0;
+  size_t prior_panes_loaded = 0, prior_panes_dropped = 0;  // prior_scenario rows
   // Occupancy maps of the flight ("mapping" rows with poses, docs/mapping.md): from the raw depth,
   // the fused depth without the pane map, and the fused depth with it.
   struct MapScores {
