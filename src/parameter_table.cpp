@@ -193,6 +193,9 @@ std::vector<Entry> build_table() {
                     "A tentative pane not seen again for this long is forgotten, s"));
   t.push_back(field("map.max_weight", &P::map, &MapParams::max_weight, 1.0, 1e6,
                     "Cap on a pane's observation weight, so it keeps following slow pose drift"));
+  t.push_back(field("map.sonar_half_angle_deg", &P::map, &MapParams::sonar_half_angle_deg, 0.0, 45.0,
+                    "The sonar's beam half-angle: a pane facing it within this and filling the beam that a fresh "
+                    "echo passes by more than map.depth_margin_m counts against it (0 = no sonar check), deg"));
   t.push_back(field("map.publish_period_s", &P::map, &MapParams::publish_period_s, 0.05, 3600.0,
                     "The node publishes the map this often, and when a pane is confirmed or dropped, s"));
   t.push_back(field("map.reset", &P::map, &MapParams::reset, 0, 1,

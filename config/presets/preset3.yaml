@@ -74,6 +74,7 @@ glassfuse:
       max_panes: 64
       tentative_max_age_s: 5.0  # s
       max_weight: 20.0
+      sonar_half_angle_deg: 10.0  # the sonar check (MB1020 beam); 0 = off
       publish_period_s: 1.0  # s, the node's GlassMap
       reset: false  # a trigger: true clears the map (prior panes included)
       prior_file: ""  # a map.yaml of an earlier flight to start from; "" = none (docs/map.md)

@@ -33,6 +33,20 @@ rows:
   - {id: glass_perimeter, table: mapping, label: "Glass Perimeter", scenario: glass_perimeter.yaml, preset: preset2,
      paper: {precision: 91.2, recall: 50.4, miou: 48.4}}
   - {id: no_glass_room, table: mapping, label: "No glass (FP frames)", scenario: no_glass_room.yaml, preset: preset3}
+  # The pane map started from a prior map (docs/map.md, "A prior map"): the final map.yaml of an
+  # earlier flight (prior_from, flown first from scratch) as map.prior_file. Each Vicon flight starts
+  # from the OTHER flight's map: the same room and world frame (simulated poses are exact), another
+  # seed, path jitter and frames, so no scored frame built its own prior. Each row also prints the
+  # same flight with a map from scratch. The rows above stay the from-scratch numbers.
+  - {id: vicon_handheld_prior, table: prior map, label: "Vicon Room (Handheld)", scenario: vicon_handheld.yaml,
+     prior_from: vicon_autonomous.yaml, preset: preset3, paper: {precision: 87.6, recall: 85.7, miou: 66.8}}
+  - {id: vicon_autonomous_prior, table: prior map, label: "Vicon Room (Autonomous)", scenario: vicon_autonomous.yaml,
+     prior_from: vicon_handheld.yaml, preset: preset3, paper: {precision: 92.9, recall: 72.3, miou: 64.4}}
+  # A wrong prior: the room changed since the handheld flight saved its map.
+  - {id: prior_east_boarded, table: prior map, label: "Auto, east pane out, board before", scenario: vicon_autonomous_east_boarded.yaml,
+     prior_from: vicon_handheld.yaml, preset: preset3}
+  - {id: prior_east_removed, table: prior map, label: "Auto, east pane out, hole open", scenario: vicon_autonomous_east_removed.yaml,
+     prior_from: vicon_handheld.yaml, preset: preset3}
   # Table III: preset ablation on the Vicon autonomous flight, plus our own: fill mode and angle gain.
   - {id: ablation_preset1, table: ablation, label: "Vicon auto, preset 1", scenario: vicon_autonomous.yaml,
      preset: preset1, paper: {precision: 83.0, recall: 31.0, miou: 19.4}}

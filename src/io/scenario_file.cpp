@@ -106,6 +106,7 @@ struct Opening {
   Eigen::Vector2d offset;  // opening centre in wall-local (right, down) coordinates
   Eigen::Vector2d size;
   double frame = 0.05;
+  bool glass = true;  // false: the frame around an open hole (a pane taken out, a door left open)
   std::vector<sim::Sticker> stickers;
 };
 
@@ -136,7 +137,7 @@ void add_wall(const sim::SceneObject& wall, std::vector<Opening> openings, std::
     pane.size = Eigen::Vector3d(o.size.x() - 2 * o.frame, o.size.y() - 2 * o.frame, 0);
     pane.stickers = o.stickers;
     pane.name = wall.name + "/pane";
-    out.push_back(pane);
+    if (o.glass) out.push_back(pane);
     if (o.frame > 0) add_frame(pane, o.frame, out);
     x = x1;
   }
@@ -281,11 +282,12 @@ sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
     if (type == "wall") {
       std::vector<Opening> openings;
       for (const auto& op : o["openings"]) {
-        r.keys(op, {"offset", "size", "frame", "stickers"}, "an opening");
+        r.keys(op, {"offset", "size", "frame", "glass", "stickers"}, "an opening");
         Opening opening;
         opening.offset = r.vec2(op, "offset");
         opening.size = r.vec2(op, "size");
         r.get(op, "frame", opening.frame);
+        r.get(op, "glass", opening.glass);
         if (const auto stickers = op["stickers"]) opening.stickers = read_stickers(stickers);
         openings.push_back(opening);
       }

@@ -220,6 +220,46 @@ bool MapStage::project(const MapPane& pane, const Eigen::Matrix3d& world_to_came
   return view.y0 <= view.y1;
 }
 
+namespace {
+
+// Inside or on a convex polygon of either orientation.
+bool inside_convex(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
+  int sign = 0;
+  for (size_t i = 0, previous = polygon.size() - 1; i < polygon.size(); previous = i++) {
+    const Eigen::Vector2d edge = polygon[i] - polygon[previous], to_p = p - polygon[previous];
+    const double cross = edge.x() * to_p.y() - edge.y() * to_p.x();
+    const int s = cross > 0 ? 1 : (cross < 0 ? -1 : 0);
+    if (s != 0 && sign != 0 && s != sign) return false;
+    if (s != 0) sign = s;
+  }
+  return true;
+}
+
+}  // namespace
+
+// The sonar shares the camera's optical axis (as the sonar filter assumes). Judged only when the
+// whole beam (its axis and a ring of 8 rays at the half-angle) lands on the pane's polygon and the
+// pane faces the sensor within the half-angle: then every echo of a pane that is there comes from
+// the pane itself, at most at its distance along the axis, never from beyond it.
+bool MapStage::heard_past(const View& view, const PipelineResult& result, const CameraIntrinsics& k) const {
+  if (params_.sonar_half_angle_deg <= 0 || result.sonar != SonarStatus::kUsed) return false;
+  const double half = params_.sonar_half_angle_deg * M_PI / 180.0;
+  if (std::abs(view.normal.z()) < std::cos(half)) return false;
+  const double axis_distance = view.offset / view.normal.z();
+  if (!(axis_distance > 0)) return false;
+  auto lands = [&](const Eigen::Vector3d& ray) {
+    const double along = view.normal.dot(ray);
+    if (std::abs(along) < 1e-9 || view.offset / along <= 0) return false;
+    return inside_convex(view.polygon, {k.fx * ray.x() / ray.z() + k.cx, k.fy * ray.y() / ray.z() + k.cy});
+  };
+  if (!lands(Eigen::Vector3d::UnitZ())) return false;
+  for (int i = 0; i < 8; ++i) {
+    const double phi = i * M_PI / 4;
+    if (!lands({std::sin(half) * std::cos(phi), std::sin(half) * std::sin(phi), std::cos(half)})) return false;
+  }
+  return result.sonar_range_m > axis_distance + params_.depth_margin_m;
+}
+
 template <class T>
 void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult& out, int& drawn, int& blocked,
                     GlassDetection& detection) {
@@ -327,7 +367,7 @@ const PipelineResult* MapStage::run(const PipelineResult& result, PipelineResult
     else draw<float>(view, intrinsics, *target, drawn, blocked, detection);
     // A pane with a speckle on it this frame is not judged by the same frame.
     if (std::find(observed_ids_.begin(), observed_ids_.end(), pane.id) == observed_ids_.end()) {
-      map_.judge(pane.id, drawn, blocked);
+      map_.judge(pane.id, drawn, blocked, heard_past(view, result, intrinsics));
     }
     if (detection.filled_pixels > 0) {
       target->detections.push_back(detection);

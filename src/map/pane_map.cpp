@@ -202,10 +202,11 @@ void PaneMap::make_room() {
   ++counters_.evicted;
 }
 
-void PaneMap::judge(uint32_t id, int drawn, int blocked) {
+void PaneMap::judge(uint32_t id, int drawn, int blocked, bool heard_past) {
   MapPane* pane = find_mutable(id);
-  if (pane == nullptr || drawn < params_.min_view_pixels) return;
-  if (static_cast<double>(blocked) >= params_.contradiction_fraction * drawn) {
+  if (pane == nullptr || (drawn < params_.min_view_pixels && !heard_past)) return;
+  counters_.heard_past += heard_past ? 1 : 0;
+  if (heard_past || static_cast<double>(blocked) >= params_.contradiction_fraction * drawn) {
     ++pane->contradictions;
   } else {
     pane->contradictions = 0;

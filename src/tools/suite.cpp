@@ -209,6 +209,7 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
       const std::string name = row.modes.empty() ? row.id : row.id + "-" + slug(modes[m].name);
       const std::string result_dir = (fs::path(options.out_dir) / "results" / name).string();
       fs::remove_all(result_dir);
+      std::optional<Scores> from_scratch;
       if (!row.prior_scenario.empty()) {
         // The earlier flight, from scratch with the same parameters: its final map is this row's prior.
         const io::Dataset earlier = io::Dataset::open(simulate(row.prior_scenario, std::nullopt));
@@ -219,6 +220,11 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
         scratch.map.prior_file.clear();
         process_dataset(earlier, prior_dir, scratch);
         params.map.prior_file = (fs::path(prior_dir) / "map.yaml").string();
+        const std::string scratch_dir = result_dir + "_from_scratch";
+        fs::remove_all(scratch_dir);
+        if (log) log("process " + name + " with a map from scratch");
+        process_dataset(dataset, scratch_dir, scratch);
+        from_scratch = evaluate(dataset, scratch_dir);
       }
       if (log) log("process " + row.id + (row.modes.empty() ? "" : " [" + modes[m].name + "]"));
       const ProcessSummary summary = process_dataset(dataset, result_dir, params);
@@ -231,6 +237,7 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
       result.panes_confirmed = summary.panes_confirmed;
       result.prior_panes_loaded = summary.prior_panes_loaded;
       result.prior_panes_dropped = summary.prior_panes_dropped;
+      result.from_scratch = from_scratch;
       if (row.compare_map && params.map.enabled) {
         PipelineParameters without = params;
         without.map.enabled = false;
@@ -294,18 +301,19 @@ std::string format_table(const std::vector<SuiteResult>& results) {
                   r.row.preset.c_str(), 100 * s.precision, 100 * s.recall, 100 * s.miou, paper, fp,
                   1000 * s.depth_median_error_m);
     out << line;
-    if (!r.row.prior_scenario.empty()) {
-      std::snprintf(line, sizeof(line), "  ... prior map: %zu panes loaded, %zu of them dropped, %zu confirmed at the end\n",
-                    r.prior_panes_loaded, r.prior_panes_dropped, r.panes_confirmed);
-      out << line;
-    }
-    if (r.without_map) {
-      const auto& w = *r.without_map;
+    auto beside = [&](const char* label, const Scores& w) {
       std::snprintf(fp, sizeof(fp), "%d/%d", w.false_positive_frames, w.no_glass_frames);
-      std::snprintf(line, sizeof(line), "%-34s %-8s %6.1f %6.1f %6.1f   %20s   %8s %9.1f\n", "  ... without the map", "",
+      std::snprintf(line, sizeof(line), "%-34s %-8s %6.1f %6.1f %6.1f   %20s   %8s %9.1f\n", label, "",
                     100 * w.precision, 100 * w.recall, 100 * w.miou, "", fp, 1000 * w.depth_median_error_m);
       out << line;
+    };
+    if (r.from_scratch) {
+      beside("  ... map from scratch", *r.from_scratch);
+      std::snprintf(line, sizeof(line), "%-34s %zu prior panes loaded, %zu of them dropped; %zu confirmed at the end\n",
+                    "  ... prior map:", r.prior_panes_loaded, r.prior_panes_dropped, r.panes_confirmed);
+      out << line;
     }
+    if (r.without_map) beside("  ... without the map", *r.without_map);
   }
   return out.str();
 }
@@ -383,6 +391,11 @@ std::string format_json(const std::vector<SuiteResult>& results) {
         << ", \"depth_median_error_m\": " << s.depth_median_error_m << ", \"median_processing_us\": " << r.median_processing_us
         << ", \"median_map_us\": " << r.median_map_us << ", \"panes_confirmed\": " << r.panes_confirmed
         << ", \"prior_panes_loaded\": " << r.prior_panes_loaded << ", \"prior_panes_dropped\": " << r.prior_panes_dropped;
+    if (r.from_scratch) {
+      const auto& w = *r.from_scratch;
+      out << ", \"from_scratch\": {\"precision\": " << w.precision << ", \"recall\": " << w.recall << ", \"miou\": "
+          << w.miou << ", \"false_positive_frames\": " << w.false_positive_frames << "}";
+    }
     if (r.without_map) {
       const auto& w = *r.without_map;
       out << ", \"without_map\": {\"precision\": " << w.precision << ", \"recall\": " << w.recall << ", \"miou\": " << w.miou

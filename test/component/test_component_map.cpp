@@ -4,16 +4,17 @@
 #include "PoseStampedPubSubTypes.h"
 #include "component_fixture.hpp"
 #include "glassfuse/components/map_messages.hpp"
+#include "glassfuse/io/map_file.hpp"
 
 namespace glassfuse::test {
 namespace {
 
-constexpr int kMapDomain = 121, kNoPoseDomain = 122;  // of these tests only
+constexpr int kMapDomain = 121, kNoPoseDomain = 122, kPriorDomain = 171;  // of these tests only
 
 class ComponentMapTest : public ComponentTest {
  protected:
-  void start_with_poses(int domain) {
-    start(domain);
+  void start_with_poses(int domain, std::vector<ParameterAssignment> overrides = {}) {
+    start(domain, std::move(overrides));
     pose_writer = std::make_unique<dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType>>(
         *peer, node->parameters().component.pose_topic, "pose_writer");
     ASSERT_TRUE(pose_writer->wait_for_readers(1, 5s));
@@ -122,6 +123,84 @@ TEST_F(ComponentMapTest, WithoutPosesTheNodeRunsAsBeforeAndSaysSo) {
     for (const auto& d : f.detections()) EXPECT_EQ(d.source(), 0);
   }
   EXPECT_EQ(count_of(node->diagnostics().conditions, "map_no_pose"), 6u);
+}
+
+// An earlier flight's map: the test pane (5 px inside its frame) at 2 m, in the world frame of a
+// camera at the origin looking along +z, as pane 7 with 12 observations.
+std::string write_prior(const std::string& name, const std::string& frame_id = "world") {
+  const CameraIntrinsics k = vga_intrinsics();
+  io::MapFile map;
+  map.frame_id = frame_id;
+  io::MapFilePane pane;
+  pane.id = 7;
+  pane.confirmed = true;
+  pane.observations = 12;
+  pane.normal = Eigen::Vector3d::UnitZ();
+  pane.offset = 2.0;
+  const cv::Rect inner(kTestPane.x + 5, kTestPane.y + 5, kTestPane.width - 10, kTestPane.height - 10);
+  for (const cv::Point& p : {inner.tl(), cv::Point(inner.br().x, inner.y), inner.br(), cv::Point(inner.x, inner.br().y)}) {
+    pane.polygon.emplace_back(2.0 * (p.x - k.cx) / k.fx, 2.0 * (p.y - k.cy) / k.fy, 2.0);
+  }
+  map.panes.push_back(pane);
+  const std::string path = ::testing::TempDir() + "/glassfuse_node_prior_" + name + ".yaml";
+  io::write_map_file(path, map);
+  return path;
+}
+
+TEST_F(ComponentMapTest, StartsFromAPriorMapAndRefusesABadOne) {
+  // A bad prior refuses the start, with the file and the reason, before any DDS entity exists.
+  const std::string other_frame = write_prior("odom", "odom");
+  GlassFusionOptions refused;
+  refused.transport = loopback_options(kPriorDomain);
+  refused.overrides = {{"map.prior_file", other_frame}};
+  try {
+    GlassFusionComponent node_with_bad_prior(refused);
+    ADD_FAILURE() << "a node started with a prior map in another frame";
+  } catch (const io::DatasetError& e) {
+    EXPECT_NE(std::string(e.what()).find(other_frame), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("frame_id 'odom'"), std::string::npos) << e.what();
+  }
+
+  const std::string prior = write_prior("good");
+  start_with_poses(kPriorDomain, {{"map.prior_file", prior}});
+  EXPECT_EQ(std::get<std::string>(get_node_parameter(node->parameters(), "map.prior_file")), prior);
+  // The very first frame, with no speckle ever seen: the prior pane is filled.
+  const cv::Mat without_speckle = to_millimetres(framed_pane(kTestPane, 2.0f));
+  int64_t stamp = 1'000'000'000;
+  uint64_t seq = 0;
+  send_pose(stamp);
+  send(without_speckle, stamp, seq++);
+  ASSERT_EQ(fused.wait_for(seq, 3s), seq);
+  ASSERT_EQ(fused.messages().back().detections().size(), 1u);
+  const auto& fill = fused.messages().back().detections()[0];
+  EXPECT_EQ(fill.source(), 1) << "the fill should come from the map";
+  EXPECT_EQ(fill.track_id(), 7u);
+  EXPECT_GE(fill.filled_pixels(), static_cast<uint32_t>((kTestPane.width - 10) * (kTestPane.height - 10) * 9 / 10));
+  Inbox<msg::GlassMap> maps;
+  auto reader = late_map_reader(maps);
+  ASSERT_GE(maps.wait_for(1, 5s), 1u);
+  ASSERT_EQ(confirmed(maps.messages().back()), 1u);
+  EXPECT_EQ(maps.messages().back().panes()[0].id(), 7u);
+  EXPECT_EQ(maps.messages().back().panes()[0].observations(), 12u);
+
+  // At runtime a bad file is refused as a whole and the map is kept; a missing one too.
+  const std::string missing = ::testing::TempDir() + "/glassfuse_node_prior_missing.yaml";
+  for (const std::string& bad : {other_frame, missing}) {
+    const auto reply = client->set({{"map.prior_file", bad}}, 3s);
+    EXPECT_FALSE(reply.successful());
+    EXPECT_NE(reply.reason().find(bad), std::string::npos) << reply.reason();
+  }
+  EXPECT_EQ(std::get<std::string>(get_node_parameter(node->parameters(), "map.prior_file")), prior);
+  send_pose(stamp += kFramePeriodNs);
+  send(without_speckle, stamp, seq++);
+  ASSERT_EQ(fused.wait_for(seq, 3s), seq);
+  EXPECT_EQ(fused.messages().back().detections().size(), 1u) << "a refused prior must leave the map as it was";
+  // map.reset clears the prior panes too.
+  ASSERT_TRUE(client->set({{"map.reset", true}}, 3s).successful());
+  send_pose(stamp += kFramePeriodNs);
+  send(without_speckle, stamp, seq++);
+  ASSERT_EQ(fused.wait_for(seq, 3s), seq);
+  EXPECT_TRUE(fused.messages().back().detections().empty());
 }
 
 }  // namespace

@@ -84,6 +84,7 @@ TEST(PriorMap, PriorPaneMergesWithNewObservations) {
   EXPECT_TRUE(after.confirmed);
   EXPECT_NEAR(std::abs(after.normal.dot(before.normal)), 1.0, 1e-3);  // the same plane, refined
   EXPECT_NEAR(after.area_m2(), before.area_m2(), 0.2 * before.area_m2());
+  EXPECT_EQ(flight.map.map().counters().heard_past, 0u) << "the sonar hears a pane that is there at its distance";
 }
 
 TEST(PriorMap, PriorPaneTheDepthContradictsIsDropped) {
@@ -110,6 +111,43 @@ TEST(PriorMap, PriorPaneTheDepthContradictsIsDropped) {
   // The board taken away again: the pane is gone from the map and not drawn any more.
   const sim::Simulator plain(scenario_with("", "plain"));
   EXPECT_EQ(cv::countNonZero(flight.run(plain, i).mask), 0);
+}
+
+// The pane taken out since the earlier flight, the opening left open with a wall 1.5 m behind it:
+// the depth only shows returns behind where the pane was (what glass shows too), but the sonar,
+// whose whole beam lies on the pane head-on, hears that wall instead of the pane.
+std::string removed_pane_scenario(const std::string& name) {
+  std::string yaml = scenario_yaml("  - {type: rectangle, name: back, centre: [0, 0, 3.5], size: [4, 3]}\n");
+  const std::string opening = "{offset: [0.0, 0.3], size: [1.2, 1.3]}";
+  yaml.replace(yaml.find(opening), opening.size(), "{offset: [0.0, 0.3], size: [1.2, 1.3], glass: false}");
+  const fs::path path = temp(name + ".yaml");
+  std::ofstream(path) << yaml;
+  return path.string();
+}
+
+TEST(PriorMap, PriorPaneTheSonarHearsPastIsDropped) {
+  const std::string file = earlier_flight_map("removed");
+  const sim::Simulator removed(io::load_scenario(removed_pane_scenario("removed_scene")));
+  PipelineParameters params = make_preset("preset3");
+  Flight flight(params);
+  flight.map.load_prior(io::prior_panes(io::read_map_file(file)));
+  int filled_frames = 0, i = 0;
+  for (; i < kSideFrom && flight.map.map().confirmed_count() > 0; ++i) {
+    const PipelineResult& r = flight.run(removed, i);
+    EXPECT_EQ(cv::countNonZero(flight.frame_truth.gt_mask), 0);
+    filled_frames += cv::countNonZero(r.mask) > 0 ? 1 : 0;
+  }
+  EXPECT_EQ(flight.map.map().confirmed_count(), 0u) << "the removed pane is still in the map";
+  EXPECT_EQ(flight.map.map().counters().prior_dropped, 1u);
+  EXPECT_GE(flight.map.map().counters().heard_past, static_cast<uint64_t>(params.map.drop_count));
+  EXPECT_LE(filled_frames, params.map.drop_count) << "false glass for longer than the drop takes";
+  for (; i < kSideFrom; ++i) EXPECT_EQ(cv::countNonZero(flight.run(removed, i).mask), 0) << "frame " << i;
+  // Without the sonar check the depth alone cannot tell the hole from glass: the pane stays.
+  params.map.sonar_half_angle_deg = 0;
+  Flight depth_only(params);
+  depth_only.map.load_prior(io::prior_panes(io::read_map_file(file)));
+  for (int j = 0; j < kSideFrom; ++j) depth_only.run(removed, j);
+  EXPECT_EQ(depth_only.map.map().confirmed_count(), 1u);
 }
 
 TEST(PriorMap, ResetClearsThePriorPanesToo) {

@@ -21,6 +21,11 @@ struct MapParams {
   int max_panes = 64;              // panes kept; a new one beyond this evicts the stalest tentative one
   double tentative_max_age_s = 5.0;  // a tentative pane not seen again for this long is forgotten
   double max_weight = 20.0;        // observation weight cap: a pane keeps adapting to slow pose drift
+  // The sonar's beam half-angle (MB1020: about 10 deg) for the sonar check: a pane that faces the
+  // sensor within this angle and fills its whole beam echoes at most at its distance along the
+  // axis; a fresh reading beyond that by more than depth_margin_m means nothing hard stands there
+  // (a pane taken out, a window opened) and counts against the pane like a blocked view. 0 = off.
+  double sonar_half_angle_deg = 10.0;
   double publish_period_s = 1.0;   // the node publishes the map this often (and on change)
   bool reset = false;              // a trigger: setting it true clears the map (it reads false again)
   // A map saved by an earlier flight (map.yaml, docs/map.md "A prior map"), loaded when the node

@@ -64,6 +64,7 @@ class MapStage {
   void observe(const PipelineResult& result, const CameraIntrinsics& k, const CameraPose& pose, int64_t stamp_ns);
   bool project(const MapPane& pane, const Eigen::Matrix3d& world_to_camera, const Eigen::Vector3d& position,
                const CameraIntrinsics& k, cv::Size size, View& view) const;
+  bool heard_past(const View& view, const PipelineResult& result, const CameraIntrinsics& k) const;
   template <class T>
   void draw(const View& view, const CameraIntrinsics& k, PipelineResult& out, int& drawn, int& blocked,
             GlassDetection& detection);

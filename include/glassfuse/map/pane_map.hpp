@@ -57,6 +57,7 @@ struct PaneMapCounters {
   uint64_t observations = 0, created = 0, merged = 0, confirmed = 0;
   uint64_t dropped_contradicted = 0, expired_tentative = 0, evicted = 0, refused_observations = 0;
   uint64_t prior_loaded = 0, prior_dropped = 0;  // prior panes loaded, and of them dropped by contradiction
+  uint64_t heard_past = 0;                        // frames whose sonar echo came from beyond a pane
 };
 
 class PaneMap {
@@ -69,9 +70,10 @@ class PaneMap {
   // the observation is unusable (fewer than 3 outline points, a non-finite plane): counted as refused.
   uint32_t integrate(const PaneObservation& observation);
 
-  // One frame's verdict on a drawn pane: `blocked` of its `drawn` pixels had returns in front.
-  // Frames covering fewer than map.min_view_pixels are ignored.
-  void judge(uint32_t id, int drawn, int blocked);
+  // One frame's verdict on a drawn pane: `blocked` of its `drawn` pixels had returns in front;
+  // `heard_past`: the sonar's beam lay on the pane and its echo came from beyond it. The depth
+  // of frames covering fewer than map.min_view_pixels is not counted; the sonar is.
+  void judge(uint32_t id, int drawn, int blocked, bool heard_past = false);
   // Drops contradicted panes and tentative ones not seen for map.tentative_max_age_s.
   void prune(int64_t stamp_ns);
   void clear();

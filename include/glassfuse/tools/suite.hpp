@@ -56,6 +56,7 @@ struct SuiteResult {
   double median_map_us = 0;
   size_t panes_confirmed = 0;
   size_t prior_panes_loaded = 0, prior_panes_dropped = 0;  // prior_scenario rows
+  std::optional<Scores> from_scratch;  // prior_scenario rows: the same flight with a map from scratch
   // Occupancy maps of the flight ("mapping" rows with poses, docs/mapping.md): from the raw depth,
   // the fused depth without the pane map, and the fused depth with it.
   struct MapScores {
