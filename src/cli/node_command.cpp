@@ -62,7 +62,9 @@ void add_node_command(CLI::App& app) {
       std::cout << node.topic(p.component.depth_topic) << " + " << node.topic(p.component.range_topic) << " -> "
                 << node.topic(p.component.fused_topic);
     }
-    std::cout << ", preset " << p.pipeline.preset << std::endl;
+    std::cout << ", preset " << p.pipeline.preset;
+    if (!p.pipeline.map.prior_file.empty()) std::cout << ", prior map " << p.pipeline.map.prior_file;
+    std::cout << std::endl;
     const auto start = std::chrono::steady_clock::now();
     auto last_status = start;
     while (!stop_requested().load()) {

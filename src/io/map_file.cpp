@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -70,6 +71,9 @@ void write_map_file(const std::string& path, const MapFile& map) {
 
 MapFile read_map_file(const std::string& path) {
   auto at = [&](const YAML::Node& node) { return path + ":" + std::to_string(node.Mark().line + 1) + ": "; };
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) throw DatasetError(path + ": no such file (a map.yaml of glassfuse record or process)");
+  if (!std::filesystem::is_regular_file(path, error)) throw DatasetError(path + ": not a regular file");
   YAML::Node root;
   try {
     root = load_yaml_file(path);

@@ -304,9 +304,14 @@ TEST(PriorMapFile, BadFilesAreRefusedWithTheirReason) {
     io::read_map_file(missing);
     ADD_FAILURE() << "a missing file was accepted";
   } catch (const io::DatasetError& e) {
-    EXPECT_NE(std::string(e.what()).find("does_not_exist.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does_not_exist.yaml: no such file"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(io::read_map_file(::testing::TempDir()), io::DatasetError);  // a folder
+  try {
+    io::read_map_file(::testing::TempDir());
+    ADD_FAILURE() << "a folder was accepted";
+  } catch (const io::DatasetError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
