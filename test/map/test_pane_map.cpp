@@ -128,6 +128,26 @@ TEST(PaneMap, ContradictedPaneIsDroppedAfterTheCountAndASpeckleResetsIt) {
   EXPECT_EQ(map.counters().dropped_contradicted, 1u);
 }
 
+TEST(PaneMap, TheSonarHearingPastAPaneCountsAgainstItAtAnyViewSize) {
+  MapParams params;
+  params.confirm_count = 1;
+  params.drop_count = 2;
+  params.min_view_pixels = 100;
+  PaneMap map(params);
+  const uint32_t id = map.integrate(square(2.0, -0.5, 0.5, -0.5, 0.5));
+  map.judge(id, 50, 0, true);     // a small view, but the echo came from beyond the pane
+  map.judge(id, 1000, 0, false);  // a clear view with nothing against it starts the count over
+  map.judge(id, 1000, 0, true);
+  map.prune(0);
+  ASSERT_NE(map.find(id), nullptr);
+  map.judge(id, 20, 0, false);  // too small to judge: the count stands
+  map.judge(id, 1000, 0, true);
+  map.prune(0);
+  EXPECT_EQ(map.find(id), nullptr);
+  EXPECT_EQ(map.counters().heard_past, 3u);
+  EXPECT_EQ(map.counters().prior_dropped, 0u);  // not a prior pane
+}
+
 TEST(PaneMap, TentativePanesExpireAndAFullMapEvictsTheStalest) {
   MapParams params;
   params.max_panes = 2;

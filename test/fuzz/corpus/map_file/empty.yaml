@@ -1,0 +1,4 @@
+format: glassfuse-map
+version: 1
+frame_id: world
+panes: []
