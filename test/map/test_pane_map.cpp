@@ -103,11 +103,17 @@ TEST(PaneMap, GatesKeepDistinctPanesApart) {
   EXPECT_EQ(map.integrate(square(2.0, -0.4, 0.4, -0.4, 0.4, 0, Eigen::Vector3d::UnitZ())), a);
 }
 
-TEST(PaneMap, ContradictedPaneIsDroppedAfterTheCountAndASpeckleResetsIt) {
+// Confirmed on its first observation, judged from 100 px of view, dropped after `drop_count`.
+MapParams judging_params(int drop_count) {
   MapParams params;
   params.confirm_count = 1;
-  params.drop_count = 3;
+  params.drop_count = drop_count;
   params.min_view_pixels = 100;
+  return params;
+}
+
+TEST(PaneMap, ContradictedPaneIsDroppedAfterTheCountAndASpeckleResetsIt) {
+  const MapParams params = judging_params(3);
   PaneMap map(params);
   const uint32_t id = map.integrate(square(2.0, -0.5, 0.5, -0.5, 0.5));
   map.judge(id, 1000, 800);
@@ -129,11 +135,7 @@ TEST(PaneMap, ContradictedPaneIsDroppedAfterTheCountAndASpeckleResetsIt) {
 }
 
 TEST(PaneMap, TheSonarHearingPastAPaneCountsAgainstItAtAnyViewSize) {
-  MapParams params;
-  params.confirm_count = 1;
-  params.drop_count = 2;
-  params.min_view_pixels = 100;
-  PaneMap map(params);
+  PaneMap map(judging_params(2));
   const uint32_t id = map.integrate(square(2.0, -0.5, 0.5, -0.5, 0.5));
   map.judge(id, 50, 0, true);     // a small view, but the echo came from beyond the pane
   map.judge(id, 1000, 0, false);  // a clear view with nothing against it starts the count over
