@@ -47,6 +47,8 @@ rows:
      prior_from: vicon_handheld.yaml, preset: preset3}
   - {id: prior_east_removed, table: prior map, label: "Auto, east pane out, hole open", scenario: vicon_autonomous_east_removed.yaml,
      prior_from: vicon_handheld.yaml, preset: preset3}
+  - {id: prior_east_moved, table: prior map, label: "Auto, east pane moved 1.5 m", scenario: vicon_autonomous_east_moved.yaml,
+     prior_from: vicon_handheld.yaml, preset: preset3}
   # Table III: preset ablation on the Vicon autonomous flight, plus our own: fill mode and angle gain.
   - {id: ablation_preset1, table: ablation, label: "Vicon auto, preset 1", scenario: vicon_autonomous.yaml,
      preset: preset1, paper: {precision: 83.0, recall: 31.0, miou: 19.4}}
