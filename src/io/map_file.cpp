@@ -83,7 +83,7 @@ MapFile read_map_file(const std::string& path) {
     throw DatasetError(path + ": " + e.what());
   }
   if (!root.IsMap() || root["format"].as<std::string>("") != "glassfuse-map" || root["version"].as<int>(0) != 1) {
-    throw DatasetError(path + ": not a glassfuse-map version 1 file (what `glassfuse record` writes as map.yaml)");
+    throw DatasetError(path + ": not a glassfuse-map version 1 file (the map.yaml of glassfuse record or process)");
   }
   MapFile map;
   map.frame_id = root["frame_id"].as<std::string>("");
