@@ -202,10 +202,11 @@ void PaneMap::make_room() {
   ++counters_.evicted;
 }
 
-void PaneMap::judge(uint32_t id, int drawn, int blocked) {
+void PaneMap::judge(uint32_t id, int drawn, int blocked, bool heard_past) {
   MapPane* pane = find_mutable(id);
-  if (pane == nullptr || drawn < params_.min_view_pixels) return;
-  if (static_cast<double>(blocked) >= params_.contradiction_fraction * drawn) {
+  if (pane == nullptr || (drawn < params_.min_view_pixels && !heard_past)) return;
+  counters_.heard_past += heard_past ? 1 : 0;
+  if (heard_past || static_cast<double>(blocked) >= params_.contradiction_fraction * drawn) {
     ++pane->contradictions;
   } else {
     pane->contradictions = 0;
@@ -217,6 +218,7 @@ void PaneMap::prune(int64_t stamp_ns) {
   const auto end = std::remove_if(panes_.begin(), panes_.end(), [&](const MapPane& p) {
     if (p.contradictions >= params_.drop_count) {
       ++counters_.dropped_contradicted;
+      if (p.prior) ++counters_.prior_dropped;
       if (p.confirmed) ++revision_;
       return true;
     }
@@ -232,6 +234,30 @@ void PaneMap::prune(int64_t stamp_ns) {
 void PaneMap::clear() {
   panes_.clear();
   ++revision_;
+}
+
+size_t PaneMap::load_prior(const std::vector<PriorPane>& prior) {
+  panes_.clear();
+  ++revision_;
+  for (const PriorPane& p : prior) {
+    if (static_cast<int>(panes_.size()) >= params_.max_panes) break;
+    MapPane pane;
+    pane.id = p.id;
+    pane.normal = p.normal.normalized();
+    pane.offset = p.offset / p.normal.norm();
+    set_outline(pane, p.outline);
+    if (pane.polygon.size() < 3) continue;
+    pane.observations = std::max<uint32_t>(1, p.observations);
+    pane.weight = std::min(static_cast<double>(pane.observations), params_.max_weight);
+    pane.first_seen_ns = p.first_seen_ns;
+    pane.last_seen_ns = p.last_seen_ns;
+    pane.confirmed = true;
+    pane.prior = true;
+    panes_.push_back(pane);
+    next_id_ = std::max(next_id_, pane.id + 1);
+    ++counters_.prior_loaded;
+  }
+  return panes_.size();
 }
 
 }  // namespace glassfuse
