@@ -9,7 +9,7 @@
 namespace glassfuse::test {
 namespace {
 
-constexpr int kMapDomain = 121, kNoPoseDomain = 122, kPriorDomain = 171;  // of these tests only
+constexpr int kMapDomain = 121, kNoPoseDomain = 122, kPriorDomain = 186;  // of these tests only
 
 class ComponentMapTest : public ComponentTest {
  protected:
