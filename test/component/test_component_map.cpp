@@ -172,7 +172,7 @@ TEST_F(ComponentMapTest, StartsFromAPriorMapAndRefusesABadOne) {
   send(without_speckle, stamp, seq++);
   ASSERT_EQ(fused.wait_for(seq, 3s), seq);
   ASSERT_EQ(fused.messages().back().detections().size(), 1u);
-  const auto& fill = fused.messages().back().detections()[0];
+  const msg::GlassDetection fill = fused.messages().back().detections()[0];  // messages() is a copy
   EXPECT_EQ(fill.source(), 1) << "the fill should come from the map";
   EXPECT_EQ(fill.track_id(), 7u);
   EXPECT_GE(fill.filled_pixels(), static_cast<uint32_t>((kTestPane.width - 10) * (kTestPane.height - 10) * 9 / 10));
