@@ -51,9 +51,6 @@ using MapWriter = dds::Writer<msg::GlassMap, msg::GlassMapPubSubType>;
 
 using msg_conversion::to_counters;
 
-// A map.yaml's confirmed panes; throws io::DatasetError naming the file.
-std::vector<PriorPane> read_prior(const std::string& path) { return io::prior_panes(io::read_map_file(path)); }
-
 NodeParameters initial_parameters(const GlassFusionOptions& options) {
   std::vector<ParameterAssignment> batch;
   if (!options.parameter_file.empty()) batch = io::read_parameter_file(options.parameter_file, options.node_name);
@@ -87,7 +84,7 @@ struct GlassFusionComponent::Impl {
         pipeline(params.pipeline), map_stage(params.pipeline.map) {
     params.pipeline.map.reset = false;  // a trigger, done by constructing the stage
     // Before any thread or entity exists: a bad prior map refuses the start (io::DatasetError).
-    if (!params.pipeline.map.prior_file.empty()) map_stage.load_prior(read_prior(params.pipeline.map.prior_file));
+    if (!params.pipeline.map.prior_file.empty()) map_stage.load_prior(io::read_prior_panes(params.pipeline.map.prior_file));
     const ComponentParameters& c = params.component;
     if (options.participant == nullptr) {
       dds::TransportOptions transport = options.transport;
@@ -467,7 +464,7 @@ struct GlassFusionComponent::Impl {
     const std::string& prior_file = after.pipeline.map.prior_file;
     if (!prior_file.empty() && prior_file != before.pipeline.map.prior_file) {
       try {
-        prior = read_prior(prior_file);
+        prior = io::read_prior_panes(prior_file);
       } catch (const io::DatasetError& e) {
         throw ParameterError("map.prior_file", e.what());
       }

@@ -42,6 +42,12 @@ GLASSFUSE_SIMD_CLONES void response_row(const uint16_t* __restrict disk_sum, con
   }
 }
 
+constexpr int kDuplicateCell = 4;  // px, > the 2 px within which a centre is a duplicate
+
+int duplicate_cell(float roi_coordinate, int cells) {
+  return std::clamp(static_cast<int>(std::floor(roi_coordinate / static_cast<float>(kDuplicateCell))), 0, cells - 1);
+}
+
 cv::Mat disk_indicator(int r, int r_exclude) {
   cv::Mat kernel(2 * r + 1, 2 * r + 1, CV_32FC1, cv::Scalar(0));
   for (int y = -r; y <= r; ++y) {
@@ -367,8 +373,5 @@ const std::vector<SpeckleCandidate>& SpeckleDetector::detect(const cv::Mat& vali
   return candidates_;
 }
 
-int SpeckleDetector::duplicate_cell(float roi_coordinate, int cells) {
-  return std::clamp(static_cast<int>(std::floor(roi_coordinate / static_cast<float>(kDuplicateCell))), 0, cells - 1);
-}
 
 }  // namespace glassfuse

@@ -78,8 +78,6 @@ class SpeckleDetector {
   void find_peaks(const cv::Mat& response, std::vector<Peak>& peaks);
   void window_max(const cv::Mat& in, cv::Mat& out);
   cv::Point2f plateau_centre(const Peak& peak);
-  static constexpr int kDuplicateCell = 4;  // px, > the 2 px within which a centre is a duplicate
-  static int duplicate_cell(float roi_coordinate, int cells);
 
   SpeckleParams params_;
   int cell_weight_ = 1;

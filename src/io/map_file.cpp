@@ -153,4 +153,6 @@ std::vector<PriorPane> prior_panes(const MapFile& map) {
   return out;
 }
 
+std::vector<PriorPane> read_prior_panes(const std::string& path) { return prior_panes(read_map_file(path)); }
+
 }  // namespace glassfuse::io

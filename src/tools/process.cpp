@@ -15,7 +15,7 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
   MapStage map(params.map);
   // The prior is read before the output folder exists: a bad file leaves nothing behind.
   if (!params.map.prior_file.empty()) {
-    map.load_prior(io::prior_panes(io::read_map_file(params.map.prior_file)));
+    map.load_prior(io::read_prior_panes(params.map.prior_file));
   }
   const bool save_map = params.map.enabled && !dataset.poses().empty();
   PoseHistory poses;

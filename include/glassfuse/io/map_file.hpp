@@ -46,5 +46,7 @@ MapFile read_map_file(const std::string& path);
 
 // The confirmed panes of `map` (tentative ones are left out: too little evidence to draw).
 std::vector<PriorPane> prior_panes(const MapFile& map);
+// A map.prior_file's confirmed panes: read_map_file, then prior_panes (throws DatasetError).
+std::vector<PriorPane> read_prior_panes(const std::string& path);
 
 }  // namespace glassfuse::io
