@@ -196,6 +196,14 @@ std::vector<Entry> build_table() {
   t.push_back(field("map.sonar_half_angle_deg", &P::map, &MapParams::sonar_half_angle_deg, 0.0, 45.0,
                     "The sonar's beam half-angle: a pane facing it within this and filling the beam that a fresh "
                     "echo passes by more than map.depth_margin_m counts against it (0 = no sonar check), deg"));
+  t.push_back(field("map.fill_openings", &P::map, &MapParams::fill_openings, 0, 1,
+                    "Fill and map the openings a confirmed pane's wall encloses (above and below too), before any "
+                    "speckle shows on them"));
+  t.push_back(field("map.opening_rim_fraction", &P::map, &MapParams::opening_rim_fraction, 0.0, 1.0,
+                    "Share of an opening's rim, and of its columns (above and below both), that must be the wall's "
+                    "returns at its plane"));
+  t.push_back(field("map.opening_max_incidence_deg", &P::map, &MapParams::opening_max_incidence_deg, 0.0, 89.0,
+                    "A wall is searched for openings only where it is seen within this incidence, deg"));
   t.push_back(field("map.publish_period_s", &P::map, &MapParams::publish_period_s, 0.05, 3600.0,
                     "The node publishes the map this often, and when a pane is confirmed or dropped, s"));
   t.push_back(field("map.reset", &P::map, &MapParams::reset, 0, 1,

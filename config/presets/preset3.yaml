@@ -75,6 +75,9 @@ glassfuse:
       tentative_max_age_s: 5.0  # s
       max_weight: 20.0
       sonar_half_angle_deg: 10.0  # the sonar check (MB1020 beam); 0 = off
+      fill_openings: true  # openings a confirmed pane's wall encloses are glass too
+      opening_rim_fraction: 0.75  # of the rim, and of the columns above and below: the wall
+      opening_max_incidence_deg: 70.0  # deg
       publish_period_s: 1.0  # s, the node's GlassMap
       reset: false  # a trigger: true clears the map (prior panes included)
       prior_file: ""  # a map.yaml of an earlier flight to start from; "" = none (docs/map.md)

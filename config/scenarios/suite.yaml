@@ -106,6 +106,15 @@ rows:
   - {id: map_drift_1pct_yaw, table: ablation, label: "Vicon auto, 1 % + 1 deg/m drift",
      scenario: vicon_autonomous.yaml, preset: preset3, odometry: {drift_fraction: 0.01, yaw_drift_deg_per_m: 1.0},
      compare_map: true}
+  # Openings in a known pane's wall (docs/map.md): the handheld flight without them, and two rooms
+  # where the second north opening holds no glass: a doorway (must stay unfilled) and a window left
+  # open (expected to fail: it reads as a pane of the wall).
+  - {id: map_no_openings, table: ablation, label: "Vicon handheld, no openings", scenario: vicon_handheld.yaml,
+     preset: preset3, set: {map.fill_openings: false}, compare_map: true}
+  - {id: doorway_beside_pane, table: ablation, label: "Handheld, doorway beside pane", scenario: vicon_handheld_doorway.yaml,
+     preset: preset3, compare_map: true}
+  - {id: open_window_beside_pane, table: ablation, label: "Handheld, open window beside", scenario: vicon_handheld_open_window.yaml,
+     preset: preset3, compare_map: true}
 
 # Issue 9: families nothing was tuned on (docs/simulator.md), scored per distance or angle bin, once
 # per override set of `modes` (rows above). The bin tables follow the main table; bins below R 90 %

@@ -115,6 +115,33 @@ GLASSFUSE_SIMD_CLONES RowFill fill_span(const float* metric, uint8_t* mask, floa
   return fill_row(metric, mask, fused, depth, count, w0, dw, max_depth, margin);
 }
 
+// The fused image's depth outside the mask, in metres (0 = no return or glass): the frame's
+// returns before the sonar filter.
+template <class T>
+float unfiltered_at(const PipelineResult& frame, int x, int y) {
+  return frame.mask.at<uint8_t>(y, x) != 0 ? 0.f : DepthTraits<T>::to_metres(frame.fused.at<T>(y, x));
+}
+
+// The same, at each wall-opening cell's centre (WallOpeningFinder::sample).
+template <class T>
+void unfiltered_samples(const PipelineResult& frame, cv::Mat& out) {
+  constexpr int c = WallOpeningFinder::kCellPx;
+  out.create(frame.mask.rows / c, frame.mask.cols / c, CV_32FC1);
+  for (int gy = 0; gy < out.rows; ++gy) {
+    float* row = out.ptr<float>(gy);
+    for (int gx = 0; gx < out.cols; ++gx) row[gx] = unfiltered_at<T>(frame, gx * c + c / 2, gy * c + c / 2);
+  }
+}
+
+// Pixels from..to of row y of the same, into the same pixels of `out` (CV_32FC1).
+template <class T>
+void unfiltered_span(const PipelineResult& frame, int y, int from, int to, cv::Mat& out) {
+  const T* __restrict fused = frame.fused.ptr<T>(y);
+  const uint8_t* __restrict mask = frame.mask.ptr<uint8_t>(y);
+  float* __restrict metres = out.ptr<float>(y);
+  for (int x = from; x <= to; ++x) metres[x] = mask[x] != 0 ? 0.f : DepthTraits<T>::to_metres(fused[x]);
+}
+
 }  // namespace
 
 const char* map_frame_status_name(MapFrameStatus status) {
@@ -261,18 +288,44 @@ bool MapStage::heard_past(const View& view, const PipelineResult& result, const 
 }
 
 template <class T>
+void MapStage::fill(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k, PipelineResult& out, int y,
+                    int from, int to, Tally& tally) {
+  // Depth along the optical axis of pixel (u, v): offset / (normal . ray), ray = ((u-cx)/fx, (v-cy)/fy, 1).
+  // Its inverse is linear in u along a row: w = (a u + b) / offset, so a span costs one division.
+  const double inverse_offset = 1.0 / offset;
+  const double a = normal.x() / k.fx;
+  const double b = normal.y() * (y - k.cy) / k.fy + normal.z() - a * k.cx;
+  const auto w_from = static_cast<float>((a * from + b) * inverse_offset);
+  const int count = to - from + 1;
+  if (row_depth_.size() < static_cast<size_t>(count)) row_depth_.resize(static_cast<size_t>(count));
+  const RowFill row = fill_span(metric_->ptr<float>(y) + from, out.mask.ptr<uint8_t>(y) + from, out.fused.ptr<T>(y) + from,
+                               row_depth_.data(), count, w_from, static_cast<float>(a * inverse_offset),
+                               static_cast<float>(params_.max_depth_m), static_cast<float>(params_.depth_margin_m));
+  tally.drawn += row.drawn;
+  tally.blocked += row.blocked;
+  tally.filled += static_cast<uint32_t>(row.filled);
+  if (row.filled > 0) tally.bounds.add_span(y, from + row.first, from + row.last);
+}
+
+void MapStage::describe(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k, const Tally& tally,
+                        GlassDetection& detection) {
+  detection.filled_pixels = tally.filled;
+  if (tally.filled == 0) return;
+  detection.source = DetectionSource::kMap;
+  detection.region = tally.bounds.rect();
+  detection.pixel = tally.bounds.centre();
+  // The plane as the speckle fill reports it: in the camera frame, normal towards the camera.
+  const double sign = offset < 0 ? 1.0 : -1.0;
+  detection.plane.normal = sign * normal;
+  detection.plane.offset = sign * offset;
+  const double centre_denominator = normal.dot(pixel_ray(detection.pixel.x, detection.pixel.y, k));
+  detection.depth_m = std::abs(centre_denominator) > 1e-9 ? static_cast<float>(offset / centre_denominator) : 0.f;
+}
+
+template <class T>
 void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult& out, int& drawn, int& blocked,
                     GlassDetection& detection) {
-  const cv::Mat& metric = *metric_;
-  const float margin = static_cast<float>(params_.depth_margin_m), max_depth = static_cast<float>(params_.max_depth_m);
-  // Depth along the optical axis of pixel (u, v): offset / (normal . ray), ray = ((u-cx)/fx, (v-cy)/fy, 1).
-  // Its inverse is linear in u along a row: w = (a u + b) / offset.
-  // Per row only multiplications: each division here is a frame constant.
-  const double inverse_offset = 1.0 / view.offset;
-  const double a = view.normal.x() / k.fx, ay = view.normal.y() / k.fy;
-  const double dw = a * inverse_offset;
-  uint32_t filled = 0;
-  PixelBounds bounds;
+  Tally tally;
   const size_t n = view.polygon.size();
   edge_slope_.resize(n);
   for (size_t i = 0, previous = n - 1; i < n; previous = i++) {  // edge (previous, i): dx/dy
@@ -295,31 +348,148 @@ void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult&
     if (lo > hi) continue;
     const int from = std::max(0, static_cast<int>(std::ceil(lo)));
     const int to = std::min(out.mask.cols - 1, static_cast<int>(std::floor(hi)));
-    if (from > to) continue;
-    const double b = ay * (y - k.cy) + view.normal.z() - a * k.cx;
-    const auto w_from = static_cast<float>((a * from + b) * inverse_offset);
-    const int count = to - from + 1;
-    if (row_depth_.size() < static_cast<size_t>(count)) row_depth_.resize(static_cast<size_t>(count));
-    const RowFill row = fill_span(metric.ptr<float>(y) + from, out.mask.ptr<uint8_t>(y) + from, out.fused.ptr<T>(y) + from,
-                                 row_depth_.data(), count, w_from, static_cast<float>(dw), max_depth, margin);
-    drawn += row.drawn;
-    blocked += row.blocked;
-    filled += static_cast<uint32_t>(row.filled);
-    if (row.filled > 0) bounds.add_span(y, from + row.first, from + row.last);
+    if (from <= to) fill<T>(view.normal, view.offset, k, out, y, from, to, tally);
   }
-  detection.filled_pixels = filled;
-  if (filled == 0) return;
-  detection.source = DetectionSource::kMap;
-  detection.region = bounds.rect();
-  detection.pixel = bounds.centre();
-  // The plane as the speckle fill reports it: in the camera frame, normal towards the camera.
-  const double sign = view.offset < 0 ? 1.0 : -1.0;
-  detection.plane.normal = sign * view.normal;
-  detection.plane.offset = sign * view.offset;
-  const double centre_denominator = view.normal.dot(pixel_ray(detection.pixel.x, detection.pixel.y, k));
-  detection.depth_m = std::abs(centre_denominator) > 1e-9 ? static_cast<float>(view.offset / centre_denominator) : 0.f;
+  drawn = tally.drawn;
+  blocked = tally.blocked;
+  describe(view.normal, view.offset, k, tally, detection);
   detection.track_id = view.id;
   detection.hits = view.observations;
+}
+
+template <class T>
+void MapStage::fill_opening(const WallOpening& opening, const Eigen::Vector3d& normal, double offset,
+                            const CameraIntrinsics& k, PipelineResult& out, GlassDetection& detection) {
+  // The opening's cells grown by one cell each way: its edge pixels lie in the wall's cells. Each
+  // pixel then passes the fill rule itself, so the wall there stays.
+  constexpr int c = WallOpeningFinder::kCellPx;
+  Tally tally;
+  const int top = opening.runs.front().row, bottom = opening.runs.back().row;
+  const int y_end = std::min(out.mask.rows, (bottom + 2) * c);
+  for (int y = std::max(0, (top - 1) * c); y < y_end; ++y) {
+    int lo = 1 << 30, hi = -1;
+    for (const WallOpening::Run& run : opening.runs) {
+      if (std::abs(run.row - y / c) > 1) continue;
+      lo = std::min(lo, run.first);
+      hi = std::max(hi, run.last);
+    }
+    if (hi < 0) continue;
+    const int from = std::max(0, (lo - 1) * c), to = std::min(out.mask.cols - 1, (hi + 2) * c - 1);
+    unfiltered_span<T>(out, y, from, to, wall_metres_);
+    fill<T>(normal, offset, k, out, y, from, to, tally);
+  }
+  describe(normal, offset, k, tally, detection);
+}
+
+void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& target, const CameraIntrinsics& k,
+                             const CameraPose& pose, int64_t stamp_ns) {
+  const Eigen::Matrix3d rotation = pose.orientation.toRotationMatrix();
+  const Eigen::Matrix3d world_to_camera = rotation.transpose();
+  // The walls of the confirmed panes in view, each once: panes whose planes agree within the merge
+  // gates share one (a window's panes). A wall whose panes are all out of view is not searched:
+  // that bounds the cost by what the camera sees, not by the map's size.
+  const double cos_gate = std::cos(params_.angle_gate_deg * M_PI / 180.0);
+  walls_.clear();
+  for (const MapPane& pane : map_.panes()) {
+    if (!pane.confirmed || std::find(in_view_.begin(), in_view_.end(), pane.id) == in_view_.end()) continue;
+    Eigen::Vector3d normal = world_to_camera * pane.normal;
+    double offset = pane.offset - pane.normal.dot(pose.position);
+    if (std::abs(offset) < 1e-6) continue;  // the camera lies in the plane
+    if (offset < 0) {
+      normal = -normal;
+      offset = -offset;
+    }
+    const bool known = std::any_of(walls_.begin(), walls_.end(), [&](const auto& wall) {
+      return wall.first.dot(normal) >= cos_gate && std::abs(wall.second - offset) <= params_.distance_gate_m;
+    });
+    if (!known) walls_.emplace_back(normal, offset);
+  }
+  if (walls_.empty()) return;
+  // The wall is judged by its returns before the sonar filter: the filter removes whatever lies
+  // beyond the sonar's echo (often the wall beside a pane), which would read as an opening. Glass
+  // already in the mask counts as seen through. One sample per cell for the search; each span of
+  // an opening's fill is converted as it is filled.
+  const PipelineResult& frame = target != nullptr ? *target : result;
+  const bool millimetres = frame.fused.type() == CV_16UC1;
+  if (millimetres) unfiltered_samples<uint16_t>(frame, wall_samples_);
+  else unfiltered_samples<float>(frame, wall_samples_);
+  const cv::Mat* filtered = metric_;
+  WallOpeningParams search;
+  search.depth_margin_m = params_.depth_margin_m;
+  search.max_depth_m = params_.max_depth_m;
+  search.rim_fraction = params_.opening_rim_fraction;
+  search.max_incidence_deg = params_.opening_max_incidence_deg;
+  search.min_area_px = params_.min_view_pixels;
+  constexpr int c = WallOpeningFinder::kCellPx;
+  for (const auto& wall : walls_) {
+    const Eigen::Vector3d& normal = wall.first;
+    const double offset = wall.second;
+    const size_t found = opening_finder_.find(wall_samples_, normal, offset, k, search);
+    if (found > 0 && metric_ != &wall_metres_) {
+      wall_metres_.create(frame.mask.size(), CV_32FC1);  // each span is converted as it is filled
+      metric_ = &wall_metres_;
+    }
+    for (size_t i = 0; i < found; ++i) {
+      const WallOpening& opening = opening_finder_.opening(i);
+      // Its outline on the plane: each grid row's outer cells, and the top and bottom cells' edges.
+      outline_.clear();
+      auto add = [&](int u, int v) {
+        const Eigen::Vector3d ray = pixel_ray(u, v, k);
+        const double depth = offset / normal.dot(ray);
+        if (depth > 0) outline_.push_back(rotation * (depth * ray) + pose.position);
+      };
+      for (const WallOpening::Run& run : opening.runs) {
+        add(run.first * c, run.row * c + c / 2);
+        add(run.last * c + c - 1, run.row * c + c / 2);
+      }
+      const WallOpening::Run &top = opening.runs.front(), &bottom = opening.runs.back();
+      add(top.first * c, top.row * c);
+      add(top.last * c + c - 1, top.row * c);
+      add(bottom.first * c, bottom.row * c + c - 1);
+      add(bottom.last * c + c - 1, bottom.row * c + c - 1);
+      PaneObservation observation;
+      observation.normal = rotation * normal;
+      observation.offset = offset + observation.normal.dot(pose.position);
+      observation.outline = outline_;
+      observation.stamp_ns = stamp_ns;
+      observation.speckle = false;
+      const uint32_t id = map_.integrate(observation);
+      ++stats_.openings;
+      if (target == nullptr) {
+        copy_result(result, out_);
+        target = &out_;
+      }
+      GlassDetection detection;
+      if (target->fused.type() == CV_16UC1) fill_opening<uint16_t>(opening, normal, offset, k, *target, detection);
+      else fill_opening<float>(opening, normal, offset, k, *target, detection);
+      if (detection.filled_pixels == 0) continue;
+      stats_.filled_pixels += detection.filled_pixels;
+      // The rest of a drawn pane's own opening joins that pane's detection: one per pane.
+      const auto drawn = std::find_if(target->detections.begin(), target->detections.end(), [&](const GlassDetection& d) {
+        return d.source == DetectionSource::kMap && d.track_id == id && id != 0;
+      });
+      if (drawn != target->detections.end()) {
+        Tally both;
+        both.filled = drawn->filled_pixels + detection.filled_pixels;
+        for (const cv::Rect& box : {drawn->region, detection.region}) {
+          both.bounds.add_span(box.y, box.x, box.br().x - 1);
+          both.bounds.add_span(box.br().y - 1, box.x, box.br().x - 1);
+        }
+        const uint32_t hits = drawn->hits;
+        const Eigen::Vector3d plane_normal = drawn->plane.normal;  // the pane's own plane stays
+        const double plane_offset = drawn->plane.offset;
+        describe(plane_normal, plane_offset, k, both, *drawn);
+        drawn->track_id = id;
+        drawn->hits = hits;
+        continue;
+      }
+      detection.track_id = id;
+      const MapPane* pane = map_.find(id);
+      detection.hits = pane != nullptr ? pane->observations : 0;
+      target->detections.push_back(detection);
+    }
+  }
+  metric_ = filtered;
 }
 
 const PipelineResult& MapStage::apply(const PipelineResult& result, const cv::Mat& filtered_metres,
@@ -355,6 +525,7 @@ const PipelineResult* MapStage::run(const PipelineResult& result, PipelineResult
 
   const Eigen::Matrix3d world_to_camera = pose->orientation.toRotationMatrix().transpose();
   View view;
+  in_view_.clear();
   for (const MapPane& pane : map_.panes()) {
     if (!pane.confirmed || !project(pane, world_to_camera, pose->position, intrinsics, result.mask.size(), view)) continue;
     if (target == nullptr) {  // the copying path: copy once, when the first pane is in view
@@ -374,7 +545,9 @@ const PipelineResult* MapStage::run(const PipelineResult& result, PipelineResult
       stats_.filled_pixels += detection.filled_pixels;
       ++stats_.panes_drawn;
     }
+    if (drawn > 0) in_view_.push_back(pane.id);
   }
+  if (params_.fill_openings) fill_openings(result, target, intrinsics, *pose, stamp_ns);
   map_.prune(stamp_ns);
   metric_ = nullptr;
   stats_.elapsed_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();

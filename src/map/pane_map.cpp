@@ -105,6 +105,7 @@ size_t PaneMap::confirmed_count() const {
 
 uint32_t PaneMap::integrate(const PaneObservation& observation) {
   ++counters_.observations;
+  counters_.opening_observations += observation.speckle ? 0 : 1;
   bool finite = observation.normal.allFinite() && std::isfinite(observation.offset) && observation.normal.norm() > 0.5;
   for (const auto& x : observation.outline) finite = finite && x.allFinite();
   if (!finite || observation.outline.size() < 3) {
@@ -179,7 +180,7 @@ void PaneMap::merge(MapPane& pane, const PaneObservation& o) {
   pane.weight += 1.0;
   pane.observations += 1;
   pane.last_seen_ns = std::max(pane.last_seen_ns, o.stamp_ns);
-  pane.contradictions = 0;  // a speckle on it is the strongest evidence there is
+  if (o.speckle) pane.contradictions = 0;  // a speckle on it is the strongest evidence there is
   ++counters_.merged;
   if (!pane.confirmed && static_cast<int>(pane.observations) >= params_.confirm_count) {
     pane.confirmed = true;

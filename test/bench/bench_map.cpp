@@ -3,6 +3,9 @@
 // confirmed panes (3-4 in view); the frame has no return at all, so every pane pixel in view is
 // filled: the stage's worst case. Arguments: panes in the map, 0/1 map.enabled, 0/1 in place (the
 // node's path, MapStage::apply_in_place; 0: apply, which copies the result when a pane is in view).
+// BM_MapStageWall: the same ring, the camera still before the first pane's wall, which returns
+// around two openings (the pane's own and a window beside it): what the openings search and fill
+// (docs/map.md, stage 5) cost on a frame that has them. Argument: 0/1 map.fill_openings.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -77,6 +80,7 @@ void BM_MapStage(benchmark::State& state) {
       // What the pipeline does to its own result every frame before the map draws into it.
       state.PauseTiming();
       frame.mask.setTo(0);
+      frame.fused.setTo(0);  // no return at all, as in the copying case
       frame.detections.clear();
       state.ResumeTiming();
       stage.apply_in_place(frame, metric, k, pose.stamp_ns, pose);
@@ -91,6 +95,48 @@ void BM_MapStage(benchmark::State& state) {
   state.counters["filled_px"] = benchmark::Counter(static_cast<double>(filled), benchmark::Counter::kAvgIterations);
   state.counters["panes_drawn"] = benchmark::Counter(static_cast<double>(drawn), benchmark::Counter::kAvgIterations);
 }
+
+void BM_MapStageWall(benchmark::State& state) {
+  MapParams params;
+  params.drop_count = 1 << 20;
+  params.max_panes = 64;
+  params.tentative_max_age_s = 1e6;
+  MapStage stage(params);
+  fill_ring(stage, 20);
+  params.fill_openings = state.range(0) != 0;
+  stage.set_parameters(params);
+  const CameraIntrinsics k = vga();
+  // The wall at 2.5 m (in mm), the pane's opening and a window 1.3 m to its right: no returns.
+  cv::Mat depth(480, 640, CV_16UC1, cv::Scalar(2500));
+  const int half_w = static_cast<int>(k.fx * 0.5 / 2.5), half_h = static_cast<int>(k.fy * 0.6 / 2.5);
+  depth(cv::Rect(320 - half_w, 240 - half_h, 2 * half_w, 2 * half_h)).setTo(0);
+  depth(cv::Rect(320 + static_cast<int>(k.fx * 0.8 / 2.5), 240 - half_h, static_cast<int>(k.fx * 0.4 / 2.5), 2 * half_h))
+      .setTo(0);
+  cv::Mat metric;
+  depth.convertTo(metric, CV_32FC1, 0.001);
+  PipelineResult frame;
+  frame.mask = cv::Mat::zeros(480, 640, CV_8UC1);
+  frame.fused = depth.clone();
+  int64_t stamp = 0;
+  uint64_t filled = 0, openings = 0;
+  for (auto _ : state) {
+    CameraPose pose;
+    pose.stamp_ns = stamp += 100'000'000;
+    state.PauseTiming();
+    frame.mask.setTo(0);
+    depth.copyTo(frame.fused);
+    frame.detections.clear();
+    state.ResumeTiming();
+    stage.apply_in_place(frame, metric, k, pose.stamp_ns, pose);
+    benchmark::DoNotOptimize(frame.mask.data);
+    filled += stage.last_frame().filled_pixels;
+    openings += static_cast<uint64_t>(stage.last_frame().openings);
+  }
+  state.counters["filled_px"] = benchmark::Counter(static_cast<double>(filled), benchmark::Counter::kAvgIterations);
+  state.counters["openings"] = benchmark::Counter(static_cast<double>(openings), benchmark::Counter::kAvgIterations);
+}
+
+BENCHMARK(BM_MapStageWall)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_MapStage)
     ->Args({20, 0, 0})

@@ -181,7 +181,8 @@ TEST_F(ComponentMapTest, StartsFromAPriorMapAndRefusesABadOne) {
   ASSERT_GE(maps.wait_for(1, 5s), 1u);
   ASSERT_EQ(confirmed(maps.messages().back()), 1u);
   EXPECT_EQ(maps.messages().back().panes()[0].id(), 7u);
-  EXPECT_EQ(maps.messages().back().panes()[0].observations(), 12u);
+  // The 12 saved, and the first frame's: the frame encloses the pane's opening (docs/map.md).
+  EXPECT_EQ(maps.messages().back().panes()[0].observations(), 13u);
 
   // At runtime a bad file is refused as a whole and the map is kept; a missing one too.
   const std::string missing = ::testing::TempDir() + "/glassfuse_node_prior_missing.yaml";

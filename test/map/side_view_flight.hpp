@@ -40,10 +40,15 @@ objects:
 )" + extra_objects;
 }
 
-inline sim::Scenario scenario_with(const std::string& extra_objects, const std::string& name) {
+// A scenario from its YAML text, through the scenario file reader as a user's file would go.
+inline sim::Scenario scenario_from_yaml(const std::string& yaml, const std::string& name) {
   const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) / ("glassfuse_map_" + name + ".yaml");
-  std::ofstream(path) << scenario_yaml(extra_objects);
+  std::ofstream(path) << yaml;
   return io::load_scenario(path.string());
+}
+
+inline sim::Scenario scenario_with(const std::string& extra_objects, const std::string& name) {
+  return scenario_from_yaml(scenario_yaml(extra_objects), name);
 }
 
 constexpr int kSideFrom = 20;  // first frame of the side view

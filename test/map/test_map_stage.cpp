@@ -129,8 +129,9 @@ TEST(MapStage, MissingOrStalePosesGiveTodaysResult) {
   EXPECT_GE(tools::differing_masks((dir / "mapped").string(), (dir / "off").string()), 10);
 
   // Stale: the odometry stops after its second pose; from 0.3 s on the newest pose is older than
-  // map.max_pose_age_s (0.1 s), so those frames run without the map (and two observations do not
-  // confirm a pane: nothing was drawn before).
+  // map.max_pose_age_s (0.1 s), so those frames run without the map. Only the frames with a
+  // usable pose may differ from the run without the map (the pane confirmed by then fills the
+  // rest of its frame's opening, docs/map.md).
   const std::string poses_csv = (dir / "dataset" / "poses.csv").string();
   std::ifstream in(poses_csv);
   std::string header, first, second;
@@ -148,7 +149,8 @@ TEST(MapStage, MissingOrStalePosesGiveTodaysResult) {
       tools::process_dataset(io::Dataset::open((dir / "dataset").string()), (dir / "missing").string(), params);
   EXPECT_EQ(missing.frames_with_pose, 0u);
   EXPECT_EQ(tools::differing_masks((dir / "missing").string(), (dir / "off").string()), 0);
-  EXPECT_EQ(tools::differing_masks((dir / "stale").string(), (dir / "off").string()), 0);
+  EXPECT_LE(tools::differing_masks((dir / "stale").string(), (dir / "off").string()),
+            static_cast<int>(stale.frames_with_pose));
 }
 
 TEST(MapStage, DisabledCostsNothingAndReturnsThePipelinesResult) {

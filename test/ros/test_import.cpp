@@ -236,7 +236,10 @@ TEST(RoundTripProcess, TheImportedDatasetGivesTheSameMasks) {
   const std::string mcap = (dir / "flight.mcap").string();
   export_dataset_mcap((dir / "dataset").string(), "", mcap, McapCompression::zstd);
   import_bag(exported_options(dir, mcap));
-  const auto params = make_preset("preset1");
+  // The MCAP export carries no poses (the ROS 1 bag test covers them): without the map on both
+  // sides, the comparison is of what the import brings back.
+  auto params = make_preset("preset1");
+  params.map.enabled = false;
   const auto original = tools::process_dataset(io::Dataset::open(dir / "dataset"), (dir / "r1").string(), params);
   const auto imported = tools::process_dataset(io::Dataset::open(dir / "imported"), (dir / "r2").string(), params);
   EXPECT_GT(original.frames_with_detections, 0u);  // the comparison is about glass, not empty masks

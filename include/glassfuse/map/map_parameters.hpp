@@ -26,6 +26,12 @@ struct MapParams {
   // axis; a fresh reading beyond that by more than depth_margin_m means nothing hard stands there
   // (a pane taken out, a window opened) and counts against the pane like a blocked view. 0 = off.
   double sonar_half_angle_deg = 10.0;
+  // Openings in a confirmed pane's wall (docs/map.md, "Openings in a known wall"): where the ToF
+  // sees through the pane's plane and the wall's own returns enclose that, above and below too, it
+  // is filled as glass and observed into the map, before any speckle shows on it.
+  bool fill_openings = true;
+  double opening_rim_fraction = 0.75;     // share of an opening's rim, and of its columns (above and below), that is the wall
+  double opening_max_incidence_deg = 70;  // the wall is looked at only up to this incidence
   double publish_period_s = 1.0;   // the node publishes the map this often (and on change)
   bool reset = false;              // a trigger: setting it true clears the map (it reads false again)
   // A map saved by an earlier flight (map.yaml, docs/map.md "A prior map"), loaded when the node

@@ -3,7 +3,9 @@
 // speckle detections in the world (PaneMap::integrate), then draws every confirmed pane in view
 // (plane depth per pixel, clipped to its polygon) and fills it where the frame has no return in
 // front of it, after the sonar filter: the speckle fill's rule, so an object before the glass stays.
-// Map-filled pixels get their own detection with source kMap; the mask stays 255 = glass.
+// Map-filled pixels get their own detection with source kMap; the mask stays 255 = glass. Then the
+// walls of the confirmed panes in view are searched for openings (wall_openings.hpp): each is
+// filled the same way and observed into the map.
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -13,6 +15,8 @@
 #include "glassfuse/map/camera_pose.hpp"
 #include "glassfuse/map/map_parameters.hpp"
 #include "glassfuse/map/pane_map.hpp"
+#include "glassfuse/map/wall_openings.hpp"
+#include "glassfuse/pixel_bounds.hpp"
 #include "glassfuse/pipeline.hpp"
 
 namespace glassfuse {
@@ -25,6 +29,7 @@ struct MapFrameStats {
   MapFrameStatus status = MapFrameStatus::kDisabled;
   int observations = 0;      // speckle detections integrated
   int panes_drawn = 0;       // confirmed panes with pixels in view
+  int openings = 0;          // openings found in the walls of confirmed panes (each also observed)
   uint32_t filled_pixels = 0;  // pixels the map added to the mask
   double elapsed_us = 0;
 };
@@ -68,6 +73,25 @@ class MapStage {
   template <class T>
   void draw(const View& view, const CameraIntrinsics& k, PipelineResult& out, int& drawn, int& blocked,
             GlassDetection& detection);
+  struct Tally {  // what a plane's fill did in one frame
+    int drawn = 0, blocked = 0;
+    uint32_t filled = 0;
+    PixelBounds bounds;
+  };
+  // The fill rule on pixels from..to of row y, for the plane normal . X = offset (camera frame).
+  template <class T>
+  void fill(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k, PipelineResult& out, int y,
+            int from, int to, Tally& tally);
+  // The detection a plane's fill reports (source kMap).
+  static void describe(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k, const Tally& tally,
+                       GlassDetection& detection);
+  template <class T>
+  void fill_opening(const WallOpening& opening, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
+                    PipelineResult& out, GlassDetection& detection);
+  // Finds, observes and fills the openings of the confirmed panes' walls; copies `result` into
+  // out_ (and points `target` there) when the first one is filled and `target` is null.
+  void fill_openings(const PipelineResult& result, PipelineResult*& target, const CameraIntrinsics& k,
+                     const CameraPose& pose, int64_t stamp_ns);
 
   MapParams params_;
   PaneMap map_;
@@ -79,6 +103,11 @@ class MapStage {
   std::vector<Eigen::Vector2d> polygon_px_;
   std::vector<float> row_depth_;    // draw's scratch: one row span's depths
   std::vector<double> edge_slope_;  // draw's scratch: dx/dy of the polygon's edges
+  WallOpeningFinder opening_finder_;
+  cv::Mat wall_metres_;   // fill_openings' scratch: the frame's returns before the sonar filter, m
+  cv::Mat wall_samples_;  // the same, one per opening cell
+  std::vector<uint32_t> in_view_;   // confirmed panes with pixels in view this frame
+  std::vector<std::pair<Eigen::Vector3d, double>> walls_;  // fill_openings' scratch: distinct planes in view
 };
 
 }  // namespace glassfuse

@@ -40,6 +40,9 @@ struct PaneObservation {
   double offset = 0;
   std::vector<Eigen::Vector3d> outline;
   int64_t stamp_ns = 0;
+  // false: an opening in a known pane's wall (wall_openings.hpp), not a speckle. It counts towards
+  // map.confirm_count like a speckle but does not clear what the depth and sonar said against a pane.
+  bool speckle = true;
 };
 
 // A confirmed pane of an earlier flight's map (map.yaml), as io::read_map_file checked it: unit
@@ -58,6 +61,7 @@ struct PaneMapCounters {
   uint64_t dropped_contradicted = 0, expired_tentative = 0, evicted = 0, refused_observations = 0;
   uint64_t prior_loaded = 0, prior_dropped = 0;  // prior panes loaded, and of them dropped by contradiction
   uint64_t heard_past = 0;                        // frames whose sonar echo came from beyond a pane
+  uint64_t opening_observations = 0;              // observations that were openings in a known wall
 };
 
 class PaneMap {

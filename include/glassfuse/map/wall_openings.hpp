@@ -1,0 +1,64 @@
+#pragma once
+// Openings in the wall of a known pane. Glass comes in walls: a window of several panes, a glass
+// facade. A confirmed pane says where its wall's plane is, and in a frame the ToF shows that wall's
+// other openings as clearly as it shows the wall: where the rays meet the plane the wall returns at
+// the plane's depth, an opening returns nothing or what lies beyond it. An opening that the wall
+// encloses above and below (a sill and a lintel: a window, not a doorway whose floor runs in front
+// of the plane) is glass the camera has no speckle of yet, at any angle the wall itself is seen at.
+// docs/map.md, "Openings in a known wall". No DDS, no I/O.
+#include <Eigen/Core>
+#include <vector>
+#include <opencv2/core.hpp>
+
+#include "glassfuse/depth_image.hpp"
+
+namespace glassfuse {
+
+struct WallOpeningParams {
+  double depth_margin_m = 0.1;        // a return within this of the plane is the wall
+  double max_depth_m = 4.0;           // the plane is looked at up to this depth
+  double rim_fraction = 0.75;         // share of the rim that must be the wall, and of the columns it closes above and below
+  double max_incidence_deg = 70.0;    // beyond this the wall itself returns too little to tell
+  int min_area_px = 400;              // smaller see-through blobs are dropouts, not openings
+};
+
+// One opening: grid cells (WallOpeningFinder::kCellPx square) whose ray meets the plane with no
+// return at or before it, 4-connected, enclosed by the wall.
+struct WallOpening {
+  struct Run {
+    int row, first, last;  // cells first..last (inclusive) of grid row `row`
+  };
+  std::vector<Run> runs;   // the outer span of each of its grid rows, top to bottom
+  int area_cells = 0;
+  int rim_wall = 0, rim_other = 0;  // 4-neighbour cells: the wall at the plane / anything else
+};
+
+class WallOpeningFinder {
+ public:
+  static constexpr int kCellPx = 4;  // one depth sample per 4x4 pixels: 1/16 of the frame's cost
+
+  // One return per cell (at its centre pixel) of a metric image (CV_32FC1, m, 0 = no return).
+  static void sample(const cv::Mat& metric, cv::Mat& samples);
+
+  // `samples`: the frame's returns, one per cell (sample()), before the sonar filter. The plane is
+  // normal . X = offset in the camera frame (normal unit, pointing away from the camera: offset
+  // > 0). Returns how many openings the wall encloses: opening(0) .. opening(n - 1), valid until
+  // the next call.
+  size_t find(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
+              const WallOpeningParams& params);
+  const WallOpening& opening(size_t i) const { return openings_[i]; }
+
+ private:
+  // Fills cells_; false when nothing in view lies in the plane (no opening can be closed).
+  bool classify(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
+                const WallOpeningParams& params);
+
+  cv::Mat cells_;                // per cell: what its sample shows of the plane (wall_openings.cpp)
+  cv::Mat labels_;               // per cell: its opening candidate + 1, 0 = none (CV_32SC1)
+  std::vector<cv::Point> stack_;
+  std::vector<float> ray_x_;     // per cell column: (u - cx) / fx
+  std::vector<WallOpening> openings_;  // the first found_ are this frame's; the rest keep their buffers
+  size_t found_ = 0;
+};
+
+}  // namespace glassfuse

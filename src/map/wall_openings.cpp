@@ -1,0 +1,187 @@
+#include "glassfuse/map/wall_openings.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glassfuse {
+
+namespace {
+
+// What one cell's sample shows of the plane.
+enum Cell : uint8_t {
+  kSeenThrough = 0,  // the ray meets the plane in range; no return at or before it
+  kWall = 1,         // a return at the plane's depth
+  kInFront = 2,      // a return before the plane: something stands in front of the wall
+  kOutside = 3,      // the plane is behind the camera, beyond range, or seen too obliquely
+  kFlush = 4,        // kWall within ToF noise of the plane: a surface lying in it, not crossing it
+};
+
+// A surface lying in the plane (a wall, a sill, a frame) stays within the ToF's noise of it, about
+// 1 % of the depth; a floor that runs under a doorway crosses the plane along the threshold, and
+// its returns leave that band within a cell or two. Only flush returns close an opening.
+constexpr double kFlushMinM = 0.03, kFlushFraction = 0.01;
+constexpr int kClosingCells = 2;  // flush cells in a row that close a column above and below
+
+bool is_wall(uint8_t cell) { return cell == kWall || cell == kFlush; }
+
+struct Rim {
+  int wall = 0, other = 0;
+  void add(uint8_t cell) {
+    if (is_wall(cell)) ++wall;
+    else ++other;
+  }
+  // Seen (not all image border) and the wall's share at least `fraction`.
+  bool enclosed(double fraction) const { return wall > 0 && wall >= fraction * (wall + other); }
+};
+
+}  // namespace
+
+void WallOpeningFinder::sample(const cv::Mat& metric, cv::Mat& samples) {
+  samples.create(metric.rows / kCellPx, metric.cols / kCellPx, CV_32FC1);
+  for (int gy = 0; gy < samples.rows; ++gy) {
+    const float* row = metric.ptr<float>(gy * kCellPx + kCellPx / 2);
+    float* out = samples.ptr<float>(gy);
+    for (int gx = 0; gx < samples.cols; ++gx) out[gx] = row[gx * kCellPx + kCellPx / 2];
+  }
+}
+
+bool WallOpeningFinder::classify(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset,
+                                 const CameraIntrinsics& k, const WallOpeningParams& params) {
+  const int rows = samples.rows, cols = samples.cols;
+  // Where the plane lies in range, normal . ray >= offset / max_depth: linear in the pixel, so if
+  // no corner of the image reaches it no pixel does (most walls of a map, most frames).
+  const double reach = offset / params.max_depth_m;
+  bool in_range = false;
+  for (const double u : {0.0, static_cast<double>(cols * kCellPx - 1)}) {
+    for (const double v : {0.0, static_cast<double>(rows * kCellPx - 1)}) {
+      in_range = in_range || normal.dot(Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0)) >= reach;
+    }
+  }
+  if (!in_range) return false;
+  cells_.create(rows, cols, CV_8UC1);
+  ray_x_.resize(static_cast<size_t>(cols));
+  for (int gx = 0; gx < cols; ++gx) ray_x_[static_cast<size_t>(gx)] = static_cast<float>((gx * kCellPx + kCellPx / 2 - k.cx) / k.fx);
+  const double cos_incidence = std::cos(params.max_incidence_deg * M_PI / 180.0);
+  const auto cos2 = static_cast<float>(cos_incidence * cos_incidence), margin = static_cast<float>(params.depth_margin_m);
+  const auto max_depth = static_cast<float>(params.max_depth_m), plane_offset = static_cast<float>(offset);
+  const auto nx = static_cast<float>(normal.x()), flush_fraction = static_cast<float>(kFlushFraction);
+  const auto flush_min = static_cast<float>(kFlushMinM);
+  int flush_cells = 0;
+  for (int gy = 0; gy < rows; ++gy) {
+    const auto ray_y = static_cast<float>((gy * kCellPx + kCellPx / 2 - k.cy) / k.fy);
+    const auto b = static_cast<float>(normal.y() * ray_y + normal.z());
+    const float* __restrict r = samples.ptr<float>(gy);
+    uint8_t* __restrict out = cells_.ptr<uint8_t>(gy);
+    for (int gx = 0; gx < cols; ++gx) {
+      const float rx = ray_x_[static_cast<size_t>(gx)];
+      const float along = nx * rx + b;  // normal . ray; the depth along the optical axis is offset / along
+      const float z = plane_offset / along;
+      const bool usable = along > 0.f && z <= max_depth && along * along >= cos2 * (rx * rx + ray_y * ray_y + 1.f);
+      const float flush = std::max(flush_min, flush_fraction * z);
+      uint8_t cell = kOutside;
+      if (usable) {
+        if (!(r[gx] > 0.f) || r[gx] > z + margin) cell = kSeenThrough;
+        else if (r[gx] < z - margin) cell = kInFront;
+        else cell = std::abs(r[gx] - z) <= flush ? kFlush : kWall;
+      }
+      out[gx] = cell;
+      flush_cells += cell == kFlush;
+    }
+  }
+  // Nothing lying in the plane: no sill or lintel can close an opening.
+  return flush_cells >= 2 * kClosingCells;
+}
+
+size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset,
+                               const CameraIntrinsics& k, const WallOpeningParams& params) {
+  found_ = 0;
+  if (offset <= 0 || !classify(samples, normal, offset, k, params)) return 0;
+  const int rows = cells_.rows, cols = cells_.cols;
+  labels_.create(rows, cols, CV_32SC1);
+  labels_.setTo(0);
+  const int min_cells = std::max(1, params.min_area_px / (kCellPx * kCellPx));
+  int label = 0;
+  for (int sy = 0; sy < rows; ++sy) {
+    for (int sx = 0; sx < cols; ++sx) {
+      if (cells_.at<uint8_t>(sy, sx) != kSeenThrough || labels_.at<int>(sy, sx) != 0) continue;
+      // Flood the candidate, counting its rim.
+      ++label;
+      int area = 0;
+      Rim rim;
+      int top = sy, bottom = sy, left = sx, right = sx;
+      stack_.clear();
+      stack_.emplace_back(sx, sy);
+      labels_.at<int>(sy, sx) = label;
+      while (!stack_.empty()) {
+        const cv::Point p = stack_.back();
+        stack_.pop_back();
+        ++area;
+        top = std::min(top, p.y);
+        bottom = std::max(bottom, p.y);
+        left = std::min(left, p.x);
+        right = std::max(right, p.x);
+        const uint8_t* cell_row = cells_.ptr<uint8_t>(p.y);
+        int* label_row = labels_.ptr<int>(p.y);
+        auto visit = [&](uint8_t cell, int& l, int x, int y) {
+          if (cell != kSeenThrough) {
+            rim.add(cell);
+          } else if (l == 0) {
+            l = label;
+            stack_.emplace_back(x, y);
+          }
+        };
+        // Rows are contiguous (create), so the rows above and below are -cols and +cols away. The
+        // image border says nothing: neighbours beyond it are skipped.
+        if (p.y > 0) visit(cell_row[p.x - cols], label_row[p.x - cols], p.x, p.y - 1);
+        if (p.y < rows - 1) visit(cell_row[p.x + cols], label_row[p.x + cols], p.x, p.y + 1);
+        if (p.x > 0) visit(cell_row[p.x - 1], label_row[p.x - 1], p.x - 1, p.y);
+        if (p.x < cols - 1) visit(cell_row[p.x + 1], label_row[p.x + 1], p.x + 1, p.y);
+      }
+      if (area < min_cells || !rim.enclosed(params.rim_fraction)) continue;
+      // A window: in each of its columns a surface lying in the plane closes it above and below (a
+      // lintel and a sill, or a frame). Not a doorway (the floor under it crosses the plane), not
+      // the open space above a wall or around a free-standing frame (the image border or nothing
+      // closes it), not an opening cut by the top or bottom of the image (nothing says what
+      // closes it there).
+      int columns = 0, closed = 0;
+      for (int x = left; x <= right; ++x) {
+        int first = -1, last = -1;
+        for (int y = top; y <= bottom; ++y) {
+          if (labels_.at<int>(y, x) != label) continue;
+          if (first < 0) first = y;
+          last = y;
+        }
+        if (first < 0) continue;
+        ++columns;
+        auto flush_run = [&](int from, int step) {
+          for (int i = 0; i < kClosingCells; ++i) {
+            const int y = from + i * step;
+            if (y < 0 || y >= rows || cells_.at<uint8_t>(y, x) != kFlush) return false;
+          }
+          return true;
+        };
+        closed += flush_run(first - 1, -1) && flush_run(last + 1, 1);
+      }
+      if (closed < params.rim_fraction * columns) continue;
+      if (found_ == openings_.size()) openings_.emplace_back();  // kept: no allocation per frame
+      WallOpening& opening = openings_[found_++];
+      opening.area_cells = area;
+      opening.rim_wall = rim.wall;
+      opening.rim_other = rim.other;
+      opening.runs.clear();
+      for (int y = top; y <= bottom; ++y) {
+        const int* l = labels_.ptr<int>(y);
+        int first = -1, last = -1;
+        for (int x = 0; x < cols; ++x) {
+          if (l[x] != label) continue;
+          if (first < 0) first = x;
+          last = x;
+        }
+        if (first >= 0) opening.runs.push_back({y, first, last});
+      }
+    }
+  }
+  return found_;
+}
+
+}  // namespace glassfuse
