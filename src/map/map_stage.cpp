@@ -116,24 +116,20 @@ GLASSFUSE_SIMD_CLONES RowFill fill_span(const float* metric, uint8_t* mask, floa
 }
 
 // The fused image's depth outside the mask, in metres (0 = no return or glass): the frame's
-// returns before the sonar filter.
-template <class T>
-float unfiltered_at(const PipelineResult& frame, int x, int y) {
-  return frame.mask.at<uint8_t>(y, x) != 0 ? 0.f : DepthTraits<T>::to_metres(frame.fused.at<T>(y, x));
-}
-
-// The same, at each wall-opening cell's centre (WallOpeningFinder::sample).
+// returns before the sonar filter, at each wall-opening cell's centre (WallOpeningFinder::sample).
 template <class T>
 void unfiltered_samples(const PipelineResult& frame, cv::Mat& out) {
   constexpr int c = WallOpeningFinder::kCellPx;
   out.create(frame.mask.rows / c, frame.mask.cols / c, CV_32FC1);
   for (int gy = 0; gy < out.rows; ++gy) {
+    const T* fused = frame.fused.ptr<T>(gy * c + c / 2) + c / 2;
+    const uint8_t* mask = frame.mask.ptr<uint8_t>(gy * c + c / 2) + c / 2;
     float* row = out.ptr<float>(gy);
-    for (int gx = 0; gx < out.cols; ++gx) row[gx] = unfiltered_at<T>(frame, gx * c + c / 2, gy * c + c / 2);
+    for (int gx = 0; gx < out.cols; ++gx) row[gx] = mask[gx * c] != 0 ? 0.f : DepthTraits<T>::to_metres(fused[gx * c]);
   }
 }
 
-// Pixels from..to of row y of the same, into the same pixels of `out` (CV_32FC1).
+// The same for pixels from..to of row y, into the same pixels of `out` (CV_32FC1).
 template <class T>
 void unfiltered_span(const PipelineResult& frame, int y, int from, int to, cv::Mat& out) {
   const T* __restrict fused = frame.fused.ptr<T>(y);

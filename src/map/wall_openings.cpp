@@ -67,26 +67,29 @@ bool WallOpeningFinder::classify(const cv::Mat& samples, const Eigen::Vector3d& 
   const auto nx = static_cast<float>(normal.x()), flush_fraction = static_cast<float>(kFlushFraction);
   const auto flush_min = static_cast<float>(kFlushMinM);
   int flush_cells = 0;
+  code_.resize(static_cast<size_t>(cols));
   for (int gy = 0; gy < rows; ++gy) {
     const auto ray_y = static_cast<float>((gy * kCellPx + kCellPx / 2 - k.cy) / k.fy);
     const auto b = static_cast<float>(normal.y() * ray_y + normal.z());
+    const float ray_yy = ray_y * ray_y + 1.f;
     const float* __restrict r = samples.ptr<float>(gy);
-    uint8_t* __restrict out = cells_.ptr<uint8_t>(gy);
+    const float* __restrict rx = ray_x_.data();
+    int32_t* __restrict code = code_.data();
+    // Branch-free in 32-bit lanes, so GCC vectorises it; packed to bytes below.
     for (int gx = 0; gx < cols; ++gx) {
-      const float rx = ray_x_[static_cast<size_t>(gx)];
-      const float along = nx * rx + b;  // normal . ray; the depth along the optical axis is offset / along
+      const float along = nx * rx[gx] + b;  // normal . ray; the depth along the optical axis is offset / along
       const float z = plane_offset / along;
-      const bool usable = along > 0.f && z <= max_depth && along * along >= cos2 * (rx * rx + ray_y * ray_y + 1.f);
-      const float flush = std::max(flush_min, flush_fraction * z);
-      uint8_t cell = kOutside;
-      if (usable) {
-        if (!(r[gx] > 0.f) || r[gx] > z + margin) cell = kSeenThrough;
-        else if (r[gx] < z - margin) cell = kInFront;
-        else cell = std::abs(r[gx] - z) <= flush ? kFlush : kWall;
-      }
-      out[gx] = cell;
-      flush_cells += cell == kFlush;
+      const int usable = (along > 0.f) & (z <= max_depth) & (along * along >= cos2 * (rx[gx] * rx[gx] + ray_yy));
+      const int seen = (r[gx] > 0.f ? 0 : 1) | (r[gx] > z + margin);
+      const int front = r[gx] < z - margin;
+      const int flush = std::abs(r[gx] - z) <= std::max(flush_min, flush_fraction * z);
+      const int at_plane = (1 - seen) * (1 - front);
+      const int cell = seen * kSeenThrough + (1 - seen) * front * kInFront + at_plane * (flush * kFlush + (1 - flush) * kWall);
+      code[gx] = usable * cell + (1 - usable) * kOutside;
+      flush_cells += usable * at_plane * flush;
     }
+    uint8_t* __restrict out = cells_.ptr<uint8_t>(gy);
+    for (int gx = 0; gx < cols; ++gx) out[gx] = static_cast<uint8_t>(code[gx]);
   }
   // Nothing lying in the plane: no sill or lintel can close an opening.
   return flush_cells >= 2 * kClosingCells;

@@ -2,7 +2,9 @@
 // map, nothing when map.enabled is false. The camera turns 7 deg per frame inside a ring of 20
 // confirmed panes (3-4 in view); the frame has no return at all, so every pane pixel in view is
 // filled: the stage's worst case. Arguments: panes in the map, 0/1 map.enabled, 0/1 in place (the
-// node's path, MapStage::apply_in_place; 0: apply, which copies the result when a pane is in view).
+// node's path, MapStage::apply_in_place; 0: apply, which copies the result when a pane is in view),
+// 0/1 map.fill_openings (its walls in view are sampled and classified; with no return at all
+// nothing lies in them, so no opening is searched further).
 // BM_MapStageWall: the same ring, the camera still before the first pane's wall, which returns
 // around two openings (the pane's own and a window beside it): what the openings search and fill
 // (docs/map.md, stage 5) cost on a frame that has them. Argument: 0/1 map.fill_openings.
@@ -52,6 +54,7 @@ void BM_MapStage(benchmark::State& state) {
   const bool in_place = state.range(2) != 0;
   MapParams params;
   params.enabled = state.range(1) != 0;
+  params.fill_openings = state.range(3) != 0;
   params.drop_count = 1 << 20;  // nothing contradicts here; keep the ring intact
   params.max_panes = 64;
   params.tentative_max_age_s = 1e6;
@@ -139,10 +142,11 @@ void BM_MapStageWall(benchmark::State& state) {
 BENCHMARK(BM_MapStageWall)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_MapStage)
-    ->Args({20, 0, 0})
-    ->Args({0, 1, 0})
-    ->Args({20, 1, 0})
-    ->Args({20, 1, 1})
+    ->Args({20, 0, 0, 1})
+    ->Args({0, 1, 0, 1})
+    ->Args({20, 1, 0, 1})
+    ->Args({20, 1, 1, 0})
+    ->Args({20, 1, 1, 1})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

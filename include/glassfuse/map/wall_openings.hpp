@@ -57,6 +57,7 @@ class WallOpeningFinder {
   cv::Mat labels_;               // per cell: its opening candidate + 1, 0 = none (CV_32SC1)
   std::vector<cv::Point> stack_;
   std::vector<float> ray_x_;     // per cell column: (u - cx) / fx
+  std::vector<int32_t> code_;    // classify's scratch: one row's cells before they are packed
   std::vector<WallOpening> openings_;  // the first found_ are this frame's; the rest keep their buffers
   size_t found_ = 0;
 };
