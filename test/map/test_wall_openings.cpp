@@ -226,5 +226,36 @@ TEST(MapOpenings, ADoorwayBesideAConfirmedPaneIsNotFilled) {
   EXPECT_EQ(s.masked_in_opening, 0) << "the doorway was filled as glass";
 }
 
+TEST(MapOpenings, TheNodesInPlacePathFillsTheSamePixelsAsTheCopy) {
+  // The node draws into the pipeline's own result (apply_in_place); process copies (apply).
+  const sim::Simulator simulator(scenario("{offset: [1.5, 0.3], size: [1.0, 1.3]}", "in_place"));
+  const PipelineParameters params = make_preset("preset3");
+  map_test::Flight copying(params);
+  Pipeline pipeline(params);
+  MapStage in_place(params.map);
+  const std::vector<CameraPose> poses = simulator.odometry();
+  const std::vector<sim::SonarSample> sonar_samples = simulator.sonar();
+  int openings = 0;
+  for (int i = 0; i < 30; ++i) {
+    const PipelineResult& copied = copying.run(simulator, i);
+    SonarHistory sonar;
+    for (const auto& sample : sonar_samples) {
+      if (sample.stamp_ns <= copying.frame_truth.stamp_ns) sonar.push({sample.range_m, sample.stamp_ns, 0.15, 6.45});
+    }
+    DepthFrameView view;
+    view.depth = copying.frame_truth.depth_mm;
+    view.intrinsics = simulator.intrinsics();
+    view.stamp_ns = copying.frame_truth.stamp_ns;
+    pipeline.process(view, sonar.at_or_before(view.stamp_ns));
+    PipelineResult& own = pipeline.last_result();
+    in_place.apply_in_place(own, pipeline.filtered_metres(), view.intrinsics, view.stamp_ns, poses[static_cast<size_t>(i)]);
+    openings += in_place.last_frame().openings;
+    EXPECT_EQ(cv::countNonZero(own.mask != copied.mask), 0) << "frame " << i;
+    EXPECT_EQ(cv::countNonZero(own.fused != copied.fused), 0) << "frame " << i;
+    EXPECT_EQ(own.detections.size(), copied.detections.size()) << "frame " << i;
+  }
+  EXPECT_GE(openings, 10) << "the flight should have openings to compare";
+}
+
 }  // namespace wall_openings_test
 }  // namespace glassfuse
