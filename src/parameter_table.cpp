@@ -199,7 +199,7 @@ std::vector<Entry> build_table() {
   t.push_back(field("map.fill_openings", &P::map, &MapParams::fill_openings, 0, 1,
                     "Fill and map the openings a confirmed pane's wall encloses (above and below too), before any "
                     "speckle shows on them"));
-  t.push_back(field("map.opening_rim_fraction", &P::map, &MapParams::opening_rim_fraction, 0.0, 1.0,
+  t.push_back(field("map.opening_rim_fraction", &P::map, &MapParams::opening_rim_fraction, 0.05, 1.0,
                     "Share of an opening's rim, and of its columns (above and below both), that must be the wall's "
                     "returns at its plane"));
   t.push_back(field("map.opening_max_incidence_deg", &P::map, &MapParams::opening_max_incidence_deg, 0.0, 89.0,

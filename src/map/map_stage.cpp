@@ -115,21 +115,26 @@ GLASSFUSE_SIMD_CLONES RowFill fill_span(const float* metric, uint8_t* mask, floa
   return fill_row(metric, mask, fused, depth, count, w0, dw, max_depth, margin);
 }
 
-// The fused image's depth outside the mask, in metres (0 = no return or glass): the frame's
-// returns before the sonar filter, at each wall-opening cell's centre (WallOpeningFinder::sample).
+// The fused image's depth in metres at each wall-opening cell's centre (WallOpeningFinder::sample):
+// outside the mask the frame's return before the sonar filter (0 = none), inside it minus the
+// glass's depth.
 template <class T>
-void unfiltered_samples(const PipelineResult& frame, cv::Mat& out) {
+void wall_samples(const PipelineResult& frame, cv::Mat& out) {
   constexpr int c = WallOpeningFinder::kCellPx;
   out.create(frame.mask.rows / c, frame.mask.cols / c, CV_32FC1);
   for (int gy = 0; gy < out.rows; ++gy) {
     const T* fused = frame.fused.ptr<T>(gy * c + c / 2) + c / 2;
     const uint8_t* mask = frame.mask.ptr<uint8_t>(gy * c + c / 2) + c / 2;
     float* row = out.ptr<float>(gy);
-    for (int gx = 0; gx < out.cols; ++gx) row[gx] = mask[gx * c] != 0 ? 0.f : DepthTraits<T>::to_metres(fused[gx * c]);
+    for (int gx = 0; gx < out.cols; ++gx) {
+      const float metres = DepthTraits<T>::to_metres(fused[gx * c]);
+      row[gx] = mask[gx * c] != 0 ? -metres : metres;
+    }
   }
 }
 
-// The same for pixels from..to of row y, into the same pixels of `out` (CV_32FC1).
+// Pixels from..to of row y: the fused image's depth outside the mask in metres (0 = no return or
+// glass), into the same pixels of `out` (CV_32FC1): the returns the opening's fill is judged by.
 template <class T>
 void unfiltered_span(const PipelineResult& frame, int y, int from, int to, cv::Mat& out) {
   const T* __restrict fused = frame.fused.ptr<T>(y);
@@ -403,12 +408,12 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
   if (walls_.empty()) return;
   // The wall is judged by its returns before the sonar filter: the filter removes whatever lies
   // beyond the sonar's echo (often the wall beside a pane), which would read as an opening. Glass
-  // already in the mask counts as seen through. One sample per cell for the search; each span of
-  // an opening's fill is converted as it is filled.
+  // already in the mask is judged by its own depth (wall_openings.hpp). One sample per cell for
+  // the search; each span of an opening's fill is converted as it is filled.
   const PipelineResult& frame = target != nullptr ? *target : result;
   const bool millimetres = frame.fused.type() == CV_16UC1;
-  if (millimetres) unfiltered_samples<uint16_t>(frame, wall_samples_);
-  else unfiltered_samples<float>(frame, wall_samples_);
+  if (millimetres) wall_samples<uint16_t>(frame, wall_samples_);
+  else wall_samples<float>(frame, wall_samples_);
   const cv::Mat* filtered = metric_;
   WallOpeningParams search;
   search.depth_margin_m = params_.depth_margin_m;
@@ -427,29 +432,6 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
     }
     for (size_t i = 0; i < found; ++i) {
       const WallOpening& opening = opening_finder_.opening(i);
-      // Its outline on the plane: each grid row's outer cells, and the top and bottom cells' edges.
-      outline_.clear();
-      auto add = [&](int u, int v) {
-        const Eigen::Vector3d ray = pixel_ray(u, v, k);
-        const double depth = offset / normal.dot(ray);
-        if (depth > 0) outline_.push_back(rotation * (depth * ray) + pose.position);
-      };
-      for (const WallOpening::Run& run : opening.runs) {
-        add(run.first * c, run.row * c + c / 2);
-        add(run.last * c + c - 1, run.row * c + c / 2);
-      }
-      const WallOpening::Run &top = opening.runs.front(), &bottom = opening.runs.back();
-      add(top.first * c, top.row * c);
-      add(top.last * c + c - 1, top.row * c);
-      add(bottom.first * c, bottom.row * c + c - 1);
-      add(bottom.last * c + c - 1, bottom.row * c + c - 1);
-      PaneObservation observation;
-      observation.normal = rotation * normal;
-      observation.offset = offset + observation.normal.dot(pose.position);
-      observation.outline = outline_;
-      observation.stamp_ns = stamp_ns;
-      observation.speckle = false;
-      const uint32_t id = map_.integrate(observation);
       ++stats_.openings;
       if (target == nullptr) {
         copy_result(result, out_);
@@ -460,27 +442,63 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
       else fill_opening<float>(opening, normal, offset, k, *target, detection);
       if (detection.filled_pixels == 0) continue;
       stats_.filled_pixels += detection.filled_pixels;
-      // The rest of a drawn pane's own opening joins that pane's detection: one per pane.
-      const auto drawn = std::find_if(target->detections.begin(), target->detections.end(), [&](const GlassDetection& d) {
-        return d.source == DetectionSource::kMap && d.track_id == id && id != 0;
-      });
-      if (drawn != target->detections.end()) {
+      // Observed only when it added a view's worth of glass (map.min_view_pixels): a pane whose
+      // polygon already covers its opening is not observed again by its own drawn pixels every
+      // frame; a new pane, or the unseen rest of a known one, is.
+      uint32_t id = 0;
+      if (detection.filled_pixels >= static_cast<uint32_t>(params_.min_view_pixels)) {
+        // Its outline on the plane: each grid row's outer cells' centres (half a cell inside its
+        // edge: the polygon does not reach past the opening).
+        outline_.clear();
+        for (const WallOpening::Run& run : opening.runs) {
+          for (const int u : {run.first * c + c / 2, run.last * c + c / 2}) {
+            const Eigen::Vector3d ray = pixel_ray(u, run.row * c + c / 2, k);
+            const double depth = offset / normal.dot(ray);
+            if (depth > 0) outline_.push_back(rotation * (depth * ray) + pose.position);
+          }
+        }
+        PaneObservation observation;
+        observation.normal = rotation * normal;
+        observation.offset = offset + observation.normal.dot(pose.position);
+        observation.outline.swap(outline_);  // lent, not copied: outline_ keeps its buffer
+        observation.stamp_ns = stamp_ns;
+        observation.speckle = false;
+        id = map_.integrate(observation);
+        outline_.swap(observation.outline);
+      }
+      // The fill joins the detection of the drawn pane it was observed into, or else of the drawn
+      // pane of this wall whose box it overlaps most: one detection per pane.
+      auto joins = target->detections.end();
+      int best_overlap = 0;
+      for (auto it = target->detections.begin(); it != target->detections.end(); ++it) {
+        if (it->source != DetectionSource::kMap) continue;
+        if (id != 0 && it->track_id == id) {
+          joins = it;
+          break;
+        }
+        const int overlap = (it->region & detection.region).area();
+        if (id == 0 && overlap > best_overlap) {
+          best_overlap = overlap;
+          joins = it;
+        }
+      }
+      if (joins != target->detections.end()) {
         Tally both;
-        both.filled = drawn->filled_pixels + detection.filled_pixels;
-        for (const cv::Rect& box : {drawn->region, detection.region}) {
+        both.filled = joins->filled_pixels + detection.filled_pixels;
+        for (const cv::Rect& box : {joins->region, detection.region}) {
           both.bounds.add_span(box.y, box.x, box.br().x - 1);
           both.bounds.add_span(box.br().y - 1, box.x, box.br().x - 1);
         }
-        const uint32_t hits = drawn->hits;
-        const Eigen::Vector3d plane_normal = drawn->plane.normal;  // the pane's own plane stays
-        const double plane_offset = drawn->plane.offset;
-        describe(plane_normal, plane_offset, k, both, *drawn);
-        drawn->track_id = id;
-        drawn->hits = hits;
+        const uint32_t track = joins->track_id, hits = joins->hits;
+        const Eigen::Vector3d plane_normal = joins->plane.normal;  // the pane's own plane stays
+        const double plane_offset = joins->plane.offset;
+        describe(plane_normal, plane_offset, k, both, *joins);
+        joins->track_id = track;
+        joins->hits = hits;
         continue;
       }
       detection.track_id = id;
-      const MapPane* pane = map_.find(id);
+      const MapPane* pane = id != 0 ? map_.find(id) : nullptr;
       detection.hits = pane != nullptr ? pane->observations : 0;
       target->detections.push_back(detection);
     }

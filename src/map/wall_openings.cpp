@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "glassfuse/mat_buffer.hpp"
+
 namespace glassfuse {
 
 namespace {
@@ -80,11 +82,17 @@ bool WallOpeningFinder::classify(const cv::Mat& samples, const Eigen::Vector3d& 
       const float along = nx * rx[gx] + b;  // normal . ray; the depth along the optical axis is offset / along
       const float z = plane_offset / along;
       const int usable = (along > 0.f) & (z <= max_depth) & (along * along >= cos2 * (rx[gx] * rx[gx] + ray_yy));
-      const int seen = (r[gx] > 0.f ? 0 : 1) | (r[gx] > z + margin);
-      const int front = r[gx] < z - margin;
-      const int flush = std::abs(r[gx] - z) <= std::max(flush_min, flush_fraction * z);
+      // Glass already in the mask (a negative sample: minus the glass's depth) is seen through
+      // where it lies at or beyond this plane and stands before it otherwise: a pane before a
+      // wall is no hole in that wall.
+      const int is_glass = r[gx] < 0.f;
+      const float depth = std::abs(r[gx]);
+      const int seen_return = (depth > 0.f ? 0 : 1) | (depth > z + margin);
+      const int seen = is_glass * (depth >= z - margin) + (1 - is_glass) * seen_return;
+      const int front = (1 - seen) * (depth < z - margin);
+      const int flush = (1 - is_glass) * (std::abs(depth - z) <= std::max(flush_min, flush_fraction * z));
       const int at_plane = (1 - seen) * (1 - front);
-      const int cell = seen * kSeenThrough + (1 - seen) * front * kInFront + at_plane * (flush * kFlush + (1 - flush) * kWall);
+      const int cell = seen * kSeenThrough + front * kInFront + at_plane * (flush * kFlush + (1 - flush) * kWall);
       code[gx] = usable * cell + (1 - usable) * kOutside;
       flush_cells += usable * at_plane * flush;
     }
@@ -101,7 +109,7 @@ size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& no
   if (offset <= 0 || !classify(samples, normal, offset, k, params)) return 0;
   const int rows = cells_.rows, cols = cells_.cols;
   labels_.create(rows, cols, CV_32SC1);
-  labels_.setTo(0);
+  set_zero(labels_);
   const int min_cells = std::max(1, params.min_area_px / (kCellPx * kCellPx));
   int label = 0;
   for (int sy = 0; sy < rows; ++sy) {

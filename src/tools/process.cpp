@@ -78,6 +78,7 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
     summary.median_map_us = map_us[map_us.size() / 2];
   }
   summary.panes_confirmed = map.map().confirmed_count();
+  summary.opening_observations = map.map().counters().opening_observations;
   summary.prior_panes_loaded = map.map().counters().prior_loaded;
   summary.prior_panes_dropped = map.map().counters().prior_dropped;
   return summary;

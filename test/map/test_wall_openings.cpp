@@ -252,9 +252,57 @@ TEST(MapOpenings, TheNodesInPlacePathFillsTheSamePixelsAsTheCopy) {
     openings += in_place.last_frame().openings;
     EXPECT_EQ(cv::countNonZero(own.mask != copied.mask), 0) << "frame " << i;
     EXPECT_EQ(cv::countNonZero(own.fused != copied.fused), 0) << "frame " << i;
-    EXPECT_EQ(own.detections.size(), copied.detections.size()) << "frame " << i;
+    ASSERT_EQ(own.detections.size(), copied.detections.size()) << "frame " << i;
+    for (size_t d = 0; d < own.detections.size(); ++d) {
+      const GlassDetection &a = own.detections[d], &b = copied.detections[d];
+      EXPECT_EQ(a.source, b.source) << "frame " << i;
+      EXPECT_EQ(a.region, b.region) << "frame " << i;
+      EXPECT_EQ(a.track_id, b.track_id) << "frame " << i;
+      EXPECT_EQ(a.filled_pixels, b.filled_pixels) << "frame " << i;
+      EXPECT_EQ(a.depth_m, b.depth_m) << "frame " << i;
+    }
   }
   EXPECT_GE(openings, 10) << "the flight should have openings to compare";
+}
+
+// A prior pane at `z` (normal +z) over x0..x1, y0..y1 in the world = camera frame here.
+PriorPane prior_pane(uint32_t id, double x0, double x1, double y0, double y1, double z) {
+  PriorPane p;
+  p.id = id;
+  p.normal = Eigen::Vector3d::UnitZ();
+  p.offset = z;
+  p.outline = {{x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z}};
+  p.observations = 5;
+  return p;
+}
+
+TEST(MapOpenings, AGlassPaneBeforeAWindowedWallIsNoHoleInThatWallAndPanesAreNotSelfObserved) {
+  // A window (pane 1) in a back wall at 3 m, and a glass pane (2) at 2 m before that wall: the ToF
+  // sees the wall through pane 2 at the wall's depth. Pane 2's drawn pixels are glass before the
+  // wall, not an opening of it; and neither pane's own, already covered opening is observed again.
+  const CameraIntrinsics k = test::vga_intrinsics();
+  MapStage stage;
+  stage.load_prior({prior_pane(1, -1.5, -1.1, -0.3, 0.3, 3.0), prior_pane(2, 0.2, 0.6, -0.2, 0.2, 2.0)});
+  cv::Mat returns(kHeight, kWidth, CV_32FC1);
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      const double rx = (x - k.cx) / k.fx, ry = (y - k.cy) / k.fy;
+      const bool window = rx * 3 > -1.5 && rx * 3 < -1.1 && std::abs(ry * 3) < 0.3;
+      returns.at<float>(y, x) = window ? 0.f : 3.0f;
+    }
+  }
+  for (int frame = 0; frame < 6; ++frame) {
+    PipelineResult r;
+    r.fused = returns.clone();
+    r.mask = cv::Mat::zeros(kHeight, kWidth, CV_8UC1);
+    CameraPose pose;
+    pose.stamp_ns = frame * 100'000'000LL;
+    stage.apply_in_place(r, returns, k, pose.stamp_ns, pose);
+    EXPECT_EQ(map_test::count_source(r, DetectionSource::kMap), 2) << "frame " << frame;
+  }
+  ASSERT_EQ(stage.map().panes().size(), 2u) << "a pane was made on the solid wall behind pane 2";
+  for (const MapPane& pane : stage.map().panes()) EXPECT_EQ(pane.observations, 5u) << "pane " << pane.id;
+  EXPECT_EQ(stage.map().counters().opening_observations, 0u);
 }
 
 }  // namespace wall_openings_test

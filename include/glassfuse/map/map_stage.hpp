@@ -105,7 +105,7 @@ class MapStage {
   std::vector<double> edge_slope_;  // draw's scratch: dx/dy of the polygon's edges
   WallOpeningFinder opening_finder_;
   cv::Mat wall_metres_;   // fill_openings' scratch: the frame's returns before the sonar filter, m
-  cv::Mat wall_samples_;  // the same, one per opening cell
+  cv::Mat wall_samples_;  // one depth per opening cell: the return, or minus the glass's depth
   std::vector<uint32_t> in_view_;   // confirmed panes with pixels in view this frame
   std::vector<std::pair<Eigen::Vector3d, double>> walls_;  // fill_openings' scratch: distinct planes in view
 };

@@ -7,6 +7,7 @@
 // of the plane) is glass the camera has no speckle of yet, at any angle the wall itself is seen at.
 // docs/map.md, "Openings in a known wall". No DDS, no I/O.
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 #include <opencv2/core.hpp>
 
@@ -42,8 +43,8 @@ class WallOpeningFinder {
 
   // `samples`: the frame's returns, one per cell (sample()), before the sonar filter. The plane is
   // normal . X = offset in the camera frame (normal unit, pointing away from the camera: offset
-  // > 0). Returns how many openings the wall encloses: opening(0) .. opening(n - 1), valid until
-  // the next call.
+  // > 0). A negative sample is glass already in the frame's mask, at minus that depth. Returns
+  // how many openings the wall encloses: opening(0) .. opening(n - 1), valid until the next call.
   size_t find(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
               const WallOpeningParams& params);
   const WallOpening& opening(size_t i) const { return openings_[i]; }
