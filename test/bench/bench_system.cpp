@@ -70,6 +70,7 @@ class Driver {
           const double ms = static_cast<double>(msg_conversion::wall_clock_ns() - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;
           std::lock_guard<std::mutex> lock(mutex_);
           latencies_.push_back(ms);
+          processing_ms_.push_back(f.processing_us() * 1e-3);
         }) {
     const BenchFrame& clear = bench_frames()[0];
     for (size_t i = 0; i < clear.frames.size(); ++i) {
@@ -93,6 +94,7 @@ class Driver {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       latencies_.clear();
+      processing_ms_.clear();
     }
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
     auto next = Clock::now();
@@ -123,6 +125,12 @@ class Driver {
     return latencies_;
   }
 
+  // The node's own time per frame (pipeline and map stage, wall), as the last run's frames carry it.
+  std::vector<double> processing_ms() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return processing_ms_;
+  }
+
  private:
   bool with_poses_;
   dds::Participant participant_;
@@ -136,15 +144,19 @@ class Driver {
   uint64_t seq_ = 0;
   std::mutex mutex_;
   std::vector<double> latencies_;
+  std::vector<double> processing_ms_;
 };
+
+// The node binary: this build's, or another (--node) to compare two builds under one harness.
+std::string node_cli = GLASSFUSE_CLI;
 
 pid_t spawn_node(int domain) {
   return test::spawn_process(
-      {GLASSFUSE_CLI, "node", "--localhost", "--domain", std::to_string(domain), "--quiet", "--set", "preset=preset1"});
+      {node_cli, "node", "--localhost", "--domain", std::to_string(domain), "--quiet", "--set", "preset=preset1"});
 }
 
 pid_t spawn_mapper(int domain) {
-  return test::spawn_process({GLASSFUSE_CLI, "mapper", "--localhost", "--domain", std::to_string(domain), "--quiet"});
+  return test::spawn_process({node_cli, "mapper", "--localhost", "--domain", std::to_string(domain), "--quiet"});
 }
 
 // CPU share (% of one core) of a child over `wall_s`, from getrusage once it has exited on SIGTERM.
@@ -266,6 +278,9 @@ int run(int argc, char** argv) {
   app.add_option("--frames", frames, "Frames per latency run at 10 Hz")->capture_default_str();
   app.add_option("--cpu-seconds", cpu_seconds, "Seconds the node is fed at 10 Hz for the CPU share")->capture_default_str();
   app.add_option("--pipeline-json", pipeline_json, "Google Benchmark JSON of bench_pipeline, for the summary table");
+  app.add_option("--node", node_cli, "The glassfuse binary to run as the node (another build's, side by side)")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
   bool with_compressed = true;
   app.add_flag("!--no-compressed", with_compressed, "Two-process run without the compressed (ground) subscriber");
   std::vector<std::string> only;
@@ -324,12 +339,12 @@ int run(int argc, char** argv) {
   if (wanted("two-process")) {  // Two processes: `glassfuse node` and this one, over shared memory on one host.
     const pid_t node = spawn_node(domain + 1);
     if (node < 0) {
-      std::fprintf(stderr, "bench_system: cannot start %s\n", GLASSFUSE_CLI);
+      std::fprintf(stderr, "bench_system: cannot start %s\n", node_cli.c_str());
       return 1;
     }
     std::printf("node process %d (two-process run)\n", static_cast<int>(node));
     std::fflush(stdout);
-    double cpu_share = -1, steady_share = -1, peak_rss_mb = -1, remote_kb = 0;
+    double cpu_share = -1, steady_share = -1, peak_rss_mb = -1, remote_kb = 0, processing_p50 = -1;
     size_t remote_frames = 0;
     {
       Driver driver(domain + 1);
@@ -366,6 +381,7 @@ int run(int argc, char** argv) {
       const CpuWindow window(node);
       driver.run(10, cpu_seconds * 10);
       steady_share = window.finish(with_compressed ? "node, raw + compressed subscriber" : "node, raw subscriber only");
+      processing_p50 = quantile(driver.processing_ms(), 0.5);
       const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
       cpu_share = cpu_share_of(node, wall_s + 1.5, &peak_rss_mb);
       remote_frames = remote_count.load();
@@ -377,6 +393,7 @@ int run(int argc, char** argv) {
         steady_share, "%.1f", "<= 5",
         steady_share >= 0 && steady_share <= 5);
     add(rows, "  the same, whole life over the window (%)", cpu_share, "%.1f", "", true);
+    add(rows, "node processing p50 at 10 Hz (ms, wall)", processing_p50, "%.2f", "", true);
     add(rows, "node peak RSS (MiB)", peak_rss_mb, "%.0f", "", true);
   }
 
@@ -385,7 +402,7 @@ int run(int argc, char** argv) {
     const pid_t node = spawn_node(domain + 2);
     const pid_t mapper = spawn_mapper(domain + 2);
     if (node < 0 || mapper < 0) {
-      std::fprintf(stderr, "bench_system: cannot start %s\n", GLASSFUSE_CLI);
+      std::fprintf(stderr, "bench_system: cannot start %s\n", node_cli.c_str());
       return 1;
     }
     Driver driver(domain + 2, true);
