@@ -30,9 +30,10 @@ endif()
 # here: 3.0 ms against 0.64 ms per frame for the disk/ring responses).
 target_compile_options(glassfuse_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 # The pane's depth rows select z or 0 by three comparisons; under GCC's default -ftrapping-math it
-# keeps them as branches (a comparison with NaN may trap), so the row stayed scalar: 0.2 ms of a glass
-# frame. Without trap semantics it vectorises; the arithmetic (no FMA, no reassociation) and the
-# bits are the same. Only this file: no other loop of glassfuse_core vectorises differently.
+# keeps them as branches (a comparison with NaN may trap), so the row stayed scalar (4.5 % of the
+# node's CPU samples). Without trap semantics it vectorises; the arithmetic (no FMA, no
+# reassociation) and the bits are the same. Only this file: no other loop of glassfuse_core
+# vectorises differently with it.
 set_source_files_properties(reprojection.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 
 add_subdirectory(map)

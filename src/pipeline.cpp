@@ -41,9 +41,37 @@ void write_filled(const cv::Mat& mask, const cv::Mat& fill, cv::Mat fused) {
     const uint8_t* __restrict m = mask.ptr<uint8_t>(y);
     const float* __restrict f = fill.ptr<float>(y);
     T* __restrict out = fused.ptr<T>(y);
-    // A select rather than a branch, so the row vectorises.
-    for (int x = 0; x < cols; ++x) out[x] = m[x] != 0 ? DepthTraits<T>::from_metres(f[x]) : out[x];
+    // A select rather than a branch, and the value computed for every pixel (a conditional
+    // float conversion is control flow to GCC), so the row vectorises.
+    for (int x = 0; x < cols; ++x) {
+      const T filled = DepthTraits<T>::from_metres(f[x]);
+      out[x] = m[x] != 0 ? filled : out[x];
+    }
   }
+}
+
+// The pane's depth `z` (for pixels x0..x1-1) goes into the pixels of the run that have none yet:
+// mask 255, fill z. Returns how many, and the first and last of them. Selects, a count and min/max
+// by arithmetic rather than branches (GCC takes a select inside a min/max for control flow), so the
+// run vectorises; file-local, as inlined into the fill it did not.
+int take_run(const float* __restrict z, int x0, int x1, uint8_t* __restrict mask, float* __restrict fill,
+             int& lowest, int& highest) {
+  z -= x0;
+  int taken = 0, low = x1, past_high = 0;
+  for (int x = x0; x < x1; ++x) {
+    const float zx = z[x];
+    const uint8_t m = mask[x];
+    const bool take = (m == 0) & !(zx <= 0.f);
+    mask[x] = take ? uint8_t{255} : m;
+    fill[x] = take ? zx : fill[x];
+    const int t = take;
+    taken += t;
+    low = std::min(low, x + (1 - t) * x1);  // x1 when not taken: beyond every x
+    past_high = std::max(past_high, t * (x + 1));
+  }
+  lowest = low;
+  highest = past_high - 1;
+  return taken;
 }
 
 }  // namespace
@@ -298,14 +326,12 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
       const RunLabels::Run& run = runs.runs()[static_cast<size_t>(i)];
       if (!regions_.in_region(run.label, region)) continue;
       pane.span(y, run.x0, run.x1, span_depth_.data());
-      for (int x = run.x0; x < run.x1; ++x) {
-        const float z = span_depth_[static_cast<size_t>(x - run.x0)];
-        if (m[x] != 0 || z <= 0.f) continue;
-        m[x] = 255;
-        f[x] = z;
-        ++filled;
-        if (first < 0) first = x;
-        last = x;
+      int lowest = 0, highest = -1;
+      const int taken = take_run(span_depth_.data(), run.x0, run.x1, m, f, lowest, highest);
+      filled += static_cast<uint32_t>(taken);
+      if (taken > 0) {
+        if (first < 0) first = lowest;
+        last = highest;
       }
     }
     if (first >= 0) bounds.add_span(y, first, last);

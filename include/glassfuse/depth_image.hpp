@@ -26,10 +26,12 @@ struct DepthTraits<uint16_t> {
   static constexpr DepthEncoding kEncoding = DepthEncoding::kMillimetres16U;
   // Metres; 0 for no return.
   static float to_metres(uint16_t raw) { return static_cast<float>(raw) * 0.001f; }
+  // 0 for no return: metres <= 0 or NaN, or beyond 65.5 m. Round half up (metres > 0 where it
+  // counts), no libm call, and no branch, so a loop over it vectorises (the fused output's write).
   static uint16_t from_metres(float metres) {
-    if (!(metres > 0.f)) return 0;
-    const float mm = metres * 1000.f + 0.5f;  // round half up: metres > 0 here, and no libm call
-    return mm >= 65535.f ? uint16_t{0} : static_cast<uint16_t>(mm);  // beyond 65.5 m: no return
+    const float mm = metres * 1000.f + 0.5f;
+    const float kept = (metres > 0.f) & (mm < 65535.f) ? mm : 0.f;
+    return static_cast<uint16_t>(static_cast<int32_t>(kept));
   }
 };
 
