@@ -8,6 +8,7 @@
 #include "glassfuse/mat_buffer.hpp"
 #include "glassfuse/pixel_bounds.hpp"
 #include "glassfuse/roi.hpp"
+#include "glassfuse/simd_clones.hpp"
 
 namespace glassfuse {
 
@@ -53,8 +54,8 @@ void write_filled(const cv::Mat& mask, const cv::Mat& fill, cv::Mat fused) {
 // The pane's depth `z` (for pixels x0..x1-1) goes into the pixels of the run that have none yet:
 // mask 255, fill z. Returns how many, and the first and last of them. Selects, a count and min/max
 // by arithmetic rather than branches (GCC takes a select inside a min/max for control flow), so the
-// run vectorises; file-local, as inlined into the fill it did not.
-int take_run(const float* __restrict z, int x0, int x1, uint8_t* __restrict mask, float* __restrict fill,
+// run vectorises (file-local, as inlined into the fill it did not, and so its AVX2 clone links).
+GLASSFUSE_SIMD_CLONES int take_run(const float* __restrict z, int x0, int x1, uint8_t* __restrict mask, float* __restrict fill,
              int& lowest, int& highest) {
   z -= x0;
   int taken = 0, low = x1, past_high = 0;
