@@ -291,6 +291,13 @@ struct GlassFusionComponent::Impl {
       const auto newest = sonar.newest();
       stats.sonar_age_s = newest ? static_cast<double>(check.view->stamp_ns - newest->stamp_ns) * 1e-9 : -1.0;
     }
+    // The pipeline writes the fused depth and mask straight into the outgoing message (its
+    // buffers circulate between three messages, so they are set again for every frame).
+    const cv::Mat& depth = check.view->depth;
+    fused.depth().resize(depth.total() * depth.elemSize());
+    fused.glass_mask().resize(depth.total());
+    pipeline.set_output(cv::Mat(depth.rows, depth.cols, depth.type(), fused.depth().data()),
+                        cv::Mat(depth.rows, depth.cols, CV_8UC1, fused.glass_mask().data()));
     const PipelineResult* result = nullptr;
     try {
       pipeline.process(*check.view, reading);

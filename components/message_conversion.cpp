@@ -100,10 +100,13 @@ RangeCheck read_range(const msg::Range& range) {
 
 namespace {
 
-// Copies a continuous-or-not Mat into a byte sequence, reusing its capacity.
+// Copies a continuous-or-not Mat into a byte sequence, reusing its capacity; nothing to copy when
+// the Mat is the sequence's own memory (Pipeline::set_output).
 void copy_bytes(const cv::Mat& image, std::vector<uint8_t>& out) {
   const size_t row = image.cols * image.elemSize();
-  out.resize(row * static_cast<size_t>(image.rows));
+  const size_t bytes = row * static_cast<size_t>(image.rows);
+  if (image.isContinuous() && image.data == out.data() && out.size() == bytes) return;
+  out.resize(bytes);
   for (int y = 0; y < image.rows; ++y) std::memcpy(out.data() + row * y, image.ptr(y), row);
 }
 

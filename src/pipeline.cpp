@@ -355,6 +355,12 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
   out.region = bounds.rect();
 }
 
+void Pipeline::set_output(cv::Mat fused, cv::Mat mask) {
+  // create() and copyTo() keep an image of the right size and type, wherever its memory is.
+  result_.fused = fused;
+  result_.mask = mask;
+}
+
 void Pipeline::write_fused(const cv::Mat& raw) {
   raw.copyTo(result_.fused);
   // Only the filled boxes can differ from the raw depth.

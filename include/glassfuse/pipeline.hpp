@@ -84,6 +84,12 @@ class Pipeline {
   // The last frame's result, writable: for a later stage that adds to it in place (the pane map,
   // MapStage::apply_in_place) instead of copying it. The next call overwrites it as always.
   PipelineResult& last_result() { return result_; }
+  // Where the next frame's fused depth and mask are written: images over the caller's memory (the
+  // node: the outgoing message's buffers, so it copies neither), taken when they have the frame's
+  // size and type (fused: the input's, mask: CV_8UC1), else the pipeline uses buffers of its own.
+  // The memory must stay valid while the result is read; set it again before each frame whose
+  // memory may have moved.
+  void set_output(cv::Mat fused, cv::Mat mask);
 
  private:
   void check_input(const DepthFrameView& frame) const;

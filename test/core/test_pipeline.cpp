@@ -1,7 +1,9 @@
 // The whole pipeline on hand-made frames, and its handling of bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "glassfuse/errors.hpp"
 #include "glassfuse/pipeline.hpp"
@@ -65,6 +67,35 @@ TEST(Pipeline, SixteenBitInputGivesSixteenBitOutputInMillimetres) {
   EXPECT_EQ(r.fused.type(), CV_16UC1);
   EXPECT_NEAR(r.fused.at<uint16_t>(240, 200), 1500, 5);  // head-on pane: ~1.5 m everywhere
   EXPECT_EQ(r.fused.at<uint16_t>(5, 5), 1500);
+}
+
+TEST(Pipeline, WritesIntoTheCallersBuffersWhenTheyFitAndUsesItsOwnWhenNot) {
+  cv::Mat depth = framed_pane(kPane, 1.5f);
+  draw_speckle(depth, {320.f, 240.f}, 16.f, 1.5f, 5.f);
+  const cv::Mat mm = to_millimetres(depth);
+  Pipeline own, given;
+  std::vector<uint8_t> fused_bytes(640 * 480 * 2, 0xAB), mask_bytes(640 * 480, 0xCD);  // stale bytes
+  for (int i = 0; i < 2; ++i) {
+    const int64_t stamp = i * kFramePeriodNs;
+    const PipelineResult& expected = own.process(frame_of(mm, stamp), sonar_at(1.5, stamp));
+    given.set_output(cv::Mat(480, 640, CV_16UC1, fused_bytes.data()), cv::Mat(480, 640, CV_8UC1, mask_bytes.data()));
+    const PipelineResult& r = given.process(frame_of(mm, stamp), sonar_at(1.5, stamp));
+    EXPECT_EQ(r.fused.data, fused_bytes.data());
+    EXPECT_EQ(r.mask.data, mask_bytes.data());
+    EXPECT_EQ(cv::norm(r.fused, expected.fused, cv::NORM_INF), 0.0) << "frame " << i;
+    EXPECT_EQ(cv::norm(r.mask, expected.mask, cv::NORM_INF), 0.0) << "frame " << i;
+    EXPECT_EQ(r.detections.size(), expected.detections.size());
+  }
+  ASSERT_EQ(given.last_result().detections.size(), 1u);
+  EXPECT_GT(cv::countNonZero(given.last_result().mask), 100000);
+  // Buffers of another size or type are not written: the pipeline takes its own.
+  std::vector<uint8_t> small(320 * 240 * 2, 0xAB);
+  given.set_output(cv::Mat(240, 320, CV_16UC1, small.data()), cv::Mat(480, 640, CV_32FC1));
+  const PipelineResult& r = given.process(frame_of(mm, 2 * kFramePeriodNs), sonar_at(1.5, 2 * kFramePeriodNs));
+  EXPECT_NE(r.fused.data, small.data());
+  EXPECT_EQ(r.fused.size(), mm.size());
+  EXPECT_EQ(r.mask.type(), CV_8UC1);
+  EXPECT_EQ(std::count(small.begin(), small.end(), uint8_t{0xAB}), static_cast<long>(small.size()));
 }
 
 TEST(Pipeline, SpeckleOnClutterIsRejectedByEmptySpaceUnlessSonarRemovesTheClutter) {
