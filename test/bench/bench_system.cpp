@@ -175,6 +175,7 @@ double cpu_share_of(pid_t child, double wall_s, double* peak_rss_mb = nullptr) {
 struct Ticks {
   std::string name;
   long long ticks = 0;
+  long long system = 0;  // of which in the kernel (stime)
 };
 
 bool read_ticks(const std::string& stat_path, Ticks& out) {
@@ -192,6 +193,7 @@ bool read_ticks(const std::string& stat_path, Ticks& out) {
     if (i == 15) stime = std::stoll(field);
   }
   out.ticks = utime + stime;
+  out.system = stime;
   return true;
 }
 
@@ -227,12 +229,17 @@ class CpuWindow {
     std::vector<std::pair<double, std::string>> busiest;
     for (const auto& [tid, t] : thread_ticks(pid_)) {
       const auto before = threads_.find(tid);
-      const long long d = t.ticks - (before != threads_.end() ? before->second.ticks : 0);
-      if (d > 0) busiest.push_back({100.0 * static_cast<double>(d) / tick / wall_s, t.name + " " + std::to_string(tid)});
+      const bool known = before != threads_.end();
+      const long long d = t.ticks - (known ? before->second.ticks : 0);
+      const long long sys = t.system - (known ? before->second.system : 0);
+      char share[96];
+      std::snprintf(share, sizeof share, " %.2f (kernel %.2f)", 100.0 * static_cast<double>(d) / tick / wall_s,
+                    100.0 * static_cast<double>(sys) / tick / wall_s);
+      if (d > 0) busiest.push_back({static_cast<double>(d), t.name + " " + std::to_string(tid) + share});
     }
     std::sort(busiest.rbegin(), busiest.rend());
     std::printf("%s: %.1f s window, threads by CPU (%% of one core):", what, wall_s);
-    for (size_t i = 0; i < busiest.size() && i < 10; ++i) std::printf(" %s %.2f;", busiest[i].second.c_str(), busiest[i].first);
+    for (size_t i = 0; i < busiest.size() && i < 10; ++i) std::printf(" %s;", busiest[i].second.c_str());
     std::printf("\n");
     return 100.0 * static_cast<double>(now.ticks - process_.ticks) / tick / wall_s;
   }
