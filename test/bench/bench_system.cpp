@@ -233,7 +233,9 @@ class CpuWindow {
       const long long d = t.ticks - (known ? before->second.ticks : 0);
       const long long sys = t.system - (known ? before->second.system : 0);
       char share[96];
-      std::snprintf(share, sizeof share, " %.2f (kernel %.2f)", 100.0 * static_cast<double>(d) / tick / wall_s,
+      // The total is the scheduler's exact run time; Linux splits it into user and kernel by tick
+      // samples (250 Hz here), and a 10 Hz frame is phase-locked to the tick: the split is a hint.
+      std::snprintf(share, sizeof share, " %.2f (kernel ~%.2f)", 100.0 * static_cast<double>(d) / tick / wall_s,
                     100.0 * static_cast<double>(sys) / tick / wall_s);
       if (d > 0) busiest.push_back({static_cast<double>(d), t.name + " " + std::to_string(tid) + share});
     }
