@@ -30,7 +30,7 @@ struct DepthTraits<uint16_t> {
   // counts), no libm call, and no branch, so a loop over it vectorises (the fused output's write).
   static uint16_t from_metres(float metres) {
     const float mm = metres * 1000.f + 0.5f;
-    const float kept = (metres > 0.f) & (mm < 65535.f) ? mm : 0.f;
+    const float kept = ((metres > 0.f) & (mm < 65535.f)) ? mm : 0.f;
     return static_cast<uint16_t>(static_cast<int32_t>(kept));
   }
 };

@@ -115,7 +115,7 @@ GLASSFUSE_SIMD_CLONES RowFill fill_span(const float* metric, uint8_t* mask, floa
   return fill_row(metric, mask, fused, depth, count, w0, dw, max_depth, margin);
 }
 
-// The fused image's depth in metres at each wall-opening cell's centre (WallOpeningFinder::sample):
+// The fused image's depth in metres at each wall-opening cell's centre:
 // outside the mask the frame's return before the sonar filter (0 = none), inside it minus the
 // glass's depth.
 template <class T>
@@ -289,8 +289,8 @@ bool MapStage::heard_past(const View& view, const PipelineResult& result, const 
 }
 
 template <class T>
-void MapStage::fill(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k, PipelineResult& out, int y,
-                    int from, int to, Tally& tally) {
+void MapStage::fill(const cv::Mat& metric, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
+                    PipelineResult& out, int y, int from, int to, Tally& tally) {
   // Depth along the optical axis of pixel (u, v): offset / (normal . ray), ray = ((u-cx)/fx, (v-cy)/fy, 1).
   // Its inverse is linear in u along a row: w = (a u + b) / offset, so a span costs one division.
   const double inverse_offset = 1.0 / offset;
@@ -299,7 +299,7 @@ void MapStage::fill(const Eigen::Vector3d& normal, double offset, const CameraIn
   const auto w_from = static_cast<float>((a * from + b) * inverse_offset);
   const int count = to - from + 1;
   if (row_depth_.size() < static_cast<size_t>(count)) row_depth_.resize(static_cast<size_t>(count));
-  const RowFill row = fill_span(metric_->ptr<float>(y) + from, out.mask.ptr<uint8_t>(y) + from, out.fused.ptr<T>(y) + from,
+  const RowFill row = fill_span(metric.ptr<float>(y) + from, out.mask.ptr<uint8_t>(y) + from, out.fused.ptr<T>(y) + from,
                                row_depth_.data(), count, w_from, static_cast<float>(a * inverse_offset),
                                static_cast<float>(params_.max_depth_m), static_cast<float>(params_.depth_margin_m));
   tally.drawn += row.drawn;
@@ -349,7 +349,7 @@ void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult&
     if (lo > hi) continue;
     const int from = std::max(0, static_cast<int>(std::ceil(lo)));
     const int to = std::min(out.mask.cols - 1, static_cast<int>(std::floor(hi)));
-    if (from <= to) fill<T>(view.normal, view.offset, k, out, y, from, to, tally);
+    if (from <= to) fill<T>(*metric_, view.normal, view.offset, k, out, y, from, to, tally);
   }
   drawn = tally.drawn;
   blocked = tally.blocked;
@@ -377,7 +377,7 @@ void MapStage::fill_opening(const WallOpening& opening, const Eigen::Vector3d& n
     if (hi < 0) continue;
     const int from = std::max(0, (lo - 1) * c), to = std::min(out.mask.cols - 1, (hi + 2) * c - 1);
     unfiltered_span<T>(out, y, from, to, wall_metres_);
-    fill<T>(normal, offset, k, out, y, from, to, tally);
+    fill<T>(wall_metres_, normal, offset, k, out, y, from, to, tally);
   }
   describe(normal, offset, k, tally, detection);
 }
@@ -414,7 +414,6 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
   const bool millimetres = frame.fused.type() == CV_16UC1;
   if (millimetres) wall_samples<uint16_t>(frame, wall_samples_);
   else wall_samples<float>(frame, wall_samples_);
-  const cv::Mat* filtered = metric_;
   WallOpeningParams search;
   search.depth_margin_m = params_.depth_margin_m;
   search.max_depth_m = params_.max_depth_m;
@@ -426,10 +425,7 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
     const Eigen::Vector3d& normal = wall.first;
     const double offset = wall.second;
     const size_t found = opening_finder_.find(wall_samples_, normal, offset, k, search);
-    if (found > 0 && metric_ != &wall_metres_) {
-      wall_metres_.create(frame.mask.size(), CV_32FC1);  // each span is converted as it is filled
-      metric_ = &wall_metres_;
-    }
+    if (found > 0) wall_metres_.create(frame.mask.size(), CV_32FC1);  // each span is converted as it is filled
     for (size_t i = 0; i < found; ++i) {
       const WallOpening& opening = opening_finder_.opening(i);
       ++stats_.openings;
@@ -485,16 +481,11 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
       if (joins != target->detections.end()) {
         Tally both;
         both.filled = joins->filled_pixels + detection.filled_pixels;
-        for (const cv::Rect& box : {joins->region, detection.region}) {
-          both.bounds.add_span(box.y, box.x, box.br().x - 1);
-          both.bounds.add_span(box.br().y - 1, box.x, box.br().x - 1);
-        }
-        const uint32_t track = joins->track_id, hits = joins->hits;
+        both.bounds.add(joins->region);
+        both.bounds.add(detection.region);
         const Eigen::Vector3d plane_normal = joins->plane.normal;  // the pane's own plane stays
         const double plane_offset = joins->plane.offset;
-        describe(plane_normal, plane_offset, k, both, *joins);
-        joins->track_id = track;
-        joins->hits = hits;
+        describe(plane_normal, plane_offset, k, both, *joins);  // track and hits are the pane's still
         continue;
       }
       detection.track_id = id;
@@ -503,7 +494,6 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
       target->detections.push_back(detection);
     }
   }
-  metric_ = filtered;
 }
 
 const PipelineResult& MapStage::apply(const PipelineResult& result, const cv::Mat& filtered_metres,

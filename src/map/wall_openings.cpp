@@ -38,15 +38,6 @@ struct Rim {
 
 }  // namespace
 
-void WallOpeningFinder::sample(const cv::Mat& metric, cv::Mat& samples) {
-  samples.create(metric.rows / kCellPx, metric.cols / kCellPx, CV_32FC1);
-  for (int gy = 0; gy < samples.rows; ++gy) {
-    const float* row = metric.ptr<float>(gy * kCellPx + kCellPx / 2);
-    float* out = samples.ptr<float>(gy);
-    for (int gx = 0; gx < samples.cols; ++gx) out[gx] = row[gx * kCellPx + kCellPx / 2];
-  }
-}
-
 bool WallOpeningFinder::classify(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset,
                                  const CameraIntrinsics& k, const WallOpeningParams& params) {
   const int rows = samples.rows, cols = samples.cols;

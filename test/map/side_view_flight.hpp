@@ -59,6 +59,14 @@ struct Flight {
 
   // Returns the final result of frame i of `simulator` (the pose its odometry reports, or none).
   const PipelineResult& run(const sim::Simulator& simulator, int i, bool with_pose = true) {
+    const PipelineResult& speckle = process(simulator, i);
+    std::optional<CameraPose> pose;
+    if (with_pose) pose = simulator.odometry()[static_cast<size_t>(i)];
+    return map.apply(speckle, pipeline.filtered_metres(), view.intrinsics, view.stamp_ns, pose);
+  }
+
+  // Frame i through the pipeline alone, with the newest sonar reading at or before its stamp.
+  const PipelineResult& process(const sim::Simulator& simulator, int i) {
     frame_truth = simulator.render(i);
     auto cached = sonar_of.find(&simulator);
     if (cached == sonar_of.end()) cached = sonar_of.emplace(&simulator, simulator.sonar()).first;
@@ -66,20 +74,17 @@ struct Flight {
     for (const auto& s : cached->second) {
       if (s.stamp_ns <= frame_truth.stamp_ns) sonar.push({s.range_m, s.stamp_ns, 0.15, 6.45});
     }
-    DepthFrameView view;
     view.depth = frame_truth.depth_mm;
     view.intrinsics = simulator.intrinsics();
     view.stamp_ns = frame_truth.stamp_ns;
-    const PipelineResult& speckle = pipeline.process(view, sonar.at_or_before(view.stamp_ns));
-    this->speckle = &speckle;
-    std::optional<CameraPose> pose;
-    if (with_pose) pose = simulator.odometry()[static_cast<size_t>(i)];
-    return map.apply(speckle, pipeline.filtered_metres(), view.intrinsics, view.stamp_ns, pose);
+    speckle = &pipeline.process(view, sonar.at_or_before(view.stamp_ns));
+    return *speckle;
   }
 
   Pipeline pipeline;
   MapStage map;
   sim::SimulatedFrame frame_truth;
+  DepthFrameView view;                       // the last frame's input
   const PipelineResult* speckle = nullptr;  // the pipeline's own result of the last frame
   std::map<const sim::Simulator*, std::vector<sim::SonarSample>> sonar_of;  // a flight's sonar, once
 };

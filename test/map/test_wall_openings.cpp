@@ -6,12 +6,11 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "core/synthetic.hpp"
 #include "glassfuse/io/scenario_file.hpp"
 #include "glassfuse/map/wall_openings.hpp"
-#include <opencv2/imgproc.hpp>
-
 #include "glassfuse/tools/evaluation.hpp"
 #include "map/side_view_flight.hpp"
 
@@ -35,11 +34,16 @@ cv::Mat plane_depth(const Eigen::Vector3d& normal, double offset) {
   return depth;
 }
 
-// The finder on a metric image, sampled as the map stage samples the frame.
+// The finder on a metric image (no glass in it), sampled at each cell's centre as the map stage
+// samples the frame.
 size_t find(WallOpeningFinder& finder, const cv::Mat& depth, const Eigen::Vector3d& normal, double offset,
             const WallOpeningParams& params = {}) {
-  cv::Mat samples;
-  WallOpeningFinder::sample(depth, samples);
+  cv::Mat samples(depth.rows / kCell, depth.cols / kCell, CV_32FC1);
+  for (int gy = 0; gy < samples.rows; ++gy) {
+    for (int gx = 0; gx < samples.cols; ++gx) {
+      samples.at<float>(gy, gx) = depth.at<float>(gy * kCell + kCell / 2, gx * kCell + kCell / 2);
+    }
+  }
   return finder.find(samples, normal, offset, test::vga_intrinsics(), params);
 }
 
@@ -230,26 +234,16 @@ TEST(MapOpenings, TheNodesInPlacePathFillsTheSamePixelsAsTheCopy) {
   // The node draws into the pipeline's own result (apply_in_place); process copies (apply).
   const sim::Simulator simulator(scenario("{offset: [1.5, 0.3], size: [1.0, 1.3]}", "in_place"));
   const PipelineParameters params = make_preset("preset3");
-  map_test::Flight copying(params);
-  Pipeline pipeline(params);
-  MapStage in_place(params.map);
+  map_test::Flight copying(params), in_place(params);
   const std::vector<CameraPose> poses = simulator.odometry();
-  const std::vector<sim::SonarSample> sonar_samples = simulator.sonar();
   int openings = 0;
   for (int i = 0; i < 30; ++i) {
     const PipelineResult& copied = copying.run(simulator, i);
-    SonarHistory sonar;
-    for (const auto& sample : sonar_samples) {
-      if (sample.stamp_ns <= copying.frame_truth.stamp_ns) sonar.push({sample.range_m, sample.stamp_ns, 0.15, 6.45});
-    }
-    DepthFrameView view;
-    view.depth = copying.frame_truth.depth_mm;
-    view.intrinsics = simulator.intrinsics();
-    view.stamp_ns = copying.frame_truth.stamp_ns;
-    pipeline.process(view, sonar.at_or_before(view.stamp_ns));
-    PipelineResult& own = pipeline.last_result();
-    in_place.apply_in_place(own, pipeline.filtered_metres(), view.intrinsics, view.stamp_ns, poses[static_cast<size_t>(i)]);
-    openings += in_place.last_frame().openings;
+    in_place.process(simulator, i);
+    PipelineResult& own = in_place.pipeline.last_result();
+    in_place.map.apply_in_place(own, in_place.pipeline.filtered_metres(), in_place.view.intrinsics,
+                                in_place.view.stamp_ns, poses[static_cast<size_t>(i)]);
+    openings += in_place.map.last_frame().openings;
     EXPECT_EQ(cv::countNonZero(own.mask != copied.mask), 0) << "frame " << i;
     EXPECT_EQ(cv::countNonZero(own.fused != copied.fused), 0) << "frame " << i;
     ASSERT_EQ(own.detections.size(), copied.detections.size()) << "frame " << i;

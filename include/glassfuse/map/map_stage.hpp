@@ -78,10 +78,11 @@ class MapStage {
     uint32_t filled = 0;
     PixelBounds bounds;
   };
-  // The fill rule on pixels from..to of row y, for the plane normal . X = offset (camera frame).
+  // The fill rule on pixels from..to of row y, for the plane normal . X = offset (camera frame),
+  // judged by the returns in `metric` (m, 0 = none).
   template <class T>
-  void fill(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k, PipelineResult& out, int y,
-            int from, int to, Tally& tally);
+  void fill(const cv::Mat& metric, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
+            PipelineResult& out, int y, int from, int to, Tally& tally);
   // The detection a plane's fill reports (source kMap).
   static void describe(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k, const Tally& tally,
                        GlassDetection& detection);

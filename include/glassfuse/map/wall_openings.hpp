@@ -38,10 +38,7 @@ class WallOpeningFinder {
  public:
   static constexpr int kCellPx = 4;  // one depth sample per 4x4 pixels: 1/16 of the frame's cost
 
-  // One return per cell (at its centre pixel) of a metric image (CV_32FC1, m, 0 = no return).
-  static void sample(const cv::Mat& metric, cv::Mat& samples);
-
-  // `samples`: the frame's returns, one per cell (sample()), before the sonar filter. The plane is
+  // `samples`: the frame's returns, one per cell (at its centre pixel), before the sonar filter. The plane is
   // normal . X = offset in the camera frame (normal unit, pointing away from the camera: offset
   // > 0). A negative sample is glass already in the frame's mask, at minus that depth. Returns
   // how many openings the wall encloses: opening(0) .. opening(n - 1), valid until the next call.
