@@ -64,7 +64,8 @@ void add_process_command(CLI::App& app) {
       std::cout << "map: pose in " << summary.frames_with_pose << " frames, glass added in " << summary.frames_map_filled
                 << ", " << summary.panes_confirmed << " panes confirmed ("
                 << summary.prior_panes_loaded << " loaded from the prior map, " << summary.prior_panes_dropped
-                << " of them dropped), " << summary.opening_observations << " observations from wall openings, median "
+                << " of them dropped), " << summary.opening_observations << " observations from wall openings ("
+                << summary.openings_heard_through << " openings the sonar heard through), median "
                 << summary.median_map_us
                 << " us/frame\n";
     }

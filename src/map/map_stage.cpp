@@ -420,11 +420,16 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
   search.rim_fraction = params_.opening_rim_fraction;
   search.max_incidence_deg = params_.opening_max_incidence_deg;
   search.min_area_px = params_.min_view_pixels;
+  search.sonar_half_angle_deg = params_.sonar_half_angle_deg;
+  SonarEcho echo;
+  echo.heard = result.sonar == SonarStatus::kUsed;
+  echo.range_m = result.sonar_range_m;
   constexpr int c = WallOpeningFinder::kCellPx;
   for (const auto& wall : walls_) {
     const Eigen::Vector3d& normal = wall.first;
     const double offset = wall.second;
-    const size_t found = opening_finder_.find(wall_samples_, normal, offset, k, search);
+    const size_t found = opening_finder_.find(wall_samples_, normal, offset, k, search, echo);
+    stats_.openings_heard_through += opening_finder_.heard_through();
     if (found > 0) wall_metres_.create(frame.mask.size(), CV_32FC1);  // each span is converted as it is filled
     for (size_t i = 0; i < found; ++i) {
       const WallOpening& opening = opening_finder_.opening(i);

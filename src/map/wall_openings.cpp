@@ -94,11 +94,58 @@ bool WallOpeningFinder::classify(const cv::Mat& samples, const Eigen::Vector3d& 
   return flush_cells >= 2 * kClosingCells;
 }
 
+bool WallOpeningFinder::aim_beam(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
+                                 const WallOpeningParams& params) {
+  if (params.sonar_half_angle_deg <= 0) return false;
+  // The wall echoes into the sonar only when it faces it within the beam (the nearest point of the
+  // plane in the beam is then its foot); a wall seen more obliquely says nothing.
+  const double half = params.sonar_half_angle_deg * M_PI / 180.0;
+  if (normal.z() < std::cos(half)) return false;
+  beam_distance_m_ = offset / normal.z();
+  const int rows = cells_.rows, cols = cells_.cols;
+  const BeamKey key{k.fx, k.fy, k.cx, k.cy, half, rows, cols};
+  if (!(key == beam_key_)) {  // the beam's cells depend on the camera alone: found once
+    beam_key_ = key;
+    beam_cells_.clear();
+    // Every cell whose centre ray lies in the beam: a frame strip or a sill in it would echo at
+    // the plane too, so the whole footprint must be seen through, not a few rays of it. A beam
+    // wider than the image may hear what the camera does not see: no cells, no verdict.
+    const double tan_half = std::tan(half);
+    const bool inside_image = k.cx - k.fx * tan_half >= 0 && k.cx + k.fx * tan_half < cols * kCellPx &&
+                              k.cy - k.fy * tan_half >= 0 && k.cy + k.fy * tan_half < rows * kCellPx;
+    for (int gy = 0; inside_image && gy < rows; ++gy) {
+      const double y = (gy * kCellPx + kCellPx / 2 - k.cy) / k.fy;
+      for (int gx = 0; gx < cols; ++gx) {
+        const double x = (gx * kCellPx + kCellPx / 2 - k.cx) / k.fx;
+        if (x * x + y * y <= tan_half * tan_half) beam_cells_.emplace_back(gx, gy);
+      }
+    }
+  }
+  return !beam_cells_.empty();
+}
+
+bool WallOpeningFinder::sill_below(int x, int from) const {
+  for (int y = from; y < cells_.rows; ++y) {
+    const uint8_t cell = cells_.at<uint8_t>(y, x);
+    if (!is_wall(cell)) return cell != kSeenThrough;
+  }
+  return true;
+}
+
+bool WallOpeningFinder::beam_inside(int label) const {
+  for (const cv::Point& cell : beam_cells_) {
+    if (labels_.at<int>(cell.y, cell.x) != label) return false;
+  }
+  return true;
+}
+
 size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset,
-                               const CameraIntrinsics& k, const WallOpeningParams& params) {
+                               const CameraIntrinsics& k, const WallOpeningParams& params, const SonarEcho& sonar) {
   found_ = 0;
+  heard_through_ = 0;
   if (offset <= 0 || !classify(samples, normal, offset, k, params)) return 0;
   const int rows = cells_.rows, cols = cells_.cols;
+  const bool beam_on_wall = sonar.heard && aim_beam(normal, offset, k, params);
   labels_.create(rows, cols, CV_32SC1);
   set_zero(labels_);
   const int min_cells = std::max(1, params.min_area_px / (kCellPx * kCellPx));
@@ -162,9 +209,22 @@ size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& no
           }
           return true;
         };
-        closed += flush_run(first - 1, -1) && flush_run(last + 1, 1);
+        // A sill or a frame below and a lintel or a frame above close the column. Close to a tall
+        // window its lintel lies above the image: then the wall below must be a sill, wall down to
+        // where the plane's returns end, not a frame's bar with another opening under it (the open
+        // space above a free-standing frame). A doorway has no sill (its floor crosses the plane).
+        // Not the other way round: a lintel over an opening that runs out of the image's bottom is
+        // a doorway as often as a window.
+        const bool below = flush_run(last + 1, 1);
+        closed += below && (first > 0 ? flush_run(first - 1, -1) : sill_below(x, last + 1));
       }
       if (closed < params.rim_fraction * columns) continue;
+      // The sonar, where its whole beam lies in the opening, hears glass at the plane or the hole's
+      // far side beyond it (an open window): then it is no glass, however the wall encloses it.
+      if (beam_on_wall && beam_inside(label) && sonar.range_m > beam_distance_m_ + params.depth_margin_m) {
+        ++heard_through_;
+        continue;
+      }
       if (found_ == openings_.size()) openings_.emplace_back();  // kept: no allocation per frame
       WallOpening& opening = openings_[found_++];
       opening.area_cells = area;

@@ -46,6 +46,7 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
       source.setTo(1, speckle.mask);
       summary.frames_with_pose += 1;
       summary.frames_map_filled += map.last_frame().filled_pixels > 0 ? 1 : 0;
+      summary.openings_heard_through += static_cast<uint64_t>(map.last_frame().openings_heard_through);
       map_us.push_back(map.last_frame().elapsed_us);
     }
     cv::Mat fused_png = result.fused;

@@ -37,14 +37,14 @@ cv::Mat plane_depth(const Eigen::Vector3d& normal, double offset) {
 // The finder on a metric image (no glass in it), sampled at each cell's centre as the map stage
 // samples the frame.
 size_t find(WallOpeningFinder& finder, const cv::Mat& depth, const Eigen::Vector3d& normal, double offset,
-            const WallOpeningParams& params = {}) {
+            const WallOpeningParams& params = {}, const SonarEcho& sonar = {}) {
   cv::Mat samples(depth.rows / kCell, depth.cols / kCell, CV_32FC1);
   for (int gy = 0; gy < samples.rows; ++gy) {
     for (int gx = 0; gx < samples.cols; ++gx) {
       samples.at<float>(gy, gx) = depth.at<float>(gy * kCell + kCell / 2, gx * kCell + kCell / 2);
     }
   }
-  return finder.find(samples, normal, offset, test::vga_intrinsics(), params);
+  return finder.find(samples, normal, offset, test::vga_intrinsics(), params, sonar);
 }
 
 // The cells an opening covers, as a pixel box (its runs' outer cells).
@@ -87,6 +87,57 @@ TEST(WallOpenings, ADoorwayWhoseFloorRunsBeforeTheWallIsNoOpening) {
   // The same hole with a sill under it is a window.
   depth(cv::Rect(200, 380, 160, 20)).setTo(2.0f);
   EXPECT_EQ(find(finder, depth, kFacing, 2.0), 1u);
+}
+
+TEST(WallOpenings, AWindowWhoseLintelIsOutOfViewIsOneAnOpeningRunningOutOfTheBottomIsNot) {
+  // Close to a tall window the lintel lies above the image: the sill still says window.
+  cv::Mat depth = plane_depth(kFacing, 1.5);
+  depth(cv::Rect(200, 0, 200, 380)).setTo(0.f);
+  WallOpeningFinder finder;
+  ASSERT_EQ(find(finder, depth, kFacing, 1.5), 1u);
+  EXPECT_EQ(pixel_box(finder.opening(0)).y, 0);
+  // A lintel over an opening that runs out of the image's bottom: a doorway as often as a window.
+  cv::Mat door = plane_depth(kFacing, 1.5);
+  door(cv::Rect(200, 100, 200, 380)).setTo(0.f);
+  EXPECT_EQ(find(finder, door, kFacing, 1.5), 0u);
+  // Nor one cut by both edges: nothing in the plane closes it.
+  cv::Mat strip = plane_depth(kFacing, 1.5);
+  strip(cv::Rect(200, 0, 200, kHeight)).setTo(0.f);
+  EXPECT_EQ(find(finder, strip, kFacing, 1.5), 0u);
+  // Nor the open space above a free-standing frame nearly as wide as the view: its top bar is no
+  // sill, another opening (the frame's inside) lies under it. The inside is one.
+  cv::Mat frame = cv::Mat::zeros(kHeight, kWidth, CV_32FC1);
+  const cv::Rect outer(24, 100, 592, 300), inner(48, 124, 544, 252);
+  plane_depth(kFacing, 1.5)(outer).copyTo(frame(outer));
+  frame(inner).setTo(0.f);
+  ASSERT_EQ(find(finder, frame, kFacing, 1.5), 1u);
+  EXPECT_LE(std::abs(pixel_box(finder.opening(0)).y - inner.y), kCell);
+}
+
+TEST(WallOpenings, AWindowTheSonarHearsThroughIsAHoleNotGlass) {
+  // A window around the optical axis, its sonar beam (10 deg: ~106 px about the centre) inside it.
+  cv::Mat depth = plane_depth(kFacing, 2.0);
+  depth(cv::Rect(150, 60, 340, 360)).setTo(0.f);
+  WallOpeningFinder finder;
+  EXPECT_EQ(find(finder, depth, kFacing, 2.0), 1u) << "no sonar reading: the ToF's verdict";
+  EXPECT_EQ(find(finder, depth, kFacing, 2.0, {}, {true, 2.02}), 1u) << "an echo at the plane: glass";
+  EXPECT_EQ(finder.heard_through(), 0);
+  EXPECT_EQ(find(finder, depth, kFacing, 2.0, {}, {true, 3.4}), 0u) << "an echo from beyond: an open window";
+  EXPECT_EQ(finder.heard_through(), 1);
+  WallOpeningParams deaf;
+  deaf.sonar_half_angle_deg = 0;
+  EXPECT_EQ(find(finder, depth, kFacing, 2.0, deaf, {true, 3.4}), 1u);
+
+  // The beam partly on the wall: what it hears may be the wall; the ToF's verdict stands.
+  cv::Mat aside = plane_depth(kFacing, 2.0);
+  aside(cv::Rect(300, 60, 300, 360)).setTo(0.f);
+  EXPECT_EQ(find(finder, aside, kFacing, 2.0, {}, {true, 3.4}), 1u);
+  EXPECT_EQ(finder.heard_through(), 0);
+  // A wall 20 deg off the sonar's axis echoes away from it: no verdict either.
+  const Eigen::Vector3d yawed = Eigen::AngleAxisd(20 * M_PI / 180, Eigen::Vector3d::UnitY()) * kFacing;
+  cv::Mat turned = plane_depth(yawed, 2.0);
+  turned(cv::Rect(150, 60, 340, 360)).setTo(0.f);
+  EXPECT_EQ(find(finder, turned, yawed, 2.0, {}, {true, 3.4}), 1u);
 }
 
 TEST(WallOpenings, TheOpenSpaceAroundAFreeStandingFrameIsNoOpening) {

@@ -5,7 +5,8 @@
 // the plane's depth, an opening returns nothing or what lies beyond it. An opening that the wall
 // encloses above and below (a sill and a lintel: a window, not a doorway whose floor runs in front
 // of the plane) is glass the camera has no speckle of yet, at any angle the wall itself is seen at.
-// docs/map.md, "Openings in a known wall". No DDS, no I/O.
+// The sonar tells what the ToF cannot: with its whole beam inside an opening it hears glass at the
+// plane, or the hole's far side beyond it. docs/map.md, "Openings in a known wall". No DDS, no I/O.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -21,6 +22,13 @@ struct WallOpeningParams {
   double rim_fraction = 0.75;         // share of the rim that must be the wall, and of the columns it closes above and below
   double max_incidence_deg = 70.0;    // beyond this the wall itself returns too little to tell
   int min_area_px = 400;              // smaller see-through blobs are dropouts, not openings
+  double sonar_half_angle_deg = 10.0; // the sonar's beam about the optical axis; 0 = no sonar evidence
+};
+
+// The frame's sonar reading, when fresh and in range (the pipeline's SonarStatus::kUsed).
+struct SonarEcho {
+  bool heard = false;
+  double range_m = 0;
 };
 
 // One opening: grid cells (WallOpeningFinder::kCellPx square) whose ray meets the plane with no
@@ -42,22 +50,44 @@ class WallOpeningFinder {
   // normal . X = offset in the camera frame (normal unit, pointing away from the camera: offset
   // > 0). A negative sample is glass already in the frame's mask, at minus that depth. Returns
   // how many openings the wall encloses: opening(0) .. opening(n - 1), valid until the next call.
+  // `sonar`: the frame's echo (the sonar shares the optical axis): an opening that holds its whole
+  // beam and that it hears beyond the plane is a hole, not glass.
   size_t find(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
-              const WallOpeningParams& params);
+              const WallOpeningParams& params, const SonarEcho& sonar = {});
   const WallOpening& opening(size_t i) const { return openings_[i]; }
+  // Of the last call's enclosed openings, those the sonar heard through (not returned).
+  int heard_through() const { return heard_through_; }
 
  private:
   // Fills cells_; false when nothing in view lies in the plane (no opening can be closed).
   bool classify(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
                 const WallOpeningParams& params);
+  // Whether the sonar's beam lies on the plane, facing it; then beam_cells_ and beam_distance_m_ hold.
+  bool aim_beam(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k, const WallOpeningParams& params);
+  bool beam_inside(int label) const;  // every beam cell is in candidate `label`
+  // Whether the wall from cell row `from` down column `x` ends in anything but another opening.
+  bool sill_below(int x, int from) const;
+
+  struct BeamKey {
+    double fx = 0, fy = 0, cx = 0, cy = 0, half_angle = 0;
+    int rows = 0, cols = 0;
+    bool operator==(const BeamKey& o) const {
+      return fx == o.fx && fy == o.fy && cx == o.cx && cy == o.cy && half_angle == o.half_angle && rows == o.rows &&
+             cols == o.cols;
+    }
+  };
 
   cv::Mat cells_;                // per cell: what its sample shows of the plane (wall_openings.cpp)
   cv::Mat labels_;               // per cell: its opening candidate + 1, 0 = none (CV_32SC1)
   std::vector<cv::Point> stack_;
   std::vector<float> ray_x_;     // per cell column: (u - cx) / fx
   std::vector<int32_t> code_;    // classify's scratch: one row's cells before they are packed
+  BeamKey beam_key_;
+  std::vector<cv::Point> beam_cells_;  // the cells inside the sonar's beam (empty: the beam leaves the image)
+  double beam_distance_m_ = 0;   // the plane's distance along the optical axis
   std::vector<WallOpening> openings_;  // the first found_ are this frame's; the rest keep their buffers
   size_t found_ = 0;
+  int heard_through_ = 0;
 };
 
 }  // namespace glassfuse
