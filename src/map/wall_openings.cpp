@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "glassfuse/mat_buffer.hpp"
+#include "glassfuse/simd_clones.hpp"
 
 namespace glassfuse {
 
@@ -36,6 +37,38 @@ struct Rim {
   bool enclosed(double fraction) const { return wall > 0 && wall >= fraction * (wall + other); }
 };
 
+// One grid row's view of the plane: normal . ray = nx * ray_x + b along it.
+struct RowPlane {
+  float nx, b, ray_yy, offset, max_depth, cos2, margin, flush_min, flush_fraction;
+};
+
+// Classifies one grid row of samples into `out` (Cell codes); returns its flush cells. Branch-free
+// in 32-bit lanes (`code`: scratch of `cols`), so GCC vectorises it; packed to bytes after.
+GLASSFUSE_SIMD_CLONES int classify_row(const float* __restrict r, const float* __restrict rx, int32_t* __restrict code,
+                                       uint8_t* __restrict out, int cols, const RowPlane p) {
+  int flush_cells = 0;
+  for (int gx = 0; gx < cols; ++gx) {
+    const float along = p.nx * rx[gx] + p.b;  // normal . ray; the depth along the optical axis is offset / along
+    const float z = p.offset / along;
+    const int usable = (along > 0.f) & (z <= p.max_depth) & (along * along >= p.cos2 * (rx[gx] * rx[gx] + p.ray_yy));
+    // Glass already in the mask (a negative sample: minus the glass's depth) is seen through
+    // where it lies at or beyond this plane and stands before it otherwise: a pane before a
+    // wall is no hole in that wall.
+    const int is_glass = r[gx] < 0.f;
+    const float depth = std::abs(r[gx]);
+    const int seen_return = (depth > 0.f ? 0 : 1) | (depth > z + p.margin);
+    const int seen = is_glass * (depth >= z - p.margin) + (1 - is_glass) * seen_return;
+    const int front = (1 - seen) * (depth < z - p.margin);
+    const int flush = (1 - is_glass) * (std::abs(depth - z) <= std::max(p.flush_min, p.flush_fraction * z));
+    const int at_plane = (1 - seen) * (1 - front);
+    const int cell = seen * kSeenThrough + front * kInFront + at_plane * (flush * kFlush + (1 - flush) * kWall);
+    code[gx] = usable * cell + (1 - usable) * kOutside;
+    flush_cells += usable * at_plane * flush;
+  }
+  for (int gx = 0; gx < cols; ++gx) out[gx] = static_cast<uint8_t>(code[gx]);
+  return flush_cells;
+}
+
 }  // namespace
 
 bool WallOpeningFinder::classify(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset,
@@ -63,32 +96,9 @@ bool WallOpeningFinder::classify(const cv::Mat& samples, const Eigen::Vector3d& 
   code_.resize(static_cast<size_t>(cols));
   for (int gy = 0; gy < rows; ++gy) {
     const auto ray_y = static_cast<float>((gy * kCellPx + kCellPx / 2 - k.cy) / k.fy);
-    const auto b = static_cast<float>(normal.y() * ray_y + normal.z());
-    const float ray_yy = ray_y * ray_y + 1.f;
-    const float* __restrict r = samples.ptr<float>(gy);
-    const float* __restrict rx = ray_x_.data();
-    int32_t* __restrict code = code_.data();
-    // Branch-free in 32-bit lanes, so GCC vectorises it; packed to bytes below.
-    for (int gx = 0; gx < cols; ++gx) {
-      const float along = nx * rx[gx] + b;  // normal . ray; the depth along the optical axis is offset / along
-      const float z = plane_offset / along;
-      const int usable = (along > 0.f) & (z <= max_depth) & (along * along >= cos2 * (rx[gx] * rx[gx] + ray_yy));
-      // Glass already in the mask (a negative sample: minus the glass's depth) is seen through
-      // where it lies at or beyond this plane and stands before it otherwise: a pane before a
-      // wall is no hole in that wall.
-      const int is_glass = r[gx] < 0.f;
-      const float depth = std::abs(r[gx]);
-      const int seen_return = (depth > 0.f ? 0 : 1) | (depth > z + margin);
-      const int seen = is_glass * (depth >= z - margin) + (1 - is_glass) * seen_return;
-      const int front = (1 - seen) * (depth < z - margin);
-      const int flush = (1 - is_glass) * (std::abs(depth - z) <= std::max(flush_min, flush_fraction * z));
-      const int at_plane = (1 - seen) * (1 - front);
-      const int cell = seen * kSeenThrough + front * kInFront + at_plane * (flush * kFlush + (1 - flush) * kWall);
-      code[gx] = usable * cell + (1 - usable) * kOutside;
-      flush_cells += usable * at_plane * flush;
-    }
-    uint8_t* __restrict out = cells_.ptr<uint8_t>(gy);
-    for (int gx = 0; gx < cols; ++gx) out[gx] = static_cast<uint8_t>(code[gx]);
+    const RowPlane plane{nx, static_cast<float>(normal.y() * ray_y + normal.z()), ray_y * ray_y + 1.f, plane_offset,
+                         max_depth, cos2, margin, flush_min, flush_fraction};
+    flush_cells += classify_row(samples.ptr<float>(gy), ray_x_.data(), code_.data(), cells_.ptr<uint8_t>(gy), cols, plane);
   }
   // Nothing lying in the plane: no sill or lintel can close an opening.
   return flush_cells >= 2 * kClosingCells;
@@ -148,27 +158,36 @@ size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& no
   const bool beam_on_wall = sonar.heard && aim_beam(normal, offset, k, params);
   labels_.create(rows, cols, CV_32SC1);
   set_zero(labels_);
+  // Each column's and row's extent of the candidate being flooded (stamped with its label).
+  column_spans_.assign(static_cast<size_t>(cols), Span{});
+  row_spans_.assign(static_cast<size_t>(rows), Span{});
   const int min_cells = std::max(1, params.min_area_px / (kCellPx * kCellPx));
   int label = 0;
+  // The flood's stack never holds more than every cell once: sized once, no push_back per cell.
+  stack_.resize(static_cast<size_t>(rows) * static_cast<size_t>(cols));
+  cv::Point* const stack = stack_.data();
   for (int sy = 0; sy < rows; ++sy) {
+    const uint8_t* seed_cells = cells_.ptr<uint8_t>(sy);
+    const int* seed_labels = labels_.ptr<int>(sy);
     for (int sx = 0; sx < cols; ++sx) {
-      if (cells_.at<uint8_t>(sy, sx) != kSeenThrough || labels_.at<int>(sy, sx) != 0) continue;
+      if (seed_cells[sx] != kSeenThrough || seed_labels[sx] != 0) continue;
       // Flood the candidate, counting its rim.
       ++label;
       int area = 0;
       Rim rim;
       int top = sy, bottom = sy, left = sx, right = sx;
-      stack_.clear();
-      stack_.emplace_back(sx, sy);
+      size_t depth = 0;
+      stack[depth++] = {sx, sy};
       labels_.at<int>(sy, sx) = label;
-      while (!stack_.empty()) {
-        const cv::Point p = stack_.back();
-        stack_.pop_back();
+      while (depth > 0) {
+        const cv::Point p = stack[--depth];
         ++area;
         top = std::min(top, p.y);
         bottom = std::max(bottom, p.y);
         left = std::min(left, p.x);
         right = std::max(right, p.x);
+        column_spans_[static_cast<size_t>(p.x)].add(label, p.y);
+        row_spans_[static_cast<size_t>(p.y)].add(label, p.x);
         const uint8_t* cell_row = cells_.ptr<uint8_t>(p.y);
         int* label_row = labels_.ptr<int>(p.y);
         auto visit = [&](uint8_t cell, int& l, int x, int y) {
@@ -176,7 +195,7 @@ size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& no
             rim.add(cell);
           } else if (l == 0) {
             l = label;
-            stack_.emplace_back(x, y);
+            stack[depth++] = {x, y};
           }
         };
         // Rows are contiguous (create), so the rows above and below are -cols and +cols away. The
@@ -187,20 +206,14 @@ size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& no
         if (p.x < cols - 1) visit(cell_row[p.x + 1], label_row[p.x + 1], p.x + 1, p.y);
       }
       if (area < min_cells || !rim.enclosed(params.rim_fraction)) continue;
-      // A window: in each of its columns a surface lying in the plane closes it above and below (a
-      // lintel and a sill, or a frame). Not a doorway (the floor under it crosses the plane), not
-      // the open space above a wall or around a free-standing frame (the image border or nothing
-      // closes it), not an opening cut by the top or bottom of the image (nothing says what
-      // closes it there).
+      // A window: in each of its columns a surface lying in the plane closes it below and above.
+      // Not a doorway (the floor under it crosses the plane), not the open space around a
+      // free-standing frame (the image border or nothing closes it).
       int columns = 0, closed = 0;
       for (int x = left; x <= right; ++x) {
-        int first = -1, last = -1;
-        for (int y = top; y <= bottom; ++y) {
-          if (labels_.at<int>(y, x) != label) continue;
-          if (first < 0) first = y;
-          last = y;
-        }
-        if (first < 0) continue;
+        const Span& span = column_spans_[static_cast<size_t>(x)];
+        if (span.label != label) continue;
+        const int first = span.first, last = span.last;
         ++columns;
         auto flush_run = [&](int from, int step) {
           for (int i = 0; i < kClosingCells; ++i) {
@@ -232,14 +245,8 @@ size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& no
       opening.rim_other = rim.other;
       opening.runs.clear();
       for (int y = top; y <= bottom; ++y) {
-        const int* l = labels_.ptr<int>(y);
-        int first = -1, last = -1;
-        for (int x = 0; x < cols; ++x) {
-          if (l[x] != label) continue;
-          if (first < 0) first = x;
-          last = x;
-        }
-        if (first >= 0) opening.runs.push_back({y, first, last});
+        const Span& span = row_spans_[static_cast<size_t>(y)];
+        if (span.label == label) opening.runs.push_back({y, span.first, span.last});
       }
     }
   }

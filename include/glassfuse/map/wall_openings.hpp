@@ -8,6 +8,7 @@
 // The sonar tells what the ToF cannot: with its whole beam inside an opening it hears glass at the
 // plane, or the hole's far side beyond it. docs/map.md, "Openings in a known wall". No DDS, no I/O.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 #include <opencv2/core.hpp>
@@ -77,9 +78,24 @@ class WallOpeningFinder {
     }
   };
 
+  // The first and last cell of candidate `label` along one grid column or row.
+  struct Span {
+    int label = 0, first = 0, last = -1;
+    void add(int l, int at) {
+      if (label != l) {
+        label = l;
+        first = last = at;
+      } else {
+        first = std::min(first, at);
+        last = std::max(last, at);
+      }
+    }
+  };
+
   cv::Mat cells_;                // per cell: what its sample shows of the plane (wall_openings.cpp)
   cv::Mat labels_;               // per cell: its opening candidate + 1, 0 = none (CV_32SC1)
   std::vector<cv::Point> stack_;
+  std::vector<Span> column_spans_, row_spans_;  // find's: the candidate's extent per column and row
   std::vector<float> ray_x_;     // per cell column: (u - cx) / fx
   std::vector<int32_t> code_;    // classify's scratch: one row's cells before they are packed
   BeamKey beam_key_;
