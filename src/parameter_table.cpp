@@ -198,10 +198,10 @@ std::vector<Entry> build_table() {
                     "echo passes by more than map.depth_margin_m counts against it, and a wall opening holding the "
                     "beam that the echo passes is not filled (0 = no sonar check), deg"));
   t.push_back(field("map.fill_openings", &P::map, &MapParams::fill_openings, 0, 1,
-                    "Fill and map the openings a confirmed pane's wall encloses (above and below too), before any "
+                    "Fill and map the openings a confirmed pane's wall encloses (below and above too), before any "
                     "speckle shows on them"));
   t.push_back(field("map.opening_rim_fraction", &P::map, &MapParams::opening_rim_fraction, 0.05, 1.0,
-                    "Share of an opening's rim, and of its columns (above and below both), that must be the wall's "
+                    "Share of an opening's rim, and of its columns (closed below and above), that must be the wall's "
                     "returns at its plane"));
   t.push_back(field("map.opening_max_incidence_deg", &P::map, &MapParams::opening_max_incidence_deg, 0.0, 89.0,
                     "A wall is searched for openings only where it is seen within this incidence, deg"));

@@ -428,7 +428,26 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
   for (const auto& wall : walls_) {
     const Eigen::Vector3d& normal = wall.first;
     const double offset = wall.second;
-    const size_t found = opening_finder_.find(wall_samples_, normal, offset, k, search, echo);
+    // The wall's confirmed panes, in view or not, as heights along the camera's up: how high its
+    // windows reach where the image's top edge cuts an opening.
+    wall_panes_.clear();
+    for (const MapPane& pane : map_.panes()) {
+      if (!pane.confirmed || pane.polygon.empty()) continue;
+      const Eigen::Vector3d pane_normal = world_to_camera * pane.normal;
+      const double pane_offset = pane.offset - pane.normal.dot(pose.position);
+      const double sign = pane_offset < 0 ? -1.0 : 1.0;
+      if (sign * pane_normal.dot(normal) < cos_gate || std::abs(sign * pane_offset - offset) > params_.distance_gate_m) {
+        continue;
+      }
+      PaneBand band{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+      for (size_t i = 0; i < pane.polygon.size(); ++i) {
+        const double up = -(world_to_camera * (pane.vertex(i) - pose.position)).y();
+        band.bottom_m = std::min(band.bottom_m, up);
+        band.top_m = std::max(band.top_m, up);
+      }
+      wall_panes_.push_back(band);
+    }
+    const size_t found = opening_finder_.find(wall_samples_, normal, offset, k, search, echo, wall_panes_);
     stats_.openings_heard_through += opening_finder_.heard_through();
     if (found > 0) wall_metres_.create(frame.mask.size(), CV_32FC1);  // each span is converted as it is filled
     for (size_t i = 0; i < found; ++i) {

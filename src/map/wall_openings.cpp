@@ -24,6 +24,13 @@ enum Cell : uint8_t {
 // its returns leave that band within a cell or two. Only flush returns close an opening.
 constexpr double kFlushMinM = 0.03, kFlushFraction = 0.01;
 constexpr int kClosingCells = 2;  // flush cells in a row that close a column above and below
+// A window whose head is out of view shares its sill with a pane of the wall within this: the map's
+// outline lies half a cell inside the pane's edge and carries the poses' error.
+constexpr double kSillMatchM = 0.1;
+// The sonar's veto allows for its range error beyond the plane's margin: the MB1020 does not
+// compensate the speed of sound (about 0.17 % per kelvin) and a reading may be up to the sonar
+// filter's max_age_s old while the drone moves.
+constexpr double kVetoRangeFraction = 0.05;
 
 bool is_wall(uint8_t cell) { return cell == kWall || cell == kFlush; }
 
@@ -142,6 +149,21 @@ bool WallOpeningFinder::sill_below(int x, int from) const {
   return true;
 }
 
+bool WallOpeningFinder::pane_like(int x, int sill, const std::vector<PaneBand>& panes) const {
+  // Heights along the camera's up (-y) of where the rays of the sill's cell and of the image's top
+  // edge meet the plane, in this column.
+  const double ray_x = (x * kCellPx + kCellPx / 2 - k_.cx) / k_.fx;
+  auto height = [&](double v) {
+    const Eigen::Vector3d ray(ray_x, (v - k_.cy) / k_.fy, 1.0);
+    const double along = normal_.dot(ray);
+    return along > 0 ? -ray.y() * offset_ / along : 0.0;
+  };
+  const double sill_m = height(sill * kCellPx + kCellPx / 2), view_top_m = height(0);
+  return std::any_of(panes.begin(), panes.end(), [&](const PaneBand& pane) {
+    return std::abs(pane.bottom_m - sill_m) <= kSillMatchM && pane.top_m >= view_top_m;
+  });
+}
+
 bool WallOpeningFinder::beam_inside(int label) const {
   for (const cv::Point& cell : beam_cells_) {
     if (labels_.at<int>(cell.y, cell.x) != label) return false;
@@ -150,8 +172,12 @@ bool WallOpeningFinder::beam_inside(int label) const {
 }
 
 size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset,
-                               const CameraIntrinsics& k, const WallOpeningParams& params, const SonarEcho& sonar) {
+                               const CameraIntrinsics& k, const WallOpeningParams& params, const SonarEcho& sonar,
+                               const std::vector<PaneBand>& panes) {
   found_ = 0;
+  normal_ = normal;
+  offset_ = offset;
+  k_ = k;
   heard_through_ = 0;
   if (offset <= 0 || !classify(samples, normal, offset, k, params)) return 0;
   const int rows = cells_.rows, cols = cells_.cols;
@@ -223,18 +249,21 @@ size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& no
           return true;
         };
         // A sill or a frame below and a lintel or a frame above close the column. Close to a tall
-        // window its lintel lies above the image: then the wall below must be a sill, wall down to
-        // where the plane's returns end, not a frame's bar with another opening under it (the open
-        // space above a free-standing frame). A doorway has no sill (its floor crosses the plane).
-        // Not the other way round: a lintel over an opening that runs out of the image's bottom is
-        // a doorway as often as a window.
+        // window its lintel lies above the image. Then the wall below must be a sill (wall down to
+        // where the plane's returns end, not a frame's bar over another opening: the open space
+        // above a free-standing frame), and a confirmed pane of the wall must have its sill at
+        // that height and reach above the view (windows in a wall share their sills): the open
+        // space above a parapet or a half partition has a "sill" too. A doorway has none (its
+        // floor crosses the plane). Not the other way round: a lintel over an opening that runs
+        // out of the image's bottom is a doorway as often as a window.
         const bool below = flush_run(last + 1, 1);
-        closed += below && (first > 0 ? flush_run(first - 1, -1) : sill_below(x, last + 1));
+        closed += below && (first > 0 ? flush_run(first - 1, -1) : sill_below(x, last + 1) && pane_like(x, last + 1, panes));
       }
       if (closed < params.rim_fraction * columns) continue;
       // The sonar, where its whole beam lies in the opening, hears glass at the plane or the hole's
       // far side beyond it (an open window): then it is no glass, however the wall encloses it.
-      if (beam_on_wall && beam_inside(label) && sonar.range_m > beam_distance_m_ + params.depth_margin_m) {
+      const double veto_beyond_m = beam_distance_m_ * (1 + kVetoRangeFraction) + params.depth_margin_m;
+      if (beam_on_wall && beam_inside(label) && sonar.range_m > veto_beyond_m) {
         ++heard_through_;
         continue;
       }

@@ -37,14 +37,14 @@ cv::Mat plane_depth(const Eigen::Vector3d& normal, double offset) {
 // The finder on a metric image (no glass in it), sampled at each cell's centre as the map stage
 // samples the frame.
 size_t find(WallOpeningFinder& finder, const cv::Mat& depth, const Eigen::Vector3d& normal, double offset,
-            const WallOpeningParams& params = {}, const SonarEcho& sonar = {}) {
+            const WallOpeningParams& params = {}, const SonarEcho& sonar = {}, const std::vector<PaneBand>& panes = {}) {
   cv::Mat samples(depth.rows / kCell, depth.cols / kCell, CV_32FC1);
   for (int gy = 0; gy < samples.rows; ++gy) {
     for (int gx = 0; gx < samples.cols; ++gx) {
       samples.at<float>(gy, gx) = depth.at<float>(gy * kCell + kCell / 2, gx * kCell + kCell / 2);
     }
   }
-  return finder.find(samples, normal, offset, test::vga_intrinsics(), params, sonar);
+  return finder.find(samples, normal, offset, test::vga_intrinsics(), params, sonar, panes);
 }
 
 // The cells an opening covers, as a pixel box (its runs' outer cells).
@@ -89,28 +89,51 @@ TEST(WallOpenings, ADoorwayWhoseFloorRunsBeforeTheWallIsNoOpening) {
   EXPECT_EQ(find(finder, depth, kFacing, 2.0), 1u);
 }
 
-TEST(WallOpenings, AWindowWhoseLintelIsOutOfViewIsOneAnOpeningRunningOutOfTheBottomIsNot) {
-  // Close to a tall window the lintel lies above the image: the sill still says window.
+// The height along the camera's up of pixel row v on a wall square to the camera at `depth`.
+double up_at(double v, double depth) {
+  const CameraIntrinsics k = test::vga_intrinsics();
+  return -(v - k.cy) / k.fy * depth;
+}
+
+TEST(WallOpenings, AWindowWhoseLintelIsOutOfViewIsOneWhenAPaneOfTheWallSharesItsSill) {
+  // Close to a tall window the lintel lies above the image (row 0 is 0.6 m up at 1.5 m); its sill
+  // is at row 380. A confirmed pane of the wall with its sill there that reaches above the view
+  // says the opening is a window of the same row.
   cv::Mat depth = plane_depth(kFacing, 1.5);
   depth(cv::Rect(200, 0, 200, 380)).setTo(0.f);
+  const double sill = up_at(380, 1.5), view_top = up_at(0, 1.5);
   WallOpeningFinder finder;
-  ASSERT_EQ(find(finder, depth, kFacing, 1.5), 1u);
+  const std::vector<PaneBand> neighbour{{sill, view_top + 0.5}};
+  ASSERT_EQ(find(finder, depth, kFacing, 1.5, {}, {}, neighbour), 1u);
   EXPECT_EQ(pixel_box(finder.opening(0)).y, 0);
+  // Not without such a pane: the open space above a parapet or a half partition has a sill too.
+  EXPECT_EQ(find(finder, depth, kFacing, 1.5), 0u);
+  const std::vector<PaneBand> lower_sill{{sill - 0.3, view_top + 0.5}}, below_view{{sill, view_top - 0.2}};
+  EXPECT_EQ(find(finder, depth, kFacing, 1.5, {}, {}, lower_sill), 0u) << "a parapet beside a taller window";
+  EXPECT_EQ(find(finder, depth, kFacing, 1.5, {}, {}, below_view), 0u) << "the pane ends below the view's top";
+  // A parapet the width of the view with nothing above it, beside a window whose sill is lower.
+  cv::Mat parapet = plane_depth(kFacing, 1.5);
+  parapet(cv::Rect(0, 0, kWidth, 300)).setTo(0.f);
+  EXPECT_EQ(find(finder, parapet, kFacing, 1.5, {}, {}, lower_sill), 0u);
+
   // A lintel over an opening that runs out of the image's bottom: a doorway as often as a window.
   cv::Mat door = plane_depth(kFacing, 1.5);
   door(cv::Rect(200, 100, 200, 380)).setTo(0.f);
-  EXPECT_EQ(find(finder, door, kFacing, 1.5), 0u);
+  EXPECT_EQ(find(finder, door, kFacing, 1.5, {}, {}, neighbour), 0u);
   // Nor one cut by both edges: nothing in the plane closes it.
   cv::Mat strip = plane_depth(kFacing, 1.5);
   strip(cv::Rect(200, 0, 200, kHeight)).setTo(0.f);
-  EXPECT_EQ(find(finder, strip, kFacing, 1.5), 0u);
-  // Nor the open space above a free-standing frame nearly as wide as the view: its top bar is no
-  // sill, another opening (the frame's inside) lies under it. The inside is one.
+  EXPECT_EQ(find(finder, strip, kFacing, 1.5, {}, {}, neighbour), 0u);
+  // Nor the open space above a free-standing frame nearly as wide as the view, on a floor that
+  // runs before it, even beside a pane whose sill is at the frame's top: the top bar is no sill,
+  // another opening (the frame's inside) lies under it. The inside is one.
   cv::Mat frame = cv::Mat::zeros(kHeight, kWidth, CV_32FC1);
   const cv::Rect outer(24, 100, 592, 300), inner(48, 124, 544, 252);
   plane_depth(kFacing, 1.5)(outer).copyTo(frame(outer));
   frame(inner).setTo(0.f);
-  ASSERT_EQ(find(finder, frame, kFacing, 1.5), 1u);
+  frame(cv::Rect(0, 400, kWidth, 80)).setTo(1.2f);
+  const std::vector<PaneBand> at_top_bar{{up_at(100, 1.5), view_top + 0.5}};
+  ASSERT_EQ(find(finder, frame, kFacing, 1.5, {}, {}, at_top_bar), 1u);
   EXPECT_LE(std::abs(pixel_box(finder.opening(0)).y - inner.y), kCell);
 }
 
@@ -348,6 +371,37 @@ TEST(MapOpenings, AGlassPaneBeforeAWindowedWallIsNoHoleInThatWallAndPanesAreNotS
   ASSERT_EQ(stage.map().panes().size(), 2u) << "a pane was made on the solid wall behind pane 2";
   for (const MapPane& pane : stage.map().panes()) EXPECT_EQ(pane.observations, 5u) << "pane " << pane.id;
   EXPECT_EQ(stage.map().counters().opening_observations, 0u);
+}
+
+TEST(MapOpenings, AnOpeningTheSonarHearsThroughIsNotFilledAndIsCounted) {
+  // A known pane (1) at the left of a wall 2 m ahead, and a window around the optical axis that
+  // holds the sonar's whole beam. The frame's echo decides: from beyond the wall, a hole; at it,
+  // glass; none, the ToF's verdict (glass).
+  const CameraIntrinsics k = test::vga_intrinsics();
+  cv::Mat returns(kHeight, kWidth, CV_32FC1, cv::Scalar(2.0f));
+  returns(cv::Rect(150, 60, 340, 360)).setTo(0.f);
+  returns(cv::Rect(10, 140, 80, 200)).setTo(0.f);  // pane 1's own opening
+  struct Case {
+    SonarStatus sonar;
+    double range_m;
+    bool filled;
+  };
+  for (const Case& c : {Case{SonarStatus::kUsed, 3.4, false}, Case{SonarStatus::kUsed, 2.02, true},
+                        Case{SonarStatus::kMissing, 0.0, true}}) {
+    MapStage stage;
+    stage.load_prior({prior_pane(1, (10 - k.cx) / k.fx * 2, (90 - k.cx) / k.fx * 2, (140 - k.cy) / k.fy * 2,
+                                 (340 - k.cy) / k.fy * 2, 2.0)});
+    PipelineResult r;
+    r.fused = returns.clone();
+    r.mask = cv::Mat::zeros(kHeight, kWidth, CV_8UC1);
+    r.sonar = c.sonar;
+    r.sonar_range_m = c.range_m;
+    CameraPose pose;
+    stage.apply_in_place(r, returns, k, 0, pose);
+    const int in_window = cv::countNonZero(r.mask(cv::Rect(160, 70, 320, 340)));
+    EXPECT_EQ(in_window > 100000, c.filled) << "echo " << c.range_m << " m: " << in_window << " px";
+    EXPECT_EQ(stage.last_frame().openings_heard_through, c.filled ? 0 : 1) << "echo " << c.range_m;
+  }
 }
 
 }  // namespace wall_openings_test

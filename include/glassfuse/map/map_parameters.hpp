@@ -28,10 +28,10 @@ struct MapParams {
   // opening holding the whole beam that such an echo passes is not filled (a hole). 0 = off.
   double sonar_half_angle_deg = 10.0;
   // Openings in a confirmed pane's wall (docs/map.md, "Openings in a known wall"): where the ToF
-  // sees through the pane's plane and the wall's own returns enclose that, above and below too, it
+  // sees through the pane's plane and the wall's own returns enclose that, below and above too, it
   // is filled as glass and observed into the map, before any speckle shows on it.
   bool fill_openings = true;
-  double opening_rim_fraction = 0.75;     // share of an opening's rim, and of its columns (above and below), that is the wall
+  double opening_rim_fraction = 0.75;     // share of an opening's rim, and of its columns (closed below and above), that is the wall
   double opening_max_incidence_deg = 70;  // the wall is looked at only up to this incidence
   double publish_period_s = 1.0;   // the node publishes the map this often (and on change)
   bool reset = false;              // a trigger: setting it true clears the map (it reads false again)

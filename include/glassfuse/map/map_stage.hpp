@@ -110,6 +110,7 @@ class MapStage {
   cv::Mat wall_samples_;  // one depth per opening cell: the return, or minus the glass's depth
   std::vector<uint32_t> in_view_;   // confirmed panes with pixels in view this frame
   std::vector<std::pair<Eigen::Vector3d, double>> walls_;  // fill_openings' scratch: distinct planes in view
+  std::vector<PaneBand> wall_panes_;  // fill_openings' scratch: one wall's confirmed panes
 };
 
 }  // namespace glassfuse

@@ -3,8 +3,9 @@
 // facade. A confirmed pane says where its wall's plane is, and in a frame the ToF shows that wall's
 // other openings as clearly as it shows the wall: where the rays meet the plane the wall returns at
 // the plane's depth, an opening returns nothing or what lies beyond it. An opening that the wall
-// encloses above and below (a sill and a lintel: a window, not a doorway whose floor runs in front
-// of the plane) is glass the camera has no speckle of yet, at any angle the wall itself is seen at.
+// encloses below and above (a sill and a lintel: a window, not a doorway whose floor runs in front
+// of the plane; or a sill, a lintel above the view, and a pane of the wall sharing that sill) is
+// glass the camera has no speckle of yet, at any angle the wall itself is seen at.
 // The sonar tells what the ToF cannot: with its whole beam inside an opening it hears glass at the
 // plane, or the hole's far side beyond it. docs/map.md, "Openings in a known wall". No DDS, no I/O.
 #include <Eigen/Core>
@@ -20,10 +21,16 @@ namespace glassfuse {
 struct WallOpeningParams {
   double depth_margin_m = 0.1;        // a return within this of the plane is the wall
   double max_depth_m = 4.0;           // the plane is looked at up to this depth
-  double rim_fraction = 0.75;         // share of the rim that must be the wall, and of the columns it closes above and below
+  double rim_fraction = 0.75;         // share of the rim that must be the wall, and of the columns it closes
   double max_incidence_deg = 70.0;    // beyond this the wall itself returns too little to tell
   int min_area_px = 400;              // smaller see-through blobs are dropouts, not openings
   double sonar_half_angle_deg = 10.0; // the sonar's beam about the optical axis; 0 = no sonar evidence
+};
+
+// A confirmed pane of the wall, as heights along the camera's up (-y) in the camera frame, m: where
+// its outline's lowest and highest points lie.
+struct PaneBand {
+  double bottom_m = 0, top_m = 0;
 };
 
 // The frame's sonar reading, when fresh and in range (the pipeline's SonarStatus::kUsed).
@@ -52,9 +59,10 @@ class WallOpeningFinder {
   // > 0). A negative sample is glass already in the frame's mask, at minus that depth. Returns
   // how many openings the wall encloses: opening(0) .. opening(n - 1), valid until the next call.
   // `sonar`: the frame's echo (the sonar shares the optical axis): an opening that holds its whole
-  // beam and that it hears beyond the plane is a hole, not glass.
+  // beam and that it hears beyond the plane is a hole, not glass. `panes`: the wall's confirmed
+  // panes, which say how high its windows reach where the image's top edge cuts an opening.
   size_t find(const cv::Mat& samples, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
-              const WallOpeningParams& params, const SonarEcho& sonar = {});
+              const WallOpeningParams& params, const SonarEcho& sonar = {}, const std::vector<PaneBand>& panes = {});
   const WallOpening& opening(size_t i) const { return openings_[i]; }
   // Of the last call's enclosed openings, those the sonar heard through (not returned).
   int heard_through() const { return heard_through_; }
@@ -68,6 +76,8 @@ class WallOpeningFinder {
   bool beam_inside(int label) const;  // every beam cell is in candidate `label`
   // Whether the wall from cell row `from` down column `x` ends in anything but another opening.
   bool sill_below(int x, int from) const;
+  // Whether a pane of `panes` has its sill at column x's (cell row `sill`) and reaches above the view.
+  bool pane_like(int x, int sill, const std::vector<PaneBand>& panes) const;
 
   struct BeamKey {
     double fx = 0, fy = 0, cx = 0, cy = 0, half_angle = 0;
@@ -101,6 +111,9 @@ class WallOpeningFinder {
   BeamKey beam_key_;
   std::vector<cv::Point> beam_cells_;  // the cells inside the sonar's beam (empty: the beam leaves the image)
   double beam_distance_m_ = 0;   // the plane's distance along the optical axis
+  Eigen::Vector3d normal_ = Eigen::Vector3d::UnitZ();  // the plane of the current find()
+  double offset_ = 0;
+  CameraIntrinsics k_;
   std::vector<WallOpening> openings_;  // the first found_ are this frame's; the rest keep their buffers
   size_t found_ = 0;
   int heard_through_ = 0;
