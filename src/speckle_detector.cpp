@@ -42,7 +42,55 @@ GLASSFUSE_SIMD_CLONES void response_row(const uint16_t* __restrict disk_sum, con
   }
 }
 
-constexpr int kDuplicateCell = 4;  // px, > the 2 px within which a centre is a duplicate
+// out[i] += right[i] - left[i] (mod 2^16). A function of its own (a multiversioned one is called
+// through its resolver, never inlined): inlined into the loop over the disk's rows, GCC's
+// unroll-and-jam fused the rows into one loop it then left scalar (3x slower).
+GLASSFUSE_SIMD_CLONES void add_span(const uint16_t* __restrict right, const uint16_t* __restrict left, int n,
+                                    uint16_t* __restrict out) {
+  for (int i = 0; i < n; ++i) out[i] = static_cast<uint16_t>(out[i] + right[i] - left[i]);
+}
+
+// Adds the disk sums of output pixels [x0, x1) of one ROI row to out[0 .. x1 - x0): `rows` points
+// at the prefix rows of the disk's dy = -r .. r, `widths` holds its half widths per |dy|.
+void add_disk_sums(const uint16_t* const* rows, const int* widths, int r, int pad, int x0, int x1, uint16_t* out) {
+  for (int dy = -r; dy <= r; ++dy) {
+    const int w = widths[std::abs(dy)];
+    // prefix row p: p[i] = sum of the first i padded pixels, so a span [a, b] is p[b+1] - p[a].
+    // 16-bit lanes: a padded row of the 0/1 map is at most 4096 + 128 px, a disk at most pi * 64^2
+    // px; a pyramid level's row sums cell weights over as many image pixels, so the same bound holds.
+    const uint16_t* p = rows[dy + r];
+    add_span(p + pad + w + 1 + x0, p + pad - w + x0, x1 - x0, out);
+  }
+}
+
+// One ROI row's square counts: acc[x] += (or -=) the returns of padded columns [x, x + side) of one
+// prefix row. The spans are exact in 16 bits (a row span is at most cell_weight * side).
+GLASSFUSE_SIMD_CLONES void add_square_row(const uint16_t* __restrict p, int side, int cols, int sign,
+                                          int32_t* __restrict acc) {
+  for (int x = 0; x < cols; ++x) acc[x] += sign * static_cast<int32_t>(static_cast<uint16_t>(p[x + side] - p[x]));
+}
+
+// 1 (below) where the square holds at most `below_max`, 2 (above) where at least `above_min`.
+GLASSFUSE_SIMD_CLONES void classify_row(const int32_t* __restrict square, int cols, int32_t below_max, int32_t above_min,
+                                        uint8_t* __restrict decided) {
+  for (int x = 0; x < cols; ++x) {
+    decided[x] = static_cast<uint8_t>((square[x] <= below_max) | ((square[x] >= above_min) << 1));
+  }
+}
+
+// The decided pixels' responses: kBelowWindow or kAboveWindow (the scored spans are written after).
+GLASSFUSE_SIMD_CLONES void decided_row(const uint8_t* __restrict decided, int cols, float* __restrict disk,
+                                       float* __restrict ring) {
+  for (int x = 0; x < cols; ++x) {
+    const float v = decided[x] == 2 ? SpeckleDetector::kAboveWindow : SpeckleDetector::kBelowWindow;
+    disk[x] = v;
+    ring[x] = v;
+  }
+}
+
+constexpr int kDuplicateCell = 4;
+constexpr int kJoinGap = 48;  // px: scored spans closer than this are scored as one
+constexpr int kLanes = 16;    // 16-bit lanes of an AVX2 vector  // px, > the 2 px within which a centre is a duplicate
 
 int duplicate_cell(float roi_coordinate, int cells) {
   return std::clamp(static_cast<int>(std::floor(roi_coordinate / static_cast<float>(kDuplicateCell))), 0, cells - 1);
@@ -80,28 +128,50 @@ SpeckleDetector::SpeckleDetector(const SpeckleParams& params, int cell_weight)
   duplicate_next_.reserve(kMaxPairs);
 }
 
-GLASSFUSE_SIMD_CLONES void SpeckleDetector::disk_sums(int which, cv::Mat& sums) const {
-  const std::vector<int>& widths = half_widths_[which];
-  const int r = static_cast<int>(widths.size()) - 1;
-  sums.create(roi_.height, roi_.width, CV_16UC1);
-  const int cols = roi_.width;
-  for (int oy = 0; oy < roi_.height; ++oy) {
-    uint16_t* __restrict out = sums.ptr<uint16_t>(oy);
-    std::fill(out, out + cols, uint16_t{0});
-    for (int dy = -r; dy <= r; ++dy) {
-      const int w = widths[static_cast<size_t>(std::abs(dy))];
-      // prefix row p: p[i] = sum of the first i padded pixels, so a span [a, b] is p[b+1] - p[a].
-      const uint16_t* p = prefix_.ptr<uint16_t>(oy + pad_ + dy);
-      const uint16_t* __restrict right = p + pad_ + w + 1;
-      const uint16_t* __restrict left = p + pad_ - w;
-      // 16-bit lanes: a padded row of the 0/1 map is at most 4096 + 128 px, a disk at most pi * 64^2
-      // px; a pyramid level's row sums cell weights over as many image pixels, so the same bound holds.
-      for (int ox = 0; ox < cols; ++ox) out[ox] = static_cast<uint16_t>(out[ox] + right[ox] - left[ox]);
-    }
+void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& roi) { score(valid, roi, false); }
+
+bool SpeckleDetector::classify(const cv::Mat& valid) {
+  // A kernel's sum lies in [W taps - empty, min(W taps, count)], where count and empty = W area -
+  // count are the returns and the missing returns (cell weight W each) of the (2 pad + 1)^2 square
+  // around the pixel, which holds both kernels' supports. Each threshold keeps a margin of 1e-4
+  // (the float responses round at ~1e-7), so a decided pixel's exact response is also outside the
+  // window and below any plateau level (score - 1e-6): its stand-in value changes no peak, window
+  // maximum or plateau.
+  const int side = 2 * pad_ + 1;
+  const double weight = cell_weight_;
+  const double taps[2] = {weight * disk_taps(half_widths_[0]),
+                          weight * (disk_taps(half_widths_[2]) - disk_taps(half_widths_[1]))};
+  constexpr double kMargin = 1e-4;
+  int64_t below_max = std::numeric_limits<int32_t>::max(), empty_max = std::numeric_limits<int32_t>::max();
+  for (const double t : taps) {
+    below_max = std::min(below_max, static_cast<int64_t>(std::ceil((params_.score_min - kMargin) * t)) - 1);
+    empty_max = std::min(empty_max, static_cast<int64_t>(std::ceil((1.0 - params_.score_max - kMargin) * t)) - 1);
   }
+  const int64_t area = static_cast<int64_t>(cell_weight_) * side * side;
+  // A cell above its weight would break the empty count: then nothing is decided (exact scoring).
+  uint8_t highest = 0;
+  const int x_first = std::max(0, roi_.x - pad_), x_end = std::min(valid.cols, roi_.x + roi_.width + pad_);
+  for (int y = std::max(0, roi_.y - pad_); y < std::min(valid.rows, roi_.y + roi_.height + pad_); ++y) {
+    const uint8_t* __restrict v = valid.ptr<uint8_t>(y);
+    for (int x = x_first; x < x_end; ++x) highest = std::max(highest, v[x]);
+  }
+  if ((below_max < 0 && empty_max < 0) || highest > cell_weight_ || below_max >= area - empty_max) return false;
+  const int cols = roi_.width;
+  decided_.create(roi_.height, cols, CV_8UC1);
+  square_sum_.assign(static_cast<size_t>(cols), 0);
+  int32_t* acc = square_sum_.data();
+  for (int py = 0; py < side - 1; ++py) add_square_row(prefix_.ptr<uint16_t>(py), side, cols, 1, acc);
+  for (int oy = 0; oy < roi_.height; ++oy) {
+    add_square_row(prefix_.ptr<uint16_t>(oy + side - 1), side, cols, 1, acc);
+    uint8_t* decided = decided_.ptr<uint8_t>(oy);
+    classify_row(acc, cols, static_cast<int32_t>(below_max), static_cast<int32_t>(area - empty_max), decided);
+    live_rows_[static_cast<size_t>(oy)] = next_of_kind(decided, 0, cols, false) < cols;
+    add_square_row(prefix_.ptr<uint16_t>(oy), side, cols, -1, acc);
+  }
+  return true;
 }
 
-void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& roi) {
+void SpeckleDetector::score(const cv::Mat& valid, const cv::Rect& roi, bool prune) {
   CV_Assert(valid.type() == CV_8UC1);
   roi_ = roi & cv::Rect(0, 0, valid.cols, valid.rows);
   // Row prefix sums over the ROI padded by the kernel radius; zero outside the image.
@@ -127,13 +197,9 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
     std::fill(p + inside_end + 1, p + cols + 1, running);
   }
 
-  disk_sums(0, sums_a_);  // r_bright
-  disk_sums(1, sums_b_);  // r_in
-  const cv::Mat* outer = &sums_a_;
-  if (params_.r_out != params_.r_bright) {
-    disk_sums(2, sums_c_);
-    outer = &sums_c_;
-  }
+  live_rows_.assign(static_cast<size_t>(roi_.height), 1);
+  const bool pruned = prune && classify(valid);
+  any_live_ = !pruned || std::find(live_rows_.begin(), live_rows_.end(), 1) != live_rows_.end();
   const float weight = static_cast<float>(cell_weight_);
   const float disk_norm = 1.f / (weight * static_cast<float>(disk_taps(half_widths_[0])));
   const float ring_norm = 1.f / (weight * static_cast<float>(disk_taps(half_widths_[2]) - disk_taps(half_widths_[1])));
@@ -144,9 +210,44 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
     set_zero(visited_);
     visit_generation_ = 0;
   }
-  for (int y = 0; y < roi_.height; ++y) {
-    response_row(sums_a_.ptr<uint16_t>(y), sums_b_.ptr<uint16_t>(y), outer->ptr<uint16_t>(y), roi_.width, disk_norm,
-                 ring_norm, disk_response_.ptr<float>(y), ring_response_.ptr<float>(y));
+  // r_out == r_bright (the bank's kernels): the outer disk is the bright one, summed once.
+  const int outer = params_.r_out != params_.r_bright ? 2 : 0;
+  prefix_rows_.resize(static_cast<size_t>(2 * pad_ + 1));
+  for (auto& sums : row_sums_) sums.resize(static_cast<size_t>(roi_.width));
+  for (int oy = 0; oy < roi_.height; ++oy) {
+    float* disk = disk_response_.ptr<float>(oy);
+    float* ring = ring_response_.ptr<float>(oy);
+    const uint8_t* decided = pruned ? decided_.ptr<uint8_t>(oy) : nullptr;
+    if (pruned) decided_row(decided, roi_.width, disk, ring);
+    if (!live_rows_[static_cast<size_t>(oy)]) continue;
+    for (int dy = -pad_; dy <= pad_; ++dy) prefix_rows_[static_cast<size_t>(dy + pad_)] = prefix_.ptr<uint16_t>(oy + pad_ + dy);
+    // The scored spans: the whole row, or the runs of undecided pixels, joined across gaps shorter
+    // than kJoinGap (a decided pixel's exact response is as good as its stand-in, and a short span
+    // costs its vector loop's set-up per disk row).
+    for (int x0 = pruned ? next_of_kind(decided, 0, roi_.width, false) : 0; x0 < roi_.width;) {
+      int x1 = roi_.width;
+      if (pruned) {
+        x1 = next_of_kind(decided, x0, roi_.width, true);
+        for (int next = next_of_kind(decided, x1, roi_.width, false); next < roi_.width && next - x1 < kJoinGap;
+             next = next_of_kind(decided, x1, roi_.width, false)) {
+          x1 = next_of_kind(decided, next, roi_.width, true);
+        }
+        // Whole vectors: a 16-bit loop's scalar remainder would cost as much as the vectors.
+        const int whole = std::min(roi_.width, (x1 - x0 + kLanes - 1) / kLanes * kLanes);
+        x1 = std::min(roi_.width, x0 + whole);
+        x0 = x1 - whole;
+      }
+      for (int which = 0; which < (outer == 2 ? 3 : 2); ++which) {
+        const std::vector<int>& widths = half_widths_[which];
+        const int r = static_cast<int>(widths.size()) - 1;
+        uint16_t* out = row_sums_[which].data();
+        std::fill(out, out + (x1 - x0), uint16_t{0});
+        add_disk_sums(prefix_rows_.data() + (pad_ - r), widths.data(), r, pad_, x0, x1, out);
+      }
+      response_row(row_sums_[0].data(), row_sums_[1].data(), row_sums_[outer].data(), x1 - x0, disk_norm, ring_norm,
+                   disk + x0, ring + x0);
+      x0 = pruned ? next_of_kind(decided, x1, roi_.width, false) : roi_.width;
+    }
   }
 }
 
@@ -174,7 +275,16 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::window_max(const cv::Mat& in, cv::Ma
   }
   float* __restrict buf = padded_row_.data();
   const int padded = cols + 2 * k;
+  // Only the rows within k of a row with a scored pixel reach an output find_peaks reads.
+  int live_ahead = 0;  // live rows in [y - k, y + k]
+  for (int y = 0; y < std::min(k, rows); ++y) live_ahead += live_rows_[static_cast<size_t>(y)];
   for (int y = 0; y < rows; ++y) {
+    if (y + k < rows) live_ahead += live_rows_[static_cast<size_t>(y + k)];
+    if (y - k - 1 >= 0) live_ahead -= live_rows_[static_cast<size_t>(y - k - 1)];
+    if (live_ahead == 0) {
+      std::fill(row_max_.ptr<float>(y + k), row_max_.ptr<float>(y + k) + cols, kLow);
+      continue;
+    }
     std::fill(buf, buf + k, kLow);
     std::copy(in.ptr<float>(y), in.ptr<float>(y) + cols, buf + k);
     std::fill(buf + k + cols, buf + padded, kLow);
@@ -194,6 +304,7 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::window_max(const cv::Mat& in, cv::Ma
   });
   out.create(in.size(), CV_32FC1);
   for (int y = 0; y < rows; ++y) {
+    if (!live_rows_[static_cast<size_t>(y)]) continue;  // not read
     const float* __restrict a = row_max_.ptr<float>(y);
     const float* __restrict b = row_max_.ptr<float>(y + last);
     float* __restrict dst = out.ptr<float>(y);
@@ -203,6 +314,7 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::window_max(const cv::Mat& in, cv::Ma
 
 GLASSFUSE_SIMD_CLONES void SpeckleDetector::find_peaks(const cv::Mat& response, std::vector<Peak>& peaks) {
   peaks.clear();
+  if (!any_live_) return;  // every response is a stand-in outside the score window
   window_max(response, dilated_);
   const float lo = static_cast<float>(params_.score_min), hi = static_cast<float>(params_.score_max);
   // A vectorised pass marks the row's peaks in bytes; the marks are then read eight at a time
@@ -211,6 +323,7 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::find_peaks(const cv::Mat& response, 
   peak_marks_.resize(static_cast<size_t>(cols));
   uint8_t* __restrict marks = peak_marks_.data();
   for (int y = 0; y < response.rows; ++y) {
+    if (!live_rows_[static_cast<size_t>(y)]) continue;  // no pixel in the score window
     const float* __restrict r = response.ptr<float>(y);
     const float* __restrict d = dilated_.ptr<float>(y);
     for (int x = 0; x < cols; ++x) marks[x] = static_cast<uint8_t>((r[x] >= lo) & (r[x] <= hi) & (r[x] >= d[x]));
@@ -302,7 +415,7 @@ cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
 }
 
 const std::vector<SpeckleCandidate>& SpeckleDetector::detect(const cv::Mat& valid, const cv::Rect& roi) {
-  compute_responses(valid, roi);
+  score(valid, roi, true);
   find_peaks(disk_response_, disk_peaks_);
   find_peaks(ring_response_, ring_peaks_);
   candidates_.clear();
