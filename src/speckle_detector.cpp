@@ -379,12 +379,12 @@ cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
   ++visit_generation_;
   // Span by span (scanline flood fill): each popped seed grows into its whole row run, and the
   // rows above and below are seeded once per run they share with it. Same pixels as a per-pixel
-  // fill, a fraction of the pushes and checks.
-  const int r2 = r * r;
-  auto on_plateau = [&](int x, int y) {
-    return (x - px) * (x - px) + (y - py) * (y - py) <= r2 &&
-           visited_.at<int>(y, x) != visit_generation_ && disk_response_.at<float>(y, x) >= level;
-  };
+  // fill, a fraction of the pushes and checks. The disk is a row's x range (its half widths),
+  // clipped to the ROI, so a pixel's test is its mark and its response.
+  const std::vector<int>& widths = half_widths_[0];
+  const int generation = visit_generation_;
+  auto row_begin = [&](int y) { return std::max(0, px - widths[static_cast<size_t>(std::abs(y - py))]); };
+  auto row_end = [&](int y) { return std::min(roi_.width - 1, px + widths[static_cast<size_t>(std::abs(y - py))]); };
   double sx = 0, sy = 0;
   int64_t n = 0;
   flood_.clear();
@@ -392,22 +392,28 @@ cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
   while (!flood_.empty()) {
     const cv::Point seed = flood_.back();
     flood_.pop_back();
-    if (visited_.at<int>(seed.y, seed.x) == visit_generation_) continue;
-    int x0 = seed.x, x1 = seed.x;
-    while (x0 > 0 && on_plateau(x0 - 1, seed.y)) --x0;
-    while (x1 + 1 < roi_.width && on_plateau(x1 + 1, seed.y)) ++x1;
     int* mark = visited_.ptr<int>(seed.y);
-    for (int x = x0; x <= x1; ++x) mark[x] = visit_generation_;
+    if (mark[seed.x] == generation) continue;
+    const float* response = disk_response_.ptr<float>(seed.y);
+    const int begin = row_begin(seed.y), end = row_end(seed.y);
+    int x0 = seed.x, x1 = seed.x;
+    while (x0 > begin && mark[x0 - 1] != generation && response[x0 - 1] >= level) --x0;
+    while (x1 < end && mark[x1 + 1] != generation && response[x1 + 1] >= level) ++x1;
+    for (int x = x0; x <= x1; ++x) mark[x] = generation;
     const int64_t span = x1 - x0 + 1;
     sx += static_cast<double>(span * (x0 + x1) / 2);
     sy += static_cast<double>(span * seed.y);
     n += span;
     for (const int y : {seed.y - 1, seed.y + 1}) {
-      if (y < 0 || y >= roi_.height) continue;
-      for (int x = x0; x <= x1; ++x) {
-        if (!on_plateau(x, y)) continue;
+      if (y < 0 || y >= roi_.height || std::abs(y - py) > r) continue;
+      const int* next_mark = visited_.ptr<int>(y);
+      const float* next_response = disk_response_.ptr<float>(y);
+      const int last = std::min(x1, row_end(y));
+      auto on_plateau = [&](int x) { return next_mark[x] != generation && next_response[x] >= level; };
+      for (int x = std::max(x0, row_begin(y)); x <= last; ++x) {
+        if (!on_plateau(x)) continue;
         flood_.push_back({x, y});  // one seed per run: skip the rest of this run
-        while (x + 1 <= x1 && on_plateau(x + 1, y)) ++x;
+        while (x + 1 <= last && on_plateau(x + 1)) ++x;
       }
     }
   }
