@@ -42,6 +42,35 @@ GLASSFUSE_SIMD_CLONES void response_row(const uint16_t* __restrict disk_sum, con
   }
 }
 
+// dst[i] = src[0] + .. + src[i] (mod 2^16); returns the total. A running sum is one add per pixel
+// in a chain; four quarters summed side by side, then offset by the quarters before them, take a
+// quarter of the chain's latency. Integer sums mod 2^16: the same values as one chain.
+uint16_t row_prefix(const uint8_t* __restrict src, int n, uint16_t* __restrict dst) {
+  const int q = n / 4;
+  uint16_t run0 = 0, run1 = 0, run2 = 0, run3 = 0;
+  for (int i = 0; i < q; ++i) {
+    run0 = static_cast<uint16_t>(run0 + src[i]);
+    run1 = static_cast<uint16_t>(run1 + src[q + i]);
+    run2 = static_cast<uint16_t>(run2 + src[2 * q + i]);
+    run3 = static_cast<uint16_t>(run3 + src[3 * q + i]);
+    dst[i] = run0;
+    dst[q + i] = run1;
+    dst[2 * q + i] = run2;
+    dst[3 * q + i] = run3;
+  }
+  for (int i = 4 * q; i < n; ++i) {  // the last quarter's remainder
+    run3 = static_cast<uint16_t>(run3 + src[i]);
+    dst[i] = run3;
+  }
+  uint16_t offset = run0;
+  for (int i = q; i < 2 * q; ++i) dst[i] = static_cast<uint16_t>(dst[i] + offset);
+  offset = static_cast<uint16_t>(offset + run1);
+  for (int i = 2 * q; i < 3 * q; ++i) dst[i] = static_cast<uint16_t>(dst[i] + offset);
+  offset = static_cast<uint16_t>(offset + run2);
+  for (int i = 3 * q; i < n; ++i) dst[i] = static_cast<uint16_t>(dst[i] + offset);
+  return static_cast<uint16_t>(offset + run3);
+}
+
 // out[i] += right[i] - left[i] (mod 2^16). A function of its own (a multiversioned one is called
 // through its resolver, never inlined): inlined into the loop over the disk's rows, GCC's
 // unroll-and-jam fused the rows into one loop it then left scalar (3x slower).
@@ -189,11 +218,7 @@ void SpeckleDetector::score(const cv::Mat& valid, const cv::Rect& roi, bool prun
     }
     const uint8_t* __restrict v = valid.ptr<uint8_t>(y);
     std::fill(p, p + inside_begin + 1, uint16_t{0});
-    uint16_t running = 0;
-    for (int px = inside_begin; px < inside_end; ++px) {
-      running = static_cast<uint16_t>(running + v[x_first + px]);
-      p[px + 1] = running;
-    }
+    const uint16_t running = row_prefix(v + x_first + inside_begin, inside_end - inside_begin, p + inside_begin + 1);
     std::fill(p + inside_end + 1, p + cols + 1, running);
   }
 
