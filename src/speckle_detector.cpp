@@ -71,24 +71,38 @@ uint16_t row_prefix(const uint8_t* __restrict src, int n, uint16_t* __restrict d
   return static_cast<uint16_t>(offset + run3);
 }
 
-// out[i] += right[i] - left[i] (mod 2^16). A function of its own (a multiversioned one is called
-// through its resolver, never inlined): inlined into the loop over the disk's rows, GCC's
-// unroll-and-jam fused the rows into one loop it then left scalar (3x slower).
-GLASSFUSE_SIMD_CLONES void add_span(const uint16_t* __restrict right, const uint16_t* __restrict left, int n,
-                                    uint16_t* __restrict out) {
-  for (int i = 0; i < n; ++i) out[i] = static_cast<uint16_t>(out[i] + right[i] - left[i]);
-}
-
 // Adds the disk sums of output pixels [x0, x1) of one ROI row to out[0 .. x1 - x0): `rows` points
 // at the prefix rows of the disk's dy = -r .. r, `widths` holds its half widths per |dy|.
-void add_disk_sums(const uint16_t* const* rows, const int* widths, int r, int pad, int x0, int x1, uint16_t* out) {
-  for (int dy = -r; dy <= r; ++dy) {
-    const int w = widths[std::abs(dy)];
-    // prefix row p: p[i] = sum of the first i padded pixels, so a span [a, b] is p[b+1] - p[a].
-    // 16-bit lanes: a padded row of the 0/1 map is at most 4096 + 128 px, a disk at most pi * 64^2
-    // px; a pyramid level's row sums cell weights over as many image pixels, so the same bound holds.
-    const uint16_t* p = rows[dy + r];
-    add_span(p + pad + w + 1 + x0, p + pad - w + x0, x1 - x0, out);
+// prefix row p: p[i] = sum of the first i padded pixels, so a span [a, b] is p[b+1] - p[a].
+// 16-bit lanes: a padded row of the 0/1 map is at most 4096 + 128 px, a disk at most pi * 64^2
+// px; a pyramid level's row sums cell weights over as many image pixels, so the same bound holds.
+// Sixteen pixels at a time summed over all the disk's rows in one vector register (no store and
+// reload of the sums per row); the rest pixel by pixel. Integer sums mod 2^16: any order, same sums.
+GLASSFUSE_SIMD_CLONES void add_disk_sums(const uint16_t* const* rows, const int* widths, int r, int pad, int x0,
+                                         int x1, uint16_t* __restrict out) {
+  // GCC and clang vector types (two SSE2 registers in the default build): the compiler does not
+  // vectorise the plain loop over a 16-element block by itself.
+  typedef uint16_t Block __attribute__((vector_size(32)));
+  constexpr int kBlock = static_cast<int>(sizeof(Block) / sizeof(uint16_t));
+  int x = x0;
+  for (; x + kBlock <= x1; x += kBlock) {
+    Block sum, right, left;
+    std::memcpy(&sum, out + (x - x0), sizeof sum);
+    for (int dy = -r; dy <= r; ++dy) {
+      const int w = widths[std::abs(dy)];
+      std::memcpy(&right, rows[dy + r] + pad + w + 1 + x, sizeof right);
+      std::memcpy(&left, rows[dy + r] + pad - w + x, sizeof left);
+      sum += right - left;
+    }
+    std::memcpy(out + (x - x0), &sum, sizeof sum);
+  }
+  for (; x < x1; ++x) {
+    uint16_t sum = 0;
+    for (int dy = -r; dy <= r; ++dy) {
+      const int w = widths[std::abs(dy)];
+      sum = static_cast<uint16_t>(sum + rows[dy + r][pad + w + 1 + x] - rows[dy + r][pad - w + x]);
+    }
+    out[x - x0] = static_cast<uint16_t>(out[x - x0] + sum);
   }
 }
 
