@@ -131,9 +131,9 @@ GLASSFUSE_SIMD_CLONES void decided_row(const uint8_t* __restrict decided, int co
   }
 }
 
-constexpr int kDuplicateCell = 4;
-constexpr int kJoinGap = 48;  // px: scored spans closer than this are scored as one
-constexpr int kLanes = 16;    // 16-bit lanes of an AVX2 vector  // px, > the 2 px within which a centre is a duplicate
+constexpr int kDuplicateCell = 4;  // px, > the 2 px within which a centre is a duplicate
+constexpr int kJoinGap = 48;       // px: scored spans closer than this are scored as one
+constexpr int kLanes = 16;         // 16-bit lanes of an AVX2 vector (add_disk_sums' block)
 
 int duplicate_cell(float roi_coordinate, int cells) {
   return std::clamp(static_cast<int>(std::floor(roi_coordinate / static_cast<float>(kDuplicateCell))), 0, cells - 1);
