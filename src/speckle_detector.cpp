@@ -85,6 +85,21 @@ GLASSFUSE_SIMD_CLONES void add_disk_sums(const uint16_t* const* rows, const int*
   typedef uint16_t Block __attribute__((vector_size(32)));
   constexpr int kBlock = static_cast<int>(sizeof(Block) / sizeof(uint16_t));
   int x = x0;
+  // Four blocks side by side: the disk row's pointer and width are loaded once per 64 pixels.
+  for (; x + 4 * kBlock <= x1; x += 4 * kBlock) {
+    Block sum[4], right, left;
+    std::memcpy(&sum, out + (x - x0), sizeof sum);
+    for (int dy = -r; dy <= r; ++dy) {
+      const int w = widths[std::abs(dy)];
+      const uint16_t* p = rows[dy + r] + pad + x;
+      for (int b = 0; b < 4; ++b) {
+        std::memcpy(&right, p + w + 1 + b * kBlock, sizeof right);
+        std::memcpy(&left, p - w + b * kBlock, sizeof left);
+        sum[b] += right - left;
+      }
+    }
+    std::memcpy(out + (x - x0), &sum, sizeof sum);
+  }
   for (; x + kBlock <= x1; x += kBlock) {
     Block sum, right, left;
     std::memcpy(&sum, out + (x - x0), sizeof sum);
