@@ -390,20 +390,23 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
   // gates share one (a window's panes). A wall whose panes are all out of view is not searched:
   // that bounds the cost by what the camera sees, not by the map's size.
   const double cos_gate = std::cos(params_.angle_gate_deg * M_PI / 180.0);
+  // A pane's plane in the camera frame, its normal pointing away from the camera (offset >= 0).
+  auto camera_plane = [&](const MapPane& pane) {
+    const Eigen::Vector3d normal = world_to_camera * pane.normal;
+    const double offset = pane.offset - pane.normal.dot(pose.position);
+    return offset < 0 ? std::make_pair(Eigen::Vector3d(-normal), -offset) : std::make_pair(normal, offset);
+  };
+  auto same_wall = [&](const std::pair<Eigen::Vector3d, double>& a, const std::pair<Eigen::Vector3d, double>& b) {
+    return a.first.dot(b.first) >= cos_gate && std::abs(a.second - b.second) <= params_.distance_gate_m;
+  };
   walls_.clear();
   for (const MapPane& pane : map_.panes()) {
     if (!pane.confirmed || std::find(in_view_.begin(), in_view_.end(), pane.id) == in_view_.end()) continue;
-    Eigen::Vector3d normal = world_to_camera * pane.normal;
-    double offset = pane.offset - pane.normal.dot(pose.position);
-    if (std::abs(offset) < 1e-6) continue;  // the camera lies in the plane
-    if (offset < 0) {
-      normal = -normal;
-      offset = -offset;
+    const auto plane = camera_plane(pane);
+    if (plane.second < 1e-6) continue;  // the camera lies in the plane
+    if (std::none_of(walls_.begin(), walls_.end(), [&](const auto& wall) { return same_wall(wall, plane); })) {
+      walls_.push_back(plane);
     }
-    const bool known = std::any_of(walls_.begin(), walls_.end(), [&](const auto& wall) {
-      return wall.first.dot(normal) >= cos_gate && std::abs(wall.second - offset) <= params_.distance_gate_m;
-    });
-    if (!known) walls_.emplace_back(normal, offset);
   }
   if (walls_.empty()) return;
   // The wall is judged by its returns before the sonar filter: the filter removes whatever lies
@@ -432,13 +435,7 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
     // windows reach where the image's top edge cuts an opening.
     wall_panes_.clear();
     for (const MapPane& pane : map_.panes()) {
-      if (!pane.confirmed || pane.polygon.empty()) continue;
-      const Eigen::Vector3d pane_normal = world_to_camera * pane.normal;
-      const double pane_offset = pane.offset - pane.normal.dot(pose.position);
-      const double sign = pane_offset < 0 ? -1.0 : 1.0;
-      if (sign * pane_normal.dot(normal) < cos_gate || std::abs(sign * pane_offset - offset) > params_.distance_gate_m) {
-        continue;
-      }
+      if (!pane.confirmed || pane.polygon.empty() || !same_wall(camera_plane(pane), wall)) continue;
       PaneBand band{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
       for (size_t i = 0; i < pane.polygon.size(); ++i) {
         const double up = -(world_to_camera * (pane.vertex(i) - pose.position)).y();
