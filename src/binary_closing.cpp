@@ -2,10 +2,31 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
+#include "glassfuse/run_labels.hpp"
 #include "glassfuse/simd_clones.hpp"
 
 namespace glassfuse {
+
+namespace {
+
+// The last non-zero byte of row[first, end), row[first] being non-zero; eight bytes at a time from
+// the end (the highest set byte of a little-endian word is its last).
+int last_set(const uint8_t* row, int first, int end) {
+  int x = end;
+  while (x - 8 >= first) {
+    uint64_t word;
+    std::memcpy(&word, row + x - 8, sizeof word);
+    if (word != 0) return x - 8 + (63 - __builtin_clzll(word)) / 8;
+    x -= 8;
+  }
+  while (row[x - 1] == 0) --x;
+  return x - 1;
+}
+
+}  // namespace
 
 void BinaryClosing::set_radius(int radius) {
   if (radius == radius_) return;
@@ -61,19 +82,26 @@ GLASSFUSE_SIMD_CLONES void BinaryClosing::filter(const cv::Mat& in, bool erode, 
   out = buffer.view(in.size(), CV_8UC1);
   for (int y = 0; y < h; ++y) {
     uint8_t* o = out.ptr<uint8_t>(y);
-    std::fill(o, o + w, erode ? 255 : 0);
+    if (erode) {
+      // The erosion is empty where the kernel reaches outside the patch: in the rows within the
+      // radius of its top and bottom, and (the centre row's span is the whole radius) in the
+      // columns within the radius of its sides. Only the pixels between are combined.
+      std::fill(o, o + w, 0);
+      const int x0 = radius_, x1 = w - radius_;
+      if (y < radius_ || y + radius_ >= h || x1 <= x0) continue;
+      std::fill(o + x0, o + x1, 255);
+      for (int row = 0; row <= 2 * radius_; ++row) {
+        const uint8_t* r = rows_[static_cast<size_t>(half_width_[static_cast<size_t>(row)])].ptr<uint8_t>(y + row - radius_);
+        for (int x = x0; x < x1; ++x) o[x] &= r[x];
+      }
+      continue;
+    }
+    std::fill(o, o + w, 0);
     for (int row = 0; row <= 2 * radius_; ++row) {
       const int yy = y + row - radius_;
-      if (yy < 0 || yy >= h) {
-        if (erode) std::fill(o, o + w, 0);  // the kernel reaches outside the patch
-        continue;
-      }
+      if (yy < 0 || yy >= h) continue;  // outside the patch is empty
       const uint8_t* r = rows_[static_cast<size_t>(half_width_[static_cast<size_t>(row)])].ptr<uint8_t>(yy);
-      if (erode) {
-        for (int x = 0; x < w; ++x) o[x] &= r[x];
-      } else {
-        for (int x = 0; x < w; ++x) o[x] |= r[x];
-      }
+      for (int x = 0; x < w; ++x) o[x] |= r[x];
     }
   }
 }
@@ -88,10 +116,9 @@ const cv::Mat& BinaryClosing::apply(const cv::Mat& in, int radius) {
   int x0 = in.cols, x1 = -1, y0 = in.rows, y1 = -1;
   for (int y = 0; y < in.rows; ++y) {
     const uint8_t* row = in.ptr<uint8_t>(y);
-    int first = 0, last = in.cols - 1;
-    while (first < in.cols && row[first] == 0) ++first;
+    const int first = next_of_kind(row, 0, in.cols, true);  // eight bytes at a time
     if (first == in.cols) continue;
-    while (row[last] == 0) --last;
+    const int last = last_set(row, first, in.cols);
     x0 = std::min(x0, first);
     x1 = std::max(x1, last);
     y0 = std::min(y0, y);

@@ -42,7 +42,113 @@ GLASSFUSE_SIMD_CLONES void response_row(const uint16_t* __restrict disk_sum, con
   }
 }
 
+// dst[i] = src[0] + .. + src[i] (mod 2^16); returns the total. A running sum is one add per pixel
+// in a chain; four quarters summed side by side, then offset by the quarters before them, take a
+// quarter of the chain's latency. Integer sums mod 2^16: the same values as one chain.
+uint16_t row_prefix(const uint8_t* __restrict src, int n, uint16_t* __restrict dst) {
+  const int q = n / 4;
+  uint16_t run0 = 0, run1 = 0, run2 = 0, run3 = 0;
+  for (int i = 0; i < q; ++i) {
+    run0 = static_cast<uint16_t>(run0 + src[i]);
+    run1 = static_cast<uint16_t>(run1 + src[q + i]);
+    run2 = static_cast<uint16_t>(run2 + src[2 * q + i]);
+    run3 = static_cast<uint16_t>(run3 + src[3 * q + i]);
+    dst[i] = run0;
+    dst[q + i] = run1;
+    dst[2 * q + i] = run2;
+    dst[3 * q + i] = run3;
+  }
+  for (int i = 4 * q; i < n; ++i) {  // the last quarter's remainder
+    run3 = static_cast<uint16_t>(run3 + src[i]);
+    dst[i] = run3;
+  }
+  uint16_t offset = run0;
+  for (int i = q; i < 2 * q; ++i) dst[i] = static_cast<uint16_t>(dst[i] + offset);
+  offset = static_cast<uint16_t>(offset + run1);
+  for (int i = 2 * q; i < 3 * q; ++i) dst[i] = static_cast<uint16_t>(dst[i] + offset);
+  offset = static_cast<uint16_t>(offset + run2);
+  for (int i = 3 * q; i < n; ++i) dst[i] = static_cast<uint16_t>(dst[i] + offset);
+  return static_cast<uint16_t>(offset + run3);
+}
+
+// Adds the disk sums of output pixels [x0, x1) of one ROI row to out[0 .. x1 - x0): `rows` points
+// at the prefix rows of the disk's dy = -r .. r, `widths` holds its half widths per |dy|.
+// prefix row p: p[i] = sum of the first i padded pixels, so a span [a, b] is p[b+1] - p[a].
+// 16-bit lanes: a padded row of the 0/1 map is at most 4096 + 128 px, a disk at most pi * 64^2
+// px; a pyramid level's row sums cell weights over as many image pixels, so the same bound holds.
+// Sixteen pixels at a time summed over all the disk's rows in one vector register (no store and
+// reload of the sums per row); the rest pixel by pixel. Integer sums mod 2^16: any order, same sums.
+GLASSFUSE_SIMD_CLONES void add_disk_sums(const uint16_t* const* rows, const int* widths, int r, int pad, int x0,
+                                         int x1, uint16_t* __restrict out) {
+  // GCC and clang vector types (two SSE2 registers in the default build): the compiler does not
+  // vectorise the plain loop over a 16-element block by itself.
+  typedef uint16_t Block __attribute__((vector_size(32)));
+  constexpr int kBlock = static_cast<int>(sizeof(Block) / sizeof(uint16_t));
+  int x = x0;
+  // Four blocks side by side: the disk row's pointer and width are loaded once per 64 pixels.
+  for (; x + 4 * kBlock <= x1; x += 4 * kBlock) {
+    Block sum[4], right, left;
+    std::memcpy(&sum, out + (x - x0), sizeof sum);
+    for (int dy = -r; dy <= r; ++dy) {
+      const int w = widths[std::abs(dy)];
+      const uint16_t* p = rows[dy + r] + pad + x;
+      for (int b = 0; b < 4; ++b) {
+        std::memcpy(&right, p + w + 1 + b * kBlock, sizeof right);
+        std::memcpy(&left, p - w + b * kBlock, sizeof left);
+        sum[b] += right - left;
+      }
+    }
+    std::memcpy(out + (x - x0), &sum, sizeof sum);
+  }
+  for (; x + kBlock <= x1; x += kBlock) {
+    Block sum, right, left;
+    std::memcpy(&sum, out + (x - x0), sizeof sum);
+    for (int dy = -r; dy <= r; ++dy) {
+      const int w = widths[std::abs(dy)];
+      std::memcpy(&right, rows[dy + r] + pad + w + 1 + x, sizeof right);
+      std::memcpy(&left, rows[dy + r] + pad - w + x, sizeof left);
+      sum += right - left;
+    }
+    std::memcpy(out + (x - x0), &sum, sizeof sum);
+  }
+  for (; x < x1; ++x) {
+    uint16_t sum = 0;
+    for (int dy = -r; dy <= r; ++dy) {
+      const int w = widths[std::abs(dy)];
+      sum = static_cast<uint16_t>(sum + rows[dy + r][pad + w + 1 + x] - rows[dy + r][pad - w + x]);
+    }
+    out[x - x0] = static_cast<uint16_t>(out[x - x0] + sum);
+  }
+}
+
+// One ROI row's square counts: acc[x] += (or -=) the returns of padded columns [x, x + side) of one
+// prefix row. The spans are exact in 16 bits (a row span is at most cell_weight * side).
+GLASSFUSE_SIMD_CLONES void add_square_row(const uint16_t* __restrict p, int side, int cols, int sign,
+                                          int32_t* __restrict acc) {
+  for (int x = 0; x < cols; ++x) acc[x] += sign * static_cast<int32_t>(static_cast<uint16_t>(p[x + side] - p[x]));
+}
+
+// 1 (below) where the square holds at most `below_max`, 2 (above) where at least `above_min`.
+GLASSFUSE_SIMD_CLONES void classify_row(const int32_t* __restrict square, int cols, int32_t below_max, int32_t above_min,
+                                        uint8_t* __restrict decided) {
+  for (int x = 0; x < cols; ++x) {
+    decided[x] = static_cast<uint8_t>((square[x] <= below_max) | ((square[x] >= above_min) << 1));
+  }
+}
+
+// The decided pixels' responses: kBelowWindow or kAboveWindow (the scored spans are written after).
+GLASSFUSE_SIMD_CLONES void decided_row(const uint8_t* __restrict decided, int cols, float* __restrict disk,
+                                       float* __restrict ring) {
+  for (int x = 0; x < cols; ++x) {
+    const float v = decided[x] == 2 ? SpeckleDetector::kAboveWindow : SpeckleDetector::kBelowWindow;
+    disk[x] = v;
+    ring[x] = v;
+  }
+}
+
 constexpr int kDuplicateCell = 4;  // px, > the 2 px within which a centre is a duplicate
+constexpr int kJoinGap = 48;       // px: scored spans closer than this are scored as one
+constexpr int kLanes = 16;         // 16-bit lanes of an AVX2 vector (add_disk_sums' block)
 
 int duplicate_cell(float roi_coordinate, int cells) {
   return std::clamp(static_cast<int>(std::floor(roi_coordinate / static_cast<float>(kDuplicateCell))), 0, cells - 1);
@@ -80,28 +186,50 @@ SpeckleDetector::SpeckleDetector(const SpeckleParams& params, int cell_weight)
   duplicate_next_.reserve(kMaxPairs);
 }
 
-GLASSFUSE_SIMD_CLONES void SpeckleDetector::disk_sums(int which, cv::Mat& sums) const {
-  const std::vector<int>& widths = half_widths_[which];
-  const int r = static_cast<int>(widths.size()) - 1;
-  sums.create(roi_.height, roi_.width, CV_16UC1);
-  const int cols = roi_.width;
-  for (int oy = 0; oy < roi_.height; ++oy) {
-    uint16_t* __restrict out = sums.ptr<uint16_t>(oy);
-    std::fill(out, out + cols, uint16_t{0});
-    for (int dy = -r; dy <= r; ++dy) {
-      const int w = widths[static_cast<size_t>(std::abs(dy))];
-      // prefix row p: p[i] = sum of the first i padded pixels, so a span [a, b] is p[b+1] - p[a].
-      const uint16_t* p = prefix_.ptr<uint16_t>(oy + pad_ + dy);
-      const uint16_t* __restrict right = p + pad_ + w + 1;
-      const uint16_t* __restrict left = p + pad_ - w;
-      // 16-bit lanes: a padded row of the 0/1 map is at most 4096 + 128 px, a disk at most pi * 64^2
-      // px; a pyramid level's row sums cell weights over as many image pixels, so the same bound holds.
-      for (int ox = 0; ox < cols; ++ox) out[ox] = static_cast<uint16_t>(out[ox] + right[ox] - left[ox]);
-    }
+void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& roi) { score(valid, roi, false); }
+
+bool SpeckleDetector::classify(const cv::Mat& valid) {
+  // A kernel's sum lies in [W taps - empty, min(W taps, count)], where count and empty = W area -
+  // count are the returns and the missing returns (cell weight W each) of the (2 pad + 1)^2 square
+  // around the pixel, which holds both kernels' supports. Each threshold keeps a margin of 1e-4
+  // (the float responses round at ~1e-7), so a decided pixel's exact response is also outside the
+  // window and below any plateau level (score - 1e-6): its stand-in value changes no peak, window
+  // maximum or plateau.
+  const int side = 2 * pad_ + 1;
+  const double weight = cell_weight_;
+  const double taps[2] = {weight * disk_taps(half_widths_[0]),
+                          weight * (disk_taps(half_widths_[2]) - disk_taps(half_widths_[1]))};
+  constexpr double kMargin = 1e-4;
+  int64_t below_max = std::numeric_limits<int32_t>::max(), empty_max = std::numeric_limits<int32_t>::max();
+  for (const double t : taps) {
+    below_max = std::min(below_max, static_cast<int64_t>(std::ceil((params_.score_min - kMargin) * t)) - 1);
+    empty_max = std::min(empty_max, static_cast<int64_t>(std::ceil((1.0 - params_.score_max - kMargin) * t)) - 1);
   }
+  const int64_t area = static_cast<int64_t>(cell_weight_) * side * side;
+  // A cell above its weight would break the empty count: then nothing is decided (exact scoring).
+  uint8_t highest = 0;
+  const int x_first = std::max(0, roi_.x - pad_), x_end = std::min(valid.cols, roi_.x + roi_.width + pad_);
+  for (int y = std::max(0, roi_.y - pad_); y < std::min(valid.rows, roi_.y + roi_.height + pad_); ++y) {
+    const uint8_t* __restrict v = valid.ptr<uint8_t>(y);
+    for (int x = x_first; x < x_end; ++x) highest = std::max(highest, v[x]);
+  }
+  if ((below_max < 0 && empty_max < 0) || highest > cell_weight_ || below_max >= area - empty_max) return false;
+  const int cols = roi_.width;
+  decided_.create(roi_.height, cols, CV_8UC1);
+  square_sum_.assign(static_cast<size_t>(cols), 0);
+  int32_t* acc = square_sum_.data();
+  for (int py = 0; py < side - 1; ++py) add_square_row(prefix_.ptr<uint16_t>(py), side, cols, 1, acc);
+  for (int oy = 0; oy < roi_.height; ++oy) {
+    add_square_row(prefix_.ptr<uint16_t>(oy + side - 1), side, cols, 1, acc);
+    uint8_t* decided = decided_.ptr<uint8_t>(oy);
+    classify_row(acc, cols, static_cast<int32_t>(below_max), static_cast<int32_t>(area - empty_max), decided);
+    live_rows_[static_cast<size_t>(oy)] = next_of_kind(decided, 0, cols, false) < cols;
+    add_square_row(prefix_.ptr<uint16_t>(oy), side, cols, -1, acc);
+  }
+  return true;
 }
 
-void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& roi) {
+void SpeckleDetector::score(const cv::Mat& valid, const cv::Rect& roi, bool prune) {
   CV_Assert(valid.type() == CV_8UC1);
   roi_ = roi & cv::Rect(0, 0, valid.cols, valid.rows);
   // Row prefix sums over the ROI padded by the kernel radius; zero outside the image.
@@ -119,21 +247,13 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
     }
     const uint8_t* __restrict v = valid.ptr<uint8_t>(y);
     std::fill(p, p + inside_begin + 1, uint16_t{0});
-    uint16_t running = 0;
-    for (int px = inside_begin; px < inside_end; ++px) {
-      running = static_cast<uint16_t>(running + v[x_first + px]);
-      p[px + 1] = running;
-    }
+    const uint16_t running = row_prefix(v + x_first + inside_begin, inside_end - inside_begin, p + inside_begin + 1);
     std::fill(p + inside_end + 1, p + cols + 1, running);
   }
 
-  disk_sums(0, sums_a_);  // r_bright
-  disk_sums(1, sums_b_);  // r_in
-  const cv::Mat* outer = &sums_a_;
-  if (params_.r_out != params_.r_bright) {
-    disk_sums(2, sums_c_);
-    outer = &sums_c_;
-  }
+  live_rows_.assign(static_cast<size_t>(roi_.height), 1);
+  const bool pruned = prune && classify(valid);
+  any_live_ = !pruned || std::find(live_rows_.begin(), live_rows_.end(), 1) != live_rows_.end();
   const float weight = static_cast<float>(cell_weight_);
   const float disk_norm = 1.f / (weight * static_cast<float>(disk_taps(half_widths_[0])));
   const float ring_norm = 1.f / (weight * static_cast<float>(disk_taps(half_widths_[2]) - disk_taps(half_widths_[1])));
@@ -144,9 +264,44 @@ void SpeckleDetector::compute_responses(const cv::Mat& valid, const cv::Rect& ro
     set_zero(visited_);
     visit_generation_ = 0;
   }
-  for (int y = 0; y < roi_.height; ++y) {
-    response_row(sums_a_.ptr<uint16_t>(y), sums_b_.ptr<uint16_t>(y), outer->ptr<uint16_t>(y), roi_.width, disk_norm,
-                 ring_norm, disk_response_.ptr<float>(y), ring_response_.ptr<float>(y));
+  // r_out == r_bright (the bank's kernels): the outer disk is the bright one, summed once.
+  const int outer = params_.r_out != params_.r_bright ? 2 : 0;
+  prefix_rows_.resize(static_cast<size_t>(2 * pad_ + 1));
+  for (auto& sums : row_sums_) sums.resize(static_cast<size_t>(roi_.width));
+  for (int oy = 0; oy < roi_.height; ++oy) {
+    float* disk = disk_response_.ptr<float>(oy);
+    float* ring = ring_response_.ptr<float>(oy);
+    const uint8_t* decided = pruned ? decided_.ptr<uint8_t>(oy) : nullptr;
+    if (pruned) decided_row(decided, roi_.width, disk, ring);
+    if (!live_rows_[static_cast<size_t>(oy)]) continue;
+    for (int dy = -pad_; dy <= pad_; ++dy) prefix_rows_[static_cast<size_t>(dy + pad_)] = prefix_.ptr<uint16_t>(oy + pad_ + dy);
+    // The scored spans: the whole row, or the runs of undecided pixels, joined across gaps shorter
+    // than kJoinGap (a decided pixel's exact response is as good as its stand-in, and a short span
+    // costs its vector loop's set-up per disk row).
+    for (int x0 = pruned ? next_of_kind(decided, 0, roi_.width, false) : 0; x0 < roi_.width;) {
+      int x1 = roi_.width;
+      if (pruned) {
+        x1 = next_of_kind(decided, x0, roi_.width, true);
+        for (int next = next_of_kind(decided, x1, roi_.width, false); next < roi_.width && next - x1 < kJoinGap;
+             next = next_of_kind(decided, x1, roi_.width, false)) {
+          x1 = next_of_kind(decided, next, roi_.width, true);
+        }
+        // Whole vectors: a 16-bit loop's scalar remainder would cost as much as the vectors.
+        const int whole = std::min(roi_.width, (x1 - x0 + kLanes - 1) / kLanes * kLanes);
+        x1 = std::min(roi_.width, x0 + whole);
+        x0 = x1 - whole;
+      }
+      for (int which = 0; which < (outer == 2 ? 3 : 2); ++which) {
+        const std::vector<int>& widths = half_widths_[which];
+        const int r = static_cast<int>(widths.size()) - 1;
+        uint16_t* out = row_sums_[which].data();
+        std::fill(out, out + (x1 - x0), uint16_t{0});
+        add_disk_sums(prefix_rows_.data() + (pad_ - r), widths.data(), r, pad_, x0, x1, out);
+      }
+      response_row(row_sums_[0].data(), row_sums_[1].data(), row_sums_[outer].data(), x1 - x0, disk_norm, ring_norm,
+                   disk + x0, ring + x0);
+      x0 = pruned ? next_of_kind(decided, x1, roi_.width, false) : roi_.width;
+    }
   }
 }
 
@@ -174,7 +329,16 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::window_max(const cv::Mat& in, cv::Ma
   }
   float* __restrict buf = padded_row_.data();
   const int padded = cols + 2 * k;
+  // Only the rows within k of a row with a scored pixel reach an output find_peaks reads.
+  int live_ahead = 0;  // live rows in [y - k, y + k]
+  for (int y = 0; y < std::min(k, rows); ++y) live_ahead += live_rows_[static_cast<size_t>(y)];
   for (int y = 0; y < rows; ++y) {
+    if (y + k < rows) live_ahead += live_rows_[static_cast<size_t>(y + k)];
+    if (y - k - 1 >= 0) live_ahead -= live_rows_[static_cast<size_t>(y - k - 1)];
+    if (live_ahead == 0) {
+      std::fill(row_max_.ptr<float>(y + k), row_max_.ptr<float>(y + k) + cols, kLow);
+      continue;
+    }
     std::fill(buf, buf + k, kLow);
     std::copy(in.ptr<float>(y), in.ptr<float>(y) + cols, buf + k);
     std::fill(buf + k + cols, buf + padded, kLow);
@@ -194,6 +358,7 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::window_max(const cv::Mat& in, cv::Ma
   });
   out.create(in.size(), CV_32FC1);
   for (int y = 0; y < rows; ++y) {
+    if (!live_rows_[static_cast<size_t>(y)]) continue;  // not read
     const float* __restrict a = row_max_.ptr<float>(y);
     const float* __restrict b = row_max_.ptr<float>(y + last);
     float* __restrict dst = out.ptr<float>(y);
@@ -203,6 +368,7 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::window_max(const cv::Mat& in, cv::Ma
 
 GLASSFUSE_SIMD_CLONES void SpeckleDetector::find_peaks(const cv::Mat& response, std::vector<Peak>& peaks) {
   peaks.clear();
+  if (!any_live_) return;  // every response is a stand-in outside the score window
   window_max(response, dilated_);
   const float lo = static_cast<float>(params_.score_min), hi = static_cast<float>(params_.score_max);
   // A vectorised pass marks the row's peaks in bytes; the marks are then read eight at a time
@@ -211,6 +377,7 @@ GLASSFUSE_SIMD_CLONES void SpeckleDetector::find_peaks(const cv::Mat& response, 
   peak_marks_.resize(static_cast<size_t>(cols));
   uint8_t* __restrict marks = peak_marks_.data();
   for (int y = 0; y < response.rows; ++y) {
+    if (!live_rows_[static_cast<size_t>(y)]) continue;  // no pixel in the score window
     const float* __restrict r = response.ptr<float>(y);
     const float* __restrict d = dilated_.ptr<float>(y);
     for (int x = 0; x < cols; ++x) marks[x] = static_cast<uint8_t>((r[x] >= lo) & (r[x] <= hi) & (r[x] >= d[x]));
@@ -266,12 +433,12 @@ cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
   ++visit_generation_;
   // Span by span (scanline flood fill): each popped seed grows into its whole row run, and the
   // rows above and below are seeded once per run they share with it. Same pixels as a per-pixel
-  // fill, a fraction of the pushes and checks.
-  const int r2 = r * r;
-  auto on_plateau = [&](int x, int y) {
-    return (x - px) * (x - px) + (y - py) * (y - py) <= r2 &&
-           visited_.at<int>(y, x) != visit_generation_ && disk_response_.at<float>(y, x) >= level;
-  };
+  // fill, a fraction of the pushes and checks. The disk is a row's x range (its half widths),
+  // clipped to the ROI, so a pixel's test is its mark and its response.
+  const std::vector<int>& widths = half_widths_[0];
+  const int generation = visit_generation_;
+  auto row_begin = [&](int y) { return std::max(0, px - widths[static_cast<size_t>(std::abs(y - py))]); };
+  auto row_end = [&](int y) { return std::min(roi_.width - 1, px + widths[static_cast<size_t>(std::abs(y - py))]); };
   double sx = 0, sy = 0;
   int64_t n = 0;
   flood_.clear();
@@ -279,22 +446,28 @@ cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
   while (!flood_.empty()) {
     const cv::Point seed = flood_.back();
     flood_.pop_back();
-    if (visited_.at<int>(seed.y, seed.x) == visit_generation_) continue;
-    int x0 = seed.x, x1 = seed.x;
-    while (x0 > 0 && on_plateau(x0 - 1, seed.y)) --x0;
-    while (x1 + 1 < roi_.width && on_plateau(x1 + 1, seed.y)) ++x1;
     int* mark = visited_.ptr<int>(seed.y);
-    for (int x = x0; x <= x1; ++x) mark[x] = visit_generation_;
+    if (mark[seed.x] == generation) continue;
+    const float* response = disk_response_.ptr<float>(seed.y);
+    const int begin = row_begin(seed.y), end = row_end(seed.y);
+    int x0 = seed.x, x1 = seed.x;
+    while (x0 > begin && mark[x0 - 1] != generation && response[x0 - 1] >= level) --x0;
+    while (x1 < end && mark[x1 + 1] != generation && response[x1 + 1] >= level) ++x1;
+    for (int x = x0; x <= x1; ++x) mark[x] = generation;
     const int64_t span = x1 - x0 + 1;
     sx += static_cast<double>(span * (x0 + x1) / 2);
     sy += static_cast<double>(span * seed.y);
     n += span;
     for (const int y : {seed.y - 1, seed.y + 1}) {
-      if (y < 0 || y >= roi_.height) continue;
-      for (int x = x0; x <= x1; ++x) {
-        if (!on_plateau(x, y)) continue;
+      if (y < 0 || y >= roi_.height || std::abs(y - py) > r) continue;
+      const int* next_mark = visited_.ptr<int>(y);
+      const float* next_response = disk_response_.ptr<float>(y);
+      const int last = std::min(x1, row_end(y));
+      auto on_plateau = [&](int x) { return next_mark[x] != generation && next_response[x] >= level; };
+      for (int x = std::max(x0, row_begin(y)); x <= last; ++x) {
+        if (!on_plateau(x)) continue;
         flood_.push_back({x, y});  // one seed per run: skip the rest of this run
-        while (x + 1 <= x1 && on_plateau(x + 1, y)) ++x;
+        while (x + 1 <= last && on_plateau(x + 1)) ++x;
       }
     }
   }
@@ -302,7 +475,7 @@ cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
 }
 
 const std::vector<SpeckleCandidate>& SpeckleDetector::detect(const cv::Mat& valid, const cv::Rect& roi) {
-  compute_responses(valid, roi);
+  score(valid, roi, true);
   find_peaks(disk_response_, disk_peaks_);
   find_peaks(ring_response_, ring_peaks_);
   candidates_.clear();

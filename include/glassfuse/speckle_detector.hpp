@@ -60,13 +60,19 @@ class SpeckleDetector {
   // `valid` is CV_8UC1, 1 (cell_weight) where the filtered depth has a return; the responses are
   // fractions of each kernel's support with a return. Responses are computed in `roi`.
   // Returns every disk/ring pair (up to kMaxPairs), strongest disk response first.
+  // Only pixels whose responses can lie in [score_min, score_max] are scored: the returns in the
+  // square around a pixel bound both kernels' sums, so a pixel with too few (empty space) or too
+  // many (a solid wall) returns in it is left out; the pairs are those of the exact maps.
   const std::vector<SpeckleCandidate>& detect(const cv::Mat& valid, const cv::Rect& roi);
 
-  // The last response maps (CV_32FC1, the size of the last ROI).
+  // The last response maps (CV_32FC1, the size of the last ROI). After compute_responses() exact;
+  // after detect() exact where a response can reach the score window, elsewhere kBelowWindow (both
+  // responses surely below score_min) or kAboveWindow (both surely above score_max).
   const cv::Mat& disk_response() const { return disk_response_; }
   const cv::Mat& ring_response() const { return ring_response_; }
+  static constexpr float kBelowWindow = 0.f, kAboveWindow = 1.f;
 
-  // Response maps only, for tests and benchmarks.
+  // Exact response maps at every pixel of the ROI, for tests and benchmarks.
   void compute_responses(const cv::Mat& valid, const cv::Rect& roi);
 
  private:
@@ -74,7 +80,10 @@ class SpeckleDetector {
     float score;
     int x, y;
   };
-  void disk_sums(int which, cv::Mat& sums) const;  // which: 0 r_bright, 1 r_in, 2 r_out
+  // Responses in the ROI; `prune`: only where the score window can be reached (see detect()).
+  void score(const cv::Mat& valid, const cv::Rect& roi, bool prune);
+  // Marks decided_ and live_rows_ from the square counts; false if nothing can be decided.
+  bool classify(const cv::Mat& valid);
   void find_peaks(const cv::Mat& response, std::vector<Peak>& peaks);
   void window_max(const cv::Mat& in, cv::Mat& out);
   cv::Point2f plateau_centre(const Peak& peak);
@@ -85,7 +94,12 @@ class SpeckleDetector {
   int pad_ = 0;
   cv::Rect roi_;
   cv::Mat prefix_;                   // CV_16UC1 row prefix sums of the padded ROI
-  cv::Mat sums_a_, sums_b_, sums_c_; // CV_16UC1 disk sums
+  std::vector<const uint16_t*> prefix_rows_;  // the prefix rows around one ROI row
+  std::vector<uint16_t> row_sums_[3];  // one ROI row's disk sums, per radius as half_widths_
+  cv::Mat decided_;                  // CV_8UC1: 0 scored, kBelow / kAbove (see classify)
+  std::vector<int32_t> square_sum_;  // classify's running sums of the (2 pad_ + 1)^2 square
+  std::vector<uint8_t> live_rows_;   // per ROI row: some pixel scored (all rows if not pruned)
+  bool any_live_ = true;
   cv::Mat disk_response_, ring_response_, dilated_, row_max_;
   cv::Mat claimed_;                  // CV_8UC1: within peak_radius of a kept peak
   cv::Mat visited_;                  // CV_32SC1: plateau flood-fill marks, by generation

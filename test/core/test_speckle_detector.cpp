@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <string>
 
 #include "glassfuse/speckle_detector.hpp"
 #include "synthetic.hpp"
@@ -135,65 +136,173 @@ cv::Point2f reference_plateau_centre(const cv::Mat& disk, const ReferencePeak& p
   return {static_cast<float>(sx / n), static_cast<float>(sy / n)};
 }
 
+// The pairs the reference finds on exact response maps (ROI coordinates), in image pixels.
+std::vector<SpeckleCandidate> reference_pairs(const cv::Mat& disk_map, const cv::Mat& ring_map, const SpeckleParams& p,
+                                              const cv::Rect& roi) {
+  const std::vector<ReferencePeak> disks = reference_peaks(disk_map, p);
+  const std::vector<ReferencePeak> rings = reference_peaks(ring_map, p);
+  std::vector<SpeckleCandidate> expected;
+  for (const auto& disk : disks) {
+    if (expected.size() >= SpeckleDetector::kMaxPairs) break;
+    int best = p.r_out * p.r_out;
+    const ReferencePeak* nearest = nullptr;
+    for (const auto& ring : rings) {  // strongest first: a tie keeps the first
+      const int d2 = (ring.x - disk.x) * (ring.x - disk.x) + (ring.y - disk.y) * (ring.y - disk.y);
+      if (d2 < best) {
+        best = d2;
+        nearest = &ring;
+      }
+    }
+    if (nearest == nullptr) continue;
+    const cv::Point2f centre = reference_plateau_centre(disk_map, disk, p.r_bright) +
+                               cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+    bool duplicate = false;
+    for (const auto& c : expected) duplicate = duplicate || std::abs(c.pixel.x - centre.x) + std::abs(c.pixel.y - centre.y) <= 2.f;
+    if (duplicate) continue;
+    expected.push_back({centre, disk.score, nearest->score,
+                        cv::Point2f(static_cast<float>(nearest->x + roi.x), static_cast<float>(nearest->y + roi.y)),
+                        p.r_bright});
+  }
+  return expected;
+}
+
+void expect_same_pairs(const std::vector<SpeckleCandidate>& found, const std::vector<SpeckleCandidate>& expected,
+                       const std::string& what) {
+  ASSERT_EQ(found.size(), expected.size()) << what;
+  for (size_t i = 0; i < found.size(); ++i) {
+    EXPECT_NEAR(found[i].pixel.x, expected[i].pixel.x, 1e-3) << what << " pair " << i;
+    EXPECT_NEAR(found[i].pixel.y, expected[i].pixel.y, 1e-3) << what << " pair " << i;
+    EXPECT_EQ(found[i].disk_score, expected[i].disk_score) << what << " pair " << i;
+    EXPECT_EQ(found[i].ring_score, expected[i].ring_score) << what << " pair " << i;
+    EXPECT_EQ(found[i].ring_pixel, expected[i].ring_pixel) << what << " pair " << i;
+  }
+}
+
+// Blobs of every size, bars (ridges of equal score: long plateaus), and noise: hundreds of peaks.
+void draw_clutter(cv::Mat& valid, std::mt19937& random, int blobs, int bars, int dots, uint8_t value) {
+  for (int i = 0; i < blobs; ++i) {
+    cv::circle(valid, {static_cast<int>(random() % valid.cols), static_cast<int>(random() % valid.rows)},
+               static_cast<int>(2 + random() % 10), cv::Scalar(value), cv::FILLED);
+  }
+  for (int i = 0; i < bars; ++i) {
+    const cv::Point a(static_cast<int>(random() % valid.cols), static_cast<int>(random() % valid.rows));
+    cv::line(valid, a, a + cv::Point(static_cast<int>(random() % 120) - 60, static_cast<int>(random() % 120) - 60),
+             cv::Scalar(value), static_cast<int>(1 + random() % 4));
+  }
+  for (int i = 0; i < dots; ++i) {
+    valid.at<uint8_t>(static_cast<int>(random() % valid.rows), static_cast<int>(random() % valid.cols)) = value;
+  }
+}
+
+SpeckleParams small_kernels() {
+  SpeckleParams p;
+  p.r_bright = 8;
+  p.r_in = 4;
+  p.r_out = 8;  // as the bank's kernels: the outer disk is the bright one
+  p.peak_radius = 2;
+  return p;
+}
+
 TEST(SpeckleDetector, PairsEqualAPlainReferenceOnImagesWithManyPeaks) {
   std::mt19937 random(11);
   for (int trial = 0; trial < 6; ++trial) {
-    // Blobs of every size, bars (ridges of equal score: long plateaus), and noise: hundreds of peaks.
     cv::Mat valid(240, 320, CV_8UC1, cv::Scalar(0));
-    for (int i = 0; i < 150; ++i) {
-      cv::circle(valid, {static_cast<int>(random() % 320), static_cast<int>(random() % 240)},
-                 static_cast<int>(2 + random() % 10), cv::Scalar(1), cv::FILLED);
-    }
-    for (int i = 0; i < 8; ++i) {
-      const cv::Point a(static_cast<int>(random() % 320), static_cast<int>(random() % 240));
-      cv::line(valid, a, a + cv::Point(static_cast<int>(random() % 120) - 60, static_cast<int>(random() % 120) - 60),
-               cv::Scalar(1), static_cast<int>(1 + random() % 4));
-    }
-    for (int i = 0; i < 400; ++i) valid.at<uint8_t>(static_cast<int>(random() % 240), static_cast<int>(random() % 320)) = 1;
-    SpeckleParams p;
-    if (trial % 2 == 1) {
-      p.r_bright = 8;
-      p.r_in = 4;
-      p.r_out = 8;
-      p.peak_radius = 2;
-    }
+    draw_clutter(valid, random, 150, 8, 400, 1);
+    const SpeckleParams p = trial % 2 == 1 ? small_kernels() : SpeckleParams{};
     const cv::Rect roi(10 * trial, 5 * trial, 280, 200);
-    SpeckleDetector detector(p);
+    SpeckleDetector detector(p), exact(p);
     const std::vector<SpeckleCandidate> found = detector.detect(valid, roi);
+    exact.compute_responses(valid, roi);
+    const std::vector<SpeckleCandidate> expected = reference_pairs(exact.disk_response(), exact.ring_response(), p, roi);
+    ASSERT_GT(expected.size(), 20u) << "trial " << trial << ": the image should give many pairs";
+    expect_same_pairs(found, expected, "trial " + std::to_string(trial));
+  }
+}
 
-    const std::vector<ReferencePeak> disks = reference_peaks(detector.disk_response(), p);
-    const std::vector<ReferencePeak> rings = reference_peaks(detector.ring_response(), p);
-    std::vector<SpeckleCandidate> expected;
-    for (const auto& disk : disks) {
-      int best = p.r_out * p.r_out;
-      const ReferencePeak* nearest = nullptr;
-      for (const auto& ring : rings) {  // strongest first: a tie keeps the first
-        const int d2 = (ring.x - disk.x) * (ring.x - disk.x) + (ring.y - disk.y) * (ring.y - disk.y);
-        if (d2 < best) {
-          best = d2;
-          nearest = &ring;
+// detect() scores only where the score window can be reached: the stand-ins it leaves on solid
+// wall and empty space must not change a pair. Walls and empty space cut by clutter whose edges
+// give peaks right beside them, patches filled near score_min and score_max, ROIs over the image's
+// border, and pyramid cells (weight 4, counts 0..4).
+TEST(SpeckleDetector, PrunedScoringGivesThePairsOfTheExactMaps) {
+  std::mt19937 random(23);
+  size_t all_pairs = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const int weight = trial >= 6 ? 4 : 1;
+    cv::Mat valid(240, 320, CV_8UC1, cv::Scalar(0));
+    draw_clutter(valid, random, 150, 8, 400, static_cast<uint8_t>(weight));
+    auto some_rect = [&](int w, int h) {
+      return cv::Rect(static_cast<int>(random() % 320) - w / 2, static_cast<int>(random() % 240) - h / 2,
+                      static_cast<int>(w / 2 + random() % w), static_cast<int>(h / 2 + random() % h)) &
+             cv::Rect(0, 0, 320, 240);
+    };
+    for (int i = 0; i < 3; ++i) valid(some_rect(120, 100)).setTo(weight);  // solid walls
+    for (int i = 0; i < 2; ++i) valid(some_rect(100, 80)).setTo(0);        // empty space
+    for (int i = 0; i < 4; ++i) {  // patches at about score_min's and score_max's density
+      const cv::Rect patch = some_rect(50, 50);
+      const unsigned percent = i % 2 == 0 ? 30 : 90;
+      for (int y = patch.y; y < patch.y + patch.height; ++y)
+        for (int x = patch.x; x < patch.x + patch.width; ++x)
+          valid.at<uint8_t>(y, x) = random() % 100 < percent ? static_cast<uint8_t>(weight) : 0;
+    }
+    draw_clutter(valid, random, 40, 4, 100, 0);  // holes in the walls
+    if (weight > 1) {  // partly filled cells
+      for (int i = 0; i < 3000; ++i) {
+        uint8_t& cell = valid.at<uint8_t>(static_cast<int>(random() % 240), static_cast<int>(random() % 320));
+        cell = static_cast<uint8_t>(random() % (weight + 1));
+      }
+    }
+    const SpeckleParams p = trial % 2 == 1 ? small_kernels() : SpeckleParams{};
+    const cv::Rect roi = trial % 3 == 2 ? cv::Rect(0, 0, 320, 240) : cv::Rect(15 * trial, 4 * trial, 250, 190);
+    SpeckleDetector detector(p, weight), exact(p, weight);
+    const std::vector<SpeckleCandidate> found = detector.detect(valid, roi);
+    exact.compute_responses(valid, roi);
+    const std::string what = "trial " + std::to_string(trial);
+    // The stand-ins: where the maps differ, the exact response is outside the window on their side.
+    const float lo = static_cast<float>(p.score_min), hi = static_cast<float>(p.score_max);
+    int stood_in = 0;
+    for (const bool disk : {true, false}) {
+      const cv::Mat& pruned_map = disk ? detector.disk_response() : detector.ring_response();
+      const cv::Mat& exact_map = disk ? exact.disk_response() : exact.ring_response();
+      ASSERT_EQ(pruned_map.size(), exact_map.size()) << what;
+      for (int y = 0; y < exact_map.rows; ++y) {
+        for (int x = 0; x < exact_map.cols; ++x) {
+          const float v = pruned_map.at<float>(y, x), e = exact_map.at<float>(y, x);
+          if (v == e) continue;
+          ++stood_in;
+          if (v == SpeckleDetector::kBelowWindow) {
+            EXPECT_LT(e, lo - 1e-5f) << what << " at " << x << "," << y;
+          } else {
+            EXPECT_EQ(v, SpeckleDetector::kAboveWindow) << what << " at " << x << "," << y;
+            EXPECT_GT(e, hi + 1e-5f) << what << " at " << x << "," << y;
+          }
         }
       }
-      if (nearest == nullptr) continue;
-      const cv::Point2f centre = reference_plateau_centre(detector.disk_response(), disk, p.r_bright) +
-                                 cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
-      bool duplicate = false;
-      for (const auto& c : expected) duplicate = duplicate || std::abs(c.pixel.x - centre.x) + std::abs(c.pixel.y - centre.y) <= 2.f;
-      if (duplicate) continue;
-      expected.push_back({centre, disk.score, nearest->score,
-                          cv::Point2f(static_cast<float>(nearest->x + roi.x), static_cast<float>(nearest->y + roi.y)),
-                          p.r_bright});
     }
-    ASSERT_GT(expected.size(), 20u) << "trial " << trial << ": the image should give many pairs";
-    ASSERT_EQ(found.size(), expected.size()) << "trial " << trial;
-    for (size_t i = 0; i < found.size(); ++i) {
-      EXPECT_NEAR(found[i].pixel.x, expected[i].pixel.x, 1e-3) << "trial " << trial << " pair " << i;
-      EXPECT_NEAR(found[i].pixel.y, expected[i].pixel.y, 1e-3) << "trial " << trial << " pair " << i;
-      EXPECT_EQ(found[i].disk_score, expected[i].disk_score) << "trial " << trial << " pair " << i;
-      EXPECT_EQ(found[i].ring_score, expected[i].ring_score) << "trial " << trial << " pair " << i;
-      EXPECT_EQ(found[i].ring_pixel, expected[i].ring_pixel) << "trial " << trial << " pair " << i;
-    }
+    const std::vector<SpeckleCandidate> expected = reference_pairs(exact.disk_response(), exact.ring_response(), p, roi);
+    // Measured: 2464-27630 of the two maps' 95000-153600 pixels stood in, 2-96 pairs per trial.
+    EXPECT_GT(stood_in, 2000) << what << ": the walls and the empty space should be skipped";
+    ASSERT_GE(expected.size(), 2u) << what;
+    all_pairs += expected.size();
+    expect_same_pairs(found, expected, what);
   }
+  EXPECT_GT(all_pairs, 150u) << "the images should give many pairs";
+}
+
+// A map whose cells exceed the detector's cell weight breaks the bound on a kernel's empty cells:
+// then every pixel is scored, and the pairs are still those of the exact maps.
+TEST(SpeckleDetector, CellsAboveTheirWeightAreScoredExactly) {
+  std::mt19937 random(31);
+  cv::Mat valid(240, 320, CV_8UC1, cv::Scalar(0));
+  valid(cv::Rect(0, 0, 160, 240)).setTo(1);
+  draw_clutter(valid, random, 80, 6, 300, 2);
+  const SpeckleParams p = small_kernels();
+  const cv::Rect roi(20, 20, 280, 200);
+  SpeckleDetector detector(p), exact(p);
+  const std::vector<SpeckleCandidate> found = detector.detect(valid, roi);
+  exact.compute_responses(valid, roi);
+  EXPECT_EQ(cv::norm(detector.disk_response(), exact.disk_response(), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(detector.ring_response(), exact.ring_response(), cv::NORM_INF), 0.0);
+  expect_same_pairs(found, reference_pairs(exact.disk_response(), exact.ring_response(), p, roi), "cells of 2");
 }
 
 }  // namespace
