@@ -247,7 +247,10 @@ void SpeckleDetector::score(const cv::Mat& valid, const cv::Rect& roi, bool prun
     }
     const uint8_t* __restrict v = valid.ptr<uint8_t>(y);
     std::fill(p, p + inside_begin + 1, uint16_t{0});
-    const uint16_t running = row_prefix(v + x_first + inside_begin, inside_end - inside_begin, p + inside_begin + 1);
+    // The index first: v + x_first alone may point before the row (the ROI padded past the left
+    // edge), which is undefined even when the sum lands inside it.
+    const int inside = inside_end - inside_begin;
+    const uint16_t running = inside > 0 ? row_prefix(v + (x_first + inside_begin), inside, p + inside_begin + 1) : uint16_t{0};
     std::fill(p + inside_end + 1, p + cols + 1, running);
   }
 
