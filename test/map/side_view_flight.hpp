@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <string>
+#include <unistd.h>
 
 #include "glassfuse/io/scenario_file.hpp"
 #include "glassfuse/map/map_stage.hpp"
@@ -42,7 +44,10 @@ objects:
 
 // A scenario from its YAML text, through the scenario file reader as a user's file would go.
 inline sim::Scenario scenario_from_yaml(const std::string& yaml, const std::string& name) {
-  const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) / ("glassfuse_map_" + name + ".yaml");
+  // One file per process: CTest runs this binary's tests side by side, and one of them truncating
+  // the file while another reads it failed a run ("the scenario must be a map").
+  const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) /
+                                     ("glassfuse_map_" + name + "_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(path) << yaml;
   return io::load_scenario(path.string());
 }
