@@ -247,8 +247,8 @@ void SpeckleDetector::score(const cv::Mat& valid, const cv::Rect& roi, bool prun
     }
     const uint8_t* __restrict v = valid.ptr<uint8_t>(y);
     std::fill(p, p + inside_begin + 1, uint16_t{0});
-    // The index first: v + x_first alone may point before the row (the ROI padded past the left
-    // edge), which is undefined even when the sum lands inside it.
+    // The index first, and no pointer arithmetic for an empty span: v + x_first alone points before
+    // the row, and a scale with rows but no column has null row pointers (undefined either way).
     const int inside = inside_end - inside_begin;
     const uint16_t running = inside > 0 ? row_prefix(v + (x_first + inside_begin), inside, p + inside_begin + 1) : uint16_t{0};
     std::fill(p + inside_end + 1, p + cols + 1, running);

@@ -51,6 +51,26 @@ TEST(SpeckleDetector, FastResponsesEqualFilter2DOnRandomImage) {
   expect_equal_to_filter2d(valid, other, cv::Rect(7, 300, 200, 180));
 }
 
+// Images narrower and lower than the kernels, ROIs of one column at the left border: the padded
+// rows start before the image and may hold no pixel of it (the depth_frame fuzzer's inputs).
+TEST(SpeckleDetector, FastResponsesEqualFilter2DOnImagesSmallerThanTheKernels) {
+  std::mt19937 random(11);
+  for (const cv::Size size : {cv::Size(1, 1), cv::Size(5, 3), cv::Size(30, 20), cv::Size(50, 44), cv::Size(90, 7)}) {
+    cv::Mat valid(size, CV_8UC1);
+    for (int y = 0; y < valid.rows; ++y)
+      for (int x = 0; x < valid.cols; ++x) valid.at<uint8_t>(y, x) = (random() % 2 == 0) ? 1 : 0;
+    SCOPED_TRACE(std::to_string(size.width) + "x" + std::to_string(size.height));
+    expect_equal_to_filter2d(valid, SpeckleParams{}, cv::Rect(0, 0, size.width, size.height));
+    expect_equal_to_filter2d(valid, SpeckleParams{}, cv::Rect(0, 0, 1, size.height));
+    expect_equal_to_filter2d(valid, SpeckleParams{}, cv::Rect(size.width - 1, 0, 1, 1));
+    SpeckleDetector detector(SpeckleParams{});
+    EXPECT_TRUE(detector.detect(cv::Mat::zeros(size, CV_8UC1), cv::Rect(0, 0, size.width, size.height)).empty());
+  }
+  // A coarse scale of a one-pixel-wide frame has rows but no column: its row pointers are null.
+  SpeckleDetector detector(SpeckleParams{});
+  EXPECT_TRUE(detector.detect(cv::Mat(5, 0, CV_8UC1), cv::Rect(0, 0, 1, 5)).empty());
+}
+
 TEST(SpeckleDetector, FastResponsesEqualFilter2DOnSyntheticSpeckle) {
   cv::Mat depth = framed_pane(cv::Rect(100, 60, 440, 360));
   draw_speckle(depth, {330.f, 250.f}, 16.f, 2.0f, 5.f);
