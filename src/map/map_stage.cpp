@@ -376,8 +376,18 @@ void MapStage::fill_opening(const WallOpening& opening, const Eigen::Vector3d& n
     }
     if (hi < 0) continue;
     const int from = std::max(0, (lo - 1) * c), to = std::min(out.mask.cols - 1, (hi + 2) * c - 1);
-    unfiltered_span<T>(out, y, from, to, wall_metres_);
-    fill<T>(wall_metres_, normal, offset, k, out, y, from, to, tally);
+    // Only the runs not yet in the mask: glass there stays as it is, and an opening that is a drawn
+    // pane already would otherwise cost its whole area each frame for its edge pixels.
+    const uint8_t* mask = out.mask.ptr<uint8_t>(y);
+    for (int x = from; x <= to;) {
+      const uint8_t* run = std::find(mask + x, mask + to + 1, uint8_t{0});
+      const int first = static_cast<int>(run - mask);
+      if (first > to) break;
+      const int last = static_cast<int>(std::find_if(run, mask + to + 1, [](uint8_t m) { return m != 0; }) - mask) - 1;
+      unfiltered_span<T>(out, y, first, last, wall_metres_);
+      fill<T>(wall_metres_, normal, offset, k, out, y, first, last, tally);
+      x = last + 1;
+    }
   }
   describe(normal, offset, k, tally, detection);
 }

@@ -34,15 +34,13 @@ constexpr double kVetoRangeFraction = 0.05;
 
 bool is_wall(uint8_t cell) { return cell == kWall || cell == kFlush; }
 
-struct Rim {
-  int wall = 0, other = 0;
-  void add(uint8_t cell) {
-    if (is_wall(cell)) ++wall;
-    else ++other;
-  }
-  // Seen (not all image border) and the wall's share at least `fraction`.
-  bool enclosed(double fraction) const { return wall > 0 && wall >= fraction * (wall + other); }
-};
+// The rim: a candidate's 4-neighbours outside it, counted per (candidate cell, neighbour) pair.
+void add_to_rim(uint8_t cell, int& wall, int& other) {
+  if (is_wall(cell)) ++wall;
+  else ++other;
+}
+// Seen (not all image border) and the wall's share at least `fraction`.
+bool enclosed(int wall, int other, double fraction) { return wall > 0 && wall >= fraction * (wall + other); }
 
 // One grid row's view of the plane: normal . ray = nx * ray_x + b along it.
 struct RowPlane {
@@ -164,9 +162,101 @@ bool WallOpeningFinder::pane_like(int x, int sill, const std::vector<PaneBand>& 
   });
 }
 
-bool WallOpeningFinder::beam_inside(int label) const {
+void WallOpeningFinder::label_candidates() {
+  // Candidates are the 4-connected components of see-through cells, found by their row runs
+  // (union-find over runs that overlap the row above) rather than cell by cell: a fraction of the
+  // work, the same components. The root of each is its first run in raster order (unions keep the
+  // smaller index), so the candidates come in the order a raster flood would seed them.
+  const int rows = cells_.rows, cols = cells_.cols;
+  runs_.clear();
+  int previous_begin = 0, previous_end = 0;
+  for (int y = 0; y < rows; ++y) {
+    const uint8_t* row = cells_.ptr<uint8_t>(y);
+    const int begin = static_cast<int>(runs_.size());
+    for (int x = 0; x < cols;) {
+      if (row[x] != kSeenThrough) {
+        ++x;
+        continue;
+      }
+      const int first = x;
+      while (x < cols && row[x] == kSeenThrough) ++x;
+      runs_.push_back({y, first, x - 1, static_cast<int>(runs_.size())});
+    }
+    const int end = static_cast<int>(runs_.size());
+    // Two pointers over this row's runs and the row above's: each overlapping pair joins.
+    for (int a = previous_begin, b = begin; a < previous_end && b < end;) {
+      if (runs_[a].first <= runs_[b].last && runs_[b].first <= runs_[a].last) unite(a, b);
+      if (runs_[a].last < runs_[b].last) ++a;
+      else ++b;
+    }
+    previous_begin = begin;
+    previous_end = end;
+  }
+  // Each run's candidate, numbered in the order of their roots; then what each one measures.
+  candidates_.clear();
+  for (size_t i = 0; i < runs_.size(); ++i) {
+    CellRun& run = runs_[i];
+    const int root = find_root(static_cast<int>(i));
+    if (root == static_cast<int>(i)) {
+      run.candidate = static_cast<int>(candidates_.size());
+      candidates_.push_back(Candidate{run.row, run.row, run.first, run.last, 0, 0, 0});
+    } else {
+      run.candidate = runs_[static_cast<size_t>(root)].candidate;
+    }
+    Candidate& candidate = candidates_[static_cast<size_t>(run.candidate)];
+    candidate.area += run.last - run.first + 1;
+    candidate.bottom = run.row;  // runs come row by row
+    candidate.left = std::min(candidate.left, run.first);
+    candidate.right = std::max(candidate.right, run.last);
+    // The rim: every (candidate cell, other cell) pair of 4-neighbours in the image. A run is
+    // maximal, so its left and right neighbours are not see-through.
+    const uint8_t* row = cells_.ptr<uint8_t>(run.row);
+    if (run.first > 0) add_to_rim(row[run.first - 1], candidate.rim_wall, candidate.rim_other);
+    if (run.last < cols - 1) add_to_rim(row[run.last + 1], candidate.rim_wall, candidate.rim_other);
+    for (const int dy : {-1, 1}) {
+      if (run.row + dy < 0 || run.row + dy >= rows) continue;
+      const uint8_t* next = cells_.ptr<uint8_t>(run.row + dy);
+      for (int x = run.first; x <= run.last; ++x) {
+        if (next[x] != kSeenThrough) add_to_rim(next[x], candidate.rim_wall, candidate.rim_other);
+      }
+    }
+  }
+  // The runs grouped by candidate, each group in raster order (a counting sort).
+  run_order_.assign(runs_.size(), 0);
+  group_begin_.assign(candidates_.size() + 1, 0);
+  for (const CellRun& run : runs_) ++group_begin_[static_cast<size_t>(run.candidate) + 1];
+  for (size_t c = 0; c < candidates_.size(); ++c) group_begin_[c + 1] += group_begin_[c];
+  group_fill_.assign(group_begin_.begin(), group_begin_.end() - 1);
+  for (size_t i = 0; i < runs_.size(); ++i) {
+    run_order_[static_cast<size_t>(group_fill_[static_cast<size_t>(runs_[i].candidate)]++)] = static_cast<int>(i);
+  }
+}
+
+int WallOpeningFinder::find_root(int i) {
+  while (runs_[static_cast<size_t>(i)].parent != i) {
+    CellRun& run = runs_[static_cast<size_t>(i)];
+    run.parent = runs_[static_cast<size_t>(run.parent)].parent;  // path halving
+    i = run.parent;
+  }
+  return i;
+}
+
+void WallOpeningFinder::unite(int a, int b) {
+  const int ra = find_root(a), rb = find_root(b);
+  if (ra < rb) runs_[static_cast<size_t>(rb)].parent = ra;
+  else if (rb < ra) runs_[static_cast<size_t>(ra)].parent = rb;
+}
+
+bool WallOpeningFinder::beam_inside(int candidate) {
+  // The candidate's cells marked in a grid, then every beam cell looked up there.
+  beam_marks_.create(cells_.rows, cells_.cols, CV_8UC1);
+  set_zero(beam_marks_);
+  for (int g = group_begin_[static_cast<size_t>(candidate)]; g < group_begin_[static_cast<size_t>(candidate) + 1]; ++g) {
+    const CellRun& run = runs_[static_cast<size_t>(run_order_[static_cast<size_t>(g)])];
+    std::fill(beam_marks_.ptr<uint8_t>(run.row) + run.first, beam_marks_.ptr<uint8_t>(run.row) + run.last + 1, 1);
+  }
   for (const cv::Point& cell : beam_cells_) {
-    if (labels_.at<int>(cell.y, cell.x) != label) return false;
+    if (beam_marks_.at<uint8_t>(cell.y, cell.x) == 0) return false;
   }
   return true;
 }
@@ -182,101 +272,65 @@ size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& no
   if (offset <= 0 || !classify(samples, normal, offset, k, params)) return 0;
   const int rows = cells_.rows, cols = cells_.cols;
   const bool beam_on_wall = sonar.heard && aim_beam(normal, offset, k, params);
-  labels_.create(rows, cols, CV_32SC1);
-  set_zero(labels_);
-  // Each column's and row's extent of the candidate being flooded (stamped with its label).
+  label_candidates();
+  // Each column's extent of the candidate being judged (stamped with its number + 1).
   column_spans_.assign(static_cast<size_t>(cols), Span{});
-  row_spans_.assign(static_cast<size_t>(rows), Span{});
   const int min_cells = std::max(1, params.min_area_px / (kCellPx * kCellPx));
-  int label = 0;
-  // The flood's stack never holds more than every cell once: sized once, no push_back per cell.
-  stack_.resize(static_cast<size_t>(rows) * static_cast<size_t>(cols));
-  cv::Point* const stack = stack_.data();
-  for (int sy = 0; sy < rows; ++sy) {
-    const uint8_t* seed_cells = cells_.ptr<uint8_t>(sy);
-    const int* seed_labels = labels_.ptr<int>(sy);
-    for (int sx = 0; sx < cols; ++sx) {
-      if (seed_cells[sx] != kSeenThrough || seed_labels[sx] != 0) continue;
-      // Flood the candidate, counting its rim.
-      ++label;
-      int area = 0;
-      Rim rim;
-      int top = sy, bottom = sy, left = sx, right = sx;
-      size_t depth = 0;
-      stack[depth++] = {sx, sy};
-      labels_.at<int>(sy, sx) = label;
-      while (depth > 0) {
-        const cv::Point p = stack[--depth];
-        ++area;
-        top = std::min(top, p.y);
-        bottom = std::max(bottom, p.y);
-        left = std::min(left, p.x);
-        right = std::max(right, p.x);
-        column_spans_[static_cast<size_t>(p.x)].add(label, p.y);
-        row_spans_[static_cast<size_t>(p.y)].add(label, p.x);
-        const uint8_t* cell_row = cells_.ptr<uint8_t>(p.y);
-        int* label_row = labels_.ptr<int>(p.y);
-        auto visit = [&](uint8_t cell, int& l, int x, int y) {
-          if (cell != kSeenThrough) {
-            rim.add(cell);
-          } else if (l == 0) {
-            l = label;
-            stack[depth++] = {x, y};
-          }
-        };
-        // Rows are contiguous (create), so the rows above and below are -cols and +cols away. The
-        // image border says nothing: neighbours beyond it are skipped.
-        if (p.y > 0) visit(cell_row[p.x - cols], label_row[p.x - cols], p.x, p.y - 1);
-        if (p.y < rows - 1) visit(cell_row[p.x + cols], label_row[p.x + cols], p.x, p.y + 1);
-        if (p.x > 0) visit(cell_row[p.x - 1], label_row[p.x - 1], p.x - 1, p.y);
-        if (p.x < cols - 1) visit(cell_row[p.x + 1], label_row[p.x + 1], p.x + 1, p.y);
-      }
-      if (area < min_cells || !rim.enclosed(params.rim_fraction)) continue;
-      // A window: in each of its columns a surface lying in the plane closes it below and above.
-      // Not a doorway (the floor under it crosses the plane), not the open space around a
-      // free-standing frame (the image border or nothing closes it).
-      int columns = 0, closed = 0;
-      for (int x = left; x <= right; ++x) {
-        const Span& span = column_spans_[static_cast<size_t>(x)];
-        if (span.label != label) continue;
-        const int first = span.first, last = span.last;
-        ++columns;
-        auto flush_run = [&](int from, int step) {
-          for (int i = 0; i < kClosingCells; ++i) {
-            const int y = from + i * step;
-            if (y < 0 || y >= rows || cells_.at<uint8_t>(y, x) != kFlush) return false;
-          }
-          return true;
-        };
-        // A sill or a frame below and a lintel or a frame above close the column. Close to a tall
-        // window its lintel lies above the image. Then the wall below must be a sill (wall down to
-        // where the plane's returns end, not a frame's bar over another opening: the open space
-        // above a free-standing frame), and a confirmed pane of the wall must have its sill at
-        // that height and reach above the view (windows in a wall share their sills): the open
-        // space above a parapet or a half partition has a "sill" too. A doorway has none (its
-        // floor crosses the plane). Not the other way round: a lintel over an opening that runs
-        // out of the image's bottom is a doorway as often as a window.
-        const bool below = flush_run(last + 1, 1);
-        closed += below && (first > 0 ? flush_run(first - 1, -1) : sill_below(x, last + 1) && pane_like(x, last + 1, panes));
-      }
-      if (closed < params.rim_fraction * columns) continue;
-      // The sonar, where its whole beam lies in the opening, hears glass at the plane or the hole's
-      // far side beyond it (an open window): then it is no glass, however the wall encloses it.
-      const double veto_beyond_m = beam_distance_m_ * (1 + kVetoRangeFraction) + params.depth_margin_m;
-      if (beam_on_wall && beam_inside(label) && sonar.range_m > veto_beyond_m) {
-        ++heard_through_;
-        continue;
-      }
-      if (found_ == openings_.size()) openings_.emplace_back();  // kept: no allocation per frame
-      WallOpening& opening = openings_[found_++];
-      opening.area_cells = area;
-      opening.rim_wall = rim.wall;
-      opening.rim_other = rim.other;
-      opening.runs.clear();
-      for (int y = top; y <= bottom; ++y) {
-        const Span& span = row_spans_[static_cast<size_t>(y)];
-        if (span.label == label) opening.runs.push_back({y, span.first, span.last});
-      }
+  for (size_t c = 0; c < candidates_.size(); ++c) {
+    const Candidate& candidate = candidates_[c];
+    if (candidate.area < min_cells || !enclosed(candidate.rim_wall, candidate.rim_other, params.rim_fraction)) continue;
+    const int label = static_cast<int>(c) + 1;
+    const int group_begin = group_begin_[c], group_end = group_begin_[c + 1];
+    for (int g = group_begin; g < group_end; ++g) {
+      const CellRun& run = runs_[static_cast<size_t>(run_order_[static_cast<size_t>(g)])];
+      for (int x = run.first; x <= run.last; ++x) column_spans_[static_cast<size_t>(x)].add(label, run.row);
+    }
+    // A window: in each of its columns a surface lying in the plane closes it below and above.
+    // Not a doorway (the floor under it crosses the plane), not the open space around a
+    // free-standing frame (the image border or nothing closes it).
+    int columns = 0, closed = 0;
+    for (int x = candidate.left; x <= candidate.right; ++x) {
+      const Span& span = column_spans_[static_cast<size_t>(x)];
+      if (span.label != label) continue;
+      const int first = span.first, last = span.last;
+      ++columns;
+      auto flush_run = [&](int from, int step) {
+        for (int i = 0; i < kClosingCells; ++i) {
+          const int y = from + i * step;
+          if (y < 0 || y >= rows || cells_.at<uint8_t>(y, x) != kFlush) return false;
+        }
+        return true;
+      };
+      // A sill or a frame below and a lintel or a frame above close the column. Close to a tall
+      // window its lintel lies above the image. Then the wall below must be a sill (wall down to
+      // where the plane's returns end, not a frame's bar over another opening: the open space
+      // above a free-standing frame), and a confirmed pane of the wall must have its sill at
+      // that height and reach above the view (windows in a wall share their sills): the open
+      // space above a parapet or a half partition has a "sill" too. A doorway has none (its
+      // floor crosses the plane). Not the other way round: a lintel over an opening that runs
+      // out of the image's bottom is a doorway as often as a window.
+      const bool below = flush_run(last + 1, 1);
+      closed += below && (first > 0 ? flush_run(first - 1, -1) : sill_below(x, last + 1) && pane_like(x, last + 1, panes));
+    }
+    if (closed < params.rim_fraction * columns) continue;
+    // The sonar, where its whole beam lies in the opening, hears glass at the plane or the hole's
+    // far side beyond it (an open window): then it is no glass, however the wall encloses it.
+    const double veto_beyond_m = beam_distance_m_ * (1 + kVetoRangeFraction) + params.depth_margin_m;
+    if (beam_on_wall && sonar.range_m > veto_beyond_m && beam_inside(static_cast<int>(c))) {
+      ++heard_through_;
+      continue;
+    }
+    if (found_ == openings_.size()) openings_.emplace_back();  // kept: no allocation per frame
+    WallOpening& opening = openings_[found_++];
+    opening.area_cells = candidate.area;
+    opening.rim_wall = candidate.rim_wall;
+    opening.rim_other = candidate.rim_other;
+    opening.runs.clear();
+    // Each grid row's outer span: the group's runs come row by row, left to right.
+    for (int g = group_begin; g < group_end; ++g) {
+      const CellRun& run = runs_[static_cast<size_t>(run_order_[static_cast<size_t>(g)])];
+      if (!opening.runs.empty() && opening.runs.back().row == run.row) opening.runs.back().last = run.last;
+      else opening.runs.push_back({run.row, run.first, run.last});
     }
   }
   return found_;

@@ -73,7 +73,11 @@ class WallOpeningFinder {
                 const WallOpeningParams& params);
   // Whether the sonar's beam lies on the plane, facing it; then beam_cells_ and beam_distance_m_ hold.
   bool aim_beam(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k, const WallOpeningParams& params);
-  bool beam_inside(int label) const;  // every beam cell is in candidate `label`
+  bool beam_inside(int candidate);  // every beam cell is in `candidate`
+  // Groups the see-through cells into candidates_ (4-connected), with their runs in run_order_.
+  void label_candidates();
+  int find_root(int run);
+  void unite(int a, int b);
   // Whether the wall from cell row `from` down column `x` ends in anything but another opening.
   bool sill_below(int x, int from) const;
   // Whether a pane of `panes` has its sill at column x's (cell row `sill`) and reaches above the view.
@@ -103,9 +107,25 @@ class WallOpeningFinder {
   };
 
   cv::Mat cells_;                // per cell: what its sample shows of the plane (wall_openings.cpp)
-  cv::Mat labels_;               // per cell: its opening candidate + 1, 0 = none (CV_32SC1)
-  std::vector<cv::Point> stack_;
-  std::vector<Span> column_spans_, row_spans_;  // find's: the candidate's extent per column and row
+  // A run of see-through cells in one grid row, and the union-find over runs.
+  struct CellRun {
+    int row, first, last;  // cells first..last (inclusive)
+    int parent;            // union-find: the root is the candidate's first run in raster order
+    int candidate = 0;
+  };
+  // A connected set of see-through cells: an opening if the wall encloses and closes it.
+  struct Candidate {
+    int top, bottom, left, right;  // cell bounds
+    int area;                      // cells
+    int rim_wall, rim_other;       // 4-neighbour pairs with the wall at the plane / anything else
+  };
+
+  std::vector<CellRun> runs_;    // raster order
+  std::vector<Candidate> candidates_;  // in the order of their first cell in raster order
+  std::vector<int> run_order_;   // run indices grouped by candidate: group c is [group_begin_[c], group_begin_[c + 1])
+  std::vector<int> group_begin_, group_fill_;
+  cv::Mat beam_marks_;           // beam_inside's: 1 on the candidate's cells
+  std::vector<Span> column_spans_;  // find's: the candidate's extent per column
   std::vector<float> ray_x_;     // per cell column: (u - cx) / fx
   std::vector<int32_t> code_;    // classify's scratch: one row's cells before they are packed
   BeamKey beam_key_;
