@@ -209,7 +209,7 @@ bool SpeckleDetector::classify(const cv::Mat& valid) {
   // A cell above its weight would break the empty count: then nothing is decided (exact scoring).
   uint8_t highest = 0;
   const int x_first = std::max(0, roi_.x - pad_), x_end = std::min(valid.cols, roi_.x + roi_.width + pad_);
-  for (int y = std::max(0, roi_.y - pad_); y < std::min(valid.rows, roi_.y + roi_.height + pad_); ++y) {
+  for (int y = std::max(0, roi_.y - pad_); x_end > x_first && y < std::min(valid.rows, roi_.y + roi_.height + pad_); ++y) {
     const uint8_t* __restrict v = valid.ptr<uint8_t>(y);
     for (int x = x_first; x < x_end; ++x) highest = std::max(highest, v[x]);
   }
@@ -241,7 +241,7 @@ void SpeckleDetector::score(const cv::Mat& valid, const cv::Rect& roi, bool prun
   for (int py = 0; py < rows; ++py) {
     uint16_t* __restrict p = prefix_.ptr<uint16_t>(py);
     const int y = roi_.y - pad_ + py;
-    if (y < 0 || y >= valid.rows) {
+    if (y < 0 || y >= valid.rows || valid.cols == 0) {  // a scale with rows but no column: no row to point at
       std::fill(p, p + cols + 1, uint16_t{0});
       continue;
     }

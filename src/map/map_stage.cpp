@@ -72,11 +72,11 @@ struct RowFill {
 template <class T>
 inline __attribute__((always_inline)) RowFill fill_row(const float* __restrict metric, uint8_t* __restrict mask,
                                                        T* __restrict fused, float* __restrict depth, int count, float w0,
-                                                       float dw, float max_depth, float margin) {
+                                                       int index0, float dw, float max_depth, float margin) {
   RowFill row;
   int drawn = 0, blocked = 0, filled = 0;
   for (int i = 0; i < count; ++i) {
-    const float z = 1.f / (w0 + dw * static_cast<float>(i));
+    const float z = 1.f / (w0 + dw * static_cast<float>(index0 + i));
     const float r = metric[i];
     const int in_view = (z > 0.f) & (z <= max_depth);
     const int has_return = r > 0.f;
@@ -107,12 +107,12 @@ inline __attribute__((always_inline)) RowFill fill_row(const float* __restrict m
 
 // The row loop in an AVX2 build too (8 lanes instead of SSE2's 4: half the time in bench_map).
 GLASSFUSE_SIMD_CLONES RowFill fill_span(const float* metric, uint8_t* mask, uint16_t* fused, float* depth, int count,
-                                       float w0, float dw, float max_depth, float margin) {
-  return fill_row(metric, mask, fused, depth, count, w0, dw, max_depth, margin);
+                                       float w0, int index0, float dw, float max_depth, float margin) {
+  return fill_row(metric, mask, fused, depth, count, w0, index0, dw, max_depth, margin);
 }
 GLASSFUSE_SIMD_CLONES RowFill fill_span(const float* metric, uint8_t* mask, float* fused, float* depth, int count,
-                                       float w0, float dw, float max_depth, float margin) {
-  return fill_row(metric, mask, fused, depth, count, w0, dw, max_depth, margin);
+                                       float w0, int index0, float dw, float max_depth, float margin) {
+  return fill_row(metric, mask, fused, depth, count, w0, index0, dw, max_depth, margin);
 }
 
 // The fused image's depth in metres at each wall-opening cell's centre:
@@ -290,17 +290,19 @@ bool MapStage::heard_past(const View& view, const PipelineResult& result, const 
 
 template <class T>
 void MapStage::fill(const cv::Mat& metric, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
-                    PipelineResult& out, int y, int from, int to, Tally& tally) {
+                    PipelineResult& out, int y, int origin, int from, int to, Tally& tally) {
   // Depth along the optical axis of pixel (u, v): offset / (normal . ray), ray = ((u-cx)/fx, (v-cy)/fy, 1).
   // Its inverse is linear in u along a row: w = (a u + b) / offset, so a span costs one division.
+  // It is stepped from `origin` (<= from), so the pieces of one row span get the depths, to the
+  // bit, that the whole span would.
   const double inverse_offset = 1.0 / offset;
   const double a = normal.x() / k.fx;
   const double b = normal.y() * (y - k.cy) / k.fy + normal.z() - a * k.cx;
-  const auto w_from = static_cast<float>((a * from + b) * inverse_offset);
+  const auto w_origin = static_cast<float>((a * origin + b) * inverse_offset);
   const int count = to - from + 1;
   if (row_depth_.size() < static_cast<size_t>(count)) row_depth_.resize(static_cast<size_t>(count));
   const RowFill row = fill_span(metric.ptr<float>(y) + from, out.mask.ptr<uint8_t>(y) + from, out.fused.ptr<T>(y) + from,
-                               row_depth_.data(), count, w_from, static_cast<float>(a * inverse_offset),
+                               row_depth_.data(), count, w_origin, from - origin, static_cast<float>(a * inverse_offset),
                                static_cast<float>(params_.max_depth_m), static_cast<float>(params_.depth_margin_m));
   tally.drawn += row.drawn;
   tally.blocked += row.blocked;
@@ -349,7 +351,7 @@ void MapStage::draw(const View& view, const CameraIntrinsics& k, PipelineResult&
     if (lo > hi) continue;
     const int from = std::max(0, static_cast<int>(std::ceil(lo)));
     const int to = std::min(out.mask.cols - 1, static_cast<int>(std::floor(hi)));
-    if (from <= to) fill<T>(*metric_, view.normal, view.offset, k, out, y, from, to, tally);
+    if (from <= to) fill<T>(*metric_, view.normal, view.offset, k, out, y, from, from, to, tally);
   }
   drawn = tally.drawn;
   blocked = tally.blocked;
@@ -385,7 +387,7 @@ void MapStage::fill_opening(const WallOpening& opening, const Eigen::Vector3d& n
       if (first > to) break;
       const int last = static_cast<int>(std::find_if(run, mask + to + 1, [](uint8_t m) { return m != 0; }) - mask) - 1;
       unfiltered_span<T>(out, y, first, last, wall_metres_);
-      fill<T>(wall_metres_, normal, offset, k, out, y, first, last, tally);
+      fill<T>(wall_metres_, normal, offset, k, out, y, from, first, last, tally);
       x = last + 1;
     }
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "glassfuse/mat_buffer.hpp"
 #include "glassfuse/simd_clones.hpp"
@@ -248,15 +249,20 @@ void WallOpeningFinder::unite(int a, int b) {
 }
 
 bool WallOpeningFinder::beam_inside(int candidate) {
-  // The candidate's cells marked in a grid, then every beam cell looked up there.
-  beam_marks_.create(cells_.rows, cells_.cols, CV_8UC1);
-  set_zero(beam_marks_);
+  // The candidate's cells stamped in a grid that is never cleared (each call stamps anew), then
+  // every beam cell looked up there: one pass over the candidate, none over the grid.
+  if (beam_marks_.size() != cells_.size() || beam_stamp_ == std::numeric_limits<int>::max()) {
+    beam_marks_.create(cells_.rows, cells_.cols, CV_32SC1);
+    set_zero(beam_marks_);
+    beam_stamp_ = 0;
+  }
+  const int stamp = ++beam_stamp_;
   for (int g = group_begin_[static_cast<size_t>(candidate)]; g < group_begin_[static_cast<size_t>(candidate) + 1]; ++g) {
     const CellRun& run = runs_[static_cast<size_t>(run_order_[static_cast<size_t>(g)])];
-    std::fill(beam_marks_.ptr<uint8_t>(run.row) + run.first, beam_marks_.ptr<uint8_t>(run.row) + run.last + 1, 1);
+    std::fill(beam_marks_.ptr<int>(run.row) + run.first, beam_marks_.ptr<int>(run.row) + run.last + 1, stamp);
   }
   for (const cv::Point& cell : beam_cells_) {
-    if (beam_marks_.at<uint8_t>(cell.y, cell.x) == 0) return false;
+    if (beam_marks_.at<int>(cell.y, cell.x) != stamp) return false;
   }
   return true;
 }

@@ -80,10 +80,10 @@ class MapStage {
     PixelBounds bounds;
   };
   // The fill rule on pixels from..to of row y, for the plane normal . X = offset (camera frame),
-  // judged by the returns in `metric` (m, 0 = none).
+  // judged by the returns in `metric` (m, 0 = none); depths stepped from pixel `origin` <= from.
   template <class T>
   void fill(const cv::Mat& metric, const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k,
-            PipelineResult& out, int y, int from, int to, Tally& tally);
+            PipelineResult& out, int y, int origin, int from, int to, Tally& tally);
   // The detection a plane's fill reports (source kMap).
   static void describe(const Eigen::Vector3d& normal, double offset, const CameraIntrinsics& k, const Tally& tally,
                        GlassDetection& detection);

@@ -124,7 +124,8 @@ class WallOpeningFinder {
   std::vector<Candidate> candidates_;  // in the order of their first cell in raster order
   std::vector<int> run_order_;   // run indices grouped by candidate: group c is [group_begin_[c], group_begin_[c + 1])
   std::vector<int> group_begin_, group_fill_;
-  cv::Mat beam_marks_;           // beam_inside's: 1 on the candidate's cells
+  cv::Mat beam_marks_;           // beam_inside's: its last call's stamp on that candidate's cells (CV_32SC1)
+  int beam_stamp_ = 0;
   std::vector<Span> column_spans_;  // find's: the candidate's extent per column
   std::vector<float> ray_x_;     // per cell column: (u - cx) / fx
   std::vector<int32_t> code_;    // classify's scratch: one row's cells before they are packed
