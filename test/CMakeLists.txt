@@ -8,8 +8,13 @@ function(glassfuse_test name)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # support/, shared fixtures
   # Tests run from the build tree but read the shipped config.
   target_compile_definitions(${name} PRIVATE GLASSFUSE_CONFIG_DIR="${GLASSFUSE_CONFIG_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+  # Each build tree's tests write under their own temp directory (::testing::TempDir() reads
+  # TEST_TMPDIR): a plain and a sanitizer suite, or two clones, running at once on one machine
+  # removed each other's fixed-name folders under /tmp.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 ENVIRONMENT "TEST_TMPDIR=${GLASSFUSE_TEST_TMPDIR}")
 endfunction()
+set(GLASSFUSE_TEST_TMPDIR "${CMAKE_BINARY_DIR}/test-tmp")
+file(MAKE_DIRECTORY "${GLASSFUSE_TEST_TMPDIR}")
 
 glassfuse_test(test_dds_roundtrip SOURCES dds/test_roundtrip.cpp LIBS glassfuse_dds GTest::gtest_main)
 glassfuse_test(test_dds_transports SOURCES dds/test_transports.cpp LIBS glassfuse_dds)
