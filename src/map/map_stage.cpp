@@ -285,7 +285,7 @@ bool MapStage::heard_past(const View& view, const PipelineResult& result, const 
     const double phi = i * M_PI / 4;
     if (!lands({std::sin(half) * std::cos(phi), std::sin(half) * std::sin(phi), std::cos(half)})) return false;
   }
-  return result.sonar_range_m > axis_distance + params_.depth_margin_m;
+  return result.sonar_range_m > axis_distance * (1 + WallOpeningFinder::kSonarRangeFraction) + params_.depth_margin_m;
 }
 
 template <class T>
@@ -569,14 +569,22 @@ const PipelineResult* MapStage::run(const PipelineResult& result, PipelineResult
       copy_result(result, out_);
       target = &out_;
     }
+    // A pane with a speckle on it this frame is not judged by the same frame. One the sonar hears
+    // past, facing it with its whole beam inside, is not there, at least where the beam is: it is
+    // not drawn in this frame either (an open window learnt from its frame, a pane taken out).
+    const bool observed = std::find(observed_ids_.begin(), observed_ids_.end(), pane.id) != observed_ids_.end();
+    const bool heard = !observed && heard_past(view, result, intrinsics);
     GlassDetection detection;
     int drawn = 0, blocked = 0;
-    if (target->fused.type() == CV_16UC1) draw<uint16_t>(view, intrinsics, *target, drawn, blocked, detection);
-    else draw<float>(view, intrinsics, *target, drawn, blocked, detection);
-    // A pane with a speckle on it this frame is not judged by the same frame.
-    if (std::find(observed_ids_.begin(), observed_ids_.end(), pane.id) == observed_ids_.end()) {
-      map_.judge(pane.id, drawn, blocked, heard_past(view, result, intrinsics));
+    if (heard) {
+      ++stats_.panes_heard_past;
+    } else if (target->fused.type() == CV_16UC1) {
+      draw<uint16_t>(view, intrinsics, *target, drawn, blocked, detection);
+    } else {
+      draw<float>(view, intrinsics, *target, drawn, blocked, detection);
     }
+    if (!observed) map_.judge(pane.id, drawn, blocked, heard);
+    if (heard) in_view_.push_back(pane.id);  // its wall is still searched: the veto judges the hole
     if (detection.filled_pixels > 0) {
       target->detections.push_back(detection);
       stats_.filled_pixels += detection.filled_pixels;

@@ -28,10 +28,6 @@ constexpr int kClosingCells = 2;  // flush cells in a row that close a column ab
 // A window whose head is out of view shares its sill with a pane of the wall within this: the map's
 // outline lies half a cell inside the pane's edge and carries the poses' error.
 constexpr double kSillMatchM = 0.1;
-// The sonar's veto allows for its range error beyond the plane's margin: the MB1020 does not
-// compensate the speed of sound (about 0.17 % per kelvin) and a reading may be up to the sonar
-// filter's max_age_s old while the drone moves.
-constexpr double kVetoRangeFraction = 0.05;
 
 bool is_wall(uint8_t cell) { return cell == kWall || cell == kFlush; }
 
@@ -321,7 +317,7 @@ size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& no
     if (closed < params.rim_fraction * columns) continue;
     // The sonar, where its whole beam lies in the opening, hears glass at the plane or the hole's
     // far side beyond it (an open window): then it is no glass, however the wall encloses it.
-    const double veto_beyond_m = beam_distance_m_ * (1 + kVetoRangeFraction) + params.depth_margin_m;
+    const double veto_beyond_m = beam_distance_m_ * (1 + kSonarRangeFraction) + params.depth_margin_m;
     if (beam_on_wall && sonar.range_m > veto_beyond_m && beam_inside(static_cast<int>(c))) {
       ++heard_through_;
       continue;

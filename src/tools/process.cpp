@@ -47,6 +47,7 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
       summary.frames_with_pose += 1;
       summary.frames_map_filled += map.last_frame().filled_pixels > 0 ? 1 : 0;
       summary.openings_heard_through += static_cast<uint64_t>(map.last_frame().openings_heard_through);
+      summary.panes_heard_past += static_cast<uint64_t>(map.last_frame().panes_heard_past);
       map_us.push_back(map.last_frame().elapsed_us);
     }
     cv::Mat fused_png = result.fused;

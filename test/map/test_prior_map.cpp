@@ -131,16 +131,19 @@ TEST(PriorMap, PriorPaneTheSonarHearsPastIsDropped) {
   PipelineParameters params = make_preset("preset3");
   Flight flight(params);
   flight.map.load_prior(io::prior_panes(io::read_map_file(file)));
-  int filled_frames = 0, i = 0;
+  int filled_frames = 0, heard_frames = 0, i = 0;
   for (; i < kSideFrom && flight.map.map().confirmed_count() > 0; ++i) {
     const PipelineResult& r = flight.run(removed, i);
     EXPECT_EQ(cv::countNonZero(flight.frame_truth.gt_mask), 0);
     filled_frames += cv::countNonZero(r.mask) > 0 ? 1 : 0;
+    heard_frames += flight.map.last_frame().panes_heard_past;
   }
   EXPECT_EQ(flight.map.map().confirmed_count(), 0u) << "the removed pane is still in the map";
   EXPECT_EQ(flight.map.map().counters().prior_dropped, 1u);
   EXPECT_GE(flight.map.map().counters().heard_past, static_cast<uint64_t>(params.map.drop_count));
-  EXPECT_LE(filled_frames, params.map.drop_count) << "false glass for longer than the drop takes";
+  // Each frame the sonar hears past it, the pane is not drawn: no false glass while it is dropped.
+  EXPECT_EQ(heard_frames, params.map.drop_count);
+  EXPECT_EQ(filled_frames, 0) << "a pane the sonar hears past was drawn";
   for (; i < kSideFrom; ++i) EXPECT_EQ(cv::countNonZero(flight.run(removed, i).mask), 0) << "frame " << i;
   // Without the sonar check the depth alone cannot tell the hole from glass: the pane stays.
   params.map.sonar_half_angle_deg = 0;

@@ -31,6 +31,7 @@ struct MapFrameStats {
   int panes_drawn = 0;       // confirmed panes with pixels in view
   int openings = 0;          // openings found in the walls of confirmed panes (each also observed)
   int openings_heard_through = 0;  // enclosed openings not filled: the sonar's echo came from beyond them
+  int panes_heard_past = 0;  // confirmed panes in view not drawn: the sonar, facing them, heard beyond
   uint32_t filled_pixels = 0;  // pixels the map added to the mask
   double elapsed_us = 0;
 };

@@ -53,6 +53,10 @@ struct WallOpening {
 class WallOpeningFinder {
  public:
   static constexpr int kCellPx = 4;  // one depth sample per 4x4 pixels: 1/16 of the frame's cost
+  // An echo says the sonar heard beyond a plane only past this share of its distance (and the
+  // depth margin): the MB1020 does not compensate the speed of sound (about 0.17 % per kelvin),
+  // and a reading may be up to the sonar filter's max_age_s old while the drone moves.
+  static constexpr double kSonarRangeFraction = 0.05;
 
   // `samples`: the frame's returns, one per cell (at its centre pixel), before the sonar filter. The plane is
   // normal . X = offset in the camera frame (normal unit, pointing away from the camera: offset

@@ -31,6 +31,7 @@ struct ProcessSummary {
   size_t panes_confirmed = 0;       // in the map after the last frame
   uint64_t opening_observations = 0;  // map observations that were openings in a known wall (docs/map.md)
   uint64_t openings_heard_through = 0;  // enclosed openings left unfilled: the sonar heard beyond them
+  uint64_t panes_heard_past = 0;        // frames x confirmed panes not drawn: the sonar heard beyond them
   size_t prior_panes_loaded = 0;    // from map.prior_file
   size_t prior_panes_dropped = 0;   // ...of which contradicted and dropped during the flight
 };
