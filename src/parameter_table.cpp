@@ -195,8 +195,8 @@ std::vector<Entry> build_table() {
                     "Cap on a pane's observation weight, so it keeps following slow pose drift"));
   t.push_back(field("map.sonar_half_angle_deg", &P::map, &MapParams::sonar_half_angle_deg, 0.0, 45.0,
                     "The sonar's beam half-angle: a pane facing it within this and filling the beam that a fresh "
-                    "echo passes by more than map.depth_margin_m counts against it, and a wall opening holding the "
-                    "beam that the echo passes is not filled (0 = no sonar check), deg"));
+                    "echo passes by more than map.depth_margin_m + 5 % is not drawn and counts against it, and a "
+                    "wall opening holding the beam that the echo passes is not filled (0 = no sonar check), deg"));
   t.push_back(field("map.fill_openings", &P::map, &MapParams::fill_openings, 0, 1,
                     "Fill and map the openings a confirmed pane's wall encloses (below and above too), before any "
                     "speckle shows on them"));

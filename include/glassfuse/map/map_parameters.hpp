@@ -23,9 +23,10 @@ struct MapParams {
   double max_weight = 20.0;        // observation weight cap: a pane keeps adapting to slow pose drift
   // The sonar's beam half-angle (MB1020: about 10 deg) for the sonar check: a pane that faces the
   // sensor within this angle and fills its whole beam echoes at most at its distance along the
-  // axis; a fresh reading beyond that by more than depth_margin_m means nothing hard stands there
-  // (a pane taken out, a window opened) and counts against the pane like a blocked view; a wall
-  // opening holding the whole beam that such an echo passes is not filled (a hole). 0 = off.
+  // axis; a fresh reading beyond that by more than depth_margin_m + 5 % means nothing hard stands
+  // there (a pane taken out, a window opened): the pane is not drawn in that frame and it counts
+  // against the pane like a blocked view; a wall opening holding the whole beam that such an echo
+  // passes is not filled (a hole). 0 = off.
   double sonar_half_angle_deg = 10.0;
   // Openings in a confirmed pane's wall (docs/map.md, "Openings in a known wall"): where the ToF
   // sees through the pane's plane and the wall's own returns enclose that, below and above too, it

@@ -3,6 +3,7 @@
 // speckle detections in the world (PaneMap::integrate), then draws every confirmed pane in view
 // (plane depth per pixel, clipped to its polygon) and fills it where the frame has no return in
 // front of it, after the sonar filter: the speckle fill's rule, so an object before the glass stays.
+// A pane the sonar hears past, facing it, is not drawn (docs/map.md, stage 4).
 // Map-filled pixels get their own detection with source kMap; the mask stays 255 = glass. Then the
 // walls of the confirmed panes in view are searched for openings (wall_openings.hpp): each is
 // filled the same way and observed into the map.
