@@ -285,7 +285,7 @@ bool MapStage::heard_past(const View& view, const PipelineResult& result, const 
     const double phi = i * M_PI / 4;
     if (!lands({std::sin(half) * std::cos(phi), std::sin(half) * std::sin(phi), std::cos(half)})) return false;
   }
-  return result.sonar_range_m > axis_distance * (1 + WallOpeningFinder::kSonarRangeFraction) + params_.depth_margin_m;
+  return WallOpeningFinder::echo_beyond(result.sonar_range_m, axis_distance, params_.depth_margin_m);
 }
 
 template <class T>

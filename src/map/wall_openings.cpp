@@ -317,8 +317,8 @@ size_t WallOpeningFinder::find(const cv::Mat& samples, const Eigen::Vector3d& no
     if (closed < params.rim_fraction * columns) continue;
     // The sonar, where its whole beam lies in the opening, hears glass at the plane or the hole's
     // far side beyond it (an open window): then it is no glass, however the wall encloses it.
-    const double veto_beyond_m = beam_distance_m_ * (1 + kSonarRangeFraction) + params.depth_margin_m;
-    if (beam_on_wall && sonar.range_m > veto_beyond_m && beam_inside(static_cast<int>(c))) {
+    if (beam_on_wall && echo_beyond(sonar.range_m, beam_distance_m_, params.depth_margin_m) &&
+        beam_inside(static_cast<int>(c))) {
       ++heard_through_;
       continue;
     }

@@ -57,6 +57,11 @@ class WallOpeningFinder {
   // depth margin): the MB1020 does not compensate the speed of sound (about 0.17 % per kelvin),
   // and a reading may be up to the sonar filter's max_age_s old while the drone moves.
   static constexpr double kSonarRangeFraction = 0.05;
+  // Whether an echo at `range_m` comes from beyond a plane `distance_m` away along the axis: the
+  // one test of the openings' veto and of the map's sonar check.
+  static bool echo_beyond(double range_m, double distance_m, double margin_m) {
+    return range_m > distance_m * (1 + kSonarRangeFraction) + margin_m;
+  }
 
   // `samples`: the frame's returns, one per cell (at its centre pixel), before the sonar filter. The plane is
   // normal . X = offset in the camera frame (normal unit, pointing away from the camera: offset
