@@ -56,6 +56,7 @@ struct PipelineResult {
   std::vector<CandidateRecord> candidates;
   SonarStatus sonar = SonarStatus::kMissing;
   double sonar_range_m = 0;   // when sonar == kUsed
+  double sonar_age_s = 0;     // when sonar == kUsed: the frame's stamp minus the reading's (< 0: a later reading)
   double sonar_cutoff_m = 0;
   double expected_radius_px = 0;  // the radius law at the sonar range (0: no usable reading)
   int scales_scored = 0;          // kernel scales scored this frame

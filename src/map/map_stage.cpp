@@ -285,7 +285,29 @@ bool MapStage::heard_past(const View& view, const PipelineResult& result, const 
     const double phi = i * M_PI / 4;
     if (!lands({std::sin(half) * std::cos(phi), std::sin(half) * std::sin(phi), std::cos(half)})) return false;
   }
-  return WallOpeningFinder::echo_beyond(result.sonar_range_m, axis_distance, params_.depth_margin_m);
+  return WallOpeningFinder::echo_beyond(sonar_range_at_frame(result, view.normal), axis_distance,
+                                       params_.depth_margin_m);
+}
+
+void MapStage::update_velocity(const CameraPose& pose, int64_t stamp_ns) {
+  camera_velocity_.setZero();
+  if (last_pose_) {
+    const double dt = static_cast<double>(stamp_ns - last_pose_->stamp_ns) * 1e-9;
+    if (dt > 0 && dt <= kMaxVelocityGapS) {
+      const Eigen::Vector3d world = (pose.position - last_pose_->position) / dt;
+      if (world.norm() <= kMaxSpeedMps) camera_velocity_ = pose.orientation.conjugate() * world;
+    }
+  }
+  last_pose_ = pose;
+  last_pose_->stamp_ns = stamp_ns;
+}
+
+// The reading saw the plane when the camera stood camera_velocity_ * age behind where it is now:
+// the plane's offset was then larger by normal . velocity * age, its distance along the axis by
+// that over normal.z (rotation in between is not compensated).
+double MapStage::sonar_range_at_frame(const PipelineResult& result, const Eigen::Vector3d& normal) const {
+  if (std::abs(normal.z()) < 0.5) return result.sonar_range_m;
+  return result.sonar_range_m - normal.dot(camera_velocity_) * result.sonar_age_s / normal.z();
 }
 
 template <class T>
@@ -438,7 +460,6 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
   search.sonar_half_angle_deg = params_.sonar_half_angle_deg;
   SonarEcho echo;
   echo.heard = result.sonar == SonarStatus::kUsed;
-  echo.range_m = result.sonar_range_m;
   constexpr int c = WallOpeningFinder::kCellPx;
   for (const auto& wall : walls_) {
     const Eigen::Vector3d& normal = wall.first;
@@ -456,6 +477,7 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
       }
       wall_panes_.push_back(band);
     }
+    echo.range_m = sonar_range_at_frame(result, normal);
     const size_t found = opening_finder_.find(wall_samples_, normal, offset, k, search, echo, wall_panes_);
     stats_.openings_heard_through += opening_finder_.heard_through();
     if (found > 0) wall_metres_.create(frame.mask.size(), CV_32FC1);  // each span is converted as it is filled
@@ -557,6 +579,7 @@ const PipelineResult* MapStage::run(const PipelineResult& result, PipelineResult
   }
   stats_.status = MapFrameStatus::kUsed;
   metric_ = &filtered_metres;
+  update_velocity(*pose, stamp_ns);
   // Reads the speckle detections and their mask: before anything is drawn into `target`.
   observe(result, intrinsics, *pose, stamp_ns);
 

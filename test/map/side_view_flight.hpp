@@ -70,14 +70,15 @@ struct Flight {
     return map.apply(speckle, pipeline.filtered_metres(), view.intrinsics, view.stamp_ns, pose);
   }
 
-  // Frame i through the pipeline alone, with the newest sonar reading at or before its stamp.
+  // Frame i through the pipeline alone, with the newest sonar reading at or before its stamp
+  // (minus sonar_delay_ns: a reading that old, as a slow sonar driver delivers it).
   const PipelineResult& process(const sim::Simulator& simulator, int i) {
     frame_truth = simulator.render(i);
     auto cached = sonar_of.find(&simulator);
     if (cached == sonar_of.end()) cached = sonar_of.emplace(&simulator, simulator.sonar()).first;
     SonarHistory sonar;
     for (const auto& s : cached->second) {
-      if (s.stamp_ns <= frame_truth.stamp_ns) sonar.push({s.range_m, s.stamp_ns, 0.15, 6.45});
+      if (s.stamp_ns <= frame_truth.stamp_ns - sonar_delay_ns) sonar.push({s.range_m, s.stamp_ns, 0.15, 6.45});
     }
     view.depth = frame_truth.depth_mm;
     view.intrinsics = simulator.intrinsics();
@@ -88,6 +89,7 @@ struct Flight {
 
   Pipeline pipeline;
   MapStage map;
+  int64_t sonar_delay_ns = 0;
   sim::SimulatedFrame frame_truth;
   DepthFrameView view;                       // the last frame's input
   const PipelineResult* speckle = nullptr;  // the pipeline's own result of the last frame

@@ -116,12 +116,16 @@ TEST(PriorMap, PriorPaneTheDepthContradictsIsDropped) {
 // The pane taken out since the earlier flight, the opening left open with a wall 1.5 m behind it:
 // the depth only shows returns behind where the pane was (what glass shows too), but the sonar,
 // whose whole beam lies on the pane head-on, hears that wall instead of the pane.
-std::string removed_pane_scenario(const std::string& name) {
+std::string removed_pane_yaml() {
   std::string yaml = scenario_yaml("  - {type: rectangle, name: back, centre: [0, 0, 3.5], size: [4, 3]}\n");
   const std::string opening = "{offset: [0.0, 0.3], size: [1.2, 1.3]}";
   yaml.replace(yaml.find(opening), opening.size(), "{offset: [0.0, 0.3], size: [1.2, 1.3], glass: false}");
+  return yaml;
+}
+
+std::string removed_pane_scenario(const std::string& name) {
   const fs::path path = temp(name + ".yaml");
-  std::ofstream(path) << yaml;
+  std::ofstream(path) << removed_pane_yaml();
   return path.string();
 }
 
@@ -151,6 +155,71 @@ TEST(PriorMap, PriorPaneTheSonarHearsPastIsDropped) {
   depth_only.map.load_prior(io::prior_panes(io::read_map_file(file)));
   for (int j = 0; j < kSideFrom; ++j) depth_only.run(removed, j);
   EXPECT_EQ(depth_only.map.map().confirmed_count(), 1u);
+}
+
+// The side-view scene flown straight at the pane instead: 2.6 m away, closing at 1.6 m/s from
+// t = 0.3 s to 1.3 s, then hovering 1 m before it. The pane shows no speckle (the spot's range set
+// below the flight's), so only the map can draw it, and only the sonar judges it head-on.
+sim::Scenario approach_scenario(std::string yaml, const std::string& name) {
+  const std::string keyframes_from = "    - {t: 0.0", keyframes_to = "objects:";
+  const size_t from = yaml.find(keyframes_from), to = yaml.find(keyframes_to);
+  yaml.replace(from, to - from,
+               "    - {t: 0.0, position: [0, 0, -0.6]}\n"
+               "    - {t: 0.3, position: [0, 0, -0.6]}\n"
+               "    - {t: 1.3, position: [0, 0, 1.0]}\n"
+               "    - {t: 2.0, position: [0, 0, 1.0]}\n");
+  yaml.replace(yaml.find("frames: 30"), 10, "frames: 20");
+  return scenario_from_yaml(yaml + "speckle: {max_range_m: 0.05}\n", name);
+}
+
+// A reading 0.15 s old (a slow sonar driver, within sonar.max_age_s) while closing at 1.6 m/s was
+// taken 0.24 m further back: beyond the pane by more than the check's slack at these distances.
+// Moved to the frame's stamp by the camera's velocity, it is the pane's echo, and the pane stays.
+TEST(PriorMap, PriorPaneStaysWhileClosingOnItWithAnOldSonarReading) {
+  const std::string file = earlier_flight_map("approach");
+  const sim::Simulator approach(approach_scenario(scenario_yaml(""), "approach"));
+  PipelineParameters params = make_preset("preset3");
+  Flight flight(params);
+  flight.sonar_delay_ns = 150'000'000;
+  ASSERT_EQ(flight.map.load_prior(io::prior_panes(io::read_map_file(file))), 1u);
+  int overshooting = 0;
+  for (int i = 0; i < 20; ++i) {
+    const PipelineResult& r = flight.run(approach, i);
+    ASSERT_EQ(speckles_of(flight), 0) << "frame " << i;
+    if (i < 2) continue;  // no reading is 0.15 s old yet: the pane is drawn, nothing judges it
+    ASSERT_EQ(r.sonar, SonarStatus::kUsed) << "frame " << i;
+    EXPECT_GE(r.sonar_age_s, 0.15) << "frame " << i;
+    const double distance = 2.0 - approach.odometry()[static_cast<size_t>(i)].position.z();
+    if (WallOpeningFinder::echo_beyond(r.sonar_range_m, distance, params.map.depth_margin_m)) ++overshooting;
+    EXPECT_EQ(flight.map.last_frame().panes_heard_past, 0) << "frame " << i << ", " << distance << " m away";
+    const tools::FrameScore s = score(r, flight.frame_truth.gt_mask);
+    ASSERT_GT(s.tp + s.fn, 20000) << "frame " << i;
+    EXPECT_GE(static_cast<double>(s.tp) / static_cast<double>(s.tp + s.fn), 0.85) << "frame " << i;
+  }
+  // The old readings alone would have heard past the pane in these frames: enough to drop it.
+  EXPECT_GE(overshooting, params.map.drop_count);
+  EXPECT_EQ(flight.map.map().confirmed_count(), 1u);
+  EXPECT_EQ(flight.map.map().counters().heard_past, 0u);
+}
+
+// The same approach with the same old readings where the pane was taken out: moved to the frame's
+// stamp, the echo still comes from the wall 1.5 m behind, and the pane is dropped without being drawn.
+TEST(PriorMap, OldSonarReadingsWhileClosingStillDropARemovedPane) {
+  const std::string file = earlier_flight_map("approach_removed");
+  const sim::Simulator removed(approach_scenario(removed_pane_yaml(), "approach_removed"));
+  PipelineParameters params = make_preset("preset3");
+  Flight flight(params);
+  flight.sonar_delay_ns = 150'000'000;
+  flight.map.load_prior(io::prior_panes(io::read_map_file(file)));
+  int filled_frames = 0;
+  for (int i = 0; i < 20; ++i) {
+    const PipelineResult& r = flight.run(removed, i);
+    if (i < 2) continue;  // no reading is 0.15 s old yet: the pane is drawn, nothing judges it
+    ASSERT_EQ(r.sonar, SonarStatus::kUsed) << "frame " << i;
+    filled_frames += cv::countNonZero(r.mask) > 0 ? 1 : 0;
+  }
+  EXPECT_EQ(flight.map.map().confirmed_count(), 0u) << "the removed pane is still in the map";
+  EXPECT_EQ(filled_frames, 0) << "a pane the sonar hears past was drawn";
 }
 
 TEST(PriorMap, ResetClearsThePriorPanesToo) {

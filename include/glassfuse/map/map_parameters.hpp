@@ -23,7 +23,8 @@ struct MapParams {
   double max_weight = 20.0;        // observation weight cap: a pane keeps adapting to slow pose drift
   // The sonar's beam half-angle (MB1020: about 10 deg) for the sonar check: a pane that faces the
   // sensor within this angle and fills its whole beam echoes at most at its distance along the
-  // axis; a fresh reading beyond that by more than depth_margin_m + 5 % means nothing hard stands
+  // axis; a fresh reading (moved to the frame's stamp by the camera's velocity) beyond that by
+  // more than depth_margin_m + 5 % means nothing hard stands
   // there (a pane taken out, a window opened): the pane is not drawn in that frame and it counts
   // against the pane like a blocked view; a wall opening holding the whole beam that such an echo
   // passes is not filled (a hole). 0 = off.

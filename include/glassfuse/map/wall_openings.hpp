@@ -54,8 +54,8 @@ class WallOpeningFinder {
  public:
   static constexpr int kCellPx = 4;  // one depth sample per 4x4 pixels: 1/16 of the frame's cost
   // An echo says the sonar heard beyond a plane only past this share of its distance (and the
-  // depth margin): the MB1020 does not compensate the speed of sound (about 0.17 % per kelvin),
-  // and a reading may be up to the sonar filter's max_age_s old while the drone moves.
+  // depth margin): the MB1020 does not compensate the speed of sound (about 0.17 % per kelvin).
+  // The caller has moved the reading to the frame's stamp (MapStage::sonar_range_at_frame).
   static constexpr double kSonarRangeFraction = 0.05;
   // Whether an echo at `range_m` comes from beyond a plane `distance_m` away along the axis: the
   // one test of the openings' veto and of the map's sonar check.
