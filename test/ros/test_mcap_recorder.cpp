@@ -122,6 +122,9 @@ TEST(McapRecorder, WritesEveryPublishedInputAndOutputAsRos2Messages) {
     range.write(r);
     const msg::FusedDepth out = fused_of(frame, i);
     fused.write(out);
+    // The fused writer keeps the last 2 (the node's QoS): on a loaded machine a third write could
+    // replace a sample the recorder has not acknowledged yet (a CTest run lost 4 of 10 so).
+    EXPECT_TRUE(fused.wait_for_acknowledgments(std::chrono::seconds(5))) << "frame " << i;
     std::this_thread::sleep_for(std::chrono::milliseconds(30));  // well inside the depth deadline
   }
   close_after_every_frame(recorder);
@@ -182,6 +185,11 @@ TEST(McapRecorder, RecordsTheRos2WireAsTheSameFiveTopics) {
     detections.write(ros::detections_of(out));  // first: the join completes on whichever part is last
     fused.write(ros::fused_depth_image_of(out));
     mask.write(ros::glass_mask_image_of(out));
+    // Reliable KEEP_LAST 2 writers, as above: each frame acknowledged before the next.
+    EXPECT_TRUE(detections.wait_for_acknowledgments(std::chrono::seconds(5)) &&
+                fused.wait_for_acknowledgments(std::chrono::seconds(5)) &&
+                mask.wait_for_acknowledgments(std::chrono::seconds(5)))
+        << "frame " << i;
     std::this_thread::sleep_for(std::chrono::milliseconds(30));
   }
   close_after_every_frame(recorder);

@@ -37,6 +37,14 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
 
   int matched() const { return matched_.load(); }
 
+  // Waits up to `timeout` until every reliable reader has acknowledged every sample written (a
+  // KEEP_LAST writer may otherwise replace one a slow reader has not yet taken). True if they did.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+    const eprosima::fastrtps::Duration_t wait(static_cast<int32_t>(timeout.count() / 1000),
+                                              static_cast<uint32_t>((timeout.count() % 1000) * 1000000));
+    return writer_->wait_for_acknowledgments(wait) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
   // Waits up to `timeout` for at least `count` matched readers.
   bool wait_for_readers(int count, std::chrono::milliseconds timeout) const {
     const auto until = std::chrono::steady_clock::now() + timeout;
