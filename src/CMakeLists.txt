@@ -10,6 +10,7 @@ add_library(glassfuse_core STATIC
   outer_contours.cpp
   circularity.cpp
   speckle_incidence.cpp
+  speckle_size.cpp
   empty_space.cpp
   tracker.cpp
   run_labels.cpp

@@ -9,6 +9,7 @@
 #include "glassfuse/pixel_bounds.hpp"
 #include "glassfuse/roi.hpp"
 #include "glassfuse/simd_clones.hpp"
+#include "glassfuse/speckle_size.hpp"
 
 namespace glassfuse {
 
@@ -80,6 +81,7 @@ GLASSFUSE_SIMD_CLONES int take_run(const float* __restrict z, int x0, int x1, ui
 const char* candidate_outcome_name(CandidateOutcome outcome) {
   switch (outcome) {
     case CandidateOutcome::kNoBlob: return "no_blob";
+    case CandidateOutcome::kWrongSize: return "wrong_size";
     case CandidateOutcome::kNotCircular: return "not_circular";
     case CandidateOutcome::kOblique: return "oblique";
     case CandidateOutcome::kNotEmpty: return "not_empty";
@@ -217,6 +219,8 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       record.blob = circularity_.measure(metric_, c.pixel, patch, close);
       if (!record.blob.found) {
         record.outcome = CandidateOutcome::kNoBlob;
+      } else if (!speckle_size_follows_law(record.blob, frame.intrinsics, params_.speckle)) {
+        record.outcome = CandidateOutcome::kWrongSize;
       } else if (!circularity_.passes(record.blob)) {
         record.outcome = CandidateOutcome::kNotCircular;
       } else if (record.incidence = measure_incidence(metric_, record.blob, params_.circularity.depth_band_m,

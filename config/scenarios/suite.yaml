@@ -33,6 +33,11 @@ rows:
   - {id: glass_perimeter, table: mapping, label: "Glass Perimeter", scenario: glass_perimeter.yaml, preset: preset2,
      paper: {precision: 91.2, recall: 50.4, miou: 48.4}}
   - {id: no_glass_room, table: mapping, label: "No glass (FP frames)", scenario: no_glass_room.yaml, preset: preset3}
+  # Scenes an independent probe wrote from physics (2026-12-15), nothing tuned on them: columns before
+  # open air (any glass is false, and a wall in the air), a partition seen from 3.3-4.4 m.
+  - {id: colonnade_no_glass, table: mapping, label: "No glass: columns, open air", scenario: colonnade_no_glass.yaml,
+     preset: preset3}
+  - {id: far_partition, table: mapping, label: "Far partition 3.3-4.4 m", scenario: far_partition.yaml, preset: preset3}
   # The pane map started from a prior map (docs/map.md, "A prior map"): the final map.yaml of an
   # earlier flight (prior_from, flown first from scratch) as map.prior_file. Each Vicon flight starts
   # from the OTHER flight's map: the same room and world frame (simulated poses are exact), another

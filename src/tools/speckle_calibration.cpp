@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "glassfuse/pipeline.hpp"
+#include "glassfuse/speckle_size.hpp"
 #include "glassfuse/tools/dataset_feed.hpp"
 
 namespace glassfuse::tools {
@@ -21,12 +22,10 @@ std::vector<SpeckleObservation> collect_speckles(const io::Dataset& dataset, Pip
     const PipelineResult& r = pipeline.process(frame, feed.sonar_at(frame.stamp_ns));
     for (const CandidateRecord& c : r.candidates) {
       if (c.outcome != CandidateOutcome::kConfirmed || c.blob.area_px <= 0) continue;
-      const auto& k = frame.intrinsics;
-      const double x = (c.blob.centroid.x - k.cx) / k.fx, y = (c.blob.centroid.y - k.cy) / k.fy;
       SpeckleObservation o;
       o.frame_index = frames[i].index;
-      o.distance_m = c.blob.depth_m * std::sqrt(1.0 + x * x + y * y);
-      o.radius_px = std::sqrt(c.blob.area_px / M_PI);
+      o.distance_m = speckle_distance_m(c.blob, frame.intrinsics);
+      o.radius_px = speckle_radius_px(c.blob);
       o.sonar_range_m = r.sonar == SonarStatus::kUsed ? r.sonar_range_m : 0.0;
       out.push_back(o);
     }

@@ -1,0 +1,100 @@
+// Stage 4a (speckle_size.hpp): a speckle's size follows its own distance. Without a sonar range
+// (no echo: open space) the whole kernel bank is scored, and a post seen against open air is a
+// blob of returns floating in empty space, as a speckle is, but far larger than one at its depth.
+#include <gtest/gtest.h>
+
+#include "core/synthetic.hpp"
+#include "glassfuse/pipeline.hpp"
+#include "glassfuse/speckle_size.hpp"
+
+namespace glassfuse {
+namespace {
+
+using namespace glassfuse::test;
+
+constexpr float kPostsM = 3.4f;
+
+// Two posts 0.25 m wide and 0.6 m tall (bollards, a column's stub above a parapet) 3.4 m away,
+// 1.9 m apart, nothing else in range: 44 x 105 px blobs, as round as a speckle (C 0.65).
+cv::Mat posts() {
+  cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(0.f));
+  const auto px = [](double metres, double f) { return static_cast<int>(metres * f / kPostsM); };
+  for (int x : {150, 470}) depth(cv::Rect(x, 188, px(0.25, vga_intrinsics().fx), px(0.6, vga_intrinsics().fy))).setTo(kPostsM);
+  return depth;
+}
+
+// Frames 0..n-1 of `depth` with the sonar's "no echo" (its maximum range: not a usable reading).
+const PipelineResult& fly(Pipeline& pipeline, const cv::Mat& depth, int frames) {
+  SonarReading no_echo = sonar_at(6.45, 0);
+  for (int i = 0; i + 1 < frames; ++i) {
+    no_echo.stamp_ns = i * kFramePeriodNs;
+    pipeline.process(frame_of(depth, no_echo.stamp_ns), no_echo);
+  }
+  no_echo.stamp_ns = (frames - 1) * kFramePeriodNs;
+  return pipeline.process(frame_of(depth, no_echo.stamp_ns), no_echo);
+}
+
+int outcomes(const PipelineResult& r, CandidateOutcome outcome) {
+  int n = 0;
+  for (const auto& c : r.candidates) n += c.outcome == outcome ? 1 : 0;
+  return n;
+}
+
+TEST(SpeckleSize, PostAgainstOpenAirIsNotASpeckle) {
+  const cv::Mat depth = posts();
+  // `multi` scores the same bank and skips the size check (calibrate-speckle's mode): the posts
+  // pass every other check, and the pipeline fills the open air around them.
+  PipelineParameters multi = make_preset("preset3");
+  multi.speckle.scale_mode = ScaleMode::kMulti;
+  Pipeline unchecked(multi);
+  const PipelineResult& filled = fly(unchecked, depth, 3);
+  EXPECT_EQ(filled.sonar, SonarStatus::kInvalid);
+  ASSERT_FALSE(filled.detections.empty()) << "the posts no longer pass the other checks: the test proves nothing";
+  EXPECT_GT(cv::countNonZero(filled.mask), 50000);
+
+  Pipeline checked(make_preset("preset3"));  // `sonar` mode, the default
+  const PipelineResult& r = fly(checked, depth, 3);
+  EXPECT_TRUE(r.detections.empty());
+  EXPECT_EQ(cv::countNonZero(r.mask), 0);
+  EXPECT_GT(outcomes(r, CandidateOutcome::kWrongSize), 0);
+  for (const auto& c : r.candidates) {
+    if (c.outcome != CandidateOutcome::kWrongSize) continue;
+    const SpeckleParams& law = checked.parameters().speckle;
+    const double reach = law.radius_tolerance * std::pow(2.0, 1.0 / law.scales_per_octave);
+    EXPECT_GT(speckle_radius_px(c.blob), expected_speckle_radius_px(law, kPostsM) * reach);
+  }
+}
+
+TEST(SpeckleSize, SpeckleOfItsDistancesSizeIsKeptWithoutASonarRange) {
+  // A pane 3.4 m away seen through an opening in a wall, its speckle the law's size there; no echo.
+  const PipelineParameters params = make_preset("preset3");
+  const cv::Rect pane(170, 90, 300, 300);
+  cv::Mat depth = framed_pane(pane, kPostsM);
+  const float radius = static_cast<float>(expected_speckle_radius_px(params.speckle, kPostsM));
+  draw_speckle(depth, {320.f, 240.f}, radius, kPostsM);
+  Pipeline pipeline(params);
+  const PipelineResult& r = fly(pipeline, depth, 3);
+  ASSERT_EQ(r.detections.size(), 1u);
+  EXPECT_LT(cv::norm(r.detections[0].pixel - cv::Point2f(320.f, 240.f)), 3.0);
+  // 2.5 times the law's size at the same depth (beyond its 2.0x reach), the same blob is refused.
+  cv::Mat twice = framed_pane(pane, kPostsM);
+  draw_speckle(twice, {320.f, 240.f}, 2.5f * radius, kPostsM);
+  Pipeline other(params);
+  const PipelineResult& big = fly(other, twice, 3);
+  EXPECT_TRUE(big.detections.empty());
+  EXPECT_GT(outcomes(big, CandidateOutcome::kWrongSize), 0);
+}
+
+TEST(SpeckleSize, DistanceAndRadiusAreTheCalibrationsMeasures) {
+  SpeckleBlob blob;
+  blob.centroid = {319.5f, 239.5f};  // on the axis: the depth is the distance
+  blob.depth_m = 2.0f;
+  blob.area_px = static_cast<float>(M_PI * 100.0);
+  EXPECT_NEAR(speckle_distance_m(blob, vga_intrinsics()), 2.0, 1e-6);
+  EXPECT_NEAR(speckle_radius_px(blob), 10.0, 1e-4);
+  blob.centroid.x += static_cast<float>(vga_intrinsics().fx);  // 45 deg off the axis
+  EXPECT_NEAR(speckle_distance_m(blob, vga_intrinsics()), 2.0 * std::sqrt(2.0), 1e-5);
+}
+
+}  // namespace
+}  // namespace glassfuse
