@@ -76,6 +76,9 @@ std::vector<Entry> build_table() {
                     "A sonar reading further than this from the frame stamp is not used, s"));
   t.push_back(field("roi.width", &P::roi, &RoiParams::width, 16, 4096, "Width of the centred speckle ROI, px"));
   t.push_back(field("roi.height", &P::roi, &RoiParams::height, 16, 4096, "Height of the centred speckle ROI, px"));
+  t.push_back(field("roi.mount_pitch_deg", &P::roi, &RoiParams::mount_pitch_deg, -60.0, 60.0,
+                    "The camera's mount pitch, positive nose down: the ROI is centred where a vertical pane's "
+                    "speckle lies, fy tan(pitch) above the image's centre, deg"));
   t.push_back(choice("speckle.scale_mode",
                      "fixed: the paper's single kernel; sonar: the bank's scales near the radius law at the sonar "
                      "range (whole bank without a reading); multi: the whole bank",

@@ -192,7 +192,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
   r.expected_radius_px = sizing_range ? expected_speckle_radius_px(params_.speckle, *sizing_range) : 0.0;
   r.scales_scored = 0;
   if (r.valid_pixels) {
-    const auto& pairs = detector_.detect(valid_, centred_roi(raw.size(), params_.roi), sizing_range);
+    const auto& pairs = detector_.detect(valid_, speckle_roi(raw.size(), frame.intrinsics, params_.roi), sizing_range);
     r.scales_scored = static_cast<int>(detector_.active_scales().size());
     empty_space_.prepare(valid_);
     // Straight edges (frames, mullions) give many disk/ring pairs; a speckle floats in empty space.

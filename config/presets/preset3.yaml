@@ -11,6 +11,7 @@ glassfuse:
     roi:
       width: 400  # px, centred
       height: 300  # px, centred
+      mount_pitch_deg: 0.0  # deg, positive nose down: the ROI moves up by fy tan(pitch)
     speckle:
       scale_mode: sonar  # fixed (the paper's kernel) | sonar (bank sized by the sonar range) | multi
       radius_at_1m_px: 30.0  # radius law R = C d^-p, px at 1 m (glassfuse calibrate-speckle)

@@ -38,6 +38,10 @@ rows:
   - {id: colonnade_no_glass, table: mapping, label: "No glass: columns, open air", scenario: colonnade_no_glass.yaml,
      preset: preset3}
   - {id: far_partition, table: mapping, label: "Far partition 3.3-4.4 m", scenario: far_partition.yaml, preset: preset3}
+  - {id: pitched_camera, table: mapping, label: "Camera 15 deg down, centred ROI", scenario: pitched_camera_window.yaml,
+     preset: preset3}
+  - {id: pitched_camera_roi, table: mapping, label: "Camera 15 deg down, roi.mount_pitch", scenario: pitched_camera_window.yaml,
+     preset: preset3, set: {roi.mount_pitch_deg: 15}}
   # The pane map started from a prior map (docs/map.md, "A prior map"): the final map.yaml of an
   # earlier flight (prior_from, flown first from scratch) as map.prior_file. Each Vicon flight starts
   # from the OTHER flight's map: the same room and world frame (simulated poses are exact), another

@@ -1,6 +1,9 @@
 #pragma once
-// Stage 2: speckles are only searched in a region of interest centred on the image (paper).
+// Stage 2: speckles are only searched in a region of interest centred on the image (paper), or
+// where a vertical pane's speckle lies when the camera is mounted pitched.
 #include <opencv2/core.hpp>
+
+#include "glassfuse/depth_image.hpp"
 
 namespace glassfuse {
 
@@ -9,9 +12,15 @@ namespace glassfuse {
 struct RoiParams {
   int width = 400;
   int height = 300;
+  // The camera's mount pitch, deg, positive nose down. The speckle lies where the pane's normal
+  // points, so a camera mounted 15 deg down sees a wall's speckles fy tan 15 deg (159 px at VGA)
+  // above the image's centre, outside a centred 300 px ROI: the ROI is centred there instead.
+  double mount_pitch_deg = 0.0;
 };
 
-// The centred ROI, clipped to the image.
+// The ROI (centred, or moved up by the mount pitch), moved and clipped to lie inside the image.
+cv::Rect speckle_roi(cv::Size image, const CameraIntrinsics& k, const RoiParams& params);
+// The centred ROI of a camera mounted level.
 cv::Rect centred_roi(cv::Size image, const RoiParams& params);
 
 }  // namespace glassfuse
