@@ -25,7 +25,7 @@ glassfuse_test(test_core
           core/test_speckle_incidence.cpp core/test_speckle_size.cpp core/test_empty_regions.cpp
           core/test_outer_contours.cpp core/test_depth_image.cpp core/test_roi.cpp
   LIBS glassfuse_core GTest::gtest_main)
-glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_dataset.cpp io/test_input_limits.cpp io/test_output_safety.cpp
+glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_scenario_file.cpp io/test_dataset.cpp io/test_input_limits.cpp io/test_output_safety.cpp
   LIBS glassfuse_io GTest::gtest_main)
 target_include_directories(test_io PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_occupancy SOURCES occupancy/test_occupancy_map.cpp occupancy/test_map_metric.cpp

@@ -259,44 +259,84 @@ sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
     }
     if (!o["centre"] || !o["size"]) r.fail(o, "an object needs centre and size");
     object.centre = r.vec3(o, "centre");
-    if (object.kind == sim::SceneObject::Kind::kBox) {
+    // Geometry the renderer would draw otherwise than written is refused, not silently redrawn.
+    const auto positive = [&](const YAML::Node& node, const Eigen::Vector2d& size, const char* what) {
+      if (!(size.x() > 0 && size.y() > 0)) r.fail(node, std::string(what) + " size must be > 0");
+    };
+    const bool box = object.kind == sim::SceneObject::Kind::kBox;
+    if (box) {
       object.size = r.vec3(o, "size");
+      if (!(object.size.minCoeff() > 0)) r.fail(o["size"], "a box's size must be > 0");
+      for (const char* key : {"yaw_deg", "pitch_deg", "frame", "stickers"}) {
+        if (o[key]) r.fail(o[key], std::string("a box is axis-aligned, without frame or stickers: no ") + key);
+      }
     } else {
       const Eigen::Vector2d size = r.vec2(o, "size");
+      positive(o["size"], size, "an object's");
       object.size = Eigen::Vector3d(size.x(), size.y(), 0);
     }
     r.get(o, "yaw_deg", object.yaw_deg);
     r.get(o, "pitch_deg", object.pitch_deg);
-    auto read_stickers = [&](const YAML::Node& list) {
+    // Stickers lie on the glass they are stuck to (pane-local, metres from its centre).
+    auto read_stickers = [&](const YAML::Node& list, const Eigen::Vector2d& glass) {
       std::vector<sim::Sticker> out;
       for (const auto& st : list) {
         r.keys(st, {"centre", "size"}, "a sticker");
         sim::Sticker sticker;
         sticker.centre = r.vec2(st, "centre");
         sticker.size = r.vec2(st, "size");
+        positive(st["size"], sticker.size, "a sticker's");
+        if (((sticker.centre.cwiseAbs() + sticker.size / 2).array() > glass.array() / 2 + 1e-9).any()) {
+          r.fail(st, "a sticker must lie on its pane");
+        }
         out.push_back(sticker);
       }
       return out;
     };
-    if (const auto stickers = o["stickers"]) object.stickers = read_stickers(stickers);
+    // An opening's frame lies inside its outline: it leaves glass only if narrower than half of it.
+    const auto check_frame = [&](const YAML::Node& node, double width, const Eigen::Vector2d& size) {
+      if (!(width >= 0)) r.fail(node, "frame must be >= 0");
+      if (width > 0 && 2 * width >= size.minCoeff()) r.fail(node, "frame must be narrower than half the pane");
+    };
     if (type == "wall") {
+      if (o["stickers"]) r.fail(o["stickers"], "stickers go on a wall's openings, not on the wall");
       std::vector<Opening> openings;
+      const Eigen::Vector2d wall = object.size.head<2>();
       for (const auto& op : o["openings"]) {
         r.keys(op, {"offset", "size", "frame", "glass", "stickers"}, "an opening");
         Opening opening;
         opening.offset = r.vec2(op, "offset");
         opening.size = r.vec2(op, "size");
+        positive(op["size"], opening.size, "an opening's");
+        if (((opening.offset.cwiseAbs() + opening.size / 2).array() > wall.array() / 2 + 1e-9).any()) {
+          r.fail(op, "an opening must lie inside its wall");
+        }
+        // The wall is built as strips between openings in x: openings side by side, never stacked.
+        for (const Opening& other : openings) {
+          if (std::abs(opening.offset.x() - other.offset.x()) < (opening.size.x() + other.size.x()) / 2 - 1e-9) {
+            r.fail(op, "openings of a wall must not overlap in x (stack panes as separate walls or panes)");
+          }
+        }
         r.get(op, "frame", opening.frame);
+        check_frame(op["frame"] ? op["frame"] : op, opening.frame, opening.size);
         r.get(op, "glass", opening.glass);
-        if (const auto stickers = op["stickers"]) opening.stickers = read_stickers(stickers);
+        if (const auto stickers = op["stickers"]) {
+          if (!opening.glass) r.fail(stickers, "an opening without glass has nothing to stick stickers on");
+          opening.stickers = read_stickers(stickers, opening.size - Eigen::Vector2d::Constant(2 * opening.frame));
+        }
         openings.push_back(opening);
       }
       add_wall(object, openings, s.objects);
       continue;
     }
+    if (const auto stickers = o["stickers"]) {
+      if (object.material != sim::Material::kGlass) r.fail(stickers, "stickers are for glass only");
+      object.stickers = read_stickers(stickers, object.size.head<2>());
+    }
     s.objects.push_back(object);
     double frame = 0;
     r.get(o, "frame", frame);
+    if (!(frame >= 0)) r.fail(o["frame"], "frame must be >= 0");  // drawn around the object: any width
     if (frame > 0) add_frame(object, frame, s.objects);
   }
   return s;

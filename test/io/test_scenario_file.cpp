@@ -1,0 +1,70 @@
+// Scenario files (io/scenario_file.hpp): geometry the renderer would draw otherwise than written
+// (an opening outside its wall, stacked openings, a rotated box, a sticker off its pane, a
+// negative size) is refused with its line, never silently redrawn.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "glassfuse/io/scenario_file.hpp"
+
+namespace glassfuse {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A one-frame scenario whose objects are `objects` (YAML list items at two spaces).
+std::string scenario_file(const std::string& name, const std::string& objects) {
+  const fs::path path = fs::path(::testing::TempDir()) / ("glassfuse_scenario_" + name + "_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(path) << "name: x\nseed: 1\nframes: 1\ntrajectory:\n  keyframes:\n    - {t: 0.0, position: [0, 0, 0]}\n"
+                         "objects:\n" << objects;
+  return path.string();
+}
+
+// The error `objects` gets, or "" if the file loads.
+std::string refusal(const std::string& name, const std::string& objects) {
+  try {
+    io::load_scenario(scenario_file(name, objects));
+  } catch (const io::ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::string kWall = "  - type: wall\n    centre: [0, 0, 2]\n    size: [3, 2]\n    openings:\n";
+
+TEST(ScenarioFile, GeometryAsWrittenLoads) {
+  EXPECT_EQ(refusal("good", kWall + "      - {offset: [-0.8, 0], size: [1, 1]}\n      - {offset: [0.6, 0.2], size: [1, 1.5],"
+                                    " stickers: [{centre: [0.3, 0.5], size: [0.2, 0.2]}]}\n"
+                                    "  - {type: box, centre: [0, 0.5, 3], size: [1, 1, 1]}\n"
+                                    "  - {type: pane, centre: [0, 0, 2], size: [0.2, 0.2], frame: 0.2}\n"),
+            "");
+}
+
+TEST(ScenarioFile, ImpossibleGeometryIsRefusedWithItsLine) {
+  const auto expect_refused = [](const std::string& name, const std::string& objects, const std::string& reason,
+                                 const std::string& line) {
+    const std::string why = refusal(name, objects);
+    EXPECT_NE(why.find(reason), std::string::npos) << name << ": " << why;
+    EXPECT_NE(why.find(".yaml:" + line + ":"), std::string::npos) << name << ": " << why;
+  };
+  expect_refused("outside", kWall + "      - {offset: [1.2, 0], size: [1, 1]}\n", "an opening must lie inside its wall", "12");
+  expect_refused("stacked", kWall + "      - {offset: [0, -0.5], size: [1, 0.8]}\n      - {offset: [0.3, 0.5], size: [1, 0.8]}\n",
+                 "must not overlap in x", "13");
+  expect_refused("thick_frame", kWall + "      - {offset: [0, 0], size: [1, 1], frame: 0.5}\n",
+                 "frame must be narrower than half the pane", "12");
+  expect_refused("negative", "  - {type: rectangle, centre: [0, 0, 2], size: [-1, 1]}\n", "size must be > 0", "8");
+  expect_refused("flat_box", "  - {type: box, centre: [0, 0, 2], size: [1, 0, 1]}\n", "a box's size must be > 0", "8");
+  expect_refused("box_pitch", "  - {type: box, centre: [0, 0, 2], size: [1, 1, 1], pitch_deg: 30}\n",
+                 "a box is axis-aligned, without frame or stickers: no pitch_deg", "8");
+  expect_refused("sticker_off", "  - {type: pane, centre: [0, 0, 2], size: [1, 1], stickers: [{centre: [5, 5], size: [0.1, 0.1]}]}\n",
+                 "a sticker must lie on its pane", "8");
+  expect_refused("sticker_opaque", "  - {type: rectangle, centre: [0, 0, 2], size: [1, 1], stickers: [{centre: [0, 0], size: [0.1, 0.1]}]}\n",
+                 "stickers are for glass only", "8");
+  expect_refused("hole_sticker", kWall + "      - {offset: [0, 0], size: [1, 1], glass: false, stickers: [{centre: [0, 0], size: [0.1, 0.1]}]}\n",
+                 "an opening without glass", "12");
+}
+
+}  // namespace
+}  // namespace glassfuse
