@@ -168,7 +168,7 @@ MapStage::MapStage(const MapParams& params) { set_parameters(params); }
 void MapStage::set_parameters(const MapParams& params) {
   params_ = params;
   params_.reset = false;
-  if (params.reset) map_.clear();
+  if (params.reset) clear();
   map_.set_parameters(params_);
 }
 
@@ -289,24 +289,12 @@ bool MapStage::heard_past(const View& view, const PipelineResult& result, const 
                                        params_.depth_margin_m);
 }
 
-void MapStage::update_velocity(const CameraPose& pose, int64_t stamp_ns) {
-  camera_velocity_.setZero();
-  if (last_pose_) {
-    const double dt = static_cast<double>(stamp_ns - last_pose_->stamp_ns) * 1e-9;
-    if (dt > 0 && dt <= kMaxVelocityGapS) {
-      const Eigen::Vector3d world = (pose.position - last_pose_->position) / dt;
-      if (world.norm() <= kMaxSpeedMps) camera_velocity_ = pose.orientation.conjugate() * world;
-    }
-  }
-  last_pose_ = pose;
-  last_pose_->stamp_ns = stamp_ns;
-}
-
 // The reading saw the plane when the camera stood camera_velocity_ * age behind where it is now:
 // the plane's offset was then larger by normal . velocity * age, its distance along the axis by
-// that over normal.z (rotation in between is not compensated).
+// that over normal.z (rotation in between is not compensated). A reading older than the motion's
+// window is left as it is (sonar.max_age_s may be set to seconds).
 double MapStage::sonar_range_at_frame(const PipelineResult& result, const Eigen::Vector3d& normal) const {
-  if (std::abs(normal.z()) < 0.5) return result.sonar_range_m;
+  if (std::abs(normal.z()) < 0.5 || std::abs(result.sonar_age_s) > CameraMotion::kWindowS) return result.sonar_range_m;
   return result.sonar_range_m - normal.dot(camera_velocity_) * result.sonar_age_s / normal.z();
 }
 
@@ -579,7 +567,7 @@ const PipelineResult* MapStage::run(const PipelineResult& result, PipelineResult
   }
   stats_.status = MapFrameStatus::kUsed;
   metric_ = &filtered_metres;
-  update_velocity(*pose, stamp_ns);
+  camera_velocity_ = motion_.update(*pose, stamp_ns);
   // Reads the speckle detections and their mask: before anything is drawn into `target`.
   observe(result, intrinsics, *pose, stamp_ns);
 

@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "glassfuse/depth_image.hpp"
+#include "glassfuse/map/camera_motion.hpp"
 #include "glassfuse/map/camera_pose.hpp"
 #include "glassfuse/map/map_parameters.hpp"
 #include "glassfuse/map/pane_map.hpp"
@@ -58,7 +59,10 @@ class MapStage {
 
   const MapFrameStats& last_frame() const { return stats_; }
   const PaneMap& map() const { return map_; }
-  void clear() { map_.clear(); }
+  void clear() {
+    map_.clear();
+    motion_.clear();
+  }
   // Replaces the map with an earlier flight's confirmed panes (PaneMap::load_prior): drawn from
   // this frame on, merged with new observations and dropped by contradiction like any pane.
   // `map.reset` clears them with the rest. The caller reads the file (io::read_map_file).
@@ -73,8 +77,6 @@ class MapStage {
   bool project(const MapPane& pane, const Eigen::Matrix3d& world_to_camera, const Eigen::Vector3d& position,
                const CameraIntrinsics& k, cv::Size size, View& view) const;
   bool heard_past(const View& view, const PipelineResult& result, const CameraIntrinsics& k) const;
-  // The camera's velocity from this frame's pose and the last one (docs/map.md, stage 4).
-  void update_velocity(const CameraPose& pose, int64_t stamp_ns);
   // The frame's sonar range moved to the frame's stamp for a plane with camera-frame `normal`: the
   // reading is up to sonar.max_age_s old, and the drone closed on (or left) the plane since.
   double sonar_range_at_frame(const PipelineResult& result, const Eigen::Vector3d& normal) const;
@@ -104,12 +106,8 @@ class MapStage {
 
   MapParams params_;
   PaneMap map_;
-  // Velocity only from poses this close in time: beyond it a mean velocity says little about the
-  // moment of the reading. Above kMaxSpeed (a sub-300 g drone indoors) a pose jumped (relocalised).
-  static constexpr double kMaxVelocityGapS = 0.5;
-  static constexpr double kMaxSpeedMps = 10.0;
-  std::optional<CameraPose> last_pose_;
-  Eigen::Vector3d camera_velocity_ = Eigen::Vector3d::Zero();  // m/s in the camera frame; zero: unknown
+  CameraMotion motion_;
+  Eigen::Vector3d camera_velocity_ = Eigen::Vector3d::Zero();  // this frame's, m/s, camera frame; zero: unknown
   MapFrameStats stats_;
   PipelineResult out_;
   const cv::Mat* metric_ = nullptr;
