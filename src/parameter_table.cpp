@@ -77,8 +77,8 @@ std::vector<Entry> build_table() {
   t.push_back(field("roi.width", &P::roi, &RoiParams::width, 16, 4096, "Width of the centred speckle ROI, px"));
   t.push_back(field("roi.height", &P::roi, &RoiParams::height, 16, 4096, "Height of the centred speckle ROI, px"));
   t.push_back(field("roi.mount_pitch_deg", &P::roi, &RoiParams::mount_pitch_deg, -60.0, 60.0,
-                    "The camera's mount pitch, positive nose down: the ROI is centred where a vertical pane's "
-                    "speckle lies, fy tan(pitch) above the image's centre, deg"));
+                    "The camera's mount pitch, positive nose down (the simulator's pitch_deg is positive up): the ROI "
+                    "is centred on the row where a vertical pane's speckle lies, fy tan(pitch) above cy, deg"));
   t.push_back(choice("speckle.scale_mode",
                      "fixed: the paper's single kernel; sonar: the bank's scales near the radius law at the sonar "
                      "range (whole bank without a reading); multi: the whole bank",
@@ -89,7 +89,8 @@ std::vector<Entry> build_table() {
   t.push_back(field("speckle.radius_exponent", &P::speckle, &SpeckleParams::radius_exponent, 0.0, 3.0,
                     "Radius law: the radius falls as range^-exponent (optics: 0.5-1)"));
   t.push_back(field("speckle.radius_tolerance", &P::speckle, &SpeckleParams::radius_tolerance, 1.0, 10.0,
-                    "sonar mode: scales whose radius is within this factor of the law's are scored"));
+                    "sonar mode: scales whose radius is within this factor of the law's at the sonar range are scored, "
+                    "and a candidate's blob must be within it, widened by one bank step, of the law at its own distance"));
   t.push_back(field("speckle.min_radius_px", &P::speckle, &SpeckleParams::min_radius_px, 2.0, 200.0,
                     "Smallest speckle radius of the scale bank, px"));
   t.push_back(field("speckle.max_radius_px", &P::speckle, &SpeckleParams::max_radius_px, 2.0, 400.0,

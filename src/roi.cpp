@@ -14,8 +14,9 @@ cv::Rect centred_roi(cv::Size image, const RoiParams& params) {
 cv::Rect speckle_roi(cv::Size image, const CameraIntrinsics& k, const RoiParams& params) {
   cv::Rect roi = centred_roi(image, params);
   if (params.mount_pitch_deg == 0.0) return roi;
-  const double shift = k.fy * std::tan(params.mount_pitch_deg * M_PI / 180.0);
-  roi.y = std::clamp(roi.y - static_cast<int>(std::lround(shift)), 0, image.height - roi.height);
+  // The row a vertical pane's speckle lies on, from the principal point (not the image's centre).
+  const double row = k.cy - k.fy * std::tan(params.mount_pitch_deg * M_PI / 180.0);
+  roi.y = std::clamp(static_cast<int>(std::lround(row - 0.5 * (roi.height - 1))), 0, image.height - roi.height);
   return roi;
 }
 

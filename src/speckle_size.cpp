@@ -16,7 +16,7 @@ double speckle_radius_px(const SpeckleBlob& blob) { return std::sqrt(std::max(0.
 bool speckle_size_follows_law(const SpeckleBlob& blob, const CameraIntrinsics& k, const SpeckleParams& params) {
   if (params.scale_mode != ScaleMode::kSonar) return true;
   const double distance = speckle_distance_m(blob, k);
-  if (!(distance > 0)) return true;  // no depth to judge by (a core without returns): as before
+  if (!(distance > 0)) return true;  // defensive: a found blob has returns (CircularityCheck)
   // As lenient as the kernels a sonar range chooses: a scale within radius_tolerance of R, whose
   // kernel holds speckles up to one bank step from its own radius.
   const double tolerance = params.radius_tolerance * std::pow(2.0, 1.0 / params.scales_per_octave);

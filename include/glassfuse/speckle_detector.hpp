@@ -21,7 +21,7 @@ struct SpeckleParams {
   // saturation and blooming: radius_px(d) = radius_at_1m_px * d^-radius_exponent.
   double radius_at_1m_px = 30.0;
   double radius_exponent = 0.75;
-  double radius_tolerance = 1.6;  // sonar mode: scales within [R / tol, R * tol] of the law's R
+  double radius_tolerance = 1.6;  // sonar mode: scales within [R / tol, R * tol] of the law's R (and the size check)
   double min_radius_px = 8.0;     // the bank covers speckle radii from here ...
   double max_radius_px = 45.0;    // ... to here
   int scales_per_octave = 3;      // bank spacing: radii step by 2^(1 / scales_per_octave)

@@ -294,12 +294,18 @@ sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
       return out;
     };
     // An opening's frame lies inside its outline: it leaves glass only if narrower than half of it.
-    const auto check_frame = [&](const YAML::Node& node, double width, const Eigen::Vector2d& size) {
+    const auto check_frame = [&](const YAML::Node& opening, double width, const Eigen::Vector2d& size) {
+      const YAML::Node node = opening["frame"] ? opening["frame"] : opening;
       if (!(width >= 0)) r.fail(node, "frame must be >= 0");
-      if (width > 0 && 2 * width >= size.minCoeff()) r.fail(node, "frame must be narrower than half the pane");
+      if (width > 0 && 2 * width >= size.minCoeff()) {
+        r.fail(node, opening["frame"] ? "frame must be narrower than half the opening"
+                                      : "the default frame (0.05 m) must be narrower than half the opening: set its frame");
+      }
     };
     if (type == "wall") {
       if (o["stickers"]) r.fail(o["stickers"], "stickers go on a wall's openings, not on the wall");
+      if (o["frame"]) r.fail(o["frame"], "a wall's frames are its openings': set frame in each opening");
+      if (object.material != sim::Material::kOpaque) r.fail(o["material"], "a wall is opaque; its openings hold the glass");
       std::vector<Opening> openings;
       const Eigen::Vector2d wall = object.size.head<2>();
       for (const auto& op : o["openings"]) {
@@ -318,7 +324,7 @@ sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
           }
         }
         r.get(op, "frame", opening.frame);
-        check_frame(op["frame"] ? op["frame"] : op, opening.frame, opening.size);
+        check_frame(op, opening.frame, opening.size);
         r.get(op, "glass", opening.glass);
         if (const auto stickers = op["stickers"]) {
           if (!opening.glass) r.fail(stickers, "an opening without glass has nothing to stick stickers on");
@@ -329,6 +335,7 @@ sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
       add_wall(object, openings, s.objects);
       continue;
     }
+    if (o["openings"]) r.fail(o["openings"], "openings are for walls only");
     if (const auto stickers = o["stickers"]) {
       if (object.material != sim::Material::kGlass) r.fail(stickers, "stickers are for glass only");
       object.stickers = read_stickers(stickers, object.size.head<2>());

@@ -35,6 +35,10 @@ std::string refusal(const std::string& name, const std::string& objects) {
 const std::string kWall = "  - type: wall\n    centre: [0, 0, 2]\n    size: [3, 2]\n    openings:\n";
 
 TEST(ScenarioFile, GeometryAsWrittenLoads) {
+  // Openings touching edge to edge and flush with the wall's border are fine.
+  EXPECT_EQ(refusal("touching", kWall + "      - {offset: [-1, 0], size: [1, 2]}\n      - {offset: [0, 0], size: [1, 2]}\n"
+                                        "      - {offset: [1, 0.5], size: [1, 1]}\n"),
+            "");
   EXPECT_EQ(refusal("good", kWall + "      - {offset: [-0.8, 0], size: [1, 1]}\n      - {offset: [0.6, 0.2], size: [1, 1.5],"
                                     " stickers: [{centre: [0.3, 0.5], size: [0.2, 0.2]}]}\n"
                                     "  - {type: box, centre: [0, 0.5, 3], size: [1, 1, 1]}\n"
@@ -53,7 +57,13 @@ TEST(ScenarioFile, ImpossibleGeometryIsRefusedWithItsLine) {
   expect_refused("stacked", kWall + "      - {offset: [0, -0.5], size: [1, 0.8]}\n      - {offset: [0.3, 0.5], size: [1, 0.8]}\n",
                  "must not overlap in x", "13");
   expect_refused("thick_frame", kWall + "      - {offset: [0, 0], size: [1, 1], frame: 0.5}\n",
-                 "frame must be narrower than half the pane", "12");
+                 "frame must be narrower than half the opening", "12");
+  expect_refused("default_frame", kWall + "      - {offset: [0, 0], size: [0.08, 1]}\n",
+                 "the default frame (0.05 m) must be narrower than half the opening", "12");
+  expect_refused("wall_frame", "  - {type: wall, centre: [0, 0, 2], size: [3, 2], frame: 0.1}\n", "set frame in each opening", "8");
+  expect_refused("glass_wall", "  - {type: wall, centre: [0, 0, 2], size: [3, 2], material: glass}\n", "a wall is opaque", "8");
+  expect_refused("pane_openings", "  - type: pane\n    centre: [0, 0, 2]\n    size: [1, 1]\n    openings:\n"
+                                  "      - {offset: [0, 0], size: [0.5, 0.5]}\n", "openings are for walls only", "12");
   expect_refused("negative", "  - {type: rectangle, centre: [0, 0, 2], size: [-1, 1]}\n", "size must be > 0", "8");
   expect_refused("flat_box", "  - {type: box, centre: [0, 0, 2], size: [1, 0, 1]}\n", "a box's size must be > 0", "8");
   expect_refused("box_pitch", "  - {type: box, centre: [0, 0, 2], size: [1, 1, 1], pitch_deg: 30}\n",

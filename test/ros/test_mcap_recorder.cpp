@@ -186,10 +186,9 @@ TEST(McapRecorder, RecordsTheRos2WireAsTheSameFiveTopics) {
     fused.write(ros::fused_depth_image_of(out));
     mask.write(ros::glass_mask_image_of(out));
     // Reliable KEEP_LAST 2 writers, as above: each frame acknowledged before the next.
-    EXPECT_TRUE(detections.wait_for_acknowledgments(std::chrono::seconds(5)) &&
-                fused.wait_for_acknowledgments(std::chrono::seconds(5)) &&
-                mask.wait_for_acknowledgments(std::chrono::seconds(5)))
-        << "frame " << i;
+    EXPECT_TRUE(detections.wait_for_acknowledgments(std::chrono::seconds(5))) << "detections, frame " << i;
+    EXPECT_TRUE(fused.wait_for_acknowledgments(std::chrono::seconds(5))) << "fused depth, frame " << i;
+    EXPECT_TRUE(mask.wait_for_acknowledgments(std::chrono::seconds(5))) << "mask, frame " << i;
     std::this_thread::sleep_for(std::chrono::milliseconds(30));
   }
   close_after_every_frame(recorder);
