@@ -85,6 +85,25 @@ TEST(SpeckleSize, SpeckleOfItsDistancesSizeIsKeptWithoutASonarRange) {
   EXPECT_GT(outcomes(big, CandidateOutcome::kWrongSize), 0);
 }
 
+TEST(SpeckleSize, CoredSpeckleCloseUpIsKept) {
+  // 0.7 m from the pane: the law's R is 39 px and the core is saturated (no returns) over half of
+  // it. The blob's area counts the core (its outer contour), so its radius is the law's.
+  constexpr float kPaneM = 0.7f;
+  const PipelineParameters params = make_preset("preset3");
+  const float radius = static_cast<float>(expected_speckle_radius_px(params.speckle, kPaneM));
+  cv::Mat depth = framed_pane(cv::Rect(60, 20, 520, 440), kPaneM);
+  draw_speckle(depth, {320.f, 240.f}, radius, kPaneM, 0.5f * radius);
+  for (const auto& sonar : {std::optional<double>(kPaneM), std::optional<double>()}) {
+    Pipeline pipeline(params);
+    SonarReading reading = sonar_at(sonar.value_or(6.45), 0);
+    pipeline.process(frame_of(depth, 0), reading);
+    reading.stamp_ns = kFramePeriodNs;
+    const PipelineResult& r = pipeline.process(frame_of(depth, kFramePeriodNs), reading);
+    ASSERT_EQ(r.detections.size(), 1u) << (sonar ? "with" : "without") << " a sonar range";
+    EXPECT_LT(cv::norm(r.detections[0].pixel - cv::Point2f(320.f, 240.f)), 3.0);
+  }
+}
+
 TEST(SpeckleSize, DistanceAndRadiusAreTheCalibrationsMeasures) {
   SpeckleBlob blob;
   blob.centroid = {319.5f, 239.5f};  // on the axis: the depth is the distance
