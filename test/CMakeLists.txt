@@ -18,6 +18,7 @@ file(MAKE_DIRECTORY "${GLASSFUSE_TEST_TMPDIR}")
 
 glassfuse_test(test_dds_roundtrip SOURCES dds/test_roundtrip.cpp LIBS glassfuse_dds GTest::gtest_main)
 glassfuse_test(test_dds_transports SOURCES dds/test_transports.cpp LIBS glassfuse_dds)
+glassfuse_test(test_dds_slow_start SOURCES dds/test_slow_start_warning.cpp LIBS glassfuse_dds GTest::gtest_main)
 
 glassfuse_test(test_core
   SOURCES core/test_speckle_detector.cpp core/test_speckle_scales.cpp core/test_verification.cpp core/test_tracker.cpp

@@ -14,8 +14,12 @@ namespace glassfuse::cli {
 
 void DdsOptions::add_to(CLI::App& command) {
   command.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  command.add_flag("--localhost", localhost,
-                   "This machine only: shared memory and UDPv4 on 127.0.0.1, no multicast, no other interface");
+  auto* localhost_flag = command.add_flag(
+      "--localhost", localhost, "This machine only: shared memory and UDPv4 on 127.0.0.1, no multicast, no other interface");
+  command.add_flag("--no-shm", no_shm,
+                   "With --localhost: UDPv4 on 127.0.0.1 only, no shared memory (for a process that may be killed "
+                   "with SIGKILL: see docs/qos.md, \"A process killed with SIGKILL\")")
+      ->needs(localhost_flag);
   command.add_option("--qos", qos, "Fast DDS XML profile file (default: the shipped config/qos.xml)")
       ->check(CLI::ExistingFile);
   command.add_option("--profile", profile,
@@ -29,7 +33,11 @@ dds::TransportOptions DdsOptions::transport(const std::string& participant_name)
   t.domain_id = domain;
   t.qos_file = qos;
   if (!profile.empty()) t.participant_profile = profile;
-  t.mode = localhost ? dds::TransportMode::kLocalhost : dds::TransportMode::kProfile;
+  if (localhost) {
+    t.mode = no_shm ? dds::TransportMode::kUdpLoopbackOnly : dds::TransportMode::kLocalhost;
+  } else {
+    t.mode = dds::TransportMode::kProfile;
+  }
   t.name = participant_name;
   return t;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// --domain, --localhost, --qos and --namespace: shared by every subcommand that touches DDS.
+// --domain, --localhost, --no-shm, --qos, --profile and --namespace: shared by every subcommand that touches DDS.
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -13,6 +13,7 @@ namespace glassfuse::cli {
 struct DdsOptions {
   int domain = 0;
   bool localhost = false;
+  bool no_shm = false;  // with localhost: UDPv4 on 127.0.0.1 only
   std::string qos;
   std::string profile;
   std::string node_namespace;

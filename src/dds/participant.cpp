@@ -1,5 +1,7 @@
 #include "glassfuse/dds/participant.hpp"
 
+#include "glassfuse/dds/slow_start_warning.hpp"
+
 #include "counting_udp_transport.hpp"
 #include "link_faults.hpp"
 
@@ -122,7 +124,11 @@ Participant::Participant(const TransportOptions& options) : options_(options) {
         static_cast<int32_t>(std::min<int64_t>(std::max<int64_t>(options_.remote_max_bytes_per_s / 10, 65536), INT32_MAX));
     qos.flow_controllers().push_back(controller);
   }
-  participant_ = factory->create_participant(options_.domain_id, qos);
+  {
+    const SlowStartWarning slow(kSlowParticipantStart,
+                                slow_participant_start_message(options_.domain_id, kSlowParticipantStart));
+    participant_ = factory->create_participant(options_.domain_id, qos);
+  }
   if (participant_ == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(options_.domain_id));
   }

@@ -110,6 +110,14 @@ TEST_F(CliRefusals, BadInputsLeaveNoOutputFolderBehind) {
   EXPECT_FALSE(fs::exists(root_ / "result"));
 }
 
+// --no-shm only narrows --localhost; alone it would silently mean the QoS file's transports.
+TEST_F(CliRefusals, NoShmWithoutLocalhostIsRefused) {
+  const Outcome o = run({"record", (root_ / "recorded").string(), "--no-shm", "--duration", "1"});
+  EXPECT_NE(o.exit_code, 0);
+  EXPECT_NE(o.output.find("--no-shm requires --localhost"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(root_ / "recorded"));
+}
+
 // A 927-byte alias bomb grew `process --config` to 12.4 GB in 60 s and `node --params` to 2.6 GB.
 TEST_F(CliRefusals, AliasBombIsRefusedWithinAFewMegabytes) {
   std::string bomb = "glassfuse:\n  ros__parameters:\n    preset: preset3\na: &a [\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\"]\n";

@@ -98,8 +98,15 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-pid_t spawn_record(const fs::path& dir, const std::string& log, int domain = kDomain) {
-  return spawn_process({GLASSFUSE_CLI, "record", dir.string(), "--localhost", "--domain", std::to_string(domain)}, log);
+// `no_shm`: for records this test kills with SIGKILL. A process killed inside Fast DDS 2.9's
+// shared-memory transport can leave a port locked, and every later participant that opens that
+// port waits without end (measured: the SIGKILL test hung in CI and then in every run here, in
+// SharedMemTransport::CreateInputChannelResource; after the files no process used were removed,
+// 20 runs in a row passed). What this test checks is the folder on disk, not the transport.
+pid_t spawn_record(const fs::path& dir, const std::string& log, int domain = kDomain, bool no_shm = false) {
+  std::vector<std::string> args{GLASSFUSE_CLI, "record", dir.string(), "--localhost", "--domain", std::to_string(domain)};
+  if (no_shm) args.emplace_back("--no-shm");
+  return spawn_process(args, log);
 }
 
 class RecordingSafety : public ::testing::Test {
@@ -147,10 +154,10 @@ TEST_F(RecordingSafety, KilledAtRandomMomentsEveryFolderIsAReadableResult) {
     // stays matched to the old writer until its lease ends, and the writer keeps sending to its
     // dead ports. One writer for all 20 reps: CI's loaded run had rows in only 7 folders, and the
     // test took 44 s here beside two CPU hogs; a fresh writer per rep: 22 s.
-    dds::Participant participant(loopback_options(kDomain));
+    dds::Participant participant(loopback_options(kDomain, dds::TransportMode::kUdpLoopbackOnly));
     FusedPublisher publisher(participant);
     const auto spawned = std::chrono::steady_clock::now();
-    const pid_t pid = spawn_record(dir, log);
+    const pid_t pid = spawn_record(dir, log, kDomain, /*no_shm=*/true);
     ASSERT_GT(pid, 0);
     // One kill in four lands anywhere in start-up; the others while frames stream in.
     int wait = 0;
