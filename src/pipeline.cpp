@@ -164,7 +164,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
 
   r.sonar = assess_sonar(sonar, frame.stamp_ns, params_.sonar);
   r.sonar_range_m = r.sonar == SonarStatus::kUsed ? sonar->range_m : 0.0;
-  r.sonar_age_s = r.sonar == SonarStatus::kUsed ? static_cast<double>(frame.stamp_ns - sonar->stamp_ns) * 1e-9 : 0.0;
+  r.sonar_age_s = r.sonar == SonarStatus::kUsed ? sonar_age_s(*sonar, frame.stamp_ns) : 0.0;
   r.sonar_cutoff_m = 0;
   r.filtered_pixels = 0;
   if (r.sonar == SonarStatus::kUsed) {

@@ -15,6 +15,10 @@ const char* sonar_status_name(SonarStatus status) {
   return "unknown";
 }
 
+double sonar_age_s(const SonarReading& sonar, int64_t frame_stamp_ns) {
+  return static_cast<double>(frame_stamp_ns - sonar.stamp_ns) * 1e-9;
+}
+
 SonarStatus assess_sonar(const std::optional<SonarReading>& sonar, int64_t frame_stamp_ns,
                          const SonarFilterParams& params) {
   if (!params.enabled) return SonarStatus::kDisabled;
@@ -23,8 +27,7 @@ SonarStatus assess_sonar(const std::optional<SonarReading>& sonar, int64_t frame
   if (!std::isfinite(sonar->range_m) || sonar->range_m < sonar->min_range_m || sonar->range_m >= sonar->max_range_m) {
     return SonarStatus::kInvalid;
   }
-  const double age_s = std::abs(static_cast<double>(frame_stamp_ns - sonar->stamp_ns)) * 1e-9;
-  if (age_s > params.max_age_s) return SonarStatus::kStale;
+  if (std::abs(sonar_age_s(*sonar, frame_stamp_ns)) > params.max_age_s) return SonarStatus::kStale;
   return SonarStatus::kUsed;
 }
 

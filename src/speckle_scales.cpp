@@ -46,6 +46,8 @@ double expected_speckle_radius_px(const SpeckleParams& params, double range_m) {
   return params.radius_at_1m_px * std::pow(range_m, -params.radius_exponent);
 }
 
+double speckle_bank_step(const SpeckleParams& params) { return std::pow(2.0, 1.0 / params.scales_per_octave); }
+
 std::vector<SpeckleScale> speckle_scales(const SpeckleParams& params) {
   if (params.scale_mode == ScaleMode::kFixed) {
     SpeckleScale paper;
@@ -56,7 +58,7 @@ std::vector<SpeckleScale> speckle_scales(const SpeckleParams& params) {
     return {paper};
   }
   // Geometric radii min_radius * step^k while the scale's lower half step still reaches max_radius.
-  const double step = std::pow(2.0, 1.0 / params.scales_per_octave);
+  const double step = speckle_bank_step(params);
   const double in_ratio = static_cast<double>(params.r_in) / params.r_bright;
   const double out_ratio = static_cast<double>(params.r_out) / params.r_bright;
   std::vector<SpeckleScale> bank;

@@ -19,7 +19,7 @@ bool speckle_size_follows_law(const SpeckleBlob& blob, const CameraIntrinsics& k
   if (!(distance > 0)) return true;  // defensive: a found blob has returns (CircularityCheck)
   // As lenient as the kernels a sonar range chooses: a scale within radius_tolerance of R, whose
   // kernel holds speckles up to one bank step from its own radius.
-  const double tolerance = params.radius_tolerance * std::pow(2.0, 1.0 / params.scales_per_octave);
+  const double tolerance = params.radius_tolerance * speckle_bank_step(params);
   const double expected = expected_speckle_radius_px(params, distance), radius = speckle_radius_px(blob);
   return radius >= expected / tolerance && radius <= expected * tolerance;
 }

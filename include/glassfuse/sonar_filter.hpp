@@ -19,6 +19,9 @@ struct SonarFilterParams {
 enum class SonarStatus { kUsed, kDisabled, kMissing, kInvalid, kStale };
 const char* sonar_status_name(SonarStatus status);
 
+// The frame's stamp minus the reading's, s (< 0: a reading after the frame).
+double sonar_age_s(const SonarReading& sonar, int64_t frame_stamp_ns);
+
 // Whether the reading may filter a frame stamped `frame_stamp_ns`.
 SonarStatus assess_sonar(const std::optional<SonarReading>& sonar, int64_t frame_stamp_ns,
                          const SonarFilterParams& params);

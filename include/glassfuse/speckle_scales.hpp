@@ -19,6 +19,8 @@ struct SpeckleScale {
 
 // The radius the law predicts for a pane at `range_m` (> 0), image pixels.
 double expected_speckle_radius_px(const SpeckleParams& params, double range_m);
+// The ratio between neighbouring scales of the bank: 2^(1 / scales_per_octave).
+double speckle_bank_step(const SpeckleParams& params);
 
 // The scales scale_mode uses: one level-0 scale with the paper's radii for `fixed`, else the bank
 // from min_radius_px to max_radius_px, smallest first. Assumes `params` passed validate().

@@ -77,6 +77,11 @@ class Reader {
   std::string path_;
 };
 
+// Whether a rectangle of `size` centred at `offset` lies inside one of `outline` centred at 0.
+bool lies_inside(const Eigen::Vector2d& offset, const Eigen::Vector2d& size, const Eigen::Vector2d& outline) {
+  return ((offset.cwiseAbs() + size / 2).array() <= outline.array() / 2 + 1e-9).all();
+}
+
 // A glass pane with an opaque frame of `width` around it, in the pane's plane.
 void add_frame(const sim::SceneObject& pane, double width, std::vector<sim::SceneObject>& out) {
   const Eigen::Matrix3d axes = sim::rotation(pane.yaw_deg, pane.pitch_deg);
@@ -286,7 +291,7 @@ sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
         sticker.centre = r.vec2(st, "centre");
         sticker.size = r.vec2(st, "size");
         positive(st["size"], sticker.size, "a sticker's");
-        if (((sticker.centre.cwiseAbs() + sticker.size / 2).array() > glass.array() / 2 + 1e-9).any()) {
+        if (!lies_inside(sticker.centre, sticker.size, glass)) {
           r.fail(st, "a sticker must lie on its pane");
         }
         out.push_back(sticker);
@@ -314,7 +319,7 @@ sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
         opening.offset = r.vec2(op, "offset");
         opening.size = r.vec2(op, "size");
         positive(op["size"], opening.size, "an opening's");
-        if (((opening.offset.cwiseAbs() + opening.size / 2).array() > wall.array() / 2 + 1e-9).any()) {
+        if (!lies_inside(opening.offset, opening.size, wall)) {
           r.fail(op, "an opening must lie inside its wall");
         }
         // The wall is built as strips between openings in x: openings side by side, never stacked.
