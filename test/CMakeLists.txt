@@ -37,6 +37,10 @@ glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp LIBS glassfuse_
 
 glassfuse_test(test_codec SOURCES codec/test_codec.cpp LIBS glassfuse_codec glassfuse_sim glassfuse_io PkgConfig::ZSTD GTest::gtest_main)
 glassfuse_test(test_seq_gap_counter SOURCES dds_tools/test_seq_gap_counter.cpp LIBS glassfuse_dds_tools GTest::gtest_main)
+# Fast DDS's shared-memory files and `glassfuse shm-clean`, on fake files in the test's own folder (never /dev/shm).
+glassfuse_test(test_shm_files SOURCES dds_tools/test_shm_files.cpp LIBS glassfuse_dds_tools GTest::gtest_main)
+target_compile_definitions(test_shm_files PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
+add_dependencies(test_shm_files glassfuse)
 
 # The ground link under Fast DDS's fault injection (10 % / 30 % loss, 20 ms delay): ~25 s.
 glassfuse_test(test_lossy_link SOURCES link/test_lossy_link.cpp LIBS glassfuse_dds_tools glassfuse_sim glassfuse_io)
