@@ -3,6 +3,8 @@
 // blob of returns floating in empty space, as a speckle is, but far larger than one at its depth.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/synthetic.hpp"
 #include "glassfuse/pipeline.hpp"
 #include "glassfuse/speckle_size.hpp"
@@ -102,6 +104,39 @@ TEST(SpeckleSize, CoredSpeckleCloseUpIsKept) {
     ASSERT_EQ(r.detections.size(), 1u) << (sonar ? "with" : "without") << " a sonar range";
     EXPECT_LT(cv::norm(r.detections[0].pixel - cv::Point2f(320.f, 240.f)), 3.0);
   }
+}
+
+// The size check's reach on both sides: within radius_tolerance x one bank step (2.0x) of R(d).
+// A speckle half the law's size (a pane farther than the sonar says, a dimmer illuminator) is kept
+// just inside; a speckle clipped to half its disk (sqrt(1/2) of the radius) is kept well inside.
+TEST(SpeckleSize, KeepsHalfToTwiceTheLawsRadiusAndOnlyInSonarMode) {
+  const PipelineParameters params = make_preset("preset3");
+  const SpeckleParams& law = params.speckle;
+  const double reach = law.radius_tolerance * std::pow(2.0, 1.0 / law.scales_per_octave);
+  ASSERT_NEAR(reach, 2.0, 0.05);
+  const auto blob_of = [&](double depth_m, double radius_px) {
+    SpeckleBlob blob;
+    blob.centroid = {static_cast<float>(vga_intrinsics().cx), static_cast<float>(vga_intrinsics().cy)};
+    blob.depth_m = static_cast<float>(depth_m);
+    blob.area_px = static_cast<float>(M_PI * radius_px * radius_px);
+    return blob;
+  };
+  for (double d : {0.6, 1.3, 2.5, 3.8}) {
+    const double r = expected_speckle_radius_px(law, d);
+    EXPECT_TRUE(speckle_size_follows_law(blob_of(d, r), vga_intrinsics(), law)) << d;
+    EXPECT_TRUE(speckle_size_follows_law(blob_of(d, r * std::sqrt(0.5)), vga_intrinsics(), law)) << d;
+    EXPECT_TRUE(speckle_size_follows_law(blob_of(d, r / reach * 1.05), vga_intrinsics(), law)) << d;
+    EXPECT_FALSE(speckle_size_follows_law(blob_of(d, r / reach * 0.95), vga_intrinsics(), law)) << d;
+    EXPECT_TRUE(speckle_size_follows_law(blob_of(d, r * reach * 0.95), vga_intrinsics(), law)) << d;
+    EXPECT_FALSE(speckle_size_follows_law(blob_of(d, r * reach * 1.05), vga_intrinsics(), law)) << d;
+  }
+  SpeckleParams fixed = law, multi = law;
+  fixed.scale_mode = ScaleMode::kFixed;
+  multi.scale_mode = ScaleMode::kMulti;
+  const SpeckleBlob huge = blob_of(1.3, 5.0 * expected_speckle_radius_px(law, 1.3));
+  EXPECT_FALSE(speckle_size_follows_law(huge, vga_intrinsics(), law));
+  EXPECT_TRUE(speckle_size_follows_law(huge, vga_intrinsics(), fixed));
+  EXPECT_TRUE(speckle_size_follows_law(huge, vga_intrinsics(), multi));
 }
 
 TEST(SpeckleSize, DistanceAndRadiusAreTheCalibrationsMeasures) {
