@@ -69,7 +69,9 @@ void add_shm_clean_command(CLI::App& app) {
       "/proc/PID/fd) keeps its whole group (a port with its mutex and lock files, a segment with its lock). Files "
       "younger than --min-age are kept (a participant that is starting creates its files before it maps them), and "
       "so is everything but regular Fast DDS files. When some processes cannot be inspected (run it as root to see "
-      "all), nothing is removed and it exits 2 unless --force. Exit 0 done, 1 bad input. See docs/shm.md.");
+      "all), only groups with a lock file nobody holds go (Fast DDS's owner of a segment, and the reader of a "
+      "port, hold its flock while they live; /proc/locks shows every holder), the rest stays and it exits 2 unless "
+      "--force. Exit 0 done, 1 bad input. See docs/shm.md.");
   cmd->add_flag("--dry-run", o->clean.dry_run, "List what would be removed; remove nothing");
   cmd->add_option("--dir", o->clean.dir, "The shared-memory directory")->capture_default_str();
   cmd->add_option("--min-age", o->clean.min_age_s, "Keep a group if any of its files changed within this many seconds")
@@ -112,13 +114,18 @@ void add_shm_clean_command(CLI::App& app) {
       for (size_t i = 0; i < uninspectable && i < 8; ++i) pids += (i ? ", " : "") + std::to_string(report.uninspectable[i]);
       if (uninspectable > 8) pids += ", ...";
       std::cout << uninspectable << " of " << uninspectable + static_cast<size_t>(report.processes_inspected)
-                << " processes could not be inspected (pids " << pids << "; run as root to see them)";
+                << " processes could not be inspected (pids " << pids
+                << ": their /proc/PID/maps or fd are not readable to this user)";
       if (options.force) {
         std::cout << ": --force, so files they may use were " << (options.dry_run ? "counted as removable" : "removed")
                   << "\n";
       } else {
-        std::cout << ": " << (options.dry_run ? "it would remove" : "removed") << " nothing; --force removes "
-                  << report.removable_files << " files anyway\n";
+        size_t kept = 0;
+        for (const auto& group : report.groups) {
+          if (group.state == dds_tools::ShmGroupState::unknown) kept += group.files.size();
+        }
+        std::cout << ": only groups whose lock file nobody holds " << (options.dry_run ? "would go" : "went") << "; "
+                  << kept << " files kept, no lock file showing their owner gone (--force removes them)\n";
       }
     }
     if (report.failed_files > 0) {

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <memory>
 #include <set>
+#include <sstream>
 
 namespace glassfuse::dds_tools {
 namespace {
@@ -93,6 +94,34 @@ Read read_fds(const std::string& path, std::vector<FileKey>& out) {
   }
   ::closedir(dir);
   return result;
+}
+
+// Every flock and POSIX lock with its holder: "1: FLOCK  ADVISORY  WRITE 14611 00:1b:35909 0 EOF"
+// ("1: -> FLOCK ..." is a process waiting for it, not holding it).
+bool read_locks(const std::string& path, std::map<FileKey, std::vector<int>>& out) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string number, kind, mode, access, device;
+    long pid = 0;
+    if (!(fields >> number >> kind) || kind == "->") continue;
+    if (!(fields >> mode >> access >> pid >> device)) continue;
+    unsigned major_id = 0, minor_id = 0;
+    unsigned long long inode = 0;
+    if (std::sscanf(device.c_str(), "%x:%x:%llu", &major_id, &minor_id, &inode) != 3) continue;
+    out[{static_cast<uint64_t>(makedev(major_id, minor_id)), inode}].push_back(static_cast<int>(pid));
+  }
+  return !in.bad();
+}
+
+bool is_lock_file(const std::string& name) {
+  const auto ends_with = [&](const char* suffix) {
+    const size_t n = std::strlen(suffix);
+    return name.size() > n && name.compare(name.size() - n, n, suffix) == 0;
+  };
+  return ends_with("_el") || ends_with("_sl");
 }
 
 // Kernel threads map no files and their fd tables are not readable without root: skip them
@@ -176,6 +205,7 @@ ProcessFileUse scan_process_file_use(const std::string& proc_root) {
       if (users.empty() || users.back() != pid) users.push_back(pid);
     }
   }
+  use.locks_read = read_locks(proc_root + "/locks", use.lock_holders);
   return use;
 }
 
@@ -239,19 +269,26 @@ ShmCleanReport clean_fastdds_shm(const ShmCleanOptions& options) {
     group.key = key;
     group.youngest_s = 1e300;
     std::set<int> pids;
+    bool has_lock_file = false;
     for (Found& f : found) {
       f.file.age_s = now - mtime_s(f.st);
       group.youngest_s = std::min(group.youngest_s, f.file.age_s);
       const auto users = use.users.find(key_of(f.st));
       if (users != use.users.end()) f.file.pids = users->second;
+      if (is_lock_file(f.file.name)) {
+        has_lock_file = true;
+        const auto holders = use.lock_holders.find(key_of(f.st));
+        if (holders != use.lock_holders.end()) f.file.pids.insert(f.file.pids.end(), holders->second.begin(), holders->second.end());
+      }
       pids.insert(f.file.pids.begin(), f.file.pids.end());
     }
+    group.owner_gone = has_lock_file && use.locks_read && pids.empty();
     for (const int pid : pids) group.users.push_back({pid, process_name(options.proc_root, pid)});
     if (!pids.empty()) {
       group.state = ShmGroupState::in_use;
     } else if (group.youngest_s < options.min_age_s) {
       group.state = ShmGroupState::too_young;
-    } else if (unknown) {
+    } else if (unknown && !group.owner_gone) {
       group.state = ShmGroupState::unknown;
       report.refused = true;
     } else if (options.dry_run) {

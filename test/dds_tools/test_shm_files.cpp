@@ -1,8 +1,10 @@
 // The clean-up of Fast DDS's shared-memory files (dds_tools/shm_files, `glassfuse shm-clean`) on
 // fake files in a folder of the test's own, never /dev/shm. What "in use" means is real: the test
 // process maps or opens the files itself, and the /proc it hands over is a folder holding only a
-// link to its own /proc/PID, so no other process on the machine changes the answer.
+// link to its own /proc/PID (and, where a test says so, the kernel's /proc/locks), so no other
+// process on the machine changes the answer.
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -261,6 +263,48 @@ TEST_F(ShmFiles, AProcessThatCannotBeInspectedStopsRemovalUnlessForced) {
   EXPECT_TRUE(exists("other_file"));
 }
 
+// /proc/locks (the real one: the kernel's every flock, whoever holds it) settles a group with a
+// lock file even when a process cannot be inspected: nobody holds it, the owner is gone.
+TEST_F(ShmFiles, ALockNobodyHoldsLetsItsGroupGoEvenWhenAProcessCannotBeInspected) {
+  make_fixture();
+  fs::create_directories(proc_ / "999999" / "maps");
+  fs::create_symlink("/proc/locks", proc_ / "locks");
+  const auto report = dds_tools::clean_fastdds_shm(options());
+  EXPECT_TRUE(report.refused);  // the port without a lock file stays unknown
+  EXPECT_EQ(group(report, kSegment)->state, ShmGroupState::removed);
+  EXPECT_TRUE(group(report, kSegment)->owner_gone);
+  EXPECT_EQ(group(report, "fastrtps_port7411")->state, ShmGroupState::removed);
+  EXPECT_EQ(group(report, "fastrtps_port7413")->state, ShmGroupState::unknown);
+  EXPECT_FALSE(group(report, "fastrtps_port7413")->owner_gone);
+  EXPECT_FALSE(exists(kSegment));
+  EXPECT_FALSE(exists(kSegmentLock));
+  EXPECT_TRUE(exists("fastrtps_port7413"));
+  EXPECT_TRUE(exists("sem.fastrtps_port7413_mutex"));
+}
+
+// A held flock keeps its group, in use by the holder, though /proc shows no process at all using
+// the files (the holder is not among the processes read: another user's, say).
+TEST_F(ShmFiles, AHeldLockKeepsItsGroupInUseByItsHolder) {
+  make_fixture();
+  fs::remove(proc_ / std::to_string(::getpid()));
+  fs::create_directories(proc_ / "999999" / "maps");
+  fs::create_symlink("/proc/locks", proc_ / "locks");
+  const int fd = ::open((dir_ / kSegmentLock).c_str(), O_RDWR | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  auto forced = options();
+  forced.force = true;  // even forced: a held lock is a live owner
+  const auto report = dds_tools::clean_fastdds_shm(forced);
+  ::close(fd);
+  const auto* segment = group(report, kSegment);
+  ASSERT_NE(segment, nullptr);
+  EXPECT_EQ(segment->state, ShmGroupState::in_use);
+  ASSERT_EQ(segment->users.size(), 1u);
+  EXPECT_EQ(segment->users[0].pid, ::getpid());
+  EXPECT_TRUE(exists(kSegment));
+  EXPECT_EQ(group(report, "fastrtps_port7411")->state, ShmGroupState::removed);
+}
+
 TEST_F(ShmFiles, OnlyRegularFilesAreListed) {
   fs::create_directories(dir_ / "fastrtps_port7419");
   fs::create_symlink(dir_ / "elsewhere", dir_ / "fastrtps_port7421");
@@ -358,7 +402,8 @@ TEST_F(ShmCleanCli, RefusesWithExit2WhenAProcessCannotBeInspectedUnlessForced) {
   EXPECT_EQ(refused.exit_code, 2) << refused.output;
   EXPECT_NE(refused.output.find("1 of 2 processes could not be inspected (pids 999999"), std::string::npos)
       << refused.output;
-  EXPECT_NE(refused.output.find("removed nothing; --force removes 7 files anyway"), std::string::npos)
+  EXPECT_NE(refused.output.find("7 files kept, no lock file showing their owner gone (--force removes them)"),
+            std::string::npos)
       << refused.output;
   EXPECT_TRUE(exists(kSegment));
 

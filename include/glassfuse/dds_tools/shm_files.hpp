@@ -11,6 +11,11 @@
 // with its lock) and only when no file of the group is in use and every one is older than a
 // minimum age (a starting participant creates its files before it maps them). A process whose
 // /proc entries cannot be read makes the answer unknown: then nothing is removed unless forced.
+// Except where a lock file says more: Fast DDS's owner of a segment, and the reader of a port,
+// hold an flock on its `_el` (`_sl`: readers of a shared port) for as long as they live, and
+// /proc/locks lists every flock with its holder's pid, whoever the holder is. A group whose lock
+// files nobody holds lost its owner, so it goes even when some processes could not be inspected
+// (as Fast DDS's own `fastdds shm clean` judges them); a held lock keeps it, in use by the holder.
 // The directory and the /proc root are parameters so tests point them at their own folders.
 #include <cstdint>
 #include <map>
@@ -37,6 +42,8 @@ struct ProcessFileUse {
   std::map<std::pair<uint64_t, uint64_t>, std::vector<int>> users;  // (device, inode) -> pids
   int inspected = 0;                                                // processes read in full
   std::vector<int> uninspectable;  // pids whose maps or fd could not be read (permission)
+  bool locks_read = false;         // <proc_root>/locks was read: lock_holders is the whole truth
+  std::map<std::pair<uint64_t, uint64_t>, std::vector<int>> lock_holders;  // flock'ed files -> pids
 };
 ProcessFileUse scan_process_file_use(const std::string& proc_root = "/proc");
 // The pid's command name (`<proc_root>/<pid>/comm`), "?" when it cannot be read.
@@ -62,7 +69,7 @@ struct ShmFile {
   std::string name;
   uint64_t bytes = 0;      // st_size
   double age_s = 0;        // since the last modification
-  std::vector<int> pids;   // processes that map it or hold it open
+  std::vector<int> pids;   // processes that map it, hold it open or hold its flock
   bool removed = false;
   std::string error;       // why an unlink failed
 };
@@ -73,6 +80,7 @@ struct ShmGroup {
   ShmGroupState state = ShmGroupState::in_use;
   std::vector<ShmUser> users;  // every pid using a file of the group
   double youngest_s = 0;       // the youngest file's age
+  bool owner_gone = false;     // it has lock files and nobody holds them (docs/shm.md)
   uint64_t bytes() const;
 };
 
