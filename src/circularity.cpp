@@ -117,6 +117,13 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   blob.depth_m = static_cast<float>(sum_depth / returns);
   blob.area_px = static_cast<float>(area);
   blob.circularity = static_cast<float>(4.0 * M_PI * area / (perimeter * perimeter));
+  // The image's own edges do not count: a speckle there is clipped by the sensor, not joined. The
+  // closing's erosion treats the outside as empty, so it pulls an outline up to its radius back
+  // from the patch's side.
+  const int edge = std::max(0, close_radius) + 1;
+  blob.runs_out_of_patch = (local_box.x < edge && patch.x > 0) || (local_box.y < edge && patch.y > 0) ||
+                           (local_box.br().x > patch.width - edge && patch.br().x < metric.cols) ||
+                           (local_box.br().y > patch.height - edge && patch.br().y < metric.rows);
   return blob;
 }
 

@@ -81,6 +81,7 @@ GLASSFUSE_SIMD_CLONES int take_run(const float* __restrict z, int x0, int x1, ui
 const char* candidate_outcome_name(CandidateOutcome outcome) {
   switch (outcome) {
     case CandidateOutcome::kNoBlob: return "no_blob";
+    case CandidateOutcome::kNotIsland: return "not_island";
     case CandidateOutcome::kWrongSize: return "wrong_size";
     case CandidateOutcome::kNotCircular: return "not_circular";
     case CandidateOutcome::kOblique: return "oblique";
@@ -219,6 +220,8 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       record.blob = circularity_.measure(metric_, c.pixel, patch, close);
       if (!record.blob.found) {
         record.outcome = CandidateOutcome::kNoBlob;
+      } else if (record.blob.runs_out_of_patch) {
+        record.outcome = CandidateOutcome::kNotIsland;
       } else if (!speckle_size_follows_law(record.blob, frame.intrinsics, params_.speckle)) {
         record.outcome = CandidateOutcome::kWrongSize;
       } else if (!circularity_.passes(record.blob)) {

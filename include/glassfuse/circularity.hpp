@@ -23,6 +23,10 @@ struct SpeckleBlob {
   float depth_m = 0;          // mean depth of the blob's returns
   float area_px = 0;          // area inside the outer contour (saturated core included)
   float circularity = 0;
+  // Its outline meets a side of the patch that lies inside the image: the returns go on beyond
+  // the patch, so the blob is the end of something larger (a pole's top, a banner, a band on the
+  // glass), clipped round by the patch, not a speckle floating in empty space.
+  bool runs_out_of_patch = false;
   bool found = false;         // false: no blob around the candidate
 };
 

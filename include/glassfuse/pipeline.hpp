@@ -32,7 +32,7 @@ struct GlassDetection {
 };
 
 // What became of each candidate; tests and tools read this to see why one was dropped.
-enum class CandidateOutcome { kNoBlob, kWrongSize, kNotCircular, kOblique, kNotEmpty, kTentative, kConfirmed, kNoRegion };
+enum class CandidateOutcome { kNoBlob, kNotIsland, kWrongSize, kNotCircular, kOblique, kNotEmpty, kTentative, kConfirmed, kNoRegion };
 const char* candidate_outcome_name(CandidateOutcome outcome);
 
 struct CandidateRecord {
