@@ -281,7 +281,8 @@ ParameterValue get_parameter(const PipelineParameters& params, const std::string
 ParameterValue check_value(const ParameterDescriptor& d, const ParameterValue& value) {
   const std::string shown = to_string(value);
   auto wrong_type = [&] {
-    return ParameterError(d.name, "'" + shown + "' is not a " + parameter_type_name(d.type));
+    const char* article = d.type == ParameterType::kInteger ? "an " : "a ";  // "an integer"
+    return ParameterError(d.name, "'" + shown + "' is not " + article + parameter_type_name(d.type));
   };
   switch (d.type) {
     case ParameterType::kBool:

@@ -54,7 +54,7 @@ TEST(Parameters, BatchIsAppliedWholeOrNotAtAll) {
   EXPECT_EQ(error_of(base, {{"circularity.threshold", 0.6}, {"speckle.r_in", int64_t{30}}}),
             "speckle.r_in: 30 must be < speckle.r_out (21)");
   EXPECT_EQ(error_of(base, {{"empty_space.threshold", 1.5}}), "empty_space.threshold: 1.5 is outside [0, 1]");
-  EXPECT_EQ(error_of(base, {{"tracker.required_count", 1.5}}), "tracker.required_count: '1.5' is not a integer");
+  EXPECT_EQ(error_of(base, {{"tracker.required_count", 1.5}}), "tracker.required_count: '1.5' is not an integer");
   EXPECT_EQ(error_of(base, {{"sonar.enabled", std::string("yes")}}), "sonar.enabled: 'yes' is not a bool");
   EXPECT_EQ(error_of(base, {{"no.such", 1.0}}), "no.such: no such parameter");
   EXPECT_EQ(error_of(base, {{"reprojection.mode", std::string("cubic")}}),
