@@ -42,6 +42,12 @@ rows:
      preset: preset3}
   - {id: pitched_camera_roi, table: mapping, label: "Camera 15 deg down, roi.mount_pitch", scenario: pitched_camera_window.yaml,
      preset: preset3, set: {roi.mount_pitch_deg: 15}}
+  # A second probe (2026-12-15, helper-27): a thin pole in open air (any glass is false: a clipped
+  # end passed as a speckle), an office partition with manifestation bands at 1.0 and 1.5 m.
+  - {id: pole_open_air, table: mapping, label: "No glass: 5 cm pole, open air", scenario: pole_open_air.yaml,
+     preset: preset3}
+  - {id: partition_with_bands, table: mapping, label: "Partition, manifestation bands", scenario: partition_with_bands.yaml,
+     preset: preset3}
   # The pane map started from a prior map (docs/map.md, "A prior map"): the final map.yaml of an
   # earlier flight (prior_from, flown first from scratch) as map.prior_file. Each Vicon flight starts
   # from the OTHER flight's map: the same room and world frame (simulated poses are exact), another
