@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "glassfuse/io/map_file.hpp"
 #include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/tools/evaluation.hpp"
 #include "glassfuse/tools/suite.hpp"
@@ -55,6 +56,24 @@ void add_eval_command(CLI::App& app) {
       r.row.preset = "-";
       const auto missing = o->missing_as_empty ? tools::MissingResults::kCountAsEmpty : tools::MissingResults::kRefuse;
       r.scores = tools::evaluate(dataset, o->result, missing);
+      // What the result folder itself says: its rows' processing times, and the map it saved.
+      std::vector<uint32_t> processing;
+      for (const auto& row : io::read_result(o->result)) {
+        if (row.processing_us > 0) processing.push_back(row.processing_us);
+      }
+      if (!processing.empty()) {
+        std::nth_element(processing.begin(), processing.begin() + static_cast<long>(processing.size() / 2), processing.end());
+        r.median_processing_us = processing[processing.size() / 2];
+      }
+      const std::string map_path = (std::filesystem::path(o->result) / "map.yaml").string();
+      if (std::filesystem::exists(map_path)) {
+        try {
+          const io::MapFile map = io::read_map_file(map_path);
+          r.panes_confirmed = static_cast<size_t>(std::count_if(map.panes.begin(), map.panes.end(), [](const auto& p) { return p.confirmed; }));
+        } catch (const io::DatasetError& e) {
+          std::cerr << "eval: " << e.what() << " (panes_confirmed left at 0)\n";
+        }
+      }
       if (!o->bins.empty()) {
         const tools::BinAxis axis = tools::parse_bin_axis(o->bins);
         r.row.bins = o->bins;

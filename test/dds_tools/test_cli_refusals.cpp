@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "dds_tools/small_dataset.hpp"
+#include "glassfuse/io/map_file.hpp"
 #include "support/spawn.hpp"
 
 namespace glassfuse::test {
@@ -108,6 +109,29 @@ TEST_F(CliRefusals, BadInputsLeaveNoOutputFolderBehind) {
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_NE(o.output.find("'fx' must be > 0"), std::string::npos) << o.output;
   EXPECT_FALSE(fs::exists(root_ / "result"));
+}
+
+// eval of one dataset/result pair reports what the result folder says of itself: the median of its
+// rows' processing_us and the confirmed panes of its map.yaml (both printed as 0 before).
+using CliEval = CliRefusals;
+TEST_F(CliEval, OneResultsJsonCarriesItsOwnProcessingTimeAndConfirmedPanes) {
+  const fs::path result = root_ / "result";
+  ASSERT_EQ(run({"process", dataset_, "--out", result.string()}).exit_code, 0);
+  io::MapFile map;
+  for (uint32_t id : {1u, 2u}) {
+    io::MapFilePane pane;
+    pane.id = id;
+    pane.confirmed = id == 1;  // one confirmed, one tentative
+    pane.observations = 3;
+    pane.offset = 2.0;
+    pane.polygon = {{0, 0, 2}, {1, 0, 2}, {1, 1, 2}};
+    map.panes.push_back(pane);
+  }
+  io::write_map_file((result / "map.yaml").string(), map);
+  const Outcome o = run({"eval", "--dataset", dataset_, "--result", result.string(), "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("\"panes_confirmed\": 1,"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("\"median_processing_us\": 0,"), std::string::npos) << o.output;
 }
 
 // --no-shm only narrows --localhost; alone it would silently mean the QoS file's transports.
