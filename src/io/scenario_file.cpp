@@ -219,17 +219,18 @@ sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
   }
   if (const auto j = trajectory["jitter"]) {
     r.section<double>(j, "jitter", {{"position_m", &s.jitter.position_m}, {"yaw_deg", &s.jitter.yaw_deg},
-                                    {"pitch_deg", &s.jitter.pitch_deg}});
+                                    {"pitch_deg", &s.jitter.pitch_deg}, {"roll_deg", &s.jitter.roll_deg}});
   }
   const auto keyframes = trajectory["keyframes"];
   if (!keyframes || !keyframes.IsSequence() || keyframes.size() == 0) r.fail(trajectory, "trajectory needs keyframes");
   for (const auto& k : keyframes) {
-    r.keys(k, {"t", "position", "yaw_deg", "pitch_deg"}, "a keyframe");
+    r.keys(k, {"t", "position", "yaw_deg", "pitch_deg", "roll_deg"}, "a keyframe");
     sim::Keyframe key;
     r.get(k, "t", key.t_s);
     if (k["position"]) key.position = r.vec3(k, "position");
     r.get(k, "yaw_deg", key.yaw_deg);
     r.get(k, "pitch_deg", key.pitch_deg);
+    r.get(k, "roll_deg", key.roll_deg);
     if (!s.keyframes.empty() && key.t_s < s.keyframes.back().t_s) r.fail(k, "keyframes must be in time order");
     s.keyframes.push_back(key);
   }

@@ -5,13 +5,15 @@
 
 namespace glassfuse::sim {
 
-Eigen::Matrix3d rotation(double yaw_deg, double pitch_deg) {
-  const double yaw = yaw_deg * M_PI / 180.0, pitch = pitch_deg * M_PI / 180.0;
+Eigen::Matrix3d rotation(double yaw_deg, double pitch_deg, double roll_deg) {
+  const double yaw = yaw_deg * M_PI / 180.0, pitch = pitch_deg * M_PI / 180.0, roll = roll_deg * M_PI / 180.0;
   // Camera axes: x right, y down, z forward. Yaw about y (positive turns right), then pitch about
-  // x (positive looks up, i.e. towards -y).
+  // x (positive looks up, i.e. towards -y), then roll about the optical axis z (positive turns x
+  // towards y: the right side down, as a quadrotor banks into a right turn).
   const Eigen::Matrix3d ry = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Matrix3d rx = Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  return ry * rx;
+  const Eigen::Matrix3d rz = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return ry * rx * rz;
 }
 
 SceneGeometry::SceneGeometry(const std::vector<SceneObject>& objects) {

@@ -50,19 +50,22 @@ Pose Simulator::pose_at(double t_s, uint64_t jitter_key) const {
         k.position = a.position + s * (b.position - a.position);
         k.yaw_deg = a.yaw_deg + s * (b.yaw_deg - a.yaw_deg);
         k.pitch_deg = a.pitch_deg + s * (b.pitch_deg - a.pitch_deg);
+        k.roll_deg = a.roll_deg + s * (b.roll_deg - a.roll_deg);
         break;
       }
     }
   }
   const Jitter& j = scenario_.jitter;
-  if (j.position_m > 0 || j.yaw_deg > 0 || j.pitch_deg > 0) {
+  if (j.position_m > 0 || j.yaw_deg > 0 || j.pitch_deg > 0 || j.roll_deg > 0) {
     auto random = stream(scenario_.seed, kJitter, jitter_key);
     std::normal_distribution<double> unit(0.0, 1.0);
     k.position += j.position_m * Eigen::Vector3d(unit(random), unit(random), unit(random));
     k.yaw_deg += j.yaw_deg * unit(random);
     k.pitch_deg += j.pitch_deg * unit(random);
+    // Drawn after the others, and only when asked for, so that existing scenes keep their jitter.
+    if (j.roll_deg > 0) k.roll_deg += j.roll_deg * unit(random);
   }
-  return {k.position, rotation(k.yaw_deg, k.pitch_deg)};
+  return {k.position, rotation(k.yaw_deg, k.pitch_deg, k.roll_deg)};
 }
 
 SimulatedFrame Simulator::render(int index) const {

@@ -7,7 +7,7 @@
 
 namespace glassfuse::sim {
 
-Eigen::Matrix3d rotation(double yaw_deg, double pitch_deg);
+Eigen::Matrix3d rotation(double yaw_deg, double pitch_deg, double roll_deg = 0);
 
 struct Hit {
   double t = 0;                 // ray parameter: X = origin + t * direction

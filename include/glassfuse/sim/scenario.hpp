@@ -62,12 +62,14 @@ struct Keyframe {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world: x right, y down, z forward
   double yaw_deg = 0;    // about y, positive turns right
   double pitch_deg = 0;  // about x, positive looks up
+  double roll_deg = 0;   // about the optical axis, positive banks right (the right side down)
 };
 
 struct Jitter {
   double position_m = 0;
   double yaw_deg = 0;
   double pitch_deg = 0;
+  double roll_deg = 0;
 };
 
 // What the drone's odometry reports (poses.csv): the true pose with a drift that grows with the
