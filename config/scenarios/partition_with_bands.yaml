@@ -3,7 +3,7 @@ description: >
   Office glass partition: 4 floor-to-ceiling modules (1.2 x 2.6 m, 4 cm frames) with frosted
   manifestation bands 10 cm tall across each pane at 1.0 m and 1.5 m above the floor. The drone approaches at
   1 m/s at 1.2 m height, descends to 1.0 m (mirror point on the lower band), climbs to 1.5 m (upper band),
-  then flies sideways along the partition at 0.8 m/s across two mullions. Lined up with a module's centre. Desks and a wall in the office behind.
+  then flies sideways along the partition at 0.8 m/s across the mullion at x = 0. Lined up with a module's centre. Desks and a wall in the office behind.
 seed: 2005
 frames: 95
 rate_hz: 10

@@ -1,6 +1,6 @@
 // `glassfuse shm-clean [--dry-run] [--dir DIR] [--min-age S] [--force]`: remove the Fast DDS
-// shared-memory files no live process uses (docs/shm.md). Exit 0 done, 1 bad input, 2 refused
-// because some processes could not be inspected (without --force).
+// shared-memory files no live process uses (docs/shm.md). Exit 0 done, 1 bad input, 3 refused
+// because some processes could not be inspected (without --force); 2 stays every command's usage error.
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -35,7 +35,7 @@ std::string group_line(const dds_tools::ShmGroup& group, double min_age_s) {
   std::string state;
   char age[96];
   switch (group.state) {
-    case State::in_use: state = users_text(group); break;
+    case State::in_use: state = group.users.empty() ? "in use (a process holds its lock)" : users_text(group); break;
     case State::too_young:
       std::snprintf(age, sizeof age, "too young (%.1f s old, --min-age %.1f s)", group.youngest_s, min_age_s);
       state = age;
@@ -69,9 +69,10 @@ void add_shm_clean_command(CLI::App& app) {
       "/proc/PID/fd) keeps its whole group (a port with its mutex and lock files, a segment with its lock). Files "
       "younger than --min-age are kept (a participant that is starting creates its files before it maps them), and "
       "so is everything but regular Fast DDS files. When some processes cannot be inspected (run it as root to see "
-      "all), only groups with a lock file nobody holds go (Fast DDS's owner of a segment, and the reader of a "
-      "port, hold its flock while they live; /proc/locks shows every holder), the rest stays and it exits 2 unless "
-      "--force. Exit 0 done, 1 bad input. See docs/shm.md.");
+      "all), only groups whose every lock file it can take go (Fast DDS's owner of a segment, and the reader of a "
+      "port, hold its flock while they live; a held lock keeps its group even with --force), the rest stays and it "
+      "exits 3 unless --force. A group with another user's file stays. Exit 0 done, 1 bad input, 2 a usage error. "
+      "See docs/shm.md.");
   cmd->add_flag("--dry-run", o->clean.dry_run, "List what would be removed; remove nothing");
   cmd->add_option("--dir", o->clean.dir, "The shared-memory directory")->capture_default_str();
   cmd->add_option("--min-age", o->clean.min_age_s, "Keep a group if any of its files changed within this many seconds")
@@ -132,7 +133,7 @@ void add_shm_clean_command(CLI::App& app) {
       std::cerr << "shm-clean: " << report.failed_files << " files could not be removed\n";
       throw CLI::RuntimeError(1);
     }
-    if (report.refused) throw CLI::RuntimeError(2);
+    if (report.refused) throw CLI::RuntimeError(3);
   });
 }
 

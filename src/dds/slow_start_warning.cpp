@@ -1,14 +1,24 @@
 #include "glassfuse/dds/slow_start_warning.hpp"
 
+#include <system_error>
+
 namespace glassfuse::dds {
 
 SlowStartWarning::SlowStartWarning(std::chrono::milliseconds after, std::string message, std::ostream& out) {
-  thread_ = std::thread([this, after, message = std::move(message), &out] {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (done_changed_.wait_for(lock, after, [this] { return done_; })) return;
-    warned_ = true;
-    out << message << std::endl;
-  });
+  std::ostream* stream = &out;
+  try {
+    thread_ = std::thread([this, after, message = std::move(message), stream] {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (done_changed_.wait_for(lock, after, [this] { return done_; })) return;
+        warned_ = true;
+      }
+      // Outside the lock: a stderr that blocks (a full pipe) must not block the step's end too.
+      *stream << message << std::endl;
+    });
+  } catch (const std::system_error&) {
+    // No thread to spare: the step runs without its watchdog rather than not at all.
+  }
 }
 
 SlowStartWarning::~SlowStartWarning() {
@@ -17,7 +27,7 @@ SlowStartWarning::~SlowStartWarning() {
     done_ = true;
   }
   done_changed_.notify_all();
-  thread_.join();
+  if (thread_.joinable()) thread_.join();
 }
 
 bool SlowStartWarning::warned() const {

@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <unistd.h>
@@ -98,9 +99,8 @@ Read read_fds(const std::string& path, std::vector<FileKey>& out) {
 
 // Every flock and POSIX lock with its holder: "1: FLOCK  ADVISORY  WRITE 14611 00:1b:35909 0 EOF"
 // ("1: -> FLOCK ..." is a process waiting for it, not holding it).
-bool read_locks(const std::string& path, std::map<FileKey, std::vector<int>>& out) {
+void read_locks(const std::string& path, std::map<FileKey, std::vector<int>>& out) {
   std::ifstream in(path);
-  if (!in) return false;
   std::string line;
   while (std::getline(in, line)) {
     std::istringstream fields(line);
@@ -111,10 +111,38 @@ bool read_locks(const std::string& path, std::map<FileKey, std::vector<int>>& ou
     unsigned major_id = 0, minor_id = 0;
     unsigned long long inode = 0;
     if (std::sscanf(device.c_str(), "%x:%x:%llu", &major_id, &minor_id, &inode) != 3) continue;
-    out[{static_cast<uint64_t>(makedev(major_id, minor_id)), inode}].push_back(static_cast<int>(pid));
+    std::vector<int>& holders = out[{static_cast<uint64_t>(makedev(major_id, minor_id)), inode}];
+    if (std::find(holders.begin(), holders.end(), static_cast<int>(pid)) == holders.end()) holders.push_back(static_cast<int>(pid));
   }
-  return !in.bad();
 }
+
+// The flocks of a group's lock files, taken without waiting and held until the group is done.
+class GroupLocks {
+ public:
+  GroupLocks() = default;
+  GroupLocks(const GroupLocks&) = delete;
+  GroupLocks& operator=(const GroupLocks&) = delete;
+  ~GroupLocks() {
+    for (const int fd : taken_) ::close(fd);  // closing releases the lock
+  }
+  // True if taken; `held` is set when another open file holds it.
+  bool take(int dir_fd, const std::string& name, bool& held) {
+    const int fd = ::openat(dir_fd, name.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) return false;  // cannot tell: not taken, not held
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      taken_.push_back(fd);
+      return true;
+    }
+    held = held || errno == EWOULDBLOCK;
+    ::close(fd);
+    return false;
+  }
+
+ private:
+  std::vector<int> taken_;
+};
+
+bool may_unlink(const struct stat& st) { return ::geteuid() == 0 || st.st_uid == ::geteuid(); }
 
 bool is_lock_file(const std::string& name) {
   const auto ends_with = [&](const char* suffix) {
@@ -205,7 +233,7 @@ ProcessFileUse scan_process_file_use(const std::string& proc_root) {
       if (users.empty() || users.back() != pid) users.push_back(pid);
     }
   }
-  use.locks_read = read_locks(proc_root + "/locks", use.lock_holders);
+  read_locks(proc_root + "/locks", use.lock_holders);
   return use;
 }
 
@@ -224,6 +252,7 @@ const char* to_string(ShmGroupState state) {
     case ShmGroupState::too_young: return "too young";
     case ShmGroupState::unknown: return "kept (processes not inspected)";
     case ShmGroupState::changed: return "kept (changed since the scan)";
+    case ShmGroupState::not_ours: return "kept (another user's file)";
     case ShmGroupState::failed: return "removal failed";
   }
   return "?";
@@ -269,28 +298,38 @@ ShmCleanReport clean_fastdds_shm(const ShmCleanOptions& options) {
     group.key = key;
     group.youngest_s = 1e300;
     std::set<int> pids;
-    bool has_lock_file = false;
+    GroupLocks locks;
+    int lock_files = 0, locks_taken = 0;
     for (Found& f : found) {
       f.file.age_s = now - mtime_s(f.st);
       group.youngest_s = std::min(group.youngest_s, f.file.age_s);
       const auto users = use.users.find(key_of(f.st));
       if (users != use.users.end()) f.file.pids = users->second;
       if (is_lock_file(f.file.name)) {
-        has_lock_file = true;
+        ++lock_files;
+        bool held = false;
+        locks_taken += locks.take(dir_fd, f.file.name, held) ? 1 : 0;
+        group.lock_held = group.lock_held || held;
         const auto holders = use.lock_holders.find(key_of(f.st));
-        if (holders != use.lock_holders.end()) f.file.pids.insert(f.file.pids.end(), holders->second.begin(), holders->second.end());
+        if (held && holders != use.lock_holders.end()) {
+          for (const int pid : holders->second) {
+            if (std::find(f.file.pids.begin(), f.file.pids.end(), pid) == f.file.pids.end()) f.file.pids.push_back(pid);
+          }
+        }
       }
       pids.insert(f.file.pids.begin(), f.file.pids.end());
     }
-    group.owner_gone = has_lock_file && use.locks_read && pids.empty();
+    group.owner_gone = lock_files > 0 && locks_taken == lock_files && pids.empty();
     for (const int pid : pids) group.users.push_back({pid, process_name(options.proc_root, pid)});
-    if (!pids.empty()) {
+    if (!pids.empty() || group.lock_held) {
       group.state = ShmGroupState::in_use;
     } else if (group.youngest_s < options.min_age_s) {
       group.state = ShmGroupState::too_young;
     } else if (unknown && !group.owner_gone) {
       group.state = ShmGroupState::unknown;
       report.refused = true;
+    } else if (!std::all_of(found.begin(), found.end(), [](const Found& f) { return may_unlink(f.st); })) {
+      group.state = ShmGroupState::not_ours;
     } else if (options.dry_run) {
       group.state = ShmGroupState::would_remove;
     } else if (!std::all_of(found.begin(), found.end(), [&](const Found& f) { return unchanged(dir_fd, f); })) {
@@ -312,7 +351,7 @@ ShmCleanReport clean_fastdds_shm(const ShmCleanOptions& options) {
       if (group.state == ShmGroupState::in_use) report.in_use_files += 1;
       if (group.state == ShmGroupState::too_young) report.too_young_files += 1;
       if (group.state != ShmGroupState::in_use && group.state != ShmGroupState::too_young &&
-          group.state != ShmGroupState::changed) {
+          group.state != ShmGroupState::changed && group.state != ShmGroupState::not_ours) {
         report.removable_files += 1;
         report.removable_bytes += f.file.bytes;
       }

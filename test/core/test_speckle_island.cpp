@@ -1,6 +1,6 @@
 // A speckle is an island: the mirrored illuminator floats in empty space, so its returns end
 // inside the patch it is measured in. The top of a thin pole, a banner or a band on the glass is
-// clipped round by the patch (a 5 cm pole's top at 1.07 m: C 0.63-0.76, isolated, the law's
+// clipped round by the patch (a 5 cm pole's top at 1.07 m: C 0.51-0.76, isolated, the law's
 // size), and before this check filled a whole frame of open air with a phantom pane.
 #include <gtest/gtest.h>
 
@@ -67,7 +67,7 @@ TEST(SpeckleIsland, APolesTopInOpenAirIsNoPaneButASpeckleThereIs) {
   const PipelineResult& found = fly_with_no_echo(control, speckle, 3);
   ASSERT_EQ(found.detections.size(), 1u) << "the speckle is not found: the test proves nothing";
 
-  // The pole's top 110 px below the centre (found by r_B 32, C 0.60 in its patch: round enough).
+  // The pole's top 130 px below the centre (found by r_B 32, C 0.60 in its patch: round enough).
   Pipeline pipeline(params);
   const PipelineResult& r = fly_with_no_echo(pipeline, pole_from(370), 3);
   EXPECT_TRUE(r.detections.empty());
@@ -88,6 +88,7 @@ TEST(SpeckleIsland, ABannerAcrossThePatchIsNoPane) {
   const PipelineResult& r = fly_with_no_echo(pipeline, banner, 3);
   EXPECT_TRUE(r.detections.empty());
   EXPECT_EQ(cv::countNonZero(r.mask), 0);
+  EXPECT_GT(count_of(r, CandidateOutcome::kNotIsland), 0);
 }
 
 }  // namespace

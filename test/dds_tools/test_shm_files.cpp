@@ -249,9 +249,13 @@ TEST_F(ShmFiles, AProcessThatCannotBeInspectedStopsRemovalUnlessForced) {
   const auto refused = dds_tools::clean_fastdds_shm(options());
   EXPECT_TRUE(refused.refused);
   EXPECT_EQ(refused.uninspectable, std::vector<int>{999999});
-  EXPECT_EQ(refused.removed_files, 0u);
-  EXPECT_EQ(group(refused, kSegment)->state, ShmGroupState::unknown);
-  EXPECT_TRUE(exists(kSegment));
+  // Only the port without a lock file is unknown; the lock files' groups lost their owners.
+  EXPECT_EQ(refused.removed_files, 5u);
+  EXPECT_EQ(group(refused, "fastrtps_port7413")->state, ShmGroupState::unknown);
+  EXPECT_TRUE(exists("fastrtps_port7413"));
+  EXPECT_TRUE(exists("sem.fastrtps_port7413_mutex"));
+  EXPECT_FALSE(exists(kSegment));
+  make_fixture();  // again, for the forced run
 
   auto forced = options();
   forced.force = true;
@@ -303,6 +307,27 @@ TEST_F(ShmFiles, AHeldLockKeepsItsGroupInUseByItsHolder) {
   EXPECT_EQ(segment->users[0].pid, ::getpid());
   EXPECT_TRUE(exists(kSegment));
   EXPECT_EQ(group(report, "fastrtps_port7411")->state, ShmGroupState::removed);
+}
+
+// Where /proc/locks does not show the holder (another PID namespace hides it), taking the lock
+// still fails: the group stays, in use, though no pid can be named.
+TEST_F(ShmFiles, AHeldLockKeepsItsGroupEvenWhenProcLocksDoesNotShowIt) {
+  make_fixture();
+  fs::remove(proc_ / std::to_string(::getpid()));
+  std::ofstream(proc_ / "locks") << "";  // no lock listed at all
+  const int fd = ::open((dir_ / kSegmentLock).c_str(), O_RDWR | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  auto forced = options();
+  forced.force = true;
+  const auto report = dds_tools::clean_fastdds_shm(forced);
+  ::close(fd);
+  const auto* segment = group(report, kSegment);
+  ASSERT_NE(segment, nullptr);
+  EXPECT_EQ(segment->state, ShmGroupState::in_use);
+  EXPECT_TRUE(segment->lock_held);
+  EXPECT_TRUE(segment->users.empty());
+  EXPECT_TRUE(exists(kSegment));
 }
 
 TEST_F(ShmFiles, OnlyRegularFilesAreListed) {
@@ -395,17 +420,19 @@ TEST_F(ShmCleanCli, AMissingDirectoryIsExit1WithAClearMessage) {
       << o.output;
 }
 
-TEST_F(ShmCleanCli, RefusesWithExit2WhenAProcessCannotBeInspectedUnlessForced) {
+TEST_F(ShmCleanCli, RefusesWithExit3WhenAProcessCannotBeInspectedUnlessForced) {
   make_fixture();
   fs::create_directories(proc_ / "999999" / "maps");
   const Outcome refused = run(on_fixture());
-  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_EQ(refused.exit_code, 3) << refused.output;
   EXPECT_NE(refused.output.find("1 of 2 processes could not be inspected (pids 999999"), std::string::npos)
       << refused.output;
-  EXPECT_NE(refused.output.find("7 files kept, no lock file showing their owner gone (--force removes them)"),
+  EXPECT_NE(refused.output.find("2 files kept, no lock file showing their owner gone (--force removes them)"),
             std::string::npos)
       << refused.output;
-  EXPECT_TRUE(exists(kSegment));
+  EXPECT_TRUE(exists("fastrtps_port7413"));
+  EXPECT_FALSE(exists(kSegment));
+  make_fixture();  // again, for the forced run
 
   auto args = on_fixture();
   args.push_back("--force");

@@ -13,7 +13,8 @@ namespace glassfuse::dds {
 
 class SlowStartWarning {
  public:
-  // Writes `message` (and a newline) to `out` if this object still lives `after` from now.
+  // Writes `message` (and a newline) to `out` if this object still lives `after` from now; `out`
+  // must outlive this object and take writes from another thread (std::cerr does).
   SlowStartWarning(std::chrono::milliseconds after, std::string message, std::ostream& out = std::cerr);
   ~SlowStartWarning();  // the step ended: no warning from now on
   SlowStartWarning(const SlowStartWarning&) = delete;

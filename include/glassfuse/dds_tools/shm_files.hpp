@@ -12,10 +12,14 @@
 // minimum age (a starting participant creates its files before it maps them). A process whose
 // /proc entries cannot be read makes the answer unknown: then nothing is removed unless forced.
 // Except where a lock file says more: Fast DDS's owner of a segment, and the reader of a port,
-// hold an flock on its `_el` (`_sl`: readers of a shared port) for as long as they live, and
-// /proc/locks lists every flock with its holder's pid, whoever the holder is. A group whose lock
-// files nobody holds lost its owner, so it goes even when some processes could not be inspected
-// (as Fast DDS's own `fastdds shm clean` judges them); a held lock keeps it, in use by the holder.
+// hold an flock on its `_el` (`_sl`: readers of a shared port) for as long as they live. Each lock
+// is probed as Fast DDS's own `fastdds shm clean` does, by taking it without waiting (the kernel
+// answers across PID namespaces; /proc/locks, which hides holders in other namespaces, only names
+// the holder). A held lock keeps its group, in use, even when forced. A group whose every lock file
+// we could take lost its owner, so it goes even when some processes could not be inspected; the
+// locks are held until its files are unlinked, so a participant starting meanwhile cannot take
+// them and use files that are about to go. A group with a file of another user is kept (unlinking
+// in the sticky /dev/shm would fail part-way and leave half a group).
 // The directory and the /proc root are parameters so tests point them at their own folders.
 #include <cstdint>
 #include <map>
@@ -42,8 +46,8 @@ struct ProcessFileUse {
   std::map<std::pair<uint64_t, uint64_t>, std::vector<int>> users;  // (device, inode) -> pids
   int inspected = 0;                                                // processes read in full
   std::vector<int> uninspectable;  // pids whose maps or fd could not be read (permission)
-  bool locks_read = false;         // <proc_root>/locks was read: lock_holders is the whole truth
-  std::map<std::pair<uint64_t, uint64_t>, std::vector<int>> lock_holders;  // flock'ed files -> pids
+  // From <proc_root>/locks: who holds a lock, to name them (not whether one is held: see above).
+  std::map<std::pair<uint64_t, uint64_t>, std::vector<int>> lock_holders;
 };
 ProcessFileUse scan_process_file_use(const std::string& proc_root = "/proc");
 // The pid's command name (`<proc_root>/<pid>/comm`), "?" when it cannot be read.
@@ -56,6 +60,7 @@ enum class ShmGroupState {
   too_young,     // a file of the group is younger than the minimum age
   unknown,       // unused as far as we saw, but some processes could not be inspected (no force)
   changed,       // a file was replaced or touched between the scan and the removal: kept
+  not_ours,      // a file of the group belongs to another user (and we are not root): kept
   failed,        // a file could not be removed (ShmFile::error)
 };
 const char* to_string(ShmGroupState state);
@@ -80,7 +85,8 @@ struct ShmGroup {
   ShmGroupState state = ShmGroupState::in_use;
   std::vector<ShmUser> users;  // every pid using a file of the group
   double youngest_s = 0;       // the youngest file's age
-  bool owner_gone = false;     // it has lock files and nobody holds them (docs/shm.md)
+  bool owner_gone = false;     // it has lock files and we could take every one (docs/shm.md)
+  bool lock_held = false;      // a process holds one of its lock files (users: who, if /proc/locks says)
   uint64_t bytes() const;
 };
 
