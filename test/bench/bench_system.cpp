@@ -375,7 +375,7 @@ int run(int argc, char** argv) {
       }
       if (!driver.wait_matched(10s) || (remote && !remote->wait_for_publisher(10s))) {
         std::fprintf(stderr, "bench_system: node process did not match\n");
-        kill(node, SIGKILL);
+        test::terminate_then_kill(node);
         return 1;
       }
       driver.run(10, 10);  // warm-up, as above
@@ -417,8 +417,8 @@ int run(int argc, char** argv) {
     Driver driver(domain + 2, true);
     if (!driver.wait_matched(10s)) {
       std::fprintf(stderr, "bench_system: node process did not match\n");
-      kill(node, SIGKILL);
-      kill(mapper, SIGKILL);
+      test::terminate_then_kill(node);
+      test::terminate_then_kill(mapper);
       return 1;
     }
     std::this_thread::sleep_for(1s);  // the mapper's FusedDepth and pose matches

@@ -23,10 +23,7 @@ class NodeProcess {
                            log)),
         spawned_(pid_ > 0) {}
   ~NodeProcess() {
-    if (spawned_ && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
+    if (spawned_ && !reaped_) terminate_then_kill(pid_);
   }
   bool spawned() const { return spawned_; }
   // SIGTERM, then the exit status within `timeout`; -1 if it had to be killed.

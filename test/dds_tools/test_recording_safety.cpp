@@ -79,8 +79,7 @@ int wait_exit(pid_t pid, std::chrono::milliseconds timeout, int& status) {
     if (done == pid) return 0;
     std::this_thread::sleep_for(10ms);
   }
-  ::kill(pid, SIGKILL);
-  ::waitpid(pid, &status, 0);
+  terminate_then_kill(pid, &status);
   return -1;
 }
 

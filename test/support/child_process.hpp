@@ -1,6 +1,7 @@
 #pragma once
 // A child process (spawn.hpp) with bounded waits: its exit status, a clean stop (SIGTERM), its log.
-// Killed and reaped when the object goes, so a failed assertion leaves no process behind.
+// Stopped (SIGTERM, then SIGKILL) and reaped when the object goes, so a failed assertion leaves no
+// process behind.
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -17,10 +18,7 @@ class ChildProcess {
  public:
   ChildProcess(std::vector<std::string> args, std::string log) : log_(std::move(log)), pid_(spawn_process(std::move(args), log_)) {}
   ~ChildProcess() {
-    if (pid_ > 0 && !reaped_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
+    if (pid_ > 0 && !reaped_) terminate_then_kill(pid_);
   }
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -36,8 +34,7 @@ class ChildProcess {
     for (;;) {
       if (::waitpid(pid_, &status, WNOHANG) == pid_) break;
       if (std::chrono::steady_clock::now() >= until) {
-        ::kill(pid_, SIGKILL);
-        ::waitpid(pid_, &status, 0);
+        terminate_then_kill(pid_, &status);
         reaped_ = true;
         return status_ = -1;
       }
