@@ -25,7 +25,11 @@ class Reader {
     if (!map.IsMap()) fail(map, where + " must be a map");
     for (const auto& item : map) {
       const auto key = item.first.as<std::string>();
-      if (allowed.count(key) == 0) fail(item.first, "unknown key '" + key + "' in " + where);
+      if (allowed.count(key) == 0) {
+        std::string known;
+        for (const auto& k : allowed) known += (known.empty() ? "" : ", ") + k;
+        fail(item.first, "unknown key '" + key + "' in " + where + " (known: " + known + ")");
+      }
     }
   }
   template <class T>

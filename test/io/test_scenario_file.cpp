@@ -65,6 +65,9 @@ TEST(ScenarioFile, ImpossibleGeometryIsRefusedWithItsLine) {
   expect_refused("pane_openings", "  - type: pane\n    centre: [0, 0, 2]\n    size: [1, 1]\n    openings:\n"
                                   "      - {offset: [0, 0], size: [0.5, 0.5]}\n", "openings are for walls only", "12");
   expect_refused("negative", "  - {type: rectangle, centre: [0, 0, 2], size: [-1, 1]}\n", "size must be > 0", "8");
+  // A typo names the keys that would have been read.
+  expect_refused("typo", "  - {type: rectangle, centre: [0, 0, 2], sise: [1, 1]}\n",
+                 "unknown key 'sise' in an object (known: ", "8");
   expect_refused("flat_box", "  - {type: box, centre: [0, 0, 2], size: [1, 0, 1]}\n", "a box's size must be > 0", "8");
   expect_refused("box_pitch", "  - {type: box, centre: [0, 0, 2], size: [1, 1, 1], pitch_deg: 30}\n",
                  "a box is axis-aligned, without frame or stickers: no pitch_deg", "8");
