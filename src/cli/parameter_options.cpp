@@ -11,7 +11,9 @@ void ParameterOptions::add_to(CLI::App& command) {
   command.add_option("--config", config, "Parameter file (ROS 2 layout: glassfuse: ros__parameters: ...)")
       ->check(CLI::ExistingFile)
       ->excludes(preset_option);
-  command.add_option("--set", overrides, "Override one parameter, NAME=VALUE (repeatable)");
+  command.add_option("--set", overrides,
+                     "Override one parameter, NAME=VALUE (repeatable); the names, their ranges and what they do: "
+                     "config/presets/*.yaml, docs/pipeline.md, docs/map.md");
 }
 
 PipelineParameters ParameterOptions::resolve() const {
