@@ -59,6 +59,22 @@ class ShmFiles : public ::testing::Test {
     fs::create_directories(dir_);
     fs::create_directories(proc_);
     fs::create_directory_symlink("/proc/" + std::to_string(::getpid()), proc_ / std::to_string(::getpid()));
+    // These tests judge "mapped" by /proc/self/maps' device and inode, which equal stat()'s on tmpfs
+    // (where Fast DDS's files live) and ext4, but not on every filesystem the test folder may be on
+    // (an overlayfs maps its upper file): there the premise fails, not the code.
+    const fs::path probe = root_ / "probe";
+    std::ofstream(probe, std::ios::binary) << std::string(4096, 'x');
+    bool seen = false;
+    {
+      Mapping mapped(probe);
+      struct stat st {};
+      if (mapped.ok() && ::stat(probe.c_str(), &st) == 0) {
+        const auto use = dds_tools::scan_process_file_use(proc_.string());
+        seen = use.users.count({static_cast<uint64_t>(st.st_dev), static_cast<uint64_t>(st.st_ino)}) != 0;
+      }
+    }
+    fs::remove(probe);
+    if (!seen) GTEST_SKIP() << "on this filesystem /proc/self/maps does not show a mapped file's stat() device and inode";
   }
 
   // A file of `bytes` last modified `age_s` ago.
