@@ -228,7 +228,10 @@ TEST_F(ComponentTest, WhenBusyTheNewestFrameWinsAndEveryReplacedFrameIsCounted) 
   for (int i = 0; i < kBurst; ++i) ASSERT_TRUE(depth_writer->write(depth_message(depth, i * 1000, i)));
   const DiagnosticsSnapshot d = wait_until_accounted(kBurst, 5s);
   EXPECT_EQ(d.frames_in, static_cast<uint64_t>(kBurst));
-  EXPECT_EQ(d.frames_out + count_of(d.dropped, "superseded"), static_cast<uint64_t>(kBurst));
+  // Each frame is published or replaced: by a newer one before the pipeline (superseded) or, on a
+  // slow machine (the sanitizer build), before the publisher (publish_superseded).
+  EXPECT_EQ(d.frames_out + count_of(d.dropped, "superseded") + count_of(d.dropped, "publish_superseded"),
+            static_cast<uint64_t>(kBurst));
   EXPECT_GT(count_of(d.dropped, "superseded"), 0u) << "a 30-frame burst outruns a ~5 ms pipeline";
   ASSERT_EQ(fused.wait_for(d.frames_out, 3s), d.frames_out);
   EXPECT_EQ(fused.messages().back().header().seq(), static_cast<uint64_t>(kBurst - 1)) << "the last frame always wins";
