@@ -23,8 +23,13 @@ namespace {
 
 bool starts_with(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
 
+// A non-empty stem followed by `suffix`.
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 bool strip_suffix(std::string& s, const std::string& suffix) {
-  if (s.size() <= suffix.size() || s.compare(s.size() - suffix.size(), suffix.size(), suffix) != 0) return false;
+  if (!ends_with(s, suffix)) return false;
   s.resize(s.size() - suffix.size());
   return true;
 }
@@ -144,13 +149,7 @@ class GroupLocks {
 
 bool may_unlink(const struct stat& st) { return ::geteuid() == 0 || st.st_uid == ::geteuid(); }
 
-bool is_lock_file(const std::string& name) {
-  const auto ends_with = [&](const char* suffix) {
-    const size_t n = std::strlen(suffix);
-    return name.size() > n && name.compare(name.size() - n, n, suffix) == 0;
-  };
-  return ends_with("_el") || ends_with("_sl");
-}
+bool is_lock_file(const std::string& name) { return ends_with(name, "_el") || ends_with(name, "_sl"); }
 
 // Kernel threads map no files and their fd tables are not readable without root: skip them
 // (PF_KTHREAD in the flags, field 9 of /proc/PID/stat).
