@@ -112,7 +112,7 @@ std::vector<Entry> build_table() {
   t.push_back(field("speckle.peak_radius", &P::speckle, &SpeckleParams::peak_radius, 1, 32,
                     "A peak is the maximum of a window of this half size, px"));
   t.push_back(field("speckle.max_candidates", &P::speckle, &SpeckleParams::max_candidates, 1, 256,
-                    "Strongest disk/ring pairs verified per frame"));
+                    "Blobs measured per frame, the most isolated disk/ring pairs first"));
   t.push_back(field("circularity.threshold", &P::circularity, &CircularityParams::threshold, 0.0, 1.0,
                     "Lowest 4 pi A / P^2 of a speckle (preset 3: 0.5, preset 2: 0.56)"));
   t.push_back(field("circularity.depth_band_m", &P::circularity, &CircularityParams::depth_band_m, 0.01, 2.0,

@@ -76,6 +76,16 @@ GLASSFUSE_SIMD_CLONES int take_run(const float* __restrict z, int x0, int x1, ui
   return taken;
 }
 
+// A measured island (a blob that ends inside its patch) covers about its box; a blob that runs on
+// does not, so only islands absorb the pairs that fall inside them.
+bool inside_measured_blob(const std::vector<CandidateRecord>& measured, cv::Point2f pixel) {
+  const cv::Point p(cvRound(pixel.x), cvRound(pixel.y));
+  for (const CandidateRecord& m : measured) {
+    if (m.blob.found && !m.blob.runs_out_of_patch && m.blob.bbox.contains(p)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 const char* candidate_outcome_name(CandidateOutcome outcome) {
@@ -204,11 +214,14 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       const cv::Rect box(cvRound(pairs[i].pixel.x) - rb, cvRound(pairs[i].pixel.y) - rb, 2 * rb + 1, 2 * rb + 1);
       ranked_.push_back({empty_space_.filled_ratio(box), i});
     }
-    const size_t verified = std::min(ranked_.size(), static_cast<size_t>(params_.speckle.max_candidates));
-    std::partial_sort(ranked_.begin(), ranked_.begin() + static_cast<long>(verified), ranked_.end());
+    std::sort(ranked_.begin(), ranked_.end());
     r.timings.speckle_us = micros_since(mark);
-    for (size_t k = 0; k < verified; ++k) {
+    const size_t budget = static_cast<size_t>(params_.speckle.max_candidates);
+    for (size_t k = 0; k < ranked_.size() && r.candidates.size() < budget; ++k) {
       const SpeckleCandidate& c = pairs[ranked_[k].second];
+      // A pair inside an island already measured is that blob again (a small kernel on a cored
+      // speckle's rim): it is not measured twice and does not spend the budget.
+      if (inside_measured_blob(r.candidates, c.pixel)) continue;
       CandidateRecord record;
       record.pixel = c.pixel;
       record.disk_score = c.disk_score;

@@ -164,9 +164,11 @@ const std::vector<SpeckleCandidate>& ScaledSpeckleDetector::detect(const cv::Mat
     return candidates_;
   }
   // Best pair per location: the largest kernel whose scores are in the window is the one that
-  // holds the whole blob (a smaller one also fits on a cored speckle's rim, several times over);
-  // among equal kernels, the pair deepest inside the window. A pair within a kept pair's kernel
-  // radius is the same speckle seen by a smaller scale.
+  // holds the whole blob; among equal kernels, the pair deepest inside the window. A pair within
+  // its own kernel radius of a kept pair is the same spot seen by a smaller scale. Measured from the
+  // smaller kernel, not the larger: a large kernel also fires on a pattern of bars (manifestation
+  // bands, mullions) and would otherwise hide a true speckle beside it. The copies a small kernel
+  // finds on a cored speckle's rim are one blob, merged when the pipeline measures them.
   order_.clear();
   for (size_t i = 0; i < pooled_.size(); ++i) {
     const float size_rank = -1000.f * static_cast<float>(pooled_[i].kernel_radius);
@@ -179,7 +181,7 @@ const std::vector<SpeckleCandidate>& ScaledSpeckleDetector::detect(const cv::Mat
     const SpeckleCandidate& c = pooled_[entry.second];
     bool taken = false;
     for (const SpeckleCandidate& kept : candidates_) {
-      const float reach = static_cast<float>(kept.kernel_radius);
+      const float reach = static_cast<float>(std::min(kept.kernel_radius, c.kernel_radius));
       const cv::Point2f d = c.pixel - kept.pixel;
       if (d.x * d.x + d.y * d.y < reach * reach) {
         taken = true;

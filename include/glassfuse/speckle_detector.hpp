@@ -32,7 +32,7 @@ struct SpeckleParams {
   double score_min = 0.3;    // a peak's score must lie in [score_min, score_max]
   double score_max = 0.9;
   int peak_radius = 5;       // a peak is the maximum of its (2 * peak_radius + 1)^2 window
-  int max_candidates = 16;   // pairs verified per frame, most isolated first (see Pipeline)
+  int max_candidates = 64;   // blobs measured per frame, most isolated pairs first (see Pipeline)
 };
 
 struct SpeckleCandidate {

@@ -84,6 +84,18 @@ void BM_PipelineScaleMode(benchmark::State& state) {
   run_pipeline(state, kind, params);
 }
 
+// range(0): frame kind; range(1): speckle.scale_mode (as above); range(2): speckle.max_candidates,
+// the blobs measured per frame (16 before 2026-12-22, 64 since).
+void BM_PipelineBudget(benchmark::State& state) {
+  const BenchFrame& kind = frame_kind(static_cast<int>(state.range(0)));
+  PipelineParameters params = make_preset(kind.preset);
+  params.speckle.scale_mode = static_cast<ScaleMode>(state.range(1));
+  params.speckle.max_candidates = static_cast<int>(state.range(2));
+  state.SetLabel(kind.kind + std::string(" ") + scale_mode_name(params.speckle.scale_mode) + " budget " +
+                 std::to_string(params.speckle.max_candidates));
+  run_pipeline(state, kind, params);
+}
+
 // Disk and ring responses in the ROI, the project's way (exact, per-row prefix sums).
 void BM_Scoring(benchmark::State& state) {
   const BenchFrame& kind = frame_kind(static_cast<int>(state.range(0)));
@@ -142,6 +154,7 @@ void BM_EmptyRegions(benchmark::State& state) {
 BENCHMARK(BM_Pipeline) GLASSFUSE_KINDS;
 // The scale modes side by side on the same frames (docs/performance.md).
 BENCHMARK(BM_PipelineScaleMode)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PipelineBudget)->ArgsProduct({{0, 1, 2}, {1, 2}, {16, 64}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Scoring) GLASSFUSE_KINDS;
 BENCHMARK(BM_ScoringFilter2D) GLASSFUSE_KINDS;
 BENCHMARK(BM_EmptySpacePrepare) GLASSFUSE_KINDS;
