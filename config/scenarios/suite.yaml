@@ -88,6 +88,13 @@ rows:
      preset: preset1, modes: scale_modes, bins: distance}
   - {id: sweep_exp100, table: sweep, label: "Head-on sweep, R ~ d^-1", scenario: sweep_head_on_exp100.yaml,
      preset: preset1, modes: scale_modes, bins: distance}
+  # A speckle law the pipeline was not told (2026-12-22): the exposure sets the halo's size. Expected to
+  # fail in sonar mode, whose kernels and size check follow the configured law (30 d^-0.75), until
+  # `glassfuse calibrate-speckle` has measured the sensor's (docs/results.md, "A law it was not told").
+  - {id: sweep_small_speckle, table: sweep, label: "Head-on sweep, R = 12 d^-0.75", scenario: sweep_small_speckle.yaml,
+     preset: preset1, modes: scale_modes, bins: distance}
+  - {id: sweep_large_speckle, table: sweep, label: "Head-on sweep, R = 55 d^-0.5", scenario: sweep_large_speckle.yaml,
+     preset: preset1, modes: scale_modes, bins: distance}
   # Issue 9, angles (|yaw| and |pitch| of the pane's normal in the camera frame, 5 deg bins).
   - {id: orbit_yaw, table: angle, label: "Orbit 1.5 m, yaw 0-20 deg", scenario: orbit_yaw_0_20.yaml, preset: preset1,
      modes: scale_modes, bins: yaw}
