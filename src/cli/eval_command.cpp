@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "glassfuse/io/map_file.hpp"
+#include "glassfuse/median.hpp"
 #include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/tools/evaluation.hpp"
 #include "glassfuse/tools/suite.hpp"
@@ -62,8 +63,7 @@ void add_eval_command(CLI::App& app) {
         if (row.processing_us > 0) processing.push_back(row.processing_us);
       }
       if (!processing.empty()) {
-        std::nth_element(processing.begin(), processing.begin() + static_cast<long>(processing.size() / 2), processing.end());
-        r.median_processing_us = processing[processing.size() / 2];
+        r.median_processing_us = median_in_place(processing);
       }
       const std::string map_path = (std::filesystem::path(o->result) / "map.yaml").string();
       if (std::filesystem::exists(map_path)) {

@@ -1,4 +1,5 @@
 #include "glassfuse/dds_tools/dataset_replayer.hpp"
+#include "glassfuse/median.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -74,8 +75,7 @@ double recorded_period_s(const io::Dataset& dataset) {
     gaps.push_back(a <= b ? seconds_between(a, b) : seconds_between(b, a));
   }
   if (gaps.empty()) return 0.1;
-  std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
-  return std::max(gaps[gaps.size() / 2], 1e-9);
+  return std::max(median_in_place(gaps), 1e-9);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "glassfuse/tools/evaluation.hpp"
+#include "glassfuse/median.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -72,8 +73,7 @@ Scores ScoreAccumulator::scores() const {
   s.depth_pixels = static_cast<int64_t>(depth_errors_.size());
   if (!depth_errors_.empty()) {
     std::vector<float> e = depth_errors_;
-    std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
-    s.depth_median_error_m = e[e.size() / 2];
+    s.depth_median_error_m = median_in_place(e);
   }
   return s;
 }

@@ -1,4 +1,5 @@
 #include "glassfuse/tools/occupancy_build.hpp"
+#include "glassfuse/median.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -61,8 +62,7 @@ OccupancyMaps build_occupancy_maps(const io::Dataset& dataset, const std::string
     ++maps.frames;
   }
   if (!integrate_us.empty()) {
-    std::nth_element(integrate_us.begin(), integrate_us.begin() + static_cast<long>(integrate_us.size() / 2), integrate_us.end());
-    maps.median_integrate_us = integrate_us[integrate_us.size() / 2];
+    maps.median_integrate_us = median_in_place(integrate_us);
   }
   if (reference) {
     maps.baseline_score = reference->score(maps.baseline);

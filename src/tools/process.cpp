@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "glassfuse/io/map_file.hpp"
+#include "glassfuse/median.hpp"
 #include "glassfuse/map/map_stage.hpp"
 #include "glassfuse/pipeline.hpp"
 #include "glassfuse/tools/dataset_feed.hpp"
@@ -72,12 +73,10 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
     io::write_map_file((std::filesystem::path(out_dir) / "map.yaml").string(), io::map_file_of(map.map(), last_stamp));
   }
   if (!processing.empty()) {
-    std::nth_element(processing.begin(), processing.begin() + static_cast<long>(processing.size() / 2), processing.end());
-    summary.median_processing_us = processing[processing.size() / 2];
+    summary.median_processing_us = median_in_place(processing);
   }
   if (!map_us.empty()) {
-    std::nth_element(map_us.begin(), map_us.begin() + static_cast<long>(map_us.size() / 2), map_us.end());
-    summary.median_map_us = map_us[map_us.size() / 2];
+    summary.median_map_us = median_in_place(map_us);
   }
   summary.panes_confirmed = map.map().confirmed_count();
   summary.opening_observations = map.map().counters().opening_observations;
