@@ -9,54 +9,16 @@
 #include <thread>
 
 #include "component_fixture.hpp"
-#include "support/spawn.hpp"
+#include "support/child_process.hpp"
 
 namespace glassfuse::test {
 namespace {
 
-class NodeProcess {
- public:
-  NodeProcess(int domain, const std::string& log)
-      : log_(log),
-        pid_(spawn_process({GLASSFUSE_CLI, "node", "--localhost", "--domain", std::to_string(domain), "--duration",
-                            "60", "--quiet"},
-                           log)),
-        spawned_(pid_ > 0) {}
-  ~NodeProcess() {
-    if (spawned_ && !reaped_) terminate_then_kill(pid_);
-  }
-  bool spawned() const { return spawned_; }
-  // SIGTERM, then the exit status within `timeout`; -1 if it had to be killed.
-  int stop(std::chrono::milliseconds timeout) {
-    kill(pid_, SIGTERM);
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    int status = 0;
-    while (std::chrono::steady_clock::now() < until) {
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        reaped_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    return -1;
-  }
-  std::string output() const {
-    std::ifstream in(log_);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-
- private:
-  std::string log_;
-  pid_t pid_ = 0;
-  bool spawned_ = false, reaped_ = false;
-};
-
 TEST(TwoProcesses, NodeProcessFusesFramesAndServesParametersAcrossProcesses) {
   constexpr int kDomain = 91;
-  NodeProcess node(kDomain, ::testing::TempDir() + "glassfuse_node_91.log");
-  ASSERT_TRUE(node.spawned());
+  ChildProcess node({GLASSFUSE_CLI, "node", "--localhost", "--domain", std::to_string(kDomain), "--duration", "60", "--quiet"},
+                    ::testing::TempDir() + "glassfuse_node_91.log");
+  ASSERT_TRUE(node.started());
   dds::Participant peer(loopback_options(kDomain));
   const ComponentParameters topics;
   Inbox<msg::FusedDepth> fused;

@@ -72,21 +72,10 @@ class FusedPublisher {
   std::thread thread_;
 };
 
-int wait_exit(pid_t pid, std::chrono::milliseconds timeout, int& status) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    const pid_t done = ::waitpid(pid, &status, WNOHANG);
-    if (done == pid) return 0;
-    std::this_thread::sleep_for(10ms);
-  }
-  terminate_then_kill(pid, &status);
-  return -1;
-}
-
 int run_eval(const std::string& dataset, const std::string& result, const std::string& log) {
   const pid_t pid = spawn_process({GLASSFUSE_CLI, "eval", "--dataset", dataset, "--result", result, "--missing-as-empty"}, log);
   int status = 0;
-  if (pid < 0 || wait_exit(pid, 10s, status) != 0) return -1;
+  if (pid < 0 || !wait_or_stop(pid, 10s, status)) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -213,7 +202,7 @@ TEST_F(RecordingSafety, HangupAndQuitCloseTheRecordingCleanly) {
     ASSERT_GE(rows, 5u) << slurp(log);
     ASSERT_EQ(::kill(pid, signal), 0);
     int status = 0;
-    ASSERT_EQ(wait_exit(pid, 10s, status), 0) << "record did not stop on signal " << signal;
+    ASSERT_TRUE(wait_or_stop(pid, 10s, status)) << "record did not stop on signal " << signal;
     ASSERT_TRUE(WIFEXITED(status)) << "signal " << signal << " killed record instead of closing it";
     EXPECT_EQ(WEXITSTATUS(status), 0) << slurp(log);
     const std::string said = slurp(log);
@@ -228,7 +217,7 @@ TEST_F(RecordingSafety, RecordRefusesADatasetFolderInsteadOfOverwritingIt) {
   const pid_t pid = spawn_process({GLASSFUSE_CLI, "record", *dataset_, "--localhost", "--domain", std::to_string(kDomain),
                                    "--duration", "1"}, log);
   int status = 0;
-  ASSERT_EQ(wait_exit(pid, 10s, status), 0);
+  ASSERT_TRUE(wait_or_stop(pid, 10s, status));
   EXPECT_EQ(WEXITSTATUS(status), 1);
   EXPECT_NE(slurp(log).find("exists and is not empty"), std::string::npos) << slurp(log);
   EXPECT_EQ(slurp(*dataset_ + "/frames.csv"), before);

@@ -101,17 +101,8 @@ TEST(ReplaySafety, CtrlCEndsTheWaitForASubscriber) {
   ASSERT_NE(said_so_far().find("waiting up to 20 s"), std::string::npos) << said_so_far();
   std::this_thread::sleep_for(200ms);
   ASSERT_EQ(::kill(pid, SIGINT), 0);
-  const auto asked = std::chrono::steady_clock::now();
   int status = 0;
-  pid_t done = 0;
-  while ((done = ::waitpid(pid, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() - asked < 5s) {
-    std::this_thread::sleep_for(10ms);
-  }
-  if (done == 0) {
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, &status, 0);
-    FAIL() << "replay ignored SIGINT while waiting for a subscriber";
-  }
+  if (!wait_or_stop(pid, 5s, status)) FAIL() << "replay ignored SIGINT while waiting for a subscriber";
   std::stringstream said;
   said << std::ifstream(log).rdbuf();
   ASSERT_TRUE(WIFEXITED(status)) << said.str();

@@ -29,19 +29,10 @@ class ChildProcess {
   int wait_exit(std::chrono::milliseconds timeout) {
     if (pid_ <= 0) return -1;
     if (reaped_) return status_;
-    const auto until = std::chrono::steady_clock::now() + timeout;
     int status = 0;
-    for (;;) {
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) break;
-      if (std::chrono::steady_clock::now() >= until) {
-        terminate_then_kill(pid_, &status);
-        reaped_ = true;
-        return status_ = -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    const bool exited = wait_or_stop(pid_, timeout, status);
     reaped_ = true;
-    return status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return status_ = exited && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 
   // SIGTERM, then the exit status within `timeout` (-1 if it had to be killed).

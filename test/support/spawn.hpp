@@ -49,4 +49,17 @@ inline void terminate_then_kill(pid_t pid, int* status = nullptr,
   ::waitpid(pid, out, 0);
 }
 
+// Waits up to `timeout` for the child to exit: true, its raw wait status in `status`; false if it
+// had not, and then it is stopped as above (its status after that in `status`).
+inline bool wait_or_stop(pid_t pid, std::chrono::milliseconds timeout, int& status) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) return true;
+    if (std::chrono::steady_clock::now() >= until) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  terminate_then_kill(pid, &status);
+  return false;
+}
+
 }  // namespace glassfuse::test
