@@ -76,12 +76,16 @@ GLASSFUSE_SIMD_CLONES int take_run(const float* __restrict z, int x0, int x1, ui
   return taken;
 }
 
-// A measured island (a blob that ends inside its patch) covers about its box; a blob that runs on
-// does not, so only islands absorb the pairs that fall inside them.
-bool inside_measured_blob(const std::vector<CandidateRecord>& measured, cv::Point2f pixel) {
-  const cv::Point p(cvRound(pixel.x), cvRound(pixel.y));
+// The pair lies within an island a kernel at least its size has measured: the same blob again. Only
+// an island (a blob that ends inside its patch) is round enough for its radius to say where it is,
+// and only a larger kernel's measure stands for a smaller one's (a small kernel's patch and closing
+// may cut a large speckle short; then its centre pair must still be measured).
+bool inside_measured_island(const std::vector<CandidateRecord>& measured, const SpeckleCandidate& pair) {
   for (const CandidateRecord& m : measured) {
-    if (m.blob.found && !m.blob.runs_out_of_patch && m.blob.bbox.contains(p)) return true;
+    if (!m.blob.found || m.blob.runs_out_of_patch || m.kernel_radius < pair.kernel_radius) continue;
+    const cv::Point2f d = pair.pixel - m.blob.centroid;
+    const double r = speckle_radius_px(m.blob);
+    if (d.x * d.x + d.y * d.y <= r * r) return true;
   }
   return false;
 }
@@ -116,6 +120,7 @@ void Pipeline::set_parameters(const PipelineParameters& params) {
   circularity_ = CircularityCheck(params.circularity);
   empty_space_ = EmptySpaceCheck(params.empty_space);
   tracker_.set_params(params.tracker);
+  tracker_.reserve_observations(static_cast<size_t>(params.speckle.max_candidates));
   regions_ = EmptyRegionSegmenter(params.regions);
   result_.detections.reserve(static_cast<size_t>(params.speckle.max_candidates));
   result_.candidates.reserve(static_cast<size_t>(params.speckle.max_candidates));
@@ -221,7 +226,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       const SpeckleCandidate& c = pairs[ranked_[k].second];
       // A pair inside an island already measured is that blob again (a small kernel on a cored
       // speckle's rim): it is not measured twice and does not spend the budget.
-      if (inside_measured_blob(r.candidates, c.pixel)) continue;
+      if (inside_measured_island(r.candidates, c)) continue;
       CandidateRecord record;
       record.pixel = c.pixel;
       record.disk_score = c.disk_score;

@@ -5,9 +5,14 @@
 
 namespace glassfuse {
 
-SpeckleTracker::SpeckleTracker(const TrackerParams& params) : params_(params) {
+SpeckleTracker::SpeckleTracker(const TrackerParams& params) {
+  set_params(params);
+  reserve_observations(64);
+}
+
+void SpeckleTracker::set_params(const TrackerParams& params) {
+  params_ = params;
   tracks_.reserve(static_cast<size_t>(params.max_tracks));
-  assignment_.reserve(64);
   track_taken_.reserve(static_cast<size_t>(params.max_tracks));
 }
 

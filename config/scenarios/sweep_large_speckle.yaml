@@ -1,10 +1,10 @@
 name: sweep_large_speckle
 description: >
   A head-on approach from 3.45 m to 0.55 m at 1 m/s (as sweep_head_on_exp100) with a speckle the
-  pipeline's law does not predict: R = 55 / d^0.5 px, 1.8x the default law at 1 m and 3x it at 3 m:
+  pipeline's law does not predict: R = 55 / d^0.5 px, 1.8x the default law at 1 m and 2.4x it at 3 m:
   a halo falling off as 1/r^4 (exponent 0.5, the sweeps' lower bound) at 20x the default scene's
-  exposure ((55/26)^(1/0.25)), so the core saturates out to 1.75 m * sqrt(20) = 7.8 m. Below ~1.5 m
-  it is larger than the bank's 45 px (expected to fail there).
+  exposure ((55/26)^(1/0.25)), so the core saturates out to 1.75 m * sqrt(20) = 7.8 m. Beyond ~1.5 m
+  it is more than 2x the law's size: expected to fail there in sonar mode.
 seed: 906
 frames: 30
 rate_hz: 10

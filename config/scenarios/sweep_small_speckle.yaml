@@ -5,7 +5,8 @@ description: >
   halo's radius follows the reflected power times the exposure (docs/simulator.md), and the sensor's
   auto-exposure alone spans a factor of ten of that: this is the default scene's pane at 1/8 of its
   exposure ((12/26)^(1/0.375)), so the core saturates only inside 1.75 m * sqrt(1/8) = 0.62 m.
-  Beyond ~2.2 m it is under the bank's 8 px (expected to fail there in every mode).
+  Expected to fail at every distance in sonar mode (2.5x under the law), and beyond ~2.5 m (R about
+  6 px, under the bank's smallest scale) in every mode.
 seed: 905
 frames: 30
 rate_hz: 10

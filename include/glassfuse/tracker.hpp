@@ -43,7 +43,9 @@ class SpeckleTracker {
   const std::vector<int>& update(const std::vector<TrackObservation>& observations, int64_t stamp_ns);
   const std::vector<Track>& tracks() const { return tracks_; }
   void reset();
-  void set_params(const TrackerParams& params) { params_ = params; }
+  void set_params(const TrackerParams& params);
+  // Room for `count` observations a frame (the pipeline's budget), so update() never allocates.
+  void reserve_observations(size_t count) { assignment_.reserve(count); }
 
  private:
   TrackerParams params_;

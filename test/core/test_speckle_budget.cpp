@@ -69,7 +69,8 @@ INSTANTIATE_TEST_SUITE_P(ScaleModes, SpeckleBetweenBands, ::testing::Values("son
 
 TEST(SpeckleBudget, PairsOnOneSpeckleAreMeasuredOnce) {
   // A cored speckle (radius 40, core 24, as at 0.5 m): the small scales fit on its rim many times
-  // over. They are one blob: measured once, however many pairs fall inside it.
+  // over. They are one blob: measured once, however many pairs fall inside it, so one record of
+  // the budget (the budget counts records).
   PipelineParameters params = make_preset("preset3");
   params.speckle.scale_mode = ScaleMode::kMulti;
   cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(0.f));
