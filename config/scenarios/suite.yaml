@@ -48,6 +48,9 @@ rows:
      preset: preset3}
   - {id: partition_with_bands, table: mapping, label: "Partition, manifestation bands", scenario: partition_with_bands.yaml,
      preset: preset3}
+  # A third probe (2026-12-22, helper-30): expected to fail (docs/results.md, "A third probe").
+  - {id: shelving_no_glass, table: mapping, label: "No glass: open shelving, small items", scenario: shelving_no_glass.yaml,
+     preset: preset3}
   # The pane map started from a prior map (docs/map.md, "A prior map"): the final map.yaml of an
   # earlier flight (prior_from, flown first from scratch) as map.prior_file. Each Vicon flight starts
   # from the OTHER flight's map: the same room and world frame (simulated poses are exact), another
