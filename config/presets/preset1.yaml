@@ -27,7 +27,7 @@ glassfuse:
       score_min: 0.3
       score_max: 0.9
       peak_radius: 5  # px
-      max_candidates: 64
+      max_candidates: 64  # blobs measured per frame, most isolated pairs first (docs/pipeline.md, "Pairs"; was 16)
     circularity:
       threshold: 0.56
       depth_band_m: 0.15  # m
