@@ -120,12 +120,14 @@ void Pipeline::set_parameters(const PipelineParameters& params) {
   circularity_ = CircularityCheck(params.circularity);
   empty_space_ = EmptySpaceCheck(params.empty_space);
   tracker_.set_params(params.tracker);
-  tracker_.reserve_observations(static_cast<size_t>(params.speckle.max_candidates));
   regions_ = EmptyRegionSegmenter(params.regions);
-  result_.detections.reserve(static_cast<size_t>(params.speckle.max_candidates));
-  result_.candidates.reserve(static_cast<size_t>(params.speckle.max_candidates));
-  observations_.reserve(static_cast<size_t>(params.speckle.max_candidates));
-  observation_candidate_.reserve(static_cast<size_t>(params.speckle.max_candidates));
+  // Up to the budget of blobs a frame, so that no frame allocates.
+  const size_t budget = static_cast<size_t>(params.speckle.max_candidates);
+  tracker_.reserve_observations(budget);
+  result_.detections.reserve(budget);
+  result_.candidates.reserve(budget);
+  observations_.reserve(budget);
+  observation_candidate_.reserve(budget);
   ranked_.reserve(SpeckleDetector::kMaxPairs);
 }
 
@@ -253,7 +255,8 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
         record.outcome = empty_space_.passes(record.empty_ratio) ? CandidateOutcome::kTentative
                                                                  : CandidateOutcome::kNotEmpty;
       }
-      // Two candidates on one blob are one observation.
+      // Two candidates on one blob are one observation (the skip above does not catch a larger
+      // kernel measuring, after a smaller one, the same blob: its measure is kept, not merged).
       bool duplicate = false;
       for (int index : observation_candidate_) duplicate = duplicate || r.candidates[static_cast<size_t>(index)].blob.bbox == record.blob.bbox;
       if (record.outcome == CandidateOutcome::kTentative && !duplicate) {

@@ -181,7 +181,7 @@ const std::vector<SpeckleCandidate>& ScaledSpeckleDetector::detect(const cv::Mat
     const SpeckleCandidate& c = pooled_[entry.second];
     bool taken = false;
     for (const SpeckleCandidate& kept : candidates_) {
-      const float reach = static_cast<float>(std::min(kept.kernel_radius, c.kernel_radius));
+      const float reach = static_cast<float>(c.kernel_radius);  // sorted largest first: c's is the smaller
       const cv::Point2f d = c.pixel - kept.pixel;
       if (d.x * d.x + d.y * d.y < reach * reach) {
         taken = true;

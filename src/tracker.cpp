@@ -5,10 +5,7 @@
 
 namespace glassfuse {
 
-SpeckleTracker::SpeckleTracker(const TrackerParams& params) {
-  set_params(params);
-  reserve_observations(64);
-}
+SpeckleTracker::SpeckleTracker(const TrackerParams& params) { set_params(params); }
 
 void SpeckleTracker::set_params(const TrackerParams& params) {
   params_ = params;

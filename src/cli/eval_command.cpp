@@ -6,8 +6,8 @@
 
 #include "commands.hpp"
 #include "glassfuse/io/map_file.hpp"
-#include "glassfuse/median.hpp"
 #include "glassfuse/io/safe_paths.hpp"
+#include "glassfuse/median.hpp"
 #include "glassfuse/tools/evaluation.hpp"
 #include "glassfuse/tools/suite.hpp"
 

@@ -1,5 +1,4 @@
 #include "glassfuse/dds_tools/dataset_replayer.hpp"
-#include "glassfuse/median.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -10,6 +9,7 @@
 #include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/dds_tools/sensor_outlet.hpp"
+#include "glassfuse/median.hpp"
 
 namespace glassfuse::dds_tools {
 

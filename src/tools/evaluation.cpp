@@ -1,5 +1,4 @@
 #include "glassfuse/tools/evaluation.hpp"
-#include "glassfuse/median.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +10,7 @@
 #include <stdexcept>
 
 #include "glassfuse/io/frame_truth.hpp"
+#include "glassfuse/median.hpp"
 
 namespace glassfuse::tools {
 

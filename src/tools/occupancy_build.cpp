@@ -1,13 +1,12 @@
 #include "glassfuse/tools/occupancy_build.hpp"
-#include "glassfuse/median.hpp"
 
-#include <algorithm>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "glassfuse/io/atomic_file.hpp"
 #include "glassfuse/io/scene_file.hpp"
+#include "glassfuse/median.hpp"
 #include "glassfuse/occupancy/map_figure.hpp"
 #include "glassfuse/tools/evaluation.hpp"
 

@@ -1,9 +1,8 @@
-#include <algorithm>
 #include <filesystem>
 
 #include "glassfuse/io/map_file.hpp"
-#include "glassfuse/median.hpp"
 #include "glassfuse/map/map_stage.hpp"
+#include "glassfuse/median.hpp"
 #include "glassfuse/pipeline.hpp"
 #include "glassfuse/tools/dataset_feed.hpp"
 #include "glassfuse/tools/offline.hpp"

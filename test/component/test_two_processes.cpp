@@ -1,11 +1,5 @@
 // The node as its own process (`glassfuse node`), driven from this one over loopback DDS: the
 // shape of the onboard deployment, where the ToF driver and the fusion node are separate processes.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "component_fixture.hpp"

@@ -53,6 +53,13 @@ TEST_P(SpeckleBetweenBands, IsConfirmedThoughTheBandsGiveMorePairsThanTheBudget)
   Pipeline bands_only(params);
   EXPECT_TRUE(approach(bands_only, bands, 2).detections.empty()) << "a band is no speckle";
 
+  // The control: with the 16 blobs a frame once measured, the bands' pairs use them all up.
+  PipelineParameters sixteen = params;
+  sixteen.speckle.max_candidates = 16;
+  Pipeline old_budget(sixteen);
+  EXPECT_TRUE(approach(old_budget, banded_module(params, true), 2).detections.empty())
+      << "16 blobs reach the speckle too: the budget is not what this test shows";
+
   Pipeline pipeline(params);
   const PipelineResult& r = approach(pipeline, banded_module(params, true), 2);
   ASSERT_EQ(r.detections.size(), 1u);
@@ -78,9 +85,9 @@ TEST(SpeckleBudget, PairsOnOneSpeckleAreMeasuredOnce) {
   Pipeline pipeline(params);
   const PipelineResult& r = approach(pipeline, depth, 2, 0.5);
   ASSERT_EQ(r.detections.size(), 1u);
-  int on_the_speckle = 0;
+  int on_the_speckle = 0;  // records of pairs on the speckle or its rim, whatever their blob
   for (const auto& c : r.candidates) {
-    if (c.blob.found && c.blob.bbox.contains(cv::Point(320, 240))) ++on_the_speckle;
+    if (cv::norm(c.pixel - cv::Point2f(320.f, 240.f)) <= 45.0) ++on_the_speckle;
   }
   EXPECT_EQ(on_the_speckle, 1);
 }
