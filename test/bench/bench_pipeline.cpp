@@ -75,26 +75,25 @@ void BM_Pipeline(benchmark::State& state) {
   run_pipeline(state, kind, make_preset(kind.preset));
 }
 
-// range(0): frame kind; range(1): speckle.scale_mode (0 fixed, 1 sonar, 2 multi).
-void BM_PipelineScaleMode(benchmark::State& state) {
+// Frame kind range(0) with its preset, speckle.scale_mode range(1) (0 fixed, 1 sonar, 2 multi) and,
+// when `budget_arg`, speckle.max_candidates from range(2).
+void run_scale_mode(benchmark::State& state, bool budget_arg) {
   const BenchFrame& kind = frame_kind(static_cast<int>(state.range(0)));
   PipelineParameters params = make_preset(kind.preset);
   params.speckle.scale_mode = static_cast<ScaleMode>(state.range(1));
-  state.SetLabel(kind.kind + std::string(" ") + scale_mode_name(params.speckle.scale_mode));
+  std::string label = kind.kind + std::string(" ") + scale_mode_name(params.speckle.scale_mode);
+  if (budget_arg) {
+    params.speckle.max_candidates = static_cast<int>(state.range(2));
+    label += " budget " + std::to_string(params.speckle.max_candidates);
+  }
+  state.SetLabel(label);
   run_pipeline(state, kind, params);
 }
 
-// range(0): frame kind; range(1): speckle.scale_mode (as above); range(2): speckle.max_candidates,
-// the blobs measured per frame (16 before 2026-12-22, 64 since).
-void BM_PipelineBudget(benchmark::State& state) {
-  const BenchFrame& kind = frame_kind(static_cast<int>(state.range(0)));
-  PipelineParameters params = make_preset(kind.preset);
-  params.speckle.scale_mode = static_cast<ScaleMode>(state.range(1));
-  params.speckle.max_candidates = static_cast<int>(state.range(2));
-  state.SetLabel(kind.kind + std::string(" ") + scale_mode_name(params.speckle.scale_mode) + " budget " +
-                 std::to_string(params.speckle.max_candidates));
-  run_pipeline(state, kind, params);
-}
+void BM_PipelineScaleMode(benchmark::State& state) { run_scale_mode(state, false); }
+
+// range(2): the blobs measured per frame (16 before 2026-12-22, 64 since), side by side.
+void BM_PipelineBudget(benchmark::State& state) { run_scale_mode(state, true); }
 
 // Disk and ring responses in the ROI, the project's way (exact, per-row prefix sums).
 void BM_Scoring(benchmark::State& state) {

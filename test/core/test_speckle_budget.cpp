@@ -4,7 +4,7 @@
 // budget before it is measured (partition_with_bands: frames 0-12 of the approach lost this way).
 #include <gtest/gtest.h>
 
-#include "core/synthetic.hpp"
+#include "core/frame_sequence.hpp"
 #include "glassfuse/pipeline.hpp"
 #include "glassfuse/roi.hpp"
 #include "glassfuse/speckle_scales.hpp"
@@ -33,12 +33,6 @@ cv::Mat banded_module(const PipelineParameters& params, bool with_speckle) {
   return depth;
 }
 
-const PipelineResult& approach(Pipeline& pipeline, const cv::Mat& depth, int frames, double sonar_m = kPartitionM) {
-  for (int i = 0; i + 1 < frames; ++i) pipeline.process(frame_of(depth, i * kFramePeriodNs), sonar_at(sonar_m, i * kFramePeriodNs));
-  const int64_t last = (frames - 1) * kFramePeriodNs;
-  return pipeline.process(frame_of(depth, last), sonar_at(sonar_m, last));
-}
-
 class SpeckleBetweenBands : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SpeckleBetweenBands, IsConfirmedThoughTheBandsGiveMorePairsThanTheBudget) {
@@ -51,17 +45,17 @@ TEST_P(SpeckleBetweenBands, IsConfirmedThoughTheBandsGiveMorePairsThanTheBudget)
   const auto& pairs = detector.detect(valid_of(bands), speckle_roi(bands.size(), vga_intrinsics(), params.roi), kPartitionM);
   ASSERT_GT(pairs.size(), 16u) << "the bands give few pairs: the test proves nothing";
   Pipeline bands_only(params);
-  EXPECT_TRUE(approach(bands_only, bands, 2).detections.empty()) << "a band is no speckle";
+  EXPECT_TRUE(process_frames(bands_only, bands, 2, kPartitionM).detections.empty()) << "a band is no speckle";
 
   // The control: with the 16 blobs a frame once measured, the bands' pairs use them all up.
   PipelineParameters sixteen = params;
   sixteen.speckle.max_candidates = 16;
   Pipeline old_budget(sixteen);
-  EXPECT_TRUE(approach(old_budget, banded_module(params, true), 2).detections.empty())
+  EXPECT_TRUE(process_frames(old_budget, banded_module(params, true), 2, kPartitionM).detections.empty())
       << "16 blobs reach the speckle too: the budget is not what this test shows";
 
   Pipeline pipeline(params);
-  const PipelineResult& r = approach(pipeline, banded_module(params, true), 2);
+  const PipelineResult& r = process_frames(pipeline, banded_module(params, true), 2, kPartitionM);
   ASSERT_EQ(r.detections.size(), 1u);
   EXPECT_NEAR(r.detections[0].pixel.x, 312.f, 3.f);
   EXPECT_NEAR(r.detections[0].pixel.y, 180.f, 3.f);
@@ -83,7 +77,7 @@ TEST(SpeckleBudget, PairsOnOneSpeckleAreMeasuredOnce) {
   cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(0.f));
   draw_speckle(depth, {320.f, 240.f}, 40.f, 0.5f, 24.f);
   Pipeline pipeline(params);
-  const PipelineResult& r = approach(pipeline, depth, 2, 0.5);
+  const PipelineResult& r = process_frames(pipeline, depth, 2, 0.5);
   ASSERT_EQ(r.detections.size(), 1u);
   int on_the_speckle = 0;  // records of pairs on the speckle or its rim, whatever their blob
   for (const auto& c : r.candidates) {

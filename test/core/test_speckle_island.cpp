@@ -4,7 +4,7 @@
 // size), and before this check filled a whole frame of open air with a phantom pane.
 #include <gtest/gtest.h>
 
-#include "core/synthetic.hpp"
+#include "core/frame_sequence.hpp"
 #include "glassfuse/circularity.hpp"
 #include "glassfuse/pipeline.hpp"
 
@@ -21,18 +21,6 @@ cv::Mat pole_from(int top_v, int x = 311) {
   cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(0.f));
   depth(cv::Rect(x, top_v, 28, 480 - top_v)).setTo(kPoleM);
   return depth;
-}
-
-int count_of(const PipelineResult& r, CandidateOutcome outcome) {
-  int n = 0;
-  for (const auto& c : r.candidates) n += c.outcome == outcome ? 1 : 0;
-  return n;
-}
-
-const PipelineResult& fly_with_no_echo(Pipeline& pipeline, const cv::Mat& depth, int frames) {
-  for (int i = 0; i + 1 < frames; ++i) pipeline.process(frame_of(depth, i * kFramePeriodNs), sonar_at(6.45, i * kFramePeriodNs));
-  const int64_t last = (frames - 1) * kFramePeriodNs;
-  return pipeline.process(frame_of(depth, last), sonar_at(6.45, last));
 }
 
 TEST(SpeckleIsland, APolesTopRunsOutOfItsPatchAnIsolatedDiskDoesNot) {
@@ -64,15 +52,15 @@ TEST(SpeckleIsland, APolesTopInOpenAirIsNoPaneButASpeckleThereIs) {
   const float radius = static_cast<float>(expected_speckle_radius_px(params.speckle, kPoleM));
   draw_speckle(speckle, {325.f, 370.f}, radius, kPoleM);
   Pipeline control(params);
-  const PipelineResult& found = fly_with_no_echo(control, speckle, 3);
+  const PipelineResult& found = process_frames(control, speckle, 3, kNoEchoM);
   ASSERT_EQ(found.detections.size(), 1u) << "the speckle is not found: the test proves nothing";
 
   // The pole's top 130 px below the centre (found by r_B 32, C 0.60 in its patch: round enough).
   Pipeline pipeline(params);
-  const PipelineResult& r = fly_with_no_echo(pipeline, pole_from(370), 3);
+  const PipelineResult& r = process_frames(pipeline, pole_from(370), 3, kNoEchoM);
   EXPECT_TRUE(r.detections.empty());
   EXPECT_EQ(cv::countNonZero(r.mask), 0);
-  ASSERT_GT(count_of(r, CandidateOutcome::kNotIsland), 0);
+  ASSERT_GT(count_outcomes(r, CandidateOutcome::kNotIsland), 0);
   for (const auto& c : r.candidates) {
     if (c.outcome == CandidateOutcome::kNotIsland) {
       EXPECT_GE(c.blob.circularity, params.circularity.threshold);
@@ -85,10 +73,10 @@ TEST(SpeckleIsland, ABannerAcrossThePatchIsNoPane) {
   cv::Mat banner(480, 640, CV_32FC1, cv::Scalar(0.f));
   banner(cv::Rect(140, 222, 361, 36)).setTo(2.0f);
   Pipeline pipeline(make_preset("preset3"));
-  const PipelineResult& r = fly_with_no_echo(pipeline, banner, 3);
+  const PipelineResult& r = process_frames(pipeline, banner, 3, kNoEchoM);
   EXPECT_TRUE(r.detections.empty());
   EXPECT_EQ(cv::countNonZero(r.mask), 0);
-  EXPECT_GT(count_of(r, CandidateOutcome::kNotIsland), 0);
+  EXPECT_GT(count_outcomes(r, CandidateOutcome::kNotIsland), 0);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "core/synthetic.hpp"
+#include "core/frame_sequence.hpp"
 #include "glassfuse/pipeline.hpp"
 #include "glassfuse/speckle_size.hpp"
 
@@ -25,23 +25,6 @@ cv::Mat posts() {
   return depth;
 }
 
-// Frames 0..n-1 of `depth` with the sonar's "no echo" (its maximum range: not a usable reading).
-const PipelineResult& fly(Pipeline& pipeline, const cv::Mat& depth, int frames) {
-  SonarReading no_echo = sonar_at(6.45, 0);
-  for (int i = 0; i + 1 < frames; ++i) {
-    no_echo.stamp_ns = i * kFramePeriodNs;
-    pipeline.process(frame_of(depth, no_echo.stamp_ns), no_echo);
-  }
-  no_echo.stamp_ns = (frames - 1) * kFramePeriodNs;
-  return pipeline.process(frame_of(depth, no_echo.stamp_ns), no_echo);
-}
-
-int outcomes(const PipelineResult& r, CandidateOutcome outcome) {
-  int n = 0;
-  for (const auto& c : r.candidates) n += c.outcome == outcome ? 1 : 0;
-  return n;
-}
-
 TEST(SpeckleSize, PostAgainstOpenAirIsNotASpeckle) {
   const cv::Mat depth = posts();
   // `multi` scores the same bank and skips the size check (calibrate-speckle's mode): the posts
@@ -49,16 +32,16 @@ TEST(SpeckleSize, PostAgainstOpenAirIsNotASpeckle) {
   PipelineParameters multi = make_preset("preset3");
   multi.speckle.scale_mode = ScaleMode::kMulti;
   Pipeline unchecked(multi);
-  const PipelineResult& filled = fly(unchecked, depth, 3);
+  const PipelineResult& filled = process_frames(unchecked, depth, 3, kNoEchoM);
   EXPECT_EQ(filled.sonar, SonarStatus::kInvalid);
   ASSERT_FALSE(filled.detections.empty()) << "the posts no longer pass the other checks: the test proves nothing";
   EXPECT_GT(cv::countNonZero(filled.mask), 50000);
 
   Pipeline checked(make_preset("preset3"));  // `sonar` mode, the default
-  const PipelineResult& r = fly(checked, depth, 3);
+  const PipelineResult& r = process_frames(checked, depth, 3, kNoEchoM);
   EXPECT_TRUE(r.detections.empty());
   EXPECT_EQ(cv::countNonZero(r.mask), 0);
-  EXPECT_GT(outcomes(r, CandidateOutcome::kWrongSize), 0);
+  EXPECT_GT(count_outcomes(r, CandidateOutcome::kWrongSize), 0);
   for (const auto& c : r.candidates) {
     if (c.outcome != CandidateOutcome::kWrongSize) continue;
     const SpeckleParams& law = checked.parameters().speckle;
@@ -75,16 +58,16 @@ TEST(SpeckleSize, SpeckleOfItsDistancesSizeIsKeptWithoutASonarRange) {
   const float radius = static_cast<float>(expected_speckle_radius_px(params.speckle, kPostsM));
   draw_speckle(depth, {320.f, 240.f}, radius, kPostsM);
   Pipeline pipeline(params);
-  const PipelineResult& r = fly(pipeline, depth, 3);
+  const PipelineResult& r = process_frames(pipeline, depth, 3, kNoEchoM);
   ASSERT_EQ(r.detections.size(), 1u);
   EXPECT_LT(cv::norm(r.detections[0].pixel - cv::Point2f(320.f, 240.f)), 3.0);
   // 2.5 times the law's size at the same depth (beyond its 2.0x reach), the same blob is refused.
   cv::Mat twice = framed_pane(pane, kPostsM);
   draw_speckle(twice, {320.f, 240.f}, 2.5f * radius, kPostsM);
   Pipeline other(params);
-  const PipelineResult& big = fly(other, twice, 3);
+  const PipelineResult& big = process_frames(other, twice, 3, kNoEchoM);
   EXPECT_TRUE(big.detections.empty());
-  EXPECT_GT(outcomes(big, CandidateOutcome::kWrongSize), 0);
+  EXPECT_GT(count_outcomes(big, CandidateOutcome::kWrongSize), 0);
 }
 
 TEST(SpeckleSize, CoredSpeckleCloseUpIsKept) {
@@ -97,7 +80,7 @@ TEST(SpeckleSize, CoredSpeckleCloseUpIsKept) {
   draw_speckle(depth, {320.f, 240.f}, radius, kPaneM, 0.5f * radius);
   for (const auto& sonar : {std::optional<double>(kPaneM), std::optional<double>()}) {
     Pipeline pipeline(params);
-    SonarReading reading = sonar_at(sonar.value_or(6.45), 0);
+    SonarReading reading = sonar_at(sonar.value_or(kNoEchoM), 0);
     pipeline.process(frame_of(depth, 0), reading);
     reading.stamp_ns = kFramePeriodNs;
     const PipelineResult& r = pipeline.process(frame_of(depth, kFramePeriodNs), reading);

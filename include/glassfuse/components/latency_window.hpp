@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "glassfuse/median.hpp"
+
 namespace glassfuse {
 
 class LatencyWindow {
@@ -22,9 +24,7 @@ class LatencyWindow {
     if (count_ == 0) return 0;
     std::copy(samples_.begin(), samples_.begin() + static_cast<long>(count_), scratch_.begin());
     const size_t rank = std::min(count_ - 1, static_cast<size_t>(q * static_cast<double>(count_)));
-    std::nth_element(scratch_.begin(), scratch_.begin() + static_cast<long>(rank),
-                     scratch_.begin() + static_cast<long>(count_));
-    return scratch_[rank];
+    return value_of_rank(scratch_.begin(), scratch_.begin() + static_cast<long>(count_), rank);
   }
   size_t size() const { return count_; }
 
