@@ -49,8 +49,13 @@ struct CameraIntrinsics {
 };
 
 // One ToF frame. `depth` is CV_16UC1 (mm) or CV_32FC1 (m); the pipeline does not keep it.
+// `amplitude` is optional (empty when the driver publishes none): the ToF's amplitude / IR
+// intensity image beside the depth, CV_16UC1 of the depth's size, as the drivers' mono16 images
+// (pmd royale's amplitude, pico_flexx_driver's image_mono16, Azure Kinect IR). A pixel at or above
+// the pipeline's `amplitude.saturated_at` is a saturated return (docs/pipeline.md, "Amplitude").
 struct DepthFrameView {
   cv::Mat depth;
+  cv::Mat amplitude;
   CameraIntrinsics intrinsics;
   int64_t stamp_ns = 0;
 };

@@ -23,6 +23,8 @@ struct Pose {
 struct SimulatedFrame {
   int64_t stamp_ns = 0;
   cv::Mat depth_mm;      // CV_16UC1, 0 = no return
+  cv::Mat amplitude;     // CV_16UC1 (the physical sensor model only; empty with the radius law):
+                         // received amplitude, full well = 65535, saturated pixels 65535
   cv::Mat gt_mask;       // CV_8UC1, 255 = glass (first surface is glass, within ToF range)
   cv::Mat gt_depth_mm;   // CV_16UC1, depth of the first surface, glass included
   int speckles = 0;      // speckles drawn on panes (mirror spots not counted)
