@@ -10,6 +10,8 @@ add_library(glassfuse_core STATIC
   outer_contours.cpp
   circularity.cpp
   speckle_incidence.cpp
+  speckle_cores.cpp
+  cored_speckle.cpp
   speckle_size.cpp
   empty_space.cpp
   tracker.cpp

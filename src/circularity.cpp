@@ -28,7 +28,7 @@ int nearest_return_d2(const cv::Mat& metric, const cv::Rect& patch, int cx, int 
 }  // namespace
 
 SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius,
-                                      int close_radius) {
+                                      int close_radius, const cv::Mat& core) {
   CV_Assert(metric.type() == CV_32FC1);
   SpeckleBlob blob;
   const int cx = cvRound(candidate.x), cy = cvRound(candidate.y);
@@ -54,16 +54,22 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
     }
   }
 
-  // Segment: returns within the depth band of the blob; everything else is background.
+  // Segment: returns within the depth band of the blob, and the saturated core; everything else
+  // is background.
   const float band = static_cast<float>(params_.depth_band_m);
   binary_ = binary_buffer_.view(patch.size(), CV_8UC1);
   const int width = patch.width;  // a local: the byte rows may alias the Mat's fields
+  const bool cored = !core.empty();
   for (int y = 0; y < patch.height; ++y) {
     const float* row = metric.ptr<float>(patch.y + y) + patch.x;
+    const uint8_t* saturated = cored ? core.ptr<uint8_t>(patch.y + y) + patch.x : nullptr;
     uint8_t* out = binary_.ptr<uint8_t>(y);
     for (int x = 0; x < width; ++x) {
       const bool in_band = (row[x] > 0.f) & (std::abs(row[x] - reference) <= band);
       out[x] = static_cast<uint8_t>(-static_cast<int>(in_band));  // 255 or 0, branch-free
+    }
+    if (cored) {
+      for (int x = 0; x < width; ++x) out[x] = saturated[x] != 0 ? uint8_t{255} : out[x];
     }
   }
   // The outline is read at the blob's own scale: a closing of `close_radius` (a fraction of the
@@ -93,7 +99,7 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   const cv::Mat& filled = contours_.fill(chosen);
   const cv::Rect local_box = contours_.bounding_box(chosen);
   double sum_x = 0, sum_y = 0, sum_depth = 0;
-  int inside = 0, returns = 0;
+  int inside = 0, returns = 0, cores = 0;
   for (int y = local_box.y; y < local_box.br().y; ++y) {
     const uint8_t* in = filled.ptr<uint8_t>(y);
     const uint8_t* ret = binary_.ptr<uint8_t>(y);
@@ -103,9 +109,11 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
       ++inside;
       sum_x += x;
       sum_y += y;
-      if (ret[x] != 0) {
+      if (ret[x] != 0 && depth[x] > 0.f) {
         sum_depth += depth[x];
         ++returns;
+      } else if (cored && core.at<uint8_t>(patch.y + y, patch.x + x) != 0) {
+        ++cores;
       }
     }
   }
@@ -116,6 +124,7 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
                               static_cast<float>(sum_y / inside) + static_cast<float>(patch.y));
   blob.depth_m = static_cast<float>(sum_depth / returns);
   blob.area_px = static_cast<float>(area);
+  blob.core_pixels = cores;
   blob.circularity = static_cast<float>(4.0 * M_PI * area / (perimeter * perimeter));
   // The image's own edges do not count: a speckle there is clipped by the sensor, not joined. The
   // closing's erosion treats the outside as empty, so it pulls an outline up to its radius back

@@ -113,6 +113,22 @@ std::vector<Entry> build_table() {
                     "A peak is the maximum of a window of this half size, px"));
   t.push_back(field("speckle.max_candidates", &P::speckle, &SpeckleParams::max_candidates, 1, 256,
                     "Blobs measured per frame, the most isolated disk/ring pairs first"));
+  t.push_back(field("cores.enabled", &P::cores, &CoreParams::enabled, 0, 1,
+                    "Put a speckle's saturated core back before the kernels run (docs/pipeline.md, \"Saturated cores\")"));
+  t.push_back(field("cores.use_amplitude", &P::cores, &CoreParams::use_amplitude, 0, 1,
+                    "Read saturation from the frame's amplitude image when it has one"));
+  t.push_back(field("cores.saturated_at", &P::cores, &CoreParams::saturated_at, 1, 65535,
+                    "Amplitude counts at which a pixel is saturated (the driver's full scale)"));
+  t.push_back(field("cores.max_radius_px", &P::cores, &CoreParams::max_radius_px, 4.0, 400.0,
+                    "Depth only: a hole larger than a disk of this radius is no core, px"));
+  t.push_back(field("cores.rim_agreement_m", &P::cores, &CoreParams::rim_agreement_m, 0.01, 2.0,
+                    "Depth only: a hole is a core when its rim lies within this of the sonar range, m"));
+  t.push_back(field("cores.min_pixels", &P::cores, &CoreParams::min_pixels, 1, 100000,
+                    "A core of fewer pixels is no candidate of its own"));
+  t.push_back(field("cores.min_ring_fill", &P::cores, &CoreParams::min_ring_fill, 0.3, 1.0,
+                    "A cored speckle's disk ends at the first ring with less than this share of returns"));
+  t.push_back(field("cores.halo_factor", &P::cores, &CoreParams::halo_factor, 1.0, 10.0,
+                    "A cored speckle's disk may be up to this times the radius law's R (its halo)"));
   t.push_back(field("circularity.threshold", &P::circularity, &CircularityParams::threshold, 0.0, 1.0,
                     "Lowest 4 pi A / P^2 of a speckle (preset 3: 0.5, preset 2: 0.56)"));
   t.push_back(field("circularity.depth_band_m", &P::circularity, &CircularityParams::depth_band_m, 0.01, 2.0,

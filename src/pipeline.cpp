@@ -82,7 +82,8 @@ GLASSFUSE_SIMD_CLONES int take_run(const float* __restrict z, int x0, int x1, ui
 // may cut a large speckle short; then its centre pair must still be measured).
 bool inside_measured_island(const std::vector<CandidateRecord>& measured, const SpeckleCandidate& pair) {
   for (const CandidateRecord& m : measured) {
-    if (!m.blob.found || m.blob.runs_out_of_patch || m.kernel_radius < pair.kernel_radius) continue;
+    // A cored speckle's disk was measured about its core, whatever kernel would have found it.
+    if (!m.blob.found || m.blob.runs_out_of_patch || (!m.from_core && m.kernel_radius < pair.kernel_radius)) continue;
     const cv::Point2f d = pair.pixel - m.blob.centroid;
     const double r = speckle_radius_px(m.blob);
     if (d.x * d.x + d.y * d.y <= r * r) return true;
@@ -117,6 +118,7 @@ void Pipeline::set_parameters(const PipelineParameters& params) {
   validate(params);
   params_ = params;
   detector_ = ScaledSpeckleDetector(params.speckle);
+  cores_ = SpeckleCores(params.cores);
   circularity_ = CircularityCheck(params.circularity);
   empty_space_ = EmptySpaceCheck(params.empty_space);
   tracker_.set_params(params.tracker);
@@ -209,8 +211,19 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
   if (assess_sonar(sonar, frame.stamp_ns, sizing) == SonarStatus::kUsed) sizing_range = sonar->range_m;
   r.expected_radius_px = sizing_range ? expected_speckle_radius_px(params_.speckle, *sizing_range) : 0.0;
   r.scales_scored = 0;
+  r.amplitude = assess_amplitude(frame.amplitude, raw.size(), params_.cores.use_amplitude);
+  r.core_pixels = 0;
   if (r.valid_pixels) {
-    const auto& pairs = detector_.detect(valid_, speckle_roi(raw.size(), frame.intrinsics, params_.roi), sizing_range);
+    const cv::Rect roi = speckle_roi(raw.size(), frame.intrinsics, params_.roi);
+    if (params_.cores.enabled) {
+      static const cv::Mat kNoAmplitude;
+      // A core lies inside its speckle: no hole larger than the size check's bound is one.
+      const double bound = r.expected_radius_px * params_.speckle.radius_tolerance * speckle_bank_step(params_.speckle);
+      r.core_pixels = cores_.find(valid_, metric_, r.amplitude == AmplitudeStatus::kUsed ? frame.amplitude : kNoAmplitude,
+                                  roi, sizing_range, bound, detection_valid_, core_);
+    }
+    const cv::Mat& detection_map = params_.cores.enabled ? detection_valid_ : valid_;
+    const auto& pairs = detector_.detect(detection_map, roi, sizing_range);
     r.scales_scored = static_cast<int>(detector_.active_scales().size());
     empty_space_.prepare(valid_);
     // Straight edges (frames, mullions) give many disk/ring pairs; a speckle floats in empty space.
@@ -224,38 +237,8 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
     std::sort(ranked_.begin(), ranked_.end());
     r.timings.speckle_us = micros_since(mark);
     const size_t budget = static_cast<size_t>(params_.speckle.max_candidates);
-    for (size_t k = 0; k < ranked_.size() && r.candidates.size() < budget; ++k) {
-      const SpeckleCandidate& c = pairs[ranked_[k].second];
-      // A pair inside an island already measured is that blob again (a small kernel on a cored
-      // speckle's rim): it is not measured twice and does not spend the budget.
-      if (inside_measured_island(r.candidates, c)) continue;
-      CandidateRecord record;
-      record.pixel = c.pixel;
-      record.disk_score = c.disk_score;
-      record.ring_score = c.ring_score;
-      record.kernel_radius = c.kernel_radius;
-      // The patch keeps the paper's 2 r_B around the kernel that found the candidate.
-      const int patch = std::max(params_.circularity.patch_radius, 2 * c.kernel_radius);
-      const int close = static_cast<int>(std::lround(params_.circularity.close_fraction * c.kernel_radius));
-      record.blob = circularity_.measure(metric_, c.pixel, patch, close);
-      if (!record.blob.found) {
-        record.outcome = CandidateOutcome::kNoBlob;
-      } else if (record.blob.runs_out_of_patch) {
-        record.outcome = CandidateOutcome::kNotIsland;
-      } else if (!speckle_size_follows_law(record.blob, frame.intrinsics, params_.speckle)) {
-        record.outcome = CandidateOutcome::kWrongSize;
-      } else if (!circularity_.passes(record.blob)) {
-        record.outcome = CandidateOutcome::kNotCircular;
-      } else if (record.incidence = measure_incidence(metric_, record.blob, params_.circularity.depth_band_m,
-                                                      frame.intrinsics, params_.incidence);
-                 !incidence_passes(record.incidence, params_.incidence)) {
-        record.outcome = CandidateOutcome::kOblique;
-      } else {
-        record.empty_ratio = static_cast<float>(empty_space_.filled_ratio(record.blob.bbox));
-        record.outcome = empty_space_.passes(record.empty_ratio) ? CandidateOutcome::kTentative
-                                                                 : CandidateOutcome::kNotEmpty;
-      }
-      // Two candidates on one blob are one observation (the skip above does not catch a larger
+    auto admit = [&](CandidateRecord& record) {
+      // Two candidates on one blob are one observation (the skip below does not catch a larger
       // kernel measuring, after a smaller one, the same blob: its measure is kept, not merged).
       bool duplicate = false;
       for (int index : observation_candidate_) duplicate = duplicate || r.candidates[static_cast<size_t>(index)].blob.bbox == record.blob.bbox;
@@ -269,6 +252,34 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
         observation_candidate_.push_back(static_cast<int>(r.candidates.size()));
       }
       r.candidates.push_back(record);
+    };
+    // A saturated core is a candidate of its own, first: its halo may be any size (it need not fit
+    // a kernel), and the pairs on its rim are then skipped as the same island.
+    for (const CoreBlob& core : cores_.blobs()) {
+      if (r.candidates.size() >= budget) break;
+      CandidateRecord record;
+      record.from_core = true;
+      record.pixel = core.centroid;
+      const double radius = r.expected_radius_px > 0 ? r.expected_radius_px : std::sqrt(core.area / M_PI);
+      record.kernel_radius = std::max(1, static_cast<int>(std::lround(radius / params_.speckle.kernel_fill)));
+      judge_cored(record, frame.intrinsics);
+      admit(record);
+    }
+    for (size_t k = 0; k < ranked_.size() && r.candidates.size() < budget; ++k) {
+      const SpeckleCandidate& c = pairs[ranked_[k].second];
+      // A pair inside an island already measured is that blob again (a small kernel on a cored
+      // speckle's rim): it is not measured twice and does not spend the budget.
+      if (inside_measured_island(r.candidates, c)) continue;
+      CandidateRecord record;
+      record.pixel = c.pixel;
+      record.disk_score = c.disk_score;
+      record.ring_score = c.ring_score;
+      record.kernel_radius = c.kernel_radius;
+      // The patch keeps the paper's 2 r_B around the kernel that found the candidate.
+      const int patch = std::max(params_.circularity.patch_radius, 2 * c.kernel_radius);
+      const int close = static_cast<int>(std::lround(params_.circularity.close_fraction * c.kernel_radius));
+      judge(record, frame.intrinsics, patch, close);
+      admit(record);
     }
   }
   const std::vector<int>& assignment = tracker_.update(observations_, frame.stamp_ns);
@@ -326,6 +337,70 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
   write_fused(raw);
   r.timings.total_us = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
   return r;
+}
+
+void Pipeline::judge(CandidateRecord& record, const CameraIntrinsics& intrinsics, int patch, int close) {
+  record.blob = circularity_.measure(metric_, record.pixel, patch, close, params_.cores.enabled ? core_ : cv::Mat());
+  if (!record.blob.found) {
+    record.outcome = CandidateOutcome::kNoBlob;
+  } else if (record.blob.runs_out_of_patch) {
+    record.outcome = CandidateOutcome::kNotIsland;
+  } else if (!speckle_size_follows_law(record.blob, intrinsics, params_.speckle)) {
+    record.outcome = CandidateOutcome::kWrongSize;
+  } else if (!circularity_.passes(record.blob)) {
+    record.outcome = CandidateOutcome::kNotCircular;
+  } else {
+    judge_surroundings(record, intrinsics);
+  }
+}
+
+void Pipeline::judge_cored(CandidateRecord& record, const CameraIntrinsics& intrinsics) {
+  const int patch = std::max(params_.circularity.patch_radius, 2 * record.kernel_radius);
+  const int close = static_cast<int>(std::lround(params_.circularity.close_fraction * record.kernel_radius));
+  record.blob = circularity_.measure(metric_, record.pixel, patch, close, core_);
+  if (!record.blob.found) {
+    record.outcome = CandidateOutcome::kNoBlob;
+    return;
+  }
+  // The disk about the core, out to the largest halo the size check admits at the blob's distance.
+  const double expected = expected_speckle_radius_px(params_.speckle, speckle_distance_m(record.blob, intrinsics));
+  const int reach = std::max(patch, static_cast<int>(std::ceil(1.25 * params_.cores.halo_factor * expected)));
+  record.disk = cored_disk_.measure(metric_, core_, record.pixel, record.blob.depth_m,
+                                    static_cast<float>(params_.circularity.depth_band_m), reach, params_.cores.min_ring_fill);
+  if (!record.disk.found) {
+    record.outcome = CandidateOutcome::kNoBlob;
+    return;
+  }
+  // The disk stands for the blob: its centre, size and box (the halo beyond it, and the frame it
+  // may touch, are not the speckle). Its fill is its roundness: every ring inside is mostly filled.
+  SpeckleBlob& blob = record.blob;
+  blob.centroid = record.disk.centre;
+  blob.bbox = record.disk.bbox;
+  blob.area_px = static_cast<float>(M_PI * record.disk.radius_px * record.disk.radius_px);
+  blob.circularity = static_cast<float>(record.disk.fill);
+  blob.runs_out_of_patch = record.disk.reaches_limit;
+  const double tolerance = params_.speckle.radius_tolerance * speckle_bank_step(params_.speckle);
+  const bool judge_size = params_.speckle.scale_mode == ScaleMode::kSonar;
+  if (blob.runs_out_of_patch) {
+    record.outcome = CandidateOutcome::kNotIsland;
+  } else if (judge_size && (record.disk.radius_px < expected / tolerance ||
+                            record.disk.radius_px > expected * std::max(tolerance, params_.cores.halo_factor))) {
+    record.outcome = CandidateOutcome::kWrongSize;
+  } else if (!circularity_.passes(blob)) {
+    record.outcome = CandidateOutcome::kNotCircular;
+  } else {
+    judge_surroundings(record, intrinsics);
+  }
+}
+
+void Pipeline::judge_surroundings(CandidateRecord& record, const CameraIntrinsics& intrinsics) {
+  record.incidence = measure_incidence(metric_, record.blob, params_.circularity.depth_band_m, intrinsics, params_.incidence);
+  if (!incidence_passes(record.incidence, params_.incidence)) {
+    record.outcome = CandidateOutcome::kOblique;
+    return;
+  }
+  record.empty_ratio = static_cast<float>(empty_space_.filled_ratio(record.blob.bbox));
+  record.outcome = empty_space_.passes(record.empty_ratio) ? CandidateOutcome::kTentative : CandidateOutcome::kNotEmpty;
 }
 
 void Pipeline::fill_region(const GlassDetection& detection, int region, const CameraIntrinsics& intrinsics,

@@ -23,7 +23,7 @@ glassfuse_test(test_dds_slow_start SOURCES dds/test_slow_start_warning.cpp LIBS 
 glassfuse_test(test_core
   SOURCES core/test_speckle_detector.cpp core/test_speckle_scales.cpp core/test_verification.cpp core/test_tracker.cpp
           core/test_reprojection.cpp core/test_sonar_filter.cpp core/test_pipeline.cpp core/test_parameters.cpp
-          core/test_speckle_incidence.cpp core/test_speckle_size.cpp core/test_speckle_island.cpp core/test_speckle_budget.cpp core/test_empty_regions.cpp
+          core/test_speckle_incidence.cpp core/test_speckle_size.cpp core/test_speckle_island.cpp core/test_speckle_budget.cpp core/test_speckle_cores.cpp core/test_empty_regions.cpp
           core/test_outer_contours.cpp core/test_depth_image.cpp core/test_roi.cpp core/test_median.cpp
   LIBS glassfuse_core GTest::gtest_main)
 glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_scenario_file.cpp io/test_dataset.cpp io/test_input_limits.cpp io/test_output_safety.cpp
@@ -33,7 +33,7 @@ glassfuse_test(test_occupancy SOURCES occupancy/test_occupancy_map.cpp occupancy
   LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_map SOURCES map/test_camera_motion.cpp map/test_pane_map.cpp map/test_map_stage.cpp map/test_map_fill.cpp map/test_prior_map.cpp map/test_wall_openings.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp tools/test_eval_bins.cpp LIBS glassfuse_tools GTest::gtest_main)
-glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp sim/test_camera_roll.cpp LIBS glassfuse_io GTest::gtest_main)
+glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp sim/test_camera_roll.cpp sim/test_tof_sensor.cpp LIBS glassfuse_io GTest::gtest_main)
 
 glassfuse_test(test_codec SOURCES codec/test_codec.cpp LIBS glassfuse_codec glassfuse_sim glassfuse_io PkgConfig::ZSTD GTest::gtest_main)
 glassfuse_test(test_seq_gap_counter SOURCES dds_tools/test_seq_gap_counter.cpp LIBS glassfuse_dds_tools GTest::gtest_main)

@@ -28,6 +28,15 @@ glassfuse:
       score_max: 0.9
       peak_radius: 5  # px
       max_candidates: 64  # blobs measured per frame, most isolated pairs first (docs/pipeline.md, "Pairs"; was 16)
+    cores:  # a speckle's saturated core put back before the kernels (docs/pipeline.md, "Saturated cores")
+      enabled: true
+      use_amplitude: true  # read saturation from the amplitude image when the frame has one
+      saturated_at: 65535  # amplitude counts of a saturated pixel (the driver's full scale)
+      max_radius_px: 90.0  # depth only: a larger hole is no core, px
+      rim_agreement_m: 0.25  # depth only: the hole's rim within this of the sonar range, m
+      min_pixels: 3  # a smaller core is no candidate of its own
+      min_ring_fill: 0.75  # a cored speckle's disk ends at the first ring less filled than this
+      halo_factor: 4.5  # its disk may be up to this times the radius law's R (the halo)
     circularity:
       threshold: 0.56
       depth_band_m: 0.15  # m

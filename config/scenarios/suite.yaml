@@ -125,6 +125,42 @@ rows:
   - {id: mirror_no_glass, table: scenes, label: "Mirror, no glass (FP frames)", scenario: mirror_no_glass.yaml,
      preset: preset3, modes: scale_modes}
 
+  # Issue 25, close range under the physical sensor model (docs/simulator.md, "The physical sensor
+  # model"): the speckle's size, core and halo come out of the image formation. By 0.5 m bin from
+  # 0.3 to 4.0 m, each scale mode with and without the amplitude image (close_modes). The sweeps
+  # move one physical parameter to each end of its documented range on the same approach.
+  - {id: close_head_on, table: close range, label: "Close head-on, physical", scenario: close_head_on_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance}
+  - {id: close_angled_10, table: close range, label: "Close, pane 10 deg, physical", scenario: close_angled_10_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance}
+  - {id: close_small_pane, table: close range, label: "Close, 35 cm pane in a door", scenario: close_small_pane_physical.yaml,
+     preset: preset3, modes: close_modes, bins: distance}
+  - {id: close_exposure_short, table: close range, label: "Close head-on, short exposure", scenario: close_head_on_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.12}}
+  - {id: close_exposure_long, table: close range, label: "Close head-on, long exposure", scenario: close_head_on_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.5}}
+  - {id: close_clean_lens, table: close range, label: "Close head-on, clean lens (eta 1 %)", scenario: close_head_on_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance, sensor: {scatter_fraction: 0.01}}
+  - {id: close_hazy_lens, table: close range, label: "Close head-on, hazy lens (eta 15 %)", scenario: close_head_on_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance, sensor: {scatter_fraction: 0.15}}
+  - {id: close_high_threshold, table: close range, label: "Close head-on, validity 2 % of full well", scenario: close_head_on_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance, sensor: {min_amplitude: 0.02}}
+  - {id: close_thin_ring, table: close range, label: "Close head-on, validity 10 % (thin rings)", scenario: close_head_on_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance, sensor: {min_amplitude: 0.1}}
+  - {id: close_no_saturation, table: close range, label: "Close head-on, no full well", scenario: close_head_on_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance, sensor: {saturation: false}}
+  - {id: close_no_multipath, table: close range, label: "Close head-on, no multipath", scenario: close_head_on_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance, sensor: {multipath_strength: 0}}
+  - {id: close_radius_law, table: close range, label: "Close head-on, radius law model", scenario: close_head_on_physical.yaml,
+     preset: preset1, modes: close_modes, bins: distance, sensor: {model: radius_law}}
+  # No glass under the physical model: a filled core must not make glass of a diffuse object.
+  - {id: physical_no_glass_room, table: close range, label: "No glass room, physical (FP frames)", scenario: no_glass_room.yaml,
+     preset: preset3, modes: close_modes, sensor: {model: physical}}
+  - {id: physical_shelving, table: close range, label: "Open shelving, physical (FP frames)", scenario: shelving_no_glass.yaml,
+     preset: preset3, modes: close_modes, sensor: {model: physical}}
+  - {id: physical_pole, table: close range, label: "Pole in open air, physical (FP frames)", scenario: pole_open_air.yaml,
+     preset: preset3, modes: close_modes, sensor: {model: physical}}
+
   # The pane map (docs/map.md) under imperfect odometry: 1 % of the distance travelled as drift.
   - {id: map_drift_1pct, table: ablation, label: "Vicon auto, 1 % odometry drift", scenario: vicon_autonomous.yaml,
      preset: preset3, odometry: {drift_fraction: 0.01}, compare_map: true}
@@ -151,3 +187,11 @@ mode_sets:
     - {speckle.scale_mode: fixed}
     - {speckle.scale_mode: sonar}
     - {speckle.scale_mode: multi}
+  # Issue 25: each scale mode from depth alone and with the amplitude image (the physical model's).
+  close_modes:
+    - {speckle.scale_mode: fixed, cores.use_amplitude: false}
+    - {speckle.scale_mode: fixed, cores.use_amplitude: true}
+    - {speckle.scale_mode: sonar, cores.use_amplitude: false}
+    - {speckle.scale_mode: sonar, cores.use_amplitude: true}
+    - {speckle.scale_mode: multi, cores.use_amplitude: false}
+    - {speckle.scale_mode: multi, cores.use_amplitude: true}

@@ -23,6 +23,7 @@ struct SpeckleBlob {
   float depth_m = 0;          // mean depth of the blob's returns
   float area_px = 0;          // area inside the outer contour (saturated core included)
   float circularity = 0;
+  int core_pixels = 0;        // saturated core (SpeckleCores) inside the outer contour
   // Its outline meets a side of the patch that lies inside the image: the returns go on beyond
   // the patch, so the blob is the end of something larger (a pole's top, a banner, a band on the
   // glass), clipped round by the patch, not a speckle floating in empty space.
@@ -37,7 +38,10 @@ class CircularityCheck {
   // `metric` is the filtered depth (CV_32FC1, metres, 0 = none).
   // `patch_radius` overrides the parameter (a larger kernel's candidate needs a larger patch);
   // `close_radius` > 0 closes the blob's mask by that many pixels before its outline is traced.
-  SpeckleBlob measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius = 0, int close_radius = 0);
+  // `core` (CV_8UC1 of metric's size, or empty): saturated core pixels, part of a blob at any depth
+  // (they have none); its depth comes from its returns alone.
+  SpeckleBlob measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius = 0, int close_radius = 0,
+                      const cv::Mat& core = cv::Mat());
   bool passes(const SpeckleBlob& blob) const { return blob.found && blob.circularity >= params_.threshold; }
 
  private:

@@ -7,6 +7,7 @@
 #include <vector>
 #include <opencv2/core.hpp>
 
+#include "glassfuse/cored_speckle.hpp"
 #include "glassfuse/depth_image.hpp"
 #include "glassfuse/pipeline_parameters.hpp"
 #include "glassfuse/speckle_scales.hpp"
@@ -37,9 +38,11 @@ const char* candidate_outcome_name(CandidateOutcome outcome);
 
 struct CandidateRecord {
   cv::Point2f pixel;
+  bool from_core = false;  // a saturated core's centroid (SpeckleCores), not a disk/ring pair
   float disk_score = 0, ring_score = 0;
   int kernel_radius = 0;   // r_B of the scale that found it, image pixels
   SpeckleBlob blob;
+  CoredDisk disk;          // a cored blob's disk about its core (found only for cored blobs)
   BlobIncidence incidence;
   float empty_ratio = 1;
   CandidateOutcome outcome = CandidateOutcome::kNoBlob;
@@ -59,6 +62,8 @@ struct PipelineResult {
   double sonar_age_s = 0;     // when sonar == kUsed: the frame's stamp minus the reading's (< 0: a later reading)
   double sonar_cutoff_m = 0;
   double expected_radius_px = 0;  // the radius law at the sonar range (0: no usable reading)
+  AmplitudeStatus amplitude = AmplitudeStatus::kAbsent;  // whether the frame's amplitude image was read
+  int core_pixels = 0;            // saturated core pixels put back for the detector (SpeckleCores)
   int scales_scored = 0;          // kernel scales scored this frame
   int filtered_pixels = 0;    // removed by the sonar filter
   bool valid_pixels = false;  // false: the frame had no return at all
@@ -99,9 +104,14 @@ class Pipeline {
   void fill_region(const GlassDetection& detection, int region, const CameraIntrinsics& intrinsics,
                    GlassDetection& out);
   void write_fused(const cv::Mat& raw);
+  void judge(CandidateRecord& record, const CameraIntrinsics& intrinsics, int patch, int close);
+  void judge_cored(CandidateRecord& record, const CameraIntrinsics& intrinsics);
+  void judge_surroundings(CandidateRecord& record, const CameraIntrinsics& intrinsics);
 
   PipelineParameters params_;
   ScaledSpeckleDetector detector_;
+  SpeckleCores cores_;
+  CoredDiskMeasure cored_disk_;
   CircularityCheck circularity_;
   EmptySpaceCheck empty_space_;
   SpeckleTracker tracker_;
@@ -109,6 +119,8 @@ class Pipeline {
 
   cv::Mat metric_;     // CV_32FC1 metres, 0 = none, sonar-filtered
   cv::Mat valid_;      // CV_8UC1 0/1 of metric_
+  cv::Mat detection_valid_;  // valid_ with the saturated cores set (what the kernels read)
+  cv::Mat core_;       // CV_8UC1 1 at core pixels (SpeckleCores)
   cv::Mat unfiltered_; // CV_32FC1 metres before the sonar filter, on frames with a confirmed speckle
   cv::Mat occupied_;   // CV_8UC1 1 where a pixel bounds the pane (plane_cut.hpp)
   cv::Mat fill_;       // CV_32FC1 fill depth where mask_ is set

@@ -10,6 +10,7 @@
 #include "glassfuse/reprojection.hpp"
 #include "glassfuse/roi.hpp"
 #include "glassfuse/sonar_filter.hpp"
+#include "glassfuse/speckle_cores.hpp"
 #include "glassfuse/speckle_detector.hpp"
 #include "glassfuse/speckle_incidence.hpp"
 #include "glassfuse/tracker.hpp"
@@ -21,6 +22,7 @@ struct PipelineParameters {
   SonarFilterParams sonar;
   RoiParams roi;
   SpeckleParams speckle;
+  CoreParams cores;
   CircularityParams circularity;
   IncidenceParams incidence;
   EmptySpaceParams empty_space;

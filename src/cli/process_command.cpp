@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "glassfuse/parameter_table.hpp"
 #include "glassfuse/pipeline.hpp"
 #include "glassfuse/speckle_size.hpp"
 

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -153,9 +154,59 @@ void add_wall(const sim::SceneObject& wall, std::vector<Opening> openings, std::
   piece(x, w / 2, -h / 2, h / 2, sim::Material::kOpaque, "/strip");
 }
 
+// The physical sensor model (docs/simulator.md, "The physical sensor model"); a number outside its
+// physical range is refused with its line, as everywhere in a scenario.
+void read_sensor(const Reader& r, const YAML::Node& k, sim::ToFSensorModel& m) {
+  r.keys(k, {"model", "white_saturation_range_m", "diffuse_albedo", "min_amplitude", "ambient", "saturation",
+             "depth_noise_ref_m", "ambiguity_range_m", "relative_illumination_exponent", "glass_transmittance",
+             "psf_core_sigma_px", "scatter_fraction", "scatter_core_px", "scatter_exponent", "illuminator_aperture_m",
+             "specular_lobe_deg", "multipath_strength", "multipath_cell_px"},
+         "sensor");
+  std::string model = "radius_law";
+  r.get(k, "model", model);
+  if (model == "physical") m.kind = sim::SensorModelKind::kPhysical;
+  else if (model == "radius_law") m.kind = sim::SensorModelKind::kRadiusLaw;
+  else r.fail(k["model"], "sensor.model must be physical or radius_law, not '" + model.substr(0, 200) + "'");
+  const std::initializer_list<std::pair<const char*, double*>> numbers = {
+      {"white_saturation_range_m", &m.white_saturation_range_m}, {"diffuse_albedo", &m.diffuse_albedo},
+      {"min_amplitude", &m.min_amplitude}, {"ambient", &m.ambient}, {"depth_noise_ref_m", &m.depth_noise_ref_m},
+      {"ambiguity_range_m", &m.ambiguity_range_m}, {"relative_illumination_exponent", &m.relative_illumination_exponent},
+      {"glass_transmittance", &m.glass_transmittance}, {"psf_core_sigma_px", &m.psf_core_sigma_px},
+      {"scatter_fraction", &m.scatter_fraction}, {"scatter_core_px", &m.scatter_core_px},
+      {"scatter_exponent", &m.scatter_exponent}, {"illuminator_aperture_m", &m.illuminator_aperture_m},
+      {"specular_lobe_deg", &m.specular_lobe_deg}, {"multipath_strength", &m.multipath_strength}};
+  for (const auto& [key, out] : numbers) {
+    r.get(k, key, *out);
+    if (!std::isfinite(*out)) r.fail(k[key], std::string("sensor.") + key + " must be a finite number");
+  }
+  r.get(k, "saturation", m.saturation);
+  r.get(k, "multipath_cell_px", m.multipath_cell_px);
+  auto require = [&](const char* key, bool ok, const char* rule) {
+    if (!ok) r.fail(k[key] ? k[key] : k, std::string("sensor.") + key + " must be " + rule);
+  };
+  require("white_saturation_range_m", m.white_saturation_range_m > 0 && m.white_saturation_range_m <= 10, "in (0, 10]");
+  require("diffuse_albedo", m.diffuse_albedo >= 0 && m.diffuse_albedo <= 1, "in [0, 1]");
+  require("min_amplitude", m.min_amplitude > 0 && m.min_amplitude < 1, "in (0, 1)");
+  require("ambient", m.ambient >= 0 && m.ambient < 1, "in [0, 1)");
+  require("depth_noise_ref_m", m.depth_noise_ref_m >= 0 && m.depth_noise_ref_m <= 1, "in [0, 1]");
+  require("ambiguity_range_m", m.ambiguity_range_m >= 1 && m.ambiguity_range_m <= 100, "in [1, 100]");
+  require("relative_illumination_exponent", m.relative_illumination_exponent >= 0 && m.relative_illumination_exponent <= 8,
+          "in [0, 8]");
+  require("glass_transmittance", m.glass_transmittance > 0 && m.glass_transmittance <= 1, "in (0, 1]");
+  require("psf_core_sigma_px", m.psf_core_sigma_px >= 0 && m.psf_core_sigma_px <= 10, "in [0, 10]");
+  require("scatter_fraction", m.scatter_fraction >= 0 && m.scatter_fraction <= 0.5, "in [0, 0.5]");
+  require("scatter_core_px", m.scatter_core_px > 0 && m.scatter_core_px <= 100, "in (0, 100]");
+  require("scatter_exponent", m.scatter_exponent > 2 && m.scatter_exponent <= 6, "in (2, 6]");
+  require("illuminator_aperture_m", m.illuminator_aperture_m >= 0 && m.illuminator_aperture_m <= 0.1, "in [0, 0.1]");
+  require("specular_lobe_deg", m.specular_lobe_deg >= 0 && m.specular_lobe_deg <= 10, "in [0, 10]");
+  require("multipath_strength", m.multipath_strength >= 0 && m.multipath_strength <= 10, "in [0, 10]");
+  require("multipath_cell_px", m.multipath_cell_px >= 4 && m.multipath_cell_px <= 64, "in [4, 64]");
+}
+
 sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
   const Reader r(path);
-  r.keys(root, {"name", "description", "seed", "frames", "rate_hz", "camera", "tof", "speckle", "sonar", "trajectory", "objects"},
+  r.keys(root, {"name", "description", "seed", "frames", "rate_hz", "camera", "tof", "speckle", "sensor", "sonar", "trajectory",
+                "objects"},
          "the scenario");
   sim::Scenario s;
   r.get(root, "name", s.name);
@@ -206,6 +257,7 @@ sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
     require("off_axis_exponent", m.off_axis_exponent >= 0, ">= 0");
     require("glass_reflectance", m.glass_reflectance > 0 && m.glass_reflectance <= 1, "in (0, 1]");
   }
+  if (const auto k = root["sensor"]) read_sensor(r, k, s.sensor);
   if (const auto n = root["sonar"]) {
     auto& m = s.sonar;
     r.section<double>(n, "sonar", {{"rate_hz", &m.rate_hz}, {"half_angle_deg", &m.half_angle_deg},
@@ -360,6 +412,10 @@ sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {
 }
 
 }  // namespace
+
+void read_sensor_model(const std::string& where, const YAML::Node& node, sim::ToFSensorModel& model) {
+  read_sensor(Reader(where), node, model);
+}
 
 sim::Scenario load_scenario(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw ScenarioError(path + ": cannot open scenario file");

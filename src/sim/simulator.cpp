@@ -87,6 +87,28 @@ SimulatedFrame Simulator::render(int index) const {
   frame.gt_mask = cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(0));
   frame.gt_depth_mm = cv::Mat(cam.height, cam.width, CV_16UC1, cv::Scalar(0));
   const double grazing_cos = std::cos(tof.grazing_deg * M_PI / 180.0);
+  // The physical model decides validity by amplitude, not by a range cut: it takes every return.
+  const bool physical = scenario_.sensor.kind == SensorModelKind::kPhysical;
+  const ToFSensorModel& sensor = scenario_.sensor;
+  std::vector<PixelReturn> pixel_returns;
+  std::vector<MultipathPatch> patches;
+  if (physical) pixel_returns.resize(static_cast<size_t>(cam.width) * static_cast<size_t>(cam.height));
+  const int cell = std::max(1, sensor.multipath_cell_px);
+  auto record = [&](int u, int v, const Eigen::Vector3d& ray, const Eigen::Vector3d& d, const Hit& hit, double albedo) {
+    PixelReturn& p = pixel_returns[static_cast<size_t>(v) * static_cast<size_t>(cam.width) + static_cast<size_t>(u)];
+    p.depth_m = hit.t;
+    p.range_m = hit.t * d.norm();
+    p.cos_incidence = std::abs(hit.normal.dot(d)) / d.norm();
+    p.albedo = albedo;
+    if (sensor.multipath_strength > 0 && u % cell == cell / 2 && v % cell == cell / 2) {
+      Eigen::Vector3d normal = pose.rotation.transpose() * hit.normal;
+      const Eigen::Vector3d point = hit.t * ray;
+      if (normal.dot(point) > 0) normal = -normal;
+      patches.push_back({u / cell, v / cell, point, normal, albedo});
+    }
+  };
+  const double range_cut = physical ? 65.0 : tof.max_range_m;
+  const double behind_cut = physical ? 65.0 : tof.glass_transmit_range_m;
 
   auto returns = [&](const Hit& hit, const Eigen::Vector3d& d, double max_range) {
     const double incidence = std::abs(hit.normal.dot(d)) / d.norm();
@@ -106,7 +128,10 @@ SimulatedFrame Simulator::render(int index) const {
         first_solid.at<int>(v, u) = hit.object;
         solid_depth.at<double>(v, u) = hit.t;
         // A mirror sends the illuminator's light away except at its spot: no diffuse return.
-        if (material(hit) != Material::kMirror && returns(hit, d, tof.max_range_m)) clean.at<double>(v, u) = hit.t;
+        if (material(hit) != Material::kMirror && returns(hit, d, range_cut)) {
+          clean.at<double>(v, u) = hit.t;
+          if (physical) record(u, v, ray, d, hit, sensor.diffuse_albedo);
+        }
         continue;
       }
       if (hit.t <= tof.max_range_m) frame.gt_mask.at<uint8_t>(v, u) = 255;
@@ -117,11 +142,21 @@ SimulatedFrame Simulator::render(int index) const {
       if (geometry_.intersect(pose.position, d, hit.t + 1e-6, true, behind)) {
         first_solid.at<int>(v, u) = behind.object;
         solid_depth.at<double>(v, u) = behind.t;
-        if (material(behind) != Material::kMirror && returns(behind, d, tof.glass_transmit_range_m)) {
+        if (material(behind) != Material::kMirror && returns(behind, d, behind_cut)) {
           clean.at<double>(v, u) = behind.t;
+          // Through the pane twice (panes behind it are not counted: the first one dominates).
+          if (physical) {
+            record(u, v, ray, d, behind, sensor.diffuse_albedo * sensor.glass_transmittance * sensor.glass_transmittance);
+          }
         }
       }
     }
+  }
+  if (physical) {
+    const std::vector<DrawnSpot> spots =
+        render_physical(pose, pixel_returns, patches, first_glass, first_solid, random, frame);
+    frame.truth = frame_truth(index, pose, first_glass, frame.gt_mask, spots);
+    return frame;
   }
   const std::vector<DrawnSpot> spots =
       draw_specular_spots(pose, first_glass, glass_depth, first_solid, solid_depth, random, clean, frame);
@@ -149,13 +184,9 @@ SimulatedFrame Simulator::render(int index) const {
   return frame;
 }
 
-std::vector<Simulator::DrawnSpot> Simulator::draw_specular_spots(const Pose& pose, const cv::Mat& first_glass,
-                                                                 const cv::Mat& glass_depth, const cv::Mat& first_solid,
-                                                                 const cv::Mat& solid_depth, std::mt19937_64& random,
-                                                                 cv::Mat& clean, SimulatedFrame& frame) const {
+std::vector<Simulator::SpotGeometry> Simulator::spot_geometry(const Pose& pose, double max_range_m) const {
   const auto& spk = scenario_.speckle;
-  const auto& cam = scenario_.camera;
-  std::vector<DrawnSpot> spots(geometry_.primitives().size());
+  std::vector<SpotGeometry> spots(geometry_.primitives().size());
   // The illuminator sits beside the lens; the camera sees its mirror image at the mirror point.
   const Eigen::Vector3d illuminator = pose.position + spk.illuminator_offset_m * pose.rotation.col(0);
   for (size_t i = 0; i < geometry_.primitives().size(); ++i) {
@@ -164,35 +195,112 @@ std::vector<Simulator::DrawnSpot> Simulator::draw_specular_spots(const Pose& pos
     if ((!pane && !mirror) || p.object.kind != SceneObject::Kind::kRectangle) continue;
     const Eigen::Vector3d n = p.axes.col(2);
     const double distance = std::abs(n.dot(p.object.centre - pose.position));
-    if (distance > spk.max_range_m || distance < scenario_.tof.min_range_m) continue;
+    if (distance > max_range_m || distance < scenario_.tof.min_range_m) continue;
     const Eigen::Vector3d point = mirror_point(pose.position, illuminator, p.object.centre, n);
     const Eigen::Vector2d local = geometry_.local(static_cast<int>(i), point);
     if (!geometry_.inside(static_cast<int>(i), local) || geometry_.on_sticker(static_cast<int>(i), local)) continue;
     const Eigen::Vector3d in_camera = pose.rotation.transpose() * (point - pose.position);
     if (in_camera.z() <= 0) continue;
-    DrawnSpot& spot = spots[i];
+    SpotGeometry& spot = spots[i];
+    spot.exists = true;
+    spot.pane = pane;
     spot.u = intrinsics_.fx * in_camera.x() / in_camera.z() + intrinsics_.cx;
     spot.v = intrinsics_.fy * in_camera.y() / in_camera.z() + intrinsics_.cy;
-    double reflectance = pane ? spk.glass_reflectance : p.object.reflectance;
+    spot.distance_m = distance;
+    spot.range_m = in_camera.norm();
+    spot.depth_m = in_camera.z();
+    spot.reflectance = pane ? spk.glass_reflectance : p.object.reflectance;
     if (mirror) {
       // Seen through a pane, the light crosses it twice: (1 - R)^2 of it is left.
       Hit hit;
       const Eigen::Vector3d to_point = point - pose.position;
       if (geometry_.intersect(pose.position, to_point, 1e-9, false, hit) && hit.t < 1.0 - 1e-9 &&
           geometry_.primitives()[static_cast<size_t>(hit.object)].object.material == Material::kGlass) {
-        reflectance *= (1.0 - spk.glass_reflectance) * (1.0 - spk.glass_reflectance);
+        spot.reflectance *= (1.0 - spk.glass_reflectance) * (1.0 - spk.glass_reflectance);
       }
     }
-    const double off_axis = std::acos(std::clamp(in_camera.z() / in_camera.norm(), -1.0, 1.0));
-    spot.shape = speckle_shape(spk, distance, off_axis, reflectance);
+    spot.off_axis_rad = std::acos(std::clamp(in_camera.z() / in_camera.norm(), -1.0, 1.0));
+  }
+  return spots;
+}
+
+std::vector<Simulator::DrawnSpot> Simulator::draw_specular_spots(const Pose& pose, const cv::Mat& first_glass,
+                                                                 const cv::Mat& glass_depth, const cv::Mat& first_solid,
+                                                                 const cv::Mat& solid_depth, std::mt19937_64& random,
+                                                                 cv::Mat& clean, SimulatedFrame& frame) const {
+  const auto& spk = scenario_.speckle;
+  const auto& cam = scenario_.camera;
+  const std::vector<SpotGeometry> geometry = spot_geometry(pose, spk.max_range_m);
+  std::vector<DrawnSpot> spots(geometry.size());
+  for (size_t i = 0; i < geometry.size(); ++i) {
+    const SpotGeometry& g = geometry[i];
+    if (!g.exists) continue;
+    DrawnSpot& spot = spots[i];
+    spot.u = g.u;
+    spot.v = g.v;
+    spot.shape = speckle_shape(spk, g.distance_m, g.off_axis_rad, g.reflectance);
     // The spot exists if any of it falls into the image (its centre may lie just outside).
     const double reach = 1.5 * spot.shape.radius_px;
     if (spot.u < -reach || spot.u > cam.width - 1 + reach || spot.v < -reach || spot.v > cam.height - 1 + reach) continue;
-    spot.pixels = pane ? draw_spot(spk, spot.shape, spot.u, spot.v, first_glass, static_cast<int>(i), glass_depth, clean, random)
-                       : draw_spot(spk, spot.shape, spot.u, spot.v, first_solid, static_cast<int>(i), solid_depth, clean, random);
+    spot.pixels = g.pane ? draw_spot(spk, spot.shape, spot.u, spot.v, first_glass, static_cast<int>(i), glass_depth, clean, random)
+                         : draw_spot(spk, spot.shape, spot.u, spot.v, first_solid, static_cast<int>(i), solid_depth, clean, random);
     spot.drawn = spot.pixels.valid > 0;
-    if (pane) frame.speckles += spot.drawn;
-    if (mirror) frame.mirror_spots += spot.drawn;
+    if (g.pane) frame.speckles += spot.drawn;
+    else frame.mirror_spots += spot.drawn;
+  }
+  return spots;
+}
+
+std::vector<Simulator::DrawnSpot> Simulator::render_physical(const Pose& pose, const std::vector<PixelReturn>& returns,
+                                                             const std::vector<MultipathPatch>& patches,
+                                                             const cv::Mat& first_glass, const cv::Mat& first_solid,
+                                                             std::mt19937_64& random, SimulatedFrame& frame) const {
+  const auto& cam = scenario_.camera;
+  // No range cut: a spot too far away is simply too faint to show.
+  const std::vector<SpotGeometry> geometry = spot_geometry(pose, 65.0);
+  std::vector<SpecularSource> sources;
+  for (size_t i = 0; i < geometry.size(); ++i) {
+    const SpotGeometry& g = geometry[i];
+    if (!g.exists) continue;
+    // The lens sees the mirror point only if nothing opaque lies before it (panes let it through
+    // to a mirror behind them); the radius law's spot is drawn on its surface's own pixels instead.
+    const Eigen::Vector3d ray = pose.rotation * Eigen::Vector3d((g.u - intrinsics_.cx) / intrinsics_.fx,
+                                                                (g.v - intrinsics_.cy) / intrinsics_.fy, 1.0);
+    Hit hit;
+    if (!geometry_.intersect(pose.position, ray, 1e-6, !g.pane, hit) || hit.object != static_cast<int>(i)) continue;
+    sources.push_back({g.u, g.v, g.depth_m, g.range_m, g.reflectance, g.off_axis_rad});
+  }
+  SensorImage image = form_sensor_image(scenario_.sensor, cam.width, cam.height, intrinsics_.fx, intrinsics_.fy,
+                                        intrinsics_.cx, intrinsics_.cy, returns, sources, patches,
+                                        scenario_.tof.dropout_probability, random);
+  frame.depth_mm = image.depth_mm;
+  frame.amplitude = image.amplitude;
+  // The spot's truth is measured from the image: on its own surface's pixels, the returns at its
+  // depth (the halo) and the saturated ones (the core); a nominal size no longer exists.
+  std::vector<DrawnSpot> spots(geometry.size());
+  for (size_t i = 0; i < geometry.size(); ++i) {
+    const SpotGeometry& g = geometry[i];
+    if (!g.exists) continue;
+    DrawnSpot& spot = spots[i];
+    spot.u = g.u;
+    spot.v = g.v;
+    const cv::Mat& owner = g.pane ? first_glass : first_solid;
+    const double band = 0.05 + 0.02 * g.depth_m;
+    for (int v = 0; v < cam.height; ++v) {
+      for (int u = 0; u < cam.width; ++u) {
+        if (owner.at<int>(v, u) != static_cast<int>(i)) continue;
+        if (image.amplitude.at<uint16_t>(v, u) == 65535) {
+          ++spot.pixels.saturated;
+        } else if (const uint16_t z = image.depth_mm.at<uint16_t>(v, u); z > 0 && std::abs(z * 1e-3 - g.depth_m) <= band) {
+          ++spot.pixels.valid;
+        }
+      }
+    }
+    spot.shape.radius_px = std::sqrt((spot.pixels.valid + spot.pixels.saturated) / M_PI);
+    spot.shape.core_px = std::sqrt(spot.pixels.saturated / M_PI);
+    spot.drawn = spot.pixels.valid + spot.pixels.saturated > 0;
+    if (g.pane) frame.speckles += spot.drawn;
+    else frame.mirror_spots += spot.drawn;
   }
   return spots;
 }

@@ -66,7 +66,10 @@ PipelineParameters parameters_of(const SuiteRow& row, const OverrideSet& mode) {
   return apply_parameters(make_preset(row.preset), all);
 }
 
-std::string row_label(const SuiteResult& r) { return r.mode.empty() ? r.row.label : r.row.label + " [" + r.mode + "]"; }
+std::string row_label(const SuiteResult& r) {
+  const std::string label = r.mode.empty() ? r.row.label : r.row.label + " [" + r.mode + "]";
+  return r.row.expected_failure.empty() ? label : label + " (xfail)";
+}
 
 }  // namespace
 
@@ -115,6 +118,16 @@ std::vector<SuiteRow> load_suite(const std::string& path) {
       }
       row.odometry = m;
     }
+    if (const auto sensor = node["sensor"]) {
+      try {
+        sim::ToFSensorModel check;
+        io::read_sensor_model(path + " row " + row.id, sensor, check);
+      } catch (const std::exception& e) {
+        fail(e.what());
+      }
+      row.sensor_yaml = YAML::Dump(sensor);
+    }
+    if (const auto expected = node["expected_failure"]) row.expected_failure = expected.as<std::string>();
     if (const auto paper = node["paper"]) {
       row.paper = PaperNumbers{paper["precision"].as<double>(), paper["recall"].as<double>(), paper["miou"].as<double>()};
     }
@@ -185,14 +198,17 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
   for (const SuiteRow& row : rows) {
     if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), row.id) == options.only.end()) continue;
     // A row with its own odometry model gets its own dataset: the poses differ, the frames do not.
+    // So does a row with its own sensor model: the frames differ.
     auto simulate = [&](const std::string& path, const std::optional<sim::OdometryModel>& odometry) {
-      const std::string key = odometry ? path + "#" + row.id : path;
+      const bool own = odometry || !row.sensor_yaml.empty();
+      const std::string key = own ? path + "#" + row.id : path;
       auto found = simulated.find(key);
       if (found == simulated.end()) {
         sim::Scenario scenario = io::load_scenario(path);
         if (options.max_frames > 0) scenario.frames = std::min(scenario.frames, options.max_frames);
         if (odometry) scenario.odometry = *odometry;
-        const std::string name = odometry ? scenario.name + "_" + row.id : scenario.name;
+        if (!row.sensor_yaml.empty()) io::read_sensor_model("row " + row.id, YAML::Load(row.sensor_yaml), scenario.sensor);
+        const std::string name = own ? scenario.name + "_" + row.id : scenario.name;
         const std::string dir = (fs::path(options.out_dir) / "datasets" / name).string();
         fs::remove_all(dir);
         if (log) log("simulate " + name);
@@ -354,6 +370,7 @@ std::string format_bin_tables(const std::vector<SuiteResult>& results) {
     const BinnedScores& first = *results[i].binned;
     out << "\n[" << results[i].row.id << "] " << results[i].row.label << ", by " << bin_axis_name(first.axis) << " ("
         << bin_axis_unit(first.axis) << "): per mode R % / mIoU % / P % / out %\n";
+    if (!results[i].row.expected_failure.empty()) out << "  expected to fail: " << results[i].row.expected_failure << "\n";
     std::snprintf(line, sizeof(line), "%-11s %4s %4s", "bin", "frm", "spk");
     out << line;
     for (size_t m = 0; m < modes.size(); ++m) out << " | " << (modes[m]->mode.empty() ? "as is" : modes[m]->mode);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "glassfuse/sim/tof_sensor.hpp"
+
 namespace glassfuse::sim {
 
 struct CameraModel {
@@ -113,6 +115,7 @@ struct Scenario {
   CameraModel camera;
   TofModel tof;
   SpeckleModel speckle;
+  ToFSensorModel sensor;  // kind kRadiusLaw: `tof` noise and `speckle` draw the image; kPhysical: this model
   SonarModel sonar;
   std::vector<Keyframe> keyframes;
   Jitter jitter;

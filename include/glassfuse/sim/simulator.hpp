@@ -60,6 +60,23 @@ class Simulator {
     SpotPixels pixels;
     bool drawn = false;
   };
+  // Where the illuminator's mirror image lies on one pane or mirror (docs/simulator.md, "Where").
+  struct SpotGeometry {
+    bool exists = false;
+    bool pane = false;
+    double u = 0, v = 0;       // centre, pixels
+    double distance_m = 0;     // perpendicular distance of the surface
+    double range_m = 0;        // camera to mirror point
+    double depth_m = 0;        // z of the mirror point
+    double off_axis_rad = 0;
+    double reflectance = 0;    // through any pane in front, both passes
+  };
+  std::vector<SpotGeometry> spot_geometry(const Pose& pose, double max_range_m) const;
+  // The physical sensor model's frame (ToFSensorModel): depth, amplitude and the spots' truth.
+  std::vector<DrawnSpot> render_physical(const Pose& pose, const std::vector<PixelReturn>& returns,
+                                                     const std::vector<MultipathPatch>& patches, const cv::Mat& first_glass,
+                                                     const cv::Mat& first_solid, std::mt19937_64& random,
+                                                     SimulatedFrame& frame) const;
   // The illuminator's spot on every pane and mirror facing the camera (docs/simulator.md).
   std::vector<DrawnSpot> draw_specular_spots(const Pose& pose, const cv::Mat& first_glass, const cv::Mat& glass_depth,
                                              const cv::Mat& first_solid, const cv::Mat& solid_depth,

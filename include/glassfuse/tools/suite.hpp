@@ -40,6 +40,11 @@ struct SuiteRow {
   // A scenario flown first (same world frame), whose final map (map.yaml) this row starts from as
   // map.prior_file; empty = a map from scratch. Never the scored flight's own frames.
   std::string prior_scenario;
+  // A `sensor:` map over the scenario's (YAML text; empty = the scenario's own): a row of a sweep of
+  // the physical sensor model on a shared scene. Such a row gets its own dataset.
+  std::string sensor_yaml;
+  // Why the row is expected to fail (empty: it is not). Printed beside its scores; it stays in the suite.
+  std::string expected_failure;
 };
 
 std::vector<SuiteRow> load_suite(const std::string& path);

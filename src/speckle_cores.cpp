@@ -1,0 +1,125 @@
+#include "glassfuse/speckle_cores.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glassfuse {
+
+const char* amplitude_status_name(AmplitudeStatus status) {
+  switch (status) {
+    case AmplitudeStatus::kAbsent: return "absent";
+    case AmplitudeStatus::kUsed: return "used";
+    case AmplitudeStatus::kWrongSize: return "wrong_size";
+    case AmplitudeStatus::kWrongType: return "wrong_type";
+    case AmplitudeStatus::kDisabled: return "disabled";
+  }
+  return "unknown";
+}
+
+AmplitudeStatus assess_amplitude(const cv::Mat& amplitude, cv::Size depth_size, bool enabled) {
+  if (amplitude.empty()) return AmplitudeStatus::kAbsent;
+  if (!enabled) return AmplitudeStatus::kDisabled;
+  if (amplitude.type() != CV_16UC1) return AmplitudeStatus::kWrongType;
+  if (amplitude.size() != depth_size) return AmplitudeStatus::kWrongSize;
+  return AmplitudeStatus::kUsed;
+}
+
+int SpeckleCores::find(const cv::Mat& valid, const cv::Mat& metric, const cv::Mat& amplitude, const cv::Rect& roi,
+                       std::optional<double> sonar_range_m, double max_radius_px, cv::Mat& detection_valid,
+                       cv::Mat& core) {
+  valid.copyTo(detection_valid);
+  core.create(valid.size(), CV_8UC1);
+  core.setTo(0);
+  blobs_.clear();
+  if (!params_.enabled || roi.empty()) return 0;
+  // With an amplitude image the sensor says which pixels saturated; without one the geometry must.
+  const int cores = !amplitude.empty() ? from_amplitude(metric, amplitude, roi, core)
+                    : sonar_range_m     ? enclosed_holes(valid, metric, roi, *sonar_range_m, max_radius_px, core)
+                                        : 0;
+  if (cores > 0) {
+    detection_valid(roi).setTo(1, core(roi));
+    collect_blobs(core, roi);
+  }
+  return cores;
+}
+
+void SpeckleCores::collect_blobs(const cv::Mat& core, const cv::Rect& roi) {
+  core_labels_.label(core(roi), true, RunLabels::Connectivity::kEight);
+  const size_t n = static_cast<size_t>(core_labels_.count()) + 1;
+  area_.assign(n, 0);
+  sum_x_.assign(n, 0.0);
+  sum_y_.assign(n, 0.0);
+  for (const RunLabels::Run& run : core_labels_.runs()) {
+    const size_t l = static_cast<size_t>(run.label);
+    const int length = run.x1 - run.x0;
+    area_[l] += length;
+    sum_x_[l] += length * (run.x0 + run.x1 - 1) / 2.0;
+    sum_y_[l] += static_cast<double>(length) * run.y;
+  }
+  for (size_t l = 1; l < n; ++l) {
+    if (area_[l] < params_.min_pixels) continue;
+    blobs_.push_back({cv::Point2f(static_cast<float>(sum_x_[l] / area_[l] + roi.x), static_cast<float>(sum_y_[l] / area_[l] + roi.y)),
+                      area_[l]});
+  }
+  std::sort(blobs_.begin(), blobs_.end(), [](const CoreBlob& a, const CoreBlob& b) { return a.area > b.area; });
+}
+
+int SpeckleCores::from_amplitude(const cv::Mat& metric, const cv::Mat& amplitude, const cv::Rect& roi, cv::Mat& core) {
+  const uint16_t level = static_cast<uint16_t>(std::clamp(params_.saturated_at, 1, 65535));
+  int count = 0;
+  for (int y = roi.y; y < roi.br().y; ++y) {
+    const uint16_t* a = amplitude.ptr<uint16_t>(y);
+    const float* m = metric.ptr<float>(y);
+    uint8_t* c = core.ptr<uint8_t>(y);
+    for (int x = roi.x; x < roi.br().x; ++x) {
+      const bool saturated = (a[x] >= level) & (m[x] <= 0.f);
+      c[x] = saturated;
+      count += saturated;
+    }
+  }
+  return count;
+}
+
+int SpeckleCores::enclosed_holes(const cv::Mat& valid, const cv::Mat& metric, const cv::Rect& roi, double sonar_range_m,
+                                 double max_radius_px, cv::Mat& core) {
+  const cv::Mat window = valid(roi);
+  holes_.label(window, false, RunLabels::Connectivity::kFour);
+  const int n = holes_.count();
+  if (n == 0) return 0;
+  area_.assign(static_cast<size_t>(n) + 1, 0);
+  open_.assign(static_cast<size_t>(n) + 1, 0);
+  accepted_.assign(static_cast<size_t>(n) + 1, 0);
+  rim_samples_.clear();
+  const double radius = max_radius_px > 0 ? std::min(max_radius_px, params_.max_radius_px) : params_.max_radius_px;
+  const double max_area = M_PI * radius * radius;
+  for (const RunLabels::Run& run : holes_.runs()) {
+    const size_t l = static_cast<size_t>(run.label);
+    area_[l] += run.x1 - run.x0;
+    // A hole that reaches the ROI's side may go on outside it: it is not known to be enclosed.
+    if (run.x0 == 0 || run.x1 == roi.width || run.y == 0 || run.y == roi.height - 1) open_[l] = 1;
+    if (open_[l] || area_[l] > max_area) continue;
+    const float* row = metric.ptr<float>(roi.y + run.y) + roi.x;
+    if (run.x0 > 0 && row[run.x0 - 1] > 0.f) rim_samples_.push_back({run.label, row[run.x0 - 1]});
+    if (run.x1 < roi.width && row[run.x1] > 0.f) rim_samples_.push_back({run.label, row[run.x1]});
+  }
+  // Each hole's rim: the median depth of the returns beside its runs, against the sonar's range.
+  std::sort(rim_samples_.begin(), rim_samples_.end());
+  for (size_t i = 0; i < rim_samples_.size();) {
+    size_t j = i;
+    while (j < rim_samples_.size() && rim_samples_[j].first == rim_samples_[i].first) ++j;
+    const size_t l = static_cast<size_t>(rim_samples_[i].first);
+    const float median = rim_samples_[i + (j - i) / 2].second;
+    accepted_[l] = !open_[l] && area_[l] <= max_area && std::abs(median - sonar_range_m) <= params_.rim_agreement_m;
+    i = j;
+  }
+  int count = 0;
+  for (const RunLabels::Run& run : holes_.runs()) {
+    if (!accepted_[static_cast<size_t>(run.label)]) continue;
+    uint8_t* c = core.ptr<uint8_t>(roi.y + run.y) + roi.x;
+    std::fill(c + run.x0, c + run.x1, uint8_t{1});
+    count += run.x1 - run.x0;
+  }
+  return count;
+}
+
+}  // namespace glassfuse
