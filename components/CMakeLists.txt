@@ -10,7 +10,8 @@ add_library(glassfuse_component STATIC
   map_messages.cpp
   mapper_parameters.cpp
   mapper_component.cpp
-  ros2_wire.cpp)
+  ros2_wire.cpp
+  amplitude_pairing.cpp)
 target_include_directories(glassfuse_component PUBLIC "${PROJECT_SOURCE_DIR}/include")
 target_link_libraries(glassfuse_component PUBLIC glassfuse_core glassfuse_map glassfuse_dds glassfuse_io glassfuse_codec glassfuse_occupancy
   glassfuse_ros_messages)

@@ -130,7 +130,8 @@ struct GlassFusionComponent::Impl {
                              [this](const std::string& reason) { on_frame_rejected(reason); },
                              [this](uint32_t width, uint32_t height, size_t bytes) {
                                return refuse_too_large(width, height, bytes);
-                             }});
+                             },
+                             [this](const std::string& reason) { count_rejected(reason.c_str()); }});
       return;
     }
     range_reader = std::make_unique<RangeReader>(*participant, topic(c.range_topic), "range_reader",
@@ -282,6 +283,8 @@ struct GlassFusionComponent::Impl {
       count_rejected(check.reason);
       return;
     }
+    // A bad amplitude plane costs only the plane: the frame goes on from depth alone.
+    if (check.amplitude_reason != nullptr) count_rejected(check.amplitude_reason);
     std::optional<SonarReading> reading;
     std::optional<CameraPose> pose;
     {
@@ -318,6 +321,7 @@ struct GlassFusionComponent::Impl {
       ++stats.conditions[std::string("sonar_") + sonar_status_name(result->sonar)];
       if (result->tracker_reset) ++stats.conditions["tracker_reset"];
       if (!result->detections.empty()) ++stats.conditions["glass_detected"];
+      if (!check.view->amplitude.empty()) ++stats.conditions["amplitude_received"];
       const MapFrameStats& m = map_stage.last_frame();
       if (m.status != MapFrameStatus::kDisabled) ++stats.conditions[std::string("map_") + map_frame_status_name(m.status)];
       if (m.filled_pixels > 0) ++stats.conditions["map_filled"];
@@ -426,7 +430,16 @@ struct GlassFusionComponent::Impl {
       if (rejected_count > 0) s.readers[std::string(name) + ".sample_rejected"] = rejected_count;
     };
     if (depth_reader) reader_status("depth", depth_reader->lost(), depth_reader->rejected());
-    if (ros2_inputs) reader_status("depth", ros2_inputs->depth_lost(), ros2_inputs->depth_rejected());
+    if (ros2_inputs) {
+      reader_status("depth", ros2_inputs->depth_lost(), ros2_inputs->depth_rejected());
+      // The wire's depth/amplitude pairing by stamp (docs/ros2.md, "The amplitude image").
+      const std::pair<const char*, uint64_t> pairing[] = {{"amplitude.paired", ros2_inputs->amplitude_paired()},
+                                                          {"amplitude.missing", ros2_inputs->amplitude_missing()},
+                                                          {"amplitude.unmatched", ros2_inputs->amplitude_unmatched()}};
+      for (const auto& [name, count] : pairing) {
+        if (count > 0) s.readers[name] = count;
+      }
+    }
     if (range_reader) reader_status("range", range_reader->lost(), range_reader->rejected());
     if (request_reader) reader_status("parameter_request", request_reader->lost(), request_reader->rejected());
     s.fused_readers = (fused_writer ? fused_writer->matched() : 0) + (ros2_outputs ? ros2_outputs->fused_readers() : 0);

@@ -1,8 +1,10 @@
 #include "glassfuse/components/message_conversion.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #include "glassfuse/pipeline.hpp"
 
@@ -34,6 +36,34 @@ msg::Time to_time(int64_t stamp_ns) {
   return t;
 }
 
+namespace {
+
+bool is_amplitude_encoding(const std::string& encoding) { return encoding == "mono16" || encoding == "16UC1"; }
+
+// The amplitude plane of a frame whose depth is valid, or an empty Mat with the reason in `check`.
+cv::Mat view_amplitude(const msg::DepthFrame& frame, FrameCheck& check) {
+  const std::string& encoding = frame.amplitude_encoding();
+  if (encoding.empty() && frame.amplitude().empty()) return cv::Mat();  // none sent: not a fault
+  if (!is_amplitude_encoding(encoding)) {
+    check.amplitude_reason = "amplitude_unsupported_encoding";
+    check.amplitude_detail = "amplitude encoding '" + encoding + "' with " + std::to_string(frame.amplitude().size()) +
+                             " B (expected mono16 or 16UC1); frame processed from depth alone";
+    return cv::Mat();
+  }
+  const uint64_t width = frame.width(), height = frame.height(), step = frame.amplitude_step();
+  if (step < width * 2 || step % 2 != 0 || frame.amplitude().size() != height * step) {
+    check.amplitude_reason = "amplitude_size_mismatch";
+    check.amplitude_detail = "amplitude step " + std::to_string(step) + " with " +
+                             std::to_string(frame.amplitude().size()) + " B for a " + std::to_string(width) + "x" +
+                             std::to_string(height) + " frame; frame processed from depth alone";
+    return cv::Mat();
+  }
+  return cv::Mat(static_cast<int>(height), static_cast<int>(width), CV_16UC1,
+                 const_cast<uint8_t*>(frame.amplitude().data()), static_cast<size_t>(step));
+}
+
+}  // namespace
+
 FrameCheck view_depth_frame(const msg::DepthFrame& frame) {
   FrameCheck check;
   const auto encoding = parse_encoding(frame.encoding());
@@ -62,6 +92,7 @@ FrameCheck view_depth_frame(const msg::DepthFrame& frame) {
   // The pipeline only reads the input; the const_cast lets cv::Mat wrap the message's bytes.
   view.depth = cv::Mat(static_cast<int>(height), static_cast<int>(width), encoding_cv_type(*encoding),
                        const_cast<uint8_t*>(frame.data().data()), static_cast<size_t>(step));
+  view.amplitude = view_amplitude(frame, check);
   view.intrinsics = {frame.fx(), frame.fy(), frame.cx(), frame.cy()};
   view.stamp_ns = to_nanoseconds(frame.header().stamp());
   check.view = view;
@@ -69,7 +100,9 @@ FrameCheck view_depth_frame(const msg::DepthFrame& frame) {
 }
 
 bool exceeds_size_limit(const msg::DepthFrame& frame, int max_width, int max_height) {
-  return exceeds_size_limit(frame.width(), frame.height(), frame.data().size(), max_width, max_height);
+  // The amplitude plane (2 B per pixel) may not be larger than such a frame's depth either.
+  return exceeds_size_limit(frame.width(), frame.height(), std::max(frame.data().size(), frame.amplitude().size()),
+                            max_width, max_height);
 }
 
 bool exceeds_size_limit(uint32_t width, uint32_t height, size_t bytes, int max_width, int max_height) {
@@ -77,7 +110,10 @@ bool exceeds_size_limit(uint32_t width, uint32_t height, size_t bytes, int max_w
   return width > static_cast<uint32_t>(max_width) || height > static_cast<uint32_t>(max_height) || bytes > max_bytes;
 }
 
-void release_buffers(msg::DepthFrame& frame) { std::vector<uint8_t>().swap(frame.data()); }
+void release_buffers(msg::DepthFrame& frame) {
+  std::vector<uint8_t>().swap(frame.data());
+  std::vector<uint8_t>().swap(frame.amplitude());
+}
 
 RangeCheck read_range(const msg::Range& range) {
   RangeCheck check;
@@ -149,7 +185,11 @@ void fill_fused_depth(const msg::DepthFrame& input, const PipelineResult& result
 }
 
 void fill_depth_frame(const cv::Mat& depth, const CameraIntrinsics& intrinsics, int64_t stamp_ns, uint64_t seq,
-                      const std::string& frame_id, msg::DepthFrame& out) {
+                      const std::string& frame_id, msg::DepthFrame& out, const cv::Mat& amplitude) {
+  if (!amplitude.empty() && (amplitude.type() != CV_16UC1 || amplitude.size() != depth.size())) {
+    throw std::invalid_argument("amplitude must be CV_16UC1 of the depth's size " + std::to_string(depth.cols) + "x" +
+                                std::to_string(depth.rows));
+  }
   out.header().stamp(to_time(stamp_ns));
   out.header().frame_id(frame_id);
   out.header().seq(seq);
@@ -162,6 +202,20 @@ void fill_depth_frame(const cv::Mat& depth, const CameraIntrinsics& intrinsics, 
   out.cx(static_cast<float>(intrinsics.cx));
   out.cy(static_cast<float>(intrinsics.cy));
   copy_bytes(depth, out.data());
+  set_amplitude(amplitude, out);
+}
+
+void set_amplitude(const cv::Mat& amplitude, msg::DepthFrame& out) {
+  if (amplitude.empty()) {
+    out.amplitude_encoding("");
+    out.amplitude_step(0);
+    out.amplitude().clear();  // keeps its capacity for the next frame that has one
+    return;
+  }
+  if (amplitude.type() != CV_16UC1) throw std::invalid_argument("amplitude must be CV_16UC1");
+  out.amplitude_encoding("mono16");
+  out.amplitude_step(static_cast<uint32_t>(amplitude.cols * 2));
+  copy_bytes(amplitude, out.amplitude());
 }
 
 bool read_fused_depth(const msg::FusedDepth& fused, cv::Mat& depth_mm, cv::Mat& mask, std::string& reason) {

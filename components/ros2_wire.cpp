@@ -1,9 +1,12 @@
 #include "glassfuse/components/ros2_wire.hpp"
 
+#include <condition_variable>
 #include <mutex>
 #include <optional>
+#include <thread>
 
 #include "geometry_msgs_PoseStampedPubSubTypes.h"
+#include "glassfuse/components/amplitude_pairing.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
@@ -28,8 +31,9 @@ using Ros2DetectionsWriter = dds::Writer<glassfuse_msgs::msg::GlassDetections, g
 }  // namespace
 
 struct Ros2Inputs::Impl {
-  Impl(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& ns, Ros2InputCallbacks cb)
-      : callbacks(std::move(cb)) {
+  Impl(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& ns, Ros2InputCallbacks cb,
+       std::chrono::nanoseconds amplitude_wait)
+      : callbacks(std::move(cb)), pairing(amplitude_wait) {
     // CameraInfo first: an image is only a frame once its intrinsics are known.
     camera_info = std::make_unique<Ros2CameraInfoReader>(
         participant, ros::ros2_dds_topic(topics.camera_info, ns), "ros2_sensor_reader",
@@ -42,8 +46,55 @@ struct Ros2Inputs::Impl {
                                         [this](geometry_msgs::msg::PoseStamped&& p) {
                                           callbacks.pose(ros::pose_from(p, ++pose_seq));
                                         });
+    if (!topics.amplitude.empty()) {
+      amplitude = std::make_unique<Ros2ImageReader>(
+          participant, ros::ros2_dds_topic(topics.amplitude, ns), "ros2_sensor_reader",
+          [this](sensor_msgs::msg::Image&& image) { on_amplitude(image); });
+    }
     depth = std::make_unique<Ros2ImageReader>(participant, ros::ros2_dds_topic(topics.depth, ns), "ros2_sensor_reader",
                                           [this](sensor_msgs::msg::Image&& image) { on_image(image); });
+    // The pairing's timer, last (nothing can throw after it): hands on a frame whose amplitude did
+    // not come within the wait.
+    if (amplitude) timer = std::thread([this] { expire_loop(); });
+  }
+
+  void stop_timer() {
+    {
+      std::lock_guard<std::mutex> lock(pairing_mutex);
+      stopping = true;
+    }
+    timer_wake.notify_all();
+    if (timer.joinable()) timer.join();
+  }
+
+  void expire_loop() {
+    std::unique_lock<std::mutex> lock(pairing_mutex);
+    while (!stopping) {
+      const auto deadline = pairing.expire(AmplitudePairing::Clock::now(), deliver);
+      if (deadline) {
+        timer_wake.wait_until(lock, *deadline);
+      } else {
+        timer_wake.wait(lock);
+      }
+    }
+  }
+
+  // Refused here unless it can be the amplitude of an image of the CameraInfo's size; its encoding
+  // and step are checked against the depth by the node (message_conversion).
+  void on_amplitude(sensor_msgs::msg::Image& image) {
+    std::optional<Camera> camera;
+    {
+      std::lock_guard<std::mutex> lock(camera_mutex);
+      camera = latest_camera;
+    }
+    const uint64_t most = camera ? uint64_t{camera->width} * camera->height * 4 : 0;  // 2 B/pixel, step slack
+    if (!camera || image.width() != camera->width || image.height() != camera->height || image.data().size() > most) {
+      std::vector<uint8_t>().swap(image.data());
+      callbacks.amplitude_rejected("amplitude_size_mismatch");
+      return;
+    }
+    std::lock_guard<std::mutex> lock(pairing_mutex);
+    pairing.amplitude(image, deliver);
   }
 
   // Read once per CameraInfo, not per image: a driver sends the same one with every frame.
@@ -81,7 +132,15 @@ struct Ros2Inputs::Impl {
       return;
     }
     ros::depth_frame_from(image, *camera->intrinsics, frame_seq++, frame);
-    callbacks.frame(frame);
+    if (!amplitude) {
+      callbacks.frame(frame);
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(pairing_mutex);
+      pairing.depth(frame, amplitude->matched() > 0, AmplitudePairing::Clock::now(), deliver);
+    }
+    timer_wake.notify_all();  // a frame may be held now: the timer takes its deadline
   }
 
   struct Camera {
@@ -94,6 +153,13 @@ struct Ros2Inputs::Impl {
   std::optional<Camera> latest_camera;
   msg::DepthFrame frame;  // depth listener only; swapped into the component's slot, so buffers cycle
   uint64_t frame_seq = 0, range_seq = 0, pose_seq = 0;
+  mutable std::mutex pairing_mutex;  // the pairing is fed by two listeners and the timer
+  std::condition_variable timer_wake;
+  bool stopping = false;
+  AmplitudePairing pairing;
+  const AmplitudePairing::Deliver deliver = [this](msg::DepthFrame& f) { callbacks.frame(f); };
+  std::thread timer;
+  std::unique_ptr<Ros2ImageReader> amplitude;
   std::unique_ptr<Ros2CameraInfoReader> camera_info;
   std::unique_ptr<Ros2RangeReader> range;
   std::unique_ptr<Ros2PoseReader> pose;
@@ -101,12 +167,14 @@ struct Ros2Inputs::Impl {
 };
 
 Ros2Inputs::Ros2Inputs(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& node_namespace,
-                       Ros2InputCallbacks callbacks)
-    : impl_(std::make_unique<Impl>(participant, topics, node_namespace, std::move(callbacks))) {}
+                       Ros2InputCallbacks callbacks, std::chrono::nanoseconds amplitude_wait)
+    : impl_(std::make_unique<Impl>(participant, topics, node_namespace, std::move(callbacks), amplitude_wait)) {}
 
 Ros2Inputs::~Ros2Inputs() {
-  // The depth reader first: its callback reads the camera info.
+  // The depth reader first: its callback reads the camera info. Then the pairing's other feeders.
   impl_->depth.reset();
+  impl_->amplitude.reset();
+  impl_->stop_timer();
   impl_->pose.reset();
   impl_->range.reset();
   impl_->camera_info.reset();
@@ -117,6 +185,22 @@ bool Ros2Inputs::wait_for_depth_writers(int count, std::chrono::milliseconds tim
 }
 unsigned long long Ros2Inputs::depth_lost() const { return impl_->depth->lost(); }
 unsigned long long Ros2Inputs::depth_rejected() const { return impl_->depth->rejected(); }
+
+uint64_t Ros2Inputs::amplitude_paired() const {
+  std::lock_guard<std::mutex> lock(impl_->pairing_mutex);
+  return impl_->pairing.counts().paired;
+}
+uint64_t Ros2Inputs::amplitude_missing() const {
+  std::lock_guard<std::mutex> lock(impl_->pairing_mutex);
+  return impl_->pairing.counts().missing;
+}
+uint64_t Ros2Inputs::amplitude_unmatched() const {
+  std::lock_guard<std::mutex> lock(impl_->pairing_mutex);
+  return impl_->pairing.counts().unmatched;
+}
+bool Ros2Inputs::wait_for_amplitude_writers(int count, std::chrono::milliseconds timeout) const {
+  return impl_->amplitude && impl_->amplitude->wait_for_writers(count, timeout);
+}
 
 struct Ros2Outputs::Impl {
   Impl(dds::Participant& participant, const ros::Ros2Topics& topics, const std::string& ns)

@@ -27,6 +27,7 @@ glassfuse_test(test_core
           core/test_outer_contours.cpp core/test_depth_image.cpp core/test_roi.cpp core/test_median.cpp
   LIBS glassfuse_core GTest::gtest_main)
 glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_scenario_file.cpp io/test_dataset.cpp io/test_input_limits.cpp io/test_output_safety.cpp
+          io/test_dataset_amplitude.cpp
   LIBS glassfuse_io GTest::gtest_main)
 target_include_directories(test_io PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_occupancy SOURCES occupancy/test_occupancy_map.cpp occupancy/test_map_metric.cpp
@@ -46,7 +47,7 @@ add_dependencies(test_shm_files glassfuse)
 glassfuse_test(test_lossy_link SOURCES link/test_lossy_link.cpp LIBS glassfuse_dds_tools glassfuse_sim glassfuse_io)
 
 glassfuse_test(test_component SOURCES component/test_component.cpp component/test_node_input_limits.cpp
-  component/test_remote_stream.cpp
+  component/test_remote_stream.cpp component/test_amplitude_input.cpp
   LIBS glassfuse_component glassfuse_dds_tools GTest::gtest_main)
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 # The node's streams through real transports on one host (intraprocess delivery off): ~5 s.
@@ -65,13 +66,13 @@ add_dependencies(test_two_processes glassfuse)
 # Debian's python, whose dist-packages hold python3-rosbag (a pyenv or venv python3 on PATH does not).
 set(GLASSFUSE_SYSTEM_PYTHON "/usr/bin/python3" CACHE FILEPATH "Debian's python3 for test-only interop tools")
 glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros/test_mcap_interop.cpp
-          ros/test_rosbag_interop.cpp
+          ros/test_rosbag_interop.cpp ros/test_import_amplitude.cpp
   LIBS glassfuse_ros glassfuse_tools GTest::gtest_main)
 target_compile_definitions(test_ros PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs"
   GLASSFUSE_ROSBAG_WRITE="${PROJECT_SOURCE_DIR}/tools/rosbag-write/write_bag.py"
   GLASSFUSE_SYSTEM_PYTHON="${GLASSFUSE_SYSTEM_PYTHON}")
-glassfuse_test(test_ros2_wire SOURCES ros/test_ros2_wire.cpp LIBS glassfuse_dds_tools glassfuse_tools GTest::gtest_main)
+glassfuse_test(test_ros2_wire SOURCES ros/test_ros2_wire.cpp ros/test_ros2_amplitude.cpp LIBS glassfuse_dds_tools glassfuse_tools GTest::gtest_main)
 target_include_directories(test_ros2_wire PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 # The shipped ROS 2 package (ros2/glassfuse_msgs, built only by colcon) against the IDL we compile.
 glassfuse_test(test_glassfuse_msgs SOURCES ros/test_glassfuse_msgs.cpp LIBS GTest::gtest_main)

@@ -24,11 +24,15 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--depth-topic", o->topics.depth, "sensor_msgs/Image topic of the depth")->capture_default_str();
   cmd->add_option("--camera-info-topic", o->topics.camera_info, "sensor_msgs/CameraInfo topic")->capture_default_str();
   cmd->add_option("--range-topic", o->topics.range, "sensor_msgs/Range topic")->capture_default_str();
+  cmd->add_option("--amplitude-topic", o->topics.amplitude,
+                  "sensor_msgs/Image (mono16) topic of the amplitude, when the dataset has an amplitude column")
+      ->capture_default_str();
   cmd->callback([o] {
     ProgressBar bar("export");
     const auto s = ros::export_dataset_mcap(o->dataset, o->result, o->mcap, ros::parse_mcap_compression(o->compression),
                                             o->topics, std::ref(bar));
-    std::cout << "exported " << s.frames << " frames, " << s.sonar << " sonar readings, " << s.results << " results ("
+    std::cout << "exported " << s.frames << " frames, " << s.sonar << " sonar readings, " << s.results << " results, "
+              << s.amplitude << " amplitude images ("
               << s.messages << " messages) -> " << o->mcap << "\n";
   });
 }

@@ -1,4 +1,4 @@
-// `glassfuse import BAG --out DATASET --depth TOPIC --range TOPIC [--camera-info TOPIC] [--pose TOPIC]`
+// `glassfuse import BAG --out DATASET --depth TOPIC --range TOPIC [--camera-info TOPIC] [--pose TOPIC] [--amplitude TOPIC]`
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -48,6 +48,9 @@ void add_import_command(CLI::App& app) {
   cmd->add_option("--range", o->import.range_topic, "Sonar topic: sensor_msgs/Range (without it the dataset has no sonar readings)");
   cmd->add_option("--camera-info", o->import.camera_info_topic, "sensor_msgs/CameraInfo topic (its K gives the intrinsics)");
   cmd->add_option("--pose", o->import.pose_topic, "geometry_msgs/PoseStamped topic, written to DATASET/poses.csv");
+  cmd->add_option("--amplitude", o->import.amplitude_topic,
+                  "Amplitude / IR topic: sensor_msgs/Image mono16 or 16UC1, paired with the depth by header stamp, "
+                  "written to the dataset's amplitude column");
   cmd->add_option("--intrinsics", o->intrinsics, "fx,fy,cx,cy in pixels (instead of, or overriding, --camera-info)");
   cmd->add_option("--stamps", o->stamps, "Frame and sonar stamps from the message headers or the bag's receive time")
       ->check(CLI::IsMember({"header", "bag"}))

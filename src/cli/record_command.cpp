@@ -127,6 +127,7 @@ void add_record_command(CLI::App& app) {
       mcap->close();
       std::cout << "recorded " << mcap->fused_frames() << " fused frames, " << mcap->depth_frames() << " depth frames and "
                 << mcap->ranges() << " ranges into " << o->mcap;
+      if (mcap->amplitude_frames() > 0) std::cout << " (" << mcap->amplitude_frames() << " with their amplitude image)";
       if (mcap->images_refused() > 0) {
         std::cout << " (" << mcap->images_refused() << " depth images without a fitting CameraInfo not written)";
       }

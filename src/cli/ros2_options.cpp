@@ -14,6 +14,8 @@ void Ros2Options::add_to(CLI::App& command, bool inputs, bool outputs) {
   if (inputs) {
     topic("--ros2-depth", topics.depth, "the depth image (sensor_msgs/Image 16UC1 or 32FC1)");
     topic("--ros2-camera-info", topics.camera_info, "the depth camera's sensor_msgs/CameraInfo");
+    topic("--ros2-amplitude", topics.amplitude,
+          "the ToF's amplitude / IR image (sensor_msgs/Image mono16), paired with the depth by stamp; \"\" = none");
     topic("--ros2-range", topics.range, "the sonar's sensor_msgs/Range");
     topic("--ros2-pose", topics.pose, "the camera's geometry_msgs/PoseStamped in the world");
   }

@@ -84,9 +84,13 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
   using namespace std::chrono;
   ReplayStats stats;
   auto stopped = [&] { return options.stop != nullptr && options.stop->load(); };
-  const auto outlet = make_sensor_outlet(
-      participant, SensorTopics{options.depth_topic, options.range_topic, options.pose_topic, options.ros2, options.node_namespace},
-      !dataset.poses().empty());
+  SensorTopics topics{options.depth_topic, options.range_topic, options.pose_topic, options.ros2, options.node_namespace};
+  // No amplitude writer for a depth-only dataset: a matched one makes a ROS 2 node wait for amplitude.
+  const auto& frames = dataset.frames();
+  const bool has_amplitude =
+      std::any_of(frames.begin(), frames.end(), [](const io::DatasetFrame& f) { return !f.amplitude.empty(); });
+  if (topics.ros2 && !has_amplitude) topics.ros2->amplitude.clear();
+  const auto outlet = make_sensor_outlet(participant, topics, !dataset.poses().empty());
   if (options.wait_for_subscriber_ms <= 0) {
     stats.subscriber_matched = true;
   } else {
@@ -121,8 +125,11 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
     for (const Event& e : events) {
       if (stopped()) break;
       double offset_s = (e.offset_s + span_s * loop) / speed + stall_s;
-      cv::Mat depth;
-      if (e.kind == Event::kFrame) depth = dataset.load_depth(e.index);  // decoded before the wait, not after
+      cv::Mat depth, amplitude;
+      if (e.kind == Event::kFrame) {  // decoded before the wait, not after
+        depth = dataset.load_depth(e.index);
+        amplitude = dataset.load_amplitude(e.index);  // empty when the dataset has none
+      }
       if (!sleep_until_or_stopped(start_steady + duration_cast<steady_clock::duration>(duration<double>(offset_s)), stopped)) {
         break;
       }
@@ -144,7 +151,7 @@ ReplayStats replay_dataset(dds::Participant& participant, const io::Dataset& dat
         if (!outlet->write_pose(pose_message)) ++stats.write_failures;
       } else if (e.kind == Event::kFrame) {
         const uint64_t seq = static_cast<uint64_t>(loop) * frames_per_loop + static_cast<uint64_t>(dataset.frames()[e.index].index);
-        msg_conversion::fill_depth_frame(depth, dataset.info().intrinsics, stamp, seq, "tof", frame);
+        msg_conversion::fill_depth_frame(depth, dataset.info().intrinsics, stamp, seq, "tof", frame, amplitude);
         const auto write_start = steady_clock::now();
         const bool written = outlet->write_frame(frame);
         const double write_ms = duration<double, std::milli>(steady_clock::now() - write_start).count();

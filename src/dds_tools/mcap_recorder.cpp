@@ -3,6 +3,7 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <variant>
 
@@ -33,6 +34,7 @@ struct McapRecorder::Impl {
         range_channel(mcap.add_ros2_channel(names.range, "sensor_msgs/msg/Range")),
         fused_channel(mcap.add_ros2_channel(names.fused, "sensor_msgs/msg/Image")),
         mask_channel(mcap.add_ros2_channel(names.mask, "sensor_msgs/msg/Image")),
+        amplitude_topic(names.amplitude),
         writer_thread([this] { write_loop(); }) {
     try {
       if (topics.ros2) {
@@ -103,6 +105,12 @@ struct McapRecorder::Impl {
     if (const auto* f = std::get_if<msg::DepthFrame>(&r.sample)) {
       mcap.write(depth_channel, log, stamp(f->header()), ros::encode_cdr(ros::depth_image_of(*f)));
       mcap.write(info_channel, log, stamp(f->header()), ros::encode_cdr(ros::camera_info_of(*f)));
+      // The amplitude on its own topic, its channel added with the first frame that has one.
+      if (!amplitude_topic.empty() && ros::fill_amplitude_image(*f, amplitude_image)) {
+        if (!amplitude_channel) amplitude_channel = mcap.add_ros2_channel(amplitude_topic, "sensor_msgs/msg/Image");
+        mcap.write(*amplitude_channel, log, stamp(f->header()), ros::encode_cdr(amplitude_image));
+        count(amplitude_frames);
+      }
       count(depth_frames);
     } else if (const auto* s = std::get_if<msg::Range>(&r.sample)) {
       mcap.write(range_channel, log, stamp(s->header()), ros::encode_cdr(ros::range_of(*s)));
@@ -140,12 +148,15 @@ struct McapRecorder::Impl {
   mutable std::mutex mutex;
   std::condition_variable wake;
   std::deque<Received> queue;
-  size_t depth_frames = 0, ranges = 0, fused_frames = 0;
+  size_t depth_frames = 0, ranges = 0, fused_frames = 0, amplitude_frames = 0;
   size_t images_refused = 0;  // ROS 2 wire: images without a fitting CameraInfo (not written)
   bool closing = false, closed = false;
   std::string error;  // the first write failure
   ros::McapWriter mcap;  // writer thread only, until close()
   uint16_t depth_channel, info_channel, range_channel, fused_channel, mask_channel;
+  std::string amplitude_topic;              // "" = not written
+  std::optional<uint16_t> amplitude_channel;  // writer thread only
+  sensor_msgs::msg::Image amplitude_image;    // writer thread only
   std::thread writer_thread;
   std::unique_ptr<dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType>> depth_reader;
   std::unique_ptr<dds::Reader<msg::Range, msg::RangePubSubType>> range_reader;
@@ -189,6 +200,10 @@ size_t McapRecorder::ranges() const {
 size_t McapRecorder::fused_frames() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->fused_frames;
+}
+size_t McapRecorder::amplitude_frames() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->amplitude_frames;
 }
 size_t McapRecorder::images_refused() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);

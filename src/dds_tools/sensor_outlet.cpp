@@ -45,6 +45,10 @@ class Ros2Outlet : public SensorOutlet {
       pose_ = std::make_unique<dds::Writer<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>>(
           participant, ros::ros2_dds_topic(t.ros2->pose, t.node_namespace), "ros2_sensor_writer");
     }
+    if (!t.ros2->amplitude.empty()) {
+      amplitude_ = std::make_unique<dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>>(
+          participant, ros::ros2_dds_topic(t.ros2->amplitude, t.node_namespace), "ros2_sensor_writer");
+    }
   }
   bool wait_for_readers(std::chrono::milliseconds timeout) const override {
     return depth_.wait_for_readers(1, timeout) && info_.wait_for_readers(1, timeout);
@@ -52,8 +56,12 @@ class Ros2Outlet : public SensorOutlet {
   bool write_frame(const msg::DepthFrame& frame) override {
     // The intrinsics first: a subscriber makes a frame of an image only once it knows them.
     const bool info_ok = info_.write(ros::camera_info_of(frame));
+    // The amplitude before its depth, as a driver may: the node pairs them by stamp either way,
+    // and this way the depth never waits.
+    bool amplitude_ok = true;
+    if (amplitude_ && ros::fill_amplitude_image(frame, amplitude_image_)) amplitude_ok = amplitude_->write(amplitude_image_);
     ros::fill_depth_image(frame, image_);
-    return depth_.write(image_) && info_ok;
+    return depth_.write(image_) && info_ok && amplitude_ok;
   }
   bool write_range(const msg::Range& range) override { return range_.write(ros::range_of(range)); }
   bool write_pose(const msg::PoseStamped& pose) override { return pose_ && pose_->write(ros::pose_of(pose)); }
@@ -63,7 +71,8 @@ class Ros2Outlet : public SensorOutlet {
   dds::Writer<sensor_msgs::msg::CameraInfo, sensor_msgs::msg::CameraInfoPubSubType> info_;
   dds::Writer<sensor_msgs::msg::Range, sensor_msgs::msg::RangePubSubType> range_;
   WriterPtr<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType> pose_;
-  sensor_msgs::msg::Image image_;  // kept: its pixel buffer is reused frame after frame
+  WriterPtr<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType> amplitude_;  // with an amplitude topic
+  sensor_msgs::msg::Image image_, amplitude_image_;  // kept: their pixel buffers are reused frame after frame
 };
 
 }  // namespace

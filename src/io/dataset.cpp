@@ -248,6 +248,7 @@ Dataset Dataset::open(const std::string& dir) {
   std::vector<std::string> f;
   // An optional gt_depth column (the simulator's) is found by name; other extras are ignored.
   const size_t gt_depth_column = frames.column("gt_depth");
+  const size_t amplitude_column = frames.column("amplitude");
   std::unordered_map<int64_t, int64_t> seen;  // index -> position, to refuse duplicates
   while (frames.next(f)) {
     DatasetFrame frame;
@@ -262,6 +263,9 @@ Dataset Dataset::open(const std::string& dir) {
     if (gt_depth_column > 0 && gt_depth_column < f.size() && !f[gt_depth_column].empty()) {
       frame.gt_depth = frames.file(dir, f[gt_depth_column], "gt_depth");
     }
+    if (amplitude_column > 0 && amplitude_column < f.size() && !f[amplitude_column].empty()) {
+      frame.amplitude = frames.file(dir, f[amplitude_column], "amplitude");
+    }
     // Headers now, so a bad image is refused before any output exists, not at frame 500.
     const auto check = [&](const std::string& relative, int type, const char* what) {
       if (relative.empty()) return;
@@ -271,6 +275,7 @@ Dataset Dataset::open(const std::string& dir) {
     check(frame.depth, CV_16UC1, "depth");
     check(frame.gt_mask, CV_8UC1, "gt_mask");
     check(frame.gt_depth, CV_16UC1, "gt_depth");
+    check(frame.amplitude, CV_16UC1, "amplitude");
     d.frames_.push_back(frame);
   }
   const auto sonar_path = fs::path(dir) / "sonar.csv";
@@ -332,6 +337,10 @@ cv::Mat Dataset::load_gt_depth_mm(size_t i) const {
   return frames_.at(i).gt_depth.empty() ? cv::Mat() : load_image(frames_.at(i).gt_depth, CV_16UC1, "gt_depth");
 }
 
+cv::Mat Dataset::load_amplitude(size_t i) const {
+  return frames_.at(i).amplitude.empty() ? cv::Mat() : load_image(frames_.at(i).amplitude, CV_16UC1, "amplitude");
+}
+
 SonarReading Dataset::sonar_reading(const SonarRow& row) const {
   SonarReading r;
   r.range_m = row.range_m;
@@ -359,7 +368,11 @@ DatasetWriter::DatasetWriter(const std::string& dir, const DatasetInfo& info) : 
 }
 
 void DatasetWriter::add_frame(int64_t index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask,
-                              const cv::Mat& gt_depth_mm) {
+                              const cv::Mat& gt_depth_mm, const cv::Mat& amplitude) {
+  if (!amplitude.empty() && (amplitude.type() != CV_16UC1 || amplitude.size() != depth_mm.size())) {
+    throw DatasetError(dir_ + ": frame " + std::to_string(index) + ": amplitude must be 16-bit single-channel " +
+                       std::to_string(depth_mm.cols) + "x" + std::to_string(depth_mm.rows) + " (the depth's size)");
+  }
   DatasetFrame f;
   f.index = index;
   f.stamp_ns = stamp_ns;
@@ -373,6 +386,12 @@ void DatasetWriter::add_frame(int64_t index, int64_t stamp_ns, const cv::Mat& de
     f.gt_depth = "gt_depth/" + frame_file(index);
     write_png((fs::path(dir_) / f.gt_depth).string(), gt_depth_mm);
   }
+  if (!amplitude.empty()) {
+    if (!has_amplitude_) fs::create_directories(fs::path(dir_) / "amplitude");  // only datasets that have one
+    has_amplitude_ = true;
+    f.amplitude = "amplitude/" + frame_file(index);
+    write_png((fs::path(dir_) / f.amplitude).string(), amplitude);
+  }
   frames_.push_back(f);
 }
 
@@ -382,8 +401,13 @@ void DatasetWriter::add_pose(const CameraPose& pose) { poses_.push_back(pose); }
 
 void DatasetWriter::close() {
   std::ostringstream frames;
-  frames << "index,stamp_ns,depth,gt_mask,gt_depth\n";
-  for (const auto& f : frames_) frames << f.index << ',' << f.stamp_ns << ',' << f.depth << ',' << f.gt_mask << ',' << f.gt_depth << '\n';
+  // The amplitude column only when some frame has one: depth-only datasets stay as they were.
+  frames << "index,stamp_ns,depth,gt_mask,gt_depth" << (has_amplitude_ ? ",amplitude" : "") << '\n';
+  for (const auto& f : frames_) {
+    frames << f.index << ',' << f.stamp_ns << ',' << f.depth << ',' << f.gt_mask << ',' << f.gt_depth;
+    if (has_amplitude_) frames << ',' << f.amplitude;
+    frames << '\n';
+  }
   std::ostringstream sonar;
   sonar << "stamp_ns,range_m\n";
   sonar.precision(6);

@@ -84,6 +84,13 @@ class StagingDir {
 struct PendingFrame {
   int64_t stamp_ns;
   cv::Mat depth_mm;
+  cv::Mat amplitude;  // empty: none
+};
+
+// A depth frame waiting for the amplitude of its header stamp (--amplitude).
+struct UnpairedFrame {
+  int64_t header_stamp_ns;
+  PendingFrame frame;
 };
 
 class Importer {
@@ -96,6 +103,7 @@ class Importer {
     range_ = find_topic(bag_, o_.range_topic, "--range", {kRange});
     info_topic_ = find_topic(bag_, o_.camera_info_topic, "--camera-info", {kCameraInfo});
     pose_ = find_topic(bag_, o_.pose_topic, "--pose", {kPoseStamped});
+    amplitude_ = find_topic(bag_, o_.amplitude_topic, "--amplitude", {kImage});
     if (o_.intrinsics) {
       s_.intrinsics = *o_.intrinsics;
     } else if (info_topic_ == nullptr) {
@@ -127,6 +135,8 @@ class Importer {
           on_camera_info(m);
         } else if (topic == pose_) {
           on_pose(m);
+        } else if (topic == amplitude_) {
+          on_amplitude(m);
         }
       } catch (const MessageError& e) {
         throw BagError(bag_.path() + ": " + topic->name + " message #" + std::to_string(index) + " (" + topic->type +
@@ -154,7 +164,7 @@ class Importer {
 
   void on_depth(const BagMessage& m, uint64_t index) {
     cv::Mat mm;
-    int64_t stamp = 0;
+    int64_t stamp = 0, header_stamp = 0;
     if (depth_->type == kImage) {
       sensor_msgs::msg::Image image;
       decode(m.data, m.topic->serialization, image);
@@ -163,12 +173,14 @@ class Importer {
       s_.invalid_depth_pixels += stats.invalid_pixels;
       s_.out_of_range_depth_pixels += stats.out_of_range_pixels;
       stamp = stamp_of(image.header(), m);
+      header_stamp = to_nanoseconds(image.header().stamp());
       if (s_.depth_encoding.empty()) s_.depth_encoding = image.encoding();
     } else {
       sensor_msgs::msg::CompressedImage image;
       decode(m.data, m.topic->serialization, image);
       mm = compressed_depth_to_millimetres(image);
       stamp = stamp_of(image.header(), m);
+      header_stamp = to_nanoseconds(image.header().stamp());
       if (s_.depth_encoding.empty()) s_.depth_encoding = image.format();
     }
     if (s_.width == 0) {
@@ -178,8 +190,75 @@ class Importer {
       throw MessageError(std::to_string(mm.cols) + "x" + std::to_string(mm.rows) + " after " + std::to_string(s_.width) +
                          "x" + std::to_string(s_.height) + " frames: a dataset has one image size");
     }
+    if (amplitude_ != nullptr) {
+      pair_frame(header_stamp, {stamp, mm, cv::Mat()});
+    } else {
+      take_frame({stamp, mm, cv::Mat()});
+    }
+    (void)index;
+  }
+
+  // Pairing by header stamp (also with --stamps bag: the two images' receive times differ). A
+  // frame goes on once its amplitude is here, or when kAmplitudeLookahead newer frames came
+  // without it; frames keep their order either way.
+  void pair_frame(int64_t header_stamp, PendingFrame frame) {
+    const auto found = amplitudes_.find(header_stamp);
+    if (found != amplitudes_.end()) {
+      frame.amplitude = found->second;
+      amplitudes_.erase(found);
+    }
+    // Amplitudes older than this frame's stamp belong to frames already gone.
+    for (auto it = amplitudes_.begin(); it != amplitudes_.end() && it->first < header_stamp;) {
+      it = amplitudes_.erase(it);
+      ++s_.amplitude_unmatched;
+    }
+    unpaired_.push_back({header_stamp, std::move(frame)});
+    release_paired(false);
+  }
+
+  void release_paired(bool all) {
+    while (!unpaired_.empty() && (all || !unpaired_.front().frame.amplitude.empty() || unpaired_.size() > kAmplitudeLookahead)) {
+      take_frame(std::move(unpaired_.front().frame));
+      unpaired_.pop_front();
+    }
+  }
+
+  void on_amplitude(const BagMessage& m) {
+    sensor_msgs::msg::Image image;
+    decode(m.data, m.topic->serialization, image);
+    cv::Mat amplitude = amplitude_of(image);
+    const int64_t header_stamp = to_nanoseconds(image.header().stamp());
+    for (UnpairedFrame& u : unpaired_) {
+      if (u.header_stamp_ns == header_stamp) {
+        check_amplitude_size(amplitude, u.frame.depth_mm);
+        u.frame.amplitude = std::move(amplitude);
+        release_paired(false);
+        return;
+      }
+    }
+    if (!unpaired_.empty() && header_stamp < unpaired_.back().header_stamp_ns) {
+      ++s_.amplitude_unmatched;  // older than a frame still here, and none of its stamp: its frame went on
+      return;
+    }
+    amplitudes_[header_stamp] = std::move(amplitude);  // ahead of its depth image
+    if (amplitudes_.size() > kAmplitudeLookahead) {
+      amplitudes_.erase(amplitudes_.begin());
+      ++s_.amplitude_unmatched;
+    }
+  }
+
+  static void check_amplitude_size(const cv::Mat& amplitude, const cv::Mat& depth) {
+    if (amplitude.size() != depth.size()) {
+      throw MessageError("amplitude " + std::to_string(amplitude.cols) + "x" + std::to_string(amplitude.rows) +
+                         " beside a depth image of " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
+                         ": an amplitude image has the depth's size");
+    }
+  }
+
+  void take_frame(PendingFrame frame) {
+    if (!frame.amplitude.empty()) check_amplitude_size(frame.amplitude, frame.depth_mm);
     if (!writer_) {
-      pending_.push_back({stamp, mm});
+      pending_.push_back(std::move(frame));
       if (pending_.size() > o_.max_frames_before_metadata) {
         throw MessageError(std::to_string(pending_.size()) + " depth frames and still no " +
                            (have_intrinsics() ? o_.range_topic + " reading" : o_.camera_info_topic + " message") +
@@ -187,9 +266,8 @@ class Importer {
       }
       open_writer_when_ready();
     } else {
-      write_frame(stamp, mm);
+      write_frame(frame);
     }
-    (void)index;
   }
 
   void on_range(const BagMessage& m) {
@@ -255,12 +333,14 @@ class Importer {
     info_.intrinsics = s_.intrinsics;
     info_.depth_scale = 0.001;
     writer_ = std::make_unique<io::DatasetWriter>(staging_.path().string(), info_);
-    for (auto& f : pending_) write_frame(f.stamp_ns, f.depth_mm);
+    for (auto& f : pending_) write_frame(f);
     pending_.clear();
   }
 
-  void write_frame(int64_t stamp, const cv::Mat& mm) {
-    writer_->add_frame(static_cast<int>(s_.frames), stamp, mm, cv::Mat(), cv::Mat());
+  void write_frame(const PendingFrame& frame) {
+    const int64_t stamp = frame.stamp_ns;
+    writer_->add_frame(static_cast<int>(s_.frames), stamp, frame.depth_mm, cv::Mat(), cv::Mat(), frame.amplitude);
+    if (!frame.amplitude.empty()) ++s_.frames_with_amplitude;
     if (s_.frames == 0) s_.first_stamp_ns = stamp;
     s_.last_stamp_ns = stamp;
     ++s_.frames;
@@ -274,6 +354,8 @@ class Importer {
     if (range_ && counts_[range_] == 0) throw none_on(range_);
     if (!have_intrinsics()) throw none_on(info_topic_);
     if (range_ && !have_range_limits_) throw BagError(bag_.path() + ": no usable reading on " + range_->name);
+    release_paired(true);
+    s_.amplitude_unmatched += amplitudes_.size();
     open_writer_when_ready();
     for (const auto& r : sonar_) writer_->add_sonar(r.stamp_ns, r.range_m);
     writer_->close();
@@ -282,7 +364,7 @@ class Importer {
       if (!poses_) throw io::DatasetError((staging_.path() / "poses.csv").string() + ": cannot write");
     }
     for (const auto& t : bag_.topics()) {
-      if (&t != depth_ && &t != range_ && &t != info_topic_ && &t != pose_) {
+      if (&t != depth_ && &t != range_ && &t != info_topic_ && &t != pose_ && &t != amplitude_) {
         const auto it = counts_.find(&t);
         s_.ignored.push_back({t.name, t.type, it == counts_.end() ? 0 : it->second});
       }
@@ -295,12 +377,14 @@ class Importer {
   StagingDir staging_;
   ImportSummary s_;
   io::DatasetInfo info_;
-  const TopicInfo *depth_ = nullptr, *range_ = nullptr, *info_topic_ = nullptr, *pose_ = nullptr;
+  const TopicInfo *depth_ = nullptr, *range_ = nullptr, *info_topic_ = nullptr, *pose_ = nullptr, *amplitude_ = nullptr;
   const TopicInfo* last_topic_ = nullptr;
   std::map<const TopicInfo*, uint64_t> counts_;
   std::pair<int, int> camera_info_size_{0, 0};
   bool have_range_limits_ = false;
   std::deque<PendingFrame> pending_;
+  std::deque<UnpairedFrame> unpaired_;        // --amplitude: frames waiting for theirs, in order
+  std::map<int64_t, cv::Mat> amplitudes_;     // --amplitude: images ahead of their depth, by header stamp
   std::vector<io::SonarRow> sonar_;
   std::unique_ptr<io::DatasetWriter> writer_;
   std::ofstream poses_;
@@ -320,6 +404,10 @@ std::string describe(const ImportSummary& s) {
       << s.depth_encoding << "), " << s.sonar << " sonar readings";
   if (s.poses) out << ", " << s.poses << " poses";
   out << "\n";
+  if (s.frames_with_amplitude || s.amplitude_unmatched) {
+    out << "amplitude: " << s.frames_with_amplitude << " of " << s.frames << " frames with the amplitude of their stamp, "
+        << s.amplitude_unmatched << " amplitude images matched no depth image (not written)\n";
+  }
   out << "intrinsics fx " << s.intrinsics.fx << " fy " << s.intrinsics.fy << " cx " << s.intrinsics.cx << " cy "
       << s.intrinsics.cy << (s.intrinsics_from_camera_info ? " from CameraInfo" : " from --intrinsics") << " ("
       << s.camera_infos << " CameraInfo messages)\n";

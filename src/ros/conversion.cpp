@@ -20,23 +20,27 @@ void check_size(const sensor_msgs::msg::Image& image, size_t bytes_per_pixel) {
   }
 }
 
+// A 16UC1 / mono16 image as CV_16UC1 in host (little-endian) order.
+cv::Mat copy_16bit(const sensor_msgs::msg::Image& image) {
+  const int w = static_cast<int>(image.width()), h = static_cast<int>(image.height());
+  check_size(image, 2);
+  cv::Mat view(h, w, CV_16UC1, const_cast<uint8_t*>(image.data().data()), image.step());
+  cv::Mat out = view.clone();
+  if (image.is_bigendian()) {
+    for (int y = 0; y < h; ++y) {
+      auto* row = out.ptr<uint16_t>(y);
+      for (int x = 0; x < w; ++x) row[x] = static_cast<uint16_t>((row[x] >> 8) | (row[x] << 8));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 cv::Mat depth_to_millimetres(const sensor_msgs::msg::Image& image, DepthConversionStats& stats) {
   const std::string& encoding = image.encoding();
   const int w = static_cast<int>(image.width()), h = static_cast<int>(image.height());
-  if (encoding == "16UC1" || encoding == "mono16") {
-    check_size(image, 2);
-    cv::Mat view(h, w, CV_16UC1, const_cast<uint8_t*>(image.data().data()), image.step());
-    cv::Mat mm = view.clone();
-    if (image.is_bigendian()) {
-      for (int y = 0; y < h; ++y) {
-        auto* row = mm.ptr<uint16_t>(y);
-        for (int x = 0; x < w; ++x) row[x] = static_cast<uint16_t>((row[x] >> 8) | (row[x] << 8));
-      }
-    }
-    return mm;
-  }
+  if (encoding == "16UC1" || encoding == "mono16") return copy_16bit(image);
   if (encoding == "32FC1") {
     check_size(image, 4);
     if (image.is_bigendian()) throw MessageError("big-endian 32FC1 depth is not supported");
@@ -61,6 +65,13 @@ cv::Mat depth_to_millimetres(const sensor_msgs::msg::Image& image, DepthConversi
     return mm;
   }
   throw MessageError("encoding '" + encoding + "' is not a depth encoding (16UC1, mono16, 32FC1)");
+}
+
+cv::Mat amplitude_of(const sensor_msgs::msg::Image& image) {
+  if (image.encoding() != "mono16" && image.encoding() != "16UC1") {
+    throw MessageError("encoding '" + image.encoding() + "' is not an amplitude encoding (mono16, 16UC1)");
+  }
+  return copy_16bit(image);
 }
 
 cv::Mat compressed_depth_to_millimetres(const sensor_msgs::msg::CompressedImage& image) {

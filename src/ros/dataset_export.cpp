@@ -23,6 +23,11 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
   const uint16_t depth = mcap.add_ros2_channel(topics.depth, "sensor_msgs/msg/Image");
   const uint16_t camera_info = mcap.add_ros2_channel(topics.camera_info, "sensor_msgs/msg/CameraInfo");
   const uint16_t range = mcap.add_ros2_channel(topics.range, "sensor_msgs/msg/Range");
+  // The amplitude (mono16) on its own topic, only when the dataset has one.
+  uint16_t amplitude = 0;
+  bool has_amplitude = false;
+  for (const io::DatasetFrame& frame : dataset.frames()) has_amplitude = has_amplitude || !frame.amplitude.empty();
+  if (has_amplitude) amplitude = mcap.add_ros2_channel(topics.amplitude, "sensor_msgs/msg/Image");
   uint16_t fused = 0, mask = 0;
   if (!results.empty()) {
     fused = mcap.add_ros2_channel(topics.fused, "sensor_msgs/msg/Image");
@@ -53,6 +58,13 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
       raw = mm;
     }
     mcap.write(depth, stamp, stamp, encode_cdr(image_message(raw, frame.stamp_ns, topics.frame_id)));
+    const cv::Mat amplitude_image = dataset.load_amplitude(f);
+    if (!amplitude_image.empty()) {
+      sensor_msgs::msg::Image image = image_message(amplitude_image, frame.stamp_ns, topics.frame_id);
+      image.encoding("mono16");  // what ToF drivers call their amplitude / IR image
+      mcap.write(amplitude, stamp, stamp, encode_cdr(image));
+      ++s.amplitude;
+    }
     mcap.write(camera_info, stamp, stamp,
                encode_cdr(camera_info_message(info.width, info.height, info.intrinsics, frame.stamp_ns, topics.frame_id)));
     const auto result = results.find(frame.index);

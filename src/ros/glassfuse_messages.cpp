@@ -95,6 +95,12 @@ void fill_depth_image(const msg::DepthFrame& f, sensor_msgs::msg::Image& out) {
   fill_image(f.header(), f.width(), f.height(), f.encoding(), f.step(), f.data(), out);
 }
 
+bool fill_amplitude_image(const msg::DepthFrame& f, sensor_msgs::msg::Image& out) {
+  if (f.amplitude_encoding().empty() && f.amplitude().empty()) return false;
+  fill_image(f.header(), f.width(), f.height(), f.amplitude_encoding(), f.amplitude_step(), f.amplitude(), out);
+  return true;
+}
+
 sensor_msgs::msg::CameraInfo camera_info_of(const msg::DepthFrame& f) {
   auto info = camera_info_message(static_cast<int>(f.width()), static_cast<int>(f.height()),
                                   CameraIntrinsics{f.fx(), f.fy(), f.cx(), f.cy()}, 0, f.header().frame_id());
@@ -177,10 +183,23 @@ void depth_frame_from(const sensor_msgs::msg::Image& image, const CameraIntrinsi
   out.cx(static_cast<float>(k.cx));
   out.cy(static_cast<float>(k.cy));
   out.data().assign(image.data().begin(), image.data().end());
+  out.amplitude_encoding("");  // `out` is reused: the last frame's amplitude is not this one's
+  out.amplitude_step(0);
+  out.amplitude().clear();
   const size_t pixel = depth_pixel_bytes(image.encoding());
   if (image.is_bigendian() != 0 && pixel > 1) {
     auto& bytes = out.data();
     for (size_t i = 0; i + pixel <= bytes.size(); i += pixel) std::reverse(bytes.begin() + i, bytes.begin() + i + pixel);
+  }
+}
+
+void attach_amplitude(const sensor_msgs::msg::Image& image, msg::DepthFrame& out) {
+  out.amplitude_encoding(image.encoding());
+  out.amplitude_step(image.step());
+  out.amplitude().assign(image.data().begin(), image.data().end());
+  if (image.is_bigendian() != 0 && depth_pixel_bytes(image.encoding()) == 2) {
+    auto& bytes = out.amplitude();
+    for (size_t i = 0; i + 2 <= bytes.size(); i += 2) std::swap(bytes[i], bytes[i + 1]);
   }
 }
 

@@ -43,10 +43,11 @@ std::string ros2_dds_topic(const std::string& ros_name, const std::string& node_
 
 void check_topics(const Ros2Topics& t, const std::string& node_namespace) {
   const std::pair<const char*, const std::string*> named[] = {
-      {"depth", &t.depth}, {"camera_info", &t.camera_info}, {"range", &t.range}, {"pose", &t.pose},
+      {"depth", &t.depth}, {"camera_info", &t.camera_info}, {"amplitude", &t.amplitude}, {"range", &t.range}, {"pose", &t.pose},
       {"fused", &t.fused}, {"mask", &t.mask},               {"detections", &t.detections}};
   std::map<std::string, const char*> seen;
   for (const auto& [role, name] : named) {
+    if (name == &t.amplitude && name->empty()) continue;  // optional: "" switches it off
     const std::string dds = ros2_dds_topic(*name, node_namespace);
     const auto [it, fresh] = seen.emplace(dds, role);
     if (!fresh) {

@@ -21,7 +21,7 @@ size_t simulate_to_dataset(const sim::Scenario& scenario, const std::string& out
   std::vector<sim::FrameTruth> truth;
   for (int i = 0; i < simulator.frame_count(); ++i) {
     const sim::SimulatedFrame frame = simulator.render(i);
-    writer.add_frame(i, frame.stamp_ns, frame.depth_mm, frame.gt_mask, frame.gt_depth_mm);
+    writer.add_frame(i, frame.stamp_ns, frame.depth_mm, frame.gt_mask, frame.gt_depth_mm, frame.amplitude);
     truth.push_back(frame.truth);
     if (progress) progress(static_cast<size_t>(i) + 1, static_cast<size_t>(simulator.frame_count()));
   }

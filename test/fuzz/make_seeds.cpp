@@ -36,6 +36,13 @@ int main(int argc, char** argv) {
     msg::DepthFrame frame;
     msg_conversion::fill_depth_frame(depth, {12, 12, 7.5, 5.5}, 1700000000000000000LL, 42, "tof", frame);
     write_seed<msg::DepthFramePubSubType>(corpus / "depth_frame", encoding == 0 ? "mm16" : "m32", frame);
+    // With the optional amplitude plane (mono16, the depth's size), so its checks are reached.
+    cv::Mat amplitude(12, 16, CV_16UC1, cv::Scalar(900));
+    amplitude(cv::Rect(6, 4, 3, 3)).setTo(65535);
+    msg::DepthFrame with_amplitude;
+    msg_conversion::fill_depth_frame(depth, {12, 12, 7.5, 5.5}, 1700000000000000000LL, 43, "tof", with_amplitude, amplitude);
+    write_seed<msg::DepthFramePubSubType>(corpus / "depth_frame", encoding == 0 ? "mm16_amplitude" : "m32_amplitude",
+                                          with_amplitude);
     msg::FusedDepth fused;
     fused.header(frame.header());
     fused.width(16);

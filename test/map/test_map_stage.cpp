@@ -176,7 +176,7 @@ TEST(MapStage, ResetClearsTheMapAndBadInputIsRefused) {
   flight.map.set_parameters(params.map);
   EXPECT_TRUE(flight.map.map().panes().empty());
   const PipelineResult& r = flight.pipeline.process(
-      DepthFrameView{flight.frame_truth.depth_mm, simulator.intrinsics(), flight.frame_truth.stamp_ns + 1}, std::nullopt);
+      DepthFrameView{flight.frame_truth.depth_mm, cv::Mat(), simulator.intrinsics(), flight.frame_truth.stamp_ns + 1}, std::nullopt);
   EXPECT_THROW(flight.map.apply(r, cv::Mat(10, 10, CV_32FC1), simulator.intrinsics(), 0, CameraPose{}), InputError);
 }
 

@@ -141,6 +141,47 @@ TEST(McapRecorder, WritesEveryPublishedInputAndOutputAsRos2Messages) {
   EXPECT_NE(out.find("\"encoding\":\"mono8\""), std::string::npos);
 }
 
+// A frame's amplitude plane goes to its own topic as sensor_msgs/Image mono16, pixel for pixel;
+// frames without one add nothing there.
+TEST(McapRecorder, WritesEachFramesAmplitudeOnItsOwnTopic) {
+  constexpr int kAmplitudeDomain = 228;  // this test's own
+  const auto dir = test::scratch_dir("mcap_recorder_amplitude");
+  const std::string path = (dir / "live.mcap").string();
+  dds::Participant sender(test::loopback_options(kAmplitudeDomain));
+  dds::Participant receiver(test::loopback_options(kAmplitudeDomain));
+  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth(sender, "glassfuse/depth", "depth_writer");
+  dds_tools::McapRecorder recorder(receiver, {"glassfuse/depth", "glassfuse/range", "glassfuse/fused_depth"}, path,
+                                   ros::McapCompression::zstd);
+  ASSERT_TRUE(depth.wait_for_readers(1, std::chrono::seconds(5)));
+  const auto amplitude_of = [](int i) { return cv::Mat(48, 64, CV_16UC1, cv::Scalar(2000 + i)); };
+  for (int i = 0; i < 3; ++i) {
+    msg::DepthFrame frame;
+    msg_conversion::fill_depth_frame(frame_depth(i), CameraIntrinsics{50, 51, 32, 24}, 1000 + i, i, "tof", frame,
+                                     i == 1 ? cv::Mat() : amplitude_of(i));
+    ASSERT_TRUE(depth.write(frame));
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  }
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (recorder.depth_frames() < 3 && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  recorder.close();
+  EXPECT_EQ(recorder.depth_frames(), 3u);
+  EXPECT_EQ(recorder.amplitude_frames(), 2u);
+  auto bag = ros::open_bag(path);
+  std::vector<int64_t> stamps;
+  ros::BagMessage m;
+  while (bag->next(m)) {
+    if (m.topic->name != "/tof/amplitude/image_raw") continue;
+    sensor_msgs::msg::Image image;
+    ros::decode(m.data, m.topic->serialization, image);
+    EXPECT_EQ(image.encoding(), "mono16");
+    const int64_t stamp = ros::to_nanoseconds(image.header().stamp());
+    stamps.push_back(stamp);
+    EXPECT_EQ(cv::countNonZero(ros::amplitude_of(image) != amplitude_of(static_cast<int>(stamp - 1000))), 0);
+  }
+  EXPECT_EQ(stamps, (std::vector<int64_t>{1000, 1002}));
+}
 
 // `record --ros2 --mcap`: the same file from the ROS 2 wire, a camera driver's Image + CameraInfo and
 // the node's three output topics, joined back by stamp before writing.

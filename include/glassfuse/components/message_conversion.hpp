@@ -26,10 +26,16 @@ msg::Time to_time(int64_t stamp_ns);
 // A view on a DepthFrame, or the reason it cannot be read: "unsupported_encoding", "size_mismatch"
 // (data shorter or longer than height * step, step below width * bytes per pixel, zero or
 // oversized width/height) or "bad_intrinsics" (non-finite or non-positive focal lengths).
+// The optional amplitude plane is checked on its own: one that does not add up leaves the view's
+// amplitude empty (the frame is processed from depth alone) and names why in `amplitude_reason`:
+// "amplitude_unsupported_encoding" (not "mono16"/"16UC1", or bytes without an encoding) or
+// "amplitude_size_mismatch" (not height * amplitude_step bytes, a step below width * 2 or odd).
 struct FrameCheck {
   std::optional<DepthFrameView> view;
   const char* reason = nullptr;
   std::string detail;
+  const char* amplitude_reason = nullptr;
+  std::string amplitude_detail;
 };
 FrameCheck view_depth_frame(const msg::DepthFrame& frame);
 
@@ -37,7 +43,7 @@ FrameCheck view_depth_frame(const msg::DepthFrame& frame);
 // them could (4 bytes per pixel, the widest encoding), whatever its header claims.
 bool exceeds_size_limit(const msg::DepthFrame& frame, int max_width, int max_height);
 bool exceeds_size_limit(uint32_t width, uint32_t height, size_t bytes, int max_width, int max_height);
-// Frees the frame's pixel buffer (clear() would keep its capacity).
+// Frees the frame's pixel buffers (clear() would keep their capacity).
 void release_buffers(msg::DepthFrame& frame);
 
 // A sonar reading, or the reason it cannot be used: "range_not_finite", "range_limits" (min/max not
@@ -53,9 +59,13 @@ RangeCheck read_range(const msg::Range& range);
 void fill_fused_depth(const msg::DepthFrame& input, const PipelineResult& result, uint32_t processing_us,
                       msg::FusedDepth& out);
 
-// A DepthFrame message of a CV_16UC1 (mm) or CV_32FC1 (m) image.
+// A DepthFrame message of a CV_16UC1 (mm) or CV_32FC1 (m) image, with the amplitude plane
+// ("mono16") when `amplitude` is not empty (std::invalid_argument unless it is CV_16UC1 of the
+// depth's size); empty, the message carries none.
 void fill_depth_frame(const cv::Mat& depth, const CameraIntrinsics& intrinsics, int64_t stamp_ns, uint64_t seq,
-                      const std::string& frame_id, msg::DepthFrame& out);
+                      const std::string& frame_id, msg::DepthFrame& out, const cv::Mat& amplitude = cv::Mat());
+// Sets or clears (empty `amplitude`) the frame's amplitude plane; as fill_depth_frame.
+void set_amplitude(const cv::Mat& amplitude, msg::DepthFrame& out);
 
 // The fused depth as millimetres (CV_16UC1, converted from 32FC1 if needed) and the mask (CV_8UC1);
 // false with `reason` if the message's sizes do not add up.

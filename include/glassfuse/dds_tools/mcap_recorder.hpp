@@ -1,7 +1,8 @@
 #pragma once
 // Ground-station side: subscribes the node's inputs (DepthFrame, Range) and output (FusedDepth)
 // and writes them as ROS 2 messages into an MCAP file (Foxglove opens it; `glassfuse import` reads
-// it back): depth + CameraInfo per frame, Range, fused depth and glass mask as sensor_msgs/Image.
+// it back): depth + CameraInfo per frame, the amplitude (mono16, when a frame has one) on its own
+// topic, Range, fused depth and glass mask as sensor_msgs/Image.
 // Log time = when the message arrived here, publish time = its header stamp.
 #include <chrono>
 #include <memory>
@@ -36,6 +37,7 @@ class McapRecorder {
   size_t depth_frames() const;
   size_t ranges() const;
   size_t fused_frames() const;
+  size_t amplitude_frames() const;  // depth frames that carried an amplitude (written on names.amplitude)
   // ROS 2 wire: images that arrived before any CameraInfo, or unlike it in size (not written).
   size_t images_refused() const;
   void close();  // writes the summary and renames FILE.part onto FILE

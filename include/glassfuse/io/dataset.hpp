@@ -32,6 +32,7 @@ struct DatasetFrame {
   std::string depth;     // paths relative to the dataset folder
   std::string gt_mask;   // may be empty
   std::string gt_depth;  // optional extra column; may be empty
+  std::string amplitude; // optional extra column: the ToF's amplitude / IR image; may be empty
 };
 
 struct SonarRow {
@@ -55,6 +56,9 @@ class Dataset {
   cv::Mat load_depth(size_t i) const;
   cv::Mat load_gt_mask(size_t i) const;   // empty Mat if the frame has none
   cv::Mat load_gt_depth_mm(size_t i) const;  // empty Mat if the frame has none
+  // The amplitude of frame i: CV_16UC1 of the depth's size, as the sensor gave it (not scaled);
+  // empty Mat if the frame has none.
+  cv::Mat load_amplitude(size_t i) const;
   SonarReading sonar_reading(const SonarRow& row) const;
 
  private:
@@ -70,7 +74,10 @@ class Dataset {
 class DatasetWriter {
  public:
   DatasetWriter(const std::string& dir, const DatasetInfo& info);
-  void add_frame(int64_t index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask, const cv::Mat& gt_depth_mm);
+  // `amplitude` (optional, CV_16UC1 of the depth's size) goes to amplitude/NNNNNN.png, and
+  // frames.csv then has an `amplitude` column.
+  void add_frame(int64_t index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask, const cv::Mat& gt_depth_mm,
+                 const cv::Mat& amplitude = cv::Mat());
   void add_sonar(int64_t stamp_ns, double range_m);
   void add_pose(const CameraPose& pose);
   void close();  // writes frames.csv and sonar.csv, and poses.csv if there are poses
@@ -80,6 +87,7 @@ class DatasetWriter {
   std::vector<DatasetFrame> frames_;
   std::vector<SonarRow> sonar_;
   std::vector<CameraPose> poses_;
+  bool has_amplitude_ = false;
 };
 
 struct ResultFrame {

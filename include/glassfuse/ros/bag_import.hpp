@@ -19,6 +19,9 @@ struct ImportOptions {
   std::string range_topic;         // sensor_msgs/Range; optional (a dataset without sonar.csv rows)
   std::string camera_info_topic;   // sensor_msgs/CameraInfo; optional when `intrinsics` is given
   std::string pose_topic;          // geometry_msgs/PoseStamped; optional, writes poses.csv
+  // sensor_msgs/Image mono16 / 16UC1, the ToF's amplitude (IR intensity); optional, written to the
+  // dataset's amplitude column, each paired with the depth image of the same header stamp.
+  std::string amplitude_topic;
   std::optional<CameraIntrinsics> intrinsics;  // overrides CameraInfo
   StampSource stamps = StampSource::header;
   // Depth frames held in memory while no CameraInfo (or Range) has arrived yet; past this the
@@ -39,12 +42,19 @@ struct ImportSummary {
   CameraIntrinsics intrinsics;
   bool intrinsics_from_camera_info = false;
   uint64_t frames = 0, sonar = 0, poses = 0, camera_infos = 0;
+  // --amplitude: frames written with their amplitude; amplitude images no depth image of their
+  // header stamp took (within the next kAmplitudeLookahead depth frames), not written.
+  uint64_t frames_with_amplitude = 0, amplitude_unmatched = 0;
   uint64_t sonar_no_echo = 0;       // +inf ranges, written as max_range (the dataset's "no echo")
   uint64_t sonar_skipped = 0;       // NaN or -inf ranges, not written
   uint64_t invalid_depth_pixels = 0, out_of_range_depth_pixels = 0;  // 32FC1 pixels written as 0
   std::vector<TopicCount> ignored;  // topics in the bag that were not asked for
   int64_t first_stamp_ns = 0, last_stamp_ns = 0;
 };
+
+// How many depth frames a frame waits for its amplitude (and an amplitude for its frame): a driver
+// publishes the pair from one capture, so in a bag they lie within a message or two of each other.
+inline constexpr size_t kAmplitudeLookahead = 8;
 
 // Throws BagError (a bad file, topic or message: the text names the topic and message index) or
 // io::DatasetError (the output). On any error nothing is left at `out`.

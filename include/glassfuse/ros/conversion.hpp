@@ -20,6 +20,10 @@ struct DepthConversionStats {
 // order), 32FC1 (m, NaN = no return). Anything else is a MessageError naming the encoding.
 cv::Mat depth_to_millimetres(const sensor_msgs::msg::Image& image, DepthConversionStats& stats);
 
+// An amplitude / IR image (mono16 or 16UC1, either byte order) as CV_16UC1; a MessageError for
+// any other encoding or sizes that do not add up.
+cv::Mat amplitude_of(const sensor_msgs::msg::Image& image);
+
 // compressed_depth_image_transport's "16UC1; compressedDepth" (optionally "... png"): a 12-byte
 // config header, then a 16-bit PNG in millimetres. 32FC1's inverse-depth PNG and RVL are refused.
 cv::Mat compressed_depth_to_millimetres(const sensor_msgs::msg::CompressedImage& image);

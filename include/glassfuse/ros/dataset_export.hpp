@@ -1,6 +1,7 @@
 #pragma once
 // A dataset folder (and optionally a result folder of it) -> an MCAP file with ROS 2 schemas:
-// depth as sensor_msgs/Image 16UC1, a CameraInfo per frame, sonar as sensor_msgs/Range, and the
+// depth as sensor_msgs/Image 16UC1, a CameraInfo per frame, the amplitude (when the dataset has one) as
+// sensor_msgs/Image mono16 on its own topic, sonar as sensor_msgs/Range, and the
 // result's fused depth and mask. Log times are the dataset's stamps, so `glassfuse import` gives
 // the dataset back.
 #include <functional>
@@ -12,7 +13,7 @@
 namespace glassfuse::ros {
 
 struct ExportSummary {
-  size_t frames = 0, sonar = 0, results = 0;
+  size_t frames = 0, sonar = 0, results = 0, amplitude = 0;
   uint64_t messages = 0;
 };
 

@@ -26,6 +26,9 @@ void fill_depth_image(const msg::DepthFrame& frame, sensor_msgs::msg::Image& out
 void fill_fused_depth_image(const msg::FusedDepth& fused, sensor_msgs::msg::Image& out);
 void fill_glass_mask_image(const msg::FusedDepth& fused, sensor_msgs::msg::Image& out);
 void fill_detections(const msg::FusedDepth& fused, glassfuse_msgs::msg::GlassDetections& out);
+// The frame's amplitude plane as a sensor_msgs/Image (its encoding, "mono16", and bytes as they
+// are, the depth's header); false, `out` untouched, when the frame carries none.
+bool fill_amplitude_image(const msg::DepthFrame& frame, sensor_msgs::msg::Image& out);
 
 // ROS 2 -> glassfuse. ROS 2 headers carry no sequence number: the receiver numbers what it got.
 // The image's bytes as they are (a big-endian 16UC1 or 32FC1 image is swapped to little-endian);
@@ -36,6 +39,10 @@ void depth_frame_from(const sensor_msgs::msg::Image& image, const sensor_msgs::m
 // With intrinsics already read from a CameraInfo of the image's size (the node reads each once).
 void depth_frame_from(const sensor_msgs::msg::Image& image, const CameraIntrinsics& intrinsics, uint64_t seq,
                       msg::DepthFrame& out);
+// A sensor_msgs/Image amplitude (mono16 / 16UC1, the IR intensity beside the depth) as the frame's
+// amplitude plane; a big-endian image is swapped to little-endian. Its encoding and sizes are
+// copied as they are: the node checks them against the depth (message_conversion.hpp).
+void attach_amplitude(const sensor_msgs::msg::Image& image, msg::DepthFrame& out);
 msg::Range range_from(const sensor_msgs::msg::Range& range, uint64_t seq);
 msg::PoseStamped pose_from(const geometry_msgs::msg::PoseStamped& pose, uint64_t seq);
 // The three output topics of one frame joined back into the FusedDepth they came from (seq from

@@ -9,6 +9,9 @@ namespace glassfuse::ros {
 struct Ros2Topics {
   std::string depth = "/tof/depth/image_raw";          // sensor_msgs/Image 16UC1 (mm) or 32FC1 (m)
   std::string camera_info = "/tof/depth/camera_info";  // sensor_msgs/CameraInfo
+  // sensor_msgs/Image mono16 / 16UC1: the ToF's amplitude (IR intensity), paired with the depth by
+  // stamp; "" = none (the node then never waits for one, docs/ros2.md)
+  std::string amplitude = "/tof/amplitude/image_raw";
   std::string range = "/sonar/range";                  // sensor_msgs/Range
   std::string pose = "/tof/pose";                      // geometry_msgs/PoseStamped: the camera in the world
   std::string fused = "/glassfuse/fused_depth";        // sensor_msgs/Image, as the input's encoding

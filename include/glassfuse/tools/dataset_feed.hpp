@@ -23,6 +23,7 @@ class DatasetFeed {
     }
     DepthFrameView view;
     view.depth = dataset_.load_depth(i);
+    view.amplitude = dataset_.load_amplitude(i);  // empty when the dataset has none
     view.intrinsics = dataset_.info().intrinsics;
     view.stamp_ns = stamp;
     return view;
