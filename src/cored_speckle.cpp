@@ -5,6 +5,10 @@
 
 namespace glassfuse {
 
+namespace {
+constexpr double kFringeFill = 0.25;  // a ring of the fringe holds at least this share of returns
+}  // namespace
+
 CoredDisk CoredDiskMeasure::measure(const cv::Mat& metric, const cv::Mat& core, cv::Point2f centre, float depth_m,
                                     float band_m, int max_radius_px, double min_ring_fill) {
   CoredDisk disk;
@@ -44,7 +48,17 @@ CoredDisk CoredDiskMeasure::measure(const cv::Mat& metric, const cv::Mat& core, 
   disk.radius_px = radius + 0.5;
   disk.fill = inside > 0 ? static_cast<double>(filled) / static_cast<double>(inside) : 0.0;
   disk.reaches_limit = radius >= max_radius_px;
-  disk.bbox = cv::Rect(cx - radius, cy - radius, 2 * radius + 1, 2 * radius + 1) & cv::Rect(0, 0, metric.cols, metric.rows);
+  const cv::Rect image(0, 0, metric.cols, metric.rows);
+  disk.bbox = cv::Rect(cx - radius, cy - radius, 2 * radius + 1, 2 * radius + 1) & image;
+  const int fringe_limit = std::min(max_radius_px, static_cast<int>(std::lround(1.5 * radius)));
+  int fringe = radius;
+  for (int r = radius + 1; r <= fringe_limit; ++r) {
+    const size_t ring = static_cast<size_t>(r);
+    if (ring_total_[ring] > 0 && ring_filled_[ring] < kFringeFill * ring_total_[ring]) break;
+    fringe = r;
+  }
+  disk.fringe_radius_px = fringe + 0.5;
+  disk.fringe_bbox = cv::Rect(cx - fringe, cy - fringe, 2 * fringe + 1, 2 * fringe + 1) & image;
   return disk;
 }
 

@@ -125,6 +125,8 @@ std::vector<Entry> build_table() {
                     "Depth only: a hole is a core when its rim lies within this of the sonar range, m"));
   t.push_back(field("cores.min_pixels", &P::cores, &CoreParams::min_pixels, 1, 100000,
                     "A core of fewer pixels is no candidate of its own"));
+  t.push_back(field("cores.min_hole_share", &P::cores, &CoreParams::min_hole_share, 0.0, 1.0,
+                    "Depth only: a hole is a candidate of its own when its radius is this share of R or more"));
   t.push_back(field("cores.min_ring_fill", &P::cores, &CoreParams::min_ring_fill, 0.3, 1.0,
                     "A cored speckle's disk ends at the first ring with less than this share of returns"));
   t.push_back(field("cores.halo_factor", &P::cores, &CoreParams::halo_factor, 1.0, 10.0,

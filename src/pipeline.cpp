@@ -255,8 +255,12 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
     };
     // A saturated core is a candidate of its own, first: its halo may be any size (it need not fit
     // a kernel), and the pairs on its rim are then skipped as the same island.
+    // A hole (no amplitude) must be a real share of the speckle's radius: a halo's rim has dropouts.
+    const bool saturation_seen = r.amplitude == AmplitudeStatus::kUsed;
+    const double min_hole_radius = params_.cores.min_hole_share * r.expected_radius_px;
     for (const CoreBlob& core : cores_.blobs()) {
       if (r.candidates.size() >= budget) break;
+      if (!saturation_seen && core.area < M_PI * min_hole_radius * min_hole_radius) continue;
       CandidateRecord record;
       record.from_core = true;
       record.pixel = core.centroid;
@@ -350,7 +354,7 @@ void Pipeline::judge(CandidateRecord& record, const CameraIntrinsics& intrinsics
   } else if (!circularity_.passes(record.blob)) {
     record.outcome = CandidateOutcome::kNotCircular;
   } else {
-    judge_surroundings(record, intrinsics);
+    judge_surroundings(record, intrinsics, record.blob.bbox);
   }
 }
 
@@ -389,17 +393,18 @@ void Pipeline::judge_cored(CandidateRecord& record, const CameraIntrinsics& intr
   } else if (!circularity_.passes(blob)) {
     record.outcome = CandidateOutcome::kNotCircular;
   } else {
-    judge_surroundings(record, intrinsics);
+    // It floats in empty space beyond its halo's fringe, not beyond the disk.
+    judge_surroundings(record, intrinsics, record.disk.fringe_bbox);
   }
 }
 
-void Pipeline::judge_surroundings(CandidateRecord& record, const CameraIntrinsics& intrinsics) {
+void Pipeline::judge_surroundings(CandidateRecord& record, const CameraIntrinsics& intrinsics, const cv::Rect& surrounded) {
   record.incidence = measure_incidence(metric_, record.blob, params_.circularity.depth_band_m, intrinsics, params_.incidence);
   if (!incidence_passes(record.incidence, params_.incidence)) {
     record.outcome = CandidateOutcome::kOblique;
     return;
   }
-  record.empty_ratio = static_cast<float>(empty_space_.filled_ratio(record.blob.bbox));
+  record.empty_ratio = static_cast<float>(empty_space_.filled_ratio(surrounded));
   record.outcome = empty_space_.passes(record.empty_ratio) ? CandidateOutcome::kTentative : CandidateOutcome::kNotEmpty;
 }
 

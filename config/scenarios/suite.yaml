@@ -127,32 +127,36 @@ rows:
 
   # Issue 25, close range under the physical sensor model (docs/simulator.md, "The physical sensor
   # model"): the speckle's size, core and halo come out of the image formation. By 0.5 m bin from
-  # 0.3 to 4.0 m, each scale mode with and without the amplitude image (close_modes). The sweeps
-  # move one physical parameter to each end of its documented range on the same approach.
+  # 0.3 to 4.0 m, each scale mode with and without the amplitude image (close_modes), preset 3 (the
+  # default). The sweeps move one physical parameter to each end of its documented range on the
+  # same approach; close_bloom moves two (a long exposure through a hazy lens: halos 2-3 R).
   - {id: close_head_on, table: close range, label: "Close head-on, physical", scenario: close_head_on_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance}
-  - {id: close_angled_10, table: close range, label: "Close, pane 10 deg, physical", scenario: close_angled_10_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance}
-  - {id: close_small_pane, table: close range, label: "Close, 35 cm pane in a door", scenario: close_small_pane_physical.yaml,
      preset: preset3, modes: close_modes, bins: distance}
+  - {id: close_angled_10, table: close range, label: "Close, pane 10 deg, physical", scenario: close_angled_10_physical.yaml,
+     preset: preset3, modes: close_modes, bins: distance}
+  - {id: close_small_pane, table: close range, label: "Close, 35 cm pane in a door", scenario: close_small_pane_physical.yaml,
+     preset: preset3, modes: close_modes, bins: distance,
+     expected_failure: "1.0-2.5 m: the paper's empty-space rectangles (the speckle's box again on each side) reach the frame of a pane narrower than about 7 R"}
   - {id: close_exposure_short, table: close range, label: "Close head-on, short exposure", scenario: close_head_on_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.12}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.12}}
   - {id: close_exposure_long, table: close range, label: "Close head-on, long exposure", scenario: close_head_on_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.5}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.5}}
   - {id: close_clean_lens, table: close range, label: "Close head-on, clean lens (eta 1 %)", scenario: close_head_on_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance, sensor: {scatter_fraction: 0.01}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {scatter_fraction: 0.01}}
   - {id: close_hazy_lens, table: close range, label: "Close head-on, hazy lens (eta 15 %)", scenario: close_head_on_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance, sensor: {scatter_fraction: 0.15}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {scatter_fraction: 0.15}}
   - {id: close_high_threshold, table: close range, label: "Close head-on, validity 2 % of full well", scenario: close_head_on_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance, sensor: {min_amplitude: 0.02}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {min_amplitude: 0.02}}
   - {id: close_thin_ring, table: close range, label: "Close head-on, validity 10 % (thin rings)", scenario: close_head_on_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance, sensor: {min_amplitude: 0.1}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {min_amplitude: 0.1}}
   - {id: close_no_saturation, table: close range, label: "Close head-on, no full well", scenario: close_head_on_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance, sensor: {saturation: false}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {saturation: false}}
   - {id: close_no_multipath, table: close range, label: "Close head-on, no multipath", scenario: close_head_on_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance, sensor: {multipath_strength: 0}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {multipath_strength: 0}}
+  - {id: close_bloom, table: close range, label: "Close head-on, long exposure, hazy lens", scenario: close_head_on_physical.yaml,
+     preset: preset3, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.6, scatter_fraction: 0.15}}
   - {id: close_radius_law, table: close range, label: "Close head-on, radius law model", scenario: close_head_on_physical.yaml,
-     preset: preset1, modes: close_modes, bins: distance, sensor: {model: radius_law}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {model: radius_law}}
   # No glass under the physical model: a filled core must not make glass of a diffuse object.
   - {id: physical_no_glass_room, table: close range, label: "No glass room, physical (FP frames)", scenario: no_glass_room.yaml,
      preset: preset3, modes: close_modes, sensor: {model: physical}}

@@ -15,6 +15,11 @@ struct CoredDisk {
   double radius_px = 0;  // the last ring (1 px wide) whose share of blob pixels is >= min_ring_fill
   double fill = 0;       // share of blob pixels inside that radius
   cv::Rect bbox;         // the disk's box, clipped to the image
+  // The halo's fringe: past the disk, its returns thin out in dropouts (the amplitude falls through
+  // the validity threshold with noise) until a ring holds less than a quarter of them, at most 1.5
+  // disk radii out. What lies beyond is what the speckle floats in (the empty-space check's box).
+  double fringe_radius_px = 0;
+  cv::Rect fringe_bbox;
   bool reaches_limit = false;  // the disk went on to max_radius_px: its edge was not seen
 };
 

@@ -106,7 +106,8 @@ class Pipeline {
   void write_fused(const cv::Mat& raw);
   void judge(CandidateRecord& record, const CameraIntrinsics& intrinsics, int patch, int close);
   void judge_cored(CandidateRecord& record, const CameraIntrinsics& intrinsics);
-  void judge_surroundings(CandidateRecord& record, const CameraIntrinsics& intrinsics);
+  // Incidence, then empty space around `surrounded` (the blob's box, or a cored disk's fringe).
+  void judge_surroundings(CandidateRecord& record, const CameraIntrinsics& intrinsics, const cv::Rect& surrounded);
 
   PipelineParameters params_;
   ScaledSpeckleDetector detector_;

@@ -24,6 +24,9 @@ struct CoreParams {
   double max_radius_px = 90.0;    // a hole larger than a disk of this radius is not a core
   double rim_agreement_m = 0.25;  // depth only: the rim's median within this of the sonar range
   int min_pixels = 3;             // a core of fewer pixels is no candidate of its own
+  // Depth only: a hole is a candidate of its own only if its radius is at least this share of the
+  // law's R at the sonar range (the dropouts in a halo's rim are holes too, a few pixels each).
+  double min_hole_share = 0.1;
   // A cored speckle is measured as the disk about its core (cored_speckle.hpp): rings out to where
   // less than min_ring_fill of their pixels are returns or core, and that disk may be up to
   // halo_factor times the radius law's R (the halo of a bright return; issue 25: up to 4 R).
