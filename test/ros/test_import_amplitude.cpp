@@ -180,7 +180,9 @@ TEST(ImportAmplitude, ADatasetWithAmplitudeSurvivesExportAndImportPixelForPixel)
   for (size_t i = 0; i < 3; ++i) {
     const cv::Mat x = a.load_amplitude(i), y = b.load_amplitude(i);
     ASSERT_EQ(x.empty(), y.empty()) << "frame " << i;
-    if (!x.empty()) EXPECT_EQ(cv::countNonZero(x != y), 0) << "frame " << i;
+    if (!x.empty()) {
+      EXPECT_EQ(cv::countNonZero(x != y), 0) << "frame " << i;
+    }
   }
 }
 

@@ -11,6 +11,7 @@
 #include "glassfuse/components/ros2_wire.hpp"
 #include "glassfuse/dds_tools/dataset_replayer.hpp"
 #include "glassfuse/io/dataset.hpp"
+#include "glassfuse/ros/conversion.hpp"
 #include "glassfuse/ros/glassfuse_messages.hpp"
 #include "sensor_msgs_CameraInfoPubSubTypes.h"
 #include "sensor_msgs_ImagePubSubTypes.h"
