@@ -57,7 +57,8 @@ void add_node_command(CLI::App& app) {
               << (o->dds.localhost ? " (localhost only)" : "") << ": ";
     if (const auto& t = options.ros2) {
       const auto dds = [&](const std::string& name) { return ros::ros2_dds_topic(name, options.node_namespace); };
-      std::cout << "ROS 2 (DDS topics) " << dds(t->depth) << " + " << dds(t->camera_info) << " + " << dds(t->range)
+      std::cout << "ROS 2 (DDS topics) " << dds(t->depth) << " + " << dds(t->camera_info)
+                << (t->amplitude.empty() ? "" : " + " + dds(t->amplitude) + " (amplitude)") << " + " << dds(t->range)
                 << " -> " << dds(t->fused) << ", " << dds(t->mask) << ", " << dds(t->detections);
     } else {
       std::cout << node.topic(p.component.depth_topic) << " + " << node.topic(p.component.range_topic) << " -> "
