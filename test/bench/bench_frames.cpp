@@ -15,7 +15,7 @@ BenchFrame render(const std::string& kind, const std::string& scenario_file, int
   BenchFrame out{kind, {}, {}, preset};
   for (int i = first; i < first + count; ++i) {
     const sim::SimulatedFrame f = simulator.render(i);
-    out.frames.push_back({f.depth_mm, simulator.intrinsics(), f.stamp_ns});
+    out.frames.push_back({f.depth_mm, cv::Mat(), simulator.intrinsics(), f.stamp_ns});
     // The newest reading at or before the frame, restamped to it (the benchmark is not about age).
     SonarReading reading;
     for (const auto& s : sonar) {

@@ -185,7 +185,7 @@ TEST(FrameCompression, AFusedGlassFrameIsAtMost150KBAndComesBackExactly) {
       if (s.stamp_ns <= f.stamp_ns) reading.range_m = s.range_m;
     }
     reading.stamp_ns = f.stamp_ns;
-    const PipelineResult& r = pipeline.process({f.depth_mm, simulator.intrinsics(), f.stamp_ns}, reading);
+    const PipelineResult& r = pipeline.process({f.depth_mm, cv::Mat(), simulator.intrinsics(), f.stamp_ns}, reading);
     if (r.detections.empty()) continue;
     ++glass_frames;
     std::vector<uint8_t> depth, mask, depth_back, mask_back;
