@@ -150,9 +150,12 @@ TEST(McapRecorder, WritesEachFramesAmplitudeOnItsOwnTopic) {
   dds::Participant sender(test::loopback_options(kAmplitudeDomain));
   dds::Participant receiver(test::loopback_options(kAmplitudeDomain));
   dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth(sender, "glassfuse/depth", "depth_writer");
+  dds::Writer<msg::Range, msg::RangePubSubType> range(sender, "glassfuse/range", "range_writer");
+  dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> fused(sender, "glassfuse/fused_depth", "fused_writer");
   dds_tools::McapRecorder recorder(receiver, {"glassfuse/depth", "glassfuse/range", "glassfuse/fused_depth"}, path,
                                    ros::McapCompression::zstd);
   ASSERT_TRUE(depth.wait_for_readers(1, std::chrono::seconds(5)));
+  ASSERT_TRUE(recorder.wait_for_publishers(std::chrono::seconds(5)));  // both sides matched: nothing sent is lost
   const auto amplitude_of = [](int i) { return cv::Mat(48, 64, CV_16UC1, cv::Scalar(2000 + i)); };
   for (int i = 0; i < 3; ++i) {
     msg::DepthFrame frame;
