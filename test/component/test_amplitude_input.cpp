@@ -83,6 +83,21 @@ TEST(AmplitudeConversion, AnAmplitudeThatDoesNotAddUpIsRefusedButTheDepthIsKept)
   EXPECT_EQ(check.view->amplitude.step[0], 1296u);
 }
 
+// An amplitude plane can not smuggle in more bytes than a frame within the size limits could carry:
+// the listener refuses it as too_large before the worker copies it, and frees both planes.
+TEST(AmplitudeConversion, AnOversizedAmplitudePlaneMakesTheFrameTooLargeAndIsFreed) {
+  msg::DepthFrame m;
+  msg_conversion::fill_depth_frame(cv::Mat(240, 320, CV_16UC1, cv::Scalar(1500)), vga_intrinsics(), 5, 1, "tof", m);
+  EXPECT_FALSE(msg_conversion::exceeds_size_limit(m, 640, 480));
+  m.amplitude_encoding("mono16");
+  m.amplitude_step(640);
+  m.amplitude().assign(640u * 480u * 4u + 2u, 0);
+  EXPECT_TRUE(msg_conversion::exceeds_size_limit(m, 640, 480));
+  msg_conversion::release_buffers(m);
+  EXPECT_EQ(m.amplitude().capacity(), 0u);
+  EXPECT_EQ(m.data().capacity(), 0u);
+}
+
 TEST_F(ComponentTest, AmplitudeCrossesLoopbackDdsWithTheFrameAndReachesTheNode) {
   start(224);
   // A second subscriber of the node's input, to see the bytes as they crossed.
