@@ -155,6 +155,8 @@ rows:
      preset: preset3, modes: close_modes, bins: distance, sensor: {multipath_strength: 0}}
   - {id: close_bloom, table: close range, label: "Close head-on, long exposure, hazy lens", scenario: close_head_on_physical.yaml,
      preset: preset3, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.6, scatter_fraction: 0.15}}
+  - {id: close_double_glazing, table: close range, label: "Close head-on, double glazing 3 cm", scenario: close_head_on_physical.yaml,
+     preset: preset3, modes: close_modes, bins: distance, sensor: {double_glazing_gap_m: 0.03}}
   - {id: close_radius_law, table: close range, label: "Close head-on, radius law model", scenario: close_head_on_physical.yaml,
      preset: preset3, modes: close_modes, bins: distance, sensor: {model: radius_law}}
   # No glass under the physical model: a filled core must not make glass of a diffuse object.

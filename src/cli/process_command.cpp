@@ -52,14 +52,18 @@ void add_process_command(CLI::App& app) {
         if (r.sonar == SonarStatus::kUsed) std::snprintf(sonar, sizeof sonar, "used %.3f m", r.sonar_range_m);
         else std::snprintf(sonar, sizeof sonar, "%s%s", sonar_status_name(r.sonar),
                            r.sonar == SonarStatus::kInvalid ? " (no echo, or out of its limits)" : "");
-        std::printf("frame %lld sonar %s, expected radius %.1f px, %d scales, %zu candidates, %zu detections\n",
+        std::printf("frame %lld sonar %s, expected radius %.1f px, %d scales, amplitude %s, %d core px, %zu candidates, "
+                    "%zu detections\n",
                     static_cast<long long>(frame.index), sonar, r.expected_radius_px, r.scales_scored,
-                    r.candidates.size(), r.detections.size());
+                    amplitude_status_name(r.amplitude), r.core_pixels, r.candidates.size(), r.detections.size());
         for (const auto& c : r.candidates) {
           char tilt[16] = "-";  // the incidence angle, when the blob's returns fixed a plane
           if (c.incidence.measured) std::snprintf(tilt, sizeof tilt, "%.0f", c.incidence.angle_deg);
-          std::printf("  (%6.1f, %6.1f) r_B %2d disk %.2f ring %.2f radius %.1f C %.2f tilt %s empty %.2f depth %.2f -> %s\n",
-                      c.pixel.x, c.pixel.y, c.kernel_radius, c.disk_score, c.ring_score, speckle_radius_px(c.blob),
+          // A core's candidate: the disk about it (radius), and the fringe its empty space starts at.
+          char source[40] = "";
+          if (c.from_core) std::snprintf(source, sizeof source, " core, fringe %.1f", c.disk.fringe_radius_px);
+          std::printf("  (%6.1f, %6.1f) r_B %2d%s disk %.2f ring %.2f radius %.1f C %.2f tilt %s empty %.2f depth %.2f -> %s\n",
+                      c.pixel.x, c.pixel.y, c.kernel_radius, source, c.disk_score, c.ring_score, speckle_radius_px(c.blob),
                       c.blob.circularity, tilt, c.empty_ratio, c.blob.depth_m, candidate_outcome_name(c.outcome));
         }
       };

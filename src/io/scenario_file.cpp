@@ -160,7 +160,7 @@ void read_sensor(const Reader& r, const YAML::Node& k, sim::ToFSensorModel& m) {
   r.keys(k, {"model", "white_saturation_range_m", "diffuse_albedo", "min_amplitude", "ambient", "saturation",
              "depth_noise_ref_m", "ambiguity_range_m", "relative_illumination_exponent", "glass_transmittance",
              "psf_core_sigma_px", "scatter_fraction", "scatter_core_px", "scatter_exponent", "illuminator_aperture_m",
-             "specular_lobe_deg", "multipath_strength", "multipath_cell_px"},
+             "specular_lobe_deg", "multipath_strength", "multipath_cell_px", "double_glazing_gap_m"},
          "sensor");
   std::string model = "radius_law";
   r.get(k, "model", model);
@@ -174,7 +174,8 @@ void read_sensor(const Reader& r, const YAML::Node& k, sim::ToFSensorModel& m) {
       {"glass_transmittance", &m.glass_transmittance}, {"psf_core_sigma_px", &m.psf_core_sigma_px},
       {"scatter_fraction", &m.scatter_fraction}, {"scatter_core_px", &m.scatter_core_px},
       {"scatter_exponent", &m.scatter_exponent}, {"illuminator_aperture_m", &m.illuminator_aperture_m},
-      {"specular_lobe_deg", &m.specular_lobe_deg}, {"multipath_strength", &m.multipath_strength}};
+      {"specular_lobe_deg", &m.specular_lobe_deg}, {"multipath_strength", &m.multipath_strength},
+      {"double_glazing_gap_m", &m.double_glazing_gap_m}};
   for (const auto& [key, out] : numbers) {
     r.get(k, key, *out);
     if (!std::isfinite(*out)) r.fail(k[key], std::string("sensor.") + key + " must be a finite number");
@@ -201,6 +202,7 @@ void read_sensor(const Reader& r, const YAML::Node& k, sim::ToFSensorModel& m) {
   require("specular_lobe_deg", m.specular_lobe_deg >= 0 && m.specular_lobe_deg <= 10, "in [0, 10]");
   require("multipath_strength", m.multipath_strength >= 0 && m.multipath_strength <= 10, "in [0, 10]");
   require("multipath_cell_px", m.multipath_cell_px >= 4 && m.multipath_cell_px <= 64, "in [4, 64]");
+  require("double_glazing_gap_m", m.double_glazing_gap_m >= 0 && m.double_glazing_gap_m <= 0.2, "in [0, 0.2]");
 }
 
 sim::Scenario read_scenario(const std::string& path, const YAML::Node& root) {

@@ -269,6 +269,14 @@ std::vector<Simulator::DrawnSpot> Simulator::render_physical(const Pose& pose, c
     Hit hit;
     if (!geometry_.intersect(pose.position, ray, 1e-6, !g.pane, hit) || hit.object != static_cast<int>(i)) continue;
     sources.push_back({g.u, g.v, g.depth_m, g.range_m, g.reflectance, g.off_axis_rad});
+    const double gap = scenario_.sensor.double_glazing_gap_m;
+    if (g.pane && gap > 0) {
+      // The second pane's spot: the same direction (the parallax of a 1 cm illuminator offset over
+      // a few cm is a fraction of a pixel), farther by the gap along the normal, through the first.
+      const double t = scenario_.sensor.glass_transmittance;
+      const double farther = gap / std::max(1e-6, std::cos(g.off_axis_rad));
+      sources.push_back({g.u, g.v, g.depth_m + gap, g.range_m + farther, g.reflectance * t * t, g.off_axis_rad});
+    }
   }
   SensorImage image = form_sensor_image(scenario_.sensor, cam.width, cam.height, intrinsics_.fx, intrinsics_.fy,
                                         intrinsics_.cx, intrinsics_.cy, returns, sources, patches,

@@ -112,6 +112,28 @@ TEST(ToFSensor, MultipathInAnInsideCornerReadsFartherThanTheWall) {
   EXPECT_GT(bias / n, 2.0);  // mm, deeper with multipath
 }
 
+TEST(ToFSensor, DoubleGlazingsTwoReturnsMixIntoOneSpotBetweenThem) {
+  // Two surfaces 3 cm apart return one spot; its returns read between the two depths (their phasors
+  // add), and it is brighter than a single pane's.
+  const sim::SimulatedFrame single = sim::Simulator(facing_pane(1.0)).render(0);
+  const sim::SimulatedFrame unit = sim::Simulator(facing_pane(1.0, "{model: physical, double_glazing_gap_m: 0.03}")).render(0);
+  double sum = 0;
+  int n = 0;
+  for (int y = 230; y <= 250; ++y) {
+    for (int x = 305; x <= 335; ++x) {
+      const int z = unit.depth_mm.at<uint16_t>(y, x);
+      if (z > 0) {
+        sum += z;
+        ++n;
+      }
+    }
+  }
+  ASSERT_GT(n, 50);
+  EXPECT_GT(sum / n, 1003.0);
+  EXPECT_LT(sum / n, 1027.0);
+  EXPECT_GT(spot_of(unit, 1.015).radius(), spot_of(single, 1.0).radius());
+}
+
 TEST(ToFSensor, TheRadiusLawModelStaysAsItWas) {
   // The model option for comparison: no amplitude image, the drawn spot of docs/simulator.md.
   const sim::SimulatedFrame f = sim::Simulator(facing_pane(1.0, "{model: radius_law}")).render(0);

@@ -40,6 +40,10 @@ struct ToFSensorModel {
   // The specular spot: the illuminator's aperture mirrored at 2d, widened by the pane's flatness.
   double illuminator_aperture_m = 0.004;
   double specular_lobe_deg = 0.05;      // sigma of the pane's surface slope (float glass: < 0.1 deg)
+  // Double glazing: every pane is a sealed unit whose second pane lies this far behind the first
+  // (0 = a single pane). Its reflection is a second spot at the larger range, seen through the
+  // first pane twice: two returns of one pane (sealed units have 12-20 mm gaps; issue 25 asks 2-4 cm).
+  double double_glazing_gap_m = 0;
   // One-bounce multipath between surfaces (inside corners), on cells of this many pixels; 0 = off.
   double multipath_strength = 1.0;
   int multipath_cell_px = 16;
