@@ -146,6 +146,19 @@ void copy_bytes(const cv::Mat& image, std::vector<uint8_t>& out) {
   for (int y = 0; y < image.rows; ++y) std::memcpy(out.data() + row * y, image.ptr(y), row);
 }
 
+// Sets, or clears (empty `amplitude`), the frame's amplitude plane.
+void set_amplitude(const cv::Mat& amplitude, msg::DepthFrame& out) {
+  if (amplitude.empty()) {
+    out.amplitude_encoding("");
+    out.amplitude_step(0);
+    out.amplitude().clear();  // keeps its capacity for the next frame that has one
+    return;
+  }
+  out.amplitude_encoding("mono16");
+  out.amplitude_step(static_cast<uint32_t>(amplitude.cols * 2));
+  copy_bytes(amplitude, out.amplitude());
+}
+
 }  // namespace
 
 void fill_fused_depth(const msg::DepthFrame& input, const PipelineResult& result, uint32_t processing_us,
@@ -203,19 +216,6 @@ void fill_depth_frame(const cv::Mat& depth, const CameraIntrinsics& intrinsics, 
   out.cy(static_cast<float>(intrinsics.cy));
   copy_bytes(depth, out.data());
   set_amplitude(amplitude, out);
-}
-
-void set_amplitude(const cv::Mat& amplitude, msg::DepthFrame& out) {
-  if (amplitude.empty()) {
-    out.amplitude_encoding("");
-    out.amplitude_step(0);
-    out.amplitude().clear();  // keeps its capacity for the next frame that has one
-    return;
-  }
-  if (amplitude.type() != CV_16UC1) throw std::invalid_argument("amplitude must be CV_16UC1");
-  out.amplitude_encoding("mono16");
-  out.amplitude_step(static_cast<uint32_t>(amplitude.cols * 2));
-  copy_bytes(amplitude, out.amplitude());
 }
 
 bool read_fused_depth(const msg::FusedDepth& fused, cv::Mat& depth_mm, cv::Mat& mask, std::string& reason) {

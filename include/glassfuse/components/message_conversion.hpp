@@ -64,8 +64,6 @@ void fill_fused_depth(const msg::DepthFrame& input, const PipelineResult& result
 // depth's size); empty, the message carries none.
 void fill_depth_frame(const cv::Mat& depth, const CameraIntrinsics& intrinsics, int64_t stamp_ns, uint64_t seq,
                       const std::string& frame_id, msg::DepthFrame& out, const cv::Mat& amplitude = cv::Mat());
-// Sets or clears (empty `amplitude`) the frame's amplitude plane; as fill_depth_frame.
-void set_amplitude(const cv::Mat& amplitude, msg::DepthFrame& out);
 
 // The fused depth as millimetres (CV_16UC1, converted from 32FC1 if needed) and the mask (CV_8UC1);
 // false with `reason` if the message's sizes do not add up.
