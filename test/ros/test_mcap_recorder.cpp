@@ -92,20 +92,35 @@ void expect_every_frame_in(const std::string& path, int64_t t0) {
   for (const auto& [topic, n] : per_topic) EXPECT_EQ(n, kFrames) << topic;
 }
 
+// glassfuse's three native topics written on one participant, recorded into `path` on another,
+// both sides matched before anything is sent.
+struct NativeRig {
+  NativeRig(int domain, const std::string& path, ros::McapCompression compression)
+      : sender(test::loopback_options(domain)), receiver(test::loopback_options(domain)),
+        depth(sender, "glassfuse/depth", "depth_writer"), range(sender, "glassfuse/range", "range_writer"),
+        fused(sender, "glassfuse/fused_depth", "fused_writer"),
+        recorder(receiver, {"glassfuse/depth", "glassfuse/range", "glassfuse/fused_depth"}, path, compression) {}
+  bool matched() {
+    const auto five = std::chrono::seconds(5);
+    return depth.wait_for_readers(1, five) && range.wait_for_readers(1, five) && fused.wait_for_readers(1, five) &&
+           recorder.wait_for_publishers(five);
+  }
+  dds::Participant sender, receiver;
+  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth;
+  dds::Writer<msg::Range, msg::RangePubSubType> range;
+  dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> fused;
+  dds_tools::McapRecorder recorder;
+};
+
 TEST(McapRecorder, WritesEveryPublishedInputAndOutputAsRos2Messages) {
   const auto dir = test::scratch_dir("mcap_recorder");
   const std::string path = (dir / "live.mcap").string();
-  dds::Participant sender(test::loopback_options(kDomain));
-  dds::Participant receiver(test::loopback_options(kDomain));
-  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth(sender, "glassfuse/depth", "depth_writer");
-  dds::Writer<msg::Range, msg::RangePubSubType> range(sender, "glassfuse/range", "range_writer");
-  dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> fused(sender, "glassfuse/fused_depth", "fused_writer");
-  dds_tools::McapRecorder recorder(receiver, {"glassfuse/depth", "glassfuse/range", "glassfuse/fused_depth"}, path,
-                                   ros::McapCompression::lz4);
-  ASSERT_TRUE(depth.wait_for_readers(1, std::chrono::seconds(5)));
-  ASSERT_TRUE(range.wait_for_readers(1, std::chrono::seconds(5)));
-  ASSERT_TRUE(fused.wait_for_readers(1, std::chrono::seconds(5)));
-  ASSERT_TRUE(recorder.wait_for_publishers(std::chrono::seconds(5)));
+  NativeRig rig(kDomain, path, ros::McapCompression::lz4);
+  ASSERT_TRUE(rig.matched());
+  auto& depth = rig.depth;
+  auto& range = rig.range;
+  auto& fused = rig.fused;
+  auto& recorder = rig.recorder;
 
   const int64_t t0 = 1700000000000000000LL;
   for (int i = 0; i < kFrames; ++i) {
@@ -147,21 +162,15 @@ TEST(McapRecorder, WritesEachFramesAmplitudeOnItsOwnTopic) {
   constexpr int kAmplitudeDomain = 228;  // this test's own
   const auto dir = test::scratch_dir("mcap_recorder_amplitude");
   const std::string path = (dir / "live.mcap").string();
-  dds::Participant sender(test::loopback_options(kAmplitudeDomain));
-  dds::Participant receiver(test::loopback_options(kAmplitudeDomain));
-  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth(sender, "glassfuse/depth", "depth_writer");
-  dds::Writer<msg::Range, msg::RangePubSubType> range(sender, "glassfuse/range", "range_writer");
-  dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> fused(sender, "glassfuse/fused_depth", "fused_writer");
-  dds_tools::McapRecorder recorder(receiver, {"glassfuse/depth", "glassfuse/range", "glassfuse/fused_depth"}, path,
-                                   ros::McapCompression::zstd);
-  ASSERT_TRUE(depth.wait_for_readers(1, std::chrono::seconds(5)));
-  ASSERT_TRUE(recorder.wait_for_publishers(std::chrono::seconds(5)));  // both sides matched: nothing sent is lost
+  NativeRig rig(kAmplitudeDomain, path, ros::McapCompression::zstd);
+  ASSERT_TRUE(rig.matched());
+  auto& recorder = rig.recorder;
   const auto amplitude_of = [](int i) { return cv::Mat(48, 64, CV_16UC1, cv::Scalar(2000 + i)); };
   for (int i = 0; i < 3; ++i) {
     msg::DepthFrame frame;
     msg_conversion::fill_depth_frame(frame_depth(i), CameraIntrinsics{50, 51, 32, 24}, 1000 + i, i, "tof", frame,
                                      i == 1 ? cv::Mat() : amplitude_of(i));
-    ASSERT_TRUE(depth.write(frame));
+    ASSERT_TRUE(rig.depth.write(frame));
     std::this_thread::sleep_for(std::chrono::milliseconds(30));
   }
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
