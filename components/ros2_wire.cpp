@@ -1,5 +1,7 @@
 #include "glassfuse/components/ros2_wire.hpp"
 
+#include <pthread.h>
+
 #include <condition_variable>
 #include <mutex>
 #include <optional>
@@ -55,7 +57,12 @@ struct Ros2Inputs::Impl {
                                           [this](sensor_msgs::msg::Image&& image) { on_image(image); });
     // The pairing's timer, last (nothing can throw after it): hands on a frame whose amplitude did
     // not come within the wait.
-    if (amplitude) timer = std::thread([this] { expire_loop(); });
+    if (amplitude) {
+      timer = std::thread([this] {
+        pthread_setname_np(pthread_self(), "gf_amplitude");  // named like the node's other threads
+        expire_loop();
+      });
+    }
   }
 
   void stop_timer() {
