@@ -129,6 +129,8 @@ std::vector<Entry> build_table() {
                     "Depth only: a hole is a candidate of its own when its radius is this share of R or more"));
   t.push_back(field("cores.min_ring_fill", &P::cores, &CoreParams::min_ring_fill, 0.3, 1.0,
                     "A cored speckle's disk ends at the first ring with less than this share of returns"));
+  t.push_back(field("cores.specular_contrast", &P::cores, &CoreParams::specular_contrast, 0.0, 1000.0,
+                    "With amplitude: a speckle's brightest pixel over its returns' median amplitude, at least (0 = off)"));
   t.push_back(field("cores.halo_factor", &P::cores, &CoreParams::halo_factor, 1.0, 10.0,
                     "A cored speckle's disk may be up to this times the radius law's R (its halo)"));
   t.push_back(field("circularity.threshold", &P::circularity, &CircularityParams::threshold, 0.0, 1.0,

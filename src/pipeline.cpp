@@ -99,6 +99,7 @@ const char* candidate_outcome_name(CandidateOutcome outcome) {
     case CandidateOutcome::kNotIsland: return "not_island";
     case CandidateOutcome::kWrongSize: return "wrong_size";
     case CandidateOutcome::kNotCircular: return "not_circular";
+    case CandidateOutcome::kNotSpecular: return "not_specular";
     case CandidateOutcome::kOblique: return "oblique";
     case CandidateOutcome::kNotEmpty: return "not_empty";
     case CandidateOutcome::kTentative: return "tentative";
@@ -131,6 +132,7 @@ void Pipeline::set_parameters(const PipelineParameters& params) {
   observations_.reserve(budget);
   observation_candidate_.reserve(budget);
   ranked_.reserve(SpeckleDetector::kMaxPairs);
+  blob_amplitudes_.reserve(64 * 1024);  // a blob's box of up to 256 x 256 returns without a reallocation
 }
 
 void Pipeline::reset() {
@@ -212,6 +214,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
   r.expected_radius_px = sizing_range ? expected_speckle_radius_px(params_.speckle, *sizing_range) : 0.0;
   r.scales_scored = 0;
   r.amplitude = assess_amplitude(frame.amplitude, raw.size(), params_.cores.use_amplitude);
+  amplitude_ = r.amplitude == AmplitudeStatus::kUsed ? frame.amplitude : cv::Mat();
   r.core_pixels = 0;
   if (r.valid_pixels) {
     const cv::Rect roi = speckle_roi(raw.size(), frame.intrinsics, params_.roi);
@@ -219,8 +222,8 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       static const cv::Mat kNoAmplitude;
       // A core lies inside its speckle: no hole larger than the size check's bound is one.
       const double bound = r.expected_radius_px * params_.speckle.radius_tolerance * speckle_bank_step(params_.speckle);
-      r.core_pixels = cores_.find(valid_, metric_, r.amplitude == AmplitudeStatus::kUsed ? frame.amplitude : kNoAmplitude,
-                                  roi, sizing_range, bound, detection_valid_, core_);
+      r.core_pixels = cores_.find(valid_, metric_, amplitude_.empty() ? kNoAmplitude : amplitude_, roi, sizing_range,
+                                  bound, detection_valid_, core_);
     }
     const cv::Mat& detection_map = params_.cores.enabled ? detection_valid_ : valid_;
     const auto& pairs = detector_.detect(detection_map, roi, sizing_range);
@@ -255,12 +258,13 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
     };
     // A saturated core is a candidate of its own, first: its halo may be any size (it need not fit
     // a kernel), and the pairs on its rim are then skipped as the same island.
-    // A hole (no amplitude) must be a real share of the speckle's radius: a halo's rim has dropouts.
+    // A hole (no amplitude) must be round and a real share of the speckle's radius: a halo's rim and
+    // a frame have dropouts.
     const bool saturation_seen = r.amplitude == AmplitudeStatus::kUsed;
     const double min_hole_radius = params_.cores.min_hole_share * r.expected_radius_px;
     for (const CoreBlob& core : cores_.blobs()) {
       if (r.candidates.size() >= budget) break;
-      if (!saturation_seen && core.area < M_PI * min_hole_radius * min_hole_radius) continue;
+      if (!saturation_seen && (core.area < M_PI * min_hole_radius * min_hole_radius || !core.round())) continue;
       CandidateRecord record;
       record.from_core = true;
       record.pixel = core.centroid;
@@ -344,7 +348,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
 }
 
 void Pipeline::judge(CandidateRecord& record, const CameraIntrinsics& intrinsics, int patch, int close) {
-  record.blob = circularity_.measure(metric_, record.pixel, patch, close, params_.cores.enabled ? core_ : cv::Mat());
+  record.blob = circularity_.measure(metric_, record.pixel, patch, close);
   if (!record.blob.found) {
     record.outcome = CandidateOutcome::kNoBlob;
   } else if (record.blob.runs_out_of_patch) {
@@ -353,6 +357,8 @@ void Pipeline::judge(CandidateRecord& record, const CameraIntrinsics& intrinsics
     record.outcome = CandidateOutcome::kWrongSize;
   } else if (!circularity_.passes(record.blob)) {
     record.outcome = CandidateOutcome::kNotCircular;
+  } else if (!looks_specular(record.blob)) {
+    record.outcome = CandidateOutcome::kNotSpecular;
   } else {
     judge_surroundings(record, intrinsics, record.blob.bbox);
   }
@@ -392,10 +398,35 @@ void Pipeline::judge_cored(CandidateRecord& record, const CameraIntrinsics& intr
     record.outcome = CandidateOutcome::kWrongSize;
   } else if (!circularity_.passes(blob)) {
     record.outcome = CandidateOutcome::kNotCircular;
+  } else if (!looks_specular(blob)) {
+    record.outcome = CandidateOutcome::kNotSpecular;
   } else {
     // It floats in empty space beyond its halo's fringe, not beyond the disk.
     judge_surroundings(record, intrinsics, record.disk.fringe_bbox);
   }
+}
+
+bool Pipeline::looks_specular(const SpeckleBlob& blob) {
+  // A saturated core is the sensor's own word that the return is specular (a diffuse surface
+  // saturates only where a white one is closer than white_saturation_range: not a floating blob).
+  if (amplitude_.empty() || !(params_.cores.specular_contrast > 0) || blob.core_pixels > 0) return true;
+  const float band = static_cast<float>(params_.circularity.depth_band_m);
+  uint16_t brightest = 0;
+  blob_amplitudes_.clear();
+  for (int y = blob.bbox.y; y < blob.bbox.br().y; ++y) {
+    const uint16_t* a = amplitude_.ptr<uint16_t>(y);
+    const float* m = metric_.ptr<float>(y);
+    const uint8_t* c = params_.cores.enabled ? core_.ptr<uint8_t>(y) : nullptr;
+    for (int x = blob.bbox.x; x < blob.bbox.br().x; ++x) {
+      const bool returned = (m[x] > 0.f) & (std::abs(m[x] - blob.depth_m) <= band);
+      if (returned || (c != nullptr && c[x] != 0)) brightest = std::max(brightest, a[x]);
+      if (returned) blob_amplitudes_.push_back(a[x]);
+    }
+  }
+  if (blob_amplitudes_.empty()) return brightest > 0;
+  auto middle = blob_amplitudes_.begin() + static_cast<std::ptrdiff_t>(blob_amplitudes_.size() / 2);
+  std::nth_element(blob_amplitudes_.begin(), middle, blob_amplitudes_.end());
+  return brightest >= params_.cores.specular_contrast * std::max<double>(1.0, *middle);
 }
 
 void Pipeline::judge_surroundings(CandidateRecord& record, const CameraIntrinsics& intrinsics, const cv::Rect& surrounded) {

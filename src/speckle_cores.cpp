@@ -43,15 +43,24 @@ int SpeckleCores::find(const cv::Mat& valid, const cv::Mat& metric, const cv::Ma
   return cores;
 }
 
+bool CoreBlob::round() const {
+  const int longer = std::max(box.width, box.height), shorter = std::min(box.width, box.height);
+  if (longer > 1.5 * shorter + 1) return false;
+  return area >= 0.6 * M_PI * (longer / 2.0) * (longer / 2.0);
+}
+
 void SpeckleCores::collect_blobs(const cv::Mat& core, const cv::Rect& roi) {
   core_labels_.label(core(roi), true, RunLabels::Connectivity::kEight);
   const size_t n = static_cast<size_t>(core_labels_.count()) + 1;
   area_.assign(n, 0);
   sum_x_.assign(n, 0.0);
   sum_y_.assign(n, 0.0);
+  boxes_.assign(n, cv::Rect());
   for (const RunLabels::Run& run : core_labels_.runs()) {
     const size_t l = static_cast<size_t>(run.label);
     const int length = run.x1 - run.x0;
+    const cv::Rect span(run.x0 + roi.x, run.y + roi.y, length, 1);
+    boxes_[l] = boxes_[l].empty() ? span : (boxes_[l] | span);
     area_[l] += length;
     sum_x_[l] += length * (run.x0 + run.x1 - 1) / 2.0;
     sum_y_[l] += static_cast<double>(length) * run.y;
@@ -59,7 +68,7 @@ void SpeckleCores::collect_blobs(const cv::Mat& core, const cv::Rect& roi) {
   for (size_t l = 1; l < n; ++l) {
     if (area_[l] < params_.min_pixels) continue;
     blobs_.push_back({cv::Point2f(static_cast<float>(sum_x_[l] / area_[l] + roi.x), static_cast<float>(sum_y_[l] / area_[l] + roi.y)),
-                      area_[l]});
+                      area_[l], boxes_[l]});
   }
   std::sort(blobs_.begin(), blobs_.end(), [](const CoreBlob& a, const CoreBlob& b) { return a.area > b.area; });
 }

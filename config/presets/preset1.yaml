@@ -35,9 +35,10 @@ glassfuse:
       max_radius_px: 90.0  # depth only: a larger hole is no core, px
       rim_agreement_m: 0.25  # depth only: the hole's rim within this of the sonar range, m
       min_pixels: 3  # a smaller core is no candidate of its own
-      min_hole_share: 0.1  # depth only: a hole's radius / R to be a candidate of its own (not a rim dropout)
+      min_hole_share: 0.15  # depth only: a round hole's radius / R to be a candidate of its own (not dropouts)
       min_ring_fill: 0.75  # a cored speckle's disk ends at the first ring less filled than this
       halo_factor: 4.5  # its disk may be up to this times the radius law's R (the halo)
+      specular_contrast: 4.0  # with amplitude: brightest pixel / median of the blob's returns, at least (0 = off)
     circularity:
       threshold: 0.56
       depth_band_m: 0.15  # m

@@ -33,7 +33,7 @@ struct GlassDetection {
 };
 
 // What became of each candidate; tests and tools read this to see why one was dropped.
-enum class CandidateOutcome { kNoBlob, kNotIsland, kWrongSize, kNotCircular, kOblique, kNotEmpty, kTentative, kConfirmed, kNoRegion };
+enum class CandidateOutcome { kNoBlob, kNotIsland, kWrongSize, kNotCircular, kNotSpecular, kOblique, kNotEmpty, kTentative, kConfirmed, kNoRegion };
 const char* candidate_outcome_name(CandidateOutcome outcome);
 
 struct CandidateRecord {
@@ -106,6 +106,8 @@ class Pipeline {
   void write_fused(const cv::Mat& raw);
   void judge(CandidateRecord& record, const CameraIntrinsics& intrinsics, int patch, int close);
   void judge_cored(CandidateRecord& record, const CameraIntrinsics& intrinsics);
+  // With an amplitude image: the blob is a specular return (see CoreParams::specular_contrast).
+  bool looks_specular(const SpeckleBlob& blob);
   // Incidence, then empty space around `surrounded` (the blob's box, or a cored disk's fringe).
   void judge_surroundings(CandidateRecord& record, const CameraIntrinsics& intrinsics, const cv::Rect& surrounded);
 
@@ -122,6 +124,8 @@ class Pipeline {
   cv::Mat valid_;      // CV_8UC1 0/1 of metric_
   cv::Mat detection_valid_;  // valid_ with the saturated cores set (what the kernels read)
   cv::Mat core_;       // CV_8UC1 1 at core pixels (SpeckleCores)
+  cv::Mat amplitude_;  // this frame's amplitude image when it is used, else empty (a header, not a copy)
+  std::vector<uint16_t> blob_amplitudes_;  // a blob's returns' amplitudes, for their median
   cv::Mat unfiltered_; // CV_32FC1 metres before the sonar filter, on frames with a confirmed speckle
   cv::Mat occupied_;   // CV_8UC1 1 where a pixel bounds the pane (plane_cut.hpp)
   cv::Mat fill_;       // CV_32FC1 fill depth where mask_ is set

@@ -24,20 +24,31 @@ struct CoreParams {
   double max_radius_px = 90.0;    // a hole larger than a disk of this radius is not a core
   double rim_agreement_m = 0.25;  // depth only: the rim's median within this of the sonar range
   int min_pixels = 3;             // a core of fewer pixels is no candidate of its own
-  // Depth only: a hole is a candidate of its own only if its radius is at least this share of the
-  // law's R at the sonar range (the dropouts in a halo's rim are holes too, a few pixels each).
-  double min_hole_share = 0.1;
+  // Depth only: a hole is a candidate of its own only if it is round (CoreBlob::round) and its
+  // radius is at least this share of the law's R at the sonar range (the dropouts in a halo's rim
+  // and in a frame are holes too, a few pixels each).
+  double min_hole_share = 0.15;
   // A cored speckle is measured as the disk about its core (cored_speckle.hpp): rings out to where
   // less than min_ring_fill of their pixels are returns or core, and that disk may be up to
   // halo_factor times the radius law's R (the halo of a bright return; issue 25: up to 4 R).
   double min_ring_fill = 0.75;
   double halo_factor = 4.5;
+  // With an amplitude image, a speckle must look specular: saturated pixels in it, or its
+  // brightest pixel (the peak of the PSF) at least this many times the median amplitude of its returns. The lens's
+  // PSF falls by orders of magnitude across a specular spot's halo; a diffuse object's returns are
+  // about as bright as each other (an item on a shelf, a pole's top). 0 = not judged.
+  double specular_contrast = 4.0;
 };
 
 // One connected core: a speckle candidate of its own, whatever the halo around it looks like.
 struct CoreBlob {
   cv::Point2f centroid;
   int area = 0;
+  cv::Rect box;  // image coordinates
+  // Round as a saturated core is (the PSF's core is a disk): it fills at least 60 % of the disk
+  // its box's longer side spans, and that side is at most 1.5 times the shorter (plus a pixel).
+  // A cluster of dropouts in a frame or a wall is not.
+  bool round() const;
 };
 
 // Where the amplitude image came from this frame.
@@ -74,6 +85,7 @@ class SpeckleCores {
   RunLabels holes_, core_labels_;
   std::vector<CoreBlob> blobs_;
   std::vector<double> sum_x_, sum_y_;
+  std::vector<cv::Rect> boxes_;
   std::vector<int> area_;
   std::vector<uint8_t> open_;      // per hole: touches the ROI's side
   std::vector<uint8_t> accepted_;  // per hole: a core
