@@ -64,9 +64,11 @@ add_dependencies(test_two_processes glassfuse)
 # written by Debian's python3-rosbag (tools/rosbag-write, test-only).
 # Debian's python, whose dist-packages hold python3-rosbag (a pyenv or venv python3 on PATH does not).
 set(GLASSFUSE_SYSTEM_PYTHON "/usr/bin/python3" CACHE FILEPATH "Debian's python3 for test-only interop tools")
-glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros/test_mcap_interop.cpp
+# sqlite3 itself: the tests edit copies of a real rosbag2 database.
+pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros/test_mcap_interop.cpp ros/test_hostile_sizes.cpp
           ros/test_rosbag_interop.cpp
-  LIBS glassfuse_ros glassfuse_tools GTest::gtest_main)
+  LIBS glassfuse_ros glassfuse_tools PkgConfig::TEST_SQLITE3 GTest::gtest_main)
 target_compile_definitions(test_ros PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs"
   GLASSFUSE_ROSBAG_WRITE="${PROJECT_SOURCE_DIR}/tools/rosbag-write/write_bag.py"

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/ros/dataset_export.hpp"
 #include "progress.hpp"
 
@@ -10,12 +11,14 @@ namespace glassfuse::cli {
 void add_export_command(CLI::App& app) {
   struct Options {
     std::string dataset, result, mcap, compression = "zstd";
+    bool overwrite = false;
     ros::Ros2Topics topics;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("export", "Write a dataset (and a result of it) as an MCAP file with ROS 2 messages, for Foxglove");
   cmd->add_option("dataset", o->dataset, "Dataset folder (docs/dataset.md)")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--mcap", o->mcap, "MCAP file to write")->required();
+  cmd->add_option("--mcap", o->mcap, "MCAP file to write (must not exist, see --overwrite)")->required();
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing MCAP file that glassfuse wrote (never another file)");
   cmd->add_option("--result", o->result, "Result folder of `process` or `record` to add as fused depth and mask")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--compression", o->compression, "Chunk compression: none, zstd or lz4")
@@ -25,6 +28,7 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--camera-info-topic", o->topics.camera_info, "sensor_msgs/CameraInfo topic")->capture_default_str();
   cmd->add_option("--range-topic", o->topics.range, "sensor_msgs/Range topic")->capture_default_str();
   cmd->callback([o] {
+    io::check_output_file(o->mcap, {o->dataset, o->result}, o->overwrite, ros::written_by_glassfuse);
     ProgressBar bar("export");
     const auto s = ros::export_dataset_mcap(o->dataset, o->result, o->mcap, ros::parse_mcap_compression(o->compression),
                                             o->topics, std::ref(bar));

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "glassfuse/io/safe_paths.hpp"
+#include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/tools/occupancy_build.hpp"
 #include "parameter_options.hpp"
 #include "progress.hpp"
@@ -57,8 +57,8 @@ void add_map_command(CLI::App& app) {
     const io::Dataset dataset = io::Dataset::open(o->dataset);
     if (dataset.poses().empty()) throw io::DatasetError(o->dataset + ": no poses.csv (a map needs the camera's poses)");
     const PipelineParameters params = o->parameters.resolve();
-    io::prepare_output_dir(o->out, {o->dataset, o->result, o->parameters.config}, o->overwrite);
-    std::filesystem::create_directories(o->out);
+    // Removed again (OUT/result with it) if anything below refuses: no partial output.
+    io::OutputFolder out(o->out, {o->dataset, o->result, o->parameters.config}, o->overwrite);
     std::string result = o->result;
     if (result.empty()) {
       result = (std::filesystem::path(o->out) / "result").string();
@@ -68,6 +68,7 @@ void add_map_command(CLI::App& app) {
     ProgressBar bar("map");
     const auto maps = tools::build_occupancy_maps(dataset, result, o->build, std::ref(bar));
     tools::write_occupancy_outputs(maps, o->out, o->build);
+    out.commit();
     std::printf("mapped %zu frames (%zu without a pose, %zu without a result skipped), median %.1f ms per frame and map "
                 "at %.2f m, stride %d -> %s\n",
                 maps.frames, maps.frames_without_pose, maps.frames_without_result, maps.median_integrate_us * 1e-3,

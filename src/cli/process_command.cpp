@@ -7,7 +7,7 @@
 
 #include "commands.hpp"
 #include "glassfuse/io/map_file.hpp"
-#include "glassfuse/io/safe_paths.hpp"
+#include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/tools/offline.hpp"
 #include "parameter_options.hpp"
 #include "progress.hpp"
@@ -40,7 +40,7 @@ void add_process_command(CLI::App& app) {
       io::read_map_file(params.map.prior_file);
       inputs.push_back(params.map.prior_file);
     }
-    io::prepare_output_dir(o->out, inputs, o->overwrite);
+    io::OutputFolder out(o->out, inputs, o->overwrite);
     ProgressBar bar("process");
     tools::FrameObserver explain;
     if (o->explain) {
@@ -63,6 +63,7 @@ void add_process_command(CLI::App& app) {
       };
     }
     const auto summary = tools::process_dataset(dataset, o->out, params, std::ref(bar), explain);
+    out.commit();
     std::cout << "processed " << summary.frames << " frames (" << summary.frames_with_detections
               << " with glass, sonar used in " << summary.sonar_used << "), median " << summary.median_processing_us
               << " us/frame -> " << o->out << "\n";

@@ -12,7 +12,8 @@
 #include "glassfuse/dds_tools/fused_recorder.hpp"
 #include "glassfuse/dds_tools/map_recorder.hpp"
 #include "glassfuse/dds_tools/mcap_recorder.hpp"
-#include "glassfuse/io/safe_paths.hpp"
+#include "glassfuse/io/output_rule.hpp"
+#include "glassfuse/ros/mcap_writer.hpp"
 #include "ros2_options.hpp"
 
 namespace glassfuse::cli {
@@ -62,12 +63,12 @@ void add_record_command(CLI::App& app) {
       throw CLI::ValidationError("record", "--ros2 records the ROS 2 topics (names by --ros2-fused, --ros2-mask, "
                                            "--ros2-detections); --compressed and --topic are for glassfuse's own");
     }
-    if (!o->dir.empty()) io::prepare_output_dir(o->dir, {}, o->overwrite);
+    // The folder is sealed when recording ends; a failure before the first frame removes it.
+    std::unique_ptr<io::OutputFolder> output;
+    if (!o->dir.empty()) output = std::make_unique<io::OutputFolder>(o->dir, std::vector<std::string>{}, o->overwrite);
     if (!o->mcap.empty()) {
-      io::check_not_an_input(o->mcap, o->dir.empty() ? std::vector<std::string>{} : std::vector<std::string>{o->dir});
-      if (std::filesystem::exists(o->mcap) && !o->overwrite) {
-        throw CLI::ValidationError("record", o->mcap + " exists (--overwrite replaces it)");
-      }
+      io::check_output_file(o->mcap, o->dir.empty() ? std::vector<std::string>{} : std::vector<std::string>{o->dir}, o->overwrite,
+                            ros::written_by_glassfuse);
     }
     dds::Participant participant(o->dds.transport("glassfuse_record"));
     const bool default_topic = o->topic == ComponentParameters{}.fused_topic;
@@ -80,6 +81,7 @@ void add_record_command(CLI::App& app) {
       source.node_namespace = o->dds.node_namespace;
       folder = std::make_unique<dds_tools::FusedRecorder>(participant, source, o->dir);
       map_recorder = std::make_unique<dds_tools::MapRecorder>(participant, o->dds.topic(o->map_topic), o->dir);
+      output->commit();  // a valid (empty) result from here on: never removed, whatever follows
     }
     std::unique_ptr<dds_tools::McapRecorder> mcap;
     if (!o->mcap.empty()) {
@@ -119,9 +121,10 @@ void add_record_command(CLI::App& app) {
     if (folder) {
       folder->close();
       std::cout << "recorded " << folder->recorded() << " frames into " << o->dir << " (" << folder->refused()
-                << " malformed refused; " << folder->runs() << "); " << map_recorder->received()
-                << " map updates kept as map.yaml\n"
+                << " malformed refused, " << folder->not_written() << " not_written; " << folder->runs() << "); "
+                << map_recorder->received() << " map updates kept as map.yaml\n"
                 << "loss on " << (ros2 ? topic : o->dds.topic(topic)) << ": " << dds_tools::describe_loss(folder->loss()) << "\n";
+      output->commit();  // seals the manifest with what the run wrote
     }
     if (mcap) {
       mcap->close();
@@ -131,6 +134,11 @@ void add_record_command(CLI::App& app) {
         std::cout << " (" << mcap->images_refused() << " depth images without a fitting CameraInfo not written)";
       }
       std::cout << "\n";
+    }
+    if (folder && folder->not_written() > 0) {
+      std::cerr << "record: " << folder->not_written() << " frames received but not written (last error: "
+                << folder->not_written_reason() << ")\n";
+      throw CLI::RuntimeError(1);
     }
   });
 }

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "glassfuse/io/safe_paths.hpp"
+#include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/io/scenario_file.hpp"
 #include "glassfuse/tools/offline.hpp"
 #include "progress.hpp"
@@ -27,9 +27,10 @@ void add_simulate_command(CLI::App& app) {
     sim::Scenario scenario = io::load_scenario(o->scenario);
     if (o->frames > 0) scenario.frames = std::min(scenario.frames, o->frames);
     if (o->seed >= 0) scenario.seed = static_cast<uint64_t>(o->seed);
-    io::prepare_output_dir(o->out, {o->scenario}, o->overwrite);
+    io::OutputFolder out(o->out, {o->scenario}, o->overwrite);
     ProgressBar bar("simulate " + scenario.name);
     const size_t frames = tools::simulate_to_dataset(scenario, o->out, std::ref(bar));
+    out.commit();
     std::cout << "simulated " << scenario.name << ": " << frames << " frames -> " << o->out << "\n";
   });
 }

@@ -50,7 +50,8 @@ struct FusedRecorder::Impl {
       lock.unlock();
       const msg::FusedDepth& fused = received.message;
       std::string reason;
-      bool readable = msg_conversion::read_fused_depth(fused, depth_mm, mask, reason);
+      const bool readable = msg_conversion::read_fused_depth(fused, depth_mm, mask, reason);
+      bool written = false;
       if (readable) {
         try {
           // Rows are numbered here, never by seq: a restart or a second writer cannot overwrite a file.
@@ -59,15 +60,24 @@ struct FusedRecorder::Impl {
           writer.add(static_cast<int64_t>(writer.rows()), msg_conversion::to_nanoseconds(fused.header().stamp()),
                      depth_mm, mask, static_cast<int>(fused.detections().size()), fused.processing_us(),
                      {std::to_string(seq), std::to_string(run), received.writer});
+          written = true;
         } catch (const std::exception& e) {
-          // A full disk or a vanished folder: the frame is lost, counted and said, not fatal.
+          // A full disk or a vanished folder: the frame is lost to I/O (not malformed), counted
+          // apart with the reason, and the run's exit code says so.
+          reason = e.what();
           std::fprintf(stderr, "record: frame not written: %s\n", e.what());
-          readable = false;
         }
       }
       lock.lock();
       runs_summary = runs.summary();
-      ++(readable ? recorded : refused);
+      if (written) {
+        ++recorded;
+      } else if (!readable) {
+        ++refused;
+      } else {
+        ++not_written;
+        not_written_reason = reason;
+      }
     }
   }
 
@@ -94,7 +104,8 @@ struct FusedRecorder::Impl {
   std::deque<Received> queue;
   RunTracker runs;             // writer thread only
   std::string runs_summary = "0 runs";
-  size_t recorded = 0, refused = 0;
+  size_t recorded = 0, refused = 0, not_written = 0;
+  std::string not_written_reason;  // the last I/O error
   bool closing = false, closed = false;
   io::ResultWriter writer;       // writer thread only, until close()
   std::thread writer_thread;
@@ -119,6 +130,16 @@ size_t FusedRecorder::recorded() const {
 size_t FusedRecorder::refused() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->refused;
+}
+
+size_t FusedRecorder::not_written() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->not_written;
+}
+
+std::string FusedRecorder::not_written_reason() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->not_written_reason;
 }
 
 bool FusedRecorder::wait_for_publisher(std::chrono::milliseconds timeout) const {

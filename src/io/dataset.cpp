@@ -14,7 +14,10 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "glassfuse/image_limits.hpp"
 #include "glassfuse/io/atomic_file.hpp"
+#include "glassfuse/io/echoed.hpp"
+#include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/io/yaml_limits.hpp"
 
@@ -26,7 +29,6 @@ namespace {
 
 constexpr size_t kMaxCsvBytes = 64u << 20;     // ~1M rows: a 28 h flight at 10 Hz
 constexpr size_t kMaxImageBytes = 64u << 20;   // a 640x480 16-bit PNG is < 1 MiB even uncompressed
-constexpr int kMaxImageSide = 8192;            // as the node's message limit
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> fields;
@@ -38,6 +40,16 @@ std::vector<std::string> split(const std::string& line) {
     while (!f.empty() && (f.back() == '\r' || f.back() == ' ')) f.pop_back();
   }
   return fields;
+}
+
+// A file of fixed name (frames.csv, sonar.csv, dataset.yaml) of the folder `dir`: a symbolic link
+// out of the folder is refused, not followed (its first line was echoed).
+std::string fixed_file(const std::string& dir, const char* name) {
+  try {
+    return confined_path(dir, name);
+  } catch (const PathError& e) {
+    throw DatasetError((fs::path(dir) / name).string() + ": " + e.what());
+  }
 }
 
 // A CSV file with a header whose first columns must be `expected`; extra columns are ignored
@@ -57,7 +69,7 @@ class CsvReader {
       if (i >= names_.size() || names_[i] != expected[i]) {
         std::string want;
         for (const auto& e : expected) want += (want.empty() ? "" : ",") + e;
-        throw DatasetError(path + ":1: bad header '" + header + "', expected '" + want + "'");
+        throw DatasetError(path + ":1: bad header '" + echoed(header) + "', expected '" + want + "'");
       }
     }
     columns_ = expected.size();
@@ -84,13 +96,13 @@ class CsvReader {
     char* end = nullptr;
     errno = 0;
     const long long v = std::strtoll(text.c_str(), &end, 10);
-    if (text.empty() || end != text.c_str() + text.size()) fail(std::string(what) + " '" + text + "' is not an integer");
-    if (errno == ERANGE) fail(std::string(what) + " '" + text + "' does not fit in 64 bits");
+    if (text.empty() || end != text.c_str() + text.size()) fail(std::string(what) + " '" + echoed(text) + "' is not an integer");
+    if (errno == ERANGE) fail(std::string(what) + " '" + echoed(text) + "' does not fit in 64 bits");
     return v;
   }
   int64_t index(const std::string& text) const {
     const int64_t v = integer(text, "index");
-    if (v < 0) fail("index " + text + " is negative");
+    if (v < 0) fail("index " + echoed(text) + " is negative");
     return v;
   }
   double number(const std::string& text, const char* what) const {
@@ -98,7 +110,7 @@ class CsvReader {
     errno = 0;
     const double v = std::strtod(text.c_str(), &end);
     if (text.empty() || errno != 0 || end != text.c_str() + text.size() || !std::isfinite(v)) {
-      fail(std::string(what) + " '" + text + "' is not a finite number");
+      fail(std::string(what) + " '" + echoed(text) + "' is not a finite number");
     }
     return v;
   }
@@ -110,8 +122,8 @@ class CsvReader {
     } catch (const PathError& e) {
       fail(std::string(what) + " " + e.what());
     }
-    if (!fs::exists(full)) fail(std::string(what) + " file '" + relative + "' does not exist");
-    if (!fs::is_regular_file(full)) fail(std::string(what) + " '" + relative + "' is not a regular file");
+    if (!fs::exists(full)) fail(std::string(what) + " file '" + echoed(relative) + "' does not exist");
+    if (!fs::is_regular_file(full)) fail(std::string(what) + " '" + echoed(relative) + "' is not a regular file");
     return relative;
   }
   [[noreturn]] void fail(const std::string& message) const {
@@ -153,33 +165,11 @@ void write_png(const std::string& path, const cv::Mat& image) {
   }
 }
 
-// Width, height, bit depth and colour type from a PNG's IHDR chunk, read before decoding, so a
-// small file claiming a huge image is refused without allocating it.
-struct PngHeader {
-  uint32_t width = 0, height = 0;
-  int bit_depth = 0, colour_type = 0;
-};
-
-bool parse_png_header(const std::string& bytes, PngHeader& out) {
-  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() < 8 + 8 + 13 || std::memcmp(bytes.data(), kSignature, 8) != 0) return false;
-  if (bytes.compare(12, 4, "IHDR") != 0) return false;
-  auto be32 = [&](size_t at) {
-    const auto* b = reinterpret_cast<const unsigned char*>(bytes.data() + at);
-    return (uint32_t{b[0]} << 24) | (uint32_t{b[1]} << 16) | (uint32_t{b[2]} << 8) | uint32_t{b[3]};
-  };
-  out.width = be32(16);
-  out.height = be32(20);
-  out.bit_depth = static_cast<unsigned char>(bytes[24]);
-  out.colour_type = static_cast<unsigned char>(bytes[25]);
-  return true;
-}
-
 // Refuses a PNG whose header does not promise a `type` image of the dataset's size.
 void check_png_header(const std::string& path, const std::string& bytes, int type, const char* what,
                       const DatasetInfo& info) {
   PngHeader header;
-  if (!parse_png_header(bytes, header)) throw DatasetError(path + ": cannot read " + what + " PNG: not a PNG file");
+  if (!parse_png_header(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), header)) throw DatasetError(path + ": cannot read " + what + " PNG: not a PNG file");
   if (header.width != static_cast<uint32_t>(info.width) || header.height != static_cast<uint32_t>(info.height)) {
     throw DatasetError(path + ": " + std::to_string(header.width) + "x" + std::to_string(header.height) +
                        " does not match dataset.yaml camera " + std::to_string(info.width) + "x" +
@@ -199,6 +189,15 @@ std::string file_prefix(const std::string& path, size_t size) {
   return bytes;
 }
 
+// An output folder OutputFolder made (output_rule.hpp): its open manifest is all it holds.
+bool empty_but_for_manifest(const fs::path& dir) {
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(dir, error)) {
+    if (entry.path().filename() != kManifestName) return false;
+  }
+  return !error;
+}
+
 }  // namespace
 
 std::string frame_file(int64_t index) {
@@ -212,6 +211,7 @@ Dataset Dataset::open(const std::string& dir) {
   d.dir_ = dir;
   const std::string meta = (fs::path(dir) / "dataset.yaml").string();
   if (!fs::exists(meta)) throw DatasetError(meta + ": missing (is '" + dir + "' a glassfuse dataset?)");
+  fixed_file(dir, "dataset.yaml");
   YAML::Node root;
   try {
     root = load_yaml_file(meta);
@@ -226,8 +226,9 @@ Dataset Dataset::open(const std::string& dir) {
   d.info_.width = required<int>(camera, "width", meta);
   d.info_.height = required<int>(camera, "height", meta);
   if (d.info_.width <= 0 || d.info_.height <= 0) throw DatasetError(meta + ": camera width and height must be > 0");
-  if (d.info_.width > kMaxImageSide || d.info_.height > kMaxImageSide) {
-    throw DatasetError(meta + ": camera width and height must be at most " + std::to_string(kMaxImageSide));
+  if (const std::string problem = image_size_problem(static_cast<uint64_t>(d.info_.width), static_cast<uint64_t>(d.info_.height));
+      !problem.empty()) {
+    throw DatasetError(meta + ": camera " + problem);
   }
   d.info_.intrinsics.fx = required_number(camera, "fx", meta, true);
   d.info_.intrinsics.fy = required_number(camera, "fy", meta, true);
@@ -244,7 +245,7 @@ Dataset Dataset::open(const std::string& dir) {
     }
   }
 
-  CsvReader frames((fs::path(dir) / "frames.csv").string(), {"index", "stamp_ns", "depth", "gt_mask"});
+  CsvReader frames(fixed_file(dir, "frames.csv"), {"index", "stamp_ns", "depth", "gt_mask"});
   std::vector<std::string> f;
   // An optional gt_depth column (the simulator's) is found by name; other extras are ignored.
   const size_t gt_depth_column = frames.column("gt_depth");
@@ -254,7 +255,7 @@ Dataset Dataset::open(const std::string& dir) {
     frame.index = frames.index(f[0]);
     frame.stamp_ns = frames.integer(f[1], "stamp_ns");
     if (!seen.emplace(frame.index, static_cast<int64_t>(d.frames_.size())).second) {
-      frames.fail("index " + f[0] + " appears twice (result files are named by index)");
+      frames.fail("index " + echoed(f[0]) + " appears twice (result files are named by index)");
     }
     if (f[2].empty()) frames.fail("empty depth path");
     frame.depth = frames.file(dir, f[2], "depth");
@@ -274,13 +275,13 @@ Dataset Dataset::open(const std::string& dir) {
     d.frames_.push_back(frame);
   }
   const auto sonar_path = fs::path(dir) / "sonar.csv";
-  if (fs::exists(sonar_path)) {
-    CsvReader sonar(sonar_path.string(), {"stamp_ns", "range_m"});
+  if (fs::exists(fs::symlink_status(sonar_path))) {
+    CsvReader sonar(fixed_file(dir, "sonar.csv"), {"stamp_ns", "range_m"});
     while (sonar.next(f)) d.sonar_.push_back({sonar.integer(f[0], "stamp_ns"), sonar.number(f[1], "range_m")});
   }
   const auto poses_path = fs::path(dir) / "poses.csv";
-  if (fs::exists(poses_path)) {
-    CsvReader poses(poses_path.string(), {"stamp_ns", "x", "y", "z", "qx", "qy", "qz", "qw"});
+  if (fs::exists(fs::symlink_status(poses_path))) {
+    CsvReader poses(fixed_file(dir, "poses.csv"), {"stamp_ns", "x", "y", "z", "qx", "qy", "qz", "qw"});
     while (poses.next(f)) {
       CameraPose pose;
       pose.stamp_ns = poses.integer(f[0], "stamp_ns");
@@ -451,7 +452,7 @@ ResultWriter::ResultWriter(const std::string& dir, const std::vector<std::string
   }
   if (!staged) {
     fs::remove_all(staging, error);
-    if (fs::exists(target) && !fs::is_empty(target, error)) {
+    if (fs::exists(target) && !empty_but_for_manifest(target)) {
       throw DatasetError(dir + ": exists and is not empty (a result folder is written into a new or empty folder)");
     }
     try {
@@ -505,7 +506,7 @@ size_t ResultWriter::rows() const { return impl_->written.size(); }
 void ResultWriter::close() { impl_->rows_file.reset(); }
 
 std::vector<ResultFrame> read_result(const std::string& dir) {
-  CsvReader csv((fs::path(dir) / "frames.csv").string(), {"index", "stamp_ns", "fused", "mask", "detections", "processing_us"});
+  CsvReader csv(fixed_file(dir, "frames.csv"), {"index", "stamp_ns", "fused", "mask", "detections", "processing_us"});
   const size_t seq_column = csv.column("seq"), run_column = csv.column("run"), source_column = csv.column("source");
   std::vector<ResultFrame> out;
   std::vector<std::string> f;

@@ -1,5 +1,8 @@
 #include "glassfuse/io/safe_paths.hpp"
 
+#include "glassfuse/io/echoed.hpp"
+#include "glassfuse/io/output_rule.hpp"
+
 #include <filesystem>
 #include <system_error>
 
@@ -26,22 +29,6 @@ bool is_within(const fs::path& inner, const fs::path& outer) {
     if (i == inner.end() || *i != *o) return false;
   }
   return true;
-}
-
-bool holds_glassfuse_files(const fs::path& dir) {
-  std::error_code error;
-  return fs::is_regular_file(dir / "dataset.yaml", error) || fs::is_regular_file(dir / "frames.csv", error) ||
-         fs::is_regular_file(dir / "map_metrics.yaml", error);  // what `glassfuse map` writes
-}
-
-// A dataset or result folder, or a folder of them (what `demo` and `eval` write).
-bool is_glassfuse_folder(const fs::path& dir) {
-  if (holds_glassfuse_files(dir)) return true;
-  std::error_code error;
-  for (const auto& entry : fs::directory_iterator(dir, error)) {
-    if (entry.is_directory(error) && holds_glassfuse_files(entry.path())) return true;
-  }
-  return false;
 }
 
 }  // namespace
@@ -75,33 +62,30 @@ void check_output_dir(const std::string& out, const std::vector<std::string>& in
   if (!overwrite) {
     throw PathError("output '" + out + "' exists and is not empty; choose a new folder or pass --overwrite to empty it");
   }
-  if (!is_glassfuse_folder(out)) {
-    throw PathError("output '" + out + "' is not a glassfuse dataset or result folder (no dataset.yaml, frames.csv or map_metrics.yaml); "
-                    "--overwrite only empties those");
-  }
+  removable_entries(out);  // refuses a folder holding anything glassfuse did not write
 }
 
 void prepare_output_dir(const std::string& out, const std::vector<std::string>& inputs, bool overwrite) {
   check_output_dir(out, inputs, overwrite);
   std::error_code error;
   if (!fs::is_directory(out, error) || fs::is_empty(out, error)) return;
-  for (const auto& entry : fs::directory_iterator(out)) {
-    fs::remove_all(entry.path(), error);
-    if (error) throw PathError(entry.path().string() + ": cannot remove: " + error.message());
+  for (const auto& entry : removable_entries(out)) {
+    fs::remove_all(entry, error);
+    if (error) throw PathError(entry + ": cannot remove: " + error.message());
   }
 }
 
 std::string confined_path(const std::string& root, const std::string& relative) {
   const fs::path rel(relative);
   if (relative.empty()) throw PathError("an empty path");
-  if (rel.is_absolute()) throw PathError("'" + relative + "' is absolute; paths must be relative to the folder");
+  if (rel.is_absolute()) throw PathError("'" + echoed(relative) + "' is absolute; paths must be relative to the folder");
   for (const auto& part : rel) {
-    if (part == "..") throw PathError("'" + relative + "' contains '..'; paths must stay inside the folder");
+    if (part == "..") throw PathError("'" + echoed(relative) + "' contains '..'; paths must stay inside the folder");
   }
   const fs::path full = fs::path(root) / rel;
   // A symbolic link inside the folder may still point out of it.
   if (!is_within(resolved(full.string()), resolved(root))) {
-    throw PathError("'" + relative + "' leads outside the folder (symbolic link)");
+    throw PathError("'" + echoed(relative) + "' leads outside the folder (symbolic link)");
   }
   return full.string();
 }

@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
+#include <type_traits>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -41,6 +43,9 @@ class Reader {
     } catch (const YAML::Exception&) {
       fail(value, "'" + key + "' has a bad value");
     }
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(out)) fail(value, "'" + key + "' must be a finite number (not .nan or .inf)");
+    }
   }
   // A map of plain numbers: its keys must be among `fields`, and each present one is read.
   template <class T>
@@ -70,11 +75,15 @@ class Reader {
   }
   // One number of a vector; anything else (found by fuzzing: `[0, 0*9, 4]`) is refused with its line.
   double element(const YAML::Node& node, const std::string& key) const {
+    double v = 0;
     try {
-      return node.as<double>();
+      v = node.as<double>();
     } catch (const YAML::Exception&) {
       fail(node, "'" + key + "' must hold numbers");
     }
+    // simulate accepted a NaN object centre and wrote a scene.yaml that map then refused.
+    if (!std::isfinite(v)) fail(node, "'" + key + "' must hold finite numbers (not .nan or .inf)");
+    return v;
   }
 
  private:

@@ -33,6 +33,8 @@ std::string storage_file(const std::string& dir) {
 std::unique_ptr<BagReader> open_bag(const std::string& given) {
   if (!fs::exists(given)) throw BagError(given + ": does not exist");
   const std::string path = fs::is_directory(given) ? storage_file(given) : given;
+  // A FIFO would block the open below for ever (import of a FIFO hung); a device never ends.
+  if (!fs::is_regular_file(path)) throw BagError(path + ": not a regular file (a FIFO, device or socket is not a recording)");
   char head[16] = {};
   std::ifstream in(path, std::ios::binary);
   if (!in) throw BagError(path + ": cannot open");

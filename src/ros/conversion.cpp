@@ -4,15 +4,15 @@
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
 
+#include "glassfuse/image_limits.hpp"
+
 namespace glassfuse::ros {
 
 namespace {
 
 void check_size(const sensor_msgs::msg::Image& image, size_t bytes_per_pixel) {
   const uint64_t w = image.width(), h = image.height(), step = image.step();
-  if (w == 0 || h == 0 || w > 16384 || h > 16384) {
-    throw MessageError("image size " + std::to_string(w) + "x" + std::to_string(h) + " is not plausible");
-  }
+  if (const std::string problem = image_size_problem(w, h); !problem.empty()) throw MessageError("image " + problem);
   if (step < w * bytes_per_pixel || image.data().size() != h * step) {
     throw MessageError(std::to_string(w) + "x" + std::to_string(h) + " " + image.encoding() + " with step " +
                        std::to_string(step) + " needs " + std::to_string(h * step) + " bytes, the message has " +
@@ -75,6 +75,15 @@ cv::Mat compressed_depth_to_millimetres(const sensor_msgs::msg::CompressedImage&
   if (format.find("rvl") != std::string::npos) throw MessageError("format '" + format + "': RVL is not supported");
   constexpr size_t kConfigHeader = 12;  // int32 format + float depthParam[2]
   if (image.data().size() <= kConfigHeader) throw MessageError("compressedDepth message of " + std::to_string(image.data().size()) + " bytes has no PNG");
+  // The PNG's header first: a 30000x30000 PNG of a few kB took 1.8 GB and 13 s to decode.
+  PngHeader header;
+  if (!parse_png_header(image.data().data() + kConfigHeader, image.data().size() - kConfigHeader, header)) {
+    throw MessageError("compressedDepth data after its 12-byte header is not a PNG");
+  }
+  if (const std::string problem = image_size_problem(header.width, header.height); !problem.empty()) {
+    throw MessageError("compressedDepth PNG " + problem);
+  }
+  if (header.bit_depth != 16 || header.colour_type != 0) throw MessageError("compressedDepth PNG is not 16-bit single-channel");
   const cv::Mat png(1, static_cast<int>(image.data().size() - kConfigHeader), CV_8UC1,
                     const_cast<uint8_t*>(image.data().data() + kConfigHeader));
   cv::Mat depth = cv::imdecode(png, cv::IMREAD_UNCHANGED);

@@ -1,14 +1,13 @@
 // MCAP (mcap.dev/spec) read by us: no Debian package reads it. A linear pass over the data section,
 // decompressing chunks (none, zstd, lz4) as they come; the summary section, where present, gives
 // the channels and message counts up front. Only the records a reader of messages needs are parsed.
-#include <lz4frame.h>
-#include <zstd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <map>
 
 #include "byte_cursor.hpp"
+#include "chunk_decompress.hpp"
+#include "glassfuse/io/echoed.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
 #include "mcap_format.hpp"
 
@@ -16,25 +15,11 @@ namespace glassfuse::ros {
 
 namespace {
 
-std::vector<uint8_t> decompress(const std::string& compression, const uint8_t* data, size_t size, uint64_t out_size) {
-  std::vector<uint8_t> out(out_size);
-  if (compression.empty()) {
-    if (size != out_size) throw ShortRead("uncompressed chunk size disagrees with its records");
-    std::memcpy(out.data(), data, size);
-  } else if (compression == "zstd") {
-    const size_t r = ZSTD_decompress(out.data(), out.size(), data, size);
-    if (ZSTD_isError(r) || r != out_size) throw ShortRead("zstd chunk does not decompress to its stated size");
-  } else if (compression == "lz4") {
-    LZ4F_dctx* ctx = nullptr;
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) throw ShortRead("lz4: no context");
-    size_t produced = out.size(), consumed = size;
-    const size_t r = LZ4F_decompress(ctx, out.data(), &produced, data, &consumed, nullptr);
-    LZ4F_freeDecompressionContext(ctx);
-    if (LZ4F_isError(r) || produced != out_size) throw ShortRead("lz4 chunk does not decompress to its stated size");
-  } else {
-    throw ShortRead("unknown chunk compression '" + compression + "'");
-  }
-  return out;
+ChunkCodec mcap_codec(const std::string& compression) {
+  if (compression.empty()) return ChunkCodec::none;
+  if (compression == "zstd") return ChunkCodec::zstd;
+  if (compression == "lz4") return ChunkCodec::lz4;
+  throw ShortRead("unknown chunk compression '" + io::echoed(compression) + "'");
 }
 
 class McapReader : public BagReader {
@@ -139,6 +124,11 @@ class McapReader : public BagReader {
       throw BagError(path_ + ": truncated record at byte " + std::to_string(r.offset) + " (" + std::to_string(length) +
                      " bytes stated, " + std::to_string(file_size_ - here) + " left in the file)");
     }
+    // A chunk's body is its compressed records plus a few fields: no record needs more than a chunk.
+    if (length > kMaxChunkBytes + 4096) {
+      throw BagError(path_ + ": record at byte " + std::to_string(r.offset) + " states " + std::to_string(length) +
+                     " bytes, over the readers' cap of " + std::to_string(kMaxChunkBytes >> 20) + " MiB (docs/ros.md)");
+    }
     r.op = op;
     r.body.resize(length);
     if (length > 0 && !in_.read(reinterpret_cast<char*>(r.body.data()), static_cast<std::streamsize>(length))) {
@@ -157,7 +147,7 @@ class McapReader : public BagReader {
       const std::string compression = c.string_with_u32_length();
       const uint64_t records_size = c.read<uint64_t>();
       const uint8_t* records = c.take(records_size, "chunk records");
-      const std::vector<uint8_t> raw = decompress(compression, records, records_size, uncompressed_size);
+      const std::vector<uint8_t> raw = decompress_chunk(mcap_codec(compression), records, records_size, uncompressed_size);
       ByteCursor inner(raw.data(), raw.size());
       while (!inner.done()) {
         const uint8_t op = inner.read<uint8_t>();

@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "glassfuse/ros/bag_reader.hpp"
@@ -78,6 +79,22 @@ McapCompression parse_mcap_compression(const std::string& name) {
   if (name == "zstd") return McapCompression::zstd;
   if (name == "lz4") return McapCompression::lz4;
   throw std::invalid_argument("MCAP compression '" + name + "' is not none, zstd or lz4");
+}
+
+bool written_by_glassfuse(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  uint8_t head[8 + 1 + 8 + 4 + 4 + 4 + 9];  // magic, header op and length, "ros2", "glassfuse"
+  if (!in.read(reinterpret_cast<char*>(head), sizeof(head))) return false;
+  if (std::memcmp(head, mcap::kMagic, 8) != 0 || head[8] != mcap::kHeader) return false;
+  uint32_t profile = 0;
+  std::memcpy(&profile, head + 17, 4);
+  if (profile > 64) return false;
+  std::string rest(4 + profile + 4 + 9, '\0');
+  in.seekg(17);
+  if (!in.read(rest.data(), static_cast<std::streamsize>(rest.size()))) return false;
+  uint32_t library = 0;
+  std::memcpy(&library, rest.data() + 4 + profile, 4);
+  return library == 9 && rest.compare(4 + profile + 4, 9, "glassfuse") == 0;
 }
 
 McapWriter::McapWriter(const std::string& path, McapCompression compression, size_t chunk_bytes)

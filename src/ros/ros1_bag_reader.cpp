@@ -2,9 +2,6 @@
 // pulls 69 packages (Boost, console-bridge, roscpp serialization) for what is ~200 lines of record
 // parsing. Records are <header_len><header fields name=value><data_len><data>; messages live in
 // chunks (none, lz4 or bz2 compressed) next to the connection records that name their topics.
-#include <bzlib.h>
-#include <lz4frame.h>
-
 #include <algorithm>
 #include <deque>
 #include <filesystem>
@@ -17,6 +14,8 @@
 #include <utility>
 
 #include "byte_cursor.hpp"
+#include "chunk_decompress.hpp"
+#include "glassfuse/io/echoed.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
 
 namespace glassfuse::ros {
@@ -51,42 +50,20 @@ T field_value(const Fields& fields, const std::string& name) {
   return v;
 }
 
-std::vector<uint8_t> decompress_lz4(const std::vector<uint8_t>& in, size_t size) {
-  std::vector<uint8_t> out(size);
-  LZ4F_dctx* ctx = nullptr;
-  if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) throw ShortRead("lz4: no context");
-  size_t out_size = size, in_size = in.size();
-  const size_t r = LZ4F_decompress(ctx, out.data(), &out_size, in.data(), &in_size, nullptr);
-  LZ4F_freeDecompressionContext(ctx);
-  if (LZ4F_isError(r) || out_size != size) throw ShortRead("lz4 chunk does not decompress to its stated size");
-  return out;
-}
-
-std::vector<uint8_t> decompress_bz2(std::vector<uint8_t>& in, size_t size) {
-  std::vector<uint8_t> out(size);
-  unsigned int out_size = static_cast<unsigned int>(size);
-  const int r = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &out_size,
-                                           reinterpret_cast<char*>(in.data()), static_cast<unsigned int>(in.size()), 0, 0);
-  if (r != BZ_OK || out_size != size) throw ShortRead("bz2 chunk does not decompress to its stated size");
-  return out;
-}
-
-// The uncompressed size a chunk may state: its buffer is allocated before a byte is decompressed.
-constexpr uint32_t kMaxChunkBytes = 1u << 30;
-// Stated bytes of the chunks decompressing ahead at once (at least one chunk always is).
-constexpr uint64_t kMaxBytesAhead = uint64_t{256} << 20;
+// Stated bytes of the chunks decompressing ahead at once (at least one chunk always is): with the
+// chunk being read, at most this plus two chunks at once (docs/ros.md's peak memory).
+constexpr uint64_t kMaxBytesAhead = uint64_t{64} << 20;
 
 // A chunk's records, uncompressed. Pure (no reader state), so chunks ahead decompress on other threads.
 std::vector<uint8_t> chunk_records(const Fields& fields, std::vector<uint8_t>& data) {
   const std::string compression = fields.count("compression") ? fields.at("compression") : "";
   const uint32_t size = field_value<uint32_t>(fields, "size");
-  if (compression == "none") return std::move(data);
-  if (size > kMaxChunkBytes) {
-    throw ShortRead("chunk states " + std::to_string(size) + " uncompressed bytes, over the reader's 1 GiB");
-  }
-  if (compression == "lz4") return decompress_lz4(data, size);
-  if (compression == "bz2") return decompress_bz2(data, size);
-  throw ShortRead("unknown chunk compression '" + compression + "'");
+  ChunkCodec codec = ChunkCodec::none;
+  if (compression == "lz4") codec = ChunkCodec::lz4;
+  else if (compression == "bz2") codec = ChunkCodec::bz2;
+  else if (compression != "none") throw ShortRead("unknown chunk compression '" + io::echoed(compression) + "'");
+  if (codec == ChunkCodec::none && size == data.size() && size <= kMaxChunkBytes) return std::move(data);
+  return decompress_chunk(codec, data.data(), data.size(), size);
 }
 
 // bz2 decompresses at ~30 MB/s: a VGA flight's chunks took 1.7 s of a 3 s import on one thread.

@@ -2,11 +2,14 @@
 // `messages` table (topic_id, timestamp, data), read in timestamp order as `ros2 bag play` does.
 #include <sqlite3.h>
 
+#include "glassfuse/io/echoed.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
 
 namespace glassfuse::ros {
 
 namespace {
+
+using io::echoed;
 
 class Rosbag2SqliteReader : public BagReader {
  public:
@@ -76,8 +79,11 @@ class Rosbag2SqliteReader : public BagReader {
       };
       const std::string format = text(3);
       if (format != "cdr") {
+        // Both texts are read before the statement is finalised: finalising frees them.
+        const std::string message = path_ + ": topic '" + echoed(text(1)) + "' is serialized as '" + echoed(format) +
+                                    "', only cdr is understood";
         sqlite3_finalize(s);
-        throw BagError(path_ + ": topic '" + text(1) + "' is serialized as '" + format + "', only cdr is understood");
+        throw BagError(message);
       }
       topic_ids_.push_back(sqlite3_column_int64(s, 0));
       topics_.push_back({text(1), ros2_type_name(text(2)), Serialization::cdr, 0});

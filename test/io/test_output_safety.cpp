@@ -4,8 +4,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/stat.h>
+
 #include "glassfuse/io/dataset.hpp"
 #include "io/fresh_folder.hpp"
+#include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/io/safe_paths.hpp"
 
 namespace glassfuse::io {
@@ -65,6 +68,95 @@ TEST(OutputFolder, OverwriteNeverEmptiesAFolderThatIsNotGlassfuses) {
   std::ofstream(out / "thesis.tex") << "years of work";
   EXPECT_NE(output_refusal(out, {}, true).find("not a glassfuse dataset or result folder"), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "thesis.tex"));
+}
+
+std::string file_refusal(const fs::path& out, const std::vector<std::string>& inputs, bool overwrite,
+                         const OwnedFile& owned = {}) {
+  try {
+    check_output_file(out.string(), inputs, overwrite, owned);
+  } catch (const PathError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// `export --mcap` replaced any file (even DS/frames.csv) and, as root, /dev/full: the one rule now.
+TEST(OutputFile, ExistingIsRefusedUnlessOverwriteAndNeverANonRegularFile) {
+  const fs::path root = fresh_out_dir("file_rule");
+  const fs::path dataset = root / "ds";
+  fs::create_directories(dataset);
+  std::ofstream(dataset / "frames.csv") << "index,stamp_ns,depth,gt_mask\n";
+  EXPECT_NE(file_refusal(dataset / "frames.csv", {dataset.string()}, true).find("lies inside the input"), std::string::npos);
+  std::ofstream(root / "old.mcap") << "x";
+  EXPECT_NE(file_refusal(root / "old.mcap", {}, false).find("exists; choose a new name or pass --overwrite"), std::string::npos);
+  EXPECT_EQ(file_refusal(root / "old.mcap", {}, true), "");
+  // With --overwrite, a file the command does not recognise as its own stays.
+  EXPECT_NE(file_refusal(root / "old.mcap", {}, true, [](const std::string&) { return false; }).find("not a file glassfuse wrote"),
+            std::string::npos);
+  EXPECT_NE(file_refusal("/dev/full", {}, true).find("not a regular file"), std::string::npos);
+  EXPECT_NE(file_refusal("/dev/null", {}, true).find("not a regular file"), std::string::npos);
+  ASSERT_EQ(::mkfifo((root / "pipe").c_str(), 0600), 0);
+  EXPECT_NE(file_refusal(root / "pipe", {}, true).find("not a regular file"), std::string::npos);
+  fs::create_symlink("/dev/full", root / "link");
+  EXPECT_NE(file_refusal(root / "link", {}, true).find("symbolic link"), std::string::npos);
+  EXPECT_NE(file_refusal(root / "no" / "such" / "x.mcap", {}, false).find("does not exist"), std::string::npos);
+  EXPECT_EQ(file_refusal(root / "new.mcap", {dataset.string()}, false), "");
+}
+
+// `process --overwrite` on a folder holding a dataset one level down and a user's notes.txt
+// removed both; now it refuses and removes nothing.
+TEST(OutputFolder, OverwriteNeverRemovesAUsersNotesOrANestedDataset) {
+  const fs::path out = fresh_out_dir("nested");
+  fs::create_directories(out / "flight");
+  std::ofstream(out / "flight" / "dataset.yaml") << "format: glassfuse-dataset\n";
+  std::ofstream(out / "notes.txt") << "calibration notes";
+  EXPECT_NE(output_refusal(out, {}, true).find("not a glassfuse dataset or result folder"), std::string::npos);
+  // A result folder (frames.csv at its top) with the user's notes added: refused by name.
+  std::ofstream(out / "frames.csv") << "index,stamp_ns,fused,mask,detections,processing_us\n";
+  EXPECT_NE(output_refusal(out, {}, true).find("holds 'flight', which glassfuse did not write"), std::string::npos);
+  fs::remove_all(out / "flight");
+  EXPECT_NE(output_refusal(out, {}, true).find("holds 'notes.txt'"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));
+  EXPECT_TRUE(fs::exists(out / "frames.csv"));
+}
+
+TEST(OutputFolder, ASealedManifestNamesExactlyWhatOverwriteRemoves) {
+  const fs::path out = fresh_out_dir("sealed") / "res";
+  {
+    OutputFolder folder(out.string(), {}, false);
+    ResultWriter writer(out.string());
+    folder.commit();
+  }
+  EXPECT_TRUE(fs::is_regular_file(out / kManifestName));
+  EXPECT_TRUE(fs::is_regular_file(out / "frames.csv"));
+  // "map.yaml" is a name glassfuse writes, but this run did not: the sealed manifest does not list it.
+  std::ofstream(out / "map.yaml") << "mine";
+  EXPECT_NE(output_refusal(out, {}, true).find("holds 'map.yaml'"), std::string::npos);
+  fs::remove(out / "map.yaml");
+  OutputFolder again(out.string(), {}, true);
+  EXPECT_FALSE(fs::exists(out / "frames.csv"));
+  again.commit();
+}
+
+// `map` left OUT/result behind when it refused: a run that does not commit leaves nothing.
+TEST(OutputFolder, ARunThatFailsLeavesNoPartialOutput) {
+  const fs::path root = fresh_out_dir("partial");
+  try {
+    OutputFolder folder((root / "new").string(), {}, false);
+    ResultWriter writer((root / "new" / "result").string());
+    throw std::runtime_error("scene.yaml refused");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_FALSE(fs::exists(root / "new"));
+  fs::create_directories(root / "empty");
+  try {
+    OutputFolder folder((root / "empty").string(), {}, false);
+    std::ofstream(root / "empty" / "frames.csv") << "partial";
+    throw std::runtime_error("refused");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_TRUE(fs::is_directory(root / "empty"));
+  EXPECT_TRUE(fs::is_empty(root / "empty"));
 }
 
 TEST(ResultFolder, RowsAppearOnlyAfterTheirFilesAndDuplicatesAreRefused) {

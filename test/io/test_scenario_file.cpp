@@ -79,5 +79,16 @@ TEST(ScenarioFile, ImpossibleGeometryIsRefusedWithItsLine) {
                  "an opening without glass", "12");
 }
 
+// simulate accepted a NaN object centre and wrote a scene.yaml that `map` then refused.
+TEST(ScenarioFile, NanAndInfinityAreRefusedWithTheirLine) {
+  for (const char* bad : {".nan", ".inf", "-.inf", "NaN"}) {
+    const std::string why = refusal("nan", std::string("  - {type: box, centre: [0, ") + bad + ", 3], size: [1, 1, 1]}\n");
+    EXPECT_NE(why.find("'centre' must hold finite numbers"), std::string::npos) << bad << ": " << why;
+    EXPECT_NE(why.find(".yaml:8:"), std::string::npos) << bad << ": " << why;
+  }
+  const std::string scalar = refusal("nan_frame", "  - {type: pane, centre: [0, 0, 2], size: [1, 1], frame: .nan}\n");
+  EXPECT_NE(scalar.find("'frame' must be a finite number"), std::string::npos) << scalar;
+}
+
 }  // namespace
 }  // namespace glassfuse

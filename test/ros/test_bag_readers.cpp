@@ -1,8 +1,10 @@
 // The three bag readers on real recordings made by ROS's own tools (test/data/ros/README.md).
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <map>
 
 #include "glassfuse/ros/bag_reader.hpp"
@@ -113,6 +115,47 @@ TEST(Rosbag2Sqlite, ReadsEveryRangeMessageOfTheWebotsBag) {
   }
   EXPECT_EQ(tof, 809);
   EXPECT_GT(finite, 0);
+}
+
+// Runs `sql` on a copy of the Webots bag; the copy's path.
+std::string edited_webots_bag(const std::string& name, const std::string& sql) {
+  const auto dir = test::scratch_dir(name);
+  const std::string path = (dir / "edited.db3").string();
+  std::filesystem::copy_file(ros_data("webots_range_0.db3"), path);
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  char* error = nullptr;
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error), SQLITE_OK) << (error ? error : "");
+  sqlite3_free(error);
+  sqlite3_close(db);
+  return path;
+}
+
+// Was a segfault (exit 139): the statement was finalised before the topic name was read for the
+// message. Now the error names the file, the topic and the format.
+TEST(Rosbag2Sqlite, ATopicNotInCdrIsRefusedByNameNotACrash) {
+  const std::string path = edited_webots_bag("json_topic", "UPDATE topics SET serialization_format = 'json' WHERE name = '/rosout'");
+  try {
+    open_bag(path);
+    FAIL() << "opened a bag with a json topic";
+  } catch (const BagError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("topic '/rosout' is serialized as 'json', only cdr is understood"), std::string::npos) << what;
+  }
+}
+
+// A 100 000-character format name is echoed cut to 200 characters.
+TEST(Rosbag2Sqlite, AHugeFormatNameIsEchoedCut) {
+  const std::string path = edited_webots_bag("long_format", "UPDATE topics SET serialization_format = printf('%.100000c', 'x') WHERE id = 1");
+  try {
+    open_bag(path);
+    FAIL() << "opened a bag with a 100 kB format name";
+  } catch (const BagError& e) {
+    const std::string what = e.what();
+    EXPECT_LT(what.size(), 600u);
+    EXPECT_NE(what.find("... (100000 bytes)"), std::string::npos) << what;
+  }
 }
 
 TEST(BagFormats, UnknownFilesAreRefusedByContent) {

@@ -28,7 +28,10 @@ class FusedRecorder {
   ~FusedRecorder();  // closes the folder
 
   size_t recorded() const;
-  size_t refused() const;  // messages whose sizes did not add up, or that could not be written
+  size_t refused() const;  // malformed messages: their sizes did not add up
+  // Well-formed frames lost to I/O (a full disk, a vanished folder), and the last such error.
+  size_t not_written() const;
+  std::string not_written_reason() const;
   std::string runs() const;  // RunTracker::summary(), e.g. "2 runs (2 writers)"
   bool wait_for_publisher(std::chrono::milliseconds timeout) const;
   bool wait_for(size_t count, std::chrono::milliseconds timeout) const;

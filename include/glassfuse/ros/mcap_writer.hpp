@@ -14,6 +14,10 @@ namespace glassfuse::ros {
 enum class McapCompression { none, zstd, lz4 };
 McapCompression parse_mcap_compression(const std::string& name);  // "none", "zstd", "lz4"
 
+// Whether `path` is an MCAP file McapWriter wrote (its header record names library "glassfuse"):
+// what --overwrite may replace (io::OwnedFile).
+bool written_by_glassfuse(const std::string& path);
+
 class McapWriter {
  public:
   explicit McapWriter(const std::string& path, McapCompression compression = McapCompression::zstd,
