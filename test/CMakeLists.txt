@@ -92,7 +92,7 @@ if(TARGET cyclone-ros2-check)
 endif()
 # Crash-safe recording and stoppable replay, with real child processes (the `glassfuse` binary).
 glassfuse_test(test_dds_tools_safety SOURCES dds_tools/test_recording_safety.cpp dds_tools/test_replay_safety.cpp
-          dds_tools/test_cli_refusals.cpp
+          dds_tools/test_cli_refusals.cpp dds_tools/test_record_loss.cpp
   LIBS glassfuse_dds_tools GTest::gtest_main)
 target_include_directories(test_dds_tools_safety PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_dds_tools_safety PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")

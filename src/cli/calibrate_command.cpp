@@ -4,6 +4,8 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "glassfuse/io/atomic_file.hpp"
+#include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/tools/speckle_calibration.hpp"
 #include "parameter_options.hpp"
 #include "progress.hpp"
@@ -14,7 +16,7 @@ void add_calibrate_command(CLI::App& app) {
   struct Options {
     std::string dataset, write;
     ParameterOptions parameters;
-    bool list = false;
+    bool list = false, overwrite = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -22,12 +24,14 @@ void add_calibrate_command(CLI::App& app) {
       "Fit the speckle radius law (speckle.radius_at_1m_px, radius_exponent, radius_tolerance) from the confirmed "
       "speckles of a recording: approach a pane head-on over 0.5-3 m, record, run this");
   cmd->add_option("dataset", o->dataset, "Dataset folder (docs/dataset.md)")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--write", o->write, "Also write the fitted values as a parameter file (ROS 2 layout)");
+  cmd->add_option("--write", o->write, "Also write the fitted values as a parameter file (ROS 2 layout; must not exist, see --overwrite)");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing --write file");
   cmd->add_flag("--list", o->list, "Print every speckle used (frame, distance, radius)");
   o->parameters.add_to(*cmd);
   cmd->callback([o] {
     const PipelineParameters params = o->parameters.resolve();
     const io::Dataset dataset = io::Dataset::open(o->dataset);
+    if (!o->write.empty()) io::check_output_file(o->write, {o->dataset, o->parameters.config}, o->overwrite);
     ProgressBar bar("calibrate");
     const auto observations = tools::collect_speckles(dataset, params, std::ref(bar));
     if (o->list) {
@@ -51,12 +55,7 @@ void add_calibrate_command(CLI::App& app) {
                              std::to_string(fit.tolerance) + "\n";
     std::cout << yaml;
     if (!o->write.empty()) {
-      std::ofstream out(o->write);
-      out << "# Fitted by glassfuse calibrate-speckle " << o->dataset << "\n" << yaml;
-      if (!out) {
-        std::cerr << "calibrate-speckle: cannot write " << o->write << "\n";
-        throw CLI::RuntimeError(1);
-      }
+      io::write_file_atomically(o->write, "# Fitted by glassfuse calibrate-speckle " + o->dataset + "\n" + yaml);
       std::cout << "wrote " << o->write << "\n";
     }
   });

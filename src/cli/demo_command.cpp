@@ -41,8 +41,8 @@ int run_demo(const DemoOptions& o) {
   const std::string dataset_dir = (fs::path(o.out) / "dataset").string();
   const std::string recorded_dir = (fs::path(o.out) / "recorded").string();
   const std::string offline_dir = (fs::path(o.out) / "offline").string();
-  io::check_output_dir(o.out, {}, /*overwrite=*/true);  // "replaced", but never a folder of someone else's
-  fs::remove_all(o.out);
+  // "Replaced", but only what glassfuse wrote there (output_rule.hpp), never a user's file.
+  io::prepare_output_dir(o.out, {}, /*overwrite=*/true);
 
   std::printf("1. simulate  %s: %d frames at %.0f Hz -> %s\n", scenario.name.c_str(), scenario.frames, scenario.rate_hz,
               dataset_dir.c_str());

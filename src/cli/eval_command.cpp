@@ -6,6 +6,8 @@
 
 #include "commands.hpp"
 #include "glassfuse/io/map_file.hpp"
+#include "glassfuse/io/dataset_id.hpp"
+#include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/median.hpp"
 #include "glassfuse/tools/evaluation.hpp"
@@ -22,7 +24,7 @@ void add_eval_command(CLI::App& app) {
     std::vector<std::string> only;
     bool missing_as_empty = false;
     int frames = 0;
-    bool json = false, no_figures = false, no_maps = false;
+    bool json = false, no_figures = false, no_maps = false, force_pair = false, overwrite = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("eval",
@@ -38,7 +40,9 @@ void add_eval_command(CLI::App& app) {
   auto* dataset = cmd->add_option("--dataset", o->dataset, "Score one dataset folder...")->check(CLI::ExistingDirectory);
   cmd->add_option("--result", o->result, "...against this result folder")->check(CLI::ExistingDirectory)->needs(dataset);
   dataset->needs(cmd->get_option("--result"));
-  cmd->add_option("--figure", o->figure, "With --dataset: also write this PNG figure");
+  cmd->add_option("--figure", o->figure, "With --dataset: also write this PNG figure (must not exist, see --overwrite)");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing --figure file");
+  cmd->add_flag("--force-pair", o->force_pair, "Use a result that names another dataset (RESULT/dataset_id) anyway");
   cmd->add_option("--bins", o->bins,
                   "With --dataset: also score per bin of the simulator's truth.csv: distance (m, perpendicular "
                   "to the pane), yaw or pitch (|deg| of the pane's normal in the camera frame)")
@@ -49,8 +53,9 @@ void add_eval_command(CLI::App& app) {
   cmd->add_flag("--no-maps", o->no_maps, "Skip the occupancy maps of the mapping rows (the [map] table)");
   cmd->callback([o] {
     if (!o->dataset.empty()) {
-      if (!o->figure.empty()) io::check_not_an_input(o->figure, {o->dataset, o->result});
+      if (!o->figure.empty()) io::check_output_file(o->figure, {o->dataset, o->result}, o->overwrite);
       const io::Dataset dataset = io::Dataset::open(o->dataset);
+      io::check_result_pair(dataset, o->result, o->force_pair);
       tools::SuiteResult r;
       r.row.id = r.row.label = o->dataset;
       r.row.table = "dataset";

@@ -11,7 +11,7 @@ namespace glassfuse::cli {
 void add_export_command(CLI::App& app) {
   struct Options {
     std::string dataset, result, mcap, compression = "zstd";
-    bool overwrite = false;
+    bool overwrite = false, force_pair = false;
     ros::Ros2Topics topics;
   };
   auto o = std::make_shared<Options>();
@@ -19,6 +19,7 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("dataset", o->dataset, "Dataset folder (docs/dataset.md)")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--mcap", o->mcap, "MCAP file to write (must not exist, see --overwrite)")->required();
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing MCAP file that glassfuse wrote (never another file)");
+  cmd->add_flag("--force-pair", o->force_pair, "Use a result that names another dataset (RESULT/dataset_id) anyway");
   cmd->add_option("--result", o->result, "Result folder of `process` or `record` to add as fused depth and mask")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--compression", o->compression, "Chunk compression: none, zstd or lz4")
@@ -31,7 +32,7 @@ void add_export_command(CLI::App& app) {
     io::check_output_file(o->mcap, {o->dataset, o->result}, o->overwrite, ros::written_by_glassfuse);
     ProgressBar bar("export");
     const auto s = ros::export_dataset_mcap(o->dataset, o->result, o->mcap, ros::parse_mcap_compression(o->compression),
-                                            o->topics, std::ref(bar));
+                                            o->topics, std::ref(bar), o->force_pair);
     std::cout << "exported " << s.frames << " frames, " << s.sonar << " sonar readings, " << s.results << " results ("
               << s.messages << " messages) -> " << o->mcap << "\n";
   });

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "glassfuse/io/dataset_id.hpp"
 #include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/tools/occupancy_build.hpp"
 #include "parameter_options.hpp"
@@ -28,7 +29,7 @@ void add_map_command(CLI::App& app) {
     std::string dataset, result, out;
     ParameterOptions parameters;
     tools::OccupancyBuildOptions build;
-    bool overwrite = false;
+    bool overwrite = false, force_pair = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -50,6 +51,7 @@ void add_map_command(CLI::App& app) {
   cmd->add_option("--max-pose-age", o->build.max_pose_age_s, "Skip a frame whose nearest pose is older, s")
       ->capture_default_str();
   add_overwrite_flag(*cmd, o->overwrite);
+  cmd->add_flag("--force-pair", o->force_pair, "Use a result that names another dataset (RESULT/dataset_id) anyway");
   cmd->callback([o] {
     const std::string invalid = occupancy::validate(o->build.params);
     if (!invalid.empty()) throw CLI::ValidationError("map", invalid);
@@ -57,6 +59,7 @@ void add_map_command(CLI::App& app) {
     const io::Dataset dataset = io::Dataset::open(o->dataset);
     if (dataset.poses().empty()) throw io::DatasetError(o->dataset + ": no poses.csv (a map needs the camera's poses)");
     const PipelineParameters params = o->parameters.resolve();
+    if (!o->result.empty()) io::check_result_pair(dataset, o->result, o->force_pair);
     // Removed again (OUT/result with it) if anything below refuses: no partial output.
     io::OutputFolder out(o->out, {o->dataset, o->result, o->parameters.config}, o->overwrite);
     std::string result = o->result;

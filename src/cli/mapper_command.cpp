@@ -9,6 +9,7 @@
 #include "counters_text.hpp"
 #include "dds_options.hpp"
 #include "glassfuse/components/mapper_component.hpp"
+#include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/io/parameter_file.hpp"
 
 namespace glassfuse::cli {
@@ -19,7 +20,7 @@ void add_mapper_command(CLI::App& app) {
     std::string params, name = "glassfuse_mapper", save;
     std::vector<std::string> overrides;
     double duration_s = 0;
-    bool quiet = false;
+    bool quiet = false, overwrite = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -29,7 +30,8 @@ void add_mapper_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", o->overrides, "Override one parameter at start, NAME=VALUE (repeatable), e.g. mapper.stride=6");
   cmd->add_option("--name", o->name, "Node name (parameter requests address /NAMESPACE/NAME)")->capture_default_str();
-  cmd->add_option("--save", o->save, "Write the octree to this .bt file on exit and on mapper.save (sets mapper.save_path)");
+  cmd->add_option("--save", o->save, "Write the octree to this .bt file on exit and on mapper.save (sets mapper.save_path; must not exist, see --overwrite)");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace an existing --save file");
   cmd->add_option("--duration", o->duration_s, "Stop after this many seconds (0 = until Ctrl-C)");
   cmd->add_flag("--quiet", o->quiet, "No status line every 5 s");
   cmd->callback([o] {
@@ -39,7 +41,10 @@ void add_mapper_command(CLI::App& app) {
     options.node_namespace = o->dds.node_namespace;
     options.parameter_file = o->params;
     for (const auto& text : o->overrides) options.overrides.push_back(io::parse_assignment(text));
-    if (!o->save.empty()) options.overrides.push_back({"mapper.save_path", o->save});
+    if (!o->save.empty()) {
+      io::check_output_file(o->save, {o->params}, o->overwrite);
+      options.overrides.push_back({"mapper.save_path", o->save});
+    }
     install_stop_handler();
     MapperComponent mapper(options);
     const auto p = mapper.parameters();

@@ -1,6 +1,7 @@
 #include "glassfuse/dds_tools/fused_subscription.hpp"
 
 #include <cstdio>
+#include <set>
 
 #include "CompressedFusedDepthPubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
@@ -30,17 +31,30 @@ struct FusedSubscription::Impl {
       // The detections' writer names the run (a second node, a restarted one).
       ros2_detections = std::make_unique<DetectionsReader>(
           participant, ros::ros2_dds_topic(t.detections, ns), "ros2_output_reader",
-          [this](glassfuse_msgs::msg::GlassDetections&& m, const std::string& guid) {
+          [this](glassfuse_msgs::msg::GlassDetections&& m, const std::string& guid, uint64_t) {
             on_part([&] { return join.add_detections(std::move(m)); }, guid);
           });
     } else if (options.compressed) {
       compressed = std::make_unique<CompressedReader>(participant, options.topic, "fused_compressed_reader",
-                                                      [this](msg::CompressedFusedDepth&& m, const std::string& guid) { on_compressed(m, guid); });
+                                                      [this](msg::CompressedFusedDepth&& m, const std::string& guid, uint64_t writer_seq) {
+                                                        count_writer(guid, writer_seq);
+                                                        on_compressed(m, guid);
+                                                      });
     } else {
       raw = std::make_unique<RawReader>(participant, options.topic,
                                         options.reliable ? "fused_reader_reliable" : "fused_reader",
-                                        [this](msg::FusedDepth&& m, const std::string& guid) { on_raw(std::move(m), guid); });
+                                        [this](msg::FusedDepth&& m, const std::string& guid, uint64_t writer_seq) {
+                                          count_writer(guid, writer_seq);
+                                          on_raw(std::move(m), guid);
+                                        });
     }
+  }
+
+  // The first sample of each DataWriter: its RTPS sequence number less one were written before
+  // this reader joined, all of them missed (a recorder started late, the frames before it).
+  void count_writer(const std::string& guid, uint64_t writer_seq) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (writer_seq > 0 && writers_seen.insert(guid).second) gaps.add_before_first(writer_seq - 1);
   }
 
   void count(uint64_t seq) {
@@ -94,6 +108,7 @@ struct FusedSubscription::Impl {
   msg_conversion::FusedDecompressor decompressor;  // listener thread only
   mutable std::mutex mutex;
   SeqGapCounter gaps;
+  std::set<std::string> writers_seen;  // under mutex
   size_t undecodable = 0;
   // Last: destroyed first, so no callback runs into the members above.
   std::unique_ptr<RawReader> raw;

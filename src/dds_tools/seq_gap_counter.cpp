@@ -42,6 +42,11 @@ void SeqGapCounter::add(uint64_t seq) {
   ++totals_.duplicates;
 }
 
+void SeqGapCounter::add_before_first(uint64_t count) {
+  totals_.missing += count;
+  totals_.before_first += count;
+}
+
 SeqGapCounter::Interval SeqGapCounter::take_interval() {
   Interval i;
   i.received = totals_.received - reported_.received;
@@ -59,6 +64,7 @@ std::string describe_loss(const SeqGapTotals& t) {
                 static_cast<unsigned long long>(t.missing), expected ? 100.0 * static_cast<double>(t.missing) / static_cast<double>(expected) : 0.0,
                 static_cast<unsigned long long>(t.late));
   std::string out = text;
+  if (t.before_first > 0) out += " (" + std::to_string(t.before_first) + " of them sent before the first received)";
   if (t.duplicates > 0) out += ", duplicates " + std::to_string(t.duplicates);
   if (t.restarts > 0) out += ", publisher restarts " + std::to_string(t.restarts);
   return out;

@@ -65,7 +65,7 @@ const std::vector<std::string>& glassfuse_entry_names() {
       "dataset.yaml", "frames.csv", "sonar.csv", "poses.csv", "scene.yaml", "truth.csv", "depth", "gt", "gt_depth",
       "amplitude",
       // result folders (ResultWriter, process, record)
-      "fused", "mask", "source", "map.yaml", "map.yaml.tmp",
+      "fused", "mask", "source", "map.yaml", "map.yaml.tmp", "dataset_id",
       // map folders (map)
       "result", "baseline.bt", "fused.bt", "map_metrics.yaml", "top.png", "side.png",
       // demo and eval folders

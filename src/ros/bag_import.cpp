@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "glassfuse/io/dataset.hpp"
+#include "glassfuse/io/output_rule.hpp"
+#include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
 #include "glassfuse/ros/conversion.hpp"
 
@@ -72,6 +74,7 @@ class StagingDir {
   }
   const fs::path& path() const { return path_; }
   void commit() {
+    io::seal_manifest(path_.string());  // what it holds is glassfuse's: --overwrite of others may remove it
     fs::rename(path_, target_);
     committed_ = true;
   }
@@ -180,7 +183,8 @@ class Importer {
     }
     if (!writer_) {
       pending_.push_back({stamp, mm});
-      if (pending_.size() > o_.max_frames_before_metadata) {
+      pending_bytes_ += mm.total() * mm.elemSize();
+      if (pending_.size() > o_.max_frames_before_metadata || pending_bytes_ > o_.max_bytes_before_metadata) {
         throw MessageError(std::to_string(pending_.size()) + " depth frames and still no " +
                            (have_intrinsics() ? o_.range_topic + " reading" : o_.camera_info_topic + " message") +
                            " (is the topic published?)" + (have_intrinsics() ? "" : "; pass --intrinsics fx,fy,cx,cy"));
@@ -301,6 +305,7 @@ class Importer {
   std::pair<int, int> camera_info_size_{0, 0};
   bool have_range_limits_ = false;
   std::deque<PendingFrame> pending_;
+  size_t pending_bytes_ = 0;
   std::vector<io::SonarRow> sonar_;
   std::unique_ptr<io::DatasetWriter> writer_;
   std::ofstream poses_;
@@ -309,6 +314,11 @@ class Importer {
 }  // namespace
 
 ImportSummary import_bag(const ImportOptions& options) {
+  try {
+    io::check_not_an_input(options.out, {options.bag});  // a rosbag2 folder must not receive the dataset
+  } catch (const io::PathError& e) {
+    throw BagError(e.what());
+  }
   auto bag = open_bag(options.bag);
   Importer importer(options, *bag);
   return importer.run();

@@ -16,24 +16,25 @@ namespace {
 
 std::string mib(uint64_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
 
-// Runs `step(out, capacity_left) -> bytes produced, done` into a buffer that starts small and
-// doubles up to `stated`: memory follows what the data holds, not what the chunk claims.
+// Runs `step(out, room, done) -> bytes produced` into a buffer whose capacity is reserved at the
+// stated size (address space only: no page is touched) and whose size grows 1 MiB at a time as the
+// data really decompresses. A lie within the bounds costs no memory, an honest chunk no copy (a
+// doubling buffer held old and new at once: 137 MiB for a 73 MiB chunk).
 template <class Step>
-std::vector<uint8_t> grow_into(uint64_t stated, size_t input_size, const char* codec, Step&& step) {
+std::vector<uint8_t> grow_into(uint64_t stated, const char* codec, Step&& step) {
+  constexpr size_t kStep = size_t{1} << 20;
   std::vector<uint8_t> out;
+  out.reserve(static_cast<size_t>(stated) + 1);  // + 1: room to see data beyond the stated size
   size_t produced = 0;
-  size_t capacity = static_cast<size_t>(std::min<uint64_t>(stated, std::max<uint64_t>(uint64_t{1} << 20, 4 * uint64_t{input_size})));
-  out.resize(std::max<size_t>(capacity, 1));
   while (true) {
+    const size_t room = static_cast<size_t>(std::min<uint64_t>(kStep, stated + 1 - produced));
+    out.resize(produced + room);
     bool done = false;
-    produced += step(out.data() + produced, out.size() - produced, done);
-    if (done) break;
-    if (produced == out.size()) {
-      if (out.size() >= stated) {
-        throw ShortRead(std::string(codec) + " chunk decompresses to more than its stated " + std::to_string(stated) + " bytes");
-      }
-      out.resize(static_cast<size_t>(std::min<uint64_t>(stated, 2 * uint64_t{out.size()})));
+    produced += step(out.data() + produced, room, done);
+    if (produced > stated) {
+      throw ShortRead(std::string(codec) + " chunk decompresses to more than its stated " + std::to_string(stated) + " bytes");
     }
+    if (done) break;
   }
   if (produced != stated) {
     throw ShortRead(std::string(codec) + " chunk decompresses to " + std::to_string(produced) + " bytes, not its stated " +
@@ -47,7 +48,7 @@ std::vector<uint8_t> zstd(const uint8_t* data, size_t size, uint64_t stated) {
   std::unique_ptr<ZSTD_DCtx, size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), ZSTD_freeDCtx);
   if (!ctx) throw ShortRead("zstd: no context");
   ZSTD_inBuffer in{data, size, 0};
-  return grow_into(stated, size, "zstd", [&](uint8_t* at, size_t room, bool& done) {
+  return grow_into(stated, "zstd", [&](uint8_t* at, size_t room, bool& done) {
     ZSTD_outBuffer out{at, room, 0};
     const size_t r = ZSTD_decompressStream(ctx.get(), &out, &in);
     if (ZSTD_isError(r)) throw ShortRead(std::string("zstd chunk is corrupt: ") + ZSTD_getErrorName(r));
@@ -61,7 +62,7 @@ std::vector<uint8_t> lz4(const uint8_t* data, size_t size, uint64_t stated) {
   if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) throw ShortRead("lz4: no context");
   std::unique_ptr<LZ4F_dctx, LZ4F_errorCode_t (*)(LZ4F_dctx*)> ctx(raw, LZ4F_freeDecompressionContext);
   size_t consumed_total = 0;
-  return grow_into(stated, size, "lz4", [&](uint8_t* at, size_t room, bool& done) {
+  return grow_into(stated, "lz4", [&](uint8_t* at, size_t room, bool& done) {
     size_t produced = room, consumed = size - consumed_total;
     const size_t r = LZ4F_decompress(ctx.get(), at, &produced, data + consumed_total, &consumed, nullptr);
     if (LZ4F_isError(r)) throw ShortRead(std::string("lz4 chunk is corrupt: ") + LZ4F_getErrorName(r));
@@ -78,7 +79,7 @@ std::vector<uint8_t> bz2(const uint8_t* data, size_t size, uint64_t stated) {
   std::unique_ptr<bz_stream, int (*)(bz_stream*)> guard(&s, BZ2_bzDecompressEnd);
   s.next_in = const_cast<char*>(reinterpret_cast<const char*>(data));
   s.avail_in = static_cast<unsigned>(std::min<size_t>(size, 0xffffffffu));
-  return grow_into(stated, size, "bz2", [&](uint8_t* at, size_t room, bool& done) {
+  return grow_into(stated, "bz2", [&](uint8_t* at, size_t room, bool& done) {
     s.next_out = reinterpret_cast<char*>(at);
     s.avail_out = static_cast<unsigned>(std::min<size_t>(room, 0xffffffffu));
     const unsigned before = s.avail_out;

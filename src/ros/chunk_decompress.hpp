@@ -10,10 +10,12 @@
 
 namespace glassfuse::ros {
 
-// The largest uncompressed chunk read (docs/ros.md): two of the largest image messages the
-// readers accept (io::kMaxImagePixels of 32FC1 = 64 MiB each), as a writer closes a chunk only
-// after the message that took it over its target size. Real writers' chunks are 768 KiB to 4 MiB.
-constexpr uint64_t kMaxChunkBytes = uint64_t{128} << 20;
+// The largest uncompressed chunk read (docs/ros.md): the largest image message the readers accept
+// (kMaxImagePixels of 32FC1, 64 MiB) plus 16 MiB, since a writer closes a chunk after the message
+// that took it over its target size (768 KiB for ros2 bag, 4 MiB for the mcap CLI and ours). Not
+// more: the MCAP reader holds a chunk and the messages it copies out of it at once, and 2 x 80 MiB
+// keeps import's peak under 300 MB (measured 2026-12, docs/ros.md).
+constexpr uint64_t kMaxChunkBytes = uint64_t{80} << 20;
 
 enum class ChunkCodec { none, zstd, lz4, bz2 };
 

@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "glassfuse/io/dataset.hpp"
+#include "glassfuse/io/dataset_id.hpp"
 #include "glassfuse/ros/conversion.hpp"
 
 namespace glassfuse::ros {
@@ -12,8 +13,9 @@ namespace fs = std::filesystem;
 
 ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::string& result_dir,
                                   const std::string& mcap_path, McapCompression compression, const Ros2Topics& topics,
-                                  const std::function<void(size_t, size_t)>& progress) {
+                                  const std::function<void(size_t, size_t)>& progress, bool force_pair) {
   const io::Dataset dataset = io::Dataset::open(dataset_dir);
+  if (!result_dir.empty()) io::check_result_pair(dataset, result_dir, force_pair);
   const io::DatasetInfo& info = dataset.info();
   std::map<int, io::ResultFrame> results;
   if (!result_dir.empty()) {

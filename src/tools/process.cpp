@@ -1,5 +1,6 @@
 #include <filesystem>
 
+#include "glassfuse/io/dataset_id.hpp"
 #include "glassfuse/io/map_file.hpp"
 #include "glassfuse/map/map_stage.hpp"
 #include "glassfuse/median.hpp"
@@ -24,6 +25,7 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
   cv::Mat source;
   // A source column only when the map can fill: poses and the map on.
   io::ResultWriter writer(out_dir, {}, save_map);
+  io::write_dataset_id(out_dir, io::dataset_id(dataset));  // eval, export and map check it
   DatasetFeed feed(dataset);
   ProcessSummary summary;
   std::vector<double> processing;

@@ -3,6 +3,7 @@
 // (measured on the child process with wait4).
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -176,6 +177,121 @@ TEST_F(CliRefusals, HugePngIsRefusedWithoutDecodingIt) {
   EXPECT_NE(o.output.find("20000x20000 does not match"), std::string::npos) << o.output;
   EXPECT_LT(o.peak_rss_mb, 200.0);
   EXPECT_FALSE(fs::exists(root_ / "result"));
+}
+
+// Issue 27. `export --mcap FILE` replaced any FILE, even the dataset's own frames.csv (the dataset
+// was then unreadable), and as root /dev/full. Now one output rule for every command.
+TEST_F(CliRefusals, ExportNeverReplacesAFileItDidNotWrite) {
+  const std::string frames = slurp(fs::path(dataset_) / "frames.csv");
+  Outcome o = run({"export", dataset_, "--mcap", dataset_ + "/frames.csv", "--overwrite"});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("lies inside the input"), std::string::npos) << o.output;
+  EXPECT_EQ(slurp(fs::path(dataset_) / "frames.csv"), frames);
+  const fs::path user = root_ / "notes.mcap";
+  std::ofstream(user) << "a user's file";
+  o = run({"export", dataset_, "--mcap", user.string()});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("exists; choose a new name or pass --overwrite"), std::string::npos) << o.output;
+  o = run({"export", dataset_, "--mcap", user.string(), "--overwrite"});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("not a file glassfuse wrote"), std::string::npos) << o.output;
+  EXPECT_EQ(slurp(user), "a user's file");
+  o = run({"export", dataset_, "--mcap", "/dev/full", "--overwrite"});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("not a regular file"), std::string::npos) << o.output;
+  const fs::path ours = root_ / "flight.mcap";
+  EXPECT_EQ(run({"export", dataset_, "--mcap", ours.string()}).exit_code, 0);
+  EXPECT_EQ(run({"export", dataset_, "--mcap", ours.string()}).exit_code, 1);
+  EXPECT_EQ(run({"export", dataset_, "--mcap", ours.string(), "--overwrite"}).exit_code, 0);  // its own: replaced
+}
+
+// `process --overwrite` on a folder holding a dataset one level down and a user's notes.txt
+// removed both.
+TEST_F(CliRefusals, OverwriteRemovesOnlyWhatGlassfuseWrote) {
+  const fs::path out = root_ / "result";
+  ASSERT_EQ(run({"process", dataset_, "--out", out.string()}).exit_code, 0);
+  EXPECT_TRUE(fs::exists(out / ".glassfuse-manifest"));
+  std::ofstream(out / "notes.txt") << "mine";
+  Outcome o = run({"process", dataset_, "--out", out.string(), "--overwrite"});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("holds 'notes.txt', which glassfuse did not write"), std::string::npos) << o.output;
+  EXPECT_EQ(slurp(out / "notes.txt"), "mine");
+  EXPECT_TRUE(fs::exists(out / "frames.csv"));  // nothing removed
+  const fs::path folder = root_ / "flights";
+  fs::create_directories(folder);
+  fs::copy(dataset_, folder / "flight1", fs::copy_options::recursive);
+  std::ofstream(folder / "notes.txt") << "mine";
+  o = run({"process", dataset_, "--out", folder.string(), "--overwrite"});
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_TRUE(fs::exists(folder / "flight1" / "frames.csv"));
+  EXPECT_TRUE(fs::exists(folder / "notes.txt"));
+}
+
+// `map` refused a NaN in scene.yaml after it had processed the dataset into OUT/result, and left it.
+TEST_F(CliRefusals, MapLeavesNoPartialOutputWhenItRefuses) {
+  std::ofstream(fs::path(dataset_) / "poses.csv") << "stamp_ns,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n200000000,0,0,0,0,0,0,1\n";
+  std::ofstream(fs::path(dataset_) / "scene.yaml")
+      << "format: glassfuse-scene\nversion: 1\nobjects:\n  - {name: p, kind: rectangle, material: glass, centre: [.nan, 0, 2], size: [1, 1, 0]}\n";
+  const Outcome o = run({"map", dataset_, "--out", (root_ / "maps").string()});
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("must be finite"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(root_ / "maps")) << "a refused map left " << (root_ / "maps");
+}
+
+// eval scored a result made from another dataset (100 / 98.2 against the wrong flight).
+TEST_F(CliRefusals, AResultOfAnotherDatasetIsRefusedUnlessForcePair) {
+  // Same stamps, other depth: what two simulated flights of one trajectory look like.
+  const std::string other = make_small_dataset(root_ / "other", {0, 100000000, 200000000});
+  cv::imwrite((fs::path(other) / "depth" / "000001.png").string(), cv::Mat(kSmallHeight, kSmallWidth, CV_16UC1, cv::Scalar(900)));
+  const fs::path result = root_ / "result";
+  ASSERT_EQ(run({"process", other, "--out", result.string()}).exit_code, 0);
+  EXPECT_TRUE(fs::exists(result / "dataset_id"));
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"eval", "--dataset", dataset_, "--result", result.string()},
+        std::vector<std::string>{"export", dataset_, "--mcap", (root_ / "x.mcap").string(), "--result", result.string()}}) {
+    Outcome o = run(args);
+    EXPECT_EQ(o.exit_code, 1) << args[0];
+    EXPECT_NE(o.output.find("was made from dataset"), std::string::npos) << o.output;
+    std::vector<std::string> forced = args;
+    forced.emplace_back("--force-pair");
+    o = run(forced);
+    EXPECT_EQ(o.exit_code, 0) << args[0] << ": " << o.output;
+  }
+  EXPECT_EQ(run({"eval", "--dataset", other, "--result", result.string()}).exit_code, 0);
+}
+
+// Errors echoed a 900 KB "header" to stderr; fixed-name files that are symbolic links out of the
+// dataset were followed and their first line echoed.
+TEST_F(CliRefusals, EchoedValuesAreCutAndFixedNameFilesStayInTheDataset) {
+  const std::string frames = slurp(fs::path(dataset_) / "frames.csv");
+  std::ofstream(fs::path(dataset_) / "frames.csv") << std::string(900000, 'A') << "\n";
+  Outcome o = run({"process", dataset_, "--out", (root_ / "result").string()});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_LT(o.output.size(), 2000u);
+  EXPECT_NE(o.output.find("... (900000 bytes)"), std::string::npos) << o.output.substr(0, 500);
+  std::ofstream(fs::path(dataset_) / "frames.csv") << frames;
+  fs::remove(fs::path(dataset_) / "sonar.csv");
+  fs::create_symlink("/etc/passwd", fs::path(dataset_) / "sonar.csv");
+  o = run({"process", dataset_, "--out", (root_ / "result").string()});
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("leads outside the folder"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("root:"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(root_ / "result"));
+}
+
+// `import` of a FIFO waited for ever for a writer.
+TEST_F(CliRefusals, ImportOfAFifoIsRefusedNotAHang) {
+  const fs::path fifo = root_ / "flight.bag";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string log = (root_ / "fifo.log").string();
+  const pid_t pid = spawn_process({GLASSFUSE_CLI, "import", fifo.string(), "--out", (root_ / "ds").string(), "--depth", "/d",
+                                   "--intrinsics", "5,5,3,2"},
+                                  log);
+  int status = 0;
+  ASSERT_TRUE(wait_or_stop(pid, std::chrono::seconds(10), status)) << "import of a FIFO hung";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1);
+  EXPECT_NE(slurp(log).find("not a regular file"), std::string::npos) << slurp(log);
+  EXPECT_FALSE(fs::exists(root_ / "ds"));
 }
 
 }  // namespace

@@ -81,7 +81,7 @@ TEST(ScenarioFile, ImpossibleGeometryIsRefusedWithItsLine) {
 
 // simulate accepted a NaN object centre and wrote a scene.yaml that `map` then refused.
 TEST(ScenarioFile, NanAndInfinityAreRefusedWithTheirLine) {
-  for (const char* bad : {".nan", ".inf", "-.inf", "NaN"}) {
+  for (const char* bad : {".nan", ".NaN", ".inf", "-.inf"}) {
     const std::string why = refusal("nan", std::string("  - {type: box, centre: [0, ") + bad + ", 3], size: [1, 1, 1]}\n");
     EXPECT_NE(why.find("'centre' must hold finite numbers"), std::string::npos) << bad << ": " << why;
     EXPECT_NE(why.find(".yaml:8:"), std::string::npos) << bad << ": " << why;

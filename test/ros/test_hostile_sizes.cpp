@@ -6,6 +6,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -73,14 +74,14 @@ TEST(HostileSizes, AnMcapChunkClaimingGigabytesIsRefusedNamingTheFile) {
     const std::string file = mcap_with_chunk_size(dir, stated);
     const std::string what = read_all(file);
     EXPECT_NE(what.find(file), std::string::npos) << what;
-    EXPECT_NE(what.find("over the readers' cap of 128 MiB"), std::string::npos) << what;
+    EXPECT_NE(what.find("over the readers' cap of 80 MiB"), std::string::npos) << what;
   }
   // Under the cap but more than its few hundred zstd bytes can hold.
-  const std::string over_ratio = read_all(mcap_with_chunk_size(dir, uint64_t{100} << 20));
+  const std::string over_ratio = read_all(mcap_with_chunk_size(dir, uint64_t{60} << 20));
   EXPECT_NE(over_ratio.find("zstd bytes can hold"), std::string::npos) << over_ratio;
   // Within both bounds, a lie is found while decompressing, with memory for what is really there.
-  const std::string lie = read_all(mcap_with_chunk_size(dir, uint64_t{4} << 20));
-  EXPECT_NE(lie.find("not its stated 4194304"), std::string::npos) << lie;
+  const std::string lie = read_all(mcap_with_chunk_size(dir, uint64_t{2} << 20));
+  EXPECT_NE(lie.find("not its stated 2097152"), std::string::npos) << lie;
   EXPECT_LT(peak_rss_mb() - before, 64.0) << "a stated size was allocated";
 }
 
@@ -115,15 +116,15 @@ TEST(HostileSizes, ARos1ChunkJustUnderTheOldCapIsRefusedBeforeAllocating) {
   const double before = peak_rss_mb();
   const std::string what = read_all(file);
   EXPECT_NE(what.find(file), std::string::npos) << what;
-  EXPECT_NE(what.find("over the readers' cap of 128 MiB"), std::string::npos) << what;
+  EXPECT_NE(what.find("over the readers' cap of 80 MiB"), std::string::npos) << what;
   EXPECT_LT(peak_rss_mb() - before, 64.0) << "a stated size was allocated";
 }
 
 sensor_msgs::msg::CompressedImage compressed_depth(const std::vector<uint8_t>& png) {
   sensor_msgs::msg::CompressedImage m;
   m.format("16UC1; compressedDepth png");
-  std::vector<uint8_t> data(12, 0);
-  data.insert(data.end(), png.begin(), png.end());
+  std::vector<uint8_t> data(12 + png.size(), 0);  // the 12-byte config header, then the PNG
+  std::copy(png.begin(), png.end(), data.begin() + 12);
   m.data(data);
   return m;
 }

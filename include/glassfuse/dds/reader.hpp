@@ -20,8 +20,10 @@ template <class Message, class PubSubType>
 class Reader : private eprosima::fastdds::dds::DataReaderListener {
  public:
   using Callback = std::function<void(Message&&)>;
-  // Also given the sending writer's GUID, to tell two publishers (or a restarted one) apart.
-  using SourcedCallback = std::function<void(Message&&, const std::string& writer_guid)>;
+  // Also given the sending writer's GUID, to tell two publishers (or a restarted one) apart, and
+  // the sample's RTPS sequence number: a DataWriter numbers its samples 1, 2, 3, ... (RTPS 2.2,
+  // 8.3.5.4), so the first one a reader receives tells how many were written before it joined.
+  using SourcedCallback = std::function<void(Message&&, const std::string& writer_guid, uint64_t writer_seq)>;
 
   Reader(Participant& participant, const std::string& topic_name, const std::string& profile,
          Callback on_message, std::function<void()> on_deadline_missed = {})
@@ -70,7 +72,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
       if (on_sourced_) {
         std::ostringstream guid;
         guid << info.sample_identity.writer_guid();
-        on_sourced_(std::move(scratch_), guid.str());
+        on_sourced_(std::move(scratch_), guid.str(), info.sample_identity.sequence_number().to64long());
       }
     }
   }

@@ -2,8 +2,9 @@
 // Loss as a subscriber sees it: from the sequence numbers that arrive, how many were received, how
 // many are missing (a gap that never filled), how many came late (after a higher one: they first
 // counted as missing, then arrived) and how many were duplicates. The first seq seen is the start:
-// what was sent before a subscriber joined is not its loss. A jump back further than the window
-// (a restarted publisher) starts counting afresh and is counted as a restart.
+// what was sent before a subscriber joined is not a gap in the seqs. A jump back further than the window
+// (a restarted publisher) starts counting afresh and is counted as a restart. What a publisher
+// sent before a subscriber joined is missing only when the subscriber is told it (add_before_first).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@ struct SeqGapTotals {
   uint64_t late = 0;        // arrived after a higher seq
   uint64_t duplicates = 0;  // arrived twice
   uint64_t restarts = 0;    // the publisher started again from a lower seq
+  uint64_t before_first = 0;  // of `missing`: sent before the first one received (when known)
 };
 
 class SeqGapCounter {
@@ -24,6 +26,10 @@ class SeqGapCounter {
   explicit SeqGapCounter(uint64_t window = 4096);
 
   void add(uint64_t seq);
+  // `count` frames a publisher sent before the first one received, when the subscriber knows it
+  // (FusedSubscription: the DataWriter's RTPS sequence number of its first sample, less one).
+  // Counted as missing, and as before_first.
+  void add_before_first(uint64_t count);
 
   SeqGapTotals totals() const { return totals_; }
   // What changed since the previous call (for a once-a-second line); `missing` may be negative

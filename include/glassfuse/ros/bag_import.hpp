@@ -24,6 +24,9 @@ struct ImportOptions {
   // Depth frames held in memory while no CameraInfo (or Range) has arrived yet; past this the
   // import fails rather than grow without bound.
   size_t max_frames_before_metadata = 100;
+  // ... and at most this many bytes of them (40 VGA frames): 100 frames of the largest image are
+  // 3.2 GB, from a file of 220 kB (zstd); with this, import's peak stays under 300 MB.
+  size_t max_bytes_before_metadata = size_t{24} << 20;
   std::function<void(double)> progress;  // 0..1, called now and then
 };
 

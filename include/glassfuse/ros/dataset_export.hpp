@@ -2,7 +2,8 @@
 // A dataset folder (and optionally a result folder of it) -> an MCAP file with ROS 2 schemas:
 // depth as sensor_msgs/Image 16UC1, a CameraInfo per frame, sonar as sensor_msgs/Range, and the
 // result's fused depth and mask. Log times are the dataset's stamps, so `glassfuse import` gives
-// the dataset back.
+// the dataset back. A result naming another dataset (RESULT/dataset_id) is refused unless
+// `force_pair`.
 #include <functional>
 #include <string>
 
@@ -18,6 +19,7 @@ struct ExportSummary {
 
 ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::string& result_dir,
                                   const std::string& mcap_path, McapCompression compression,
-                                  const Ros2Topics& topics = {}, const std::function<void(size_t, size_t)>& progress = {});
+                                  const Ros2Topics& topics = {}, const std::function<void(size_t, size_t)>& progress = {},
+                                  bool force_pair = false);
 
 }  // namespace glassfuse::ros
