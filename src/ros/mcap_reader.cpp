@@ -49,8 +49,7 @@ class McapReader : public BagReader {
           if (r.op == mcap::kChunk) {
             for_each_in_chunk(r, [&](uint8_t op, ByteCursor& c) { scan_definition(op, c); });
           } else {
-            ByteCursor c(r.body.data(), r.body.size());
-            scan_definition(r.op, c);
+            outside_chunk(r, [&](ByteCursor& c) { scan_definition(r.op, c); });
           }
         }
       } catch (const BagError& e) {
@@ -83,8 +82,7 @@ class McapReader : public BagReader {
       } else if (r.op == mcap::kDataEnd || r.op == mcap::kFooter) {
         ended_ = true;  // the summary section follows: no more messages
       } else {
-        ByteCursor c(r.body.data(), r.body.size());
-        take(r.op, c, r.offset);
+        outside_chunk(r, [&](ByteCursor& c) { take(r.op, c, r.offset); });
       }
     }
   }
@@ -135,6 +133,19 @@ class McapReader : public BagReader {
       throw BagError(path_ + ": cannot read record at byte " + std::to_string(r.offset));
     }
     return true;
+  }
+
+  // A record of the data section read by `f`; a body too short for its fields is a BagError
+  // naming the file and the byte (found by fuzz_mcap: a 0-byte Channel record escaped as a bare
+  // "need 2 bytes of value at offset 0").
+  template <class F>
+  void outside_chunk(const Record& r, F&& f) {
+    try {
+      ByteCursor c(r.body.data(), r.body.size());
+      f(c);
+    } catch (const ShortRead& e) {
+      throw BagError(path_ + ": corrupt record at byte " + std::to_string(r.offset) + " (" + e.what() + ")");
+    }
   }
 
   template <class F>

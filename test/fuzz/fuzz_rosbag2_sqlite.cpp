@@ -37,6 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     sqlite3_close(db);
     return 0;
   }
+  // No fsync per statement (each INSERT is a transaction): 300 ms an input became ~2 ms.
+  sqlite3_exec(db, "PRAGMA synchronous=OFF; PRAGMA journal_mode=MEMORY", nullptr, nullptr, nullptr);
   sqlite3_set_authorizer(db, authorize, nullptr);
   int steps = 0;
   sqlite3_progress_handler(db, 1000, progress, &steps);

@@ -173,5 +173,20 @@ TEST(HostileSizes, RawAndCompressedImagesShareTheDatasetsCap) {
   EXPECT_EQ(image_size_problem(4096, 4096), "");
 }
 
+// Found by fuzz_mcap (test/fuzz/corpus/mcap/regression_empty_channel_record.mcap): a Channel
+// record with an empty body, outside any chunk, escaped as "need 2 bytes of value at offset 0",
+// naming no file.
+TEST(HostileSizes, AShortRecordOutsideAChunkIsRefusedNamingTheFile) {
+  const auto dir = test::scratch_dir("short_record");
+  const std::string file = (dir / "short.mcap").string();
+  std::string bytes("\x89MCAP0\r\n", 8);
+  bytes += '\x04';
+  bytes.append(8, '\0');  // a Channel record of 0 bytes
+  bytes.append("\x89MCAP0\r\n", 8);
+  std::ofstream(file, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  const std::string what = read_all(file);
+  EXPECT_NE(what.find(file + ": corrupt record at byte 8"), std::string::npos) << what;
+}
+
 }  // namespace
 }  // namespace glassfuse::ros
