@@ -23,7 +23,8 @@ void add_shm_clean_command(CLI::App& app);
 // --overwrite for commands that write a folder (io::prepare_output_dir says what it may empty).
 inline void add_overwrite_flag(CLI::App& command, bool& overwrite) {
   command.add_flag("--overwrite", overwrite,
-                   "Empty an existing non-empty output folder first (only a glassfuse dataset or result folder)");
+                   "Empty an existing output folder first, removing only what glassfuse wrote there (its .glassfuse-manifest); "
+                   "refused if it holds anything else");
 }
 
 }  // namespace glassfuse::cli
