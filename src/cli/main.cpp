@@ -1,6 +1,7 @@
 // glassfuse: one executable, one subcommand per job. Exit codes: 0 ok, 1 failure, 2 usage.
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 
@@ -29,7 +30,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const std::exception& e) {
-    std::cerr << "glassfuse: " << e.what() << "\n";
+    // Values quoted from files are cut to 200 characters where quoted (io/echoed.hpp); this is the
+    // net under any message that still grew: a terminal never gets megabytes.
+    std::string what = e.what();
+    if (what.size() > 4000) what = what.substr(0, 4000) + "... (" + std::to_string(what.size()) + " bytes)";
+    std::cerr << "glassfuse: " << what << "\n";
     return 1;
   }
   return 0;

@@ -62,6 +62,7 @@ void add_map_command(CLI::App& app) {
     if (!o->result.empty()) io::check_result_pair(dataset, o->result, o->force_pair);
     // Removed again (OUT/result with it) if anything below refuses: no partial output.
     io::OutputFolder out(o->out, {o->dataset, o->result, o->parameters.config}, o->overwrite);
+    std::filesystem::create_directories(o->out);
     std::string result = o->result;
     if (result.empty()) {
       result = (std::filesystem::path(o->out) / "result").string();

@@ -136,9 +136,8 @@ OutputFolder::OutputFolder(const std::string& out, const std::vector<std::string
   std::error_code error;
   created_ = !fs::exists(fs::symlink_status(out, error));
   prepare_output_dir(out, inputs, overwrite);
-  fs::create_directories(out, error);
-  if (error) throw PathError(out + ": cannot create: " + error.message());
-  write_file_atomically((fs::path(out) / kManifestName).string(), std::string(kOpenLine) + "\n");
+  // Not created here: the writers make the folder appear whole (ResultWriter renames a staged one
+  // into place), so a run killed at any moment never leaves a folder without frames.csv.
 }
 
 OutputFolder::~OutputFolder() {
@@ -153,7 +152,8 @@ OutputFolder::~OutputFolder() {
 }
 
 void OutputFolder::commit() {
-  seal_manifest(out_);
+  std::error_code error;
+  if (fs::is_directory(out_, error)) seal_manifest(out_);
   committed_ = true;
 }
 

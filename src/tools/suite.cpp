@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "glassfuse/io/parameter_file.hpp"
+#include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/io/scenario_file.hpp"
 #include "glassfuse/io/yaml_limits.hpp"
 #include "glassfuse/tools/occupancy_build.hpp"
@@ -21,6 +22,13 @@ namespace glassfuse::tools {
 namespace fs = std::filesystem;
 
 namespace {
+
+// eval replaces its own subfolders of --out (datasets/ROW, results/ROW, maps/ROW): under the one
+// output rule (io/output_rule.hpp), so a folder of the user's of that name is refused, not removed.
+void replace_own(const std::string& dir) {
+  io::prepare_output_dir(dir, {}, /*overwrite=*/true);
+  fs::remove_all(dir);
+}
 
 std::vector<ParameterAssignment> assignments_of(const YAML::Node& map) {
   std::vector<ParameterAssignment> out;
@@ -170,7 +178,7 @@ SuiteResult::MapScores map_scores(const io::Dataset& dataset, const std::string&
     scores.with_map = true;
     scores.fused = *build_occupancy_maps(dataset, plain_dir, options).fused_score;
   }
-  fs::remove_all(maps_dir);
+  replace_own(maps_dir);
   fs::create_directories(maps_dir);
   write_occupancy_outputs(with, maps_dir, options);
   return scores;
@@ -194,7 +202,7 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
         if (odometry) scenario.odometry = *odometry;
         const std::string name = odometry ? scenario.name + "_" + row.id : scenario.name;
         const std::string dir = (fs::path(options.out_dir) / "datasets" / name).string();
-        fs::remove_all(dir);
+        replace_own(dir);
         if (log) log("simulate " + name);
         simulate_to_dataset(scenario, dir);
         found = simulated.emplace(key, dir).first;
@@ -208,20 +216,20 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
       // Folder and figure names: the row's id, with the mode's name when it has modes.
       const std::string name = row.modes.empty() ? row.id : row.id + "-" + slug(modes[m].name);
       const std::string result_dir = (fs::path(options.out_dir) / "results" / name).string();
-      fs::remove_all(result_dir);
+      replace_own(result_dir);
       std::optional<Scores> from_scratch;
       if (!row.prior_scenario.empty()) {
         // The earlier flight, from scratch with the same parameters: its final map is this row's prior.
         const io::Dataset earlier = io::Dataset::open(simulate(row.prior_scenario, std::nullopt));
         const std::string prior_dir = result_dir + "_prior_flight";
-        fs::remove_all(prior_dir);
+        replace_own(prior_dir);
         if (log) log("process " + name + ": the earlier flight " + earlier.dir());
         PipelineParameters scratch = params;
         scratch.map.prior_file.clear();
         process_dataset(earlier, prior_dir, scratch);
         params.map.prior_file = (fs::path(prior_dir) / "map.yaml").string();
         const std::string scratch_dir = result_dir + "_from_scratch";
-        fs::remove_all(scratch_dir);
+        replace_own(scratch_dir);
         if (log) log("process " + name + " with a map from scratch");
         process_dataset(dataset, scratch_dir, scratch);
         from_scratch = evaluate(dataset, scratch_dir);
@@ -242,7 +250,7 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
         PipelineParameters without = params;
         without.map.enabled = false;
         const std::string plain_dir = result_dir + "_no_map";
-        fs::remove_all(plain_dir);
+        replace_own(plain_dir);
         if (log) log("process " + name + " without the map");
         process_dataset(dataset, plain_dir, without);
         result.without_map = evaluate(dataset, plain_dir);

@@ -6,8 +6,10 @@
 //   symbolic link to one, or a folder of the user's);
 // - files are written under a temporary name and renamed (atomic_file.hpp);
 // - --overwrite removes only what glassfuse wrote: each output folder holds a manifest
-//   (.glassfuse-manifest) naming its entries; an entry it does not name (a user's notes.txt, a
-//   dataset someone put inside) makes --overwrite refuse, before anything is removed.
+//   (.glassfuse-manifest) naming its entries, written when the run ends; an entry it does not name
+//   (a user's notes.txt, a dataset someone put inside) makes --overwrite refuse, before anything
+//   is removed. A folder without one (a run killed, an older glassfuse) may lose only the names
+//   glassfuse's writers use.
 #include <functional>
 #include <string>
 #include <vector>
@@ -26,9 +28,10 @@ using OwnedFile = std::function<bool(const std::string& path)>;
 void check_output_file(const std::string& out, const std::vector<std::string>& inputs, bool overwrite,
                        const OwnedFile& owned = {});
 
-// An output folder for one run. The constructor applies the rule (check_output_dir), empties the
-// folder of what glassfuse wrote when `overwrite`, creates it and writes an open manifest. commit()
-// seals the manifest with the entries then present. Destroyed without commit() (the run failed or
+// An output folder for one run. The constructor applies the rule (check_output_dir) and empties
+// the folder of what glassfuse wrote when `overwrite`; the writers create it (whole, see
+// ResultWriter). commit() writes the sealed manifest naming the entries then present; a folder a
+// run killed left without one is judged by its files (glassfuse_entry_names). Destroyed without commit() (the run failed or
 // was refused part-way), it removes what the run wrote, so no partial output is left: the folder
 // itself if the run created it, else the entries it added.
 class OutputFolder {
