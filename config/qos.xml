@@ -71,6 +71,10 @@
     </data_writer>
     <data_reader profile_name="depth_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
+      <!-- Payloads allocated per sample and freed when it is taken: with the default
+           (PREALLOCATED_WITH_REALLOC) one 8192x8192 32FC1 frame grew a pooled payload to 256 MiB
+           and the node kept it (85 MB -> 340 MB, never returned; test_node_memory). -->
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -225,6 +229,8 @@
     </data_writer>
     <data_reader profile_name="ros2_sensor_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+      <!-- As depth_reader: an oversized image's payload is freed, not pooled. -->
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

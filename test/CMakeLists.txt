@@ -55,6 +55,11 @@ glassfuse_test(test_component_map SOURCES component/test_component_map.cpp LIBS 
 target_include_directories(test_component_map PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_mapper SOURCES component/test_mapper.cpp LIBS glassfuse_component GTest::gtest_main)
 glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS glassfuse_component GTest::gtest_main)
+# The node's memory after an oversized frame, on a real node process over UDP and shared memory.
+glassfuse_test(test_node_memory SOURCES component/test_node_memory.cpp LIBS glassfuse_component GTest::gtest_main)
+target_include_directories(test_node_memory PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(test_node_memory PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
+add_dependencies(test_node_memory glassfuse)
 target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(test_two_processes glassfuse)
