@@ -57,13 +57,15 @@ Measured measure(int domain, bool no_shm) {
     dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> writer(peer, "glassfuse/depth", "depth_writer");
     EXPECT_TRUE(writer.wait_for_readers(1, 20s));
     uint64_t seq = 0;
-    const msg::DepthFrame vga = frame(640, 480, CV_16UC1, 0);
-    for (int i = 0; i < 10; ++i, ++seq) {
-      msg::DepthFrame f = vga;
-      f.header().seq(seq);
-      writer.write(f);
-      std::this_thread::sleep_for(100ms);
-    }
+    const auto send_vga = [&] {  // ten VGA frames at 10 Hz: the node's steady state
+      msg::DepthFrame f = frame(640, 480, CV_16UC1, 0);
+      for (int i = 0; i < 10; ++i, ++seq) {
+        f.header().seq(seq);
+        writer.write(f);
+        std::this_thread::sleep_for(100ms);
+      }
+    };
+    send_vga();
     std::this_thread::sleep_for(1s);
     m.steady = rss_mb(node);
     {
@@ -74,12 +76,7 @@ Measured measure(int domain, bool no_shm) {
         m.peak = std::max(m.peak, rss_mb(node));
       }
     }
-    for (int i = 0; i < 10; ++i, ++seq) {
-      msg::DepthFrame f = vga;
-      f.header().seq(seq);
-      writer.write(f);
-      std::this_thread::sleep_for(100ms);
-    }
+    send_vga();
     std::this_thread::sleep_for(2s);
     m.after = rss_mb(node);
   }
