@@ -56,6 +56,11 @@ glassfuse_test(test_component_map SOURCES component/test_component_map.cpp LIBS 
 target_include_directories(test_component_map PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_mapper SOURCES component/test_mapper.cpp LIBS glassfuse_component GTest::gtest_main)
 glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS glassfuse_component GTest::gtest_main)
+# The node's memory after an oversized frame, on a real node process over UDP and shared memory.
+glassfuse_test(test_node_memory SOURCES component/test_node_memory.cpp LIBS glassfuse_component GTest::gtest_main)
+target_include_directories(test_node_memory PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(test_node_memory PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
+add_dependencies(test_node_memory glassfuse)
 target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(test_two_processes glassfuse)
@@ -65,9 +70,11 @@ add_dependencies(test_two_processes glassfuse)
 # written by Debian's python3-rosbag (tools/rosbag-write, test-only).
 # Debian's python, whose dist-packages hold python3-rosbag (a pyenv or venv python3 on PATH does not).
 set(GLASSFUSE_SYSTEM_PYTHON "/usr/bin/python3" CACHE FILEPATH "Debian's python3 for test-only interop tools")
-glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros/test_mcap_interop.cpp
+# sqlite3 itself: the tests edit copies of a real rosbag2 database.
+pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros/test_mcap_interop.cpp ros/test_hostile_sizes.cpp
           ros/test_rosbag_interop.cpp ros/test_import_amplitude.cpp
-  LIBS glassfuse_ros glassfuse_tools GTest::gtest_main)
+  LIBS glassfuse_ros glassfuse_tools PkgConfig::TEST_SQLITE3 GTest::gtest_main)
 target_compile_definitions(test_ros PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs"
   GLASSFUSE_ROSBAG_WRITE="${PROJECT_SOURCE_DIR}/tools/rosbag-write/write_bag.py"
@@ -91,7 +98,7 @@ if(TARGET cyclone-ros2-check)
 endif()
 # Crash-safe recording and stoppable replay, with real child processes (the `glassfuse` binary).
 glassfuse_test(test_dds_tools_safety SOURCES dds_tools/test_recording_safety.cpp dds_tools/test_replay_safety.cpp
-          dds_tools/test_cli_refusals.cpp
+          dds_tools/test_cli_refusals.cpp dds_tools/test_record_loss.cpp
   LIBS glassfuse_dds_tools GTest::gtest_main)
 target_include_directories(test_dds_tools_safety PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_dds_tools_safety PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
