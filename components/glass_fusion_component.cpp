@@ -465,20 +465,10 @@ struct GlassFusionComponent::Impl {
   // Throws ParameterError and then changes nothing.
   std::vector<std::pair<std::string, ParameterValue>> set(const std::vector<ParameterAssignment>& batch) {
     const NodeParameters before = copy_parameters();
+    // map.prior_file is read-only (refused here unread): the prior map is loaded at start only.
     NodeParameters after = apply_node_parameters(before, batch, ReadOnly::kRefuse);
-    // A new prior map is read before anything changes: a bad file refuses the whole batch.
-    std::optional<std::vector<PriorPane>> prior;
-    const std::string& prior_file = after.pipeline.map.prior_file;
-    if (!prior_file.empty() && prior_file != before.pipeline.map.prior_file) {
-      try {
-        prior = io::read_prior_panes(prior_file);
-      } catch (const io::DatasetError& e) {
-        throw ParameterError("map.prior_file", e.what());
-      }
-    }
     pipeline.set_parameters(after.pipeline);  // validated already; throws nothing new
     map_stage.set_parameters(after.pipeline.map);  // map.reset true clears the map here
-    if (prior) map_stage.load_prior(*prior);  // replaces the map with the file's panes
     after.pipeline.map.reset = false;
     {
       std::lock_guard<std::mutex> lock(params_mutex);

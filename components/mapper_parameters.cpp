@@ -73,7 +73,9 @@ const std::vector<MapperEntry>& mapper_table() {
                              "Trigger: true writes the octree to mapper.save_path (.bt), then reads false again",
                              false, false, 0, 0, 0, {}},
                             +[](M& m) -> bool& { return m.save; }));
-    t.push_back(field<std::string>(text("mapper.save_path", "The .bt file mapper.save and the exit write", false),
+    // Read-only: a path set remotely would let any caller write (replace) a file of its choosing.
+    t.push_back(field<std::string>(text("mapper.save_path",
+                                        "The .bt file mapper.save and the exit write (--save). Fixed at start", true),
                                    +[](M& m) -> std::string& { return m.save_path; }));
     t.push_back(field<std::string>(text("mapper.frame_id", "The poses' world frame, in the OctomapBinary header", false),
                                    +[](M& m) -> std::string& { return m.frame_id; }));

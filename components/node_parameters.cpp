@@ -126,7 +126,7 @@ NodeParameters apply_node_parameters(const NodeParameters& base, const std::vect
     }
     entry->set(out.component, value);
   }
-  out.pipeline = apply_parameters(base.pipeline, pipeline_batch);
+  out.pipeline = apply_parameters(base.pipeline, pipeline_batch, read_only);
   return out;
 }
 

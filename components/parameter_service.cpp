@@ -20,6 +20,46 @@ bool selected(const std::string& name, const std::vector<std::string>& prefixes)
   return false;
 }
 
+// What a caller sent, as a reply may show it: at most kMaxEchoChars characters, control characters
+// as '?' (a reply is printed on an operator's terminal).
+std::string shown(const std::string& text) {
+  std::string out = text.substr(0, ParameterService::kMaxEchoChars);
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  if (text.size() > ParameterService::kMaxEchoChars) out += "... (" + std::to_string(text.size()) + " characters)";
+  return out;
+}
+
+// Every string of the request, for the echo check and the size bound.
+std::vector<const std::string*> caller_strings(const msg::ParameterRequest& request) {
+  std::vector<const std::string*> all{&request.node(), &request.client_id()};
+  for (const auto& n : request.names()) all.push_back(&n);
+  for (const auto& p : request.parameters()) {
+    all.push_back(&p.name());
+    all.push_back(&p.value().string_value());
+  }
+  return all;
+}
+
+size_t request_bytes(const msg::ParameterRequest& request) {
+  size_t bytes = 0;
+  for (const std::string* s : caller_strings(request)) bytes += s->size();
+  return bytes;
+}
+
+// A refusal names what was refused; what the caller sent appears in it only as shown() shows it.
+std::string without_long_echoes(std::string reason, const msg::ParameterRequest& request) {
+  for (const std::string* s : caller_strings(request)) {
+    const std::string safe = shown(*s);
+    if (s->empty() || safe == *s) continue;
+    for (size_t at = reason.find(*s); at != std::string::npos; at = reason.find(*s, at + safe.size())) {
+      reason.replace(at, s->size(), safe);
+    }
+  }
+  return reason;
+}
+
 }  // namespace
 
 ParameterService::ParameterService(std::string fqn, ParameterTableAccess table, ParameterReplyWriter& replies,
@@ -36,9 +76,21 @@ void ParameterService::serve(const msg::ParameterRequest& request) {
   }
   msg::ParameterReply reply;
   reply.node(fqn_);
-  reply.client_id(request.client_id());
+  reply.client_id(shown(request.client_id()));
   reply.request_id(request.request_id());
   reply.successful(true);
+  const size_t bytes = request_bytes(request);
+  const size_t items = request.names().size() + request.parameters().size();
+  if (bytes > kMaxRequestBytes || items > kMaxRequestItems) {
+    // Refused before anything in it is looked at; the reply repeats none of it.
+    reply.successful(false);
+    reply.reason("request refused: " + std::to_string(bytes) + " bytes in " + std::to_string(items) +
+                 " names/values (at most " + std::to_string(kMaxRequestBytes) + " bytes and " +
+                 std::to_string(kMaxRequestItems) + " items)");
+    ++refused_oversized_;
+    replies_.write(reply);
+    return;
+  }
   switch (request.operation()) {
     case msg::PARAM_LIST: list(request, reply); break;
     case msg::PARAM_GET: get(request, reply); break;
@@ -48,7 +100,14 @@ void ParameterService::serve(const msg::ParameterRequest& request) {
       reply.successful(false);
       reply.reason("unknown operation " + std::to_string(request.operation()));
   }
+  if (!reply.successful()) reply.reason(without_long_echoes(reply.reason(), request));
   replies_.write(reply);
+  // Bounded: a caller inventing client ids cannot grow the node's memory (the oldest entry goes).
+  if (answered_.size() >= kMaxRememberedClients && answered_.count(request.client_id()) == 0) {
+    answered_.erase(answered_order_.front());
+    answered_order_.pop_front();
+  }
+  if (answered_.count(request.client_id()) == 0) answered_order_.push_back(request.client_id());
   answered_[request.client_id()] = {key, reply};
 }
 
@@ -70,7 +129,7 @@ void ParameterService::get(const msg::ParameterRequest& request, msg::ParameterR
   const auto& descriptors = *table_.descriptors;
   for (const auto& name : request.names()) {
     msg::Parameter p;
-    p.name(name);
+    p.name(shown(name));
     const bool exists = std::any_of(descriptors.begin(), descriptors.end(),
                                     [&name](const ParameterDescriptor& d) { return d.name == name; });
     if (exists) {

@@ -64,7 +64,11 @@ std::vector<Entry> build_table() {
   std::vector<Entry> t;
   t.push_back(choice("preset", "The paper's preset the other values start from; setting it resets them",
                      {"preset1", "preset2", "preset3"}, [](const P& p) { return p.preset; },
-                     [](P& p, const std::string& v) { p = make_preset(v); }));
+                     [](P& p, const std::string& v) {
+                       const std::string prior = p.map.prior_file;  // read-only: a preset does not reset it
+                       p = make_preset(v);
+                       p.map.prior_file = prior;
+                     }));
   t.push_back(field("sonar.enabled", &P::sonar, &SonarFilterParams::enabled, 0, 1,
                     "Remove pixels deeper than the sonar range plus margin"));
   t.push_back(field("sonar.margin_m", &P::sonar, &SonarFilterParams::margin_m, 0.0, 2.0,
@@ -213,11 +217,14 @@ std::vector<Entry> build_table() {
                     "The node publishes the map this often, and when a pane is confirmed or dropped, s"));
   t.push_back(field("map.reset", &P::map, &MapParams::reset, 0, 1,
                     "Set true to clear the map, prior panes included (a trigger: it reads false again)"));
-  t.push_back(choice("map.prior_file",
-                     "A map.yaml of an earlier flight (glassfuse record/process) whose confirmed panes the map "
-                     "starts from; loaded at start and whenever this changes (a bad file is refused); \"\" = none",
-                     {}, [](const P& p) { return p.map.prior_file; },
-                     [](P& p, const std::string& v) { p.map.prior_file = v; }));
+  // Read-only: a path set remotely would let any caller probe the node's files (docs/security.md).
+  Entry prior = choice("map.prior_file",
+                       "A map.yaml of an earlier flight (glassfuse record/process) whose confirmed panes the map "
+                       "starts from; loaded at start (a bad file refuses the start); \"\" = none. Fixed at start",
+                       {}, [](const P& p) { return p.map.prior_file; },
+                       [](P& p, const std::string& v) { p.map.prior_file = v; });
+  prior.descriptor.read_only = true;
+  t.push_back(prior);
   return t;
 }
 
@@ -323,7 +330,8 @@ ParameterValue check_value(const ParameterDescriptor& d, const ParameterValue& v
   throw wrong_type();
 }
 
-PipelineParameters apply_parameters(const PipelineParameters& base, const std::vector<ParameterAssignment>& batch) {
+PipelineParameters apply_parameters(const PipelineParameters& base, const std::vector<ParameterAssignment>& batch,
+                                    ReadOnly read_only) {
   PipelineParameters out = base;
   // The preset first: it replaces everything, the rest of the batch then adjusts it.
   for (const auto& a : batch) {
@@ -333,7 +341,9 @@ PipelineParameters apply_parameters(const PipelineParameters& base, const std::v
     if (a.name == "preset") continue;
     const Entry* entry = find_entry(a.name);
     if (entry == nullptr) throw ParameterError(a.name, "no such parameter");
-    if (entry->descriptor.read_only) throw ParameterError(a.name, "is read-only");
+    if (entry->descriptor.read_only && read_only == ReadOnly::kRefuse) {
+      throw ParameterError(a.name, "is read-only (a start-up option: the parameter file or the command line)");
+    }
     entry->set(out, check_value(entry->descriptor, a.value));
   }
   validate(out);

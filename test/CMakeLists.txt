@@ -46,7 +46,7 @@ add_dependencies(test_shm_files glassfuse)
 glassfuse_test(test_lossy_link SOURCES link/test_lossy_link.cpp LIBS glassfuse_dds_tools glassfuse_sim glassfuse_io)
 
 glassfuse_test(test_component SOURCES component/test_component.cpp component/test_node_input_limits.cpp
-  component/test_remote_stream.cpp
+  component/test_remote_stream.cpp component/test_parameter_disclosure.cpp
   LIBS glassfuse_component glassfuse_dds_tools GTest::gtest_main)
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 # The node's streams through real transports on one host (intraprocess delivery off): ~5 s.

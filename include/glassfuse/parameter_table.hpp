@@ -41,8 +41,15 @@ ParameterValue get_parameter(const PipelineParameters& params, const std::string
 // doubles. Throws ParameterError naming the parameter, the value and what is allowed.
 ParameterValue check_value(const ParameterDescriptor& descriptor, const ParameterValue& value);
 
+// Who applies a batch: start-up (a parameter file, the command line, a suite row) may set read-only
+// parameters; a runtime request (the parameter service) may not.
+enum class ReadOnly { kRefuse, kAllow };
+
 // Applies a batch to a copy of `base` and validates the result as a whole: a "preset" in the batch
 // is applied first, then the other values in order. Throws ParameterError; `base` never changes.
-PipelineParameters apply_parameters(const PipelineParameters& base, const std::vector<ParameterAssignment>& batch);
+// A read-only name under kRefuse is refused before its value is looked at (map.prior_file: a remote
+// caller learns nothing about the path it sent).
+PipelineParameters apply_parameters(const PipelineParameters& base, const std::vector<ParameterAssignment>& batch,
+                                    ReadOnly read_only = ReadOnly::kAllow);
 
 }  // namespace glassfuse

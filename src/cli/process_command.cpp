@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "glassfuse/io/map_file.hpp"
 #include "glassfuse/io/safe_paths.hpp"
+#include "glassfuse/parameter_table.hpp"
 #include "glassfuse/tools/offline.hpp"
 #include "parameter_options.hpp"
 #include "progress.hpp"

@@ -184,12 +184,13 @@ TEST_F(ComponentMapTest, StartsFromAPriorMapAndRefusesABadOne) {
   // The 12 saved, and the first frame's: the frame encloses the pane's opening (docs/map.md).
   EXPECT_EQ(maps.messages().back().panes()[0].observations(), 13u);
 
-  // At runtime a bad file is refused as a whole and the map is kept; a missing one too.
+  // At runtime the prior is read-only (a start-up option, test_parameter_disclosure.cpp): refused
+  // unread, and the map is kept.
   const std::string missing = ::testing::TempDir() + "/glassfuse_node_prior_missing.yaml";
   for (const std::string& bad : {other_frame, missing}) {
     const auto reply = client->set({{"map.prior_file", bad}}, 3s);
     EXPECT_FALSE(reply.successful());
-    EXPECT_NE(reply.reason().find(bad), std::string::npos) << reply.reason();
+    EXPECT_NE(reply.reason().find("read-only"), std::string::npos) << reply.reason();
   }
   EXPECT_EQ(std::get<std::string>(get_node_parameter(node->parameters(), "map.prior_file")), prior);
   send_pose(stamp += kFramePeriodNs);

@@ -233,13 +233,19 @@ TEST_F(MapperTest, LateJoiningSubscriberReceivesTheLastMap) {
 }
 
 TEST_F(MapperTest, ParamSetSaveWritesTheTreeAndResets) {
-  start(174);
-  send(10 * kSecond, 1);
-  ASSERT_EQ(wait_until_accounted(1, 5s).frames_integrated, 1u);
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("glassfuse_mapper_" + std::to_string(::getpid()) + ".bt")).string();
   std::filesystem::remove(path);
-  auto reply = client->set({{"mapper.save_path", path}, {"mapper.save", true}}, 5s);
+  start(174, {{"mapper.save_path", path}});
+  send(10 * kSecond, 1);
+  ASSERT_EQ(wait_until_accounted(1, 5s).frames_integrated, 1u);
+  // The path is a start-up option: a remote caller cannot point the save at a file of its choosing.
+  const std::string elsewhere = path + ".elsewhere";
+  auto reply = client->set({{"mapper.save_path", elsewhere}, {"mapper.save", true}}, 5s);
+  EXPECT_FALSE(reply.successful());
+  EXPECT_EQ(reply.reason().find(elsewhere), std::string::npos) << reply.reason();
+  EXPECT_FALSE(std::filesystem::exists(elsewhere));
+  reply = client->set({{"mapper.save", true}}, 5s);
   ASSERT_TRUE(reply.successful()) << reply.reason();
   ASSERT_TRUE(std::filesystem::exists(path));
   octomap::OcTree saved(0.05);

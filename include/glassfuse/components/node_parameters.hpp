@@ -43,8 +43,6 @@ const ParameterDescriptor* find_node_parameter(const std::string& name);
 // Throws ParameterError for an unknown name.
 ParameterValue get_node_parameter(const NodeParameters& params, const std::string& name);
 
-enum class ReadOnly { kRefuse, kAllow };  // kAllow at start-up (file, overrides), kRefuse at runtime
-
 // Validates and applies a batch as a whole, as apply_parameters does; `base` never changes.
 NodeParameters apply_node_parameters(const NodeParameters& base, const std::vector<ParameterAssignment>& batch,
                                      ReadOnly read_only = ReadOnly::kRefuse);
