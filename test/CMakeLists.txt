@@ -58,6 +58,13 @@ glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS 
 target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(test_two_processes glassfuse)
+# DDS-Security (docs/security.md): the keystore library, then a secured node process and peers of
+# every role, unauthenticated, from another CA or expired (domains 213-219, localhost only).
+glassfuse_test(test_security_keystore SOURCES security/test_keystore.cpp LIBS glassfuse_security GTest::gtest_main)
+glassfuse_test(test_secure_node SOURCES security/test_secure_node.cpp
+  LIBS glassfuse_security glassfuse_component glassfuse_dds_tools GTest::gtest_main)
+target_compile_definitions(test_secure_node PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
+add_dependencies(test_secure_node glassfuse)
 
 # ROS interop: bag readers on real recordings (test/data/ros), import, MCAP round trips and an
 # independent MCAP reader/writer (node + npm packages in tools/mcap-check, test-only), and ROS 1 bags

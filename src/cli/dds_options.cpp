@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <csignal>
+#include <iostream>
 #include <thread>
 
 #include "glassfuse/components/node_parameters.hpp"
+#include "glassfuse/security/security_config.hpp"
 
 namespace glassfuse::cli {
 
@@ -26,6 +28,12 @@ void DdsOptions::add_to(CLI::App& command) {
                      "Participant profile in the QoS file, e.g. glassfuse_participant_udp for a ground station "
                      "on another host (default: glassfuse_participant, shared memory + UDP)");
   command.add_option("--namespace", node_namespace, "Namespace prefixed to every topic, e.g. drone1");
+  command.add_option("--keystore", keystore,
+                     "DDS-Security keystore (glassfuse security create-keystore; default: $ROS_SECURITY_KEYSTORE "
+                     "when ROS_SECURITY_ENABLE=true; docs/security.md)");
+  command.add_option("--enclave", enclave,
+                     "Enclave of the keystore this participant is, e.g. /drone1/onboard "
+                     "($ROS_SECURITY_ENCLAVE_OVERRIDE overrides it, as in ROS 2)");
 }
 
 dds::TransportOptions DdsOptions::transport(const std::string& participant_name) const {
@@ -39,6 +47,13 @@ dds::TransportOptions DdsOptions::transport(const std::string& participant_name)
     t.mode = dds::TransportMode::kProfile;
   }
   t.name = participant_name;
+  const auto security = security::resolve_security({keystore, enclave});
+  t.security = security.files;
+  static std::string said;  // once per process, not once per participant
+  if (!security.notice.empty() && security.notice != said) {
+    std::cerr << security.notice << "\n";
+    said = security.notice;
+  }
   return t;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// --domain, --localhost, --no-shm, --qos, --profile and --namespace: shared by every subcommand that touches DDS.
+// --domain, --localhost, --no-shm, --qos, --profile, --namespace, --keystore and --enclave: shared by every
+// subcommand that touches DDS.
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -17,8 +18,10 @@ struct DdsOptions {
   std::string qos;
   std::string profile;
   std::string node_namespace;
+  std::string keystore, enclave;  // DDS-Security (docs/security.md), with ROS_SECURITY_* as ROS 2 reads them
 
   void add_to(CLI::App& command);
+  // Throws security::SecurityError (naming the file) when security is enforced and an enclave file is bad.
   dds::TransportOptions transport(const std::string& participant_name) const;
   std::string topic(const std::string& name) const;  // with the namespace applied
 };

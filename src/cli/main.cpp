@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   glassfuse::cli::add_map_command(app);
   glassfuse::cli::add_mapper_command(app);
   glassfuse::cli::add_shm_clean_command(app);
+  glassfuse::cli::add_security_command(app);
   glassfuse::cli::add_demo_command(app);
   try {
     app.parse(argc, argv);

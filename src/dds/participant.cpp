@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <filesystem>
 #include <set>
 
 namespace glassfuse::dds {
@@ -94,6 +95,26 @@ void restrict_to_this_host(fdds::DomainParticipantQos& qos, const TransportOptio
   }
 }
 
+// DDS-Security through Fast DDS's builtin plugins, configured by participant properties (Fast DDS
+// docs, "Security"): authentication, access control and cryptography, each from the enclave's files.
+void add_security(fdds::DomainParticipantQos& qos, const SecurityFiles& files) {
+  auto& properties = qos.properties().properties();
+  auto set = [&properties](const std::string& name, const std::string& value) { properties.emplace_back(name, value); };
+  // Fast DDS takes file URIs only ("file://" + an absolute path; "file:PATH" is refused).
+  auto uri = [](const std::string& path) { return "file://" + std::filesystem::absolute(path).string(); };
+  const std::string pki = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set(pki + "identity_ca", uri(files.identity_ca));
+  set(pki + "identity_certificate", uri(files.certificate));
+  set(pki + "private_key", uri(files.private_key));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set(access + "permissions_ca", uri(files.permissions_ca));
+  set(access + "governance", uri(files.governance));
+  set(access + "permissions", uri(files.permissions));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 }  // namespace
 
 Participant::Participant(const TransportOptions& options) : options_(options) {
@@ -115,6 +136,7 @@ Participant::Participant(const TransportOptions& options) : options_(options) {
     throw DdsError("link faults need a UDP-only participant (TransportMode::kUdpLoopbackOnly)");
   }
   if (options_.participant_id >= 0) qos.wire_protocol().participant_id = options_.participant_id;
+  if (options_.security.enabled()) add_security(qos, options_.security);
   if (options_.remote_max_bytes_per_s > 0) {
     auto controller = std::make_shared<rtps::FlowControllerDescriptor>();
     controller->name = kRemoteFlowController;
@@ -130,7 +152,11 @@ Participant::Participant(const TransportOptions& options) : options_(options) {
     participant_ = factory->create_participant(options_.domain_id, qos);
   }
   if (participant_ == nullptr) {
-    throw DdsError("cannot create a participant on domain " + std::to_string(options_.domain_id));
+    throw DdsError("cannot create a participant on domain " + std::to_string(options_.domain_id) +
+                   (options_.security.enabled()
+                        ? " (DDS-Security refused the enclave of " + options_.security.certificate +
+                              ": Fast DDS's log above says which file; `glassfuse security check` too)"
+                        : std::string()));
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -38,6 +38,12 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
   const TransportOptions& options() const { return options_; }
+  // For an entity Fast DDS would not create: under DDS-Security, the likely reason ("" otherwise).
+  std::string refusal_hint() const {
+    return options_.security.enabled() ? " (DDS-Security: the enclave's permissions do not grant this topic; "
+                                         "glassfuse security list-enclaves shows its role)"
+                                       : "";
+  }
 
  private:
   eprosima::fastdds::dds::Topic* topic_for(const std::string& name,

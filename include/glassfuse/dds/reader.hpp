@@ -60,7 +60,8 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     auto* topic = participant_.template topic<PubSubType>(topic_name);
     reader_ = participant_.subscriber()->create_datareader(topic, participant_.reader_qos(profile), this,
                                                            eprosima::fastdds::dds::StatusMask::all());
-    if (reader_ == nullptr) throw DdsError("cannot create reader on '" + topic_name + "' with profile '" + profile + "'");
+    if (reader_ == nullptr) throw DdsError("cannot create reader on '" + topic_name + "' with profile '" + profile + "'" +
+                                         participant_.refusal_hint());
   }
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     eprosima::fastdds::dds::SampleInfo info;

@@ -50,6 +50,14 @@ struct UdpTraffic {
 // The flow controller a participant gets when TransportOptions::remote_max_bytes_per_s > 0.
 inline constexpr const char* kRemoteFlowController = "glassfuse_remote_link";
 
+// DDS-Security (docs/security.md): an enclave's files, in the roles Fast DDS's builtin plugins
+// (PKI-DH, Access-Permissions, AES-GCM-GMAC) take them. All empty: a participant without security.
+// glassfuse_security makes and checks them (security/keystore.hpp, security/security_config.hpp).
+struct SecurityFiles {
+  std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
+  bool enabled() const { return !certificate.empty(); }
+};
+
 struct TransportOptions {
   int domain_id = 0;
   std::string qos_file;  // empty: the shipped config/qos.xml
@@ -64,6 +72,7 @@ struct TransportOptions {
   // Set: the UDP transport counts what it receives into it (kLocalhost and kUdpLoopbackOnly only, as they build the
   // transports in code; a DdsError otherwise).
   std::shared_ptr<UdpTraffic> udp_traffic;
+  SecurityFiles security;
 };
 
 // Sizes that let one 640x480 16-bit frame (614,400 B) and several in flight pass without loss

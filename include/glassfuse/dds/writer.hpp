@@ -23,7 +23,7 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
       : participant_(participant) {
     auto* topic = participant.topic<PubSubType>(topic_name);
     writer_ = participant.publisher()->create_datawriter(topic, qos, this, eprosima::fastdds::dds::StatusMask::all());
-    if (writer_ == nullptr) throw DdsError("cannot create writer on '" + topic_name + "' with " + what);
+    if (writer_ == nullptr) throw DdsError("cannot create writer on '" + topic_name + "' with " + what + participant.refusal_hint());
   }
   ~Writer() override {
     writer_->set_listener(nullptr);
