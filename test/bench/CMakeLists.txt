@@ -10,7 +10,7 @@ target_link_libraries(bench_pipeline PRIVATE glassfuse_core glassfuse_bench_fram
 glassfuse_strict(bench_pipeline)
 
 add_executable(bench_system bench_system.cpp)
-target_link_libraries(bench_system PRIVATE glassfuse_component glassfuse_dds_tools glassfuse_bench_frames CLI11::CLI11 yaml-cpp)
+target_link_libraries(bench_system PRIVATE glassfuse_component glassfuse_dds_tools glassfuse_security glassfuse_bench_frames CLI11::CLI11 yaml-cpp)
 target_include_directories(bench_system PRIVATE "${PROJECT_SOURCE_DIR}/test")
 target_compile_definitions(bench_system PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(bench_system glassfuse)

@@ -3,6 +3,7 @@
 // node sustains without drops, the node's CPU share and peak RSS at 10 Hz, and (from Google
 // Benchmark's JSON) the per-frame pipeline cost. A measuring tool, not a test: it judges nothing.
 #include <dirent.h>
+#include <stdlib.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -33,6 +35,7 @@
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
 #include "glassfuse/dds_tools/fused_subscription.hpp"
+#include "glassfuse/security/keystore.hpp"
 #include "support/spawn.hpp"
 
 namespace glassfuse::bench {
@@ -57,16 +60,31 @@ dds::TransportOptions localhost(int domain, const char* name) {
 
 // The sensors' and the ground station's side: depth + range writers, a reliable FusedDepth reader
 // that records each frame's latency (receive wall time - the stamp written into the frame).
+// Under DDS-Security (--only secured): the enclaves of a keystore made for the run.
+struct BenchKeystore {
+  std::string dir;
+  dds::TransportOptions secured(dds::TransportOptions t, const char* enclave) const {
+    t.security = security::enclave_files(dir, enclave);
+    return t;
+  }
+};
+
 class Driver {
  public:
-  // `with_poses`: also odometry on the pose topic, for the pane map and the mapper.
-  explicit Driver(int domain, bool with_poses = false)
+  // `with_poses`: also odometry on the pose topic, for the pane map and the mapper. `keystore`: the
+  // writers are a sensors enclave and the FusedDepth reader a ground one (no role is both).
+  explicit Driver(int domain, bool with_poses = false, const BenchKeystore* keystore = nullptr)
       : with_poses_(with_poses),
-        participant_(localhost(domain, "bench_driver")),
+        participant_(keystore ? keystore->secured(localhost(domain, "bench_driver"), "/sensors")
+                              : localhost(domain, "bench_driver")),
+        ground_(keystore ? std::make_unique<dds::Participant>(
+                               keystore->secured(localhost(domain, "bench_driver_ground"), "/ground"))
+                         : nullptr),
         depth_(participant_, ComponentParameters{}.depth_topic, "depth_writer"),
         range_(participant_, ComponentParameters{}.range_topic, "range_writer"),
         pose_(participant_, ComponentParameters{}.pose_topic, "pose_writer"),
-        fused_(participant_, ComponentParameters{}.fused_topic, "fused_reader_reliable", [this](msg::FusedDepth&& f) {
+        fused_(ground_ ? *ground_ : participant_, ComponentParameters{}.fused_topic, "fused_reader_reliable",
+               [this](msg::FusedDepth&& f) {
           const double ms = static_cast<double>(msg_conversion::wall_clock_ns() - msg_conversion::to_nanoseconds(f.header().stamp())) * 1e-6;
           std::lock_guard<std::mutex> lock(mutex_);
           latencies_.push_back(ms);
@@ -134,6 +152,7 @@ class Driver {
  private:
   bool with_poses_;
   dds::Participant participant_;
+  std::unique_ptr<dds::Participant> ground_;  // secured runs only
   dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth_;
   dds::Writer<msg::Range, msg::RangePubSubType> range_;
   dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType> pose_;
@@ -150,9 +169,11 @@ class Driver {
 // The node binary: this build's, or another (--node) to compare two builds under one harness.
 std::string node_cli = GLASSFUSE_CLI;
 
-pid_t spawn_node(int domain) {
-  return test::spawn_process(
-      {node_cli, "node", "--localhost", "--domain", std::to_string(domain), "--quiet", "--set", "preset=preset1"});
+pid_t spawn_node(int domain, const BenchKeystore* keystore = nullptr) {
+  std::vector<std::string> args{node_cli, "node", "--localhost", "--domain", std::to_string(domain),
+                                "--quiet", "--set", "preset=preset1"};
+  if (keystore) args.insert(args.end(), {"--keystore", keystore->dir, "--enclave", "/onboard"});
+  return test::spawn_process(args);
 }
 
 pid_t spawn_mapper(int domain) {
@@ -283,7 +304,7 @@ int run(int argc, char** argv) {
   CLI::App app{"glassfuse system benchmarks: DDS latency, sustained rate, node CPU and RSS at 10 Hz"};
   int domain = 150, frames = 100, cpu_seconds = 60;
   std::string pipeline_json;
-  app.add_option("--domain", domain, "First DDS domain id (uses three)")->capture_default_str();
+  app.add_option("--domain", domain, "First DDS domain id (uses four)")->capture_default_str();
   app.add_option("--frames", frames, "Frames per latency run at 10 Hz")->capture_default_str();
   app.add_option("--cpu-seconds", cpu_seconds, "Seconds the node is fed at 10 Hz for the CPU share")->capture_default_str();
   app.add_option("--pipeline-json", pipeline_json, "Google Benchmark JSON of bench_pipeline, for the summary table");
@@ -293,8 +314,10 @@ int run(int argc, char** argv) {
   bool with_compressed = true;
   app.add_flag("!--no-compressed", with_compressed, "Two-process run without the compressed (ground) subscriber");
   std::vector<std::string> only;
-  app.add_option("--only", only, "Run only these parts: in-process, two-process, mapper (default: all)")
-      ->check(CLI::IsMember({"in-process", "two-process", "mapper"}));
+  app.add_option("--only", only,
+                 "Run only these parts: in-process, two-process, secured (two-process under DDS-Security), mapper "
+                 "(default: all)")
+      ->check(CLI::IsMember({"in-process", "two-process", "secured", "mapper"}));
   CLI11_PARSE(app, argc, argv);
   auto wanted = [&](const char* part) { return only.empty() || std::find(only.begin(), only.end(), part) != only.end(); };
   std::vector<Row> rows;
@@ -345,22 +368,26 @@ int run(int argc, char** argv) {
     add(rows, "highest rate without drops, in-process (Hz)", sustained, "%.0f", ">= 200", sustained >= 200);
   }
 
-  if (wanted("two-process")) {  // Two processes: `glassfuse node` and this one, over shared memory on one host.
-    const pid_t node = spawn_node(domain + 1);
+  // Two processes: `glassfuse node` and this one, over shared memory on one host; `keystore`: all
+  // of them secured (DDS-Security, docs/security.md), the rows prefixed "secured: ".
+  auto two_process = [&](int dom, const BenchKeystore* keystore) -> bool {
+    const std::string p = keystore ? "secured: " : "";
+    const pid_t node = spawn_node(dom, keystore);
     if (node < 0) {
       std::fprintf(stderr, "bench_system: cannot start %s\n", node_cli.c_str());
-      return 1;
+      return false;
     }
-    std::printf("node process %d (two-process run)\n", static_cast<int>(node));
+    std::printf("node process %d (%stwo-process run)\n", static_cast<int>(node), p.c_str());
     std::fflush(stdout);
     double cpu_share = -1, steady_share = -1, peak_rss_mb = -1, remote_kb = 0, processing_p50 = -1;
     size_t remote_frames = 0;
     {
-      Driver driver(domain + 1);
+      Driver driver(dom, false, keystore);
       // The ground station: the compressed stream over UDP on 127.0.0.1, as over the radio. With the
       // driver's raw reliable reader that is one raw local and one compressed remote subscriber.
-      dds::TransportOptions udp = localhost(domain + 1, "bench_ground");
+      dds::TransportOptions udp = localhost(dom, "bench_ground");
       udp.mode = dds::TransportMode::kUdpLoopbackOnly;
+      if (keystore) udp = keystore->secured(udp, "/ground");
       // --no-compressed: the raw subscriber alone, to see what the compressed stream costs.
       std::optional<dds::Participant> ground;
       std::optional<dds_tools::FusedSubscription> remote;
@@ -373,15 +400,19 @@ int run(int argc, char** argv) {
                          remote_count.fetch_add(1);
                        });
       }
-      if (!driver.wait_matched(10s) || (remote && !remote->wait_for_publisher(10s))) {
+      // A secured match waits for the handshakes (1-3 s here).
+      const auto match_wait = keystore ? 30s : 10s;
+      if (!driver.wait_matched(match_wait) || (remote && !remote->wait_for_publisher(match_wait))) {
         std::fprintf(stderr, "bench_system: node process did not match\n");
         test::terminate_then_kill(node);
-        return 1;
+        return false;
       }
       driver.run(10, 10);  // warm-up, as above
       const auto at10 = driver.run(10, frames);
-      add(rows, "two-process latency p50 at 10 Hz (ms)", quantile(at10, 0.5), "%.2f", "", true);
-      add(rows, "two-process latency p99 at 10 Hz (ms)", quantile(at10, 0.99), "%.2f", "", true);
+      add(rows, p + "two-process latency p50 at 10 Hz (ms)", quantile(at10, 0.5), "%.2f", "", true);
+      add(rows, p + "two-process latency p99 at 10 Hz (ms)", quantile(at10, 0.99), "%.2f", "", true);
+      add(rows, p + "two-process frames lost at 10 Hz", static_cast<double>(frames - static_cast<int>(at10.size())),
+          "%.0f", "", true);
       // CPU: the node process alone, fed 10 Hz; getrusage of the child once it has exited. Its
       // whole life, start-up and matching included (~1.5 s added to the wall time): slightly over.
       // Also the streaming window alone, from /proc, which excludes start-up and the latency runs
@@ -396,14 +427,33 @@ int run(int argc, char** argv) {
       remote_frames = remote_count.load();
       remote_kb = remote_frames ? static_cast<double>(remote_bytes.load()) / 1024.0 / static_cast<double>(remote_frames) : 0;
     }
-    add(rows, "compressed remote frames received", static_cast<double>(remote_frames), "%.0f", "", true);
-    add(rows, "compressed frame, clear glass (KB)", remote_kb, "%.1f", "<= 150", remote_kb > 0 && remote_kb <= 150);
-    add(rows, with_compressed ? "node CPU at 10 Hz, raw + compressed subscriber (%)" : "node CPU at 10 Hz, raw subscriber only (%)",
-        steady_share, "%.1f", "<= 5",
-        steady_share >= 0 && steady_share <= 5);
-    add(rows, "  the same, whole life over the window (%)", cpu_share, "%.1f", "", true);
-    add(rows, "node processing p50 at 10 Hz (ms, wall)", processing_p50, "%.2f", "", true);
-    add(rows, "node peak RSS (MiB)", peak_rss_mb, "%.0f", "", true);
+    add(rows, p + "compressed remote frames received", static_cast<double>(remote_frames), "%.0f", "", true);
+    add(rows, p + "compressed frame, clear glass (KB)", remote_kb, "%.1f", "<= 150", remote_kb > 0 && remote_kb <= 150);
+    const std::string cpu_target = keystore ? "<= 6" : "<= 5";  // issue 26: secured within 6 % of one core
+    add(rows, p + (with_compressed ? "node CPU at 10 Hz, raw + compressed subscriber (%)" : "node CPU at 10 Hz, raw subscriber only (%)"),
+        steady_share, "%.1f", cpu_target,
+        steady_share >= 0 && steady_share <= (keystore ? 6 : 5));
+    add(rows, p + "  the same, whole life over the window (%)", cpu_share, "%.1f", "", true);
+    add(rows, p + "node processing p50 at 10 Hz (ms, wall)", processing_p50, "%.2f", "", true);
+    add(rows, p + "node peak RSS (MiB)", peak_rss_mb, "%.0f", "", true);
+    return true;
+  };
+  if (wanted("two-process") && !two_process(domain + 1, nullptr)) return 1;
+  if (wanted("secured")) {
+    // A keystore of the run's own: onboard for the node, sensors and ground for the peers.
+    char dir_template[] = "/tmp/glassfuse_bench_keystore_XXXXXX";
+    if (mkdtemp(dir_template) == nullptr) return 1;
+    const BenchKeystore keystore{dir_template};
+    security::create_keystore(keystore.dir);
+    for (auto [name, role] : {std::pair{"/onboard", security::Role::kOnboard},
+                              std::pair{"/sensors", security::Role::kSensors}, std::pair{"/ground", security::Role::kGround}}) {
+      security::EnclaveOptions o;
+      o.role = role;
+      security::create_enclave(keystore.dir, name, o);
+    }
+    const bool ok = two_process(domain + 3, &keystore);
+    std::filesystem::remove_all(keystore.dir);
+    if (!ok) return 1;
   }
 
   if (wanted("mapper")) {  // The live mapper: `glassfuse node` and `glassfuse mapper` processes, fed 10 Hz with poses.
@@ -430,8 +480,8 @@ int run(int argc, char** argv) {
     add(rows, "mapper CPU at 10 Hz, 5 cm, defaults (%)", mapper_share, "%.1f", "", true);
   }
 
-  std::printf("\n%-46s %10s %8s %7s\n", "metric", "measured", "target", "");
-  for (const auto& r : rows) std::printf("%-46s %10s %8s %7s\n", r.metric.c_str(), r.measured.c_str(), r.target.c_str(), r.verdict.c_str());
+  std::printf("\n%-58s %10s %8s %7s\n", "metric", "measured", "target", "");
+  for (const auto& r : rows) std::printf("%-58s %10s %8s %7s\n", r.metric.c_str(), r.measured.c_str(), r.target.c_str(), r.verdict.c_str());
   return 0;
 }
 
