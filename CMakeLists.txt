@@ -84,6 +84,7 @@ if(GLASSFUSE_BUILD_TESTS)
   find_package(CycloneDDS QUIET)
   if(CycloneDDS_FOUND)
     add_subdirectory(tools/cyclone-ros2-check)
+    add_subdirectory(tools/cyclone-secure-check)
   else()
     message(WARNING "Cyclone DDS not found (Debian 12: cyclonedds-dev cyclonedds-tools; scripts/install-deps "
                     "installs them): tools/cyclone-ros2-check and the ROS 2 interop test test_ros2_cyclone are NOT built")

@@ -95,6 +95,14 @@ if(TARGET cyclone-ros2-check)
     CYCLONE_ROS2_CHECK="$<TARGET_FILE:cyclone-ros2-check>")
   add_dependencies(test_ros2_cyclone glassfuse cyclone-ros2-check)
 endif()
+# DDS-Security across vendors: a Cyclone DDS ground station with a glassfuse-made enclave.
+if(TARGET cyclone-secure-check)
+  glassfuse_test(test_security_cyclone SOURCES security/test_security_cyclone.cpp
+    LIBS glassfuse_security glassfuse_component GTest::gtest_main)
+  target_compile_definitions(test_security_cyclone PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>"
+    CYCLONE_SECURE_CHECK="$<TARGET_FILE:cyclone-secure-check>")
+  add_dependencies(test_security_cyclone glassfuse cyclone-secure-check)
+endif()
 # Crash-safe recording and stoppable replay, with real child processes (the `glassfuse` binary).
 glassfuse_test(test_dds_tools_safety SOURCES dds_tools/test_recording_safety.cpp dds_tools/test_replay_safety.cpp
           dds_tools/test_cli_refusals.cpp

@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "glassfuse/components/node_parameters.hpp"
+#include "glassfuse/security/pki.hpp"
+#include "glassfuse/security/policies.hpp"
 #include "glassfuse/security/security_config.hpp"
 
 namespace glassfuse::cli {
@@ -49,6 +51,10 @@ dds::TransportOptions DdsOptions::transport(const std::string& participant_name)
   t.name = participant_name;
   const auto security = security::resolve_security({keystore, enclave});
   t.security = security.files;
+  if (t.security.enabled() && domain > security::kMaxSecuredDomain) {
+    throw security::SecurityError("--domain " + std::to_string(domain) + ": DDS-Security documents cover domains 0-" +
+                                  std::to_string(security::kMaxSecuredDomain) + " (docs/security.md)");
+  }
   static std::string said;  // once per process, not once per participant
   if (!security.notice.empty() && security.notice != said) {
     std::cerr << security.notice << "\n";

@@ -138,6 +138,10 @@ std::vector<std::string> onboard_topics() {
   return t;
 }
 
+static std::string domains_element() {
+  return "<domains><id_range><min>0</min><max>" + std::to_string(kMaxSecuredDomain) + "</max></id_range></domains>";
+}
+
 std::string governance_xml() {
   std::string rules;
   for (const auto& t : protected_topics()) rules += topic_rule(t, "ENCRYPT");
@@ -149,7 +153,7 @@ std::string governance_xml() {
          "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd\">\n"
          "  <domain_access_rules>\n"
          "    <domain_rule>\n"
-         "      <domains><id_range><min>0</min><max>232</max></id_range></domains>\n"
+         "      " + domains_element() + "\n"
          "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
          "      <enable_join_access_control>true</enable_join_access_control>\n"
          "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
@@ -166,7 +170,7 @@ std::string governance_xml() {
 std::string permissions_xml(const std::string& subject, Role role, const std::string& node_namespace,
                             int64_t not_before_unix, int64_t not_after_unix) {
   const TopicGrant g = role_topics(role, node_namespace);
-  std::string rule = "      <allow_rule>\n        <domains><id_range><min>0</min><max>232</max></id_range></domains>\n";
+  std::string rule = "      <allow_rule>\n        " + domains_element() + "\n";
   if (!g.publish.empty()) rule += "        <publish>\n" + topics_element(g.publish, "          ") + "        </publish>\n";
   if (!g.subscribe.empty()) {
     rule += "        <subscribe>\n" + topics_element(g.subscribe, "          ") + "        </subscribe>\n";

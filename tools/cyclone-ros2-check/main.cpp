@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "cyclone_entities.hpp"
 #include "glassfuse_msgs/msg/GlassDetections_.h"
 #include "output_check.hpp"
 #include "sensor_msgs/msg/CameraInfo_.h"
@@ -37,44 +38,6 @@ struct Options {
   double sync_wait_s = 3.5;
   int expect_glass_from = 1;
   std::string config = CYCLONE_CHECK_DEFAULT_CONFIG;
-};
-
-class DdsError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-dds_entity_t checked(dds_entity_t entity, const std::string& what) {
-  if (entity < 0) throw DdsError(what + ": " + dds_strretcode(entity));
-  return entity;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw DdsError("cannot read the Cyclone DDS configuration '" + path + "'");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Deletes a Cyclone entity and all it contains (a domain: everything) however run() ends.
-struct Owned {
-  explicit Owned(dds_entity_t e) : entity(e) {}
-  ~Owned() {
-    if (entity > 0) dds_delete(entity);
-  }
-  Owned(const Owned&) = delete;
-  Owned& operator=(const Owned&) = delete;
-  dds_entity_t entity;
-};
-
-// Owns the QoS object dds_create_qos returns.
-struct Qos {
-  Qos() : q(dds_create_qos()) {}
-  ~Qos() { dds_delete_qos(q); }
-  Qos(const Qos&) = delete;
-  Qos& operator=(const Qos&) = delete;
-  dds_qos_t* q;
 };
 
 // rclcpp::SensorDataQoS.

@@ -27,6 +27,10 @@ std::vector<std::string> onboard_topics();    // raw inputs and the raw fused ou
 // Chosen from the measured cost (docs/security.md "Measured costs").
 extern const char* const kOnboardProtection;
 
+// The domains the documents cover: 0-230, the DDS-Security schema's range (Cyclone DDS refuses a
+// document naming 232; glassfuse's --domain goes to 232, so 231 and 232 cannot be secured).
+constexpr int kMaxSecuredDomain = 230;
+
 std::string governance_xml();
 // A grant for the certificate subject `subject` ("CN=/drone1/onboard"), valid over [not_before, not_after]
 // (seconds since the epoch), default DENY.
