@@ -42,8 +42,9 @@ glassfuse_test(test_shm_files SOURCES dds_tools/test_shm_files.cpp LIBS glassfus
 target_compile_definitions(test_shm_files PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(test_shm_files glassfuse)
 
-# The ground link under Fast DDS's fault injection (10 % / 30 % loss, 20 ms delay): ~25 s.
-glassfuse_test(test_lossy_link SOURCES link/test_lossy_link.cpp LIBS glassfuse_dds_tools glassfuse_sim glassfuse_io)
+# The ground link under Fast DDS's fault injection (10 % / 30 % loss, 20 ms delay; once secured): ~35 s.
+glassfuse_test(test_lossy_link SOURCES link/test_lossy_link.cpp LIBS glassfuse_dds_tools glassfuse_sim glassfuse_io
+  glassfuse_security)
 
 glassfuse_test(test_component SOURCES component/test_component.cpp component/test_node_input_limits.cpp
   component/test_remote_stream.cpp component/test_parameter_disclosure.cpp

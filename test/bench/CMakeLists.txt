@@ -22,7 +22,8 @@ target_include_directories(bench_map PRIVATE "${PROJECT_SOURCE_DIR}/test")
 glassfuse_strict(bench_map)
 
 add_executable(bench_link bench_link.cpp)
-target_link_libraries(bench_link PRIVATE glassfuse_component glassfuse_dds_tools glassfuse_sim glassfuse_io CLI11::CLI11)
+target_link_libraries(bench_link PRIVATE glassfuse_component glassfuse_dds_tools glassfuse_sim glassfuse_io glassfuse_security
+  CLI11::CLI11)
 target_include_directories(bench_link PRIVATE "${PROJECT_SOURCE_DIR}/test")
 target_compile_definitions(bench_link PRIVATE GLASSFUSE_CONFIG_DIR="${GLASSFUSE_CONFIG_DIR}")
 glassfuse_strict(bench_link)

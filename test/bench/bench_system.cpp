@@ -3,7 +3,6 @@
 // node sustains without drops, the node's CPU share and peak RSS at 10 Hz, and (from Google
 // Benchmark's JSON) the per-frame pipeline cost. A measuring tool, not a test: it judges nothing.
 #include <dirent.h>
-#include <stdlib.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -37,6 +36,7 @@
 #include "glassfuse/dds_tools/fused_subscription.hpp"
 #include "glassfuse/security/keystore.hpp"
 #include "support/spawn.hpp"
+#include "support/test_keystore.hpp"
 
 namespace glassfuse::bench {
 namespace {
@@ -441,16 +441,7 @@ int run(int argc, char** argv) {
   if (wanted("two-process") && !two_process(domain + 1, nullptr)) return 1;
   if (wanted("secured")) {
     // A keystore of the run's own: onboard for the node, sensors and ground for the peers.
-    char dir_template[] = "/tmp/glassfuse_bench_keystore_XXXXXX";
-    if (mkdtemp(dir_template) == nullptr) return 1;
-    const BenchKeystore keystore{dir_template};
-    security::create_keystore(keystore.dir);
-    for (auto [name, role] : {std::pair{"/onboard", security::Role::kOnboard},
-                              std::pair{"/sensors", security::Role::kSensors}, std::pair{"/ground", security::Role::kGround}}) {
-      security::EnclaveOptions o;
-      o.role = role;
-      security::create_enclave(keystore.dir, name, o);
-    }
+    const BenchKeystore keystore{test::make_test_keystore("/tmp", "glassfuse_bench_keystore", test::node_sensors_ground())};
     const bool ok = two_process(domain + 3, &keystore);
     std::filesystem::remove_all(keystore.dir);
     if (!ok) return 1;

@@ -28,6 +28,7 @@
 #include "glassfuse/dds/writer.hpp"
 #include "glassfuse/dds_tools/fused_subscription.hpp"
 #include "glassfuse/io/scenario_file.hpp"
+#include "glassfuse/security/keystore.hpp"
 #include "glassfuse/sim/simulator.hpp"
 
 namespace glassfuse::link {
@@ -47,14 +48,20 @@ inline const char* stream_name(Stream s) {
 
 // Fixed participant ids: the faults aim at the peers' ports, and Fast DDS 2.9's test transport
 // probes only ids 0-3 in discovery (it ignores maxInitialPeersRange), so all three stay below 4.
-inline constexpr int kOnboardParticipantId = 0, kNodeParticipantId = 1, kGroundParticipantId = 2;
+// Under DDS-Security the drone's navigation subscriber is a participant of its own (id 3): no role
+// both writes the sensors' topics and reads the fused one.
+inline constexpr int kOnboardParticipantId = 0, kNodeParticipantId = 1, kGroundParticipantId = 2,
+                     kNavigationParticipantId = 3;
 
-inline dds::TransportOptions transport(int domain, const char* name, int participant_id = -1) {
+// `keystore` non-empty: the participant is that keystore's `enclave` (docs/security.md).
+inline dds::TransportOptions transport(int domain, const char* name, int participant_id = -1,
+                                       const std::string& keystore = "", const char* enclave = "") {
   dds::TransportOptions t;
   t.domain_id = domain;
   t.mode = dds::TransportMode::kUdpLoopbackOnly;
   t.name = name;
   t.participant_id = participant_id;
+  if (!keystore.empty()) t.security = security::enclave_files(keystore, enclave);
   return t;
 }
 
@@ -83,8 +90,8 @@ struct SensorFrames {
 };
 
 // The node's transport: the node's side of the link's faults, at its fixed participant id.
-inline dds::TransportOptions node_transport(int domain, int loss_percent, int delay_ms) {
-  dds::TransportOptions t = transport(domain, "node", kNodeParticipantId);
+inline dds::TransportOptions node_transport(int domain, int loss_percent, int delay_ms, const std::string& keystore = "") {
+  dds::TransportOptions t = transport(domain, "node", kNodeParticipantId, keystore, "/onboard");
   t.faults = node_faults(loss_percent, delay_ms);
   return t;
 }
@@ -111,12 +118,15 @@ inline SensorFrames glass_frames(int count) {
 // The sensors and a navigation subscriber on the drone.
 class Onboard {
  public:
-  explicit Onboard(int domain)
-      : participant_(transport(domain, "onboard", kOnboardParticipantId)),
+  explicit Onboard(int domain, const std::string& keystore = "")
+      : participant_(transport(domain, "onboard", kOnboardParticipantId, keystore, "/sensors")),
+        navigation_participant_(keystore.empty() ? nullptr
+                                                 : std::make_unique<dds::Participant>(transport(
+                                                       domain, "navigation", kNavigationParticipantId, keystore, "/onboard"))),
         depth_(participant_, ComponentParameters{}.depth_topic, "depth_writer"),
         range_(participant_, ComponentParameters{}.range_topic, "range_writer"),
-        navigation_(participant_, ComponentParameters{}.fused_topic, "fused_reader",
-                    [this](msg::FusedDepth&&) { ++navigation_received_; }) {}
+        navigation_(navigation_participant_ ? *navigation_participant_ : participant_, ComponentParameters{}.fused_topic,
+                    "fused_reader", [this](msg::FusedDepth&&) { ++navigation_received_; }) {}
 
   bool wait_matched(std::chrono::milliseconds timeout) {
     return depth_.wait_for_readers(1, timeout) && range_.wait_for_readers(1, timeout) &&
@@ -150,6 +160,7 @@ class Onboard {
 
  private:
   dds::Participant participant_;
+  std::unique_ptr<dds::Participant> navigation_participant_;  // secured runs only
   dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth_;
   dds::Writer<msg::Range, msg::RangePubSubType> range_;
   dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType> navigation_;
@@ -159,8 +170,8 @@ class Onboard {
 // The ground station: one subscription over the lossy UDP link, latency per frame received.
 class Ground {
  public:
-  Ground(int domain, Stream stream, int loss_percent, int delay_ms)
-      : participant_(make_participant(domain, loss_percent, delay_ms)),
+  Ground(int domain, Stream stream, int loss_percent, int delay_ms, const std::string& keystore = "")
+      : participant_(make_participant(domain, loss_percent, delay_ms, keystore)),
         subscription_(participant_,
                       {stream == Stream::kCompressed ? ComponentParameters{}.compressed_topic : ComponentParameters{}.fused_topic,
                        stream == Stream::kCompressed, stream == Stream::kRawReliable},
@@ -194,8 +205,8 @@ class Ground {
   dds_tools::SeqGapTotals loss() const { return subscription_.loss(); }
 
  private:
-  static dds::Participant make_participant(int domain, int loss_percent, int delay_ms) {
-    auto t = transport(domain, "ground", kGroundParticipantId);
+  static dds::Participant make_participant(int domain, int loss_percent, int delay_ms, const std::string& keystore) {
+    auto t = transport(domain, "ground", kGroundParticipantId, keystore, "/ground");
     t.faults = ground_faults(loss_percent, delay_ms);
     return dds::Participant(t);
   }

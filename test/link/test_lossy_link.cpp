@@ -4,9 +4,12 @@
 // ground station counts from sequence numbers is exact. Intraprocess delivery is off, so every sample crosses a transport.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "glassfuse/components/glass_fusion_component.hpp"
 #include "link_rig.hpp"
 #include "support/intraprocess.hpp"
+#include "support/test_keystore.hpp"
 
 namespace glassfuse::link {
 namespace {
@@ -28,16 +31,22 @@ struct Outcome {
   std::set<uint64_t> seqs;
 };
 
-Outcome fly(int domain, Stream stream, int loss_percent, int delay_ms, int frames) {
+// `keystore` non-empty: every participant secured (node onboard, sensors, navigation onboard,
+// ground station ground); `max_bytes_per_s` > 0 caps the compressed stream (remote.max_bytes_per_s).
+Outcome fly(int domain, Stream stream, int loss_percent, int delay_ms, int frames, const std::string& keystore = "",
+            int64_t max_bytes_per_s = 0) {
   static const SensorFrames sensor = glass_frames(10);
   GlassFusionOptions options;
-  options.transport = node_transport(domain, loss_percent, delay_ms);
+  options.transport = node_transport(domain, loss_percent, delay_ms, keystore);
   options.overrides.push_back({"preset", ParameterValue(std::string("preset1"))});
+  if (max_bytes_per_s > 0) options.overrides.push_back({"remote.max_bytes_per_s", ParameterValue(max_bytes_per_s)});
   GlassFusionComponent node(options);
-  Onboard onboard(domain);
-  Ground ground(domain, stream, loss_percent, delay_ms);
-  EXPECT_TRUE(onboard.wait_matched(10s)) << "onboard peers did not match";
-  EXPECT_TRUE(ground.wait_matched(10s)) << "ground station did not match";
+  Onboard onboard(domain, keystore);
+  Ground ground(domain, stream, loss_percent, delay_ms, keystore);
+  // A secured match waits for the handshakes, over the lossy link too.
+  const auto match_wait = keystore.empty() ? 10s : 30s;
+  EXPECT_TRUE(onboard.wait_matched(match_wait)) << "onboard peers did not match";
+  EXPECT_TRUE(ground.wait_matched(match_wait)) << "ground station did not match";
   std::this_thread::sleep_for(500ms);  // both directions of every match, through the lossy discovery
   // Warm-up, not counted: the first frames size every buffer (the pipeline's first frame on a busy
   // machine can take longer than a period, which would count as the node's drop, not the link's).
@@ -74,9 +83,9 @@ Outcome fly(int domain, Stream stream, int loss_percent, int delay_ms, int frame
   }
   std::string dropped;
   for (const auto& [reason, count] : out.node.dropped) dropped += " " + reason + "=" + std::to_string(count);
-  std::printf("[link] %d %% loss, %d ms delay, %s: %zu of %d frames, p50 %.1f ms, p99 %.1f ms, onboard %zu, %s; node "
+  std::printf("[link]%s %d %% loss, %d ms delay, %s: %zu of %d frames, p50 %.1f ms, p99 %.1f ms, onboard %zu, %s; node "
               "dropped [%s ]\n",
-              loss_percent, delay_ms, stream_name(stream), out.received, frames, out.p50_ms, out.p99_ms, out.onboard,
+              keystore.empty() ? "" : " secured,", loss_percent, delay_ms, stream_name(stream), out.received, frames, out.p50_ms, out.p99_ms, out.onboard,
               dds_tools::describe_loss(out.loss).c_str(), dropped.c_str());
   return out;
 }
@@ -102,6 +111,24 @@ TEST(LossyLink, CompressedReliableDeliversAtLeast95PercentAt10PercentLossAnd20ms
   // Exact loss: what the sequence numbers say is what did not arrive between the first and last.
   EXPECT_EQ(o.loss.received, o.received);
   EXPECT_EQ(o.loss.duplicates, 0u);
+}
+
+// The same radio under DDS-Security (issue 26's target: a ground station over 20 Mbit/s with 10 %
+// loss still gets >= 95 % of the frames): encryption of the stream and of its repairs costs no frame.
+TEST(LossyLink, SecuredCompressedDeliversAtLeast95PercentAt10PercentLossAnd20Mbits) {
+  constexpr int kFrames = 50;
+  const std::string keystore =
+      test::make_test_keystore(::testing::TempDir(), "glassfuse_link_keystore", test::node_sensors_ground());
+  const Outcome o = fly(175, Stream::kCompressed, 10, 20, kFrames, keystore, 20'000'000 / 8);
+  std::filesystem::remove_all(keystore);
+  EXPECT_EQ(o.node.frames_in, static_cast<uint64_t>(kFrames));
+  if (kTimingChecked) {
+    EXPECT_EQ(dropped_total(o.node), 0u) << "the node dropped frames";
+    EXPECT_EQ(o.published_remote, static_cast<size_t>(kFrames));
+  }
+  EXPECT_EQ(o.onboard, static_cast<size_t>(o.node.frames_out)) << "every frame the node sent reached the drone";
+  EXPECT_GE(o.received, o.published_remote * 95 / 100);
+  EXPECT_EQ(o.loss.received, o.received);
 }
 
 TEST(LossyLink, At30PercentLossTheNodeStillDropsNothingAndTheLossIsCountedExactly) {

@@ -14,6 +14,7 @@
 #include "glassfuse/dds_tools/fused_subscription.hpp"
 #include "glassfuse/security/keystore.hpp"
 #include "support/child_process.hpp"
+#include "support/test_keystore.hpp"
 
 namespace glassfuse::test {
 namespace {
@@ -27,23 +28,13 @@ constexpr auto kMustNot = 8s;  // for one that must not (a secured match here ta
 class SecureNodeTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    // Per process: ctest runs each test in a process of its own, two at a time.
-    const std::string pid = std::to_string(::getpid());
-    keystore_ = (fs::path(::testing::TempDir()) / ("glassfuse_secure_node_keystore_" + pid)).string();
-    foreign_ = (fs::path(::testing::TempDir()) / ("glassfuse_secure_node_foreign_" + pid)).string();
-    fs::remove_all(keystore_);
-    fs::remove_all(foreign_);
-    security::create_keystore(keystore_);
-    security::create_keystore(foreign_);
-    for (auto [name, role] : {std::pair{"/onboard", Role::kOnboard}, std::pair{"/sensors", Role::kSensors},
-                              std::pair{"/ground", Role::kGround}, std::pair{"/operator", Role::kOperator}}) {
-      security::EnclaveOptions o;
-      o.role = role;
-      security::create_enclave(keystore_, name, o);
-    }
+    Enclaves all = node_sensors_ground();
+    all.emplace_back("/operator", Role::kOperator);
+    keystore_ = make_test_keystore(::testing::TempDir(), "glassfuse_secure_node_keystore", all);
+    // The same name and role in another keystore: another CA.
+    foreign_ = make_test_keystore(::testing::TempDir(), "glassfuse_secure_node_foreign", {{"/operator", Role::kOperator}});
     security::EnclaveOptions o;
     o.role = Role::kOperator;
-    security::create_enclave(foreign_, "/operator", o);  // the same name and role, another CA
     o.validity = {-2 * 24 * 3600, -24 * 3600};
     security::create_enclave(keystore_, "/expired", o);
   }

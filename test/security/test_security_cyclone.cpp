@@ -2,7 +2,6 @@
 // DDS-Security plugins) with a `ground` enclave made by `glassfuse security` receives the compressed
 // stream of a secured `glassfuse node`; without an enclave it receives nothing (docs/security.md).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
@@ -11,6 +10,7 @@
 #include "component/component_fixture.hpp"
 #include "glassfuse/security/keystore.hpp"
 #include "support/child_process.hpp"
+#include "support/test_keystore.hpp"
 
 namespace glassfuse::test {
 namespace {
@@ -19,16 +19,7 @@ namespace fs = std::filesystem;
 
 TEST(SecurityCyclone, GroundEnclaveOnCycloneReceivesTheCompressedStreamAndNoEnclaveNothing) {
   constexpr int kDomain = 219;
-  const std::string keystore =
-      (fs::path(::testing::TempDir()) / ("glassfuse_cyclone_keystore_" + std::to_string(::getpid()))).string();
-  fs::remove_all(keystore);
-  security::create_keystore(keystore);
-  for (auto [name, role] : {std::pair{"/onboard", security::Role::kOnboard},
-                            std::pair{"/sensors", security::Role::kSensors}, std::pair{"/ground", security::Role::kGround}}) {
-    security::EnclaveOptions o;
-    o.role = role;
-    security::create_enclave(keystore, name, o);
-  }
+  const std::string keystore = make_test_keystore(::testing::TempDir(), "glassfuse_cyclone_keystore", node_sensors_ground());
   ChildProcess node({GLASSFUSE_CLI, "node", "--localhost", "--domain", std::to_string(kDomain), "--duration", "120",
                      "--quiet", "--keystore", keystore, "--enclave", "/onboard"},
                     ::testing::TempDir() + "glassfuse_cyclone_node.log");
