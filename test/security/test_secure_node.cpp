@@ -199,6 +199,26 @@ TEST_F(SecureNodeTest, CertificateOfAnotherCaAndAnExpiredOneAreRefused) {
   EXPECT_TRUE(client.wait_for_service(kMust)) << node_->output();
 }
 
+// create-enclave --namespace: a drone's enclave is granted its own namespace's topics only.
+TEST(SecureNodeStart, NamespaceGrantCoversOneDronesTopicsOnly) {
+  const std::string keystore = make_test_keystore(::testing::TempDir(), "glassfuse_secure_ns_keystore", {});
+  security::EnclaveOptions o;
+  o.role = Role::kOnboard;
+  o.node_namespace = "drone1";
+  security::create_enclave(keystore, "/drone1/onboard", o);
+  dds::TransportOptions t = loopback_options(218);
+  t.security = security::enclave_files(keystore, "/drone1/onboard");
+  dds::Participant drone1(t);
+  EXPECT_NO_THROW((dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType>(drone1, "drone1/glassfuse/fused_depth",
+                                                                          "fused_writer")));
+  EXPECT_THROW((dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType>(drone1, "drone2/glassfuse/fused_depth",
+                                                                       "fused_writer")),
+               dds::DdsError);
+  EXPECT_THROW((dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType>(drone1, "glassfuse/fused_depth", "fused_writer")),
+               dds::DdsError);
+  fs::remove_all(keystore);
+}
+
 TEST(SecureNodeStart, EnforceWithoutFilesRefusesToStartNamingTheFile) {
   const std::string keystore =
       (fs::path(::testing::TempDir()) / ("glassfuse_secure_start_keystore_" + std::to_string(::getpid()))).string();
