@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <thread>
+#include <tuple>
 
 #include "CompressedFusedDepthPubSubTypes.h"
 #include "component/component_fixture.hpp"
@@ -197,6 +198,39 @@ TEST_F(SecureNodeTest, CertificateOfAnotherCaAndAnExpiredOneAreRefused) {
   dds::Participant op(peer("/operator"));
   ParameterClient client(op, "/glassfuse");
   EXPECT_TRUE(client.wait_for_service(kMust)) << node_->output();
+}
+
+// `glassfuse security`: what it makes, lists, checks and refuses, with its exit codes.
+TEST(SecureNodeStart, SecurityCommandMakesListsChecksAndRefuses) {
+  const std::string keystore =
+      (fs::path(::testing::TempDir()) / ("glassfuse_security_cli_" + std::to_string(::getpid()))).string();
+  fs::remove_all(keystore);
+  const std::string log = ::testing::TempDir() + "glassfuse_security_cli.log";
+  auto run = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), {GLASSFUSE_CLI, "security"});
+    ChildProcess cli(args, log);
+    const int status = cli.wait_exit(20s);
+    return std::pair{status, cli.output()};
+  };
+  EXPECT_EQ(run({"create-keystore", keystore}).first, 0);
+  EXPECT_EQ(run({"create-enclave", keystore, "/drone1/ground", "--role", "ground", "--days", "30"}).first, 0);
+  auto [status, out] = run({"list-enclaves", keystore});
+  EXPECT_EQ(status, 0);
+  EXPECT_NE(out.find("/drone1/ground  role ground  CN=/drone1/ground  until "), std::string::npos) << out;
+  std::tie(status, out) = run({"check", keystore, "/drone1/ground"});
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("enclave /drone1/ground: ok"), std::string::npos) << out;
+  std::tie(status, out) = run({"create-keystore", keystore});
+  EXPECT_EQ(status, 1);
+  EXPECT_NE(out.find("never overwritten"), std::string::npos) << out;
+  std::tie(status, out) = run({"create-enclave", keystore, "/drone1/ground", "--role", "operator"});
+  EXPECT_EQ(status, 1);
+  EXPECT_NE(out.find("--replace"), std::string::npos) << out;
+  std::tie(status, out) = run({"check", keystore, "/nobody"});
+  EXPECT_EQ(status, 1);
+  EXPECT_NE(out.find(keystore + "/enclaves/nobody/identity_ca.cert.pem: missing"), std::string::npos) << out;
+  EXPECT_EQ(run({"create-enclave", keystore, "/x", "--role", "admin"}).first, 2) << "a usage error";
+  fs::remove_all(keystore);
 }
 
 // create-enclave --namespace: a drone's enclave is granted its own namespace's topics only.
