@@ -43,11 +43,12 @@ glassfuse_test(test_shm_files SOURCES dds_tools/test_shm_files.cpp LIBS glassfus
 target_compile_definitions(test_shm_files PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(test_shm_files glassfuse)
 
-# The ground link under Fast DDS's fault injection (10 % / 30 % loss, 20 ms delay): ~25 s.
-glassfuse_test(test_lossy_link SOURCES link/test_lossy_link.cpp LIBS glassfuse_dds_tools glassfuse_sim glassfuse_io)
+# The ground link under Fast DDS's fault injection (10 % / 30 % loss, 20 ms delay; once secured): ~35 s.
+glassfuse_test(test_lossy_link SOURCES link/test_lossy_link.cpp LIBS glassfuse_dds_tools glassfuse_sim glassfuse_io
+  glassfuse_security)
 
 glassfuse_test(test_component SOURCES component/test_component.cpp component/test_node_input_limits.cpp
-  component/test_remote_stream.cpp component/test_amplitude_input.cpp
+  component/test_remote_stream.cpp component/test_amplitude_input.cpp component/test_parameter_disclosure.cpp
   LIBS glassfuse_component glassfuse_dds_tools GTest::gtest_main)
 target_include_directories(test_component PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 # The node's streams through real transports on one host (intraprocess delivery off): ~5 s.
@@ -64,6 +65,13 @@ add_dependencies(test_node_memory glassfuse)
 target_include_directories(test_two_processes PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_two_processes PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(test_two_processes glassfuse)
+# DDS-Security (docs/security.md): the keystore library, then a secured node process and peers of
+# every role, unauthenticated, from another CA or expired (domains 213-219, localhost only).
+glassfuse_test(test_security_keystore SOURCES security/test_keystore.cpp LIBS glassfuse_security GTest::gtest_main)
+glassfuse_test(test_secure_node SOURCES security/test_secure_node.cpp
+  LIBS glassfuse_security glassfuse_component glassfuse_dds_tools GTest::gtest_main)
+target_compile_definitions(test_secure_node PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
+add_dependencies(test_secure_node glassfuse)
 
 # ROS interop: bag readers on real recordings (test/data/ros), import, MCAP round trips and an
 # independent MCAP reader/writer (node + npm packages in tools/mcap-check, test-only), and ROS 1 bags
@@ -95,6 +103,14 @@ if(TARGET cyclone-ros2-check)
   target_compile_definitions(test_ros2_cyclone PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>"
     CYCLONE_ROS2_CHECK="$<TARGET_FILE:cyclone-ros2-check>")
   add_dependencies(test_ros2_cyclone glassfuse cyclone-ros2-check)
+endif()
+# DDS-Security across vendors: a Cyclone DDS ground station with a glassfuse-made enclave.
+if(TARGET cyclone-secure-check)
+  glassfuse_test(test_security_cyclone SOURCES security/test_security_cyclone.cpp
+    LIBS glassfuse_security glassfuse_component GTest::gtest_main)
+  target_compile_definitions(test_security_cyclone PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>"
+    CYCLONE_SECURE_CHECK="$<TARGET_FILE:cyclone-secure-check>")
+  add_dependencies(test_security_cyclone glassfuse cyclone-secure-check)
 endif()
 # Crash-safe recording and stoppable replay, with real child processes (the `glassfuse` binary).
 glassfuse_test(test_dds_tools_safety SOURCES dds_tools/test_recording_safety.cpp dds_tools/test_replay_safety.cpp
