@@ -139,7 +139,11 @@ struct GlassFusionComponent::Impl {
                                                [this](msg::PoseStamped&& p) { on_pose(p); });
     depth_reader = std::make_unique<DepthReader>(
         *participant, topic(c.depth_topic), "depth_reader", [this](msg::DepthFrame&& f) { on_frame(f); },
-        [this] { deadline_misses.fetch_add(1); });
+        [this] {
+          // Fast DDS keeps firing the deadline after the last writer left (a replay that ended): that
+          // idle time is no camera stall, so only a miss with a camera still matched counts.
+          if (depth_reader && depth_reader->matched() > 0) deadline_misses.fetch_add(1);
+        });
   }
 
   ~Impl() {

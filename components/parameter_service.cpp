@@ -6,6 +6,7 @@
 #include "glassfuse/components/node_parameters.hpp"
 #include "glassfuse/components/parameter_messages.hpp"
 #include "glassfuse/errors.hpp"
+#include "glassfuse/nearest_name.hpp"
 
 namespace glassfuse {
 
@@ -21,6 +22,13 @@ bool selected(const std::string& name, const std::vector<std::string>& prefixes)
 }
 
 }  // namespace
+
+// "speckle.r_inn: no such parameter; did you mean 'speckle.r_in'?", over this node's names.
+std::string ParameterService::no_such_parameter(const std::string& name) const {
+  std::vector<std::string> names;
+  for (const auto& d : *table_.descriptors) names.push_back(d.name);
+  return name + ": no such parameter" + did_you_mean(name, names);
+}
 
 ParameterService::ParameterService(std::string fqn, ParameterTableAccess table, ParameterReplyWriter& replies,
                                    ParameterEventWriter& events)
@@ -52,6 +60,11 @@ void ParameterService::serve(const msg::ParameterRequest& request) {
   answered_[request.client_id()] = {key, reply};
 }
 
+bool ParameterService::known_name(const std::string& name) const {
+  return std::any_of(table_.descriptors->begin(), table_.descriptors->end(),
+                     [&name](const ParameterDescriptor& d) { return d.name == name; });
+}
+
 // True if `prefix` names a parameter or a group of them ("speckle").
 bool ParameterService::known(const std::string& prefix) const {
   for (const auto& d : *table_.descriptors) {
@@ -77,7 +90,7 @@ void ParameterService::get(const msg::ParameterRequest& request, msg::ParameterR
       p.value(param_messages::to_message(table_.get(name)));
     } else {
       reply.successful(false);
-      reply.reason(name + ": no such parameter");
+      reply.reason(no_such_parameter(name));
     }
     reply.parameters().push_back(p);
   }
@@ -90,7 +103,7 @@ void ParameterService::describe(const msg::ParameterRequest& request, msg::Param
   for (const auto& name : request.names()) {
     if (!known(name)) {
       reply.successful(false);
-      reply.reason(name + ": no such parameter");
+      reply.reason(no_such_parameter(name));
     }
   }
 }
@@ -105,6 +118,11 @@ void ParameterService::set(const msg::ParameterRequest& request, msg::ParameterR
       return;
     }
     batch.push_back({p.name(), *value});
+    if (!known_name(p.name())) {
+      reply.successful(false);
+      reply.reason(no_such_parameter(p.name()));
+      return;
+    }
   }
   std::vector<std::pair<std::string, ParameterValue>> changed;
   try {

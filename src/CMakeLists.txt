@@ -19,7 +19,8 @@ add_library(glassfuse_core STATIC
   pipeline_parameters.cpp
   parameter_table.cpp
   pipeline.cpp
-  sonar_history.cpp)
+  sonar_history.cpp
+  nearest_name.cpp)
 target_include_directories(glassfuse_core PUBLIC "${PROJECT_SOURCE_DIR}/include")
 target_link_libraries(glassfuse_core PUBLIC opencv_core opencv_imgproc Eigen3::Eigen)
 glassfuse_strict(glassfuse_core)
@@ -46,4 +47,5 @@ add_subdirectory(tools)
 add_subdirectory(dds)
 add_subdirectory(dds_tools)
 add_subdirectory(ros)
+add_subdirectory(info)
 add_subdirectory(cli)

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "glassfuse/errors.hpp"
+#include "glassfuse/nearest_name.hpp"
 
 namespace glassfuse {
 
@@ -267,6 +268,17 @@ const std::vector<ParameterDescriptor>& pipeline_parameter_descriptors() {
   return descriptors;
 }
 
+namespace {
+
+// "speckle.r_inn: no such parameter; did you mean 'speckle.r_in'?"
+ParameterError no_such_parameter(const std::string& name) {
+  std::vector<std::string> names;
+  for (const auto& d : pipeline_parameter_descriptors()) names.push_back(d.name);
+  return ParameterError(name, "no such parameter" + did_you_mean(name, names));
+}
+
+}  // namespace
+
 const ParameterDescriptor* find_pipeline_parameter(const std::string& name) {
   const Entry* entry = find_entry(name);
   return entry ? &entry->descriptor : nullptr;
@@ -274,7 +286,7 @@ const ParameterDescriptor* find_pipeline_parameter(const std::string& name) {
 
 ParameterValue get_parameter(const PipelineParameters& params, const std::string& name) {
   const Entry* entry = find_entry(name);
-  if (entry == nullptr) throw ParameterError(name, "no such parameter");
+  if (entry == nullptr) throw no_such_parameter(name);
   return entry->get(params);
 }
 
@@ -332,7 +344,7 @@ PipelineParameters apply_parameters(const PipelineParameters& base, const std::v
   for (const auto& a : batch) {
     if (a.name == "preset") continue;
     const Entry* entry = find_entry(a.name);
-    if (entry == nullptr) throw ParameterError(a.name, "no such parameter");
+    if (entry == nullptr) throw no_such_parameter(a.name);
     if (entry->descriptor.read_only) throw ParameterError(a.name, "is read-only");
     entry->set(out, check_value(entry->descriptor, a.value));
   }

@@ -24,7 +24,7 @@ glassfuse_test(test_core
   SOURCES core/test_speckle_detector.cpp core/test_speckle_scales.cpp core/test_verification.cpp core/test_tracker.cpp
           core/test_reprojection.cpp core/test_sonar_filter.cpp core/test_pipeline.cpp core/test_parameters.cpp
           core/test_speckle_incidence.cpp core/test_speckle_size.cpp core/test_speckle_island.cpp core/test_speckle_budget.cpp core/test_empty_regions.cpp
-          core/test_outer_contours.cpp core/test_depth_image.cpp core/test_roi.cpp core/test_median.cpp
+          core/test_outer_contours.cpp core/test_depth_image.cpp core/test_roi.cpp core/test_median.cpp core/test_nearest_name.cpp
   LIBS glassfuse_core GTest::gtest_main)
 glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_scenario_file.cpp io/test_dataset.cpp io/test_input_limits.cpp io/test_output_safety.cpp
   LIBS glassfuse_io GTest::gtest_main)
@@ -32,7 +32,7 @@ target_include_directories(test_io PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_occupancy SOURCES occupancy/test_occupancy_map.cpp occupancy/test_map_metric.cpp
   LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_map SOURCES map/test_camera_motion.cpp map/test_pane_map.cpp map/test_map_stage.cpp map/test_map_fill.cpp map/test_prior_map.cpp map/test_wall_openings.cpp LIBS glassfuse_tools GTest::gtest_main)
-glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp tools/test_eval_bins.cpp LIBS glassfuse_tools GTest::gtest_main)
+glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp tools/test_eval_bins.cpp tools/test_eval_figure.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp sim/test_camera_roll.cpp LIBS glassfuse_io GTest::gtest_main)
 
 glassfuse_test(test_codec SOURCES codec/test_codec.cpp LIBS glassfuse_codec glassfuse_sim glassfuse_io PkgConfig::ZSTD GTest::gtest_main)
@@ -71,6 +71,11 @@ target_compile_definitions(test_ros PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT
   GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs"
   GLASSFUSE_ROSBAG_WRITE="${PROJECT_SOURCE_DIR}/tools/rosbag-write/write_bag.py"
   GLASSFUSE_SYSTEM_PYTHON="${GLASSFUSE_SYSTEM_PYTHON}")
+# `glassfuse info` (src/info) on the real recordings, checked against python3-rosbag and the .db3's tables.
+glassfuse_test(test_info SOURCES info/test_recording_info.cpp LIBS glassfuse_info GTest::gtest_main)
+target_compile_definitions(test_info PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GLASSFUSE_SYSTEM_PYTHON="${GLASSFUSE_SYSTEM_PYTHON}"
+  GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs")
 glassfuse_test(test_ros2_wire SOURCES ros/test_ros2_wire.cpp LIBS glassfuse_dds_tools glassfuse_tools GTest::gtest_main)
 target_include_directories(test_ros2_wire PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 # The shipped ROS 2 package (ros2/glassfuse_msgs, built only by colcon) against the IDL we compile.
@@ -95,6 +100,16 @@ glassfuse_test(test_dds_tools_safety SOURCES dds_tools/test_recording_safety.cpp
 target_include_directories(test_dds_tools_safety PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_dds_tools_safety PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>")
 add_dependencies(test_dds_tools_safety glassfuse)
+
+# The `glassfuse` binary's usage as a newcomer meets it (issue 29): --version, suggestions, info, --params.
+glassfuse_test(test_cli_usage SOURCES cli/test_cli_usage.cpp LIBS glassfuse_io GTest::gtest_main)
+target_compile_definitions(test_cli_usage PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>"
+  GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs")
+add_dependencies(test_cli_usage glassfuse)
+
+glassfuse_test(test_cli_progress SOURCES cli/test_progress.cpp LIBS GTest::gtest_main)
+target_include_directories(test_cli_progress PRIVATE "${PROJECT_SOURCE_DIR}/src")
 
 # The allocation counter interposes malloc, which the sanitizers own: benchmarks skip that build.
 if(GLASSFUSE_BUILD_BENCHMARKS AND NOT GLASSFUSE_SANITIZE)

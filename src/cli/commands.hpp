@@ -19,6 +19,7 @@ void add_export_command(CLI::App& app);
 void add_map_command(CLI::App& app);
 void add_mapper_command(CLI::App& app);
 void add_shm_clean_command(CLI::App& app);
+void add_info_command(CLI::App& app);
 
 // --overwrite for commands that write a folder (io::prepare_output_dir says what it may empty).
 inline void add_overwrite_flag(CLI::App& command, bool& overwrite) {

@@ -35,7 +35,7 @@ void add_echo_command(CLI::App& app) {
   o->ros2.add_to(*cmd, false, true);
   cmd->add_option("--topic", o->topic, "FusedDepth topic")->capture_default_str();
   cmd->add_option("--count", o->count, "Exit after this many messages (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--timeout", o->timeout_s, "Exit non-zero if nothing arrives for this many seconds (0 = wait forever)")
+  cmd->add_option("--timeout", o->timeout_s, "Stop when nothing arrives for this many seconds: exit 0 after a stream that ended, 1 if none came (0 = wait forever)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--reliable", o->reliable, "Subscribe RELIABLE (default BEST_EFFORT, as a viewer would)");
   cmd->add_flag("--map", o->map, "Print the GlassMap instead: one line per map, one per pane (--count counts maps)");
@@ -125,7 +125,14 @@ void add_echo_command(CLI::App& app) {
       }
       if (o->count > 0 && received >= o->count) break;
       if (o->timeout_s > 0 && std::chrono::steady_clock::now() - last > std::chrono::duration<double>(o->timeout_s)) {
-        std::fprintf(stderr, "echo: nothing on '%s' for %.1f s (received %d)\n", topic.c_str(), o->timeout_s, received);
+        // Silence after messages is a stream that ended (a replay done, a node stopped): success.
+        // Silence from the start is a missing publisher (wrong domain, topic or transport): failure.
+        if (received > 0) {
+          std::printf("echo: the stream ended (nothing on '%s' for %.1f s after %d messages)\n", topic.c_str(),
+                      o->timeout_s, received);
+          break;
+        }
+        std::fprintf(stderr, "echo: nothing on '%s' for %.1f s (received 0)\n", topic.c_str(), o->timeout_s);
         summary();
         throw CLI::RuntimeError(1);
       }

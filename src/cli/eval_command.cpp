@@ -56,6 +56,18 @@ void add_eval_command(CLI::App& app) {
       r.row.table = "dataset";
       r.row.preset = "-";
       const auto missing = o->missing_as_empty ? tools::MissingResults::kCountAsEmpty : tools::MissingResults::kRefuse;
+      const bool truth = std::any_of(dataset.frames().begin(), dataset.frames().end(),
+                                     [](const io::DatasetFrame& f) { return !f.gt_mask.empty(); });
+      if (!truth) {
+        // Scores of 0/0/0 would read as "found nothing"; there is nothing to score against.
+        const auto rows = io::read_result(o->result);
+        const auto with_glass = std::count_if(rows.begin(), rows.end(), [](const io::ResultFrame& f) { return f.detections > 0; });
+        if (!o->figure.empty()) tools::write_figure(dataset, o->result, o->figure);
+        std::cout << "no ground truth in " << o->dataset << " (no frame has a gt_mask): precision, recall and mIoU "
+                  << "cannot be scored\nresult: " << rows.size() << " frames, " << with_glass << " with glass found"
+                  << (o->figure.empty() ? "" : "; figure " + o->figure) << "\n";
+        return;
+      }
       r.scores = tools::evaluate(dataset, o->result, missing);
       // What the result folder itself says: its rows' processing times, and the map it saved.
       std::vector<uint32_t> processing;
@@ -85,6 +97,7 @@ void add_eval_command(CLI::App& app) {
         r.figure = o->figure;
       }
       std::cout << (o->json ? tools::format_json({r}) : tools::format_table({r}) + tools::format_bin_tables({r}));
+      if (!o->json && !o->figure.empty()) std::cout << "figure: " << o->figure << "\n";
       return;
     }
     // The suite's folder holds the scenario files it names; eval replaces its own subfolders of --out.

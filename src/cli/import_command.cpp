@@ -52,17 +52,25 @@ void add_import_command(CLI::App& app) {
   cmd->add_option("--stamps", o->stamps, "Frame and sonar stamps from the message headers or the bag's receive time")
       ->check(CLI::IsMember({"header", "bag"}))
       ->capture_default_str();
+  cmd->add_option("--start", o->import.start_s, "Skip what was received in the first S seconds of the bag")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--end", o->import.end_s, "Skip what was received more than S seconds after the bag's first message")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([o] {
+    if (o->import.start_s && o->import.end_s && *o->import.end_s <= *o->import.start_s) {
+      throw CLI::ValidationError("--end", "must be after --start");
+    }
     if (!o->intrinsics.empty()) o->import.intrinsics = parse_intrinsics(o->intrinsics);
     if (o->import.camera_info_topic.empty() && !o->import.intrinsics) {
       throw CLI::ValidationError("import", "give --camera-info TOPIC or --intrinsics fx,fy,cx,cy");
     }
     o->import.stamps = o->stamps == "bag" ? ros::StampSource::bag : ros::StampSource::header;
-    ProgressBar bar("import");
-    o->import.progress = [&bar](double fraction) { bar(static_cast<size_t>(fraction * 1000), 1000); };
+    ProgressBar bar("import", "");  // read by bytes: a percentage of the bag
+    o->import.progress = [&bar](double fraction) { bar.fraction(fraction); };
     const auto start = std::chrono::steady_clock::now();
     const ros::ImportSummary summary = ros::import_bag(o->import);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    bar.finish();
     std::cout << ros::describe(summary) << "wrote " << o->import.out << " in " << seconds << " s\n";
   });
 }

@@ -3,10 +3,13 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "usage_check.hpp"
+#include "version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"glassfuse: ToF + sonar glass detection for small drones"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", glassfuse::cli::version_text());
   glassfuse::cli::add_simulate_command(app);
   glassfuse::cli::add_process_command(app);
   glassfuse::cli::add_calibrate_command(app);
@@ -22,6 +25,11 @@ int main(int argc, char** argv) {
   glassfuse::cli::add_mapper_command(app);
   glassfuse::cli::add_shm_clean_command(app);
   glassfuse::cli::add_demo_command(app);
+  glassfuse::cli::add_info_command(app);
+  if (const std::string error = glassfuse::cli::usage_error(app, argc, argv); !error.empty()) {
+    std::cerr << error << "\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -64,6 +64,9 @@ void add_node_command(CLI::App& app) {
                 << node.topic(p.component.fused_topic);
     }
     std::cout << ", preset " << p.pipeline.preset;
+    // What was applied on top of the preset, in order: which file a value came from is the first question.
+    if (!o->params.empty()) std::cout << ", parameters from " << o->params;
+    for (const auto& text : o->overrides) std::cout << ", --set " << text;
     if (!p.pipeline.map.prior_file.empty()) std::cout << ", prior map " << p.pipeline.map.prior_file;
     std::cout << std::endl;
     const auto start = std::chrono::steady_clock::now();

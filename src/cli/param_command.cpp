@@ -84,7 +84,10 @@ void add_param_command(CLI::App& app) {
   get->callback([o] {
     with_client(*o, [&](ParameterClient& c, auto timeout) {
       auto reply = c.get(o->names, timeout);
-      for (const auto& p : reply.parameters()) std::cout << p.name() << " = " << show(p.value()) << "\n";
+      // A refused get (an unknown name) prints only the refusal, not "(not set)" for every name.
+      if (reply.successful()) {
+        for (const auto& p : reply.parameters()) std::cout << p.name() << " = " << show(p.value()) << "\n";
+      }
       return reply;
     });
   });
@@ -118,6 +121,7 @@ void add_param_command(CLI::App& app) {
   describe->callback([o] {
     with_client(*o, [&](ParameterClient& c, auto timeout) {
       auto reply = c.describe(o->names, timeout);
+      if (!reply.successful()) return reply;
       for (const auto& d : reply.descriptors()) {
         std::printf("%-28s %-7s", d.name().c_str(), type_name(d.type()));
         if (d.has_range()) std::printf(" [%g, %g]%s", d.from_value(), d.to_value(), d.step() > 0 ? " step 1" : "");

@@ -8,7 +8,8 @@ namespace glassfuse::cli {
 void ParameterOptions::add_to(CLI::App& command) {
   auto* preset_option = command.add_option("--preset", preset, "Paper preset: preset1, preset2 or preset3 (default)")
                             ->check(CLI::IsMember({"preset1", "preset2", "preset3"}));
-  command.add_option("--config", config, "Parameter file (ROS 2 layout: glassfuse: ros__parameters: ...)")
+  // --params as node and mapper spell it; --config, its old name here, still works.
+  command.add_option("--params,--config", config, "Parameter file (ROS 2 layout: glassfuse: ros__parameters: ...)")
       ->check(CLI::ExistingFile)
       ->excludes(preset_option);
   command.add_option("--set", overrides,

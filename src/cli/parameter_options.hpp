@@ -1,5 +1,5 @@
 #pragma once
-// --preset / --config / --set, shared by the commands that run the pipeline.
+// --preset / --params (alias --config) / --set, shared by the commands that run the pipeline.
 #include <CLI/CLI.hpp>
 
 #include <string>

@@ -1,4 +1,4 @@
-// `glassfuse process DATASET --out RESULT [--preset NAME | --config FILE] [--set NAME=VALUE] [--prior-map MAP]`
+// `glassfuse process DATASET --out RESULT [--preset NAME | --params FILE] [--set NAME=VALUE] [--prior-map MAP]`
 #include <cstdio>
 #include <iostream>
 
@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "glassfuse/io/map_file.hpp"
 #include "glassfuse/io/safe_paths.hpp"
+#include "glassfuse/parameter_table.hpp"
 #include "glassfuse/tools/offline.hpp"
 #include "parameter_options.hpp"
 #include "progress.hpp"

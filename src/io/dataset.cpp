@@ -342,7 +342,9 @@ SonarReading Dataset::sonar_reading(const SonarRow& row) const {
 }
 
 DatasetWriter::DatasetWriter(const std::string& dir, const DatasetInfo& info) : dir_(dir) {
-  for (const char* sub : {"depth", "gt", "gt_depth"}) fs::create_directories(fs::path(dir) / sub);
+  // gt/ and gt_depth/ appear with their first image: a recording without truth has none (empty
+  // folders read as "truth missing").
+  fs::create_directories(fs::path(dir) / "depth");
   std::ostringstream meta;
   meta.precision(10);
   meta << "format: glassfuse-dataset\nversion: 1\n"
@@ -367,10 +369,12 @@ void DatasetWriter::add_frame(int64_t index, int64_t stamp_ns, const cv::Mat& de
   write_png((fs::path(dir_) / f.depth).string(), depth_mm);
   if (!gt_mask.empty()) {
     f.gt_mask = "gt/" + frame_file(index);
+    fs::create_directories(fs::path(dir_) / "gt");
     write_png((fs::path(dir_) / f.gt_mask).string(), gt_mask);
   }
   if (!gt_depth_mm.empty()) {
     f.gt_depth = "gt_depth/" + frame_file(index);
+    fs::create_directories(fs::path(dir_) / "gt_depth");
     write_png((fs::path(dir_) / f.gt_depth).string(), gt_depth_mm);
   }
   frames_.push_back(f);

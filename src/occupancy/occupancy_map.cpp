@@ -198,9 +198,15 @@ bool OccupancyMap::occupied_at(double x, double y, double z) const {
 
 const octomap::OcTree& OccupancyMap::tree() const { return impl_->tree; }
 
+// OctoMap's writeBinaryConst() byte for byte (its header, then writeBinaryData), written here because
+// Debian's liboctomap is built with its debug output on: writeBinaryConst printed a stray " done."
+// on stderr for every .bt (in the middle of map's progress bar and mapper's status lines).
 std::string OccupancyMap::bt_file() const {
+  const octomap::OcTree& tree = impl_->tree;
   std::ostringstream out;
-  if (!impl_->tree.writeBinaryConst(out)) throw std::runtime_error("occupancy: OctoMap could not serialise the tree");
+  out << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+      << "id " << tree.getTreeType() << "\nsize " << tree.size() << "\nres " << tree.getResolution() << "\ndata\n";
+  if (!tree.writeBinaryData(out)) throw std::runtime_error("occupancy: OctoMap could not serialise the tree");
   return out.str();
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "glassfuse/io/dataset.hpp"
@@ -114,6 +115,11 @@ class Importer {
         if (!bag_.next(m)) break;
       } catch (const BagError& e) {
         throw BagError(std::string(e.what()) + where_we_were());
+      }
+      if (!first_log_ns_) first_log_ns_ = m.log_time_ns;
+      if (outside_window(m.log_time_ns)) {
+        ++s_.outside_window;
+        continue;
       }
       const TopicInfo* topic = m.topic;
       const uint64_t index = counts_[topic]++;
@@ -240,6 +246,11 @@ class Importer {
     ++s_.poses;
   }
 
+  bool outside_window(int64_t log_ns) const {
+    const double t = static_cast<double>(log_ns - *first_log_ns_) * 1e-9;
+    return (o_.start_s && t < *o_.start_s) || (o_.end_s && t > *o_.end_s);
+  }
+
   bool have_intrinsics() const { return o_.intrinsics.has_value() || s_.intrinsics_from_camera_info; }
 
   // The dataset's yaml needs the image size, intrinsics and sonar limits: frames wait for all three.
@@ -300,6 +311,7 @@ class Importer {
   std::map<const TopicInfo*, uint64_t> counts_;
   std::pair<int, int> camera_info_size_{0, 0};
   bool have_range_limits_ = false;
+  std::optional<int64_t> first_log_ns_;  // the window's origin
   std::deque<PendingFrame> pending_;
   std::vector<io::SonarRow> sonar_;
   std::unique_ptr<io::DatasetWriter> writer_;
@@ -333,6 +345,7 @@ std::string describe(const ImportSummary& s) {
     out << "depth: " << s.invalid_depth_pixels << " NaN/inf/non-positive and " << s.out_of_range_depth_pixels
         << " beyond-65.535-m pixels written as 0 (no return)\n";
   }
+  if (s.outside_window) out << "window: " << s.outside_window << " messages before --start or after --end not read\n";
   for (const auto& t : s.ignored) out << "skipped topic " << t.topic << " (" << t.type << "): " << t.messages << " messages\n";
   return out.str();
 }

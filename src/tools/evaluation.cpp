@@ -11,6 +11,7 @@
 
 #include "glassfuse/io/frame_truth.hpp"
 #include "glassfuse/median.hpp"
+#include "glassfuse/tools/figure_annotations.hpp"
 
 namespace glassfuse::tools {
 
@@ -100,13 +101,11 @@ std::map<int64_t, io::ResultFrame> result_by_index(const std::string& dir) {
 
 namespace {
 
-cv::Mat colourise(const cv::Mat& depth_mm, double max_m = 4.0) {
-  cv::Mat scaled, colour;
-  depth_mm.convertTo(scaled, CV_8UC1, 255.0 / (max_m * 1000.0));
-  cv::applyColorMap(scaled, colour, cv::COLORMAP_TURBO);
-  colour.setTo(cv::Scalar(0, 0, 0), depth_mm == 0);
-  return colour;
-}
+
+// The figure's colours besides depth (BGR); the legend names each.
+const cv::Scalar kTruthColour(255, 200, 0), kMapFillColour(255, 0, 255);
+// Three panels at least this wide together, before the figure is halved.
+constexpr int kMinFigureWidth = 960;
 
 }  // namespace
 
@@ -278,6 +277,7 @@ void write_figure_of(const io::Dataset& dataset, const std::string& result_dir, 
   }
   if (shown_frames.empty()) throw io::DatasetError(png_path + ": none of the frames to draw has a result");
   std::vector<cv::Mat> strip;
+  bool any_map_fill = false;
   const int shown = std::min<int>(rows, static_cast<int>(shown_frames.size()));
   for (int r = 0; r < shown; ++r) {
     const int index = shown_frames[shown_frames.size() * static_cast<size_t>(2 * r + 1) / static_cast<size_t>(2 * shown)];
@@ -287,7 +287,7 @@ void write_figure_of(const io::Dataset& dataset, const std::string& result_dir, 
     if (raw.type() != CV_16UC1) raw.convertTo(raw, CV_16UC1, 1000.0);
     const cv::Mat fused = read_png((fs::path(result_dir) / result.fused).string(), CV_16UC1);
     const cv::Mat mask = read_png((fs::path(result_dir) / result.mask).string(), CV_8UC1);
-    cv::Mat ours = colourise(fused);
+    cv::Mat ours = colourise_depth(fused);
     auto outline = [&](const cv::Mat& glass, const cv::Scalar& colour) {
       std::vector<std::vector<cv::Point>> contours;
       cv::findContours(glass, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
@@ -299,16 +299,34 @@ void write_figure_of(const io::Dataset& dataset, const std::string& result_dir, 
       // Speckle-filled glass outlined white, map-filled glass magenta.
       const cv::Mat source = read_png((fs::path(result_dir) / result.source).string(), CV_8UC1);
       outline(source == 1, cv::Scalar(255, 255, 255));
-      outline(source == 2, cv::Scalar(255, 0, 255));
+      outline(source == 2, kMapFillColour);
     }
     cv::Mat truth(raw.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-    if (!dataset.frames()[i].gt_mask.empty()) truth.setTo(cv::Scalar(255, 200, 0), dataset.load_gt_mask(i));
+    if (!dataset.frames()[i].gt_mask.empty()) {
+      truth.setTo(kTruthColour, dataset.load_gt_mask(i));
+    } else {
+      centred_text(truth, "no ground truth", 1.2);  // not "no glass": nobody labelled this frame
+    }
+    any_map_fill = any_map_fill || !result.source.empty();
     cv::Mat row;
-    cv::hconcat(std::vector<cv::Mat>{colourise(raw), ours, truth}, row);
+    cv::hconcat(std::vector<cv::Mat>{colourise_depth(raw), ours, truth}, row);
+    // A small camera's panels are enlarged (whole pixels) so that titles, legend and colour bar fit.
+    if (row.cols < kMinFigureWidth) {
+      const int factor = (kMinFigureWidth + row.cols - 1) / row.cols;
+      cv::resize(row, row, cv::Size(), factor, factor, cv::INTER_NEAREST);
+    }
     cv::putText(row, "frame " + std::to_string(index), {10, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(255, 255, 255), 2);
     strip.push_back(row);
   }
   cv::Mat figure;
+  const int column = strip.front().cols / 3;
+  strip.insert(strip.begin(), column_titles({"depth in (ToF)", "fused depth, glass found", "ground truth"}, column));
+  // A legend of every colour drawn, and what the depth colours mean in metres.
+  std::vector<LegendEntry> legend{{cv::Scalar(255, 255, 255), "glass found (speckle)", true}};
+  if (any_map_fill) legend.push_back({kMapFillColour, "glass filled from the pane map", true});
+  legend.push_back({kTruthColour, "ground-truth glass"});
+  strip.push_back(legend_band(legend, strip.front().cols));
+  strip.push_back(depth_colour_bar(strip.front().cols));
   cv::vconcat(strip, figure);
   if (!title.empty()) {
     cv::Mat banner(40, figure.cols, figure.type(), cv::Scalar(40, 40, 40));
@@ -316,7 +334,8 @@ void write_figure_of(const io::Dataset& dataset, const std::string& result_dir, 
     cv::vconcat(banner, figure, figure);
   }
   cv::resize(figure, figure, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-  fs::create_directories(fs::path(png_path).parent_path());
+  // "fig.png" has no folder part: create_directories("") throws ("cannot create directories: Invalid argument").
+  if (fs::path(png_path).has_parent_path()) fs::create_directories(fs::path(png_path).parent_path());
   if (!cv::imwrite(png_path, figure)) throw io::DatasetError(png_path + ": cannot write");
 }
 

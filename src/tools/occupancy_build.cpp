@@ -30,7 +30,10 @@ OccupancyMaps build_occupancy_maps(const io::Dataset& dataset, const std::string
   OccupancyMaps maps(options.params);
   const auto results = result_by_index(result_dir);
   PoseHistory poses(dataset.poses().size());
-  for (const auto& p : dataset.poses()) poses.push(p);
+  for (const auto& p : dataset.poses()) {
+    poses.push(p);
+    maps.trajectory.push_back(p.position);
+  }
   std::optional<occupancy::SurfaceReference> reference;
   const fs::path scene = fs::path(dataset.dir()) / "scene.yaml";
   if (fs::exists(scene)) reference.emplace(io::read_scene(scene.string()), options.params.resolution_m);
@@ -96,8 +99,10 @@ void write_occupancy_outputs(const OccupancyMaps& maps, const std::string& out_d
     const std::vector<occupancy::FigurePanel> panels{{"raw depth (baseline)", maps.baseline.occupied_cells()},
                                                      {"fused depth (glassfuse)", maps.fused.occupied_cells()}};
     const double res = options.params.resolution_m;
-    write_png(out / "top.png", occupancy::render_figure(panels, occupancy::FigureView::kTop, res, options.figure_pixels_per_cell));
-    write_png(out / "side.png", occupancy::render_figure(panels, occupancy::FigureView::kSide, res, options.figure_pixels_per_cell));
+    write_png(out / "top.png", occupancy::render_figure(panels, occupancy::FigureView::kTop, res, options.figure_pixels_per_cell,
+                                                               maps.trajectory));
+    write_png(out / "side.png", occupancy::render_figure(panels, occupancy::FigureView::kSide, res, options.figure_pixels_per_cell,
+                                                                maps.trajectory));
     std::ostringstream yaml;
     yaml << "format: glassfuse-map-metrics\nversion: 1\nresolution_m: " << res << "\nmax_range_m: "
          << options.params.max_range_m << "\nstride: " << options.params.stride << "\nframes: " << maps.frames

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cctype>
 #include <cstdio>
 #include <functional>
@@ -182,8 +183,27 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
                                    const std::function<void(const std::string&)>& log) {
   std::vector<SuiteResult> results;
   std::map<std::string, std::string> simulated;  // scenario path (+ odometry row) -> dataset folder
+  const auto selected = [&options](const SuiteRow& row) {
+    return options.only.empty() || std::find(options.only.begin(), options.only.end(), row.id) != options.only.end();
+  };
+  const size_t total = static_cast<size_t>(std::count_if(rows.begin(), rows.end(), selected));
+  const auto started = std::chrono::steady_clock::now();
+  size_t done = 0;
+  // Each step's line says which row of how many, and when the suite should end (from the rows so far).
+  const std::function<void(const std::string&)> step_log = [&](const std::string& step) {
+    if (!log) return;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    char prefix[64];
+    if (done == 0) {
+      std::snprintf(prefix, sizeof prefix, "row %zu of %zu: ", done + 1, total);
+    } else {
+      std::snprintf(prefix, sizeof prefix, "row %zu of %zu (ETA %.0f s): ", done + 1, total,
+                    elapsed / static_cast<double>(done) * static_cast<double>(total - done));
+    }
+    log(prefix + step);
+  };
   for (const SuiteRow& row : rows) {
-    if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), row.id) == options.only.end()) continue;
+    if (!selected(row)) continue;
     // A row with its own odometry model gets its own dataset: the poses differ, the frames do not.
     auto simulate = [&](const std::string& path, const std::optional<sim::OdometryModel>& odometry) {
       const std::string key = odometry ? path + "#" + row.id : path;
@@ -195,7 +215,7 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
         const std::string name = odometry ? scenario.name + "_" + row.id : scenario.name;
         const std::string dir = (fs::path(options.out_dir) / "datasets" / name).string();
         fs::remove_all(dir);
-        if (log) log("simulate " + name);
+        step_log("simulate " + name);
         simulate_to_dataset(scenario, dir);
         found = simulated.emplace(key, dir).first;
       }
@@ -215,18 +235,18 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
         const io::Dataset earlier = io::Dataset::open(simulate(row.prior_scenario, std::nullopt));
         const std::string prior_dir = result_dir + "_prior_flight";
         fs::remove_all(prior_dir);
-        if (log) log("process " + name + ": the earlier flight " + earlier.dir());
+        step_log("process " + name + ": the earlier flight " + earlier.dir());
         PipelineParameters scratch = params;
         scratch.map.prior_file.clear();
         process_dataset(earlier, prior_dir, scratch);
         params.map.prior_file = (fs::path(prior_dir) / "map.yaml").string();
         const std::string scratch_dir = result_dir + "_from_scratch";
         fs::remove_all(scratch_dir);
-        if (log) log("process " + name + " with a map from scratch");
+        step_log("process " + name + " with a map from scratch");
         process_dataset(dataset, scratch_dir, scratch);
         from_scratch = evaluate(dataset, scratch_dir);
       }
-      if (log) log("process " + row.id + (row.modes.empty() ? "" : " [" + modes[m].name + "]"));
+      step_log("process " + row.id + (row.modes.empty() ? "" : " [" + modes[m].name + "]"));
       const ProcessSummary summary = process_dataset(dataset, result_dir, params);
       SuiteResult result;
       result.row = row;
@@ -243,12 +263,12 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
         without.map.enabled = false;
         const std::string plain_dir = result_dir + "_no_map";
         fs::remove_all(plain_dir);
-        if (log) log("process " + name + " without the map");
+        step_log("process " + name + " without the map");
         process_dataset(dataset, plain_dir, without);
         result.without_map = evaluate(dataset, plain_dir);
       }
       if (options.occupancy && row.table == "mapping" && !dataset.poses().empty()) {
-        if (log) log("occupancy maps " + name);
+        step_log("occupancy maps " + name);
         result.occupancy = map_scores(dataset, result_dir, result.without_map ? result_dir + "_no_map" : "",
                                       (fs::path(options.out_dir) / "maps" / name).string());
       }
@@ -277,6 +297,7 @@ std::vector<SuiteResult> run_suite(const std::vector<SuiteRow>& rows, const Suit
       }
       results.push_back(result);
     }
+    ++done;
   }
   return results;
 }

@@ -134,6 +134,22 @@ TEST_F(ComponentTest, InvalidBatchIsRejectedWholeWithTheOffendingParameterNamed)
   EXPECT_EQ(events.wait_for(1, 300ms), 0u) << "a refused set announces nothing";
 }
 
+TEST_F(ComponentTest, AMistypedParameterNameGetsTheNearestOneInEveryOperation) {
+  start(94);
+  auto reply = client->set({{"speckle.r_inn", int64_t{12}}}, 3s);
+  EXPECT_FALSE(reply.successful());
+  EXPECT_EQ(reply.reason(), "speckle.r_inn: no such parameter; did you mean 'speckle.r_in'?");
+  EXPECT_EQ(node->parameters().pipeline.speckle.r_in, 11);
+  reply = client->get({"speckle.r_inn"}, 3s);
+  EXPECT_FALSE(reply.successful());
+  EXPECT_EQ(reply.reason(), "speckle.r_inn: no such parameter; did you mean 'speckle.r_in'?");
+  reply = client->describe({"topics.fussed"}, 3s);  // a node parameter, not a pipeline one
+  EXPECT_FALSE(reply.successful());
+  EXPECT_EQ(reply.reason(), "topics.fussed: no such parameter; did you mean 'topics.fused'?");
+  reply = client->set({{"zzzz", 1.0}}, 3s);  // nothing near: no guess
+  EXPECT_EQ(reply.reason(), "zzzz: no such parameter");
+}
+
 TEST_F(ComponentTest, PresetSwitchAtRuntimeChangesEveryValueOfThePreset) {
   start(85);
   const auto reply = client->set({{"preset", std::string("preset2")}}, 3s);
@@ -235,6 +251,25 @@ TEST_F(ComponentTest, WhenBusyTheNewestFrameWinsAndEveryReplacedFrameIsCounted) 
   EXPECT_GT(count_of(d.dropped, "superseded"), 0u) << "a 30-frame burst outruns a ~5 ms pipeline";
   ASSERT_EQ(fused.wait_for(d.frames_out, 3s), d.frames_out);
   EXPECT_EQ(fused.messages().back().header().seq(), static_cast<uint64_t>(kBurst - 1)) << "the last frame always wins";
+}
+
+// A stall while the camera is there counts; the idle time after it left (a replay that ended)
+// does not: Fast DDS fires the 150 ms deadline on (a clean 60-frame run showed 207 misses).
+TEST_F(ComponentTest, DeadlineMissesAreNotCountedAfterTheCameraLeft) {
+  start(93);
+  const cv::Mat depth = pane_frame_mm();
+  for (int i = 0; i < 3; ++i) {
+    send(depth, i * kFramePeriodNs, i);
+    ASSERT_EQ(fused.wait_for(i + 1, 3s), static_cast<size_t>(i + 1));
+  }
+  std::this_thread::sleep_for(700ms);  // the camera stalls: ~4 deadlines of 150 ms
+  const uint64_t stalled = node->diagnostics().deadline_misses;
+  EXPECT_GE(stalled, 2u) << "a stall with the camera matched is a miss";
+  depth_writer.reset();  // the camera leaves
+  std::this_thread::sleep_for(300ms);
+  const uint64_t left = node->diagnostics().deadline_misses;
+  std::this_thread::sleep_for(1500ms);  // 10 deadline periods without a camera
+  EXPECT_EQ(node->diagnostics().deadline_misses, left) << "idle time without a camera is no stall";
 }
 
 TEST_F(ComponentTest, PublishesDiagnosticsAtTheConfiguredPeriod) {

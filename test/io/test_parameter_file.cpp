@@ -46,7 +46,7 @@ TEST(ParameterFile, NestedAndDottedKeysBothWork) {
 
 TEST(ParameterFile, RefusesUnknownKeysWrongTypesAndRanges) {
   EXPECT_EQ(error_of(write_temp("unknown.yaml", "glassfuse:\n  ros__parameters:\n    circularty:\n      threshold: 0.6\n")),
-            ::testing::TempDir() + "unknown.yaml: circularty.threshold: no such parameter");
+            ::testing::TempDir() + "unknown.yaml: circularty.threshold: no such parameter; did you mean 'circularity.threshold'?");
   EXPECT_EQ(error_of(write_temp("type.yaml", "glassfuse:\n  ros__parameters:\n    sonar:\n      enabled: \"yes\"\n")),
             ::testing::TempDir() + "type.yaml: sonar.enabled: 'yes' is not a bool");
   EXPECT_EQ(error_of(write_temp("range.yaml", "glassfuse:\n  ros__parameters:\n    empty_space:\n      threshold: 7\n")),

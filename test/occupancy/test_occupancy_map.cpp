@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "glassfuse/occupancy/map_figure.hpp"
@@ -172,6 +176,29 @@ TEST(OccupancyMap, OctomapsOwnReaderGetsTheSameCellsBack) {
   EXPECT_GT(occupied_read, 0u);
 }
 
+// Debian's liboctomap prints " done." on stderr (fprintf, its debug output) for every .bt its
+// writeBinaryConst() writes: stray lines in map's and mapper's output. bt_file() writes the same
+// bytes without it.
+TEST(OccupancyMap, ABtFileIsOctomapsOwnAndWritingItPrintsNothing) {
+  OccupancyMap map(params());
+  map.integrate(plane(2.5f), cv::Mat(), kIntrinsics, CameraPose{});
+  const std::string path = (std::filesystem::path(::testing::TempDir()) / ("bt_stderr_" + std::to_string(::getpid()))).string();
+  std::fflush(stderr);
+  const int saved = ::dup(STDERR_FILENO);
+  FILE* file = std::fopen(path.c_str(), "w");
+  ::dup2(::fileno(file), STDERR_FILENO);
+  const std::string bt = map.bt_file();
+  std::fflush(stderr);
+  ::dup2(saved, STDERR_FILENO);
+  ::close(saved);
+  std::fclose(file);
+  EXPECT_EQ(std::filesystem::file_size(path), 0u) << "something was printed while writing the .bt";
+  std::ostringstream octomaps;
+  ASSERT_TRUE(map.tree().writeBinaryConst(octomaps));
+  EXPECT_EQ(bt, octomaps.str());
+  EXPECT_GT(bt.size(), 100u);
+}
+
 TEST(OccupancyMap, BadInputIsRefusedWithTheReason) {
   OccupancyMap map(params());
   EXPECT_THROW(map.integrate(cv::Mat(kHeight, kWidth, CV_16UC1), cv::Mat(), kIntrinsics, CameraPose{}),
@@ -197,7 +224,7 @@ TEST(MapFigure, GlassIsDrawnApartFromOpaqueCells) {
   const cv::Mat top = render_figure(panels, FigureView::kTop, 0.05, 4);
   ASSERT_EQ(top.type(), CV_8UC3);
   int blue = 0, grey = 0;
-  for (int r = 0; r < top.rows; ++r) {
+  for (int r = 0; r < top.rows - kMapLegendHeight; ++r) {  // the panels, not the legend's swatches
     for (int c = 0; c < top.cols; ++c) {
       const auto px = top.at<cv::Vec3b>(r, c);
       if (px == cv::Vec3b(230, 120, 20)) ++blue;
@@ -206,6 +233,47 @@ TEST(MapFigure, GlassIsDrawnApartFromOpaqueCells) {
   }
   EXPECT_EQ(blue, 16) << "one glass cell, 4x4 px";
   EXPECT_GE(grey, 32) << "two opaque cells (and the title text)";
+}
+
+// The views explain themselves: tick labels in metres, a scale bar, the camera's path and a legend
+// whose swatches are the panels' colours.
+TEST(MapFigure, AxesScaleBarTrajectoryAndLegendAreDrawn) {
+  std::vector<OccupiedCell> wall;
+  for (int i = 0; i <= 60; ++i) wall.push_back({-1.5 + 0.05 * i, 0, 3.0, i >= 20 && i < 40});  // glass in its middle
+  const std::vector<Eigen::Vector3d> path{{0, 0, 0}, {0.2, 0, 1.0}, {0.1, 0, 2.0}};
+  const cv::Mat top = render_figure({{"fused", wall}}, FigureView::kTop, 0.05, 4, path);
+  const cv::Mat bare = render_figure({{"fused", wall}}, FigureView::kTop, 0.05, 4);
+  const auto count = [](const cv::Mat& image, const cv::Rect& area, const cv::Vec3b& colour) {
+    int n = 0;
+    for (int r = area.y; r < area.y + area.height; ++r) {
+      for (int c = area.x; c < area.x + area.width; ++c) n += image.at<cv::Vec3b>(r, c) == colour ? 1 : 0;
+    }
+    return n;
+  };
+  const cv::Rect legend(0, top.rows - kMapLegendHeight, top.cols, kMapLegendHeight);
+  const cv::Rect panels(0, 0, top.cols, top.rows - kMapLegendHeight);
+  EXPECT_GE(count(top, legend, {230, 120, 20}), 14 * 14) << "the glass swatch";
+  EXPECT_GE(count(top, legend, {120, 120, 120}), 14 * 14) << "the opaque swatch";
+  EXPECT_GT(count(top, legend, {0, 0, 220}), 20) << "the camera path's swatch";
+  EXPECT_EQ(count(bare, {0, bare.rows - kMapLegendHeight, bare.cols, kMapLegendHeight}, {0, 0, 220}), 0)
+      << "no path, no path swatch";
+  EXPECT_GT(count(top, panels, {0, 0, 220}), 100) << "the path drawn over 2 m";
+  // Black ink below the plot (tick labels, axis name), and the 1 m scale bar in the legend: a
+  // 3 px line of 80 px (1 m at 4 px per 5 cm cell).
+  int ink_below = 0;
+  for (int r = panels.height - 40; r < panels.height; ++r) {
+    for (int c = 0; c < top.cols; ++c) ink_below += top.at<cv::Vec3b>(r, c)[0] < 60 ? 1 : 0;
+  }
+  EXPECT_GT(ink_below, 100);
+  int longest = 0;
+  for (int r = legend.y; r < legend.y + legend.height; ++r) {
+    int run = 0;
+    for (int c = 0; c < top.cols; ++c) {
+      run = top.at<cv::Vec3b>(r, c) == cv::Vec3b(0, 0, 0) ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+  }
+  EXPECT_EQ(longest, 80) << "the scale bar: 1 m";
 }
 
 }  // namespace

@@ -62,6 +62,26 @@ TEST(Import, SpotRos1BagBecomesAOneFrameDataset) {
   EXPECT_EQ(cv::countNonZero(depth), 65429);
   EXPECT_EQ(d.frames()[0].stamp_ns, s.first_stamp_ns);
   EXPECT_GT(s.first_stamp_ns, 1600000000LL * 1000000000LL);  // the header's stamp, not 0
+  // A bag has no ground truth: no empty gt/ and gt_depth/ folders that read as "truth missing".
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "dataset" / "depth"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "dataset" / "gt"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "dataset" / "gt_depth"));
+}
+
+// The Spot bag's messages arrive at 0, 0.196, 1.222 and 1.408 s (python3 rosbag read_messages),
+// the depth frame first.
+TEST(Import, AWindowOfTheBagSkipsAndCountsWhatLiesOutside) {
+  auto dir = test::scratch_dir("spot_window");
+  ImportOptions o = spot_options(dir);
+  o.end_s = 0.5;
+  const ImportSummary s = import_bag(o);
+  EXPECT_EQ(s.frames, 1u);
+  EXPECT_EQ(s.outside_window, 2u);
+  EXPECT_NE(describe(s).find("window: 2 messages"), std::string::npos) << describe(s);
+  dir = test::scratch_dir("spot_window_late");
+  o = spot_options(dir);
+  o.start_s = 0.1;  // after the only depth frame
+  expect_refused(o, "no message on /spot/depth/frontleft/image");
 }
 
 TEST(Import, CompressedDepthBagGivesTheSameDepthAsTheRawBag) {

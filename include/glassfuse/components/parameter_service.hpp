@@ -36,6 +36,8 @@ class ParameterService {
 
  private:
   bool known(const std::string& prefix) const;
+  bool known_name(const std::string& name) const;
+  std::string no_such_parameter(const std::string& name) const;
   void list(const msg::ParameterRequest& request, msg::ParameterReply& reply) const;
   void get(const msg::ParameterRequest& request, msg::ParameterReply& reply) const;
   void describe(const msg::ParameterRequest& request, msg::ParameterReply& reply) const;

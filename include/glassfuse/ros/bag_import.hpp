@@ -21,6 +21,9 @@ struct ImportOptions {
   std::string pose_topic;          // geometry_msgs/PoseStamped; optional, writes poses.csv
   std::optional<CameraIntrinsics> intrinsics;  // overrides CameraInfo
   StampSource stamps = StampSource::header;
+  // A time window, in seconds of receive time after the bag's first message: messages before
+  // `start_s` or after `end_s` are skipped (and counted). Unset: the whole bag.
+  std::optional<double> start_s, end_s;
   // Depth frames held in memory while no CameraInfo (or Range) has arrived yet; past this the
   // import fails rather than grow without bound.
   size_t max_frames_before_metadata = 100;
@@ -42,6 +45,7 @@ struct ImportSummary {
   uint64_t sonar_no_echo = 0;       // +inf ranges, written as max_range (the dataset's "no echo")
   uint64_t sonar_skipped = 0;       // NaN or -inf ranges, not written
   uint64_t invalid_depth_pixels = 0, out_of_range_depth_pixels = 0;  // 32FC1 pixels written as 0
+  uint64_t outside_window = 0;      // messages before --start or after --end, not read
   std::vector<TopicCount> ignored;  // topics in the bag that were not asked for
   int64_t first_stamp_ns = 0, last_stamp_ns = 0;
 };

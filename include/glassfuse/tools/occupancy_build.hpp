@@ -2,8 +2,10 @@
 // The job behind `glassfuse map`: two occupancy maps of a flight, one from the raw depth (the
 // baseline) and one from a result's fused depth and glass mask, in the poses' world frame; their
 // scores against DIR/scene.yaml when the dataset has one; .bt files and figures (docs/mapping.md).
+#include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "glassfuse/io/dataset.hpp"
 #include "glassfuse/occupancy/map_metric.hpp"
@@ -26,6 +28,7 @@ struct OccupancyMaps {
   size_t frames_without_result = 0;  // skipped: the result has no row for them (a dropped frame)
   double median_integrate_us = 0;  // one frame into one map
   std::optional<occupancy::MapScore> baseline_score, fused_score;  // with scene.yaml
+  std::vector<Eigen::Vector3d> trajectory;  // the camera's positions (poses.csv), drawn in the figures
 };
 
 // Throws io::DatasetError for a dataset without poses, a result of another size, unreadable files.
