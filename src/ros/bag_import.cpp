@@ -57,7 +57,9 @@ const TopicInfo* find_topic(BagReader& bag, const std::string& name, const char*
 // dataset appears complete or not at all.
 class StagingDir {
  public:
-  explicit StagingDir(const fs::path& target) : target_(target) {
+  // "ds/" names the folder ds (its parent was taken to be "ds": "no such folder for --out").
+  explicit StagingDir(const fs::path& given) : target_(given.has_filename() ? given : given.parent_path()) {
+    const fs::path& target = target_;
     if (fs::exists(target)) throw io::DatasetError(target.string() + ": already exists; importing never overwrites");
     const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
     if (!fs::is_directory(parent)) throw io::DatasetError(parent.string() + ": no such folder for --out");

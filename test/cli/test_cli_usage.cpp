@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kEchoDomain = 205, kNodeDomain = 206;  // this file's own (grep test/ before taking one)
+constexpr int kEchoDomain = 205, kNodeDomain = 206, kParamDomain = 209;  // this file's own (grep test/ first)
 
 struct Outcome {
   int exit_code = -1;
@@ -173,6 +173,19 @@ TEST_F(CliUsage, NodeStartLineNamesTheParameterFileAndOverrides) {
                          "--params", file, "--set", "speckle.r_in=12"});
   EXPECT_EQ(o.exit_code, 0) << o.output;
   EXPECT_TRUE(has(o, "parameters from " + file + ", --set speckle.r_in=12")) << o.output;
+}
+
+// `param get` of a mistyped name printed "speckle.r_inn = (not set)" before the node's refusal.
+TEST_F(CliUsage, ParamGetOfAMistypedNameSaysOnlyTheRefusalWithASuggestion) {
+  const std::string domain = std::to_string(kParamDomain);
+  const pid_t node = spawn_process({GLASSFUSE_CLI, "node", "--localhost", "--domain", domain, "--quiet", "--duration", "30"},
+                                   (root_ / "node.log").string());
+  ASSERT_GT(node, 0);
+  const Outcome o = run({"param", "get", "speckle.r_inn", "--localhost", "--domain", domain, "--timeout", "15"});
+  terminate_then_kill(node);
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_TRUE(has(o, "refused: speckle.r_inn: no such parameter; did you mean 'speckle.r_in'?")) << o.output;
+  EXPECT_FALSE(has(o, "(not set)")) << o.output;
 }
 
 }  // namespace

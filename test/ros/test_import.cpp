@@ -74,10 +74,12 @@ TEST(Import, AWindowOfTheBagSkipsAndCountsWhatLiesOutside) {
   auto dir = test::scratch_dir("spot_window");
   ImportOptions o = spot_options(dir);
   o.end_s = 0.5;
+  o.out += "/";  // as a shell completes a folder name: the folder, not a child of it
   const ImportSummary s = import_bag(o);
   EXPECT_EQ(s.frames, 1u);
   EXPECT_EQ(s.outside_window, 2u);
   EXPECT_NE(describe(s).find("window: 2 messages"), std::string::npos) << describe(s);
+  EXPECT_TRUE(fs::is_regular_file(dir / "dataset" / "dataset.yaml"));
   dir = test::scratch_dir("spot_window_late");
   o = spot_options(dir);
   o.start_s = 0.1;  // after the only depth frame
