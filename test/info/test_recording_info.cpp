@@ -11,6 +11,7 @@
 #include "glassfuse/info/recording_info.hpp"
 #include "glassfuse/io/dataset.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
+#include "glassfuse/ros/dataset_export.hpp"
 #include "ros/ros_test_data.hpp"
 
 namespace glassfuse::test {
@@ -113,6 +114,30 @@ TEST(RecordingInfo, Rosbag2DatabaseHasTheTopicsAndCountsOfItsTables) {
   EXPECT_NE(text.find("messages:  24374"), std::string::npos) << text;
   EXPECT_NE(text.find("duration:  19.612 s"), std::string::npos) << text;
   EXPECT_NE(text.find("2025-11-29"), std::string::npos) << text;
+}
+
+// An MCAP file (what export writes): every topic counted, and the counts its summary states agree.
+TEST(RecordingInfo, McapHasTheTopicsAndCountsExportWrote) {
+  const auto dir = scratch_dir("info_mcap");
+  const std::string dataset = make_small_dataset(dir / "dataset", {0, 100'000'000, 200'000'000, 300'000'000});
+  const std::string mcap = (dir / "flight.mcap").string();
+  const ros::ExportSummary exported = ros::export_dataset_mcap(dataset, "", mcap, ros::McapCompression::zstd);
+  const info::BagSummary s = info::summarize_bag(mcap);
+  EXPECT_EQ(s.format, "MCAP");
+  EXPECT_EQ(s.messages, exported.messages);
+  EXPECT_TRUE(s.damage.empty()) << s.damage;
+  const ros::Ros2Topics topics;
+  bool depth = false;
+  for (const auto& t : s.topics) {
+    EXPECT_EQ(t.stated, t.messages) << t.name << ": the summary's count";
+    if (t.name == topics.depth) {
+      depth = true;
+      EXPECT_EQ(t.messages, 4u);
+      EXPECT_EQ(t.type, "sensor_msgs/msg/Image");
+      EXPECT_NEAR(static_cast<double>(t.last_ns - t.first_ns) * 1e-9, 0.3, 1e-9);
+    }
+  }
+  EXPECT_TRUE(depth) << info::bag_text(s);
 }
 
 TEST(RecordingInfo, ACutBagShowsWhatWasReadAndSaysWhereItBroke) {
