@@ -63,6 +63,13 @@ void add_eval_command(CLI::App& app) {
         const auto rows = io::read_result(o->result);
         const auto with_glass = std::count_if(rows.begin(), rows.end(), [](const io::ResultFrame& f) { return f.detections > 0; });
         if (!o->figure.empty()) tools::write_figure(dataset, o->result, o->figure);
+        if (o->json) {
+          std::string path;
+          for (const char c : o->dataset) path += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+          std::cout << "{\"dataset\": \"" << path << "\", \"ground_truth\": false, \"frames\": " << rows.size()
+                    << ", \"frames_with_glass\": " << with_glass << "}\n";
+          return;
+        }
         std::cout << "no ground truth in " << o->dataset << " (no frame has a gt_mask): precision, recall and mIoU "
                   << "cannot be scored\nresult: " << rows.size() << " frames, " << with_glass << " with glass found"
                   << (o->figure.empty() ? "" : "; figure " + o->figure) << "\n";

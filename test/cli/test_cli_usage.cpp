@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "dds_tools/small_dataset.hpp"
+#include "glassfuse/io/dataset.hpp"
 #include "ros/ros_test_data.hpp"
 #include "support/spawn.hpp"
 
@@ -139,6 +140,29 @@ TEST_F(CliUsage, EvalFigureWithoutAFolderPartIsWrittenWhereEvalRuns) {
                         root_.string());
   EXPECT_EQ(o.exit_code, 0) << o.output;  // was: filesystem error: cannot create directories: Invalid argument []
   EXPECT_TRUE(fs::is_regular_file(root_ / "fig.png"));
+}
+
+TEST_F(CliUsage, EvalOfADatasetWithoutTruthSaysSoInsteadOfScoringZero) {
+  io::DatasetInfo info;
+  info.width = kSmallWidth;
+  info.height = kSmallHeight;
+  info.intrinsics = {30, 30, 15.5, 11.5};
+  const fs::path bare = root_ / "bare";
+  {
+    io::DatasetWriter writer(bare.string(), info);
+    for (int i = 0; i < 3; ++i) {
+      writer.add_frame(i, i * 100'000'000LL, cv::Mat(kSmallHeight, kSmallWidth, CV_16UC1, cv::Scalar(1500)), cv::Mat(), cv::Mat());
+    }
+    writer.close();
+  }
+  ASSERT_EQ(run({"process", bare.string(), "--out", (root_ / "result").string()}).exit_code, 0);
+  Outcome o = run({"eval", "--dataset", bare.string(), "--result", (root_ / "result").string()});
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_TRUE(has(o, "no ground truth in " + bare.string())) << o.output;  // was P/R/mIoU 0.0 0.0 0.0
+  EXPECT_TRUE(has(o, "result: 3 frames, 0 with glass found")) << o.output;
+  EXPECT_FALSE(has(o, "[dataset]")) << "no table of zeros: " << o.output;
+  o = run({"eval", "--dataset", bare.string(), "--result", (root_ / "result").string(), "--json"});
+  EXPECT_TRUE(has(o, "\"ground_truth\": false, \"frames\": 3")) << o.output;
 }
 
 TEST_F(CliUsage, EchoTimeoutAfterAStreamThatEndedExitsZero) {
