@@ -1,4 +1,4 @@
-// `glassfuse process DATASET --out RESULT [--preset NAME | --config FILE] [--set NAME=VALUE] [--prior-map MAP]`
+// `glassfuse process DATASET --out RESULT [--preset NAME | --params FILE] [--set NAME=VALUE] [--prior-map MAP]`
 #include <cstdio>
 #include <iostream>
 
