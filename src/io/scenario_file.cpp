@@ -170,7 +170,8 @@ void read_sensor(const Reader& r, const YAML::Node& k, sim::ToFSensorModel& m) {
              "psf_core_sigma_px", "scatter_fraction", "scatter_core_px", "scatter_exponent", "illuminator_aperture_m",
              "specular_lobe_deg", "multipath_strength", "multipath_cell_px", "double_glazing_gap_m"},
          "sensor");
-  std::string model = "radius_law";
+  // Absent, the model stays what it was (a suite row's override keeps its scenario's model).
+  std::string model = m.kind == sim::SensorModelKind::kPhysical ? "physical" : "radius_law";
   r.get(k, "model", model);
   if (model == "physical") m.kind = sim::SensorModelKind::kPhysical;
   else if (model == "radius_law") m.kind = sim::SensorModelKind::kRadiusLaw;

@@ -141,6 +141,17 @@ TEST(ToFSensor, TheRadiusLawModelStaysAsItWas) {
   EXPECT_NEAR(f.truth.speckle_radius_px, 26.0, 0.5);
 }
 
+TEST(ToFSensor, AnOverrideWithoutAModelKeepsTheScenariosModel) {
+  // A suite row's `sensor:` sweeps one parameter of its scenario's physical model.
+  sim::ToFSensorModel model;
+  model.kind = sim::SensorModelKind::kPhysical;
+  io::read_sensor_model("row", YAML::Load("{scatter_fraction: 0.15}"), model);
+  EXPECT_EQ(model.kind, sim::SensorModelKind::kPhysical);
+  EXPECT_DOUBLE_EQ(model.scatter_fraction, 0.15);
+  io::read_sensor_model("row", YAML::Load("{model: radius_law}"), model);
+  EXPECT_EQ(model.kind, sim::SensorModelKind::kRadiusLaw);
+}
+
 TEST(ToFSensor, ScenarioRefusesAnUnphysicalSensor) {
   EXPECT_THROW(facing_pane(1.0, "{model: physical, scatter_exponent: 2.0}"), io::ScenarioError);
   EXPECT_THROW(facing_pane(1.0, "{model: sharp}"), io::ScenarioError);
