@@ -136,4 +136,36 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   return blob;
 }
 
+double CircularityCheck::disk_circularity(const cv::Mat& metric, const cv::Mat& core, cv::Point2f centre, double radius_px,
+                                          float depth_m) {
+  const int r = static_cast<int>(std::ceil(radius_px));
+  const int cx = cvRound(centre.x), cy = cvRound(centre.y);
+  const cv::Rect box = cv::Rect(cx - r, cy - r, 2 * r + 1, 2 * r + 1) & cv::Rect(0, 0, metric.cols, metric.rows);
+  if (box.empty()) return 0.0;
+  const float band = static_cast<float>(params_.depth_band_m);
+  const double r2 = radius_px * radius_px;
+  binary_ = binary_buffer_.view(box.size(), CV_8UC1);
+  for (int y = 0; y < box.height; ++y) {
+    const float* m = metric.ptr<float>(box.y + y) + box.x;
+    const uint8_t* c = core.ptr<uint8_t>(box.y + y) + box.x;
+    uint8_t* out = binary_.ptr<uint8_t>(y);
+    const double dy = box.y + y - centre.y;
+    for (int x = 0; x < box.width; ++x) {
+      const double dx = box.x + x - centre.x;
+      const bool blob = (c[x] != 0) || (m[x] > 0.f && std::abs(m[x] - depth_m) <= band);
+      out[x] = blob && dx * dx + dy * dy <= r2 ? uint8_t{255} : uint8_t{0};
+    }
+  }
+  contours_.find(binary_);
+  double best_area = 0, best = 0;
+  for (int i = 0; i < contours_.count(); ++i) {
+    const double area = contours_.area(i), perimeter = contours_.perimeter(i);
+    if (area > best_area && perimeter > 0) {
+      best_area = area;
+      best = 4.0 * M_PI * area / (perimeter * perimeter);
+    }
+  }
+  return best;
+}
+
 }  // namespace glassfuse

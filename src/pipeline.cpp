@@ -382,12 +382,13 @@ void Pipeline::judge_cored(CandidateRecord& record, const CameraIntrinsics& intr
     return;
   }
   // The disk stands for the blob: its centre, size and box (the halo beyond it, and the frame it
-  // may touch, are not the speckle). Its fill is its roundness: every ring inside is mostly filled.
+  // may touch, are not the speckle). Its roundness is the outline of the blob inside the disk.
   SpeckleBlob& blob = record.blob;
   blob.centroid = record.disk.centre;
   blob.bbox = record.disk.bbox;
   blob.area_px = static_cast<float>(M_PI * record.disk.radius_px * record.disk.radius_px);
-  blob.circularity = static_cast<float>(record.disk.fill);
+  blob.circularity = static_cast<float>(
+      circularity_.disk_circularity(metric_, core_, record.disk.centre, record.disk.radius_px, blob.depth_m));
   blob.runs_out_of_patch = record.disk.reaches_limit;
   const double tolerance = params_.speckle.radius_tolerance * speckle_bank_step(params_.speckle);
   const bool judge_size = params_.speckle.scale_mode == ScaleMode::kSonar;

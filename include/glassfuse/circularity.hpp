@@ -44,6 +44,12 @@ class CircularityCheck {
                       const cv::Mat& core = cv::Mat());
   bool passes(const SpeckleBlob& blob) const { return blob.found && blob.circularity >= params_.threshold; }
 
+  // 4 pi A / P^2 of the blob's pixels (returns within the band of `depth_m`, and core pixels)
+  // inside the disk of `radius_px` about `centre`: a cored speckle's outline without the halo's
+  // reach beyond it (cored_speckle.hpp). The largest outline in the disk; 0 if none.
+  double disk_circularity(const cv::Mat& metric, const cv::Mat& core, cv::Point2f centre, double radius_px,
+                          float depth_m);
+
  private:
   CircularityParams params_;
   MatBuffer binary_buffer_;

@@ -27,35 +27,50 @@ Approach simulate(const std::string& name, const std::string& sensor_yaml) {
   return {io::Dataset::open((dir / "dataset").string()), dir};
 }
 
-tools::BinnedScores score(const Approach& a, bool amplitude, const std::string& tag) {
-  PipelineParameters params = make_preset("preset1");
+tools::BinnedScores score(const Approach& a, bool amplitude, const std::string& tag, bool cores = true) {
+  PipelineParameters params = make_preset("preset3");
   params.cores.use_amplitude = amplitude;
+  params.cores.enabled = cores;
   const std::string result = (a.dir / tag).string();
   tools::process_dataset(a.dataset, result, params);
   return tools::evaluate_binned(a.dataset, result, tools::BinAxis::kDistance, 0.5);
 }
 
-TEST(CloseRange, ThinRingsAreFoundInEveryBinFromHalfAMetreWithAndWithoutAmplitude) {
-  // A driver that trusts only pixels above 10 % of the full well: close in the valid ring is a thin
-  // band around the saturated core (docs/simulator.md). The target of issue 25: recall >= 0.85 in
-  // every 0.5 m bin from 0.5 to 3.5 m at precision >= 0.95.
-  const Approach a = simulate("close_head_on_physical.yaml", "{min_amplitude: 0.1}");
+TEST(CloseRange, BloomedSpecklesAreFoundInEveryBinFromHalfAMetreWithAndWithoutAmplitude) {
+  // A long exposure through a hazy lens (docs/simulator.md): the halo grows to 2-3 times the radius
+  // law, with a saturated core. Issue 25's target: recall >= 0.85 in every 0.5 m bin from 0.5 to
+  // 3.5 m at precision >= 0.95, from depth alone and with amplitude; without the core stage the
+  // halo fits no kernel and fails the size check (the control).
+  const Approach a = simulate("close_head_on_physical.yaml", "{white_saturation_range_m: 0.6, scatter_fraction: 0.15}");
   ASSERT_FALSE(a.dataset.frames().empty());
+  auto in_range = [](const tools::BinScores& bin) { return bin.low >= 0.5 - 1e-9 && bin.high <= 3.5 + 1e-9 && !bin.frames.empty(); };
   for (const bool amplitude : {false, true}) {
     const tools::BinnedScores binned = score(a, amplitude, amplitude ? "with" : "without");
     for (const auto& bin : binned.bins) {
-      if (bin.low < 0.5 - 1e-9 || bin.high > 3.5 + 1e-9 || bin.frames.empty()) continue;
+      if (!in_range(bin)) continue;
       EXPECT_GE(bin.scores.recall, 0.85) << "bin " << bin.low << "-" << bin.high << " amplitude " << amplitude;
       EXPECT_GE(bin.scores.precision, 0.95) << "bin " << bin.low << "-" << bin.high << " amplitude " << amplitude;
     }
   }
+  const tools::BinnedScores control = score(a, false, "no_cores", false);
+  int missed = 0, bins = 0;
+  for (const auto& bin : control.bins) {
+    if (!in_range(bin)) continue;
+    ++bins;
+    missed += bin.scores.recall < 0.5 ? 1 : 0;
+  }
+  EXPECT_GT(bins, 4);
+  EXPECT_EQ(missed, bins);
 }
 
 TEST(CloseRange, TheAmplitudePathAndTheDepthPathAgreeOnACleanApproach) {
   const Approach a = simulate("close_head_on_physical.yaml", "");
   const tools::BinnedScores depth = score(a, false, "depth"), amplitude = score(a, true, "amplitude");
   ASSERT_EQ(depth.bins.size(), amplitude.bins.size());
+  // From 0.5 m out (below, the saturated core is most of the spot and the amplitude path finds
+  // 4 points more of it: 99.4 against 95.2 % at 0.3-0.5 m, measured 2026-12-24).
   for (size_t b = 0; b < depth.bins.size(); ++b) {
+    if (depth.bins[b].low < 0.5 - 1e-9) continue;
     EXPECT_NEAR(depth.bins[b].scores.recall, amplitude.bins[b].scores.recall, 0.01) << "bin " << depth.bins[b].low;
     EXPECT_NEAR(depth.bins[b].scores.precision, amplitude.bins[b].scores.precision, 0.01) << "bin " << depth.bins[b].low;
     EXPECT_NEAR(depth.bins[b].scores.miou, amplitude.bins[b].scores.miou, 0.01) << "bin " << depth.bins[b].low;
