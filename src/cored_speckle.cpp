@@ -20,7 +20,7 @@ CoredDisk CoredDiskMeasure::measure(const cv::Mat& metric, const cv::Mat& core, 
   const int cx = cvRound(centre.x), cy = cvRound(centre.y);
   const int y0 = std::max(0, cy - max_radius_px), y1 = std::min(metric.rows - 1, cy + max_radius_px);
   const int x0 = std::max(0, cx - max_radius_px), x1 = std::min(metric.cols - 1, cx + max_radius_px);
-  const int limit2 = max_radius_px * max_radius_px;
+  const int limit2 = (max_radius_px + 1) * (max_radius_px + 1) - 1;  // the last ring whole
   for (int y = y0; y <= y1; ++y) {
     const float* m = metric.ptr<float>(y);
     const uint8_t* c = core.ptr<uint8_t>(y);
@@ -36,9 +36,13 @@ CoredDisk CoredDiskMeasure::measure(const cv::Mat& metric, const cv::Mat& core, 
   // Rings cut by the image's side count what lies inside it: a speckle there is clipped, not open.
   int radius = 0;
   long inside = 0, filled = 0;
+  bool edge_seen = false;
   for (size_t r = 0; r < rings; ++r) {
     if (ring_total_[r] == 0) continue;
-    if (r > 0 && ring_filled_[r] < min_ring_fill * ring_total_[r]) break;
+    if (r > 0 && ring_filled_[r] < min_ring_fill * ring_total_[r]) {
+      edge_seen = true;
+      break;
+    }
     inside += ring_total_[r];
     filled += ring_filled_[r];
     radius = static_cast<int>(r);
@@ -47,7 +51,7 @@ CoredDisk CoredDiskMeasure::measure(const cv::Mat& metric, const cv::Mat& core, 
   disk.found = true;
   disk.radius_px = radius + 0.5;
   disk.fill = inside > 0 ? static_cast<double>(filled) / static_cast<double>(inside) : 0.0;
-  disk.reaches_limit = radius >= max_radius_px;
+  disk.reaches_limit = !edge_seen;  // it went on to the search radius, or to the image's farthest pixel
   const cv::Rect image(0, 0, metric.cols, metric.rows);
   disk.bbox = cv::Rect(cx - radius, cy - radius, 2 * radius + 1, 2 * radius + 1) & image;
   const int fringe_limit = std::min(max_radius_px, static_cast<int>(std::lround(1.5 * radius)));

@@ -262,8 +262,9 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
     // a frame have dropouts.
     const bool saturation_seen = r.amplitude == AmplitudeStatus::kUsed;
     const double min_hole_radius = params_.cores.min_hole_share * r.expected_radius_px;
+    // At most half the budget: a scene of many saturated specks (lamps, chrome) leaves room for pairs.
     for (const CoreBlob& core : cores_.blobs()) {
-      if (r.candidates.size() >= budget) break;
+      if (r.candidates.size() >= (budget + 1) / 2) break;
       if (!saturation_seen && (core.area < M_PI * min_hole_radius * min_hole_radius || !core.round())) continue;
       CandidateRecord record;
       record.from_core = true;
@@ -374,7 +375,9 @@ void Pipeline::judge_cored(CandidateRecord& record, const CameraIntrinsics& intr
   }
   // The disk about the core, out to the largest halo the size check admits at the blob's distance.
   const double expected = expected_speckle_radius_px(params_.speckle, speckle_distance_m(record.blob, intrinsics));
-  const int reach = std::max(patch, static_cast<int>(std::ceil(1.25 * params_.cores.halo_factor * expected)));
+  // Never past the image's diagonal (a tiny depth would make the law's R enormous).
+  const double diagonal = std::hypot(metric_.cols, metric_.rows);
+  const int reach = static_cast<int>(std::ceil(std::min(diagonal, std::max<double>(patch, 1.25 * params_.cores.halo_factor * expected))));
   record.disk = cored_disk_.measure(metric_, core_, record.pixel, record.blob.depth_m,
                                     static_cast<float>(params_.circularity.depth_band_m), reach, params_.cores.min_ring_fill);
   if (!record.disk.found) {
@@ -412,15 +415,17 @@ bool Pipeline::looks_specular(const SpeckleBlob& blob) {
   // saturates only where a white one is closer than white_saturation_range: not a floating blob).
   if (amplitude_.empty() || !(params_.cores.specular_contrast > 0) || blob.core_pixels > 0) return true;
   const float band = static_cast<float>(params_.circularity.depth_band_m);
+  const uint16_t saturated = static_cast<uint16_t>(std::clamp(params_.cores.saturated_at, 1, 65535));
   uint16_t brightest = 0;
   blob_amplitudes_.clear();
   for (int y = blob.bbox.y; y < blob.bbox.br().y; ++y) {
     const uint16_t* a = amplitude_.ptr<uint16_t>(y);
     const float* m = metric_.ptr<float>(y);
-    const uint8_t* c = params_.cores.enabled ? core_.ptr<uint8_t>(y) : nullptr;
     for (int x = blob.bbox.x; x < blob.bbox.br().x; ++x) {
       const bool returned = (m[x] > 0.f) & (std::abs(m[x] - blob.depth_m) <= band);
-      if (returned || (c != nullptr && c[x] != 0)) brightest = std::max(brightest, a[x]);
+      if (!returned && m[x] > 0.f) continue;  // another surface's return
+      if (a[x] >= saturated) return true;     // saturated: the sensor's own word (core or ring)
+      brightest = std::max(brightest, a[x]);
       if (returned) blob_amplitudes_.push_back(a[x]);
     }
   }

@@ -274,8 +274,9 @@ std::vector<Simulator::DrawnSpot> Simulator::render_physical(const Pose& pose, c
       // The second pane's spot: the same direction (the parallax of a 1 cm illuminator offset over
       // a few cm is a fraction of a pixel), farther by the gap along the normal, through the first.
       const double t = scenario_.sensor.glass_transmittance;
-      const double farther = gap / std::max(1e-6, std::cos(g.off_axis_rad));
-      sources.push_back({g.u, g.v, g.depth_m + gap, g.range_m + farther, g.reflectance * t * t, g.off_axis_rad});
+      // The spot lies on the pane's normal through the camera: the range grows by the gap, the depth by its z.
+      sources.push_back({g.u, g.v, g.depth_m + gap * std::cos(g.off_axis_rad), g.range_m + gap, g.reflectance * t * t,
+                         g.off_axis_rad});
     }
   }
   SensorImage image = form_sensor_image(scenario_.sensor, cam.width, cam.height, intrinsics_.fx, intrinsics_.fy,

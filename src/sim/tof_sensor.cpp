@@ -46,7 +46,7 @@ void add_scattered(const ToFSensorModel& m, const cv::Mat& field, cv::Mat& out) 
   cv::filter2D(sums, scattered, CV_64F, kernel, cv::Point(-1, -1), 0, cv::BORDER_CONSTANT);
   cv::Mat fine;
   cv::resize(scattered, fine, padded.size(), 0, 0, cv::INTER_LINEAR);
-  out += m.scatter_fraction * fine(cv::Rect(0, 0, field.cols, field.rows));
+  out += std::clamp(m.scatter_fraction, 0.0, 1.0) * fine(cv::Rect(0, 0, field.cols, field.rows));
 }
 
 // One-bounce multipath: light the illuminator puts on patch j, reflected diffusely onto patch i and
@@ -139,7 +139,7 @@ SensorImage form_sensor_image(const ToFSensorModel& m, int width, int height, do
   // pi R / (4 Omega_pixel) times a white pixel's at r) through the lens's core and tail.
   const double pixel_solid_angle = 1.0 / (fx * fy);
   for (const SpecularSource& s : sources) {
-    if (s.range_m <= 0 || s.reflectance <= 0) continue;
+    if (s.range_m <= 0 || s.reflectance <= 0 || !(std::abs(s.u) < 1e6 && std::abs(s.v) < 1e6)) continue;
     const double power = a1 * M_PI * s.reflectance / (4.0 * pixel_solid_angle) *
                          std::pow(std::max(0.0, std::cos(s.off_axis_rad)), m.relative_illumination_exponent) /
                          (s.range_m * s.range_m);

@@ -39,6 +39,12 @@ inline msg::DepthFrame depth_message(const cv::Mat& depth, int64_t stamp_ns, uin
   return m;
 }
 
+// The glass mask of a FusedDepth message, as an image of its own.
+inline cv::Mat mask_of(const msg::FusedDepth& f) {
+  return cv::Mat(static_cast<int>(f.height()), static_cast<int>(f.width()), CV_8UC1,
+                 const_cast<uint8_t*>(f.glass_mask().data())).clone();
+}
+
 inline msg::Range range_message(float range_m, int64_t stamp_ns) {
   msg::Range r;
   r.header().stamp(msg_conversion::to_time(stamp_ns));

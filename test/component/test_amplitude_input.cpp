@@ -18,11 +18,6 @@ cv::Mat amplitude_image() {
   return amplitude;
 }
 
-cv::Mat mask_of(const msg::FusedDepth& f) {
-  return cv::Mat(static_cast<int>(f.height()), static_cast<int>(f.width()), CV_8UC1,
-                 const_cast<uint8_t*>(f.glass_mask().data())).clone();
-}
-
 TEST(AmplitudeConversion, AFrameWithAmplitudeGivesAViewOnItsPixels) {
   const cv::Mat depth = pane_frame_mm(), amplitude = amplitude_image();
   msg::DepthFrame m;

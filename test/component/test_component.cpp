@@ -10,11 +10,6 @@
 namespace glassfuse::test {
 namespace {
 
-cv::Mat mask_of(const msg::FusedDepth& f) {
-  return cv::Mat(static_cast<int>(f.height()), static_cast<int>(f.width()), CV_8UC1,
-                 const_cast<uint8_t*>(f.glass_mask().data())).clone();
-}
-
 TEST_F(ComponentTest, PublishesOneFusedDepthPerFrameWithTheInputsStampAndSeq) {
   start(81);
   const cv::Mat depth = pane_frame_mm();

@@ -23,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-constexpr int kDomain = 203;  // this file's own
+constexpr int kRecordLossDomain = 203;  // this file's own
 const char* const kTopic = "glassfuse/fused_depth";
 
 msg::FusedDepth fused(uint64_t seq) {
@@ -49,8 +49,8 @@ bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds tim
 }
 
 TEST(RecordLoss, FramesSentBeforeTheFirstReceivedAreMissing) {
-  dds::Participant node(loopback_options(kDomain));
-  dds::Participant ground(loopback_options(kDomain));
+  dds::Participant node(loopback_options(kRecordLossDomain));
+  dds::Participant ground(loopback_options(kRecordLossDomain));
   dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> writer(node, kTopic, "fused_writer");
   for (uint64_t seq = 0; seq < 17; ++seq) writer.write(fused(seq));  // nobody listens yet
   const fs::path out = fresh_folder("record_loss_late") / "result";
@@ -71,8 +71,8 @@ TEST(RecordLoss, FramesSentBeforeTheFirstReceivedAreMissing) {
 }
 
 TEST(RecordLoss, FramesLostToIoAreNotWrittenNotMalformed) {
-  dds::Participant node(loopback_options(kDomain + 1));
-  dds::Participant ground(loopback_options(kDomain + 1));
+  dds::Participant node(loopback_options(kRecordLossDomain + 1));
+  dds::Participant ground(loopback_options(kRecordLossDomain + 1));
   dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> writer(node, kTopic, "fused_writer");
   const fs::path out = fresh_folder("record_loss_io") / "result";
   dds_tools::FusedRecorder recorder(ground, kTopic, out.string());
