@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "glassfuse/mat_buffer.hpp"
+
 namespace glassfuse {
 
 const char* amplitude_status_name(AmplitudeStatus status) {
@@ -29,7 +31,7 @@ int SpeckleCores::find(const cv::Mat& valid, const cv::Mat& metric, const cv::Ma
                        cv::Mat& core) {
   valid.copyTo(detection_valid);
   core.create(valid.size(), CV_8UC1);
-  core.setTo(0);
+  set_zero(core);  // setTo allocates a buffer on each call
   blobs_.clear();
   if (!params_.enabled || roi.empty()) return 0;
   // With an amplitude image the sensor says which pixels saturated; without one the geometry must.
@@ -37,7 +39,12 @@ int SpeckleCores::find(const cv::Mat& valid, const cv::Mat& metric, const cv::Ma
                     : sonar_range_m     ? enclosed_holes(valid, metric, roi, *sonar_range_m, max_radius_px, core)
                                         : 0;
   if (cores > 0) {
-    detection_valid(roi).setTo(1, core(roi));
+    // By hand, not setTo with a mask: that allocates a buffer on every call (the pipeline allocates nothing per frame).
+    for (int y = roi.y; y < roi.br().y; ++y) {
+      const uint8_t* c = core.ptr<uint8_t>(y);
+      uint8_t* v = detection_valid.ptr<uint8_t>(y);
+      for (int x = roi.x; x < roi.br().x; ++x) v[x] = c[x] != 0 ? uint8_t{1} : v[x];
+    }
     collect_blobs(core, roi);
   }
   return cores;

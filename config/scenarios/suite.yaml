@@ -138,7 +138,8 @@ rows:
      preset: preset3, modes: close_modes, bins: distance,
      expected_failure: "1.0-2.5 m: the paper's empty-space rectangles (the speckle's box again on each side) reach the frame of a pane narrower than about 7 R"}
   - {id: close_exposure_short, table: close range, label: "Close head-on, short exposure", scenario: close_head_on_physical.yaml,
-     preset: preset3, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.12}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.12},
+     expected_failure: "precision: at a quarter of the exposure the 6 cm frame falls below the validity threshold past ~3 m, nothing bounds the empty region and the fill leaks out of the pane (P 49 %)"}
   - {id: close_exposure_long, table: close range, label: "Close head-on, long exposure", scenario: close_head_on_physical.yaml,
      preset: preset3, modes: close_modes, bins: distance, sensor: {white_saturation_range_m: 0.5}}
   - {id: close_clean_lens, table: close range, label: "Close head-on, clean lens (eta 1 %)", scenario: close_head_on_physical.yaml,
@@ -146,9 +147,11 @@ rows:
   - {id: close_hazy_lens, table: close range, label: "Close head-on, hazy lens (eta 15 %)", scenario: close_head_on_physical.yaml,
      preset: preset3, modes: close_modes, bins: distance, sensor: {scatter_fraction: 0.15}}
   - {id: close_high_threshold, table: close range, label: "Close head-on, validity 2 % of full well", scenario: close_head_on_physical.yaml,
-     preset: preset3, modes: close_modes, bins: distance, sensor: {min_amplitude: 0.02}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {min_amplitude: 0.02},
+     expected_failure: "sonar mode: the visible spot is a third of the configured law's R (a law it was not told: run calibrate-speckle); multi finds it, and its fill leaks where the frame is below the threshold"}
   - {id: close_thin_ring, table: close range, label: "Close head-on, validity 10 % (thin rings)", scenario: close_head_on_physical.yaml,
-     preset: preset3, modes: close_modes, bins: distance, sensor: {min_amplitude: 0.1}}
+     preset: preset3, modes: close_modes, bins: distance, sensor: {min_amplitude: 0.1},
+     expected_failure: "as validity 2 %: the spot is far below the law (calibrate-speckle), and the frame fades past the threshold"}
   - {id: close_no_saturation, table: close range, label: "Close head-on, no full well", scenario: close_head_on_physical.yaml,
      preset: preset3, modes: close_modes, bins: distance, sensor: {saturation: false}}
   - {id: close_no_multipath, table: close range, label: "Close head-on, no multipath", scenario: close_head_on_physical.yaml,
@@ -163,7 +166,8 @@ rows:
   - {id: physical_no_glass_room, table: close range, label: "No glass room, physical (FP frames)", scenario: no_glass_room.yaml,
      preset: preset3, modes: close_modes, sensor: {model: physical}}
   - {id: physical_shelving, table: close range, label: "Open shelving, physical (FP frames)", scenario: shelving_no_glass.yaml,
-     preset: preset3, modes: close_modes, sensor: {model: physical}}
+     preset: preset3, modes: close_modes, sensor: {model: physical},
+     expected_failure: "from depth alone: items floating at the sonar's range are speckle-sized islands (60/60); with the amplitude image they are not specular (0/60)"}
   - {id: physical_pole, table: close range, label: "Pole in open air, physical (FP frames)", scenario: pole_open_air.yaml,
      preset: preset3, modes: close_modes, sensor: {model: physical}}
 
