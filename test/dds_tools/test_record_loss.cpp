@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 constexpr int kRecordLossDomain = 203;  // this file's own
-const char* const kTopic = "glassfuse/fused_depth";
+const char* const kRecordLossTopic = "glassfuse/fused_depth";
 
 msg::FusedDepth fused(uint64_t seq) {
   msg::FusedDepth m;
@@ -51,10 +51,10 @@ bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds tim
 TEST(RecordLoss, FramesSentBeforeTheFirstReceivedAreMissing) {
   dds::Participant node(loopback_options(kRecordLossDomain));
   dds::Participant ground(loopback_options(kRecordLossDomain));
-  dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> writer(node, kTopic, "fused_writer");
+  dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> writer(node, kRecordLossTopic, "fused_writer");
   for (uint64_t seq = 0; seq < 17; ++seq) writer.write(fused(seq));  // nobody listens yet
   const fs::path out = fresh_folder("record_loss_late") / "result";
-  dds_tools::FusedRecorder recorder(ground, kTopic, out.string());
+  dds_tools::FusedRecorder recorder(ground, kRecordLossTopic, out.string());
   ASSERT_TRUE(recorder.wait_for_publisher(5s));
   ASSERT_TRUE(wait_until([&] { return writer.matched() > 0; }, 5s));
   for (uint64_t seq = 17; seq < 27; ++seq) {
@@ -73,9 +73,9 @@ TEST(RecordLoss, FramesSentBeforeTheFirstReceivedAreMissing) {
 TEST(RecordLoss, FramesLostToIoAreNotWrittenNotMalformed) {
   dds::Participant node(loopback_options(kRecordLossDomain + 1));
   dds::Participant ground(loopback_options(kRecordLossDomain + 1));
-  dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> writer(node, kTopic, "fused_writer");
+  dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> writer(node, kRecordLossTopic, "fused_writer");
   const fs::path out = fresh_folder("record_loss_io") / "result";
-  dds_tools::FusedRecorder recorder(ground, kTopic, out.string());
+  dds_tools::FusedRecorder recorder(ground, kRecordLossTopic, out.string());
   ASSERT_TRUE(recorder.wait_for_publisher(5s));
   ASSERT_TRUE(wait_until([&] { return writer.matched() > 0; }, 5s));
   for (uint64_t seq = 0; seq < 5; ++seq) writer.write(fused(seq));
