@@ -6,6 +6,7 @@
 
 #include "glassfuse/errors.hpp"
 #include "glassfuse/mat_buffer.hpp"
+#include "glassfuse/median.hpp"
 #include "glassfuse/pixel_bounds.hpp"
 #include "glassfuse/roi.hpp"
 #include "glassfuse/simd_clones.hpp"
@@ -219,10 +220,9 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
   if (r.valid_pixels) {
     const cv::Rect roi = speckle_roi(raw.size(), frame.intrinsics, params_.roi);
     if (params_.cores.enabled) {
-      static const cv::Mat kNoAmplitude;
       // A core lies inside its speckle: no hole larger than the size check's bound is one.
       const double bound = r.expected_radius_px * params_.speckle.radius_tolerance * speckle_bank_step(params_.speckle);
-      r.core_pixels = cores_.find(valid_, metric_, amplitude_.empty() ? kNoAmplitude : amplitude_, roi, sizing_range,
+      r.core_pixels = cores_.find(valid_, metric_, amplitude_, roi, sizing_range,
                                   bound, detection_valid_, core_);
     }
     const cv::Mat& detection_map = params_.cores.enabled ? detection_valid_ : valid_;
@@ -284,10 +284,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       record.disk_score = c.disk_score;
       record.ring_score = c.ring_score;
       record.kernel_radius = c.kernel_radius;
-      // The patch keeps the paper's 2 r_B around the kernel that found the candidate.
-      const int patch = std::max(params_.circularity.patch_radius, 2 * c.kernel_radius);
-      const int close = static_cast<int>(std::lround(params_.circularity.close_fraction * c.kernel_radius));
-      judge(record, frame.intrinsics, patch, close);
+      judge(record, frame.intrinsics);
       admit(record);
     }
   }
@@ -348,27 +345,32 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
   return r;
 }
 
-void Pipeline::judge(CandidateRecord& record, const CameraIntrinsics& intrinsics, int patch, int close) {
-  record.blob = circularity_.measure(metric_, record.pixel, patch, close);
+int Pipeline::patch_radius(int kernel_radius) const {
+  // The patch keeps the paper's 2 r_B around the kernel that found the candidate.
+  return std::max(params_.circularity.patch_radius, 2 * kernel_radius);
+}
+
+void Pipeline::measure_blob(CandidateRecord& record, const cv::Mat& core) {
+  const int close = static_cast<int>(std::lround(params_.circularity.close_fraction * record.kernel_radius));
+  record.blob = circularity_.measure(metric_, record.pixel, patch_radius(record.kernel_radius), close, core);
+}
+
+void Pipeline::judge(CandidateRecord& record, const CameraIntrinsics& intrinsics) {
+  measure_blob(record, cv::Mat());
   if (!record.blob.found) {
     record.outcome = CandidateOutcome::kNoBlob;
   } else if (record.blob.runs_out_of_patch) {
     record.outcome = CandidateOutcome::kNotIsland;
   } else if (!speckle_size_follows_law(record.blob, intrinsics, params_.speckle)) {
     record.outcome = CandidateOutcome::kWrongSize;
-  } else if (!circularity_.passes(record.blob)) {
-    record.outcome = CandidateOutcome::kNotCircular;
-  } else if (!looks_specular(record.blob)) {
-    record.outcome = CandidateOutcome::kNotSpecular;
   } else {
-    judge_surroundings(record, intrinsics, record.blob.bbox);
+    judge_shape(record, intrinsics, record.blob.bbox);
   }
 }
 
 void Pipeline::judge_cored(CandidateRecord& record, const CameraIntrinsics& intrinsics) {
-  const int patch = std::max(params_.circularity.patch_radius, 2 * record.kernel_radius);
-  const int close = static_cast<int>(std::lround(params_.circularity.close_fraction * record.kernel_radius));
-  record.blob = circularity_.measure(metric_, record.pixel, patch, close, core_);
+  measure_blob(record, core_);
+  const int patch = patch_radius(record.kernel_radius);
   if (!record.blob.found) {
     record.outcome = CandidateOutcome::kNoBlob;
     return;
@@ -400,13 +402,19 @@ void Pipeline::judge_cored(CandidateRecord& record, const CameraIntrinsics& intr
   } else if (judge_size && (record.disk.radius_px < expected / tolerance ||
                             record.disk.radius_px > expected * std::max(tolerance, params_.cores.halo_factor))) {
     record.outcome = CandidateOutcome::kWrongSize;
-  } else if (!circularity_.passes(blob)) {
-    record.outcome = CandidateOutcome::kNotCircular;
-  } else if (!looks_specular(blob)) {
-    record.outcome = CandidateOutcome::kNotSpecular;
   } else {
     // It floats in empty space beyond its halo's fringe, not beyond the disk.
-    judge_surroundings(record, intrinsics, record.disk.fringe_bbox);
+    judge_shape(record, intrinsics, record.disk.fringe_bbox);
+  }
+}
+
+void Pipeline::judge_shape(CandidateRecord& record, const CameraIntrinsics& intrinsics, const cv::Rect& surrounded) {
+  if (!circularity_.passes(record.blob)) {
+    record.outcome = CandidateOutcome::kNotCircular;
+  } else if (!looks_specular(record.blob)) {
+    record.outcome = CandidateOutcome::kNotSpecular;
+  } else {
+    judge_surroundings(record, intrinsics, surrounded);
   }
 }
 
@@ -415,7 +423,7 @@ bool Pipeline::looks_specular(const SpeckleBlob& blob) {
   // saturates only where a white one is closer than white_saturation_range: not a floating blob).
   if (amplitude_.empty() || !(params_.cores.specular_contrast > 0) || blob.core_pixels > 0) return true;
   const float band = static_cast<float>(params_.circularity.depth_band_m);
-  const uint16_t saturated = static_cast<uint16_t>(std::clamp(params_.cores.saturated_at, 1, 65535));
+  const uint16_t saturated = saturation_level(params_.cores);
   uint16_t brightest = 0;
   blob_amplitudes_.clear();
   for (int y = blob.bbox.y; y < blob.bbox.br().y; ++y) {
@@ -430,9 +438,7 @@ bool Pipeline::looks_specular(const SpeckleBlob& blob) {
     }
   }
   if (blob_amplitudes_.empty()) return brightest > 0;
-  auto middle = blob_amplitudes_.begin() + static_cast<std::ptrdiff_t>(blob_amplitudes_.size() / 2);
-  std::nth_element(blob_amplitudes_.begin(), middle, blob_amplitudes_.end());
-  return brightest >= params_.cores.specular_contrast * std::max<double>(1.0, *middle);
+  return brightest >= params_.cores.specular_contrast * std::max<double>(1.0, median_in_place(blob_amplitudes_));
 }
 
 void Pipeline::judge_surroundings(CandidateRecord& record, const CameraIntrinsics& intrinsics, const cv::Rect& surrounded) {

@@ -81,7 +81,7 @@ void SpeckleCores::collect_blobs(const cv::Mat& core, const cv::Rect& roi) {
 }
 
 int SpeckleCores::from_amplitude(const cv::Mat& metric, const cv::Mat& amplitude, const cv::Rect& roi, cv::Mat& core) {
-  const uint16_t level = static_cast<uint16_t>(std::clamp(params_.saturated_at, 1, 65535));
+  const uint16_t level = saturation_level(params_);
   int count = 0;
   for (int y = roi.y; y < roi.br().y; ++y) {
     const uint16_t* a = amplitude.ptr<uint16_t>(y);

@@ -104,8 +104,13 @@ class Pipeline {
   void fill_region(const GlassDetection& detection, int region, const CameraIntrinsics& intrinsics,
                    GlassDetection& out);
   void write_fused(const cv::Mat& raw);
-  void judge(CandidateRecord& record, const CameraIntrinsics& intrinsics, int patch, int close);
+  // Stage 4 for a disk/ring pair, and for a saturated core (the disk about it); both then judge_shape.
+  int patch_radius(int kernel_radius) const;
+  void measure_blob(CandidateRecord& record, const cv::Mat& core);
+  void judge(CandidateRecord& record, const CameraIntrinsics& intrinsics);
   void judge_cored(CandidateRecord& record, const CameraIntrinsics& intrinsics);
+  // Circularity, specularity, then surroundings (empty space around `surrounded`).
+  void judge_shape(CandidateRecord& record, const CameraIntrinsics& intrinsics, const cv::Rect& surrounded);
   // With an amplitude image: the blob is a specular return (see CoreParams::specular_contrast).
   bool looks_specular(const SpeckleBlob& blob);
   // Incidence, then empty space around `surrounded` (the blob's box, or a cored disk's fringe).

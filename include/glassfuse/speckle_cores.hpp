@@ -40,6 +40,11 @@ struct CoreParams {
   double specular_contrast = 4.0;
 };
 
+// The amplitude at which a pixel counts as saturated (cores.saturated_at, kept in [1, 65535]).
+inline uint16_t saturation_level(const CoreParams& params) {
+  return static_cast<uint16_t>(params.saturated_at < 1 ? 1 : params.saturated_at > 65535 ? 65535 : params.saturated_at);
+}
+
 // One connected core: a speckle candidate of its own, whatever the halo around it looks like.
 struct CoreBlob {
   cv::Point2f centroid;

@@ -245,8 +245,7 @@ std::vector<Simulator::DrawnSpot> Simulator::draw_specular_spots(const Pose& pos
     spot.pixels = g.pane ? draw_spot(spk, spot.shape, spot.u, spot.v, first_glass, static_cast<int>(i), glass_depth, clean, random)
                          : draw_spot(spk, spot.shape, spot.u, spot.v, first_solid, static_cast<int>(i), solid_depth, clean, random);
     spot.drawn = spot.pixels.valid > 0;
-    if (g.pane) frame.speckles += spot.drawn;
-    else frame.mirror_spots += spot.drawn;
+    count_spot(g, spot, frame);
   }
   return spots;
 }
@@ -308,8 +307,7 @@ std::vector<Simulator::DrawnSpot> Simulator::render_physical(const Pose& pose, c
     spot.shape.radius_px = std::sqrt((spot.pixels.valid + spot.pixels.saturated) / M_PI);
     spot.shape.core_px = std::sqrt(spot.pixels.saturated / M_PI);
     spot.drawn = spot.pixels.valid + spot.pixels.saturated > 0;
-    if (g.pane) frame.speckles += spot.drawn;
-    else frame.mirror_spots += spot.drawn;
+    count_spot(g, spot, frame);
   }
   return spots;
 }

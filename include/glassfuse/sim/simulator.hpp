@@ -72,6 +72,10 @@ class Simulator {
     double reflectance = 0;    // through any pane in front, both passes
   };
   std::vector<SpotGeometry> spot_geometry(const Pose& pose, double max_range_m) const;
+  // A drawn spot counts as a speckle (a pane's) or a mirror spot.
+  static void count_spot(const SpotGeometry& g, const DrawnSpot& spot, SimulatedFrame& frame) {
+    (g.pane ? frame.speckles : frame.mirror_spots) += spot.drawn ? 1 : 0;
+  }
   // The physical sensor model's frame (ToFSensorModel): depth, amplitude and the spots' truth.
   std::vector<DrawnSpot> render_physical(const Pose& pose, const std::vector<PixelReturn>& returns,
                                                      const std::vector<MultipathPatch>& patches, const cv::Mat& first_glass,
