@@ -192,6 +192,9 @@ std::vector<Entry> build_table() {
                     "paper mode: slope of the horizontal gradient relative to the plane's first-order slope"));
   t.push_back(field("reprojection.max_depth_m", &P::reprojection, &ReprojectionParams::max_depth_m, 0.1, 65.0,
                     "Fill depths beyond this are left empty, m"));
+  t.push_back(field("reprojection.enclosed_returns", &P::reprojection, &ReprojectionParams::enclosed_returns, 0, 1,
+                    "Returns the filled region encloses, on the pane's plane or at the speckle's range (its "
+                    "scattered halo), are glass too (false: the paper fills empty pixels only)"));
   t.push_back(field("map.enabled", &P::map, &MapParams::enabled, 0, 1,
                     "Remember confirmed panes in the world frame (needs poses) and fill them in later frames"));
   t.push_back(field("map.confirm_count", &P::map, &MapParams::confirm_count, 1, 100,

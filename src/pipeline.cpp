@@ -503,8 +503,65 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
       }
     }
   }
+  if (params_.reprojection.enclosed_returns) {
+    const cv::Rect taken_box = bounds.rect();
+    const double speckle_range =
+        detection.depth_m * std::hypot((detection.pixel.x - intrinsics.cx) / intrinsics.fx,
+                                       (detection.pixel.y - intrinsics.cy) / intrinsics.fy, 1.0);
+    filled += take_enclosed_returns(pane, taken_box, speckle_range, intrinsics, bounds);
+  }
   out.filled_pixels = filled;
   out.region = bounds.rect();
+}
+
+uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& box, double speckle_range_m,
+                                         const CameraIntrinsics& intrinsics, PixelBounds& bounds) {
+  if (box.empty()) return 0;
+  // Enclosed: glass on both sides along its row and along its column. A frame, a mullion or a
+  // transom reaches the region's edge on one axis at least, so it stays out; the halo's scattered
+  // returns, and whatever lies on the pane inside it, are taken.
+  column_first_.assign(static_cast<size_t>(box.width), box.br().y);
+  column_last_.assign(static_cast<size_t>(box.width), box.y - 1);
+  for (int y = box.y; y < box.br().y; ++y) {
+    const uint8_t* m = result_.mask.ptr<uint8_t>(y);
+    for (int i = 0; i < box.width; ++i) {
+      if (m[box.x + i] == 0) continue;
+      column_first_[static_cast<size_t>(i)] = std::min(column_first_[static_cast<size_t>(i)], y);
+      column_last_[static_cast<size_t>(i)] = y;
+    }
+  }
+  const float band = static_cast<float>(params_.circularity.depth_band_m);
+  const float range = static_cast<float>(speckle_range_m);
+  uint32_t taken = 0;
+  for (int y = box.y; y < box.br().y; ++y) {
+    uint8_t* m = result_.mask.ptr<uint8_t>(y);
+    const float* z = metric_.ptr<float>(y);
+    float* f = fill_.ptr<float>(y);
+    int first = box.br().x, last = box.x - 1;
+    for (int x = box.x; x < box.br().x; ++x) {
+      if (m[x] != 0) {
+        first = std::min(first, x);
+        last = x;
+      }
+    }
+    if (last - first < 2) continue;
+    pane.span(y, first, last + 1, span_depth_.data());
+    const float ray_y = static_cast<float>((y - intrinsics.cy) / intrinsics.fy);
+    for (int x = first + 1; x < last; ++x) {
+      const size_t column = static_cast<size_t>(x - box.x);
+      if (m[x] != 0 || !(z[x] > 0.f) || y <= column_first_[column] || y >= column_last_[column]) continue;
+      const float pane_z = span_depth_[static_cast<size_t>(x - first)];
+      const float ray_x = static_cast<float>((x - intrinsics.cx) / intrinsics.fx);
+      const float path = z[x] * std::sqrt(1.f + ray_x * ray_x + ray_y * ray_y);
+      // On the pane's plane, or at the speckle's own range: light the lens scattered from it.
+      if (!(pane_z > 0.f) || (std::abs(z[x] - pane_z) > band && std::abs(path - range) > band)) continue;
+      m[x] = 255;
+      f[x] = pane_z;
+      ++taken;
+      bounds.add(x, y);
+    }
+  }
+  return taken;
 }
 
 void Pipeline::set_output(cv::Mat fused, cv::Mat mask) {

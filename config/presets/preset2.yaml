@@ -71,6 +71,7 @@ glassfuse:
       mode: plane  # paper | plane
       gradient_gain: 1.0  # paper mode only
       max_depth_m: 10.0  # m
+      enclosed_returns: true  # returns enclosed by the fill on the pane or at the speckle's range are glass
     map:  # the pane map (docs/map.md); the same in every preset
       enabled: true  # needs poses; without them nothing changes
       confirm_count: 3  # observations before a pane is drawn

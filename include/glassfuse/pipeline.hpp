@@ -10,6 +10,8 @@
 #include "glassfuse/cored_speckle.hpp"
 #include "glassfuse/depth_image.hpp"
 #include "glassfuse/pipeline_parameters.hpp"
+#include "glassfuse/pixel_bounds.hpp"
+#include "glassfuse/reprojection.hpp"
 #include "glassfuse/speckle_scales.hpp"
 
 namespace glassfuse {
@@ -103,6 +105,10 @@ class Pipeline {
   double speckle_offset_x(const CameraIntrinsics& intrinsics) const;
   void fill_region(const GlassDetection& detection, int region, const CameraIntrinsics& intrinsics,
                    GlassDetection& out);
+  // Returns that the filled region encloses and that lie on the pane, or carry the speckle's own
+  // path length (its halo): the pane is there too. Returns how many pixels it took.
+  uint32_t take_enclosed_returns(const PaneDepth& pane, const cv::Rect& box, double speckle_range_m,
+                                 const CameraIntrinsics& intrinsics, PixelBounds& bounds);
   void write_fused(const cv::Mat& raw);
   // Stage 4 for a disk/ring pair, and for a saturated core (the disk about it); both then judge_shape.
   int patch_radius(int kernel_radius) const;
@@ -135,6 +141,7 @@ class Pipeline {
   cv::Mat occupied_;   // CV_8UC1 1 where a pixel bounds the pane (plane_cut.hpp)
   cv::Mat fill_;       // CV_32FC1 fill depth where mask_ is set
   std::vector<float> span_depth_;  // the pane's depth along one run of a region
+  std::vector<int> column_first_, column_last_;  // a filled box's rows of glass, per column
   std::vector<TrackObservation> observations_;
   std::vector<int> observation_candidate_;
   std::vector<std::pair<double, size_t>> ranked_;  // (isolation, pair index)

@@ -19,6 +19,9 @@ struct ReprojectionParams {
   FillMode mode = FillMode::kPlane;
   double gradient_gain = 1.0;  // kPaper only: 1 = the first-order slope of the plane model
   double max_depth_m = 10.0;   // pixels whose fill would lie farther are left empty
+  // Returns the filled region encloses on the pane's plane or at the speckle's range (its halo)
+  // are glass too (docs/pipeline.md, "8. Fill"); false: only empty pixels are filled (the paper).
+  bool enclosed_returns = true;
 };
 
 // The pane through the speckle's 3D point, perpendicular to the speckle's ray.

@@ -56,6 +56,58 @@ TEST(Pipeline, ConfirmsTheSpeckleOnTheSecondFrameAndFillsThePane) {
   EXPECT_FLOAT_EQ(second.fused.at<float>(10, 10), 2.0f);
 }
 
+// A blooming speckle's scattered light: sparse returns across the pane at the speckle's own range
+// (a sphere about the camera), and a box held 0.5 m in front of the pane inside it.
+TEST(Pipeline, ReturnsEnclosedOnThePaneOrAtTheSpecklesRangeAreGlassAndOthersAreNot) {
+  const auto& k = vga_intrinsics();
+  const cv::Point2f speckle(330.f, 230.f);
+  auto ray_norm = [&](double x, double y) { return std::hypot((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0); };
+  const double speckle_range = 2.0 * ray_norm(speckle.x, speckle.y);
+  cv::Mat depth = framed_pane(kPane, 2.0f);
+  const cv::Rect box(160, 300, 24, 24);
+  auto is_halo = [&](int x, int y) { return std::hypot(x - speckle.x, y - speckle.y) >= 40 && !box.contains({x, y}); };
+  int halo = 0;
+  for (int y = kPane.y + 3; y < kPane.br().y - 3; y += 7) {
+    for (int x = kPane.x + 3; x < kPane.br().x - 3; x += 7) {
+      if (!is_halo(x, y)) continue;
+      depth.at<float>(y, x) = static_cast<float>(speckle_range / ray_norm(x, y));
+      ++halo;
+    }
+  }
+  depth(box).setTo(1.5f);
+  draw_speckle(depth, speckle, 16.f, 2.0f, 5.f);
+  cv::Mat truth(depth.size(), CV_8UC1, cv::Scalar(0));
+  truth(kPane).setTo(255);
+  truth(box).setTo(0);
+
+  for (const bool enclosed : {true, false}) {
+    PipelineParameters params;
+    params.reprojection.enclosed_returns = enclosed;
+    Pipeline pipeline(params);
+    const PipelineResult& r = pipeline.process(frame_of(depth, 0), sonar_at(2.0, 0));
+    ASSERT_EQ(r.detections.size(), 1u) << enclosed;
+    int halo_in_mask = 0;
+    for (int y = kPane.y + 3; y < kPane.br().y - 3; y += 7) {
+      for (int x = kPane.x + 3; x < kPane.br().x - 3; x += 7) {
+        if (is_halo(x, y)) halo_in_mask += r.mask.at<uint8_t>(y, x) != 0;
+      }
+    }
+    EXPECT_EQ(cv::countNonZero(r.mask(box)), 0) << "a box in front of the pane is not glass";
+    const cv::Mat outside = r.mask.clone();
+    outside(kPane).setTo(0);
+    EXPECT_EQ(cv::countNonZero(outside), 0) << "the frame and the wall are not glass";
+    if (enclosed) {
+      EXPECT_EQ(halo_in_mask, halo);
+      EXPECT_EQ(cv::countNonZero(r.mask ^ truth), 0);
+    } else {
+      EXPECT_EQ(halo_in_mask, 0) << "the paper fills empty pixels only";
+      // The halo's returns, and a few rim pixels of the speckle outside its measured box.
+      EXPECT_GE(cv::countNonZero(r.mask ^ truth), halo);
+      EXPECT_LE(cv::countNonZero(r.mask ^ truth), halo + 8);
+    }
+  }
+}
+
 TEST(Pipeline, SixteenBitInputGivesSixteenBitOutputInMillimetres) {
   cv::Mat depth = framed_pane(kPane, 1.5f);
   draw_speckle(depth, {320.f, 240.f}, 16.f, 1.5f, 5.f);
