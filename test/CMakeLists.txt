@@ -82,9 +82,10 @@ set(GLASSFUSE_SYSTEM_PYTHON "/usr/bin/python3" CACHE FILEPATH "Debian's python3 
 # sqlite3 itself: the tests edit copies of a real rosbag2 database.
 pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros/test_mcap_interop.cpp ros/test_hostile_sizes.cpp
-          ros/test_rosbag_interop.cpp ros/test_import_amplitude.cpp
-  LIBS glassfuse_ros glassfuse_tools PkgConfig::TEST_SQLITE3 GTest::gtest_main)
+          ros/test_rosbag_interop.cpp ros/test_import_amplitude.cpp ros/test_scene_channels.cpp
+  LIBS glassfuse_ros glassfuse_tools glassfuse_scene PkgConfig::TEST_SQLITE3 GTest::gtest_main)
 target_compile_definitions(test_ros PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GLASSFUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs"
   GLASSFUSE_ROSBAG_WRITE="${PROJECT_SOURCE_DIR}/tools/rosbag-write/write_bag.py"
   GLASSFUSE_SYSTEM_PYTHON="${GLASSFUSE_SYSTEM_PYTHON}")

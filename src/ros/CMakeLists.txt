@@ -12,8 +12,12 @@ target_include_directories(glassfuse_ros_messages PUBLIC "${PROJECT_SOURCE_DIR}/
 target_link_libraries(glassfuse_ros_messages PUBLIC glassfuse_core glassfuse_ros2_msgs glassfuse_msgs opencv_imgcodecs)
 glassfuse_strict(glassfuse_ros_messages)
 glassfuse_fuzz_coverage(glassfuse_ros_messages)
+# The ros2msg schema texts alone (no dependencies): for the MCAP writer and the scene channels (src/scene).
+add_library(glassfuse_ros2_schemas STATIC ros2_definitions.cpp)
+target_include_directories(glassfuse_ros2_schemas PUBLIC "${PROJECT_SOURCE_DIR}/include")
+glassfuse_strict(glassfuse_ros2_schemas)
 add_library(glassfuse_ros STATIC bag_reader.cpp ros1_bag_reader.cpp rosbag2_sqlite_reader.cpp mcap_reader.cpp chunk_decompress.cpp
-  bag_import.cpp mcap_writer.cpp ros2_definitions.cpp dataset_export.cpp)
-target_link_libraries(glassfuse_ros PUBLIC glassfuse_io glassfuse_ros_messages PRIVATE PkgConfig::ROS_DEPS BZip2::BZip2 ZLIB::ZLIB Threads::Threads)
+  bag_import.cpp mcap_writer.cpp dataset_export.cpp)
+target_link_libraries(glassfuse_ros PUBLIC glassfuse_io glassfuse_ros_messages glassfuse_ros2_schemas glassfuse_scene PRIVATE PkgConfig::ROS_DEPS BZip2::BZip2 ZLIB::ZLIB Threads::Threads)
 glassfuse_strict(glassfuse_ros)
 glassfuse_fuzz_coverage(glassfuse_ros)  # the bag readers and the chunk decompressor
