@@ -20,7 +20,7 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--mcap", o->mcap, "MCAP file to write (must not exist, see --overwrite)")->required();
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing MCAP file that glassfuse wrote (never another file)");
   cmd->add_flag("--force-pair", o->force_pair, "Use a result that names another dataset (RESULT/dataset_id) anyway");
-  cmd->add_option("--result", o->result, "Result folder of `process` or `record` to add as fused depth and mask")
+  cmd->add_option("--result", o->result, "Result folder of `process` or `record` to add: fused depth, mask, detections and its map.yaml as the pane map")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--compression", o->compression, "Chunk compression: none, zstd or lz4")
       ->check(CLI::IsMember({"none", "zstd", "lz4"}))
@@ -37,7 +37,8 @@ void add_export_command(CLI::App& app) {
     const auto s = ros::export_dataset_mcap(o->dataset, o->result, o->mcap, ros::parse_mcap_compression(o->compression),
                                             o->topics, std::ref(bar), o->force_pair);
     std::cout << "exported " << s.frames << " frames, " << s.sonar << " sonar readings, " << s.results << " results, "
-              << s.amplitude << " amplitude images ("
+              << s.amplitude << " amplitude images, " << s.poses << " poses, " << s.detections << " detections, "
+              << s.panes << " map panes ("
               << s.messages << " messages) -> " << o->mcap << "\n";
   });
 }

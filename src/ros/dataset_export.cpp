@@ -1,15 +1,80 @@
 #include "glassfuse/ros/dataset_export.hpp"
 
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "glassfuse/io/dataset.hpp"
 #include "glassfuse/io/dataset_id.hpp"
+#include "glassfuse/io/map_file.hpp"
 #include "glassfuse/ros/conversion.hpp"
+#include "glassfuse/scene/scene_messages.hpp"
 
 namespace glassfuse::ros {
 
 namespace fs = std::filesystem;
+
+scene::SceneNames scene_names(const Ros2Topics& topics) {
+  scene::SceneNames names;
+  names.detections = topics.detections;
+  names.camera_frame = topics.frame_id;
+  names.sonar_frame = topics.sonar_frame_id;
+  return names;
+}
+
+std::vector<scene::ScenePane> scene_panes(const io::MapFile& map) {
+  std::vector<scene::ScenePane> out;
+  for (const io::MapFilePane& p : map.panes) {
+    scene::ScenePane pane;
+    pane.id = p.id;
+    pane.outline = p.polygon;
+    pane.observations = p.observations;
+    pane.confirmed = p.confirmed;
+    out.push_back(std::move(pane));
+  }
+  return out;
+}
+
+namespace {
+
+// A result folder keeps each frame's images and detection count, not the detections themselves: the
+// exported ones are the mask's connected regions (box, pixel count, centroid, mean fused depth, and
+// whether the map filled them, from source/), with what only the pipeline knew (the plane, track id,
+// hits, circularity, empty ratio) left 0. docs/ros.md says so.
+scene::FrameDetections export_detections(const io::ResultFrame& row, const cv::Mat& fused_mm, const cv::Mat& glass,
+                                         const cv::Mat& source, double depth_scale, int64_t stamp_ns) {
+  scene::FrameDetections f;
+  f.stamp_ns = stamp_ns;
+  f.seq = static_cast<uint64_t>(row.dataset_index());
+  f.sonar_range = std::numeric_limits<float>::quiet_NaN();
+  f.processing_us = row.processing_us;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(glass > 0, labels, stats, centroids, 8, CV_32S);
+  for (int i = 1; i < n; ++i) {
+    scene::SceneDetection d;
+    d.u = static_cast<float>(centroids.at<double>(i, 0));
+    d.v = static_cast<float>(centroids.at<double>(i, 1));
+    d.x_offset = static_cast<uint32_t>(stats.at<int>(i, cv::CC_STAT_LEFT));
+    d.y_offset = static_cast<uint32_t>(stats.at<int>(i, cv::CC_STAT_TOP));
+    d.width = static_cast<uint32_t>(stats.at<int>(i, cv::CC_STAT_WIDTH));
+    d.height = static_cast<uint32_t>(stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    d.filled_pixels = static_cast<uint32_t>(stats.at<int>(i, cv::CC_STAT_AREA));
+    const cv::Mat region = labels == i;
+    d.depth = static_cast<float>(cv::mean(fused_mm, region)[0] * depth_scale);
+    if (!source.empty()) d.source = cv::mean(source, region)[0] > 1.5 ? 1 : 0;  // 1 speckle, 2 map
+    f.detections.push_back(d);
+  }
+  return f;
+}
+
+void export_scene(McapWriter& mcap, const scene::SceneMessage& m) {
+  const auto t = static_cast<uint64_t>(m.stamp_ns);
+  mcap.write(m.topic, m.schema_name, t, t, m.cdr);
+}
+
+}  // namespace
 
 ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::string& result_dir,
                                   const std::string& mcap_path, McapCompression compression, const Ros2Topics& topics,
@@ -21,30 +86,32 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
   if (!result_dir.empty()) {
     for (const auto& r : io::read_result(result_dir)) results[r.index] = r;
   }
-  McapWriter mcap(mcap_path, compression);
-  const uint16_t depth = mcap.add_ros2_channel(topics.depth, "sensor_msgs/msg/Image");
-  const uint16_t camera_info = mcap.add_ros2_channel(topics.camera_info, "sensor_msgs/msg/CameraInfo");
-  const uint16_t range = mcap.add_ros2_channel(topics.range, "sensor_msgs/msg/Range");
-  // The amplitude (mono16) on its own topic, only when the dataset has one.
-  uint16_t amplitude = 0;
-  bool has_amplitude = false;
-  for (const io::DatasetFrame& frame : dataset.frames()) has_amplitude = has_amplitude || !frame.amplitude.empty();
-  if (has_amplitude) amplitude = mcap.add_ros2_channel(topics.amplitude, "sensor_msgs/msg/Image");
-  uint16_t fused = 0, mask = 0;
-  if (!results.empty()) {
-    fused = mcap.add_ros2_channel(topics.fused, "sensor_msgs/msg/Image");
-    mask = mcap.add_ros2_channel(topics.mask, "sensor_msgs/msg/Image");
+  std::optional<io::MapFile> map;
+  if (!result_dir.empty() && fs::exists(fs::path(result_dir) / "map.yaml")) {
+    map = io::read_map_file((fs::path(result_dir) / "map.yaml").string());
   }
+  const scene::SceneNames names = scene_names(topics);
+  // Every channel is declared with its first message (McapWriter::write(topic, type, ...)): a
+  // dataset without sonar, amplitude, poses or a result declares none of their channels.
+  McapWriter mcap(mcap_path, compression);
 
-  // Frames and sonar interleaved by stamp, as a recorder would have received them.
+  // Frames, sonar and poses interleaved by stamp, as a recorder would have received them.
   ExportSummary s;
   const auto& frames = dataset.frames();
   const auto& sonar = dataset.sonar();
-  size_t f = 0, r = 0;
-  while (f < frames.size() || r < sonar.size()) {
-    if (r < sonar.size() && (f == frames.size() || sonar[r].stamp_ns < frames[f].stamp_ns)) {
+  const auto& poses = dataset.poses();
+  size_t f = 0, r = 0, p = 0;
+  while (f < frames.size() || r < sonar.size() || p < poses.size()) {
+    const int64_t next_frame = f < frames.size() ? frames[f].stamp_ns : std::numeric_limits<int64_t>::max();
+    if (p < poses.size() && poses[p].stamp_ns <= next_frame && (r == sonar.size() || poses[p].stamp_ns <= sonar[r].stamp_ns)) {
+      export_scene(mcap, scene::transform_message(poses[p], names));
+      ++p;
+      ++s.poses;
+      continue;
+    }
+    if (r < sonar.size() && sonar[r].stamp_ns < next_frame) {
       const auto stamp = static_cast<uint64_t>(sonar[r].stamp_ns);
-      mcap.write(range, stamp, stamp,
+      mcap.write(topics.range, "sensor_msgs/msg/Range", stamp, stamp,
                  encode_cdr(range_message(dataset.sonar_reading(sonar[r]), info.sonar_field_of_view, topics.sonar_frame_id)));
       ++r;
       ++s.sonar;
@@ -59,30 +126,47 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
       raw.convertTo(mm, CV_16UC1, 1000.0);
       raw = mm;
     }
-    mcap.write(depth, stamp, stamp, encode_cdr(image_message(raw, frame.stamp_ns, topics.frame_id)));
+    mcap.write(topics.depth, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image_message(raw, frame.stamp_ns, topics.frame_id)));
     const cv::Mat amplitude_image = dataset.load_amplitude(f);
     if (!amplitude_image.empty()) {
       sensor_msgs::msg::Image image = image_message(amplitude_image, frame.stamp_ns, topics.frame_id);
       image.encoding("mono16");  // what ToF drivers call their amplitude / IR image
-      mcap.write(amplitude, stamp, stamp, encode_cdr(image));
+      mcap.write(topics.amplitude, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image));
       ++s.amplitude;
     }
-    mcap.write(camera_info, stamp, stamp,
+    mcap.write(topics.camera_info, "sensor_msgs/msg/CameraInfo", stamp, stamp,
                encode_cdr(camera_info_message(info.width, info.height, info.intrinsics, frame.stamp_ns, topics.frame_id)));
     const auto result = results.find(frame.index);
     if (result != results.end()) {
       const cv::Mat fused_mm = cv::imread((fs::path(result_dir) / result->second.fused).string(), cv::IMREAD_UNCHANGED);
       const cv::Mat glass = cv::imread((fs::path(result_dir) / result->second.mask).string(), cv::IMREAD_UNCHANGED);
-      if (fused_mm.type() != CV_16UC1 || glass.type() != CV_8UC1) {
+      if (fused_mm.type() != CV_16UC1 || glass.type() != CV_8UC1 || fused_mm.size() != glass.size()) {
         throw io::DatasetError(result_dir + ": frame " + std::to_string(frame.index) + " has unreadable fused/mask PNGs");
       }
-      mcap.write(fused, stamp, stamp, encode_cdr(image_message(fused_mm, frame.stamp_ns, topics.frame_id)));
-      mcap.write(mask, stamp, stamp, encode_cdr(image_message(glass, frame.stamp_ns, topics.frame_id)));
+      cv::Mat source;
+      if (!result->second.source.empty()) {
+        source = cv::imread((fs::path(result_dir) / result->second.source).string(), cv::IMREAD_UNCHANGED);
+        if (source.type() != CV_8UC1 || source.size() != glass.size()) {
+          throw io::DatasetError(result_dir + ": frame " + std::to_string(frame.index) + " has an unreadable source PNG");
+        }
+      }
+      mcap.write(topics.fused, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image_message(fused_mm, frame.stamp_ns, topics.frame_id)));
+      mcap.write(topics.mask, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image_message(glass, frame.stamp_ns, topics.frame_id)));
+      const scene::FrameDetections detections =
+          export_detections(result->second, fused_mm, glass, source, info.depth_scale, frame.stamp_ns);
+      export_scene(mcap, scene::detections_message(detections, names));
+      s.detections += detections.detections.size();
       ++s.results;
     }
     ++f;
     ++s.frames;
     if (progress) progress(f, frames.size());
+  }
+  // The result's pane map, once, at its stamp (or the last frame's when it has none).
+  if (map) {
+    const int64_t stamp = map->stamp_ns != 0 || frames.empty() ? map->stamp_ns : frames.back().stamp_ns;
+    export_scene(mcap, scene::pane_map_message(scene_panes(*map), stamp, names));
+    s.panes = map->panes.size();
   }
   mcap.close();
   s.messages = mcap.messages();

@@ -171,6 +171,14 @@ void McapWriter::write(uint16_t channel, uint64_t log_time_ns, uint64_t publish_
   if (chunk_.size() >= chunk_bytes_) flush_chunk();
 }
 
+void McapWriter::write(const std::string& topic, const std::string& type, uint64_t log_time_ns, uint64_t publish_time_ns,
+                       const std::vector<uint8_t>& data) {
+  if (closed_) throw BagError(path_ + ": write after close");
+  auto it = channel_ids_.find({topic, type});
+  if (it == channel_ids_.end()) it = channel_ids_.emplace(std::make_pair(topic, type), add_ros2_channel(topic, type)).first;
+  write(it->second, log_time_ns, publish_time_ns, data);
+}
+
 void McapWriter::flush_chunk() {
   if (chunk_.empty()) return;
   const std::vector<uint8_t> records = compress(compression_, chunk_);

@@ -3,11 +3,14 @@
 // tools/mcap-check/mcap-check.mjs (installed by scripts/install-deps).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "glassfuse/io/dataset.hpp"
+#include "glassfuse/io/map_file.hpp"
 #include "glassfuse/io/scenario_file.hpp"
 #include "glassfuse/pipeline_parameters.hpp"
 #include "glassfuse/ros/bag_import.hpp"
@@ -32,6 +35,18 @@ std::string data_field(const cv::Mat& image) {
   return "\"data\":{\"bytes\":" + std::to_string(bytes) + ",\"sum\":" + std::to_string(sum) + ",";
 }
 
+// The number after `key` (a JSON field such as "\"x\":") at or after `from` in `line`; NaN if absent.
+double interop_number(const std::string& line, const std::string& key, size_t from = 0) {
+  const size_t at = line.find(key, from);
+  return at == std::string::npos ? std::nan("") : std::strtod(line.c_str() + at + key.size(), nullptr);
+}
+
+size_t interop_count(const std::string& line, const std::string& part) {
+  size_t n = 0;
+  for (size_t at = line.find(part); at != std::string::npos; at = line.find(part, at + 1)) ++n;
+  return n;
+}
+
 TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
   const auto dir = test::scratch_dir("interop_export");
   sim::Scenario scenario = io::load_scenario(std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/head_on_clear.yaml");
@@ -41,6 +56,10 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
   tools::process_dataset(dataset, (dir / "result").string(), make_preset("preset1"));
   const std::string mcap = (dir / "flight.mcap").string();
   const ExportSummary e = export_dataset_mcap((dir / "dataset").string(), (dir / "result").string(), mcap, McapCompression::zstd);
+  ASSERT_TRUE(fs::exists(dir / "result" / "map.yaml"));  // poses and the map on: process saved its map
+  const io::MapFile map = io::read_map_file((dir / "result" / "map.yaml").string());
+  ASSERT_FALSE(map.panes.empty());
+  ASSERT_FALSE(dataset.poses().empty());
 
   std::string out;
   REQUIRE_MCAP_CHECK("read '" + mcap + "'", out);
@@ -48,12 +67,15 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
   ASSERT_FALSE(rows.empty());
   // The summary and index are what the reader seeked through.
   EXPECT_TRUE(has(rows[0], "\"messages\":\"" + std::to_string(e.messages) + "\"")) << rows[0];
-  EXPECT_TRUE(has(rows[0], "\"channels\":5")) << rows[0];
+  // depth, camera info, range, fused, mask, detections, /tf, pane map; none without messages.
+  EXPECT_TRUE(has(rows[0], "\"channels\":8")) << rows[0];
+  EXPECT_TRUE(has(rows[0], "\"empty_channels\":[]")) << rows[0];
   ASSERT_EQ(rows.size(), e.messages + 1);
 
   const auto results = io::read_result((dir / "result").string());
   const Ros2Topics topics;
-  size_t depth = 0, info = 0, range = 0, fused = 0, mask = 0;
+  const scene::SceneNames names;
+  size_t depth = 0, info = 0, range = 0, fused = 0, mask = 0, detections = 0, transforms = 0, pane_maps = 0;
   for (size_t i = 1; i < rows.size(); ++i) {
     const std::string& r = rows[i];
     if (has(r, "\"topic\":\"" + topics.depth + "\"")) {
@@ -80,6 +102,42 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
       const cv::Mat m = cv::imread((dir / "result" / results[mask].mask).string(), cv::IMREAD_UNCHANGED);
       EXPECT_TRUE(has(r, "\"encoding\":\"mono8\"") && has(r, data_field(m))) << "mask " << mask;
       ++mask;
+    } else if (has(r, "\"topic\":\"" + topics.detections + "\"")) {
+      EXPECT_TRUE(has(r, "\"schema\":\"glassfuse_msgs/msg/GlassDetections\"")) << r.substr(0, 200);
+      EXPECT_EQ(interop_number(r, "\"processing_us\":"), results[detections].processing_us) << r.substr(0, 300);
+      // Every region of the mask, with its pixels: together they are the mask's glass pixels.
+      const cv::Mat m = cv::imread((dir / "result" / results[detections].mask).string(), cv::IMREAD_UNCHANGED);
+      double filled = 0;
+      for (size_t at = r.find("\"filled_pixels\":"); at != std::string::npos; at = r.find("\"filled_pixels\":", at + 1)) {
+        filled += interop_number(r, "\"filled_pixels\":", at);
+      }
+      EXPECT_EQ(filled, cv::countNonZero(m)) << "detections " << detections;
+      ++detections;
+    } else if (has(r, "\"topic\":\"/tf\"")) {
+      // poses.csv, row for row: the camera centre and its orientation (camera -> world).
+      ASSERT_LT(transforms, dataset.poses().size());
+      const CameraPose& p = dataset.poses()[transforms];
+      EXPECT_TRUE(has(r, "\"frame_id\":\"world\"},\"child_frame_id\":\"tof\"")) << r;
+      EXPECT_TRUE(has(r, "\"log_time\":\"" + std::to_string(p.stamp_ns) + "\"")) << r;
+      const size_t t = r.find("\"translation\"");
+      EXPECT_DOUBLE_EQ(interop_number(r, "\"x\":", t), p.position.x()) << r;
+      EXPECT_DOUBLE_EQ(interop_number(r, "\"y\":", t), p.position.y()) << r;
+      EXPECT_DOUBLE_EQ(interop_number(r, "\"z\":", t), p.position.z()) << r;
+      const size_t q = r.find("\"rotation\"");
+      EXPECT_NEAR(interop_number(r, "\"x\":", q), p.orientation.x(), 1e-12) << r;
+      EXPECT_NEAR(interop_number(r, "\"w\":", q), p.orientation.w(), 1e-12) << r;
+      ++transforms;
+    } else if (has(r, "\"topic\":\"" + names.pane_map + "\"")) {
+      // DELETEALL, then a polygon and a label per pane of map.yaml, by id.
+      EXPECT_EQ(interop_count(r, "\"action\":3"), 1u) << r.substr(0, 300);
+      EXPECT_EQ(interop_count(r, "\"type\":11,\"action\":0"), map.panes.size()) << r.substr(0, 300);
+      EXPECT_EQ(interop_count(r, "\"type\":9,\"action\":0"), map.panes.size());
+      for (const io::MapFilePane& pane : map.panes) {
+        EXPECT_TRUE(has(r, "\"text\":\"pane " + std::to_string(pane.id) + "\\n" + std::to_string(pane.observations) + " obs"))
+            << "pane " << pane.id;
+        EXPECT_TRUE(has(r, "\"ns\":\"panes\",\"id\":" + std::to_string(pane.id) + ",\"type\":11")) << "pane " << pane.id;
+      }
+      ++pane_maps;
     } else {
       ADD_FAILURE() << "unexpected message " << r.substr(0, 200);
     }
@@ -89,6 +147,34 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
   EXPECT_EQ(range, dataset.sonar().size());
   EXPECT_EQ(fused, 8u);
   EXPECT_EQ(mask, 8u);
+  EXPECT_EQ(detections, 8u);
+  EXPECT_EQ(transforms, dataset.poses().size());
+  EXPECT_EQ(e.poses, dataset.poses().size());
+  EXPECT_EQ(pane_maps, 1u);
+  EXPECT_EQ(e.panes, map.panes.size());
+}
+
+// A dataset without sonar and poses, exported without a result: the channels of what it has and no
+// others (an empty /sonar/range was declared before).
+TEST(McapInterop, ExportDeclaresNoChannelWithoutMessages) {
+  const auto dir = test::scratch_dir("interop_export_bare");
+  sim::Scenario scenario = io::load_scenario(std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/head_on_clear.yaml");
+  scenario.frames = 3;
+  tools::simulate_to_dataset(scenario, (dir / "dataset").string());
+  std::ofstream((dir / "dataset" / "sonar.csv").string()) << "stamp_ns,range_m\n";
+  fs::remove(dir / "dataset" / "poses.csv");
+  const std::string mcap = (dir / "bare.mcap").string();
+  const ExportSummary e = export_dataset_mcap((dir / "dataset").string(), "", mcap, McapCompression::none);
+  EXPECT_EQ(e.sonar, 0u);
+  EXPECT_EQ(e.poses, 0u);
+  std::string out;
+  REQUIRE_MCAP_CHECK("read '" + mcap + "'", out);
+  const auto rows = test::lines(out);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_TRUE(has(rows[0], "\"channels\":2")) << rows[0];  // depth and camera info
+  EXPECT_TRUE(has(rows[0], "\"empty_channels\":[]")) << rows[0];
+  EXPECT_FALSE(has(out, "/sonar/range"));
+  EXPECT_FALSE(has(out, "\"topic\":\"/tf\""));
 }
 
 class IndependentWriter : public ::testing::TestWithParam<const char*> {};

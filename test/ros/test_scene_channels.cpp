@@ -7,6 +7,7 @@
 #include <fastcdr/FastBuffer.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -150,10 +151,12 @@ TEST(SceneChannels, AnIndependentReaderDecodesEveryChannel) {
   const std::string& tf = by_topic["/tf"];
   EXPECT_TRUE(scene_has(tf, "\"frame_id\":\"world\"},\"child_frame_id\":\"cam_front\"")) << tf;
   EXPECT_TRUE(scene_has(tf, "\"translation\":{\"x\":1.5,\"y\":-0.25,\"z\":3}")) << tf;
-  std::ostringstream q;
-  q.precision(17);
-  q << "\"rotation\":{\"x\":0,\"y\":" << pose.orientation.y() << ",\"z\":0,\"w\":" << pose.orientation.w() << "}";
-  EXPECT_TRUE(scene_has(tf, q.str())) << tf << " wanted " << q.str();
+  const std::string rotation_key = "\"rotation\":{\"x\":0,\"y\":";
+  const size_t rotation = tf.find(rotation_key);
+  ASSERT_NE(rotation, std::string::npos) << tf;
+  const char* y = tf.c_str() + rotation + rotation_key.size();
+  EXPECT_NEAR(std::strtod(y, nullptr), pose.orientation.y(), 1e-15) << tf;
+  EXPECT_NEAR(std::strtod(tf.c_str() + tf.find("\"w\":", rotation) + 4, nullptr), pose.orientation.w(), 1e-15) << tf;
 
   const std::string& map = by_topic["/glassfuse/pane_map"];
   EXPECT_TRUE(scene_has(map, "\"action\":3")) << map.substr(0, 400);  // DELETEALL first

@@ -71,7 +71,10 @@ async function read(path) {
   }
   if (!stream.done() || streamed !== seen.length || !dataEnd || !footer) throw new Error(`stream read ${streamed} of ${seen.length} messages, done=${stream.done()}`);
   const stats = indexed.statistics;
-  console.log(JSON.stringify({ summary: { messages: stats ? stats.messageCount.toString() : null, chunks: indexed.chunkIndexes.length, channels: indexed.channelsById.size } }));
+  // Channels declared without a single message: a reader (Foxglove's topic list) shows them as dead streams.
+  const written = new Set(seen.map((s) => s.topic));
+  const empty = [...indexed.channelsById.values()].map((c) => c.topic).filter((t) => !written.has(t));
+  console.log(JSON.stringify({ summary: { messages: stats ? stats.messageCount.toString() : null, chunks: indexed.chunkIndexes.length, channels: indexed.channelsById.size, empty_channels: empty } }));
   for (const s of seen) console.log(JSON.stringify(s));
 }
 

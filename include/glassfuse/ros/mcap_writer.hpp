@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace glassfuse::ros {
@@ -30,6 +31,10 @@ class McapWriter {
   // are CDR. `type` is "sensor_msgs/msg/Image" and the like; see ros2_definitions.hpp.
   uint16_t add_ros2_channel(const std::string& topic, const std::string& type);
   void write(uint16_t channel, uint64_t log_time_ns, uint64_t publish_time_ns, const std::vector<uint8_t>& data);
+  // The same on the channel of `topic` and `type`, added with its first message: a writer that only
+  // writes this way declares no channel without messages (a flight without sonar has no Range channel).
+  void write(const std::string& topic, const std::string& type, uint64_t log_time_ns, uint64_t publish_time_ns,
+             const std::vector<uint8_t>& data);
   void close();
 
   uint64_t messages() const { return message_count_; }
@@ -53,6 +58,7 @@ class McapWriter {
   bool closed_ = false;
 
   std::map<std::string, uint16_t> schema_ids_;
+  std::map<std::pair<std::string, std::string>, uint16_t> channel_ids_;  // (topic, type) of write(topic, type, ...)
   std::vector<std::vector<uint8_t>> schema_records_, channel_records_;
   std::vector<uint64_t> channel_counts_;
 
