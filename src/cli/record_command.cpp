@@ -25,6 +25,7 @@ void add_record_command(CLI::App& app) {
     std::string dir, topic = ComponentParameters{}.fused_topic, map_topic = ComponentParameters{}.map_topic;
     std::string mcap, mcap_compression = "zstd";
     std::string depth_topic = ComponentParameters{}.depth_topic, range_topic = ComponentParameters{}.range_topic;
+    std::string pose_topic = ComponentParameters{}.pose_topic;
     int count = 0;
     double duration_s = 0, idle_s = 0;
     bool overwrite = false, compressed = false, quiet_loss = false;
@@ -39,6 +40,8 @@ void add_record_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--depth-topic", o->depth_topic, "DepthFrame topic recorded into the MCAP file")->capture_default_str();
   cmd->add_option("--range-topic", o->range_topic, "Range topic recorded into the MCAP file")->capture_default_str();
+  cmd->add_option("--pose-topic", o->pose_topic, "PoseStamped topic recorded into the MCAP file as /tf (world -> camera)")
+      ->capture_default_str();
   o->dds.add_to(*cmd);
   o->ros2.add_to(*cmd, false, true);
   cmd->add_option("--topic", o->topic, "FusedDepth topic (with --compressed: the compressed topic)")->capture_default_str();
@@ -46,7 +49,8 @@ void add_record_command(CLI::App& app) {
                 "Record the compressed radio-link stream (CompressedFusedDepth on " +
                     ComponentParameters{}.compressed_topic + " unless --topic is given)");
   cmd->add_flag("--no-loss-lines", o->quiet_loss, "No once-a-second received/missing/late line while recording");
-  cmd->add_option("--map-topic", o->map_topic, "GlassMap topic; the newest map is kept as DIR/map.yaml")
+  cmd->add_option("--map-topic", o->map_topic,
+                  "GlassMap topic; the newest map is kept as DIR/map.yaml, and every one goes into the MCAP file as markers")
       ->capture_default_str();
   cmd->add_option("--count", o->count, "Stop after this many frames (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--duration", o->duration_s, "Stop after this many seconds")->check(CLI::NonNegativeNumber);
@@ -88,6 +92,8 @@ void add_record_command(CLI::App& app) {
       dds_tools::McapRecorderTopics sources{o->dds.topic(o->depth_topic), o->dds.topic(o->range_topic), o->dds.topic(o->topic)};
       sources.ros2 = ros2;
       sources.node_namespace = o->dds.node_namespace;
+      sources.pose = o->dds.topic(o->pose_topic);  // (the ROS 2 wire: its pose topic, by --ros2-pose)
+      sources.map = o->dds.topic(o->map_topic);
       mcap = std::make_unique<dds_tools::McapRecorder>(participant, sources, o->mcap,
                                                        ros::parse_mcap_compression(o->mcap_compression),
                                                        ros2 ? *ros2 : ros::Ros2Topics{});
@@ -128,8 +134,9 @@ void add_record_command(CLI::App& app) {
     }
     if (mcap) {
       mcap->close();
-      std::cout << "recorded " << mcap->fused_frames() << " fused frames, " << mcap->depth_frames() << " depth frames and "
-                << mcap->ranges() << " ranges into " << o->mcap;
+      std::cout << "recorded " << mcap->fused_frames() << " fused frames, " << mcap->depth_frames() << " depth frames, "
+                << mcap->ranges() << " ranges, " << mcap->poses() << " poses and " << mcap->maps() << " maps into " << o->mcap;
+      if (mcap->poses_refused() > 0) std::cout << " (" << mcap->poses_refused() << " invalid poses not written)";
       if (mcap->amplitude_frames() > 0) std::cout << " (" << mcap->amplitude_frames() << " with their amplitude image)";
       if (mcap->images_refused() > 0) {
         std::cout << " (" << mcap->images_refused() << " depth images without a fitting CameraInfo not written)";

@@ -9,18 +9,23 @@
 
 #include "DepthFramePubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
+#include "GlassMapPubSubTypes.h"
+#include "PoseStampedPubSubTypes.h"
 #include "RangePubSubTypes.h"
+#include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/components/ros2_wire.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds_tools/fused_subscription.hpp"
+#include "glassfuse/dds_tools/scene_conversion.hpp"
+#include "glassfuse/ros/dataset_export.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
 #include "glassfuse/ros/glassfuse_messages.hpp"
 
 namespace glassfuse::dds_tools {
 
 struct McapRecorder::Impl {
-  using Sample = std::variant<msg::DepthFrame, msg::Range, msg::FusedDepth>;
+  using Sample = std::variant<msg::DepthFrame, msg::Range, msg::FusedDepth, msg::PoseStamped, msg::GlassMap>;
   struct Received {
     int64_t arrival_ns;
     Sample sample;
@@ -28,14 +33,7 @@ struct McapRecorder::Impl {
 
   Impl(dds::Participant& participant, const McapRecorderTopics& topics, const std::string& path,
        ros::McapCompression compression, const ros::Ros2Topics& names)
-      : mcap(path, compression),
-        depth_channel(mcap.add_ros2_channel(names.depth, "sensor_msgs/msg/Image")),
-        info_channel(mcap.add_ros2_channel(names.camera_info, "sensor_msgs/msg/CameraInfo")),
-        range_channel(mcap.add_ros2_channel(names.range, "sensor_msgs/msg/Range")),
-        fused_channel(mcap.add_ros2_channel(names.fused, "sensor_msgs/msg/Image")),
-        mask_channel(mcap.add_ros2_channel(names.mask, "sensor_msgs/msg/Image")),
-        amplitude_topic(names.amplitude),
-        writer_thread([this] { write_loop(); }) {
+      : mcap(path, compression), names(names), scene_names(ros::scene_names(names)), writer_thread([this] { write_loop(); }) {
     try {
       if (topics.ros2) {
         subscribe_ros2(participant, topics);
@@ -47,6 +45,14 @@ struct McapRecorder::Impl {
           participant, topics.range, "range_reader", [this](msg::Range&& m) { enqueue(std::move(m)); });
       fused_reader = std::make_unique<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>>(
           participant, topics.fused, "fused_reader_reliable", [this](msg::FusedDepth&& m) { enqueue(std::move(m)); });
+      if (!topics.pose.empty()) {
+        pose_reader = std::make_unique<dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>>(
+            participant, topics.pose, "pose_reader", [this](msg::PoseStamped&& m) { enqueue(std::move(m)); });
+      }
+      if (!topics.map.empty()) {
+        map_reader = std::make_unique<dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>>(
+            participant, topics.map, "map_reader", [this](msg::GlassMap&& m) { enqueue(std::move(m)); });
+      }
     } catch (...) {
       close();
       throw;
@@ -60,7 +66,8 @@ struct McapRecorder::Impl {
     ros2_inputs = std::make_unique<Ros2Inputs>(
         participant, *topics.ros2, topics.node_namespace,
         Ros2InputCallbacks{[this](msg::DepthFrame& f) { enqueue(std::move(f)); },
-                           [this](const msg::Range& r) { enqueue(msg::Range(r)); }, [](const msg::PoseStamped&) {},
+                           [this](const msg::Range& r) { enqueue(msg::Range(r)); },
+                           [this](const msg::PoseStamped& p) { enqueue(msg::PoseStamped(p)); },
                            [this](const std::string&) { count(images_refused); }});
     FusedSubscriptionOptions source;
     source.ros2 = topics.ros2;
@@ -99,26 +106,39 @@ struct McapRecorder::Impl {
     }
   }
 
+  // Every channel is declared with its first message (McapWriter::write(topic, type, ...)): nothing
+  // received on a topic, no channel for it.
   void write(const Received& r) {
     const auto log = static_cast<uint64_t>(r.arrival_ns);
     const auto stamp = [](const msg::Header& h) { return static_cast<uint64_t>(msg_conversion::to_nanoseconds(h.stamp())); };
+    const auto scene = [&](const scene::SceneMessage& m) {
+      mcap.write(m.topic, m.schema_name, log, static_cast<uint64_t>(m.stamp_ns), m.cdr);
+    };
     if (const auto* f = std::get_if<msg::DepthFrame>(&r.sample)) {
-      mcap.write(depth_channel, log, stamp(f->header()), ros::encode_cdr(ros::depth_image_of(*f)));
-      mcap.write(info_channel, log, stamp(f->header()), ros::encode_cdr(ros::camera_info_of(*f)));
-      // The amplitude on its own topic, its channel added with the first frame that has one.
-      if (!amplitude_topic.empty() && ros::fill_amplitude_image(*f, amplitude_image)) {
-        if (!amplitude_channel) amplitude_channel = mcap.add_ros2_channel(amplitude_topic, "sensor_msgs/msg/Image");
-        mcap.write(*amplitude_channel, log, stamp(f->header()), ros::encode_cdr(amplitude_image));
+      mcap.write(names.depth, "sensor_msgs/msg/Image", log, stamp(f->header()), ros::encode_cdr(ros::depth_image_of(*f)));
+      mcap.write(names.camera_info, "sensor_msgs/msg/CameraInfo", log, stamp(f->header()), ros::encode_cdr(ros::camera_info_of(*f)));
+      if (!names.amplitude.empty() && ros::fill_amplitude_image(*f, amplitude_image)) {
+        mcap.write(names.amplitude, "sensor_msgs/msg/Image", log, stamp(f->header()), ros::encode_cdr(amplitude_image));
         count(amplitude_frames);
       }
       count(depth_frames);
     } else if (const auto* s = std::get_if<msg::Range>(&r.sample)) {
-      mcap.write(range_channel, log, stamp(s->header()), ros::encode_cdr(ros::range_of(*s)));
+      mcap.write(names.range, "sensor_msgs/msg/Range", log, stamp(s->header()), ros::encode_cdr(ros::range_of(*s)));
       count(ranges);
     } else if (const auto* d = std::get_if<msg::FusedDepth>(&r.sample)) {
-      mcap.write(fused_channel, log, stamp(d->header()), ros::encode_cdr(ros::fused_depth_image_of(*d)));
-      mcap.write(mask_channel, log, stamp(d->header()), ros::encode_cdr(ros::glass_mask_image_of(*d)));
+      mcap.write(names.fused, "sensor_msgs/msg/Image", log, stamp(d->header()), ros::encode_cdr(ros::fused_depth_image_of(*d)));
+      mcap.write(names.mask, "sensor_msgs/msg/Image", log, stamp(d->header()), ros::encode_cdr(ros::glass_mask_image_of(*d)));
+      scene(scene::detections_message(scene_detections(*d), scene_names));
       count(fused_frames);
+    } else if (const auto* p = std::get_if<msg::PoseStamped>(&r.sample)) {
+      // A pose the node would refuse (not finite, quaternion off unit) is counted, not drawn.
+      const auto check = map_messages::read_pose(*p);
+      if (!check.pose) return count(poses_refused);
+      scene(scene::transform_message(*check.pose, scene_names));
+      count(poses);
+    } else if (const auto* m = std::get_if<msg::GlassMap>(&r.sample)) {
+      scene(scene::pane_map_message(scene_panes(*m), msg_conversion::to_nanoseconds(m->header().stamp()), scene_names));
+      count(maps);
     }
   }
 
@@ -131,6 +151,8 @@ struct McapRecorder::Impl {
     depth_reader.reset();  // no callbacks after these
     range_reader.reset();
     fused_reader.reset();
+    pose_reader.reset();
+    map_reader.reset();
     ros2_inputs.reset();
     ros2_fused.reset();
     {
@@ -148,19 +170,20 @@ struct McapRecorder::Impl {
   mutable std::mutex mutex;
   std::condition_variable wake;
   std::deque<Received> queue;
-  size_t depth_frames = 0, ranges = 0, fused_frames = 0, amplitude_frames = 0;
+  size_t depth_frames = 0, ranges = 0, fused_frames = 0, amplitude_frames = 0, poses = 0, poses_refused = 0, maps = 0;
   size_t images_refused = 0;  // ROS 2 wire: images without a fitting CameraInfo (not written)
   bool closing = false, closed = false;
   std::string error;  // the first write failure
   ros::McapWriter mcap;  // writer thread only, until close()
-  uint16_t depth_channel, info_channel, range_channel, fused_channel, mask_channel;
-  std::string amplitude_topic;              // "" = not written
-  std::optional<uint16_t> amplitude_channel;  // writer thread only
-  sensor_msgs::msg::Image amplitude_image;    // writer thread only
+  const ros::Ros2Topics names;          // names.amplitude "" = not written
+  const scene::SceneNames scene_names;
+  sensor_msgs::msg::Image amplitude_image;  // writer thread only
   std::thread writer_thread;
   std::unique_ptr<dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType>> depth_reader;
   std::unique_ptr<dds::Reader<msg::Range, msg::RangePubSubType>> range_reader;
   std::unique_ptr<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>> fused_reader;
+  std::unique_ptr<dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>> pose_reader;  // topics.pose set
+  std::unique_ptr<dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>> map_reader;         // topics.map set
   std::unique_ptr<Ros2Inputs> ros2_inputs;          // the ROS 2 wire, instead of the three above
   std::unique_ptr<FusedSubscription> ros2_fused;
 };
@@ -186,7 +209,9 @@ bool McapRecorder::wait_for_publishers(std::chrono::milliseconds timeout) const 
     return impl_->ros2_inputs->wait_for_depth_writers(1, left()) && impl_->ros2_fused->wait_for_publisher(left());
   }
   return impl_->depth_reader && impl_->depth_reader->wait_for_writers(1, left()) &&
-         impl_->range_reader->wait_for_writers(1, left()) && impl_->fused_reader->wait_for_writers(1, left());
+         impl_->range_reader->wait_for_writers(1, left()) && impl_->fused_reader->wait_for_writers(1, left()) &&
+         (!impl_->pose_reader || impl_->pose_reader->wait_for_writers(1, left())) &&
+         (!impl_->map_reader || impl_->map_reader->wait_for_writers(1, left()));
 }
 
 size_t McapRecorder::depth_frames() const {
@@ -204,6 +229,18 @@ size_t McapRecorder::fused_frames() const {
 size_t McapRecorder::amplitude_frames() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->amplitude_frames;
+}
+size_t McapRecorder::poses() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->poses;
+}
+size_t McapRecorder::poses_refused() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->poses_refused;
+}
+size_t McapRecorder::maps() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->maps;
 }
 size_t McapRecorder::images_refused() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);

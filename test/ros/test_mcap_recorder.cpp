@@ -2,10 +2,14 @@
 // ROS 2 messages, checked with our reader and with the independent one (tools/mcap-check).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <sstream>
 #include <thread>
 
 #include "DepthFramePubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
+#include "GlassMapPubSubTypes.h"
+#include "PoseStampedPubSubTypes.h"
 #include "RangePubSubTypes.h"
 #include "dds/loopback.hpp"
 #include "glassfuse/components/message_conversion.hpp"
@@ -59,7 +63,8 @@ void close_after_every_frame(dds_tools::McapRecorder& recorder) {
   EXPECT_EQ(recorder.fused_frames(), static_cast<size_t>(kFrames));
 }
 
-// Every one of the kFrames frames on each of the five topics, with its pixels and stamp.
+// Every one of the kFrames frames on each of the six topics (the five images and ranges, and the
+// detections), with its pixels and stamp.
 void expect_every_frame_in(const std::string& path, int64_t t0) {
   auto bag = ros::open_bag(path);
   std::map<std::string, int> per_topic;
@@ -88,7 +93,8 @@ void expect_every_frame_in(const std::string& path, int64_t t0) {
       EXPECT_EQ(mask.data().at(100), n % 2 ? 255 : 0);
     }
   }
-  EXPECT_EQ(per_topic.size(), 5u);
+  EXPECT_EQ(per_topic.size(), 6u);
+  EXPECT_EQ(per_topic.count("/glassfuse/detections"), 1u);
   for (const auto& [topic, n] : per_topic) EXPECT_EQ(n, kFrames) << topic;
 }
 
@@ -147,12 +153,13 @@ TEST(McapRecorder, WritesEveryPublishedInputAndOutputAsRos2Messages) {
 
   expect_every_frame_in(path, t0);
 
-  // The independent reader decodes every message from its schema: 5 topics x kFrames, plus the summary line.
+  // The independent reader decodes every message from its schema: 6 topics x kFrames, plus the summary line.
   std::string out;
   REQUIRE_MCAP_CHECK("read '" + path + "'", out);
   const auto rows = test::lines(out);
-  ASSERT_EQ(rows.size(), 5u * kFrames + 1) << out.substr(0, 500);
-  EXPECT_NE(rows[0].find("\"messages\":\"" + std::to_string(5 * kFrames) + "\""), std::string::npos) << rows[0];
+  ASSERT_EQ(rows.size(), 6u * kFrames + 1) << out.substr(0, 500);
+  EXPECT_NE(rows[0].find("\"messages\":\"" + std::to_string(6 * kFrames) + "\""), std::string::npos) << rows[0];
+  EXPECT_NE(rows[0].find("\"empty_channels\":[]"), std::string::npos) << rows[0];
   EXPECT_NE(out.find("\"encoding\":\"mono8\""), std::string::npos);
 }
 
@@ -193,6 +200,120 @@ TEST(McapRecorder, WritesEachFramesAmplitudeOnItsOwnTopic) {
     EXPECT_EQ(cv::countNonZero(ros::amplitude_of(image) != amplitude_of(static_cast<int>(stamp - 1000))), 0);
   }
   EXPECT_EQ(stamps, (std::vector<int64_t>{1000, 1002}));
+  // Depth frames only: no channel for the range, fused depth, mask or detections nobody sent.
+  std::vector<std::string> topics;
+  auto listed = ros::open_bag(path);
+  for (const auto& t : listed->topics()) topics.push_back(t.name);
+  std::sort(topics.begin(), topics.end());
+  EXPECT_EQ(topics, (std::vector<std::string>{"/tof/amplitude/image_raw", "/tof/depth/camera_info", "/tof/depth/image_raw"}));
+}
+
+// The scene beside the images: each pose as a /tf transform world -> tof, each GlassMap as the pane
+// map's markers, each frame's detections; checked by the independent reader.
+TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
+  constexpr int kSceneDomain = 107;  // this test's own
+  const auto dir = test::scratch_dir("mcap_recorder_scene");
+  const std::string path = (dir / "live.mcap").string();
+  dds::Participant sender(test::loopback_options(kSceneDomain));
+  dds::Participant receiver(test::loopback_options(kSceneDomain));
+  dds::Writer<msg::DepthFrame, msg::DepthFramePubSubType> depth(sender, "glassfuse/depth", "depth_writer");
+  dds::Writer<msg::Range, msg::RangePubSubType> range(sender, "glassfuse/range", "range_writer");
+  dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> fused(sender, "glassfuse/fused_depth", "fused_writer");
+  dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType> pose(sender, "glassfuse/pose", "pose_writer");
+  dds::Writer<msg::GlassMap, msg::GlassMapPubSubType> map(sender, "glassfuse/map", "map_writer");
+  dds_tools::McapRecorderTopics topics{"glassfuse/depth", "glassfuse/range", "glassfuse/fused_depth"};
+  topics.pose = "glassfuse/pose";
+  topics.map = "glassfuse/map";
+  dds_tools::McapRecorder recorder(receiver, topics, path, ros::McapCompression::zstd);
+  const auto five = std::chrono::seconds(5);
+  ASSERT_TRUE(fused.wait_for_readers(1, five) && pose.wait_for_readers(1, five) && map.wait_for_readers(1, five));
+  ASSERT_TRUE(recorder.wait_for_publishers(five));  // both sides matched: the first pose is not lost
+
+  const int64_t t0 = 1700000000000000000LL;
+  for (int i = 0; i < kFrames; ++i) {
+    const int64_t stamp = t0 + i * 100000000LL;
+    msg::PoseStamped p;
+    p.header().stamp(msg_conversion::to_time(stamp));
+    p.header().frame_id("world");
+    p.pose().position().x(0.5 * i);
+    p.pose().position().y(-0.25);
+    p.pose().position().z(1.0 + i);
+    p.pose().orientation().w(1);
+    ASSERT_TRUE(pose.write(p));
+    msg::DepthFrame frame;
+    msg_conversion::fill_depth_frame(frame_depth(i), CameraIntrinsics{50, 51, 32, 24}, stamp, i, "tof", frame);
+    msg::FusedDepth out = fused_of(frame, i);
+    out.detections().resize(static_cast<size_t>(i % 3));  // 0, 1, 2 detections
+    for (auto& d : out.detections()) d.track_id(static_cast<uint32_t>(100 + i));
+    fused.write(out);
+    EXPECT_TRUE(fused.wait_for_acknowledgments(five));
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  }
+  msg::PoseStamped broken;  // refused as the node would, counted, not written
+  broken.pose().orientation().w(0);
+  ASSERT_TRUE(pose.write(broken));
+  msg::GlassMap m;
+  m.header().stamp(msg_conversion::to_time(t0 + 500000000LL));
+  m.header().frame_id("world");
+  for (uint32_t id : {4u, 7u}) {
+    msg::MapPane pane;
+    pane.id(id);
+    pane.observations(10 + id);
+    pane.confirmed(true);
+    for (const auto& [x, y] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}) {
+      msg::Point v;
+      v.x(x + id);
+      v.y(y);
+      v.z(2.0);
+      pane.polygon().push_back(v);
+    }
+    m.panes().push_back(pane);
+  }
+  ASSERT_TRUE(map.write(m));
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while ((recorder.fused_frames() < kFrames || recorder.poses() + recorder.poses_refused() < kFrames + 1 ||
+          recorder.maps() < 1) &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  recorder.close();
+  EXPECT_EQ(recorder.poses(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(recorder.poses_refused(), 1u);
+  EXPECT_EQ(recorder.maps(), 1u);
+
+  std::string out;
+  REQUIRE_MCAP_CHECK("read '" + path + "'", out);
+  const auto rows = test::lines(out);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_NE(rows[0].find("\"empty_channels\":[]"), std::string::npos) << rows[0];
+  EXPECT_NE(rows[0].find("\"channels\":5"), std::string::npos) << rows[0];  // fused, mask, detections, /tf, pane map
+  int transforms = 0, maps = 0, detections = 0;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const std::string& r = rows[i];
+    if (r.find("\"topic\":\"/tf\"") != std::string::npos) {
+      std::ostringstream want;
+      want << "\"child_frame_id\":\"tof\",\"transform\":{\"translation\":{\"x\":" << 0.5 * transforms
+           << ",\"y\":-0.25,\"z\":" << 1 + transforms << "}";
+      EXPECT_NE(r.find(want.str()), std::string::npos) << r << " wanted " << want.str();
+      ++transforms;
+    } else if (r.find("\"topic\":\"/glassfuse/pane_map\"") != std::string::npos) {
+      EXPECT_NE(r.find("\"text\":\"pane 4\\n14 obs\\nflight\""), std::string::npos) << r;
+      EXPECT_NE(r.find("\"text\":\"pane 7\\n17 obs\\nflight\""), std::string::npos) << r;
+      EXPECT_NE(r.find("{\"x\":7,\"y\":0,\"z\":2},{\"x\":8,\"y\":0,\"z\":2},{\"x\":8,\"y\":1,\"z\":2}"), std::string::npos) << r;
+      ++maps;
+    } else if (r.find("\"topic\":\"/glassfuse/detections\"") != std::string::npos) {
+      size_t n = 0;
+      for (size_t at = r.find("\"track_id\":"); at != std::string::npos; at = r.find("\"track_id\":", at + 1)) ++n;
+      EXPECT_EQ(n, static_cast<size_t>(detections % 3)) << r;
+      if (n > 0) {
+        EXPECT_NE(r.find("\"track_id\":" + std::to_string(100 + detections)), std::string::npos) << r;
+      }
+      ++detections;
+    }
+  }
+  EXPECT_EQ(transforms, kFrames);
+  EXPECT_EQ(maps, 1);
+  EXPECT_EQ(detections, kFrames);
 }
 
 // `record --ros2 --mcap`: the same file from the ROS 2 wire, a camera driver's Image + CameraInfo and

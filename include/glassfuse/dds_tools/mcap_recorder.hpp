@@ -2,7 +2,9 @@
 // Ground-station side: subscribes the node's inputs (DepthFrame, Range) and output (FusedDepth)
 // and writes them as ROS 2 messages into an MCAP file (Foxglove opens it; `glassfuse import` reads
 // it back): depth + CameraInfo per frame, the amplitude (mono16, when a frame has one) on its own
-// topic, Range, fused depth and glass mask as sensor_msgs/Image.
+// topic, Range, fused depth and glass mask as sensor_msgs/Image; and the scene (src/scene): each
+// frame's detections, the poses as /tf and the node's pane map as markers, when their topics are
+// given. A channel is declared with its first message: a stream that sent nothing has none.
 // Log time = when the message arrived here, publish time = its header stamp.
 #include <chrono>
 #include <memory>
@@ -20,6 +22,7 @@ namespace glassfuse::dds_tools {
 
 struct McapRecorderTopics {
   std::string depth, range, fused;  // the DDS topics to subscribe (namespace applied)
+  std::string pose = "", map = "";  // PoseStamped (-> /tf) and GlassMap (-> the pane map); "" = not subscribed
   // Set: subscribe the ROS 2 wire instead (docs/ros2.md): the camera's Image + CameraInfo, the
   // Range, and the node's three output topics joined by stamp. `depth`, `range`, `fused` unused.
   std::optional<ros::Ros2Topics> ros2 = std::nullopt;
@@ -32,12 +35,16 @@ class McapRecorder {
                ros::McapCompression compression = ros::McapCompression::zstd, const ros::Ros2Topics& names = {});
   ~McapRecorder();  // closes the file
 
-  // True once each of the three readers has matched a writer (discovery is asynchronous on both sides).
+  // True once each of the three readers (and the pose and map readers, when subscribed) has matched a
+  // writer (discovery is asynchronous on both sides).
   bool wait_for_publishers(std::chrono::milliseconds timeout) const;
   size_t depth_frames() const;
   size_t ranges() const;
   size_t fused_frames() const;
-  size_t amplitude_frames() const;  // depth frames that carried an amplitude (written on names.amplitude)
+  size_t amplitude_frames() const;
+  size_t poses() const;          // written as transforms
+  size_t poses_refused() const;  // not finite or quaternion off unit (map_messages::read_pose): not written
+  size_t maps() const;           // GlassMaps written as pane-map markers  // depth frames that carried an amplitude (written on names.amplitude)
   // ROS 2 wire: images that arrived before any CameraInfo, or unlike it in size (not written).
   size_t images_refused() const;
   void close();  // writes the summary and renames FILE.part onto FILE
