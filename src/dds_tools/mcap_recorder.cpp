@@ -124,6 +124,8 @@ struct McapRecorder::Impl {
       count(depth_frames);
     } else if (const auto* s = std::get_if<msg::Range>(&r.sample)) {
       mcap.write(names.range, "sensor_msgs/msg/Range", log, stamp(s->header()), ros::encode_cdr(ros::range_of(*s)));
+      scene(scene::sonar_cone_message(static_cast<int64_t>(stamp(s->header())), s->range(), s->field_of_view(),
+                                      s->max_range(), scene_names));
       count(ranges);
     } else if (const auto* d = std::get_if<msg::FusedDepth>(&r.sample)) {
       mcap.write(names.fused, "sensor_msgs/msg/Image", log, stamp(d->header()), ros::encode_cdr(ros::fused_depth_image_of(*d)));

@@ -111,8 +111,11 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
     }
     if (r < sonar.size() && sonar[r].stamp_ns < next_frame) {
       const auto stamp = static_cast<uint64_t>(sonar[r].stamp_ns);
+      const SonarReading reading = dataset.sonar_reading(sonar[r]);
       mcap.write(topics.range, "sensor_msgs/msg/Range", stamp, stamp,
-                 encode_cdr(range_message(dataset.sonar_reading(sonar[r]), info.sonar_field_of_view, topics.sonar_frame_id)));
+                 encode_cdr(range_message(reading, info.sonar_field_of_view, topics.sonar_frame_id)));
+      export_scene(mcap, scene::sonar_cone_message(reading.stamp_ns, reading.range_m, info.sonar_field_of_view,
+                                                   reading.max_range_m, names));
       ++r;
       ++s.sonar;
       continue;

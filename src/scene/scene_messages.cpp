@@ -239,7 +239,8 @@ SceneMessage pane_map_message(const std::vector<ScenePane>& panes, int64_t stamp
 
 SceneMessage sonar_cone_message(int64_t stamp_ns, double range_m, double field_of_view, double max_range_m,
                                 const SceneNames& names) {
-  const bool echo = std::isfinite(range_m) && range_m > 0;
+  // No echo (REP 117's +inf, or a reading at the sensor's maximum): the whole beam, grey.
+  const bool echo = std::isfinite(range_m) && range_m > 0 && range_m < max_range_m;
   const double length = echo ? range_m : max_range_m;
   const double radius = length * std::tan(0.5 * field_of_view);
   // A fan of triangles from the apex (the sensor) to a 16-sided rim at `length` along z.

@@ -67,15 +67,15 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
   ASSERT_FALSE(rows.empty());
   // The summary and index are what the reader seeked through.
   EXPECT_TRUE(has(rows[0], "\"messages\":\"" + std::to_string(e.messages) + "\"")) << rows[0];
-  // depth, camera info, range, fused, mask, detections, /tf, pane map; none without messages.
-  EXPECT_TRUE(has(rows[0], "\"channels\":8")) << rows[0];
+  // depth, camera info, range, sonar cone, fused, mask, detections, /tf, pane map; none without messages.
+  EXPECT_TRUE(has(rows[0], "\"channels\":9")) << rows[0];
   EXPECT_TRUE(has(rows[0], "\"empty_channels\":[]")) << rows[0];
   ASSERT_EQ(rows.size(), e.messages + 1);
 
   const auto results = io::read_result((dir / "result").string());
   const Ros2Topics topics;
   const scene::SceneNames names;
-  size_t depth = 0, info = 0, range = 0, fused = 0, mask = 0, detections = 0, transforms = 0, pane_maps = 0;
+  size_t depth = 0, info = 0, range = 0, fused = 0, mask = 0, detections = 0, transforms = 0, pane_maps = 0, cones = 0;
   for (size_t i = 1; i < rows.size(); ++i) {
     const std::string& r = rows[i];
     if (has(r, "\"topic\":\"" + topics.depth + "\"")) {
@@ -113,6 +113,9 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
       }
       EXPECT_EQ(filled, cv::countNonZero(m)) << "detections " << detections;
       ++detections;
+    } else if (has(r, "\"topic\":\"" + names.sonar_cone + "\"")) {
+      EXPECT_TRUE(has(r, "\"type\":11") && has(r, "\"frame_id\":\"tof\"")) << r.substr(0, 300);
+      ++cones;
     } else if (has(r, "\"topic\":\"/tf\"")) {
       // poses.csv, row for row: the camera centre and its orientation (camera -> world).
       ASSERT_LT(transforms, dataset.poses().size());
@@ -151,7 +154,21 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
   EXPECT_EQ(transforms, dataset.poses().size());
   EXPECT_EQ(e.poses, dataset.poses().size());
   EXPECT_EQ(pane_maps, 1u);
+  EXPECT_EQ(cones, dataset.sonar().size());
   EXPECT_EQ(e.panes, map.panes.size());
+
+  // docs/foxglove/layout.json opens this file: every topic its panels read is here with the type the
+  // panel draws, except the occupancy markers (an export carries no occupancy map).
+  std::string layout;
+  REQUIRE_MCAP_CHECK("layout '" + std::string(GLASSFUSE_SOURCE_DIR) + "/docs/foxglove/layout.json' '" + mcap + "'", layout);
+  EXPECT_TRUE(has(layout, "\"missing\":[\"/glassfuse/occupancy\"]")) << layout;
+  for (const char* shown : {"{\"topic\":\"/glassfuse/pane_map\",\"panel\":\"3D!glassfuse\",\"schema\":\"visualization_msgs/msg/MarkerArray\"}",
+                            "{\"topic\":\"/tf\",\"panel\":\"3D!glassfuse\",\"schema\":\"tf2_msgs/msg/TFMessage\"}",
+                            "{\"topic\":\"/glassfuse/fused_depth\",\"panel\":\"Image!depth\",\"schema\":\"sensor_msgs/msg/Image\"}",
+                            "{\"topic\":\"/glassfuse/glass_mask\",\"panel\":\"Image!mask\",\"schema\":\"sensor_msgs/msg/Image\"}",
+                            "\"schema\":\"glassfuse_msgs/msg/GlassDetections\""}) {
+    EXPECT_TRUE(has(layout, shown)) << shown << " in " << layout;
+  }
 }
 
 // A dataset without sonar and poses, exported without a result: the channels of what it has and no

@@ -63,8 +63,8 @@ void close_after_every_frame(dds_tools::McapRecorder& recorder) {
   EXPECT_EQ(recorder.fused_frames(), static_cast<size_t>(kFrames));
 }
 
-// Every one of the kFrames frames on each of the six topics (the five images and ranges, and the
-// detections), with its pixels and stamp.
+// Every one of the kFrames frames on each of the seven topics (the five images and ranges, the
+// detections and the sonar cone), with its pixels and stamp.
 void expect_every_frame_in(const std::string& path, int64_t t0) {
   auto bag = ros::open_bag(path);
   std::map<std::string, int> per_topic;
@@ -93,7 +93,8 @@ void expect_every_frame_in(const std::string& path, int64_t t0) {
       EXPECT_EQ(mask.data().at(100), n % 2 ? 255 : 0);
     }
   }
-  EXPECT_EQ(per_topic.size(), 6u);
+  EXPECT_EQ(per_topic.size(), 7u);
+  EXPECT_EQ(per_topic.count("/sonar/cone"), 1u);
   EXPECT_EQ(per_topic.count("/glassfuse/detections"), 1u);
   for (const auto& [topic, n] : per_topic) EXPECT_EQ(n, kFrames) << topic;
 }
@@ -153,12 +154,12 @@ TEST(McapRecorder, WritesEveryPublishedInputAndOutputAsRos2Messages) {
 
   expect_every_frame_in(path, t0);
 
-  // The independent reader decodes every message from its schema: 6 topics x kFrames, plus the summary line.
+  // The independent reader decodes every message from its schema: 7 topics x kFrames, plus the summary line.
   std::string out;
   REQUIRE_MCAP_CHECK("read '" + path + "'", out);
   const auto rows = test::lines(out);
-  ASSERT_EQ(rows.size(), 6u * kFrames + 1) << out.substr(0, 500);
-  EXPECT_NE(rows[0].find("\"messages\":\"" + std::to_string(6 * kFrames) + "\""), std::string::npos) << rows[0];
+  ASSERT_EQ(rows.size(), 7u * kFrames + 1) << out.substr(0, 500);
+  EXPECT_NE(rows[0].find("\"messages\":\"" + std::to_string(7 * kFrames) + "\""), std::string::npos) << rows[0];
   EXPECT_NE(rows[0].find("\"empty_channels\":[]"), std::string::npos) << rows[0];
   EXPECT_NE(out.find("\"encoding\":\"mono8\""), std::string::npos);
 }
@@ -318,7 +319,7 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
 
 // `record --ros2 --mcap`: the same file from the ROS 2 wire, a camera driver's Image + CameraInfo and
 // the node's three output topics, joined back by stamp before writing.
-TEST(McapRecorder, RecordsTheRos2WireAsTheSameFiveTopics) {
+TEST(McapRecorder, RecordsTheRos2WireAsTheSameTopics) {
   const auto dir = test::scratch_dir("mcap_recorder_ros2");
   const std::string path = (dir / "live.mcap").string();
   constexpr int kRos2Domain = 192;  // this test's own

@@ -2,6 +2,8 @@
 //   node mcap-check.mjs read FILE         every message of FILE, decoded from its schema, one JSON line each
 //                                         (read twice: seeking through the summary and index, and
 //                                         streaming with CRC checks; the two must agree)
+//   node mcap-check.mjs layout LAYOUT FILE  every topic a Foxglove layout (docs/foxglove/layout.json) shows,
+//                                         whether FILE has a channel for it and with which schema, one JSON line
 //   node mcap-check.mjs write FILE none|zstd FRAMES WIDTH HEIGHT
 //                                         a synthetic ROS 2 recording for glassfuse's importer to read
 import { McapIndexedReader, McapStreamReader, McapWriter } from "@mcap/core";
@@ -78,6 +80,26 @@ async function read(path) {
   for (const s of seen) console.log(JSON.stringify(s));
 }
 
+// The topics a layout's panels read: 3D panels' `topics`, Image panels' `imageMode.imageTopic`, Plot
+// paths up to the first "." (message paths are "/topic.field[:].field").
+async function layout(layoutPath, path) {
+  const config = JSON.parse(readFileSync(layoutPath, "utf8"));
+  const wanted = new Map();
+  for (const [id, panel] of Object.entries(config.configById)) {
+    const kind = id.split("!")[0];
+    if (kind === "3D") for (const t of Object.keys(panel.topics ?? {})) wanted.set(t, id);
+    if (panel.imageMode?.imageTopic) wanted.set(panel.imageMode.imageTopic, id);
+    if (kind === "Plot") for (const p of panel.paths ?? []) wanted.set(p.value.split(".")[0], id);
+  }
+  const bytes = readFileSync(path);
+  const readable = { size: async () => BigInt(bytes.length), read: async (offset, size) => bytes.subarray(Number(offset), Number(offset + size)) };
+  const indexed = await McapIndexedReader.Initialize({ readable, decompressHandlers });
+  const schemas = new Map();
+  for (const c of indexed.channelsById.values()) schemas.set(c.topic, indexed.schemasById.get(c.schemaId).name);
+  const topics = [...wanted.keys()].sort().map((t) => ({ topic: t, panel: wanted.get(t), schema: schemas.get(t) ?? null }));
+  console.log(JSON.stringify({ topics, missing: topics.filter((t) => t.schema === null).map((t) => t.topic) }));
+}
+
 const HEADER = "================================================================================\n";
 const TIME = "MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n";
 const STD_HEADER = "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n";
@@ -129,8 +151,9 @@ async function write(path, compression, frames, width, height) {
 
 const [mode, path, ...rest] = process.argv.slice(2);
 if (mode === "read") await read(path);
+else if (mode === "layout") await layout(path, rest[0]);
 else if (mode === "write") await write(path, rest[0], Number(rest[1]), Number(rest[2]), Number(rest[3]));
 else {
-  console.error("usage: node mcap-check.mjs read FILE | write FILE none|zstd FRAMES WIDTH HEIGHT");
+  console.error("usage: node mcap-check.mjs read FILE | layout LAYOUT FILE | write FILE none|zstd FRAMES WIDTH HEIGHT");
   process.exit(2);
 }

@@ -94,7 +94,8 @@ SceneMessage transform_message(const CameraPose& pose, const SceneNames& names =
 SceneMessage pane_map_message(const std::vector<ScenePane>& panes, int64_t stamp_ns, const SceneNames& names = {});
 // The beam as a cone of `field_of_view` (full angle, rad) along the camera's optical axis (z), as
 // long as `range_m`; the pipeline treats the sonar as boresighted with the camera, so the cone is
-// drawn in names.camera_frame. A non-finite or non-positive range draws the cone to `max_range_m`, grey.
+// drawn in names.camera_frame. No echo (a range that is not finite, not positive or at least
+// `max_range_m`) draws the cone to `max_range_m`, grey.
 SceneMessage sonar_cone_message(int64_t stamp_ns, double range_m, double field_of_view, double max_range_m,
                                 const SceneNames& names = {});
 SceneMessage diagnostics_message(const std::vector<SceneDiagnostic>& statuses, int64_t stamp_ns,
