@@ -1,8 +1,11 @@
 // `glassfuse export DATASET --mcap FILE [--result RESULT]`: a dataset (and its result) as an MCAP file.
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
+#include "glassfuse/dds_tools/scene_conversion.hpp"
 #include "glassfuse/io/output_rule.hpp"
+#include "glassfuse/occupancy/occupancy_map.hpp"
 #include "glassfuse/ros/dataset_export.hpp"
 #include "progress.hpp"
 
@@ -10,7 +13,7 @@ namespace glassfuse::cli {
 
 void add_export_command(CLI::App& app) {
   struct Options {
-    std::string dataset, result, mcap, compression = "zstd";
+    std::string dataset, result, mcap, compression = "zstd", occupancy;
     bool overwrite = false, force_pair = false;
     ros::Ros2Topics topics;
   };
@@ -22,6 +25,9 @@ void add_export_command(CLI::App& app) {
   cmd->add_flag("--force-pair", o->force_pair, "Use a result that names another dataset (RESULT/dataset_id) anyway");
   cmd->add_option("--result", o->result, "Result folder of `process` or `record` to add: fused depth, mask, detections and its map.yaml as the pane map")
       ->check(CLI::ExistingDirectory);
+  cmd->add_option("--occupancy", o->occupancy,
+                  "OctoMap .bt file (e.g. `map --out`'s fused.bt) to add as /glassfuse/octomap and occupied-voxel markers")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--compression", o->compression, "Chunk compression: none, zstd or lz4")
       ->check(CLI::IsMember({"none", "zstd", "lz4"}))
       ->capture_default_str();
@@ -33,12 +39,20 @@ void add_export_command(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([o] {
     io::check_output_file(o->mcap, {o->dataset, o->result}, o->overwrite, ros::written_by_glassfuse);
+    std::optional<ros::ExportOccupancy> occupancy;
+    if (!o->occupancy.empty()) {  // read whole before anything is written: a bad .bt makes no MCAP file
+      occupancy::BtFile bt = occupancy::read_bt_file(o->occupancy);
+      occupancy.emplace();
+      occupancy->voxels = dds_tools::scene_voxels(bt.binary_data, bt.resolution);
+      occupancy->binary_data = std::move(bt.binary_data);
+      occupancy->resolution = bt.resolution;
+    }
     ProgressBar bar("export");
     const auto s = ros::export_dataset_mcap(o->dataset, o->result, o->mcap, ros::parse_mcap_compression(o->compression),
-                                            o->topics, std::ref(bar), o->force_pair);
+                                            o->topics, std::ref(bar), o->force_pair, occupancy ? &*occupancy : nullptr);
     std::cout << "exported " << s.frames << " frames, " << s.sonar << " sonar readings, " << s.results << " results, "
               << s.amplitude << " amplitude images, " << s.poses << " poses, " << s.detections << " detections, "
-              << s.panes << " map panes ("
+              << s.panes << " map panes, " << s.voxels << " occupied voxels ("
               << s.messages << " messages) -> " << o->mcap << "\n";
   });
 }

@@ -10,6 +10,7 @@
 #include "DepthFramePubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
 #include "GlassMapPubSubTypes.h"
+#include "OctomapBinaryPubSubTypes.h"
 #include "PoseStampedPubSubTypes.h"
 #include "RangePubSubTypes.h"
 #include "glassfuse/components/map_messages.hpp"
@@ -25,7 +26,7 @@
 namespace glassfuse::dds_tools {
 
 struct McapRecorder::Impl {
-  using Sample = std::variant<msg::DepthFrame, msg::Range, msg::FusedDepth, msg::PoseStamped, msg::GlassMap>;
+  using Sample = std::variant<msg::DepthFrame, msg::Range, msg::FusedDepth, msg::PoseStamped, msg::GlassMap, msg::OctomapBinary>;
   struct Received {
     int64_t arrival_ns;
     Sample sample;
@@ -52,6 +53,10 @@ struct McapRecorder::Impl {
       if (!topics.map.empty()) {
         map_reader = std::make_unique<dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>>(
             participant, topics.map, "map_reader", [this](msg::GlassMap&& m) { enqueue(std::move(m)); });
+      }
+      if (!topics.octomap.empty()) {
+        octomap_reader = std::make_unique<dds::Reader<msg::OctomapBinary, msg::OctomapBinaryPubSubType>>(
+            participant, topics.octomap, "octomap_reader", [this](msg::OctomapBinary&& m) { enqueue(std::move(m)); });
       }
     } catch (...) {
       close();
@@ -141,6 +146,20 @@ struct McapRecorder::Impl {
     } else if (const auto* m = std::get_if<msg::GlassMap>(&r.sample)) {
       scene(scene::pane_map_message(scene_panes(*m), msg_conversion::to_nanoseconds(m->header().stamp()), scene_names));
       count(maps);
+    } else if (const auto* o = std::get_if<msg::OctomapBinary>(&r.sample)) {
+      // The octree as rviz2 reads it, and its occupied voxels as Foxglove draws them; data that does
+      // not read as an octree is counted, neither written.
+      const std::string data(o->data().begin(), o->data().end());
+      std::vector<scene::SceneVoxel> voxels;
+      try {
+        voxels = scene_voxels(data, o->resolution());
+      } catch (const std::invalid_argument&) {
+        return count(octomaps_refused);
+      }
+      const int64_t t = msg_conversion::to_nanoseconds(o->header().stamp());
+      scene(scene::octomap_message(data, o->resolution(), t, scene_names));
+      scene(scene::occupancy_markers_message(voxels, o->resolution(), t, scene_names));
+      count(octomaps);
     }
   }
 
@@ -155,6 +174,7 @@ struct McapRecorder::Impl {
     fused_reader.reset();
     pose_reader.reset();
     map_reader.reset();
+    octomap_reader.reset();
     ros2_inputs.reset();
     ros2_fused.reset();
     {
@@ -172,7 +192,7 @@ struct McapRecorder::Impl {
   mutable std::mutex mutex;
   std::condition_variable wake;
   std::deque<Received> queue;
-  size_t depth_frames = 0, ranges = 0, fused_frames = 0, amplitude_frames = 0, poses = 0, poses_refused = 0, maps = 0;
+  size_t depth_frames = 0, ranges = 0, fused_frames = 0, amplitude_frames = 0, poses = 0, poses_refused = 0, maps = 0, octomaps = 0, octomaps_refused = 0;
   size_t images_refused = 0;  // ROS 2 wire: images without a fitting CameraInfo (not written)
   bool closing = false, closed = false;
   std::string error;  // the first write failure
@@ -186,6 +206,7 @@ struct McapRecorder::Impl {
   std::unique_ptr<dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>> fused_reader;
   std::unique_ptr<dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>> pose_reader;  // topics.pose set
   std::unique_ptr<dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>> map_reader;         // topics.map set
+  std::unique_ptr<dds::Reader<msg::OctomapBinary, msg::OctomapBinaryPubSubType>> octomap_reader;  // topics.octomap set
   std::unique_ptr<Ros2Inputs> ros2_inputs;          // the ROS 2 wire, instead of the three above
   std::unique_ptr<FusedSubscription> ros2_fused;
 };
@@ -213,7 +234,8 @@ bool McapRecorder::wait_for_publishers(std::chrono::milliseconds timeout) const 
   return impl_->depth_reader && impl_->depth_reader->wait_for_writers(1, left()) &&
          impl_->range_reader->wait_for_writers(1, left()) && impl_->fused_reader->wait_for_writers(1, left()) &&
          (!impl_->pose_reader || impl_->pose_reader->wait_for_writers(1, left())) &&
-         (!impl_->map_reader || impl_->map_reader->wait_for_writers(1, left()));
+         (!impl_->map_reader || impl_->map_reader->wait_for_writers(1, left())) &&
+         (!impl_->octomap_reader || impl_->octomap_reader->wait_for_writers(1, left()));
 }
 
 size_t McapRecorder::depth_frames() const {
@@ -243,6 +265,14 @@ size_t McapRecorder::poses_refused() const {
 size_t McapRecorder::maps() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->maps;
+}
+size_t McapRecorder::octomaps() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->octomaps;
+}
+size_t McapRecorder::octomaps_refused() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->octomaps_refused;
 }
 size_t McapRecorder::images_refused() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);

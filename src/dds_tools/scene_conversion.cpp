@@ -1,6 +1,7 @@
 #include "glassfuse/dds_tools/scene_conversion.hpp"
 
 #include "glassfuse/components/message_conversion.hpp"
+#include "glassfuse/occupancy/occupancy_map.hpp"
 
 namespace glassfuse::dds_tools {
 
@@ -43,6 +44,14 @@ std::vector<scene::ScenePane> scene_panes(const msg::GlassMap& map) {
     pane.observations = p.observations();
     pane.confirmed = p.confirmed();
     out.push_back(std::move(pane));
+  }
+  return out;
+}
+
+std::vector<scene::SceneVoxel> scene_voxels(const std::string& binary_data, double resolution) {
+  std::vector<scene::SceneVoxel> out;
+  for (const occupancy::OccupiedCell& c : occupancy::occupied_cells_of_binary(binary_data, resolution)) {
+    out.push_back({Eigen::Vector3d(c.x, c.y, c.z), c.glass});
   }
   return out;
 }

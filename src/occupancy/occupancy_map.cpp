@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -153,15 +155,18 @@ IntegrationStats OccupancyMap::integrate(const cv::Mat& depth_m, const cv::Mat& 
   return stats;
 }
 
-std::vector<OccupiedCell> OccupancyMap::occupied_cells() const {
-  const octomap::OcTree& tree = impl_->tree;
+namespace {
+
+// Every occupied cell of `tree` at the finest resolution, glass as `glass(key)` says.
+template <class Glass>
+std::vector<OccupiedCell> occupancy_cells_of(const octomap::OcTree& tree, const Glass& glass) {
   const unsigned max_depth = tree.getTreeDepth();
   std::vector<OccupiedCell> cells;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
     if (it.getDepth() == max_depth) {
       const auto c = it.getCoordinate();
-      cells.push_back({c.x(), c.y(), c.z(), impl_->glass(it.getKey())});
+      cells.push_back({c.x(), c.y(), c.z(), glass(it.getKey())});
       continue;
     }
     // A pruned leaf stands for (2^k)^3 finest cells, all occupied.
@@ -173,12 +178,67 @@ std::vector<OccupiedCell> OccupancyMap::occupied_cells() const {
       for (int j = 0; j < n; ++j) {
         for (int k = 0; k < n; ++k) {
           const double x = c.x() + first + i * res, y = c.y() + first + j * res, z = c.z() + first + k * res;
-          cells.push_back({x, y, z, impl_->glass(tree.coordToKey(x, y, z))});
+          cells.push_back({x, y, z, glass(tree.coordToKey(x, y, z))});
         }
       }
     }
   }
   return cells;
+}
+
+}  // namespace
+
+std::vector<OccupiedCell> OccupancyMap::occupied_cells() const {
+  return occupancy_cells_of(impl_->tree, [this](const octomap::OcTreeKey& key) { return impl_->glass(key); });
+}
+
+std::vector<OccupiedCell> occupied_cells_of_binary(const std::string& data, double resolution) {
+  if (!(resolution > 0) || !std::isfinite(resolution)) {
+    throw std::invalid_argument("occupancy: resolution " + std::to_string(resolution) + " is not a positive number");
+  }
+  octomap::OcTree tree(resolution);
+  std::istringstream in(data);
+  // Bytes left over, or too few, are not one octree; a few bytes can also read as one pruned leaf of
+  // 2^48 cells (found with 3 bytes: 2 minutes, then std::bad_alloc), hence the cap before listing.
+  if (!tree.readBinaryData(in) || in.peek() != std::char_traits<char>::eof()) {
+    throw std::invalid_argument("occupancy: " + std::to_string(data.size()) + " bytes are not OctoMap binary data of one octree");
+  }
+  const unsigned max_depth = tree.getTreeDepth();
+  double cells = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (tree.isNodeOccupied(*it)) cells += std::ldexp(1.0, static_cast<int>(3 * (max_depth - it.getDepth())));
+  }
+  if (cells > static_cast<double>(kMaxListedCells)) {
+    throw std::invalid_argument("occupancy: the octree has " + std::to_string(static_cast<long double>(cells)) +
+                                " occupied cells, over the cap of " + std::to_string(kMaxListedCells));
+  }
+  return occupancy_cells_of(tree, [](const octomap::OcTreeKey&) { return false; });
+}
+
+BtFile read_bt_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot be read");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("# Octomap OcTree binary file", 0) != 0) {
+    throw std::runtime_error(path + ": not an OctoMap .bt file (its first line is not '# Octomap OcTree binary file')");
+  }
+  BtFile bt;
+  std::string id;
+  while (std::getline(in, line) && line != "data") {
+    std::istringstream field(line);
+    std::string key;
+    field >> key;
+    if (key == "id") field >> id;
+    if (key == "res") field >> bt.resolution;
+  }
+  if (line != "data") throw std::runtime_error(path + ": .bt header has no 'data' line");
+  if (id != "OcTree") throw std::runtime_error(path + ": .bt tree id '" + id + "', only OcTree is read");
+  if (!(bt.resolution > 0) || !std::isfinite(bt.resolution)) throw std::runtime_error(path + ": .bt resolution is not a positive number");
+  bt.binary_data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  octomap::OcTree check(bt.resolution);
+  std::istringstream data(bt.binary_data);
+  if (!check.readBinaryData(data)) throw std::runtime_error(path + ": the .bt data does not read as an octree");
+  return bt;
 }
 
 size_t OccupancyMap::occupied_count() const {

@@ -78,7 +78,8 @@ void export_scene(McapWriter& mcap, const scene::SceneMessage& m) {
 
 ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::string& result_dir,
                                   const std::string& mcap_path, McapCompression compression, const Ros2Topics& topics,
-                                  const std::function<void(size_t, size_t)>& progress, bool force_pair) {
+                                  const std::function<void(size_t, size_t)>& progress, bool force_pair,
+                                  const ExportOccupancy* occupancy) {
   const io::Dataset dataset = io::Dataset::open(dataset_dir);
   if (!result_dir.empty()) io::check_result_pair(dataset, result_dir, force_pair);
   const io::DatasetInfo& info = dataset.info();
@@ -170,6 +171,12 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
     const int64_t stamp = map->stamp_ns != 0 || frames.empty() ? map->stamp_ns : frames.back().stamp_ns;
     export_scene(mcap, scene::pane_map_message(scene_panes(*map), stamp, names));
     s.panes = map->panes.size();
+  }
+  if (occupancy) {
+    const int64_t stamp = frames.empty() ? 0 : frames.back().stamp_ns;
+    export_scene(mcap, scene::octomap_message(occupancy->binary_data, occupancy->resolution, stamp, names));
+    export_scene(mcap, scene::occupancy_markers_message(occupancy->voxels, occupancy->resolution, stamp, names));
+    s.voxels = occupancy->voxels.size();
   }
   mcap.close();
   s.messages = mcap.messages();

@@ -12,6 +12,7 @@
 #include "glassfuse/io/dataset.hpp"
 #include "glassfuse/io/map_file.hpp"
 #include "glassfuse/io/scenario_file.hpp"
+#include "glassfuse/occupancy/occupancy_map.hpp"
 #include "glassfuse/pipeline_parameters.hpp"
 #include "glassfuse/ros/bag_import.hpp"
 #include "glassfuse/ros/dataset_export.hpp"
@@ -192,6 +193,63 @@ TEST(McapInterop, ExportDeclaresNoChannelWithoutMessages) {
   EXPECT_TRUE(has(rows[0], "\"empty_channels\":[]")) << rows[0];
   EXPECT_FALSE(has(out, "/sonar/range"));
   EXPECT_FALSE(has(out, "\"topic\":\"/tf\""));
+}
+
+// An occupancy map (a wall 2 m ahead), written as a .bt file, read back as `export --occupancy` does and
+// exported: the Octomap carries the octree's bytes, the CUBE_LIST one cube per occupied cell.
+TEST(McapInterop, ExportWritesTheOccupancyMapAsOctomapAndVoxels) {
+  const auto dir = test::scratch_dir("interop_export_occupancy");
+  sim::Scenario scenario = io::load_scenario(std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/head_on_clear.yaml");
+  scenario.frames = 2;
+  tools::simulate_to_dataset(scenario, (dir / "dataset").string());
+  occupancy::OccupancyMap map;
+  map.integrate(cv::Mat(120, 160, CV_32FC1, cv::Scalar(2.0f)), cv::Mat(), CameraIntrinsics{150, 150, 79.5, 59.5}, CameraPose{});
+  ASSERT_GT(map.occupied_count(), 100u);
+  { std::ofstream((dir / "fused.bt").string(), std::ios::binary) << map.bt_file(); }
+  const occupancy::BtFile bt = occupancy::read_bt_file((dir / "fused.bt").string());
+  EXPECT_EQ(bt.binary_data, map.binary_data());
+  EXPECT_DOUBLE_EQ(bt.resolution, 0.05);
+  ExportOccupancy o;
+  o.binary_data = bt.binary_data;
+  o.resolution = bt.resolution;
+  for (const auto& c : occupancy::occupied_cells_of_binary(bt.binary_data, bt.resolution)) o.voxels.push_back({{c.x, c.y, c.z}, false});
+  EXPECT_EQ(o.voxels.size(), map.occupied_count());
+  const std::string mcap = (dir / "occupancy.mcap").string();
+  const ExportSummary e = export_dataset_mcap((dir / "dataset").string(), "", mcap, McapCompression::zstd, {}, {}, false, &o);
+  EXPECT_EQ(e.voxels, map.occupied_count());
+  std::string out;
+  REQUIRE_MCAP_CHECK("read '" + mcap + "'", out);
+  EXPECT_TRUE(has(out, "\"empty_channels\":[]")) << out.substr(0, 300);
+  size_t octomaps = 0, markers = 0;
+  for (const auto& r : test::lines(out)) {
+    if (has(r, "\"topic\":\"/glassfuse/octomap\"")) {
+      EXPECT_TRUE(has(r, "\"binary\":true,\"id\":\"OcTree\",\"resolution\":0.05"));
+      // int8[] decodes as an array of numbers: as many as the octree's bytes.
+      const size_t data = r.find("\"data\":[");
+      ASSERT_NE(data, std::string::npos);
+      EXPECT_EQ(interop_count(r.substr(data, r.find(']', data) - data), ",") + 1, bt.binary_data.size());
+      ++octomaps;
+    } else if (has(r, "\"topic\":\"/glassfuse/occupancy\"")) {
+      EXPECT_TRUE(has(r, "\"type\":6") && has(r, "\"scale\":{\"x\":0.05,\"y\":0.05,\"z\":0.05}"));
+      const size_t points = r.rfind("\"points\":[");  // the CUBE_LIST, after the DELETEALL
+      EXPECT_EQ(interop_count(r.substr(points, r.find(']', points) - points), "{\"x\":"), map.occupied_count());
+      ++markers;
+    }
+  }
+  EXPECT_EQ(octomaps, 1u);
+  EXPECT_EQ(markers, 1u);
+  // Two bytes are a root whose eight children are occupied leaves (OctoMap: bit 2i+1 set, 2i clear): 8 x 2^45 cells,
+  // refused before listing; a byte left over is not one octree.
+  try {
+    const auto listed = occupancy::occupied_cells_of_binary(std::string("\xAA\xAA", 2), 0.05);
+    ADD_FAILURE() << "a root of occupied leaves was listed: " << listed.size() << " cells";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_TRUE(has(error.what(), "over the cap of 1000000")) << error.what();
+  }
+  EXPECT_THROW(occupancy::occupied_cells_of_binary(std::string("\x01\x02\x03", 3), 0.05), std::invalid_argument);
+  // Not a .bt file: refused naming it (before export makes anything).
+  { std::ofstream((dir / "not.bt").string()) << "hello\n"; }
+  EXPECT_THROW(occupancy::read_bt_file((dir / "not.bt").string()), std::runtime_error);
 }
 
 class IndependentWriter : public ::testing::TestWithParam<const char*> {};

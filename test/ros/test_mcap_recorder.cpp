@@ -9,12 +9,14 @@
 #include "DepthFramePubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
 #include "GlassMapPubSubTypes.h"
+#include "OctomapBinaryPubSubTypes.h"
 #include "PoseStampedPubSubTypes.h"
 #include "RangePubSubTypes.h"
 #include "dds/loopback.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/dds/writer.hpp"
 #include "glassfuse/dds_tools/mcap_recorder.hpp"
+#include "glassfuse/occupancy/occupancy_map.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
 #include "glassfuse/ros/conversion.hpp"
 #include "glassfuse/ros/glassfuse_messages.hpp"
@@ -222,12 +224,15 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
   dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> fused(sender, "glassfuse/fused_depth", "fused_writer");
   dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType> pose(sender, "glassfuse/pose", "pose_writer");
   dds::Writer<msg::GlassMap, msg::GlassMapPubSubType> map(sender, "glassfuse/map", "map_writer");
+  dds::Writer<msg::OctomapBinary, msg::OctomapBinaryPubSubType> octomap(sender, "glassfuse/octomap", "octomap_writer");
   dds_tools::McapRecorderTopics topics{"glassfuse/depth", "glassfuse/range", "glassfuse/fused_depth"};
   topics.pose = "glassfuse/pose";
   topics.map = "glassfuse/map";
+  topics.octomap = "glassfuse/octomap";
   dds_tools::McapRecorder recorder(receiver, topics, path, ros::McapCompression::zstd);
   const auto five = std::chrono::seconds(5);
-  ASSERT_TRUE(fused.wait_for_readers(1, five) && pose.wait_for_readers(1, five) && map.wait_for_readers(1, five));
+  ASSERT_TRUE(fused.wait_for_readers(1, five) && pose.wait_for_readers(1, five) && map.wait_for_readers(1, five) &&
+              octomap.wait_for_readers(1, five));
   ASSERT_TRUE(recorder.wait_for_publishers(five));  // both sides matched: the first pose is not lost
 
   const int64_t t0 = 1700000000000000000LL;
@@ -271,9 +276,23 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
     m.panes().push_back(pane);
   }
   ASSERT_TRUE(map.write(m));
+  // The mapper's octree (a wall 2 m ahead), then one whose data is not an octree: counted, not written.
+  occupancy::OccupancyMap occupied;
+  occupied.integrate(cv::Mat(120, 160, CV_32FC1, cv::Scalar(2.0f)), cv::Mat(), CameraIntrinsics{150, 150, 79.5, 59.5}, CameraPose{});
+  msg::OctomapBinary tree;
+  tree.header().stamp(msg_conversion::to_time(t0 + 600000000LL));
+  tree.binary(true);
+  tree.id("OcTree");
+  tree.resolution(0.05);
+  const std::string bytes = occupied.binary_data();
+  tree.data(std::vector<uint8_t>(bytes.begin(), bytes.end()));
+  ASSERT_TRUE(octomap.write(tree));
+  EXPECT_TRUE(octomap.wait_for_acknowledgments(five));
+  tree.data({1, 2, 3});
+  ASSERT_TRUE(octomap.write(tree));
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while ((recorder.fused_frames() < kFrames || recorder.poses() + recorder.poses_refused() < kFrames + 1 ||
-          recorder.maps() < 1) &&
+          recorder.maps() < 1 || recorder.octomaps() + recorder.octomaps_refused() < 2) &&
          std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -281,14 +300,17 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
   EXPECT_EQ(recorder.poses(), static_cast<size_t>(kFrames));
   EXPECT_EQ(recorder.poses_refused(), 1u);
   EXPECT_EQ(recorder.maps(), 1u);
+  EXPECT_EQ(recorder.octomaps(), 1u);
+  EXPECT_EQ(recorder.octomaps_refused(), 1u);
 
   std::string out;
   REQUIRE_MCAP_CHECK("read '" + path + "'", out);
   const auto rows = test::lines(out);
   ASSERT_FALSE(rows.empty());
   EXPECT_NE(rows[0].find("\"empty_channels\":[]"), std::string::npos) << rows[0];
-  EXPECT_NE(rows[0].find("\"channels\":5"), std::string::npos) << rows[0];  // fused, mask, detections, /tf, pane map
-  int transforms = 0, maps = 0, detections = 0;
+  // fused, mask, detections, /tf, pane map, octomap, occupancy markers
+  EXPECT_NE(rows[0].find("\"channels\":7"), std::string::npos) << rows[0];
+  int transforms = 0, maps = 0, detections = 0, voxel_markers = 0;
   for (size_t i = 1; i < rows.size(); ++i) {
     const std::string& r = rows[i];
     if (r.find("\"topic\":\"/tf\"") != std::string::npos) {
@@ -302,6 +324,12 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
       EXPECT_NE(r.find("\"text\":\"pane 7\\n17 obs\\nflight\""), std::string::npos) << r;
       EXPECT_NE(r.find("{\"x\":7,\"y\":0,\"z\":2},{\"x\":8,\"y\":0,\"z\":2},{\"x\":8,\"y\":1,\"z\":2}"), std::string::npos) << r;
       ++maps;
+    } else if (r.find("\"topic\":\"/glassfuse/occupancy\"") != std::string::npos) {
+      const size_t points = r.rfind("\"points\":[");  // the CUBE_LIST, after the DELETEALL
+      size_t cubes = 0;
+      for (size_t at = r.find("{\"x\":", points); at != std::string::npos && at < r.find(']', points); at = r.find("{\"x\":", at + 1)) ++cubes;
+      EXPECT_EQ(cubes, occupied.occupied_count());
+      ++voxel_markers;
     } else if (r.find("\"topic\":\"/glassfuse/detections\"") != std::string::npos) {
       size_t n = 0;
       for (size_t at = r.find("\"track_id\":"); at != std::string::npos; at = r.find("\"track_id\":", at + 1)) ++n;
@@ -314,6 +342,7 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
   }
   EXPECT_EQ(transforms, kFrames);
   EXPECT_EQ(maps, 1);
+  EXPECT_EQ(voxel_markers, 1);
   EXPECT_EQ(detections, kFrames);
 }
 

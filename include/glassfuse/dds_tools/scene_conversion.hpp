@@ -1,6 +1,7 @@
 #pragma once
 // The node's DDS messages as the scene channels' input (src/scene): what record --mcap and the
 // Foxglove bridge draw from a FusedDepth's detections and a GlassMap's panes.
+#include <string>
 #include <vector>
 
 #include "FusedDepth.h"
@@ -13,5 +14,9 @@ namespace glassfuse::dds_tools {
 scene::FrameDetections scene_detections(const msg::FusedDepth& fused);
 // Every pane of the map with its outline (tentative ones flagged; GlassMap names no prior panes).
 std::vector<scene::ScenePane> scene_panes(const msg::GlassMap& map);
+
+// OctoMap binary data (the mapper's OctomapBinary, a .bt file's body) as the occupancy markers'
+// voxels: its occupied cells at the finest resolution. std::invalid_argument if it does not read.
+std::vector<scene::SceneVoxel> scene_voxels(const std::string& binary_data, double resolution);
 
 }  // namespace glassfuse::dds_tools

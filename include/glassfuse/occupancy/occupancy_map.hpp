@@ -76,4 +76,20 @@ class OccupancyMap {
   std::unique_ptr<Impl> impl_;
 };
 
+// The occupied cells, at the finest resolution, of OctoMap binary data (OcTree::writeBinaryData: a
+// map's binary_data(), octomap_msgs/Octomap's `data`, the body of a .bt file) of leaf size
+// `resolution`; `glass` is false (the data keeps no glass flags). std::invalid_argument if it does
+// not read as one octree (bytes left over included) or has more than kMaxListedCells occupied cells
+// (a message's few bytes can claim 2^48 of them).
+constexpr size_t kMaxListedCells = 1000000;  // 40 MB of CUBE_LIST points and colours
+std::vector<OccupiedCell> occupied_cells_of_binary(const std::string& data, double resolution);
+
+// A .bt file (what bt_file() and `map --out` write, octovis opens): its leaf size and binary data,
+// checked to read as an OcTree; std::runtime_error naming the file otherwise.
+struct BtFile {
+  double resolution = 0;
+  std::string binary_data;
+};
+BtFile read_bt_file(const std::string& path);
+
 }  // namespace glassfuse::occupancy

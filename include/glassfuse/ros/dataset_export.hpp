@@ -18,15 +18,23 @@
 
 namespace glassfuse::ros {
 
+// An occupancy map to add (export --occupancy FILE.bt), written once at the last frame's stamp as
+// /glassfuse/octomap (octomap_msgs/Octomap, binary) and /glassfuse/occupancy (a CUBE_LIST of `voxels`).
+struct ExportOccupancy {
+  std::string binary_data;  // OcTree::writeBinaryData
+  double resolution = 0;    // leaf size, m
+  std::vector<scene::SceneVoxel> voxels;
+};
+
 struct ExportSummary {
-  size_t frames = 0, sonar = 0, results = 0, amplitude = 0, poses = 0, detections = 0, panes = 0;
+  size_t frames = 0, sonar = 0, results = 0, amplitude = 0, poses = 0, detections = 0, panes = 0, voxels = 0;
   uint64_t messages = 0;
 };
 
 ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::string& result_dir,
                                   const std::string& mcap_path, McapCompression compression,
                                   const Ros2Topics& topics = {}, const std::function<void(size_t, size_t)>& progress = {},
-                                  bool force_pair = false);
+                                  bool force_pair = false, const ExportOccupancy* occupancy = nullptr);
 
 // The scene channels' names for these ROS topics: the detections topic and the frame ids are the
 // topics' own; /tf, the pane map and the rest keep scene::SceneNames' defaults.
