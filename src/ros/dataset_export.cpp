@@ -1,5 +1,6 @@
 #include "glassfuse/ros/dataset_export.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -40,9 +41,11 @@ std::vector<scene::ScenePane> scene_panes(const io::MapFile& map) {
 namespace {
 
 // A result folder keeps each frame's images and detection count, not the detections themselves: the
-// exported ones are the mask's connected regions (box, pixel count, centroid, mean fused depth, and
-// whether the map filled them, from source/), with what only the pipeline knew (the plane, track id,
-// hits, circularity, empty ratio) left 0. docs/ros.md says so.
+// exported ones are the mask's largest connected regions, as many as frames.csv counts detections
+// (box, pixel count, centroid, mean fused depth, and whether the map filled them, from source/), with
+// what only the pipeline knew (the plane, track id, hits, circularity, empty ratio) left 0. All regions
+// were 30 times too many (glass_hallway: 3803 for 126 detections, 3686 of them of 10 pixels or fewer:
+// the fill's stray pixels). docs/ros.md says so.
 scene::FrameDetections export_detections(const io::ResultFrame& row, const cv::Mat& fused_mm, const cv::Mat& glass,
                                          const cv::Mat& source, double depth_scale, int64_t stamp_ns) {
   scene::FrameDetections f;
@@ -52,7 +55,13 @@ scene::FrameDetections export_detections(const io::ResultFrame& row, const cv::M
   f.processing_us = row.processing_us;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(glass > 0, labels, stats, centroids, 8, CV_32S);
-  for (int i = 1; i < n; ++i) {
+  std::vector<int> largest;
+  for (int i = 1; i < n; ++i) largest.push_back(i);
+  std::stable_sort(largest.begin(), largest.end(), [&](int a, int b) {
+    return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA);
+  });
+  largest.resize(std::min(largest.size(), static_cast<size_t>(std::max(0, row.detections))));
+  for (const int i : largest) {
     scene::SceneDetection d;
     d.u = static_cast<float>(centroids.at<double>(i, 0));
     d.v = static_cast<float>(centroids.at<double>(i, 1));

@@ -77,6 +77,7 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
   const Ros2Topics topics;
   const scene::SceneNames names;
   size_t depth = 0, info = 0, range = 0, fused = 0, mask = 0, detections = 0, transforms = 0, pane_maps = 0, cones = 0;
+  int total_detections = 0;
   for (size_t i = 1; i < rows.size(); ++i) {
     const std::string& r = rows[i];
     if (has(r, "\"topic\":\"" + topics.depth + "\"")) {
@@ -106,13 +107,18 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
     } else if (has(r, "\"topic\":\"" + topics.detections + "\"")) {
       EXPECT_TRUE(has(r, "\"schema\":\"glassfuse_msgs/msg/GlassDetections\"")) << r.substr(0, 200);
       EXPECT_EQ(interop_number(r, "\"processing_us\":"), results[detections].processing_us) << r.substr(0, 300);
-      // Every region of the mask, with its pixels: together they are the mask's glass pixels.
+      // As many as frames.csv counts (the mask's largest regions), with their pixels all glass pixels of the mask.
       const cv::Mat m = cv::imread((dir / "result" / results[detections].mask).string(), cv::IMREAD_UNCHANGED);
+      EXPECT_EQ(interop_count(r, "\"filled_pixels\":"), static_cast<size_t>(results[detections].detections)) << r.substr(0, 300);
       double filled = 0;
       for (size_t at = r.find("\"filled_pixels\":"); at != std::string::npos; at = r.find("\"filled_pixels\":", at + 1)) {
         filled += interop_number(r, "\"filled_pixels\":", at);
       }
-      EXPECT_EQ(filled, cv::countNonZero(m)) << "detections " << detections;
+      EXPECT_LE(filled, cv::countNonZero(m)) << "detections " << detections;
+      if (results[detections].detections > 0) {
+        EXPECT_GT(filled, 0.5 * cv::countNonZero(m)) << "detections " << detections;
+      }
+      total_detections += results[detections].detections;
       ++detections;
     } else if (has(r, "\"topic\":\"" + names.sonar_cone + "\"")) {
       EXPECT_TRUE(has(r, "\"type\":11") && has(r, "\"frame_id\":\"tof\"")) << r.substr(0, 300);
@@ -152,6 +158,8 @@ TEST(McapInterop, AnIndependentReaderDecodesEveryMessageWeExport) {
   EXPECT_EQ(fused, 8u);
   EXPECT_EQ(mask, 8u);
   EXPECT_EQ(detections, 8u);
+  EXPECT_GT(total_detections, 0) << "the flight should show its pane";
+  EXPECT_EQ(e.detections, static_cast<size_t>(total_detections));
   EXPECT_EQ(transforms, dataset.poses().size());
   EXPECT_EQ(e.poses, dataset.poses().size());
   EXPECT_EQ(pane_maps, 1u);
