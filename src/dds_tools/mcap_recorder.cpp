@@ -120,6 +120,7 @@ struct McapRecorder::Impl {
       mcap.write(m.topic, m.schema_name, log, static_cast<uint64_t>(m.stamp_ns), m.cdr);
     };
     if (const auto* f = std::get_if<msg::DepthFrame>(&r.sample)) {
+      follow_camera_frame(f->header());
       mcap.write(names.depth, "sensor_msgs/msg/Image", log, stamp(f->header()), ros::encode_cdr(ros::depth_image_of(*f)));
       mcap.write(names.camera_info, "sensor_msgs/msg/CameraInfo", log, stamp(f->header()), ros::encode_cdr(ros::camera_info_of(*f)));
       if (!names.amplitude.empty() && ros::fill_amplitude_image(*f, amplitude_image)) {
@@ -133,6 +134,7 @@ struct McapRecorder::Impl {
                                       s->max_range(), scene_names));
       count(ranges);
     } else if (const auto* d = std::get_if<msg::FusedDepth>(&r.sample)) {
+      follow_camera_frame(d->header());
       mcap.write(names.fused, "sensor_msgs/msg/Image", log, stamp(d->header()), ros::encode_cdr(ros::fused_depth_image_of(*d)));
       mcap.write(names.mask, "sensor_msgs/msg/Image", log, stamp(d->header()), ros::encode_cdr(ros::glass_mask_image_of(*d)));
       scene(scene::detections_message(scene_detections(*d), scene_names));
@@ -161,6 +163,12 @@ struct McapRecorder::Impl {
       scene(scene::occupancy_markers_message(voxels, o->resolution(), t, scene_names));
       count(octomaps);
     }
+  }
+
+  // The transform's child frame is the camera's frame as its images name it (CameraInfo's frame_id):
+  // a driver's "camera_depth_optical_frame" gets its /tf, not Ros2Topics' default "tof".
+  void follow_camera_frame(const msg::Header& h) {
+    if (!h.frame_id().empty()) scene_names.camera_frame = h.frame_id();
   }
 
   void count(size_t& counter) {
@@ -198,7 +206,7 @@ struct McapRecorder::Impl {
   std::string error;  // the first write failure
   ros::McapWriter mcap;  // writer thread only, until close()
   const ros::Ros2Topics names;          // names.amplitude "" = not written
-  const scene::SceneNames scene_names;
+  scene::SceneNames scene_names;           // writer thread only (camera_frame follows the images)
   sensor_msgs::msg::Image amplitude_image;  // writer thread only
   std::thread writer_thread;
   std::unique_ptr<dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType>> depth_reader;

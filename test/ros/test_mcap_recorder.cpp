@@ -245,14 +245,14 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
     p.pose().position().y(-0.25);
     p.pose().position().z(1.0 + i);
     p.pose().orientation().w(1);
-    ASSERT_TRUE(pose.write(p));
     msg::DepthFrame frame;
-    msg_conversion::fill_depth_frame(frame_depth(i), CameraIntrinsics{50, 51, 32, 24}, stamp, i, "tof", frame);
+    msg_conversion::fill_depth_frame(frame_depth(i), CameraIntrinsics{50, 51, 32, 24}, stamp, i, "cam_left", frame);
     msg::FusedDepth out = fused_of(frame, i);
     out.detections().resize(static_cast<size_t>(i % 3));  // 0, 1, 2 detections
     for (auto& d : out.detections()) d.track_id(static_cast<uint32_t>(100 + i));
     fused.write(out);
     EXPECT_TRUE(fused.wait_for_acknowledgments(five));
+    ASSERT_TRUE(pose.write(p));  // after its frame: the transform's child is the frame's "cam_left"
     std::this_thread::sleep_for(std::chrono::milliseconds(30));
   }
   msg::PoseStamped broken;  // refused as the node would, counted, not written
@@ -315,7 +315,7 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
     const std::string& r = rows[i];
     if (r.find("\"topic\":\"/tf\"") != std::string::npos) {
       std::ostringstream want;
-      want << "\"child_frame_id\":\"tof\",\"transform\":{\"translation\":{\"x\":" << 0.5 * transforms
+      want << "\"child_frame_id\":\"cam_left\",\"transform\":{\"translation\":{\"x\":" << 0.5 * transforms
            << ",\"y\":-0.25,\"z\":" << 1 + transforms << "}";
       EXPECT_NE(r.find(want.str()), std::string::npos) << r << " wanted " << want.str();
       ++transforms;
