@@ -27,6 +27,7 @@ void add_record_command(CLI::App& app) {
     std::string mcap, mcap_compression = "zstd";
     std::string depth_topic = ComponentParameters{}.depth_topic, range_topic = ComponentParameters{}.range_topic;
     std::string pose_topic = ComponentParameters{}.pose_topic, octomap_topic = MapperParameters{}.octomap_topic;
+    std::string diagnostics_topic = ComponentParameters{}.diagnostics_topic;
     int count = 0;
     double duration_s = 0, idle_s = 0;
     bool overwrite = false, compressed = false, quiet_loss = false;
@@ -42,6 +43,9 @@ void add_record_command(CLI::App& app) {
   cmd->add_option("--depth-topic", o->depth_topic, "DepthFrame topic recorded into the MCAP file")->capture_default_str();
   cmd->add_option("--range-topic", o->range_topic, "Range topic recorded into the MCAP file")->capture_default_str();
   cmd->add_option("--pose-topic", o->pose_topic, "PoseStamped topic recorded into the MCAP file as /tf (world -> camera)")
+      ->capture_default_str();
+  cmd->add_option("--diagnostics-topic", o->diagnostics_topic,
+                  "Diagnostics topic (node and mapper), recorded into the MCAP file as diagnostic_msgs/DiagnosticArray on /diagnostics")
       ->capture_default_str();
   cmd->add_option("--octomap-topic", o->octomap_topic,
                   "The mapper's OctomapBinary topic, recorded into the MCAP file as octomap_msgs/Octomap and voxel markers")
@@ -99,6 +103,7 @@ void add_record_command(CLI::App& app) {
       sources.pose = o->dds.topic(o->pose_topic);  // (the ROS 2 wire: its pose topic, by --ros2-pose)
       sources.map = o->dds.topic(o->map_topic);
       sources.octomap = o->dds.topic(o->octomap_topic);
+      sources.diagnostics = o->dds.topic(o->diagnostics_topic);
       mcap = std::make_unique<dds_tools::McapRecorder>(participant, sources, o->mcap,
                                                        ros::parse_mcap_compression(o->mcap_compression),
                                                        ros2 ? *ros2 : ros::Ros2Topics{});
@@ -142,6 +147,7 @@ void add_record_command(CLI::App& app) {
       std::cout << "recorded " << mcap->fused_frames() << " fused frames, " << mcap->depth_frames() << " depth frames, "
                 << mcap->ranges() << " ranges, " << mcap->poses() << " poses and " << mcap->maps() << " maps into " << o->mcap;
       if (mcap->octomaps() > 0) std::cout << " (and " << mcap->octomaps() << " occupancy maps)";
+      if (mcap->diagnostics() > 0) std::cout << " (and " << mcap->diagnostics() << " diagnostics)";
       if (mcap->poses_refused() > 0) std::cout << " (" << mcap->poses_refused() << " invalid poses not written)";
       if (mcap->octomaps_refused() > 0) std::cout << " (" << mcap->octomaps_refused() << " unreadable occupancy maps not written)";
       if (mcap->amplitude_frames() > 0) std::cout << " (" << mcap->amplitude_frames() << " with their amplitude image)";

@@ -9,6 +9,7 @@
 
 #include "DepthFramePubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
+#include "DiagnosticsPubSubTypes.h"
 #include "GlassMapPubSubTypes.h"
 #include "OctomapBinaryPubSubTypes.h"
 #include "PoseStampedPubSubTypes.h"
@@ -26,7 +27,8 @@
 namespace glassfuse::dds_tools {
 
 struct McapRecorder::Impl {
-  using Sample = std::variant<msg::DepthFrame, msg::Range, msg::FusedDepth, msg::PoseStamped, msg::GlassMap, msg::OctomapBinary>;
+  using Sample = std::variant<msg::DepthFrame, msg::Range, msg::FusedDepth, msg::PoseStamped, msg::GlassMap, msg::OctomapBinary,
+                              msg::Diagnostics>;
   struct Received {
     int64_t arrival_ns;
     Sample sample;
@@ -53,6 +55,10 @@ struct McapRecorder::Impl {
       if (!topics.map.empty()) {
         map_reader = std::make_unique<dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>>(
             participant, topics.map, "map_reader", [this](msg::GlassMap&& m) { enqueue(std::move(m)); });
+      }
+      if (!topics.diagnostics.empty()) {
+        diagnostics_reader = std::make_unique<dds::Reader<msg::Diagnostics, msg::DiagnosticsPubSubType>>(
+            participant, topics.diagnostics, "service_reader", [this](msg::Diagnostics&& m) { enqueue(std::move(m)); });
       }
       if (!topics.octomap.empty()) {
         octomap_reader = std::make_unique<dds::Reader<msg::OctomapBinary, msg::OctomapBinaryPubSubType>>(
@@ -148,6 +154,9 @@ struct McapRecorder::Impl {
     } else if (const auto* m = std::get_if<msg::GlassMap>(&r.sample)) {
       scene(scene::pane_map_message(scene_panes(*m), msg_conversion::to_nanoseconds(m->header().stamp()), scene_names));
       count(maps);
+    } else if (const auto* g = std::get_if<msg::Diagnostics>(&r.sample)) {
+      scene(scene::diagnostics_message(scene_diagnostics(*g), msg_conversion::to_nanoseconds(g->header().stamp()), scene_names));
+      count(diagnostics);
     } else if (const auto* o = std::get_if<msg::OctomapBinary>(&r.sample)) {
       // The octree as rviz2 reads it, and its occupied voxels as Foxglove draws them; data that does
       // not read as an octree is counted, neither written.
@@ -183,6 +192,7 @@ struct McapRecorder::Impl {
     pose_reader.reset();
     map_reader.reset();
     octomap_reader.reset();
+    diagnostics_reader.reset();
     ros2_inputs.reset();
     ros2_fused.reset();
     {
@@ -200,7 +210,7 @@ struct McapRecorder::Impl {
   mutable std::mutex mutex;
   std::condition_variable wake;
   std::deque<Received> queue;
-  size_t depth_frames = 0, ranges = 0, fused_frames = 0, amplitude_frames = 0, poses = 0, poses_refused = 0, maps = 0, octomaps = 0, octomaps_refused = 0;
+  size_t depth_frames = 0, ranges = 0, fused_frames = 0, amplitude_frames = 0, poses = 0, poses_refused = 0, maps = 0, octomaps = 0, octomaps_refused = 0, diagnostics = 0;
   size_t images_refused = 0;  // ROS 2 wire: images without a fitting CameraInfo (not written)
   bool closing = false, closed = false;
   std::string error;  // the first write failure
@@ -215,6 +225,7 @@ struct McapRecorder::Impl {
   std::unique_ptr<dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>> pose_reader;  // topics.pose set
   std::unique_ptr<dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>> map_reader;         // topics.map set
   std::unique_ptr<dds::Reader<msg::OctomapBinary, msg::OctomapBinaryPubSubType>> octomap_reader;  // topics.octomap set
+  std::unique_ptr<dds::Reader<msg::Diagnostics, msg::DiagnosticsPubSubType>> diagnostics_reader;  // topics.diagnostics set
   std::unique_ptr<Ros2Inputs> ros2_inputs;          // the ROS 2 wire, instead of the three above
   std::unique_ptr<FusedSubscription> ros2_fused;
 };
@@ -243,7 +254,8 @@ bool McapRecorder::wait_for_publishers(std::chrono::milliseconds timeout) const 
          impl_->range_reader->wait_for_writers(1, left()) && impl_->fused_reader->wait_for_writers(1, left()) &&
          (!impl_->pose_reader || impl_->pose_reader->wait_for_writers(1, left())) &&
          (!impl_->map_reader || impl_->map_reader->wait_for_writers(1, left())) &&
-         (!impl_->octomap_reader || impl_->octomap_reader->wait_for_writers(1, left()));
+         (!impl_->octomap_reader || impl_->octomap_reader->wait_for_writers(1, left())) &&
+         (!impl_->diagnostics_reader || impl_->diagnostics_reader->wait_for_writers(1, left()));
 }
 
 size_t McapRecorder::depth_frames() const {
@@ -281,6 +293,10 @@ size_t McapRecorder::octomaps() const {
 size_t McapRecorder::octomaps_refused() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->octomaps_refused;
+}
+size_t McapRecorder::diagnostics() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->diagnostics;
 }
 size_t McapRecorder::images_refused() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);

@@ -48,6 +48,31 @@ std::vector<scene::ScenePane> scene_panes(const msg::GlassMap& map) {
   return out;
 }
 
+std::vector<scene::SceneDiagnostic> scene_diagnostics(const msg::Diagnostics& d) {
+  scene::SceneDiagnostic s;
+  s.name = d.node();
+  s.hardware_id = d.header().frame_id();
+  uint64_t lost = d.deadline_misses();
+  auto add = [&s](const std::string& key, const std::string& value) { s.values.emplace_back(key, value); };
+  add("frames_in", std::to_string(d.frames_in()));
+  add("frames_out", std::to_string(d.frames_out()));
+  for (const auto& [prefix, counters] : {std::pair{"dropped.", &d.dropped()}, {"rejected.", &d.rejected()},
+                                         {"conditions.", &d.conditions()}, {"link.", &d.link()}}) {
+    for (const msg::Counter& c : *counters) {
+      add(prefix + c.reason(), std::to_string(c.count()));
+      if (counters != &d.conditions() && counters != &d.link()) lost += c.count();
+    }
+  }
+  add("deadline_misses", std::to_string(d.deadline_misses()));
+  add("sonar_age_s", std::to_string(d.sonar_age()));
+  add("processing_p50_ms", std::to_string(d.processing_p50_ms()));
+  add("processing_p99_ms", std::to_string(d.processing_p99_ms()));
+  s.level = lost > 0 ? scene::DiagnosticLevel::kWarn : scene::DiagnosticLevel::kOk;
+  s.message = std::to_string(d.frames_in()) + " frames in, " + std::to_string(d.frames_out()) + " out, " +
+              std::to_string(lost) + " dropped, refused or late";
+  return {s};
+}
+
 std::vector<scene::SceneVoxel> scene_voxels(const std::string& binary_data, double resolution) {
   std::vector<scene::SceneVoxel> out;
   for (const occupancy::OccupiedCell& c : occupancy::occupied_cells_of_binary(binary_data, resolution)) {

@@ -8,6 +8,7 @@
 
 #include "DepthFramePubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
+#include "DiagnosticsPubSubTypes.h"
 #include "GlassMapPubSubTypes.h"
 #include "OctomapBinaryPubSubTypes.h"
 #include "PoseStampedPubSubTypes.h"
@@ -225,14 +226,16 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
   dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType> pose(sender, "glassfuse/pose", "pose_writer");
   dds::Writer<msg::GlassMap, msg::GlassMapPubSubType> map(sender, "glassfuse/map", "map_writer");
   dds::Writer<msg::OctomapBinary, msg::OctomapBinaryPubSubType> octomap(sender, "glassfuse/octomap", "octomap_writer");
+  dds::Writer<msg::Diagnostics, msg::DiagnosticsPubSubType> diagnostics(sender, "glassfuse/diagnostics", "service_writer");
   dds_tools::McapRecorderTopics topics{"glassfuse/depth", "glassfuse/range", "glassfuse/fused_depth"};
   topics.pose = "glassfuse/pose";
   topics.map = "glassfuse/map";
   topics.octomap = "glassfuse/octomap";
+  topics.diagnostics = "glassfuse/diagnostics";
   dds_tools::McapRecorder recorder(receiver, topics, path, ros::McapCompression::zstd);
   const auto five = std::chrono::seconds(5);
   ASSERT_TRUE(fused.wait_for_readers(1, five) && pose.wait_for_readers(1, five) && map.wait_for_readers(1, five) &&
-              octomap.wait_for_readers(1, five));
+              octomap.wait_for_readers(1, five) && diagnostics.wait_for_readers(1, five));
   ASSERT_TRUE(recorder.wait_for_publishers(five));  // both sides matched: the first pose is not lost
 
   const int64_t t0 = 1700000000000000000LL;
@@ -290,9 +293,20 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
   EXPECT_TRUE(octomap.wait_for_acknowledgments(five));
   tree.data({1, 2, 3});
   ASSERT_TRUE(octomap.write(tree));
+  msg::Diagnostics health;
+  health.header().stamp(msg_conversion::to_time(t0 + 700000000LL));
+  health.node("/glassfuse");
+  health.frames_in(6);
+  health.frames_out(5);
+  msg::Counter late;
+  late.reason("queue_full");
+  late.count(1);
+  health.dropped().push_back(late);
+  ASSERT_TRUE(diagnostics.write(health));
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while ((recorder.fused_frames() < kFrames || recorder.poses() + recorder.poses_refused() < kFrames + 1 ||
-          recorder.maps() < 1 || recorder.octomaps() + recorder.octomaps_refused() < 2) &&
+          recorder.maps() < 1 || recorder.octomaps() + recorder.octomaps_refused() < 2 ||
+          recorder.diagnostics() < 1) &&
          std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -308,8 +322,11 @@ TEST(McapRecorder, WritesPosesAsTransformsAndTheMapAsMarkers) {
   const auto rows = test::lines(out);
   ASSERT_FALSE(rows.empty());
   EXPECT_NE(rows[0].find("\"empty_channels\":[]"), std::string::npos) << rows[0];
-  // fused, mask, detections, /tf, pane map, octomap, occupancy markers
-  EXPECT_NE(rows[0].find("\"channels\":7"), std::string::npos) << rows[0];
+  // fused, mask, detections, /tf, pane map, octomap, occupancy markers, diagnostics
+  EXPECT_NE(rows[0].find("\"channels\":8"), std::string::npos) << rows[0];
+  EXPECT_NE(out.find("\"status\":[{\"level\":1,\"name\":\"/glassfuse\",\"message\":\"6 frames in, 5 out, 1 dropped, refused or late\""),
+            std::string::npos) << out.substr(out.find("/diagnostics"), 400);
+  EXPECT_NE(out.find("{\"key\":\"dropped.queue_full\",\"value\":\"1\"}"), std::string::npos);
   int transforms = 0, maps = 0, detections = 0, voxel_markers = 0;
   for (size_t i = 1; i < rows.size(); ++i) {
     const std::string& r = rows[i];

@@ -24,6 +24,7 @@ struct McapRecorderTopics {
   std::string depth, range, fused;  // the DDS topics to subscribe (namespace applied)
   std::string pose = "", map = "";  // PoseStamped (-> /tf) and GlassMap (-> the pane map); "" = not subscribed
   std::string octomap = "";         // the mapper's OctomapBinary (-> Octomap + occupied voxels); "" = not subscribed
+  std::string diagnostics = "";     // Diagnostics (-> diagnostic_msgs/DiagnosticArray on /diagnostics); "" = not subscribed
   // Set: subscribe the ROS 2 wire instead (docs/ros2.md): the camera's Image + CameraInfo, the
   // Range, and the node's three output topics joined by stamp. `depth`, `range`, `fused` unused.
   std::optional<ros::Ros2Topics> ros2 = std::nullopt;
@@ -36,7 +37,7 @@ class McapRecorder {
                ros::McapCompression compression = ros::McapCompression::zstd, const ros::Ros2Topics& names = {});
   ~McapRecorder();  // closes the file
 
-  // True once each of the three readers (and the pose and map readers, when subscribed) has matched a
+  // True once each of the three readers (and the pose, map, octomap and diagnostics readers, when subscribed) has matched a
   // writer (discovery is asynchronous on both sides).
   bool wait_for_publishers(std::chrono::milliseconds timeout) const;
   size_t depth_frames() const;
@@ -47,7 +48,8 @@ class McapRecorder {
   size_t poses_refused() const;  // not finite or quaternion off unit (map_messages::read_pose): not written
   size_t maps() const;           // GlassMaps written as pane-map markers
   size_t octomaps() const;       // OctomapBinary messages written as Octomap and voxel markers
-  size_t octomaps_refused() const;  // their data did not read as an octree: not written  // depth frames that carried an amplitude (written on names.amplitude)
+  size_t octomaps_refused() const;  // their data did not read as an octree: not written
+  size_t diagnostics() const;       // Diagnostics written as DiagnosticArray  // depth frames that carried an amplitude (written on names.amplitude)
   // ROS 2 wire: images that arrived before any CameraInfo, or unlike it in size (not written).
   size_t images_refused() const;
   void close();  // writes the summary and renames FILE.part onto FILE
