@@ -1,5 +1,6 @@
 # GlassFusionComponent: the pipeline wired to Fast DDS. Thin on purpose; the algorithm is glassfuse_core.
 add_library(glassfuse_component STATIC
+  process_skeleton.cpp
   glass_fusion_component.cpp
   node_parameters.cpp
   message_conversion.cpp

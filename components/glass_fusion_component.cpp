@@ -4,24 +4,21 @@
 
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <optional>
 
 #include <opencv2/core/utility.hpp>
 
 #include "CompressedFusedDepthPubSubTypes.h"
 #include "DepthFramePubSubTypes.h"
-#include "DiagnosticsPubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
 #include "GlassMapPubSubTypes.h"
-#include "ParameterPubSubTypes.h"
 #include "PoseStampedPubSubTypes.h"
 #include "RangePubSubTypes.h"
 #include "glassfuse/components/compressed_conversion.hpp"
 #include "glassfuse/components/latency_window.hpp"
 #include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
-#include "glassfuse/components/parameter_service.hpp"
+#include "glassfuse/components/process_skeleton.hpp"
 #include "glassfuse/components/ros2_wire.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds/reader.hpp"
@@ -40,12 +37,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using DepthReader = dds::Reader<msg::DepthFrame, msg::DepthFramePubSubType>;
 using RangeReader = dds::Reader<msg::Range, msg::RangePubSubType>;
-using RequestReader = dds::Reader<msg::ParameterRequest, msg::ParameterRequestPubSubType>;
 using FusedWriter = dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType>;
 using CompressedWriter = dds::Writer<msg::CompressedFusedDepth, msg::CompressedFusedDepthPubSubType>;
-using DiagnosticsWriter = dds::Writer<msg::Diagnostics, msg::DiagnosticsPubSubType>;
-using ReplyWriter = ParameterReplyWriter;
-using EventWriter = ParameterEventWriter;
 using PoseReader = dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>;
 using MapWriter = dds::Writer<msg::GlassMap, msg::GlassMapPubSubType>;
 
@@ -86,26 +79,21 @@ struct GlassFusionComponent::Impl {
     // Before any thread or entity exists: a bad prior map refuses the start (io::DatasetError).
     if (!params.pipeline.map.prior_file.empty()) map_stage.load_prior(io::read_prior_panes(params.pipeline.map.prior_file));
     const ComponentParameters& c = params.component;
-    if (options.participant == nullptr) {
-      dds::TransportOptions transport = options.transport;
-      transport.remote_max_bytes_per_s = c.remote_max_bytes_per_s;
-      owned_participant = std::make_unique<dds::Participant>(transport);
-    }
-    participant = options.participant != nullptr ? options.participant : owned_participant.get();
+    dds::TransportOptions transport = options.transport;
+    transport.remote_max_bytes_per_s = c.remote_max_bytes_per_s;
+    participant = &*process_participant.emplace(options.participant, transport);
     remote_every_nth.store(c.remote_every_nth);
     publish_inline = !options.publisher_thread;
     // Writers before readers: a frame may arrive as soon as the depth reader exists.
     fused_writer = std::make_unique<FusedWriter>(*participant, topic(c.fused_topic), "fused_writer");
     compressed_writer = make_compressed_writer(*participant, topic(c.compressed_topic), c.remote_max_bytes_per_s);
-    diagnostics_writer = std::make_unique<DiagnosticsWriter>(*participant, topic(c.diagnostics_topic), "service_writer");
-    reply_writer = std::make_unique<ReplyWriter>(*participant, topic(c.parameter_reply_topic), "service_writer");
-    event_writer = std::make_unique<EventWriter>(*participant, topic(c.parameter_events_topic), "service_writer");
-    parameter_service = std::make_unique<ParameterService>(
-        fqn,
+    services = std::make_unique<ProcessServices>(
+        *participant, fqn,
+        ServiceTopics{topic(c.diagnostics_topic), topic(c.parameter_request_topic), topic(c.parameter_reply_topic),
+                      topic(c.parameter_events_topic)},
         ParameterTableAccess{&node_parameter_descriptors(),
                              [this](const std::string& name) { return get_node_parameter(copy_parameters(), name); },
-                             [this](const std::vector<ParameterAssignment>& batch) { return set(batch); }},
-        *reply_writer, *event_writer);
+                             [this](const std::vector<ParameterAssignment>& batch) { return set(batch); }});
     map_writer = std::make_unique<MapWriter>(*participant, topic(c.map_topic), "map_writer");
     // Named, so per-thread CPU (bench_system, top -H, perf) tells them from Fast DDS's threads.
     if (!publish_inline) {
@@ -114,12 +102,16 @@ struct GlassFusionComponent::Impl {
         publish_loop();
       });
     }
-    worker = std::thread([this] {
-      pthread_setname_np(pthread_self(), "gf_worker");
-      run();
-    });
-    request_reader = std::make_unique<RequestReader>(*participant, topic(c.parameter_request_topic), "service_reader",
-                                                     [this](msg::ParameterRequest&& r) { on_request(std::move(r)); });
+    // The worker: parameter requests, then the newest frame, then the map when due, then diagnostics.
+    WorkerHooks<msg::DepthFrame> hooks;
+    hooks.serve = [this](msg::ParameterRequest& r) { services->serve(r); };
+    hooks.process = [this](msg::DepthFrame& f) { process(f); };
+    hooks.after = [this] { publish_map_if_due(); };
+    hooks.diagnostics_period = [this] { return period(); };
+    hooks.diagnostics = [this] { publish_diagnostics(); };
+    hooks.thread_name = "gf_worker";
+    worker = std::make_unique<ProcessWorker<msg::DepthFrame>>(std::move(hooks));
+    services->listen([this](msg::ParameterRequest&& r) { worker->request(std::move(r)); });
     if (options.ros2) {
       ros::check_topics(*options.ros2, ns);
       ros2_outputs = std::make_unique<Ros2Outputs>(*participant, *options.ros2, ns);
@@ -153,13 +145,8 @@ struct GlassFusionComponent::Impl {
     depth_reader.reset();
     pose_reader.reset();
     range_reader.reset();
-    request_reader.reset();
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      stopping = true;
-    }
-    wake.notify_all();
-    if (worker.joinable()) worker.join();
+    services->stop_listening();
+    worker->stop();
     {
       std::lock_guard<std::mutex> lock(out_mutex);
       out_stopping = true;
@@ -177,12 +164,12 @@ struct GlassFusionComponent::Impl {
     {
       std::lock_guard<std::mutex> lock(mutex);
       ++stats.frames_in;
-      if (frame_pending) ++stats.dropped["superseded"];  // the worker was busy: the newest frame wins
-      // Swap, not move: the reader's sample keeps a buffer, so steady state reuses three of them.
-      std::swap(pending_frame, frame);
-      frame_pending = true;
     }
-    wake.notify_one();
+    // Swapped, not moved: the reader's sample keeps a buffer, so steady state reuses three of them.
+    if (worker->offer(frame)) {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++stats.dropped["superseded"];  // the worker was busy: the newest frame wins
+    }
   }
 
   // Above input.max_width/max_height (or carrying more bytes than such a frame could): counted as
@@ -232,42 +219,6 @@ struct GlassFusionComponent::Impl {
       return;
     }
     poses.push(*check.pose);
-  }
-
-  void on_request(msg::ParameterRequest&& request) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      requests.push_back(std::move(request));
-    }
-    wake.notify_one();
-  }
-
-  // --- The worker thread: parameter requests, then the newest frame, then diagnostics. ---
-
-  void run() {
-    auto next_diagnostics = Clock::now() + period();
-    std::unique_lock<std::mutex> lock(mutex);
-    while (!stopping) {
-      wake.wait_until(lock, next_diagnostics, [this] { return stopping || frame_pending || !requests.empty(); });
-      if (stopping) break;
-      std::deque<msg::ParameterRequest> todo;
-      todo.swap(requests);
-      const bool have_frame = frame_pending;
-      if (have_frame) {
-        std::swap(working_frame, pending_frame);
-        frame_pending = false;
-      }
-      lock.unlock();
-      // Requests between two frames: a batch never lands in the middle of one.
-      for (auto& r : todo) parameter_service->serve(r);
-      if (have_frame) process(working_frame);
-      publish_map_if_due();
-      if (Clock::now() >= next_diagnostics) {
-        publish_diagnostics();
-        next_diagnostics = Clock::now() + period();
-      }
-      lock.lock();
-    }
   }
 
   std::chrono::steady_clock::duration period() const {
@@ -445,7 +396,7 @@ struct GlassFusionComponent::Impl {
       }
     }
     if (range_reader) reader_status("range", range_reader->lost(), range_reader->rejected());
-    if (request_reader) reader_status("parameter_request", request_reader->lost(), request_reader->rejected());
+    reader_status("parameter_request", services->requests_lost(), services->requests_rejected());
     s.fused_readers = (fused_writer ? fused_writer->matched() : 0) + (ros2_outputs ? ros2_outputs->fused_readers() : 0);
     s.remote_readers = compressed_writer ? compressed_writer->matched() : 0;
     s.processing_p50_ms = latencies.quantile(0.5);
@@ -456,9 +407,6 @@ struct GlassFusionComponent::Impl {
   void publish_diagnostics() {
     const DiagnosticsSnapshot s = snapshot();
     msg::Diagnostics d;
-    d.header().stamp(msg_conversion::to_time(msg_conversion::wall_clock_ns()));
-    d.header().seq(++diagnostics_seq);
-    d.node(fqn);
     d.frames_in(s.frames_in);
     d.frames_out(s.frames_out);
     d.dropped(to_counters(s.dropped));
@@ -474,7 +422,7 @@ struct GlassFusionComponent::Impl {
     link["remote_out"] = s.remote_out;
     link["remote_bytes"] = s.remote_bytes;
     d.link(to_counters(link));
-    diagnostics_writer->write(d);
+    services->write_diagnostics(d);
   }
 
   // --- Parameter service (on the worker thread, so a SET lands between two frames). ---
@@ -510,37 +458,27 @@ struct GlassFusionComponent::Impl {
   Pipeline pipeline;      // worker thread only
   MapStage map_stage;     // worker thread only
 
-  std::unique_ptr<dds::Participant> owned_participant;
+  std::optional<ProcessParticipant> process_participant;  // the caller's or its own
   dds::Participant* participant = nullptr;
   std::unique_ptr<FusedWriter> fused_writer;
   std::unique_ptr<CompressedWriter> compressed_writer;
-  std::unique_ptr<DiagnosticsWriter> diagnostics_writer;
-  std::unique_ptr<ReplyWriter> reply_writer;
-  std::unique_ptr<EventWriter> event_writer;
-  std::unique_ptr<ParameterService> parameter_service;  // worker thread only
+  std::unique_ptr<ProcessServices> services;  // diagnostics and the parameter service
   std::unique_ptr<MapWriter> map_writer;
   std::unique_ptr<PoseReader> pose_reader;
-  std::unique_ptr<RequestReader> request_reader;
   std::unique_ptr<RangeReader> range_reader;
   std::unique_ptr<DepthReader> depth_reader;
   std::unique_ptr<Ros2Inputs> ros2_inputs;    // the ROS 2 wire, instead of the readers above
   std::unique_ptr<Ros2Outputs> ros2_outputs;  // beside fused_writer
 
-  std::mutex mutex;  // guards everything below up to `worker`
-  std::condition_variable wake;
-  bool stopping = false;
-  bool frame_pending = false;
-  msg::DepthFrame pending_frame;
-  std::deque<msg::ParameterRequest> requests;
+  std::mutex mutex;  // guards everything below up to `deadline_misses`
   SonarHistory sonar{64};
   PoseHistory poses{256};
   DiagnosticsSnapshot stats;  // counters and sonar age; misses, loss and quantiles are filled in by snapshot()
   LatencyWindow latencies{256};
 
   std::atomic<uint64_t> deadline_misses{0};
-  msg::DepthFrame working_frame;  // worker thread only
   msg::FusedDepth fused;          // worker thread only: reused, so its buffers are too
-  uint64_t diagnostics_seq = 0, map_seq = 0;
+  uint64_t map_seq = 0;
   msg::GlassMap glass_map;                     // worker thread only
   uint64_t published_revision = ~uint64_t{0};  // none yet: the first frame publishes
   Clock::time_point next_map_publish{};
@@ -560,7 +498,7 @@ struct GlassFusionComponent::Impl {
   msg_conversion::FusedCompressor compressor;
   uint64_t compressed_seq = 0, remote_frames = 0;
   std::thread publisher;
-  std::thread worker;
+  std::unique_ptr<ProcessWorker<msg::DepthFrame>> worker;  // last: its thread uses everything above
 };
 
 GlassFusionComponent::GlassFusionComponent(const GlassFusionOptions& options) {

@@ -3,20 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <deque>
 #include <mutex>
 #include <optional>
-#include <thread>
 
-#include "DiagnosticsPubSubTypes.h"
 #include "FusedDepthPubSubTypes.h"
 #include "OctomapBinaryPubSubTypes.h"
 #include "PoseStampedPubSubTypes.h"
 #include "glassfuse/components/latency_window.hpp"
 #include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
-#include "glassfuse/components/parameter_service.hpp"
+#include "glassfuse/components/process_skeleton.hpp"
 #include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds/writer.hpp"
@@ -31,9 +27,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using FusedReader = dds::Reader<msg::FusedDepth, msg::FusedDepthPubSubType>;
 using PoseReader = dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>;
-using RequestReader = dds::Reader<msg::ParameterRequest, msg::ParameterRequestPubSubType>;
 using OctomapWriter = dds::Writer<msg::OctomapBinary, msg::OctomapBinaryPubSubType>;
-using DiagnosticsWriter = dds::Writer<msg::Diagnostics, msg::DiagnosticsPubSubType>;
 
 Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
@@ -61,21 +55,28 @@ struct MapperComponent::Impl {
   Impl(const MapperOptions& options, const std::string& fqn)
       : fqn(fqn), ns(options.node_namespace), params(initial_parameters(options)), map(params.occupancy) {
     const MapperParameters& p = params;
-    if (options.participant == nullptr) owned_participant = std::make_unique<dds::Participant>(options.transport);
-    participant = options.participant != nullptr ? options.participant : owned_participant.get();
+    participant = &*process_participant.emplace(options.participant, options.transport);
     octomap_writer = make_octomap_writer(*participant, topic(p.octomap_topic));
-    diagnostics_writer = std::make_unique<DiagnosticsWriter>(*participant, topic(p.diagnostics_topic), "service_writer");
-    reply_writer = std::make_unique<ParameterReplyWriter>(*participant, topic(p.parameter_reply_topic), "service_writer");
-    event_writer = std::make_unique<ParameterEventWriter>(*participant, topic(p.parameter_events_topic), "service_writer");
-    parameter_service = std::make_unique<ParameterService>(
-        fqn,
+    services = std::make_unique<ProcessServices>(
+        *participant, fqn,
+        ServiceTopics{topic(p.diagnostics_topic), topic(p.parameter_request_topic), topic(p.parameter_reply_topic),
+                      topic(p.parameter_events_topic)},
         ParameterTableAccess{&mapper_parameter_descriptors(),
                              [this](const std::string& name) { return get_mapper_parameter(copy_parameters(), name); },
-                             [this](const std::vector<ParameterAssignment>& batch) { return set(batch); }},
-        *reply_writer, *event_writer);
-    worker = std::thread([this] { run(); });
-    request_reader = std::make_unique<RequestReader>(*participant, topic(p.parameter_request_topic), "service_reader",
-                                                     [this](msg::ParameterRequest&& r) { on_request(std::move(r)); });
+                             [this](const std::vector<ParameterAssignment>& batch) { return set(batch); }});
+    // The worker: parameter requests, the newest frame, the map when due, diagnostics.
+    WorkerHooks<msg::FusedDepth> hooks;
+    hooks.serve = [this](msg::ParameterRequest& r) { services->serve(r); };
+    hooks.process = [this](msg::FusedDepth& f) { integrate(f); };
+    hooks.after = [this] { publish_if_due(); };
+    hooks.wake_at = [this]() -> std::optional<Clock::time_point> {
+      if (map_revision == published_revision) return std::nullopt;  // nothing new to publish
+      return next_publish;
+    };
+    hooks.diagnostics_period = [this] { return seconds(copy_parameters().diagnostics_period_s); };
+    hooks.diagnostics = [this] { publish_diagnostics(); };
+    worker = std::make_unique<ProcessWorker<msg::FusedDepth>>(std::move(hooks));
+    services->listen([this](msg::ParameterRequest&& r) { worker->request(std::move(r)); });
     pose_reader = std::make_unique<PoseReader>(*participant, topic(p.pose_topic), "pose_reader",
                                                [this](msg::PoseStamped&& m) { on_pose(m); });
     // Reliable, as the recorder: every frame the link carries reaches the hand-off, which keeps the newest.
@@ -86,13 +87,8 @@ struct MapperComponent::Impl {
   ~Impl() {
     fused_reader.reset();  // readers first, so no callback runs into a stopping worker
     pose_reader.reset();
-    request_reader.reset();
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      stopping = true;
-    }
-    wake.notify_all();
-    if (worker.joinable()) worker.join();
+    services->stop_listening();
+    worker->stop();
   }
 
   std::string topic(const std::string& name) const { return namespaced_topic(ns, name); }
@@ -103,11 +99,8 @@ struct MapperComponent::Impl {
     {
       std::lock_guard<std::mutex> lock(mutex);
       ++stats.frames_in;
-      if (frame_pending) ++stats.dropped["superseded"];  // still integrating the one before: the newest wins
-      std::swap(pending_frame, frame);  // the buffers circulate, no copy
-      frame_pending = true;
     }
-    wake.notify_one();
+    if (worker->offer(frame)) count_dropped("superseded");  // still integrating the one before: the newest wins
   }
 
   void on_pose(const msg::PoseStamped& message) {
@@ -117,42 +110,6 @@ struct MapperComponent::Impl {
       poses.push(*check.pose);
     } else {
       ++stats.rejected[check.reason];
-    }
-  }
-
-  void on_request(msg::ParameterRequest&& request) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      requests.push_back(std::move(request));
-    }
-    wake.notify_one();
-  }
-
-  // --- The worker: parameter requests, the newest frame, the map when due, diagnostics. ---
-
-  void run() {
-    auto next_diagnostics = Clock::now() + seconds(copy_parameters().diagnostics_period_s);
-    std::unique_lock<std::mutex> lock(mutex);
-    while (!stopping) {
-      const auto until = map_revision != published_revision ? std::min(next_diagnostics, next_publish) : next_diagnostics;
-      wake.wait_until(lock, until, [this] { return stopping || frame_pending || !requests.empty(); });
-      if (stopping) break;
-      std::deque<msg::ParameterRequest> todo;
-      todo.swap(requests);
-      const bool have_frame = frame_pending;
-      if (have_frame) {
-        std::swap(working_frame, pending_frame);
-        frame_pending = false;
-      }
-      lock.unlock();
-      for (auto& r : todo) parameter_service->serve(r);
-      if (have_frame) integrate(working_frame);
-      publish_if_due();
-      if (Clock::now() >= next_diagnostics) {
-        publish_diagnostics();
-        next_diagnostics = Clock::now() + seconds(copy_parameters().diagnostics_period_s);
-      }
-      lock.lock();
     }
   }
 
@@ -249,9 +206,6 @@ struct MapperComponent::Impl {
   void publish_diagnostics() {
     const MapperDiagnostics s = snapshot();
     msg::Diagnostics d;
-    d.header().stamp(msg_conversion::to_time(msg_conversion::wall_clock_ns()));
-    d.header().seq(++diagnostics_seq);
-    d.node(fqn);
     d.frames_in(s.frames_in);
     d.frames_out(s.frames_integrated);
     d.dropped(msg_conversion::to_counters(s.dropped));
@@ -263,7 +217,7 @@ struct MapperComponent::Impl {
     Counters link{{"octomap_readers", static_cast<uint64_t>(s.octomap_readers)}, {"octomap_out", s.publications}};
     if (fused_reader && fused_reader->lost() > 0) link["fused.sample_lost"] = fused_reader->lost();
     d.link(msg_conversion::to_counters(link));
-    diagnostics_writer->write(d);
+    services->write_diagnostics(d);
   }
 
   // --- Parameter service (worker thread: a set lands between two integrations). ---
@@ -305,36 +259,26 @@ struct MapperComponent::Impl {
   mutable std::mutex map_mutex;  // the worker integrates; save() and the accessors read between frames
   occupancy::OccupancyMap map;
 
-  std::unique_ptr<dds::Participant> owned_participant;
+  std::optional<ProcessParticipant> process_participant;  // the caller's or its own
   dds::Participant* participant = nullptr;
   std::unique_ptr<OctomapWriter> octomap_writer;
-  std::unique_ptr<DiagnosticsWriter> diagnostics_writer;
-  std::unique_ptr<ParameterReplyWriter> reply_writer;
-  std::unique_ptr<ParameterEventWriter> event_writer;
-  std::unique_ptr<ParameterService> parameter_service;  // worker thread only
-  std::unique_ptr<RequestReader> request_reader;
+  std::unique_ptr<ProcessServices> services;  // diagnostics and the parameter service
   std::unique_ptr<PoseReader> pose_reader;
   std::unique_ptr<FusedReader> fused_reader;
 
-  mutable std::mutex mutex;  // guards everything below up to `worker`
-  std::condition_variable wake;
-  bool stopping = false;
-  bool frame_pending = false;
-  msg::FusedDepth pending_frame;
-  std::deque<msg::ParameterRequest> requests;
+  mutable std::mutex mutex;  // guards the four below
   PoseHistory poses{256};
   MapperDiagnostics stats;  // quantiles and readers are filled in by snapshot()
   mutable LatencyWindow latencies{256};  // quantile() sorts a copy it keeps
 
   // Worker thread only.
-  msg::FusedDepth working_frame;
   cv::Mat depth_mm, depth_m, mask;
   msg::OctomapBinary octomap_message;
   uint64_t map_revision = 0, published_revision = ~uint64_t{0};  // none yet: the empty map goes out first
   Clock::time_point next_publish{};
   int64_t last_stamp_ns = 0;
-  uint64_t octomap_seq = 0, diagnostics_seq = 0;
-  std::thread worker;
+  uint64_t octomap_seq = 0;
+  std::unique_ptr<ProcessWorker<msg::FusedDepth>> worker;  // last: its thread uses everything above
 };
 
 MapperComponent::MapperComponent(const MapperOptions& options) {

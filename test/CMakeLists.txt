@@ -57,6 +57,7 @@ glassfuse_test(test_node_transports SOURCES component/test_node_transports.cpp L
 glassfuse_test(test_component_map SOURCES component/test_component_map.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_component_map PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_mapper SOURCES component/test_mapper.cpp LIBS glassfuse_component GTest::gtest_main)
+glassfuse_test(test_process_skeleton SOURCES component/test_process_skeleton.cpp LIBS glassfuse_component GTest::gtest_main)
 glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS glassfuse_component GTest::gtest_main)
 # The node's memory after an oversized frame, on a real node process over UDP and shared memory.
 glassfuse_test(test_node_memory SOURCES component/test_node_memory.cpp LIBS glassfuse_component GTest::gtest_main)
