@@ -11,6 +11,7 @@ add_library(glassfuse_component STATIC
   map_messages.cpp
   mapper_parameters.cpp
   mapper_component.cpp
+  mapper_ros2_wire.cpp
   ros2_wire.cpp
   amplitude_pairing.cpp)
 target_include_directories(glassfuse_component PUBLIC "${PROJECT_SOURCE_DIR}/include")

@@ -55,6 +55,7 @@ struct MapperComponent::Impl {
   Impl(const MapperOptions& options, const std::string& fqn)
       : fqn(fqn), ns(options.node_namespace), params(initial_parameters(options)), map(params.occupancy) {
     const MapperParameters& p = params;
+    if (options.ros2) check_mapper_ros2_topics(*options.ros2, ns);  // before any DDS entity exists
     participant = &*process_participant.emplace(options.participant, options.transport);
     octomap_writer = make_octomap_writer(*participant, topic(p.octomap_topic));
     services = std::make_unique<ProcessServices>(
@@ -77,8 +78,13 @@ struct MapperComponent::Impl {
     hooks.diagnostics = [this] { publish_diagnostics(); };
     worker = std::make_unique<ProcessWorker<msg::FusedDepth>>(std::move(hooks));
     services->listen([this](msg::ParameterRequest&& r) { worker->request(std::move(r)); });
-    pose_reader = std::make_unique<PoseReader>(*participant, topic(p.pose_topic), "pose_reader",
-                                               [this](msg::PoseStamped&& m) { on_pose(m); });
+    if (options.ros2) {
+      ros2 = std::make_unique<MapperRos2Wire>(*participant, *options.ros2, ns,
+                                              [this](const msg::PoseStamped& m) { on_pose(m); });
+    } else {
+      pose_reader = std::make_unique<PoseReader>(*participant, topic(p.pose_topic), "pose_reader",
+                                                 [this](msg::PoseStamped&& m) { on_pose(m); });
+    }
     // Reliable, as the recorder: every frame the link carries reaches the hand-off, which keeps the newest.
     fused_reader = std::make_unique<FusedReader>(*participant, topic(p.fused_topic), "fused_reader_reliable",
                                                  [this](msg::FusedDepth&& f) { on_frame(f); });
@@ -87,6 +93,7 @@ struct MapperComponent::Impl {
   ~Impl() {
     fused_reader.reset();  // readers first, so no callback runs into a stopping worker
     pose_reader.reset();
+    if (ros2) ros2->stop_reading();  // its writer stays until the worker is done
     services->stop_listening();
     worker->stop();
   }
@@ -172,6 +179,7 @@ struct MapperComponent::Impl {
     octomap_message.resolution(p.occupancy.resolution_m);
     octomap_message.data().assign(data.begin(), data.end());
     const bool written = octomap_writer->write(octomap_message);
+    const bool ros2_written = !ros2 || ros2->write(octomap_message);
     published_revision = map_revision;
     next_publish = now + seconds(p.publish_period_s);
     std::lock_guard<std::mutex> lock(mutex);
@@ -179,6 +187,12 @@ struct MapperComponent::Impl {
       ++stats.publications;
     } else {
       ++stats.dropped["octomap_write_failed"];
+    }
+    if (!ros2) return;
+    if (ros2_written) {
+      ++stats.ros2_publications;
+    } else {
+      ++stats.dropped["ros2_octomap_write_failed"];
     }
   }
 
@@ -200,6 +214,7 @@ struct MapperComponent::Impl {
     s.integrate_p50_ms = latencies.quantile(0.5);
     s.integrate_p99_ms = latencies.quantile(0.99);
     s.octomap_readers = octomap_writer ? octomap_writer->matched() : 0;
+    s.ros2_octomap_readers = ros2 ? ros2->octomap_readers() : 0;
     return s;
   }
 
@@ -216,6 +231,11 @@ struct MapperComponent::Impl {
     d.processing_p99_ms(static_cast<float>(s.integrate_p99_ms));
     Counters link{{"octomap_readers", static_cast<uint64_t>(s.octomap_readers)}, {"octomap_out", s.publications}};
     if (fused_reader && fused_reader->lost() > 0) link["fused.sample_lost"] = fused_reader->lost();
+    if (ros2) {
+      link["ros2_octomap_readers"] = static_cast<uint64_t>(s.ros2_octomap_readers);
+      link["ros2_octomap_out"] = s.ros2_publications;
+      if (ros2->pose_lost() > 0) link["pose.sample_lost"] = ros2->pose_lost();
+    }
     d.link(msg_conversion::to_counters(link));
     services->write_diagnostics(d);
   }
@@ -264,6 +284,7 @@ struct MapperComponent::Impl {
   std::unique_ptr<OctomapWriter> octomap_writer;
   std::unique_ptr<ProcessServices> services;  // diagnostics and the parameter service
   std::unique_ptr<PoseReader> pose_reader;
+  std::unique_ptr<MapperRos2Wire> ros2;  // --ros2: the pose's reader instead of pose_reader, and the Octomap's writer
   std::unique_ptr<FusedReader> fused_reader;
 
   mutable std::mutex mutex;  // guards the four below
@@ -305,6 +326,12 @@ std::string MapperComponent::binary_data() const {
 }
 
 size_t MapperComponent::save(const std::string& path) { return impl_->save(path); }
+
+bool MapperComponent::wait_for_ros2_peers(int pose_writers, int octomap_readers, int timeout_ms) const {
+  const auto timeout = std::chrono::milliseconds(timeout_ms);
+  return impl_->ros2 && impl_->ros2->wait_for_pose_writers(pose_writers, timeout) &&
+         impl_->ros2->wait_for_readers(octomap_readers, timeout);
+}
 
 bool MapperComponent::wait_for_peers(int fused_writers, int octomap_readers, int timeout_ms) const {
   const auto timeout = std::chrono::milliseconds(timeout_ms);

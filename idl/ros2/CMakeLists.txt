@@ -4,7 +4,7 @@
 # never collide with glassfuse's own (Header.h).
 set(GLASSFUSE_ROS2_IDL builtin_interfaces_Time std_msgs_Header sensor_msgs_Image sensor_msgs_CompressedImage
     glassfuse_msgs_GlassDetection glassfuse_msgs_GlassDetections
-    sensor_msgs_CameraInfo sensor_msgs_Range geometry_msgs_PoseStamped)
+    sensor_msgs_CameraInfo sensor_msgs_Range geometry_msgs_PoseStamped octomap_msgs_Octomap)
 set(ros2_dir "${CMAKE_CURRENT_SOURCE_DIR}")
 set(ros2_gen "${CMAKE_CURRENT_BINARY_DIR}/glassfuse/ros2_msg")
 set(ros2_idl_files)

@@ -11,6 +11,7 @@
 #include "glassfuse/components/mapper_component.hpp"
 #include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/io/parameter_file.hpp"
+#include "glassfuse/ros/ros2_topics.hpp"
 
 namespace glassfuse::cli {
 
@@ -20,11 +21,13 @@ void add_mapper_command(CLI::App& app) {
     std::string params, name = "glassfuse_mapper", save;
     std::vector<std::string> overrides;
     double duration_s = 0;
-    bool quiet = false, overwrite = false;
+    bool quiet = false, overwrite = false, ros2 = false;
+    MapperRos2Topics ros2_topics;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
-      "mapper", "Live occupancy mapping: FusedDepth + pose in, OctoMap octree (OctomapBinary) out, .bt on exit");
+      "mapper", "Live occupancy mapping: FusedDepth + pose in, OctoMap octree (OctomapBinary; with --ros2 also "
+      "octomap_msgs/Octomap) out, .bt on exit");
   o->dds.add_to(*cmd);
   cmd->add_option("--params", o->params, "Parameter file, ROS 2 layout, under the node's name or /**")
       ->check(CLI::ExistingFile);
@@ -34,12 +37,28 @@ void add_mapper_command(CLI::App& app) {
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing --save file");
   cmd->add_option("--duration", o->duration_s, "Stop after this many seconds (0 = until Ctrl-C)");
   cmd->add_flag("--quiet", o->quiet, "No status line every 5 s");
+  CLI::Option* ros2 = cmd->add_flag(
+      "--ros2", o->ros2,
+      "ROS 2 wire: the pose from geometry_msgs/PoseStamped on --ros2-pose (instead of glassfuse/pose), and the "
+      "octree also as octomap_msgs/msg/Octomap (binary, id OcTree) on --ros2-octomap (DDS topic rt/ + the ROS "
+      "name; rviz2's octomap plugin reads it); FusedDepth stays glassfuse's (node --ros2 writes it too); see "
+      "docs/mapping.md");
+  cmd->add_option("--ros2-pose", o->ros2_topics.pose, "ROS 2 topic of the camera's geometry_msgs/PoseStamped (with --ros2)")
+      ->capture_default_str()
+      ->needs(ros2);
+  cmd->add_option("--ros2-octomap", o->ros2_topics.octomap, "ROS 2 topic of the octomap_msgs/Octomap (with --ros2)")
+      ->capture_default_str()
+      ->needs(ros2);
   cmd->callback([o] {
     MapperOptions options;
     options.transport = o->dds.transport("glassfuse_mapper");
     options.node_name = o->name;
     options.node_namespace = o->dds.node_namespace;
     options.parameter_file = o->params;
+    if (o->ros2) {
+      check_mapper_ros2_topics(o->ros2_topics, o->dds.node_namespace);  // a bad name refused before anything starts
+      options.ros2 = o->ros2_topics;
+    }
     for (const auto& text : o->overrides) options.overrides.push_back(io::parse_assignment(text));
     if (!o->save.empty()) {
       io::check_output_file(o->save, {o->params}, o->overwrite);
@@ -50,8 +69,10 @@ void add_mapper_command(CLI::App& app) {
     const auto p = mapper.parameters();
     std::cout << "mapper " << mapper.fully_qualified_name() << " on domain " << o->dds.domain
               << (o->dds.localhost ? " (localhost only)" : "") << ": " << mapper.topic(p.fused_topic) << " + "
-              << mapper.topic(p.pose_topic) << " -> " << mapper.topic(p.octomap_topic) << ", "
-              << p.occupancy.resolution_m << " m cells, stride " << p.occupancy.stride << std::endl;
+              << (o->ros2 ? ros::ros2_dds_topic(o->ros2_topics.pose, o->dds.node_namespace) : mapper.topic(p.pose_topic))
+              << " -> " << mapper.topic(p.octomap_topic)
+              << (o->ros2 ? " + " + ros::ros2_dds_topic(o->ros2_topics.octomap, o->dds.node_namespace) : std::string())
+              << ", " << p.occupancy.resolution_m << " m cells, stride " << p.occupancy.stride << std::endl;
     const auto start = std::chrono::steady_clock::now();
     auto last_status = start;
     while (!stop_requested().load()) {

@@ -1,9 +1,11 @@
-// MapperComponent on loopback DDS: FusedDepth + pose in, OctomapBinary out. Domains 171-174.
+// MapperComponent on loopback DDS: FusedDepth + pose in, OctomapBinary out. Domains 171-174;
+// its ROS 2 wire (--ros2: geometry_msgs/PoseStamped in, octomap_msgs/Octomap out) 176-177.
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -14,6 +16,10 @@
 #include "OctomapBinaryPubSubTypes.h"
 #include "PoseStampedPubSubTypes.h"
 #include "core/synthetic.hpp"
+#include "geometry_msgs_PoseStampedPubSubTypes.h"
+#include "glassfuse/ros/glassfuse_messages.hpp"
+#include "glassfuse/ros/ros2_topics.hpp"
+#include "octomap_msgs_OctomapPubSubTypes.h"
 #include "dds/loopback.hpp"
 #include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/mapper_component.hpp"
@@ -90,12 +96,14 @@ std::unique_ptr<octomap::OcTree> read_tree(const msg::OctomapBinary& m) {
 
 class MapperTest : public ::testing::Test {
  protected:
-  void start(int domain, std::vector<ParameterAssignment> overrides = {}) {
+  void start(int domain, std::vector<ParameterAssignment> overrides = {},
+             std::optional<MapperRos2Topics> ros2 = std::nullopt) {
     options_ = loopback_options(domain);
     MapperOptions mapper_options;
     mapper_options.transport = options_;
     mapper_options.transport.name = "mapper_under_test";
     mapper_options.overrides = std::move(overrides);
+    mapper_options.ros2 = ros2;
     mapper = std::make_unique<MapperComponent>(mapper_options);
     peer = std::make_unique<dds::Participant>(options_);
     const MapperParameters p = mapper->parameters();
@@ -103,7 +111,10 @@ class MapperTest : public ::testing::Test {
     pose_writer = std::make_unique<dds::Writer<msg::PoseStamped, msg::PoseStampedPubSubType>>(*peer, p.pose_topic, "pose_writer");
     client = std::make_unique<ParameterClient>(*peer, mapper->fully_qualified_name());
     ASSERT_TRUE(mapper->wait_for_peers(1, 0, 5000));
-    ASSERT_TRUE(pose_writer->wait_for_readers(1, 5s));
+    // With the ROS 2 wire nothing reads glassfuse's pose topic.
+    if (!mapper_options.ros2) {
+      ASSERT_TRUE(pose_writer->wait_for_readers(1, 5s));
+    }
     ASSERT_TRUE(client->wait_for_service(5s));
   }
 
@@ -257,6 +268,107 @@ TEST_F(MapperTest, ParamSetSaveWritesTheTreeAndResets) {
   EXPECT_FALSE(reply.successful());  // read-only at runtime
   EXPECT_NE(reply.reason().find("read-only"), std::string::npos);
   std::filesystem::remove(path);
+}
+
+// --ros2: a ROS 2 system's odometry in (geometry_msgs/PoseStamped on rt/tof/pose), the octree out
+// as octomap_msgs/Octomap on rt/glassfuse/octomap, beside glassfuse's own OctomapBinary.
+class MapperRos2Test : public MapperTest {
+ protected:
+  using Ros2PoseWriter = dds::Writer<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>;
+  using Ros2OctomapReader = dds::Reader<octomap_msgs::msg::Octomap, octomap_msgs::msg::OctomapPubSubType>;
+
+  void start_ros2(int domain) {
+    start(domain, {{"mapper.publish_period_s", 0.1}}, MapperRos2Topics{});
+    // As a ROS 2 odometry publisher with SensorDataQoS, and a viewer of the octree.
+    ros2_pose_writer = std::make_unique<Ros2PoseWriter>(*peer, ros::ros2_dds_topic(MapperRos2Topics{}.pose), "ros2_sensor_writer");
+    octomaps = std::make_unique<Ros2OctomapReader>(*peer, ros::ros2_dds_topic(MapperRos2Topics{}.octomap), "octomap_reader",
+                                                   [this](octomap_msgs::msg::Octomap&& m) { received.push(std::move(m)); });
+    ASSERT_TRUE(mapper->wait_for_ros2_peers(1, 1, 5000));
+  }
+
+  // The camera flying along x, 0.1 m a frame, a wall 2 m ahead: the pose on ROS 2's topic, then the
+  // frame, one at a time (none superseded, every one moves the map).
+  void fly(int frames) {
+    for (int i = 0; i < frames; ++i) {
+      const int64_t stamp = (10 + i) * kSecond / 10;
+      ASSERT_TRUE(ros2_pose_writer->write(ros::pose_of(pose_at(stamp, 0.1 * i))));
+      std::this_thread::sleep_for(5ms);
+      ASSERT_TRUE(fused_writer->write(wall_frame(stamp, static_cast<uint64_t>(i + 1))));
+      wait_until_accounted(static_cast<uint64_t>(i + 1), 5s);
+    }
+  }
+
+  void TearDown() override {
+    octomaps.reset();
+    ros2_pose_writer.reset();
+    MapperTest::TearDown();
+  }
+
+  std::unique_ptr<Ros2PoseWriter> ros2_pose_writer;
+  Inbox<octomap_msgs::msg::Octomap> received;
+  std::unique_ptr<Ros2OctomapReader> octomaps;
+};
+
+TEST_F(MapperRos2Test, ShortFlightPublishesOctomapMsgsThatReadBackToTheMappersTree) {
+  start_ros2(176);
+  constexpr int kFrames = 5;
+  fly(kFrames);
+  const MapperDiagnostics d = mapper->diagnostics();
+  ASSERT_EQ(d.frames_integrated, static_cast<uint64_t>(kFrames)) << "poses from the ROS 2 topic";
+  // The publication of the last frame's map: stamped with its stamp.
+  const int64_t last_stamp = (10 + kFrames - 1) * kSecond / 10;
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  std::optional<octomap_msgs::msg::Octomap> last;
+  while (!last && std::chrono::steady_clock::now() < until) {
+    received.wait_for(received.messages().size() + 1, 200ms);
+    for (const auto& m : received.messages()) {
+      const int64_t stamp = int64_t{m.header().stamp().sec()} * kSecond + m.header().stamp().nanosec();
+      if (stamp == last_stamp) last = m;
+    }
+  }
+  ASSERT_TRUE(last) << "no octomap_msgs/Octomap of the last frame (" << received.messages().size() << " received)";
+  EXPECT_GE(mapper->diagnostics().ros2_publications, 2u);  // the empty start map, then the flight's
+  EXPECT_TRUE(last->binary());
+  EXPECT_EQ(last->id(), "OcTree");
+  EXPECT_EQ(last->header().frame_id(), "world");
+  EXPECT_DOUBLE_EQ(last->resolution(), 0.05);
+  std::cout << "[mapper --ros2] " << received.messages().size() << " Octomap messages, the last " << last->data().size()
+            << " B, " << mapper->diagnostics().occupied_cells << " occupied cells in the mapper's tree" << std::endl;
+  // As octomap_msgs::binaryMsgToMap reads it: OcTree::readBinaryData over the message's bytes.
+  octomap::OcTree tree(last->resolution());
+  std::istringstream in(std::string(reinterpret_cast<const char*>(last->data().data()), last->data().size()));
+  ASSERT_TRUE(tree.readBinaryData(in)) << "octomap::OcTree::readBinaryData refused the message's data";
+  const auto from_message = occupied_keys(tree);
+  const auto from_mapper = keys_of(mapper->occupied_cells(), tree);
+  EXPECT_GT(from_mapper.size(), 1000u);
+  EXPECT_EQ(from_message.size(), mapper->diagnostics().occupied_cells);
+  EXPECT_EQ(from_message, from_mapper);
+  // The same bytes as glassfuse's own OctomapBinary carries.
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(last->data().data()), last->data().size()), mapper->binary_data());
+  // The flight moved 0.4 m along x: the wall's cells reach past x = 0.4 m.
+  EXPECT_TRUE(tree.isNodeOccupied(tree.search(0.0, 0.0, 2.0)));
+  EXPECT_TRUE(tree.isNodeOccupied(tree.search(0.4 + 0.9, 0.0, 2.0)));
+}
+
+TEST_F(MapperRos2Test, GlassfusesOwnPoseTopicIsNotReadOnTheRos2Wire) {
+  start_ros2(177);
+  // Only glassfuse's pose topic carries a pose: with --ros2 the mapper does not read it, so the
+  // frame has none (a pose taken from two topics would interleave two odometries).
+  send(10 * kSecond, 1);
+  const MapperDiagnostics d = wait_until_accounted(1, 5s);
+  EXPECT_EQ(count_of(d.dropped, "no_pose"), 1u);
+  EXPECT_EQ(d.frames_integrated, 0u);
+}
+
+TEST(MapperRos2Topics, BadOrCollidingNamesAreRefusedBeforeAnythingStarts) {
+  EXPECT_NO_THROW(check_mapper_ros2_topics(MapperRos2Topics{}, "drone1"));
+  EXPECT_THROW(check_mapper_ros2_topics({"/tof/pose", "/glassfuse//octomap"}, ""), ros::TopicNameError);
+  EXPECT_THROW(check_mapper_ros2_topics({"/tof/pose", "/tof/pose"}, ""), ros::TopicNameError);
+  EXPECT_THROW(check_mapper_ros2_topics({"pose", "/drone1/pose"}, "drone1"), ros::TopicNameError);  // one topic
+  MapperOptions options;
+  options.transport = loopback_options(176);
+  options.ros2 = MapperRos2Topics{"/tof/pose", "/2bad"};
+  EXPECT_THROW(MapperComponent{options}, ros::TopicNameError);
 }
 
 }  // namespace

@@ -6,11 +6,13 @@
 // and serves parameters and Diagnostics as the node does. The octree is glassfuse_occupancy's.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "glassfuse/components/glass_fusion_component.hpp"
 #include "glassfuse/components/mapper_parameters.hpp"
+#include "glassfuse/components/mapper_ros2_wire.hpp"
 #include "glassfuse/occupancy/occupancy_map.hpp"
 
 namespace glassfuse {
@@ -22,6 +24,10 @@ struct MapperOptions {
   std::string node_namespace;
   std::string parameter_file;               // ROS 2 layout under `<node_name>:` or `/**:`; empty = defaults
   std::vector<ParameterAssignment> overrides;  // after the file; read-only ones allowed here
+  // The ROS 2 wire (docs/mapping.md): set, the pose comes from geometry_msgs/PoseStamped on ROS 2's
+  // topic instead of glassfuse's, and the octree also goes out as octomap_msgs/Octomap; FusedDepth,
+  // OctomapBinary, parameters and diagnostics stay on glassfuse's topics.
+  std::optional<MapperRos2Topics> ros2;
 };
 
 struct MapperDiagnostics {
@@ -32,8 +38,10 @@ struct MapperDiagnostics {
   double integrate_p50_ms = 0, integrate_p99_ms = 0;
   uint64_t occupied_cells = 0;     // finest-resolution occupied cells, at the last integration
   uint64_t publications = 0;       // OctomapBinary written
+  uint64_t ros2_publications = 0;  // octomap_msgs/Octomap written (--ros2)
   uint64_t saves = 0;              // .bt files written
   int octomap_readers = 0;         // matched now
+  int ros2_octomap_readers = 0;    // matched now (--ros2)
 };
 
 class MapperComponent {
@@ -57,6 +65,8 @@ class MapperComponent {
   size_t save(const std::string& path);
 
   bool wait_for_peers(int fused_writers, int octomap_readers, int timeout_ms) const;
+  // --ros2: the ROS 2 pose writers and Octomap readers; false without --ros2.
+  bool wait_for_ros2_peers(int pose_writers, int octomap_readers, int timeout_ms) const;
 
  private:
   struct Impl;
