@@ -65,6 +65,12 @@ struct MapperComponent::Impl {
         ParameterTableAccess{&mapper_parameter_descriptors(),
                              [this](const std::string& name) { return get_mapper_parameter(copy_parameters(), name); },
                              [this](const std::vector<ParameterAssignment>& batch) { return set(batch); }});
+    // Before the worker, which publishes the empty map of the start on it too (its pose callback
+    // touches only what the member initialisers made).
+    if (options.ros2) {
+      ros2 = std::make_unique<MapperRos2Wire>(*participant, *options.ros2, ns,
+                                              [this](const msg::PoseStamped& m) { on_pose(m); });
+    }
     // The worker: parameter requests, the newest frame, the map when due, diagnostics.
     WorkerHooks<msg::FusedDepth> hooks;
     hooks.serve = [this](msg::ParameterRequest& r) { services->serve(r); };
@@ -78,10 +84,7 @@ struct MapperComponent::Impl {
     hooks.diagnostics = [this] { publish_diagnostics(); };
     worker = std::make_unique<ProcessWorker<msg::FusedDepth>>(std::move(hooks));
     services->listen([this](msg::ParameterRequest&& r) { worker->request(std::move(r)); });
-    if (options.ros2) {
-      ros2 = std::make_unique<MapperRos2Wire>(*participant, *options.ros2, ns,
-                                              [this](const msg::PoseStamped& m) { on_pose(m); });
-    } else {
+    if (!options.ros2) {
       pose_reader = std::make_unique<PoseReader>(*participant, topic(p.pose_topic), "pose_reader",
                                                  [this](msg::PoseStamped&& m) { on_pose(m); });
     }

@@ -99,6 +99,10 @@ void add_mapper_command(CLI::App& app) {
                 counters(d.dropped).c_str(), counters(d.rejected).c_str(),
                 static_cast<unsigned long long>(d.occupied_cells), static_cast<unsigned long long>(d.publications),
                 d.integrate_p50_ms, d.integrate_p99_ms);
+    if (o->ros2) {
+      std::printf("ROS 2: octomap_msgs/Octomap published %llu, readers now %d\n",
+                  static_cast<unsigned long long>(d.ros2_publications), d.ros2_octomap_readers);
+    }
     if (!save_path.empty()) std::printf("saved %s (%zu B)\n", save_path.c_str(), saved);
   });
 }

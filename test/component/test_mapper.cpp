@@ -327,7 +327,11 @@ TEST_F(MapperRos2Test, ShortFlightPublishesOctomapMsgsThatReadBackToTheMappersTr
     }
   }
   ASSERT_TRUE(last) << "no octomap_msgs/Octomap of the last frame (" << received.messages().size() << " received)";
-  EXPECT_GE(mapper->diagnostics().ros2_publications, 2u);  // the empty start map, then the flight's
+  const MapperDiagnostics after = mapper->diagnostics();
+  EXPECT_GE(after.ros2_publications, 2u);  // the empty start map, then the flight's
+  // Every publication on both topics, the empty map of the start included (the ROS 2 writer exists
+  // before the worker that publishes it).
+  EXPECT_EQ(after.ros2_publications, after.publications);
   EXPECT_TRUE(last->binary());
   EXPECT_EQ(last->id(), "OcTree");
   EXPECT_EQ(last->header().frame_id(), "world");
