@@ -106,6 +106,22 @@ TEST_F(CliUsage, ParamsNamesTheParameterFileEverywhereAndConfigStillWorks) {
   EXPECT_NE(run({"process", dataset_, "--out", (root_ / "c").string(), "--params", (root_ / "none.yaml").string()}).exit_code, 0);
 }
 
+// mapper --ros2 (docs/mapping.md, "Failure behaviour"): a bad or colliding ROS 2 name is refused
+// before anything starts, and a --ros2-* option without --ros2 by the parser.
+TEST_F(CliUsage, MapperRos2RefusesBadNamesBeforeStarting) {
+  Outcome o = run({"mapper", "--ros2", "--ros2-octomap", "/tof/pose", "--localhost", "--duration", "1"});
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_TRUE(has(o, "the pose and octomap topics are both '/tof/pose'")) << o.output;
+  EXPECT_FALSE(has(o, "mapper /glassfuse_mapper on domain")) << o.output;  // it never started
+  o = run({"mapper", "--ros2", "--ros2-pose", "/tof/2pose", "--localhost", "--duration", "1"});
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_TRUE(has(o, "a token starts with a digit")) << o.output;
+  o = run({"mapper", "--ros2-octomap", "/map", "--localhost", "--duration", "1"});
+  EXPECT_NE(o.exit_code, 0) << o.output;
+  EXPECT_TRUE(has(o, "--ros2-octomap requires --ros2")) << o.output;
+  EXPECT_TRUE(has(run({"mapper", "--help"}), "octomap_msgs/msg/Octomap"));
+}
+
 TEST_F(CliUsage, InfoListsABagsTopicsWithTheirCounts) {
   Outcome o = run({"info", ros_data("webots_range_0.db3")});
   EXPECT_EQ(o.exit_code, 0) << o.output;
