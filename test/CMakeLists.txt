@@ -108,8 +108,8 @@ target_compile_definitions(test_ros_dds PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CUR
 if(TARGET cyclone-ros2-check)
   glassfuse_test(test_ros2_cyclone SOURCES ros/test_ros2_cyclone.cpp LIBS GTest::gtest_main)
   target_compile_definitions(test_ros2_cyclone PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>"
-    CYCLONE_ROS2_CHECK="$<TARGET_FILE:cyclone-ros2-check>")
-  add_dependencies(test_ros2_cyclone glassfuse cyclone-ros2-check)
+    CYCLONE_ROS2_CHECK="$<TARGET_FILE:cyclone-ros2-check>" CYCLONE_OCTOMAP_CHECK="$<TARGET_FILE:cyclone-octomap-check>")
+  add_dependencies(test_ros2_cyclone glassfuse cyclone-ros2-check cyclone-octomap-check)
 endif()
 # DDS-Security across vendors: a Cyclone DDS ground station with a glassfuse-made enclave.
 if(TARGET cyclone-secure-check)

@@ -85,5 +85,31 @@ TEST(Ros2Cyclone, ACycloneDdsDriverAndViewerGetEveryFrameBackWithItsStampAndTheP
   EXPECT_NE(summary.find("stopped: in 20 out 20 dropped [-] rejected [-]"), std::string::npos) << summary;
 }
 
+// `glassfuse mapper --ros2` against Cyclone DDS reading rosidl's octomap_msgs/Octomap, as rviz2's
+// octomap plugin on rmw_cyclonedds_cpp would: the type's name and layout agree (the map of the start,
+// which the mapper publishes before any frame: no FusedDepth can come from the Cyclone side, so its
+// data is the empty tree's; test_mapper checks a flight's octree, bytes and all, on Fast DDS).
+TEST(Ros2Cyclone, ACycloneDdsViewerReadsTheMappersOctomap) {
+  constexpr int kDomain = 198;  // this test's own (197 is the manual run of docs/ros2-cyclone.md)
+  const std::string dir = ::testing::TempDir();
+  ChildProcess mapper({GLASSFUSE_CLI, "mapper", "--ros2", "--localhost", "--domain", std::to_string(kDomain),
+                       "--duration", "60", "--quiet", "--set", "mapper.frame_id=map"},
+                      dir + "glassfuse_mapper_cyclone.log");
+  ASSERT_TRUE(mapper.started());
+  ASSERT_TRUE(mapper.wait_for_output("on domain", 20s)) << mapper.output();
+  ChildProcess check({CYCLONE_OCTOMAP_CHECK, "--domain", std::to_string(kDomain), "--match-timeout", "15", "--timeout", "15"},
+                     dir + "cyclone_octomap_check.log");
+  ASSERT_TRUE(check.started());
+  const int status = check.wait_exit(60s);
+  const std::string report = check.output();
+  ASSERT_EQ(status, 0) << report << "\nmapper:\n" << mapper.output();
+  const auto r = result_of(report);
+  EXPECT_EQ(number(r, "binary"), 1) << report;
+  EXPECT_EQ(r.count("id") ? r.at("id") : "", "OcTree") << report;
+  EXPECT_EQ(number(r, "resolution_um"), 50000) << report;  // mapper.resolution_m 0.05
+  EXPECT_EQ(r.count("frame_id") ? r.at("frame_id") : "", "map") << report;  // mapper.frame_id, set above
+  EXPECT_EQ(number(r, "data_bytes"), 0) << report;          // the empty tree
+}
+
 }  // namespace
 }  // namespace glassfuse::test
