@@ -19,6 +19,8 @@ const std::vector<std::string> kReplies = {"glassfuse/parameter_reply", "glassfu
 // The --ros2 wire's default names (docs/ros2.md), which ROS 2 puts under "rt/" and the namespace.
 const std::vector<std::string> kRos2Inputs = {"tof/depth/image_raw", "tof/depth/camera_info", "sonar/range", "tof/pose"};
 const std::vector<std::string> kRos2Outputs = {"glassfuse/fused_depth", "glassfuse/glass_mask", "glassfuse/detections"};
+// `mapper --ros2`'s octree (octomap_msgs/Octomap): over the radio like glassfuse/octomap, so encrypted as it is.
+const std::vector<std::string> kRos2RemoteOutputs = {"glassfuse/octomap"};
 
 // A glassfuse topic as it appears on the wire, in or out of a namespace.
 void add_glassfuse(std::vector<std::string>& out, const std::vector<std::string>& names, const std::string& ns) {
@@ -107,6 +109,7 @@ TopicGrant role_topics(Role role, const std::string& node_namespace) {
       add_glassfuse(g.publish, kRemoteOutputs, ns);
       add_glassfuse(g.publish, kReplies, ns);
       add_ros2(g.publish, kRos2Outputs, ns);
+      add_ros2(g.publish, kRos2RemoteOutputs, ns);
       break;
     case Role::kOperator:
       add_glassfuse(g.publish, kRequests, ns);
@@ -116,6 +119,7 @@ TopicGrant role_topics(Role role, const std::string& node_namespace) {
       add_glassfuse(g.subscribe, kRawOutputs, ns);
       add_glassfuse(g.subscribe, kRemoteOutputs, ns);
       add_ros2(g.subscribe, kRos2Outputs, ns);
+      add_ros2(g.subscribe, kRos2RemoteOutputs, ns);
       break;
   }
   return g;
@@ -126,6 +130,7 @@ std::vector<std::string> protected_topics() {
   add_glassfuse(t, kRequests, "");
   add_glassfuse(t, kReplies, "");
   add_glassfuse(t, kRemoteOutputs, "");
+  add_ros2(t, kRos2RemoteOutputs, "");
   return t;
 }
 

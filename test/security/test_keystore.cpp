@@ -177,6 +177,10 @@ TEST(Roles, PoliciesOverTheProjectsTopicNames) {
   EXPECT_TRUE(has(onboard.subscribe, "drone1/glassfuse/depth"));
   EXPECT_TRUE(has(onboard.publish, "drone1/glassfuse/fused_depth/compressed"));
   EXPECT_TRUE(has(onboard.publish, "rt/drone1/glassfuse/detections"));
+  // mapper --ros2's octomap_msgs/Octomap: written onboard, read on the ground, encrypted as glassfuse/octomap.
+  EXPECT_TRUE(has(onboard.publish, "rt/drone1/glassfuse/octomap"));
+  EXPECT_TRUE(has(ground.subscribe, "rt/glassfuse/octomap"));
+  EXPECT_TRUE(has(protected_topics(), "rt/glassfuse/octomap"));
   EXPECT_FALSE(has(onboard.subscribe, "glassfuse/depth")) << "another drone's topics";
   EXPECT_THROW(parse_role("admin"), SecurityError);
 }
