@@ -1,4 +1,5 @@
-// MapperComponent on loopback DDS: FusedDepth + pose in, OctomapBinary out. Domains 171-174;
+// MapperComponent on loopback DDS: FusedDepth + pose in, OctomapBinary out. Domains 178, 179, 181,
+// 182 (171-173 are test_lossy_link's: under ctest -j2 the two could share a domain at once);
 // its ROS 2 wire (--ros2: geometry_msgs/PoseStamped in, octomap_msgs/Octomap out) 176-177.
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -179,7 +180,7 @@ TEST(MapperParameters, DefaultsReadOnlyAndTheSaveTrigger) {
 }
 
 TEST_F(MapperTest, FrameWithoutPoseIsSkippedAndCounted) {
-  start(171);
+  start(178);
   send(10 * kSecond, 1);
   ASSERT_EQ(wait_until_accounted(1, 5s).frames_integrated, 1u);
   send(20 * kSecond, 2, false);  // the only pose is 10 s older than this frame
@@ -191,7 +192,7 @@ TEST_F(MapperTest, FrameWithoutPoseIsSkippedAndCounted) {
 }
 
 TEST_F(MapperTest, PublishedOctreeReadsBackToTheMappersCells) {
-  start(172, {{"mapper.publish_period_s", 0.1}});
+  start(179, {{"mapper.publish_period_s", 0.1}});
   Inbox<msg::OctomapBinary> maps;
   OctomapReader reader(*peer, mapper->topic(mapper->parameters().octomap_topic), "octomap_reader",
                        [&maps](msg::OctomapBinary&& m) { maps.push(std::move(m)); });
@@ -224,7 +225,7 @@ TEST_F(MapperTest, PublishedOctreeReadsBackToTheMappersCells) {
 }
 
 TEST_F(MapperTest, LateJoiningSubscriberReceivesTheLastMap) {
-  start(173, {{"mapper.publish_period_s", 0.1}});
+  start(181, {{"mapper.publish_period_s", 0.1}});
   send(10 * kSecond, 1);
   ASSERT_EQ(wait_until_accounted(1, 5s).frames_integrated, 1u);
   const auto until = std::chrono::steady_clock::now() + 5s;
@@ -247,7 +248,7 @@ TEST_F(MapperTest, ParamSetSaveWritesTheTreeAndResets) {
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("glassfuse_mapper_" + std::to_string(::getpid()) + ".bt")).string();
   std::filesystem::remove(path);
-  start(174, {{"mapper.save_path", path}});
+  start(182, {{"mapper.save_path", path}});
   send(10 * kSecond, 1);
   ASSERT_EQ(wait_until_accounted(1, 5s).frames_integrated, 1u);
   // The path is a start-up option: a remote caller cannot point the save at a file of its choosing.
