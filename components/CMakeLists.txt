@@ -1,5 +1,6 @@
 # GlassFusionComponent: the pipeline wired to Fast DDS. Thin on purpose; the algorithm is glassfuse_core.
 add_library(glassfuse_component STATIC
+  process_skeleton.cpp
   glass_fusion_component.cpp
   node_parameters.cpp
   message_conversion.cpp
@@ -10,6 +11,7 @@ add_library(glassfuse_component STATIC
   map_messages.cpp
   mapper_parameters.cpp
   mapper_component.cpp
+  mapper_ros2_wire.cpp
   ros2_wire.cpp
   amplitude_pairing.cpp)
 target_include_directories(glassfuse_component PUBLIC "${PROJECT_SOURCE_DIR}/include")

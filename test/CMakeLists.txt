@@ -57,6 +57,7 @@ glassfuse_test(test_node_transports SOURCES component/test_node_transports.cpp L
 glassfuse_test(test_component_map SOURCES component/test_component_map.cpp LIBS glassfuse_component GTest::gtest_main)
 target_include_directories(test_component_map PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_mapper SOURCES component/test_mapper.cpp LIBS glassfuse_component GTest::gtest_main)
+glassfuse_test(test_process_skeleton SOURCES component/test_process_skeleton.cpp LIBS glassfuse_component GTest::gtest_main)
 glassfuse_test(test_two_processes SOURCES component/test_two_processes.cpp LIBS glassfuse_component GTest::gtest_main)
 # The node's memory after an oversized frame, on a real node process over UDP and shared memory.
 glassfuse_test(test_node_memory SOURCES component/test_node_memory.cpp LIBS glassfuse_component GTest::gtest_main)
@@ -108,8 +109,8 @@ target_compile_definitions(test_ros_dds PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CUR
 if(TARGET cyclone-ros2-check)
   glassfuse_test(test_ros2_cyclone SOURCES ros/test_ros2_cyclone.cpp LIBS GTest::gtest_main)
   target_compile_definitions(test_ros2_cyclone PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>"
-    CYCLONE_ROS2_CHECK="$<TARGET_FILE:cyclone-ros2-check>")
-  add_dependencies(test_ros2_cyclone glassfuse cyclone-ros2-check)
+    CYCLONE_ROS2_CHECK="$<TARGET_FILE:cyclone-ros2-check>" CYCLONE_OCTOMAP_CHECK="$<TARGET_FILE:cyclone-octomap-check>")
+  add_dependencies(test_ros2_cyclone glassfuse cyclone-ros2-check cyclone-octomap-check)
 endif()
 # DDS-Security across vendors: a Cyclone DDS ground station with a glassfuse-made enclave.
 if(TARGET cyclone-secure-check)
