@@ -52,6 +52,10 @@ find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# The Foxglove bridge (src/foxglove): JSON, and websocketpp on standalone asio (header-only).
+find_package(nlohmann_json 3 REQUIRED)
+find_path(WEBSOCKETPP_INCLUDE_DIR websocketpp/server.hpp REQUIRED)
+find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 
 # Warnings are errors for the project's own code; generated code gets none of these flags.
 set(GLASSFUSE_WARNINGS -Wall -Wextra -Wpedantic -Werror)

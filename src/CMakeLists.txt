@@ -42,6 +42,7 @@ set_source_files_properties(reprojection.cpp PROPERTIES COMPILE_OPTIONS -fno-tra
 
 add_subdirectory(map)
 add_subdirectory(codec)
+add_subdirectory(foxglove)
 add_subdirectory(sim)
 add_subdirectory(occupancy)
 add_subdirectory(io)

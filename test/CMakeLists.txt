@@ -38,6 +38,10 @@ glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp tools/test
 glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp sim/test_camera_roll.cpp sim/test_tof_sensor.cpp LIBS glassfuse_io GTest::gtest_main)
 
 glassfuse_test(test_codec SOURCES codec/test_codec.cpp LIBS glassfuse_codec glassfuse_sim glassfuse_io PkgConfig::ZSTD GTest::gtest_main)
+# The Foxglove WebSocket server (src/foxglove) against websocketpp's own client on 127.0.0.1.
+glassfuse_test(test_foxglove SOURCES foxglove/test_foxglove_server.cpp LIBS glassfuse_foxglove nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(test_foxglove SYSTEM PRIVATE "${WEBSOCKETPP_INCLUDE_DIR}" "${ASIO_INCLUDE_DIR}")
+target_compile_definitions(test_foxglove PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
 glassfuse_test(test_seq_gap_counter SOURCES dds_tools/test_seq_gap_counter.cpp LIBS glassfuse_dds_tools GTest::gtest_main)
 # Fast DDS's shared-memory files and `glassfuse shm-clean`, on fake files in the test's own folder (never /dev/shm).
 glassfuse_test(test_shm_files SOURCES dds_tools/test_shm_files.cpp LIBS glassfuse_dds_tools GTest::gtest_main)
