@@ -42,6 +42,14 @@ glassfuse_test(test_codec SOURCES codec/test_codec.cpp LIBS glassfuse_codec glas
 glassfuse_test(test_foxglove SOURCES foxglove/test_foxglove_server.cpp LIBS glassfuse_foxglove nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(test_foxglove SYSTEM PRIVATE "${WEBSOCKETPP_INCLUDE_DIR}" "${ASIO_INCLUDE_DIR}")
 target_compile_definitions(test_foxglove PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
+# `glassfuse foxglove` with node, bridge and replay as processes, read by tools/foxglove-check.
+find_program(GLASSFUSE_NODE_JS node)
+if(GLASSFUSE_NODE_JS)
+  glassfuse_test(test_foxglove_interop SOURCES foxglove/test_foxglove_interop.cpp LIBS glassfuse_io nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(test_foxglove_interop PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>" GLASSFUSE_NODE="${GLASSFUSE_NODE_JS}"
+    GLASSFUSE_FOXGLOVE_CHECK="${PROJECT_SOURCE_DIR}/tools/foxglove-check/foxglove-check.mjs")
+  add_dependencies(test_foxglove_interop glassfuse)
+endif()
 glassfuse_test(test_seq_gap_counter SOURCES dds_tools/test_seq_gap_counter.cpp LIBS glassfuse_dds_tools GTest::gtest_main)
 # Fast DDS's shared-memory files and `glassfuse shm-clean`, on fake files in the test's own folder (never /dev/shm).
 glassfuse_test(test_shm_files SOURCES dds_tools/test_shm_files.cpp LIBS glassfuse_dds_tools GTest::gtest_main)

@@ -2,7 +2,7 @@ add_executable(glassfuse main.cpp parameter_options.cpp dds_options.cpp simulate
   eval_command.cpp node_command.cpp replay_command.cpp echo_command.cpp record_command.cpp param_command.cpp
   demo_command.cpp calibrate_command.cpp import_command.cpp export_command.cpp map_command.cpp
   mapper_command.cpp ros2_options.cpp shm_clean_command.cpp security_command.cpp info_command.cpp version.cpp
-  usage_check.cpp)
+  usage_check.cpp foxglove_command.cpp)
 target_link_libraries(glassfuse PRIVATE glassfuse_tools glassfuse_dds_tools glassfuse_component glassfuse_ros glassfuse_security
   glassfuse_info CLI11::CLI11)
 glassfuse_strict(glassfuse)

@@ -21,6 +21,7 @@ void add_mapper_command(CLI::App& app);
 void add_shm_clean_command(CLI::App& app);
 void add_security_command(CLI::App& app);
 void add_info_command(CLI::App& app);
+void add_foxglove_command(CLI::App& app);
 
 // --overwrite for commands that write a folder (io::prepare_output_dir says what it may empty).
 inline void add_overwrite_flag(CLI::App& command, bool& overwrite) {

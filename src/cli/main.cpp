@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   glassfuse::cli::add_echo_command(app);
   glassfuse::cli::add_record_command(app);
   glassfuse::cli::add_param_command(app);
+  glassfuse::cli::add_foxglove_command(app);
   glassfuse::cli::add_import_command(app);
   glassfuse::cli::add_export_command(app);
   glassfuse::cli::add_map_command(app);

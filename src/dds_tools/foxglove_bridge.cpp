@@ -1,0 +1,306 @@
+#include "glassfuse/dds_tools/foxglove_bridge.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "DiagnosticsPubSubTypes.h"
+#include "GlassMapPubSubTypes.h"
+#include "ParameterPubSubTypes.h"
+#include "PoseStampedPubSubTypes.h"
+#include "glassfuse/components/message_conversion.hpp"
+#include "glassfuse/components/parameter_client.hpp"
+#include "glassfuse/components/parameter_messages.hpp"
+#include "glassfuse/dds/error.hpp"
+#include "glassfuse/dds/reader.hpp"
+#include "glassfuse/dds_tools/fused_subscription.hpp"
+#include "glassfuse/ros/glassfuse_messages.hpp"
+#include "glassfuse/ros/ros2_definitions.hpp"
+
+namespace glassfuse::dds_tools {
+
+namespace {
+
+using nlohmann::json;
+
+foxglove::Channel bridge_cdr_channel(const std::string& topic, const std::string& type) {
+  return {topic, "cdr", type, ros::ros2msg_definition(type), "ros2msg"};
+}
+
+// JSON channels: what has no ROS 2 type of ours (diagnostics, the pane map, the bridge's counts);
+// Foxglove shows them in Raw Messages and plots their fields.
+foxglove::Channel bridge_json_channel(const std::string& topic, const std::string& name, const json& properties) {
+  const json schema = {{"title", name}, {"type", "object"}, {"properties", properties}};
+  return {topic, "json", name, schema.dump(), "jsonschema"};
+}
+
+json bridge_counters(const std::vector<msg::Counter>& counters) {
+  json out = json::object();
+  for (const auto& c : counters) out[c.reason()] = c.count();
+  return out;
+}
+
+// NaN is not JSON: null instead.
+json bridge_number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+foxglove::ParameterValue bridge_value(const ParameterValue& v) {
+  return std::visit([](const auto& x) -> foxglove::ParameterValue { return x; }, v);
+}
+
+}  // namespace
+
+struct FoxgloveBridge::Impl {
+  using PoseReader = dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>;
+  using MapReader = dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>;
+  using DiagnosticsReader = dds::Reader<msg::Diagnostics, msg::DiagnosticsPubSubType>;
+  using EventReader = dds::Reader<msg::ParameterEvent, msg::ParameterEventPubSubType>;
+
+  Impl(dds::Participant& participant, foxglove::ServerOptions server_options, const FoxgloveBridgeOptions& o)
+      : options(o),
+        node(fully_qualified_node_name("", o.node)) {
+    // Under DDS-Security a `ground` enclave is not granted the parameter service nor the node's
+    // inputs (docs/security.md): the bridge then serves without them and says so, once.
+    try {
+      parameters = std::make_unique<ParameterClient>(participant, o.node, o.topics, o.node_namespace);
+      server_options.parameters.get = [this](const std::vector<std::string>& names) { return get(names); };
+      server_options.parameters.set = [this](const std::vector<foxglove::Parameter>& batch) { return set(batch); };
+      server_options.parameters_subscribe = true;
+    } catch (const dds::DdsError& e) {
+      std::fprintf(stderr, "foxglove: no parameters capability (%s)\n", e.what());
+    }
+    server = std::make_unique<foxglove::Server>(std::move(server_options));
+    const auto& c = options.channels;
+    fused_channel = server->add_channel(bridge_cdr_channel(c.fused, "sensor_msgs/msg/Image"));
+    mask_channel = server->add_channel(bridge_cdr_channel(c.mask, "sensor_msgs/msg/Image"));
+    pose_channel = server->add_channel(bridge_cdr_channel(c.pose, "geometry_msgs/msg/PoseStamped"));
+    map_channel = server->add_channel(bridge_json_channel(
+        "/glassfuse/pane_map/json", "glassfuse.GlassMap",
+        {{"seq", {{"type", "integer"}}}, {"revision", {{"type", "integer"}}}, {"panes", {{"type", "array"}}}}));
+    diagnostics_channel = server->add_channel(bridge_json_channel(
+        "/glassfuse/diagnostics", "glassfuse.Diagnostics",
+        {{"node", {{"type", "string"}}}, {"frames_in", {{"type", "integer"}}}, {"frames_out", {{"type", "integer"}}},
+         {"dropped", {{"type", "object"}}}, {"rejected", {{"type", "object"}}}, {"conditions", {{"type", "object"}}},
+         {"link", {{"type", "object"}}}, {"processing_p99_ms", {{"type", "number"}}}}));
+    status_channel = server->add_channel(bridge_json_channel(
+        "/glassfuse/bridge", "glassfuse.BridgeStatus",
+        {{"frames", {{"type", "integer"}}}, {"missing", {{"type", "integer"}}}, {"late", {{"type", "integer"}}},
+         {"undecodable", {{"type", "integer"}}}, {"latency_ms", {{"type", "number"}}}, {"clients", {{"type", "array"}}}}));
+
+    auto topic = [&](const std::string& name) { return namespaced_topic(o.node_namespace, name); };
+    if (parameters) {
+      try {
+        events = std::make_unique<EventReader>(participant, topic(o.topics.parameter_events_topic), "service_reader",
+                                               [this](msg::ParameterEvent&& e) { on_event(e); });
+      } catch (const dds::DdsError& e) {
+        std::fprintf(stderr, "foxglove: no parameter updates (%s)\n", e.what());
+      }
+    }
+    diagnostics = std::make_unique<DiagnosticsReader>(participant, topic(o.topics.diagnostics_topic), "service_reader",
+                                                      [this](msg::Diagnostics&& d) { on_diagnostics(d); });
+    map = std::make_unique<MapReader>(participant, topic(o.topics.map_topic), "map_reader",
+                                      [this](msg::GlassMap&& m) { on_map(m); });
+    try {
+      pose = std::make_unique<PoseReader>(participant, topic(o.topics.pose_topic), "pose_reader",
+                                          [this](msg::PoseStamped&& p) { on_pose(p); });
+    } catch (const dds::DdsError& e) {
+      std::fprintf(stderr, "foxglove: no camera pose (%s)\n", e.what());
+    }
+    FusedSubscriptionOptions source{topic(o.raw ? o.topics.fused_topic : o.topics.compressed_topic), !o.raw, false};
+    fused = std::make_unique<FusedSubscription>(
+        participant, source, [this](msg::FusedDepth&& f, size_t, const std::string&) { on_fused(f); });
+  }
+
+  ~Impl() {
+    // Readers first: no callback publishes into a server that is going away.
+    fused.reset();
+    pose.reset();
+    map.reset();
+    diagnostics.reset();
+    events.reset();
+    server.reset();
+  }
+
+  std::vector<foxglove::Parameter> get(std::vector<std::string> names) {
+    if (names.empty()) {  // the protocol's "all": the node's list first
+      const auto listed = parameters->list({}, options.parameter_timeout);
+      if (!listed.successful()) throw std::runtime_error(node + ": " + listed.reason());
+      names = listed.names();
+    }
+    const auto reply = parameters->get(names, options.parameter_timeout);
+    if (!reply.successful()) throw std::runtime_error(node + " refused getParameters: " + reply.reason());
+    std::vector<foxglove::Parameter> out;
+    for (const auto& p : reply.parameters()) {
+      const auto v = param_messages::from_message(p.value());
+      out.push_back({p.name(), v ? bridge_value(*v) : foxglove::ParameterValue{}});
+    }
+    return out;
+  }
+
+  std::vector<foxglove::Parameter> set(const std::vector<foxglove::Parameter>& batch) {
+    std::vector<ParameterAssignment> assignments;
+    std::vector<std::string> names;
+    for (const auto& p : batch) {
+      ParameterValue value;
+      std::visit(
+          [&](const auto& x) {
+            using T = std::decay_t<decltype(x)>;
+            if constexpr (!std::is_same_v<T, std::monostate>) value = x;
+          },
+          p.value);
+      assignments.push_back({p.name, value});
+      names.push_back(p.name);
+    }
+    const auto reply = parameters->set(assignments, options.parameter_timeout);
+    if (!reply.successful()) throw std::runtime_error(node + " refused setParameters: " + reply.reason());
+    return get(names);  // the values now in force, also those the set left as they were
+  }
+
+  void on_event(const msg::ParameterEvent& e) {
+    if (e.node() != node) return;
+    std::vector<foxglove::Parameter> changed;
+    for (const auto& p : e.changed()) {
+      const auto v = param_messages::from_message(p.value());
+      changed.push_back({p.name(), v ? bridge_value(*v) : foxglove::ParameterValue{}});
+    }
+    server->publish_parameter_values(changed);
+  }
+
+  void publish_json(foxglove::ChannelId channel, uint64_t log_time, const json& j) {
+    if (!server->has_subscribers(channel)) return;
+    const std::string text = j.dump(-1, ' ', false, json::error_handler_t::replace);
+    server->publish(channel, log_time, reinterpret_cast<const uint8_t*>(text.data()), text.size());
+  }
+
+  void publish_cdr(foxglove::ChannelId channel, uint64_t log_time, const std::vector<uint8_t>& bytes) {
+    server->publish(channel, log_time, bytes.data(), bytes.size());
+  }
+
+  void on_fused(const msg::FusedDepth& f) {
+    const auto stamp = static_cast<uint64_t>(msg_conversion::to_nanoseconds(f.header().stamp()));
+    const double latency_ms =
+        static_cast<double>(msg_conversion::wall_clock_ns() - static_cast<int64_t>(stamp)) * 1e-6;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++counts.frames;
+      last_latency_ms = latency_ms;
+    }
+    // Listener thread only: the kept messages reuse their buffers frame after frame.
+    if (server->has_subscribers(fused_channel)) {
+      ros::fill_fused_depth_image(f, fused_image);
+      fused_image.header().frame_id(options.channels.frame_id);
+      publish_cdr(fused_channel, stamp, ros::encode_cdr(fused_image));
+    }
+    if (server->has_subscribers(mask_channel)) {
+      ros::fill_glass_mask_image(f, mask_image);
+      mask_image.header().frame_id(options.channels.frame_id);
+      publish_cdr(mask_channel, stamp, ros::encode_cdr(mask_image));
+    }
+  }
+
+  void on_pose(const msg::PoseStamped& p) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++counts.poses;
+    }
+    if (!server->has_subscribers(pose_channel)) return;
+    const auto stamp = static_cast<uint64_t>(msg_conversion::to_nanoseconds(p.header().stamp()));
+    publish_cdr(pose_channel, stamp, ros::encode_cdr(ros::pose_of(p)));
+  }
+
+  void on_map(const msg::GlassMap& m) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++counts.maps;
+    }
+    json panes = json::array();
+    for (const auto& p : m.panes()) {
+      json polygon = json::array();
+      for (const auto& v : p.polygon()) polygon.push_back({v.x(), v.y(), v.z()});
+      panes.push_back({{"id", p.id()}, {"observations", p.observations()}, {"confirmed", p.confirmed()},
+                       {"confidence", p.confidence()}, {"normal", {p.normal()[0], p.normal()[1], p.normal()[2]}},
+                       {"offset", p.offset()}, {"polygon", polygon}});
+    }
+    publish_json(map_channel, static_cast<uint64_t>(msg_conversion::to_nanoseconds(m.header().stamp())),
+                 {{"seq", m.header().seq()}, {"revision", m.revision()}, {"panes", panes}});
+  }
+
+  void on_diagnostics(const msg::Diagnostics& d) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++counts.diagnostics;
+    }
+    publish_json(diagnostics_channel, static_cast<uint64_t>(msg_conversion::to_nanoseconds(d.header().stamp())),
+                 {{"node", d.node()},
+                  {"frames_in", d.frames_in()},
+                  {"frames_out", d.frames_out()},
+                  {"dropped", bridge_counters(d.dropped())},
+                  {"rejected", bridge_counters(d.rejected())},
+                  {"conditions", bridge_counters(d.conditions())},
+                  {"link", bridge_counters(d.link())},
+                  {"sonar_age_s", bridge_number(d.sonar_age())},
+                  {"deadline_misses", d.deadline_misses()},
+                  {"processing_p50_ms", bridge_number(d.processing_p50_ms())},
+                  {"processing_p99_ms", bridge_number(d.processing_p99_ms())}});
+  }
+
+  FoxgloveBridgeCounts snapshot() const {
+    FoxgloveBridgeCounts c;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      c = counts;
+    }
+    c.loss = fused->loss();
+    c.undecodable = fused->undecodable();
+    c.server = server->totals();
+    return c;
+  }
+
+  void publish_status() {
+    const auto c = snapshot();
+    json clients = json::array();
+    for (const auto& s : server->clients()) {
+      clients.push_back({{"id", s.id}, {"remote", s.remote}, {"sent", s.sent}, {"dropped", s.dropped}});
+    }
+    double latency = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      latency = last_latency_ms;
+    }
+    publish_json(status_channel, static_cast<uint64_t>(msg_conversion::wall_clock_ns()),
+                 {{"frames", c.frames}, {"missing", c.loss.missing}, {"late", c.loss.late},
+                  {"undecodable", c.undecodable}, {"latency_ms", bridge_number(latency)},
+                  {"clients_dropped", c.server.dropped}, {"clients", clients}});
+  }
+
+  FoxgloveBridgeOptions options;
+  std::string node;
+  std::unique_ptr<ParameterClient> parameters;  // used by the server's parameter thread: outlives the server
+  std::unique_ptr<foxglove::Server> server;
+  foxglove::ChannelId fused_channel = 0, mask_channel = 0, pose_channel = 0, map_channel = 0,
+                      diagnostics_channel = 0, status_channel = 0;
+  mutable std::mutex mutex;
+  FoxgloveBridgeCounts counts;  // under mutex
+  double last_latency_ms = NAN;
+  sensor_msgs::msg::Image fused_image, mask_image;  // fused listener thread only
+  std::unique_ptr<EventReader> events;
+  std::unique_ptr<DiagnosticsReader> diagnostics;
+  std::unique_ptr<MapReader> map;
+  std::unique_ptr<PoseReader> pose;
+  std::unique_ptr<FusedSubscription> fused;
+};
+
+FoxgloveBridge::FoxgloveBridge(dds::Participant& participant, foxglove::ServerOptions server,
+                               const FoxgloveBridgeOptions& options)
+    : impl_(std::make_unique<Impl>(participant, std::move(server), options)) {}
+
+FoxgloveBridge::~FoxgloveBridge() = default;
+
+uint16_t FoxgloveBridge::port() const { return impl_->server->port(); }
+
+FoxgloveBridgeCounts FoxgloveBridge::counts() const { return impl_->snapshot(); }
+
+void FoxgloveBridge::publish_status() { impl_->publish_status(); }
+
+}  // namespace glassfuse::dds_tools

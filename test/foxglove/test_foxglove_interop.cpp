@@ -1,0 +1,135 @@
+// `glassfuse foxglove` against an independent client (tools/foxglove-check: @foxglove/ws-protocol
+// with @foxglove/rosmsg2-serialization, installed by scripts/install-deps), fed by a replayed
+// flight: the node, the bridge and the replay as processes on loopback DDS (domain 243), the
+// WebSocket on 127.0.0.1. A second client subscribes to everything and never reads.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+
+#include "glassfuse/io/map_file.hpp"
+#include "support/child_process.hpp"
+
+namespace glassfuse {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+constexpr int kInteropDomain = 243;
+
+// A port nothing listens on now (the kernel's choice for port 0, released again).
+int interop_free_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  socklen_t len = sizeof addr;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  ::close(fd);
+  return ntohs(addr.sin_port);
+}
+
+int interop_run(const std::vector<std::string>& args, const std::string& log) {
+  test::ChildProcess p(args, log);
+  return p.wait_exit(std::chrono::seconds(120));
+}
+
+TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAndSetsAParameter) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "foxglove_interop";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string sim = (dir / "sim").string(), res = (dir / "res").string();
+  ASSERT_EQ(interop_run({GLASSFUSE_CLI, "simulate", std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/vicon_handheld.yaml",
+                         "--out", sim}, (dir / "simulate.log").string()), 0);
+  ASSERT_EQ(interop_run({GLASSFUSE_CLI, "process", sim, "--out", res}, (dir / "process.log").string()), 0);
+
+  const std::string domain = std::to_string(kInteropDomain);
+  const std::string port = std::to_string(interop_free_port());
+  test::ChildProcess node({GLASSFUSE_CLI, "node", "--localhost", "--domain", domain}, (dir / "node.log").string());
+  ASSERT_TRUE(node.wait_for_output("node /glassfuse on domain", std::chrono::seconds(20))) << node.output();
+  test::ChildProcess bridge({GLASSFUSE_CLI, "foxglove", "--localhost", "--domain", domain, "--port", port},
+                            (dir / "bridge.log").string());
+  ASSERT_TRUE(bridge.wait_for_output("serving ws://127.0.0.1:" + port, std::chrono::seconds(20))) << bridge.output();
+  test::ChildProcess check({GLASSFUSE_NODE, GLASSFUSE_FOXGLOVE_CHECK, "ws://127.0.0.1:" + port, "--frames", "50",
+                            "--set", "speckle.r_in=12", "--stalled-client", "--timeout", "100"},
+                           (dir / "check.log").string());
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // DDS discovery: node, bridge, replay
+  ASSERT_EQ(interop_run({GLASSFUSE_CLI, "replay", sim, "--localhost", "--domain", domain}, (dir / "replay.log").string()), 0);
+  ASSERT_EQ(check.wait_exit(std::chrono::seconds(100)), 0) << check.output();
+  ASSERT_EQ(bridge.stop(std::chrono::seconds(10)), 0) << bridge.output();
+
+  // The checker prints one JSON line last.
+  const std::string out = check.output();
+  const json summary = json::parse(out.substr(out.rfind("\n{") == std::string::npos ? 0 : out.rfind("\n{") + 1));
+  EXPECT_TRUE(summary["errors"].empty()) << summary["errors"].dump();
+  EXPECT_EQ(summary["serverInfo"]["capabilities"], json::array({"parameters", "parametersSubscribe"}));
+
+  // Every advertised channel, its schema, and every message of it decoded.
+  const auto& channels = summary["channels"];
+  const std::map<std::string, std::pair<std::string, std::string>> expected = {
+      {"/glassfuse/fused_depth", {"cdr", "sensor_msgs/msg/Image"}},
+      {"/glassfuse/glass_mask", {"cdr", "sensor_msgs/msg/Image"}},
+      {"/tof/pose", {"cdr", "geometry_msgs/msg/PoseStamped"}},
+      {"/glassfuse/pane_map/json", {"json", "glassfuse.GlassMap"}},
+      {"/glassfuse/diagnostics", {"json", "glassfuse.Diagnostics"}},
+      {"/glassfuse/bridge", {"json", "glassfuse.BridgeStatus"}}};
+  for (const auto& [topic, e] : expected) {
+    ASSERT_TRUE(channels.contains(topic)) << topic << " not advertised: " << channels.dump();
+    EXPECT_EQ(channels[topic]["encoding"], e.first) << topic;
+    EXPECT_EQ(channels[topic]["schemaName"], e.second) << topic;
+    EXPECT_EQ(channels[topic]["decodeErrors"], 0) << topic;
+    EXPECT_GT(channels[topic]["count"].get<int>(), 0) << topic;
+  }
+  // 50 consecutive frames at least, each with its mask and its pose of the same stamp.
+  const auto& stamps = summary["stamps"];
+  const std::vector<std::string> fused = stamps["/glassfuse/fused_depth"];
+  const std::set<std::string> masks(stamps["/glassfuse/glass_mask"].begin(), stamps["/glassfuse/glass_mask"].end());
+  const std::set<std::string> poses(stamps["/tof/pose"].begin(), stamps["/tof/pose"].end());
+  ASSERT_GE(fused.size(), 50u);
+  for (size_t i = 0; i < 50; ++i) {
+    EXPECT_TRUE(masks.count(fused[i])) << "no mask for frame stamp " << fused[i];
+    EXPECT_TRUE(poses.count(fused[i])) << "no pose for frame stamp " << fused[i];
+  }
+  const json last_fused = channels["/glassfuse/fused_depth"]["last"];
+  EXPECT_EQ(last_fused["encoding"], "16UC1");
+  EXPECT_EQ(last_fused["header"]["frame_id"], "tof");
+  EXPECT_EQ(channels["/glassfuse/glass_mask"]["last"]["encoding"], "mono8");
+
+  // The pane map: the panes of the offline result's map.yaml (the same pipeline over the same frames).
+  const io::MapFile offline = io::read_map_file(res + "/map.yaml");
+  const json live = channels["/glassfuse/pane_map/json"]["last"];
+  size_t live_confirmed = 0;
+  for (const auto& p : live["panes"]) live_confirmed += p["confirmed"].get<bool>() ? 1 : 0;
+  size_t offline_confirmed = 0;
+  for (const auto& p : offline.panes) offline_confirmed += p.confirmed ? 1 : 0;
+  EXPECT_GT(offline_confirmed, 0u);
+  EXPECT_EQ(live_confirmed, offline_confirmed) << live.dump();
+
+  // The parameter round trip, then the node's own `param get`.
+  EXPECT_EQ(summary["parameters"]["set"][0]["name"], "speckle.r_in");
+  EXPECT_EQ(summary["parameters"]["set"][0]["value"], 12);
+  EXPECT_NE(summary["parameters"]["before"][0]["value"], 12);
+  test::ChildProcess get({GLASSFUSE_CLI, "param", "get", "speckle.r_in", "--localhost", "--domain", domain},
+                         (dir / "param.log").string());
+  ASSERT_EQ(get.wait_exit(std::chrono::seconds(30)), 0) << get.output();
+  EXPECT_NE(get.output().find("speckle.r_in = 12"), std::string::npos) << get.output();
+
+  // The stalled client lost frames; the reading one got every frame the bridge took from DDS.
+  const std::string bridge_out = bridge.output();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(bridge_out, m, std::regex(R"(foxglove: (\d+) frames from DDS .* (\d+) messages dropped for slow clients)")))
+      << bridge_out;
+  EXPECT_EQ(channels["/glassfuse/fused_depth"]["count"].get<int>(), std::stoi(m[1])) << bridge_out;
+  EXPECT_GT(std::stoi(m[2]), 0) << bridge_out;
+  node.stop(std::chrono::seconds(10));
+}
+
+}  // namespace
+}  // namespace glassfuse

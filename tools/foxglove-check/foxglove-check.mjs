@@ -1,0 +1,166 @@
+#!/usr/bin/env node
+// Test-only: an independent Foxglove WebSocket client (@foxglove/ws-protocol, the one Foxglove's
+// own tools use) against `glassfuse foxglove`. It lists the advertised channels, subscribes to all,
+// decodes every message with the schema its channel advertises (ROS 2 CDR through
+// @foxglove/rosmsg + @foxglove/rosmsg2-serialization, JSON through JSON.parse), optionally does a
+// parameter get/set round trip and keeps a second client that never reads, then prints one JSON
+// summary on stdout for the C++ test to judge.
+//
+// Usage: foxglove-check.mjs URL [--frames N] [--idle S] [--timeout S] [--set NAME=VALUE] [--stalled-client]
+import { FoxgloveClient } from "@foxglove/ws-protocol";
+import { parse } from "@foxglove/rosmsg";
+import { MessageReader } from "@foxglove/rosmsg2-serialization";
+import WebSocket from "ws";
+
+const args = process.argv.slice(2);
+const url = args[0];
+const option = (name, fallback) => {
+  const i = args.indexOf(name);
+  return i >= 0 ? args[i + 1] : fallback;
+};
+const frames = Number(option("--frames", "50"));
+const timeoutS = Number(option("--timeout", "60"));
+const setArg = option("--set", undefined);
+const stalled = args.includes("--stalled-client");
+if (!url) {
+  console.error("usage: foxglove-check.mjs URL [--frames N] [--timeout S] [--set NAME=VALUE] [--stalled-client]");
+  process.exit(2);
+}
+
+const summary = { serverInfo: null, channels: {}, statuses: [], parameters: {}, errors: [] };
+const readers = new Map(); // channel id -> decode function
+const stamps = {}; // topic -> [header stamp ns as string]
+const latencies = []; // ms, per fused frame
+
+function decoderFor(channel) {
+  if (channel.encoding === "cdr" && channel.schemaEncoding === "ros2msg") {
+    const reader = new MessageReader(parse(channel.schema, { ros2: true }));
+    return (data) => reader.readMessage(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
+  }
+  if (channel.encoding === "json") {
+    JSON.parse(channel.schema); // the advertised JSON schema must itself be JSON
+    const text = new TextDecoder();
+    return (data) => JSON.parse(text.decode(data));
+  }
+  throw new Error(`no decoder for encoding ${channel.encoding} / schema encoding ${channel.schemaEncoding}`);
+}
+
+function stampOf(message) {
+  const s = message?.header?.stamp;
+  return s ? (BigInt(s.sec) * 1000000000n + BigInt(s.nanosec)).toString() : undefined;
+}
+
+function connect() {
+  return new FoxgloveClient({ ws: new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+}
+
+const client = connect();
+let finished = false;
+let parameterStep = setArg ? "get" : "done";
+const [setName, setValueText] = setArg ? setArg.split("=") : [];
+
+function finish(code) {
+  if (finished) return;
+  finished = true;
+  summary.stamps = stamps;
+  const sorted = [...latencies].sort((a, b) => a - b);
+  const at = (q) => (sorted.length ? sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))] : null);
+  summary.latencyMs = { count: sorted.length, p50: at(0.5), p99: at(0.99), max: sorted.at(-1) ?? null };
+  console.log(JSON.stringify(summary));
+  process.exit(code);
+}
+setTimeout(() => {
+  summary.errors.push(`timeout after ${timeoutS} s`);
+  finish(1);
+}, timeoutS * 1000);
+
+// Done once the fused stream ended (nothing for --idle seconds) after at least --frames frames and
+// the parameter round trip: every frame the bridge forwarded is counted, so a test can compare.
+const idleS = Number(option("--idle", "3"));
+let lastMessage = Date.now();
+function maybeDone() {
+  lastMessage = Date.now();
+}
+setInterval(() => {
+  const fused = summary.channels["/glassfuse/fused_depth"];
+  if (fused && fused.count >= frames && parameterStep === "done" && Date.now() - lastMessage > idleS * 1000) {
+    finish(summary.errors.length === 0 ? 0 : 1);
+  }
+}, 100);
+
+client.on("serverInfo", (info) => {
+  summary.serverInfo = info;
+});
+client.on("status", (s) => summary.statuses.push(s));
+client.on("error", (e) => summary.errors.push(`client error: ${e?.message ?? e}`));
+client.on("close", () => {
+  if (!finished) {
+    summary.errors.push("connection closed by the server");
+    finish(1);
+  }
+});
+client.on("advertise", (channels) => {
+  for (const channel of channels) {
+    const entry = {
+      id: channel.id, topic: channel.topic, encoding: channel.encoding, schemaName: channel.schemaName,
+      schemaEncoding: channel.schemaEncoding, count: 0, decodeErrors: 0, last: null,
+    };
+    summary.channels[channel.topic] = entry;
+    try {
+      const decode = decoderFor(channel);
+      const subscription = client.subscribe(channel.id);
+      readers.set(subscription, { entry, decode });
+    } catch (e) {
+      summary.errors.push(`${channel.topic}: ${e.message}`);
+    }
+  }
+  if (setArg && parameterStep === "get") {
+    client.getParameters([setName], "before");
+    parameterStep = "waiting-before";
+  }
+});
+client.on("message", ({ subscriptionId, timestamp, data }) => {
+  const r = readers.get(subscriptionId);
+  if (!r) return summary.errors.push(`message for unknown subscription ${subscriptionId}`);
+  try {
+    const message = r.decode(data);
+    r.entry.count += 1;
+    const stamp = stampOf(message) ?? (message?.transforms?.[0] ? stampOf(message.transforms[0]) : undefined);
+    if (stamp) (stamps[r.entry.topic] ??= []).push(stamp);
+    // Latency from the frame's stamp (the sensor's publish time on the wall clock) to this client.
+    if (stamp && r.entry.topic === "/glassfuse/fused_depth") latencies.push(Number(BigInt(Date.now()) * 1000000n - BigInt(stamp)) / 1e6);
+    // Keep the last message, images without their pixels.
+    if (message && typeof message === "object" && "data" in message && message.data?.length > 64) {
+      r.entry.last = { ...message, data: `${message.data.length} bytes` };
+    } else {
+      r.entry.last = message;
+    }
+    r.entry.lastLogTime = timestamp.toString();
+  } catch (e) {
+    r.entry.decodeErrors += 1;
+    summary.errors.push(`${r.entry.topic}: ${e.message}`);
+  }
+  if (r.entry.topic === "/glassfuse/fused_depth") maybeDone();
+});
+client.on("parameterValues", ({ parameters, id }) => {
+  summary.parameters[id ?? "update"] = parameters;
+  if (id === "before") {
+    const value = Number.isNaN(Number(setValueText)) ? setValueText : Number(setValueText);
+    client.setParameters([{ name: setName, value }], "set");
+  } else if (id === "set") {
+    parameterStep = "done";
+    maybeDone();
+  }
+});
+
+// A second connection that subscribes to everything and then never reads: its socket is paused,
+// so the server's writes to it back up (the bridge must drop its oldest, not slow the first).
+if (stalled) {
+  const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+  const slow = new FoxgloveClient({ ws });
+  slow.on("advertise", (channels) => {
+    for (const channel of channels) slow.subscribe(channel.id);
+    setTimeout(() => ws._socket?.pause(), 50);
+  });
+  slow.on("error", () => {});
+}
