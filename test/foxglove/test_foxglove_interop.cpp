@@ -1,6 +1,6 @@
 // `glassfuse foxglove` against an independent client (tools/foxglove-check: @foxglove/ws-protocol
 // with @foxglove/rosmsg2-serialization, installed by scripts/install-deps), fed by a replayed
-// flight: the node, the bridge and the replay as processes on loopback DDS (domain 243), the
+// flight: the node, the bridge and the replay as processes on loopback DDS (domain 187), the
 // WebSocket on 127.0.0.1. A second client subscribes to everything and never reads.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -21,7 +21,7 @@ namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
-constexpr int kInteropDomain = 243;
+constexpr int kInteropDomain = 187;
 
 // A port nothing listens on now (the kernel's choice for port 0, released again).
 int interop_free_port() {

@@ -7,10 +7,12 @@
 // summary on stdout for the C++ test to judge.
 //
 // Usage: foxglove-check.mjs URL [--frames N] [--idle S] [--timeout S] [--set NAME=VALUE] [--stalled-client]
-import { FoxgloveClient } from "@foxglove/ws-protocol";
+import wsProtocol from "@foxglove/ws-protocol";
 import { parse } from "@foxglove/rosmsg";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
 import WebSocket from "ws";
+
+const { FoxgloveClient } = wsProtocol;
 
 const args = process.argv.slice(2);
 const url = args[0];
