@@ -10,12 +10,14 @@
 #include "GlassMapPubSubTypes.h"
 #include "ParameterPubSubTypes.h"
 #include "PoseStampedPubSubTypes.h"
+#include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/components/parameter_client.hpp"
 #include "glassfuse/components/parameter_messages.hpp"
 #include "glassfuse/dds/error.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds_tools/fused_subscription.hpp"
+#include "glassfuse/dds_tools/scene_conversion.hpp"
 #include "glassfuse/ros/glassfuse_messages.hpp"
 #include "glassfuse/ros/ros2_definitions.hpp"
 
@@ -27,6 +29,18 @@ using nlohmann::json;
 
 foxglove::Channel bridge_cdr_channel(const std::string& topic, const std::string& type) {
   return {topic, "cdr", type, ros::ros2msg_definition(type), "ros2msg"};
+}
+
+foxglove::Channel bridge_scene_channel(const std::string& topic, const std::string& type) {
+  const scene::SceneChannel c = scene::scene_channel(topic, type);
+  return {c.topic, c.message_encoding, c.schema_name, c.schema_text, c.schema_encoding};
+}
+
+std::vector<std::pair<std::string, std::string>> bridge_key_values(const std::vector<msg::Counter>& counters,
+                                                                   const std::string& prefix) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& c : counters) out.emplace_back(prefix + c.reason(), std::to_string(c.count()));
+  return out;
 }
 
 // JSON channels: what has no ROS 2 type of ours (diagnostics, the pane map, the bridge's counts);
@@ -75,6 +89,12 @@ struct FoxgloveBridge::Impl {
     fused_channel = server->add_channel(bridge_cdr_channel(c.fused, "sensor_msgs/msg/Image"));
     mask_channel = server->add_channel(bridge_cdr_channel(c.mask, "sensor_msgs/msg/Image"));
     pose_channel = server->add_channel(bridge_cdr_channel(c.pose, "geometry_msgs/msg/PoseStamped"));
+    const scene::SceneNames& n = options.scene;
+    detections_channel = server->add_channel(bridge_scene_channel(n.detections, "glassfuse_msgs/msg/GlassDetections"));
+    tf_channel = server->add_channel(bridge_scene_channel(n.tf, "tf2_msgs/msg/TFMessage"));
+    pane_markers_channel = server->add_channel(bridge_scene_channel(n.pane_map, "visualization_msgs/msg/MarkerArray"));
+    sonar_channel = server->add_channel(bridge_scene_channel(n.sonar_cone, "visualization_msgs/msg/Marker"));
+    diagnostic_array_channel = server->add_channel(bridge_scene_channel(n.diagnostics, "diagnostic_msgs/msg/DiagnosticArray"));
     map_channel = server->add_channel(bridge_json_channel(
         "/glassfuse/pane_map/json", "glassfuse.GlassMap",
         {{"seq", {{"type", "integer"}}}, {"revision", {{"type", "integer"}}}, {"panes", {{"type", "array"}}}}));
@@ -197,6 +217,16 @@ struct FoxgloveBridge::Impl {
       mask_image.header().frame_id(options.channels.frame_id);
       publish_cdr(mask_channel, stamp, ros::encode_cdr(mask_image));
     }
+    if (server->has_subscribers(detections_channel)) {
+      publish_cdr(detections_channel, stamp, scene::detections_message(scene_detections(f), options.scene).cdr);
+    }
+    if (server->has_subscribers(sonar_channel)) {
+      const double range = f.sonar_used() ? f.sonar_range() : NAN;
+      publish_cdr(sonar_channel, stamp,
+                  scene::sonar_cone_message(static_cast<int64_t>(stamp), range, options.sonar_field_of_view,
+                                            options.sonar_max_range, options.scene)
+                      .cdr);
+    }
   }
 
   void on_pose(const msg::PoseStamped& p) {
@@ -204,15 +234,28 @@ struct FoxgloveBridge::Impl {
       std::lock_guard<std::mutex> lock(mutex);
       ++counts.poses;
     }
-    if (!server->has_subscribers(pose_channel)) return;
     const auto stamp = static_cast<uint64_t>(msg_conversion::to_nanoseconds(p.header().stamp()));
-    publish_cdr(pose_channel, stamp, ros::encode_cdr(ros::pose_of(p)));
+    if (server->has_subscribers(pose_channel)) publish_cdr(pose_channel, stamp, ros::encode_cdr(ros::pose_of(p)));
+    if (server->has_subscribers(tf_channel)) {
+      const map_messages::PoseCheck checked = map_messages::read_pose(p);
+      if (!checked.pose) {  // not finite, not a unit quaternion: no transform, counted
+        std::lock_guard<std::mutex> lock(mutex);
+        ++counts.poses_refused;
+        return;
+      }
+      publish_cdr(tf_channel, stamp, scene::transform_message(*checked.pose, options.scene).cdr);
+    }
   }
 
   void on_map(const msg::GlassMap& m) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       ++counts.maps;
+    }
+    const auto map_stamp = msg_conversion::to_nanoseconds(m.header().stamp());
+    if (server->has_subscribers(pane_markers_channel)) {
+      publish_cdr(pane_markers_channel, static_cast<uint64_t>(map_stamp),
+                  scene::pane_map_message(scene_panes(m), map_stamp, options.scene).cdr);
     }
     json panes = json::array();
     for (const auto& p : m.panes()) {
@@ -230,6 +273,27 @@ struct FoxgloveBridge::Impl {
     {
       std::lock_guard<std::mutex> lock(mutex);
       ++counts.diagnostics;
+    }
+    if (server->has_subscribers(diagnostic_array_channel)) {
+      scene::SceneDiagnostic node_status;
+      node_status.name = d.node();
+      node_status.hardware_id = "glassfuse";
+      node_status.level = d.deadline_misses() > 0 ? scene::DiagnosticLevel::kWarn : scene::DiagnosticLevel::kOk;
+      node_status.message = std::to_string(d.frames_out()) + " of " + std::to_string(d.frames_in()) + " frames out";
+      node_status.values = {{"frames_in", std::to_string(d.frames_in())},
+                            {"frames_out", std::to_string(d.frames_out())},
+                            {"deadline_misses", std::to_string(d.deadline_misses())},
+                            {"processing_p50_ms", std::to_string(d.processing_p50_ms())},
+                            {"processing_p99_ms", std::to_string(d.processing_p99_ms())},
+                            {"sonar_age_s", std::to_string(d.sonar_age())}};
+      for (const auto* group : {&d.dropped(), &d.rejected(), &d.conditions(), &d.link()}) {
+        const char* prefix = group == &d.dropped() ? "dropped." : group == &d.rejected() ? "rejected." : group == &d.conditions() ? "condition." : "link.";
+        const auto kv = bridge_key_values(*group, prefix);
+        node_status.values.insert(node_status.values.end(), kv.begin(), kv.end());
+      }
+      const auto stamp = msg_conversion::to_nanoseconds(d.header().stamp());
+      publish_cdr(diagnostic_array_channel, static_cast<uint64_t>(stamp),
+                  scene::diagnostics_message({node_status}, stamp, options.scene).cdr);
     }
     publish_json(diagnostics_channel, static_cast<uint64_t>(msg_conversion::to_nanoseconds(d.header().stamp())),
                  {{"node", d.node()},
@@ -279,7 +343,8 @@ struct FoxgloveBridge::Impl {
   std::unique_ptr<ParameterClient> parameters;  // used by the server's parameter thread: outlives the server
   std::unique_ptr<foxglove::Server> server;
   foxglove::ChannelId fused_channel = 0, mask_channel = 0, pose_channel = 0, map_channel = 0,
-                      diagnostics_channel = 0, status_channel = 0;
+                      diagnostics_channel = 0, status_channel = 0, detections_channel = 0, tf_channel = 0,
+                      pane_markers_channel = 0, sonar_channel = 0, diagnostic_array_channel = 0;
   mutable std::mutex mutex;
   FoxgloveBridgeCounts counts;  // under mutex
   double last_latency_ms = NAN;

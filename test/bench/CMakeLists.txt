@@ -36,3 +36,8 @@ glassfuse_strict(bench_node_path)
 add_executable(bench_occupancy bench_occupancy.cpp)
 target_link_libraries(bench_occupancy PRIVATE glassfuse_occupancy glassfuse_bench_frames benchmark::benchmark)
 glassfuse_strict(bench_occupancy)
+
+# The Foxglove bridge's image encoding, chosen by this (docs/foxglove.md).
+add_executable(bench_foxglove_images bench_foxglove_images.cpp)
+target_link_libraries(bench_foxglove_images PRIVATE glassfuse_ros glassfuse_bench_frames opencv_imgcodecs benchmark::benchmark)
+glassfuse_strict(bench_foxglove_images)

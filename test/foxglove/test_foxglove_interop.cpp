@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <regex>
 #include <set>
 
@@ -79,7 +80,12 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
       {"/tof/pose", {"cdr", "geometry_msgs/msg/PoseStamped"}},
       {"/glassfuse/pane_map/json", {"json", "glassfuse.GlassMap"}},
       {"/glassfuse/diagnostics", {"json", "glassfuse.Diagnostics"}},
-      {"/glassfuse/bridge", {"json", "glassfuse.BridgeStatus"}}};
+      {"/glassfuse/bridge", {"json", "glassfuse.BridgeStatus"}},
+      {"/glassfuse/detections", {"cdr", "glassfuse_msgs/msg/GlassDetections"}},
+      {"/tf", {"cdr", "tf2_msgs/msg/TFMessage"}},
+      {"/glassfuse/pane_map", {"cdr", "visualization_msgs/msg/MarkerArray"}},
+      {"/sonar/cone", {"cdr", "visualization_msgs/msg/Marker"}},
+      {"/diagnostics", {"cdr", "diagnostic_msgs/msg/DiagnosticArray"}}};
   for (const auto& [topic, e] : expected) {
     ASSERT_TRUE(channels.contains(topic)) << topic << " not advertised: " << channels.dump();
     EXPECT_EQ(channels[topic]["encoding"], e.first) << topic;
@@ -87,16 +93,30 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
     EXPECT_EQ(channels[topic]["decodeErrors"], 0) << topic;
     EXPECT_GT(channels[topic]["count"].get<int>(), 0) << topic;
   }
-  // 50 consecutive frames at least, each with its mask and its pose of the same stamp.
+  // 50 consecutive frames at least, each with its mask, detections, pose and exactly one transform of
+  // the same stamp.
   const auto& stamps = summary["stamps"];
   const std::vector<std::string> fused = stamps["/glassfuse/fused_depth"];
   const std::set<std::string> masks(stamps["/glassfuse/glass_mask"].begin(), stamps["/glassfuse/glass_mask"].end());
   const std::set<std::string> poses(stamps["/tof/pose"].begin(), stamps["/tof/pose"].end());
+  const std::set<std::string> detections(stamps["/glassfuse/detections"].begin(), stamps["/glassfuse/detections"].end());
+  const std::vector<std::string> transforms = stamps["/tf"];
+  // The replay's poses reach the bridge once it discovered the replay, which may be a few frames
+  // after the node did: the first window of 50 consecutive frames that has everything counts.
+  auto complete = [&](const std::string& stamp) {
+    return masks.count(stamp) && poses.count(stamp) && detections.count(stamp) &&
+           std::count(transforms.begin(), transforms.end(), stamp) == 1;
+  };
   ASSERT_GE(fused.size(), 50u);
-  for (size_t i = 0; i < 50; ++i) {
-    EXPECT_TRUE(masks.count(fused[i])) << "no mask for frame stamp " << fused[i];
-    EXPECT_TRUE(poses.count(fused[i])) << "no pose for frame stamp " << fused[i];
+  size_t start = 0, run = 0;
+  for (size_t i = 0; i < fused.size() && run < 50; ++i) {
+    run = complete(fused[i]) ? run + 1 : 0;
+    if (run == 1) start = i;
   }
+  EXPECT_EQ(run, 50u) << "no 50 consecutive frames with mask, detections, pose and one transform each";
+  EXPECT_LE(start, 30u) << "the first complete frame came late";
+  EXPECT_EQ(channels["/tf"]["last"]["transforms"][0]["child_frame_id"], "tof");
+  EXPECT_EQ(channels["/tf"]["last"]["transforms"][0]["header"]["frame_id"], "world");
   const json last_fused = channels["/glassfuse/fused_depth"]["last"];
   EXPECT_EQ(last_fused["encoding"], "16UC1");
   EXPECT_EQ(last_fused["header"]["frame_id"], "tof");
@@ -111,6 +131,15 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
   for (const auto& p : offline.panes) offline_confirmed += p.confirmed ? 1 : 0;
   EXPECT_GT(offline_confirmed, 0u);
   EXPECT_EQ(live_confirmed, offline_confirmed) << live.dump();
+  // The 3D panel's pane map: one translucent polygon (TRIANGLE_LIST) per pane of map.yaml, by id.
+  std::set<int> offline_ids, drawn_ids;
+  for (const auto& p : offline.panes) {
+    if (p.confirmed) offline_ids.insert(static_cast<int>(p.id));
+  }
+  for (const auto& m : channels["/glassfuse/pane_map"]["last"]["markers"]) {
+    if (m["type"] == 11) drawn_ids.insert(m["id"].get<int>());
+  }
+  EXPECT_EQ(drawn_ids, offline_ids);
 
   // The parameter round trip, then the node's own `param get`.
   EXPECT_EQ(summary["parameters"]["set"][0]["name"], "speckle.r_in");

@@ -68,7 +68,8 @@ function finish(code) {
   const sorted = [...latencies].sort((a, b) => a - b);
   const at = (q) => (sorted.length ? sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))] : null);
   summary.latencyMs = { count: sorted.length, p50: at(0.5), p99: at(0.99), max: sorted.at(-1) ?? null };
-  console.log(JSON.stringify(summary));
+  // uint64 fields decode as BigInt, which JSON has no spelling for: a number.
+  console.log(JSON.stringify(summary, (k, v) => (typeof v === "bigint" ? Number(v) : v)));
   process.exit(code);
 }
 setTimeout(() => {

@@ -13,6 +13,7 @@
 #include "glassfuse/dds_tools/seq_gap_counter.hpp"
 #include "glassfuse/foxglove/server.hpp"
 #include "glassfuse/ros/ros2_topics.hpp"
+#include "glassfuse/scene/scene_names.hpp"
 
 namespace glassfuse::dds {
 class Participant;
@@ -27,11 +28,15 @@ struct FoxgloveBridgeOptions {
   std::string node = "/glassfuse";   // the parameter service's node
   std::chrono::milliseconds parameter_timeout{3000};
   ros::Ros2Topics channels;          // the channels' topic names and frame ids (as `export` writes them)
+  scene::SceneNames scene;           // the scene channels' (detections, /tf, pane map, sonar cone, diagnostics)
+  double sonar_field_of_view = 0.35;  // rad, the drawn cone's full angle (io::DatasetInfo's default)
+  double sonar_max_range = 6.45;     // m, the cone's length when no reading was used (SonarReading's default)
 };
 
 struct FoxgloveBridgeCounts {
   uint64_t frames = 0;               // fused frames received from DDS
   uint64_t poses = 0, maps = 0, diagnostics = 0;
+  uint64_t poses_refused = 0;        // not finite or not a unit quaternion: no transform sent
   SeqGapTotals loss;                 // fused frames missing on the DDS side
   size_t undecodable = 0;            // compressed frames that did not decode
   foxglove::ServerTotals server;     // clients and their drops
