@@ -16,8 +16,9 @@ const cv::Mat& bench_depth() { return bench_frames()[0].frames[0].depth; }
 
 void BM_Image16UC1(benchmark::State& state) {
   size_t bytes = 0;
+  const cv::Mat& depth = bench_depth();  // rendered once, outside the timing
   for (auto _ : state) {
-    const auto m = glassfuse::ros::image_message(bench_depth(), 1, "tof");
+    const auto m = glassfuse::ros::image_message(depth, 1, "tof");
     bytes = glassfuse::ros::encode_cdr(m).size();
     benchmark::DoNotOptimize(bytes);
   }
@@ -27,8 +28,9 @@ void BM_Image16UC1(benchmark::State& state) {
 void BM_Image32FC1(benchmark::State& state) {
   size_t bytes = 0;
   cv::Mat metres;
+  const cv::Mat& depth = bench_depth();
   for (auto _ : state) {
-    bench_depth().convertTo(metres, CV_32F, 1e-3);
+    depth.convertTo(metres, CV_32F, 1e-3);
     const auto m = glassfuse::ros::image_message(metres, 1, "tof");
     bytes = glassfuse::ros::encode_cdr(m).size();
     benchmark::DoNotOptimize(bytes);
@@ -40,8 +42,9 @@ void BM_Image32FC1(benchmark::State& state) {
 void BM_CompressedPng16(benchmark::State& state) {
   size_t bytes = 0;
   std::vector<uint8_t> png;
+  const cv::Mat& depth = bench_depth();
   for (auto _ : state) {
-    cv::imencode(".png", bench_depth(), png, {cv::IMWRITE_PNG_COMPRESSION, static_cast<int>(state.range(0))});
+    cv::imencode(".png", depth, png, {cv::IMWRITE_PNG_COMPRESSION, static_cast<int>(state.range(0))});
     bytes = png.size() + 40;  // + header, format string and lengths of the CDR message
     benchmark::DoNotOptimize(bytes);
   }
