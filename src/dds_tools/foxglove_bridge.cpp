@@ -126,6 +126,8 @@ struct FoxgloveBridge::Impl {
                                           [this](msg::PoseStamped&& p) { on_pose(p); });
     } catch (const dds::DdsError& e) {
       std::fprintf(stderr, "foxglove: no camera pose (%s)\n", e.what());
+      server->remove_channel(pose_channel);  // not advertised: a channel that can never carry anything
+      server->remove_channel(tf_channel);
     }
     FusedSubscriptionOptions source{topic(o.raw ? o.topics.fused_topic : o.topics.compressed_topic), !o.raw, false};
     fused = std::make_unique<FusedSubscription>(
