@@ -27,6 +27,10 @@ constexpr size_t kServerMaxClientMessage = 1u << 20;
 // requests must not queue unbounded work).
 constexpr size_t kServerMaxParameterJobs = 32;
 
+}  // namespace
+
+// Outside the anonymous namespace: Server::Impl holds it, and GCC's -Wsubobject-linkage refuses a
+// member of anonymous type where this file is not the translation unit's main file (unity builds).
 struct ServerClient {
   uint64_t id = 0;
   Hdl hdl;
@@ -44,8 +48,6 @@ struct ServerClient {
 
   explicit ServerClient(const SendQueueLimits& limits) : queue(limits) {}
 };
-
-}  // namespace
 
 struct Server::Impl {
   explicit Impl(ServerOptions o) : options(std::move(o)) {}
