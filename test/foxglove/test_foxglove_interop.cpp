@@ -162,3 +162,34 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
 
 }  // namespace
 }  // namespace glassfuse
+
+namespace glassfuse {
+namespace {
+
+TEST(FoxgloveCommand, APortInUseOrABadAddressExitsOneSayingWhy) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "foxglove_refusals";
+  fs::create_directories(dir);
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  ASSERT_EQ(::listen(fd, 1), 0);
+  socklen_t len = sizeof addr;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  const std::string port = std::to_string(ntohs(addr.sin_port));
+  const std::string domain = std::to_string(kInteropDomain);
+  test::ChildProcess busy({GLASSFUSE_CLI, "foxglove", "--localhost", "--domain", domain, "--port", port, "--duration", "5"},
+                          (dir / "busy.log").string());
+  EXPECT_EQ(busy.wait_exit(std::chrono::seconds(30)), 1) << busy.output();
+  EXPECT_NE(busy.output().find("foxglove: cannot listen on 127.0.0.1:" + port + ": "), std::string::npos) << busy.output();
+  ::close(fd);
+  test::ChildProcess bad({GLASSFUSE_CLI, "foxglove", "--localhost", "--domain", domain, "--address", "ground-station",
+                          "--duration", "5"},
+                         (dir / "bad.log").string());
+  EXPECT_EQ(bad.wait_exit(std::chrono::seconds(30)), 1) << bad.output();
+  EXPECT_NE(bad.output().find("--address 'ground-station' is not an IP address"), std::string::npos) << bad.output();
+}
+
+}  // namespace
+}  // namespace glassfuse
