@@ -33,6 +33,8 @@ const summary = { serverInfo: null, channels: {}, statuses: [], parameters: {}, 
 const readers = new Map(); // channel id -> decode function
 const stamps = {}; // topic -> [header stamp ns as string]
 const latencies = []; // ms, per fused frame
+const latencyByStamp = new Map(); // stamp -> ms, to subtract the node's processing (from the detections)
+const processingByStamp = new Map(); // stamp -> ms
 
 function decoderFor(channel) {
   if (channel.encoding === "cdr" && channel.schemaEncoding === "ros2msg") {
@@ -68,6 +70,12 @@ function finish(code) {
   const sorted = [...latencies].sort((a, b) => a - b);
   const at = (q) => (sorted.length ? sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))] : null);
   summary.latencyMs = { count: sorted.length, p50: at(0.5), p99: at(0.99), max: sorted.at(-1) ?? null };
+  // Less the node's processing of the same frame: about node publish -> this client (the replay ->
+  // node hop and the node's queueing stay in).
+  const after = [...latencyByStamp].filter(([s]) => processingByStamp.has(s)).map(([s, ms]) => ms - processingByStamp.get(s));
+  after.sort((a, b) => a - b);
+  const q = (x) => (after.length ? after[Math.min(after.length - 1, Math.floor(x * after.length))] : null);
+  summary.afterProcessingMs = { count: after.length, p50: q(0.5), p99: q(0.99), max: after.at(-1) ?? null };
   // uint64 fields decode as BigInt, which JSON has no spelling for: a number.
   console.log(JSON.stringify(summary, (k, v) => (typeof v === "bigint" ? Number(v) : v)));
   process.exit(code);
@@ -131,7 +139,12 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
     const stamp = stampOf(message) ?? (message?.transforms?.[0] ? stampOf(message.transforms[0]) : undefined);
     if (stamp) (stamps[r.entry.topic] ??= []).push(stamp);
     // Latency from the frame's stamp (the sensor's publish time on the wall clock) to this client.
-    if (stamp && r.entry.topic === "/glassfuse/fused_depth") latencies.push(Number(BigInt(Date.now()) * 1000000n - BigInt(stamp)) / 1e6);
+    if (stamp && r.entry.topic === "/glassfuse/fused_depth") {
+      const ms = Number(BigInt(Date.now()) * 1000000n - BigInt(stamp)) / 1e6;
+      latencies.push(ms);
+      latencyByStamp.set(stamp, ms);
+    }
+    if (stamp && r.entry.topic === "/glassfuse/detections") processingByStamp.set(stamp, message.processing_us / 1000);
     // Keep the last message, images without their pixels.
     if (message && typeof message === "object" && "data" in message && message.data?.length > 64) {
       r.entry.last = { ...message, data: `${message.data.length} bytes` };
