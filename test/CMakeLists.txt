@@ -82,7 +82,7 @@ set(GLASSFUSE_SYSTEM_PYTHON "/usr/bin/python3" CACHE FILEPATH "Debian's python3 
 # sqlite3 itself: the tests edit copies of a real rosbag2 database.
 pkg_check_modules(TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 glassfuse_test(test_ros SOURCES ros/test_bag_readers.cpp ros/test_import.cpp ros/test_mcap_interop.cpp ros/test_hostile_sizes.cpp
-          ros/test_rosbag_interop.cpp ros/test_import_amplitude.cpp
+          ros/test_rosbag_interop.cpp ros/test_import_amplitude.cpp ros/test_import_poses.cpp
   LIBS glassfuse_ros glassfuse_tools PkgConfig::TEST_SQLITE3 GTest::gtest_main)
 target_compile_definitions(test_ros PRIVATE GLASSFUSE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GLASSFUSE_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tools/mcap-check/mcap-check.mjs"

@@ -31,6 +31,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->callback([o] {
     const PipelineParameters params = o->parameters.resolve();
     const io::Dataset dataset = io::Dataset::open(o->dataset);
+    io::require_depth_frames(dataset, "calibrate-speckle");
     if (!o->write.empty()) io::check_output_file(o->write, {o->dataset, o->parameters.config}, o->overwrite);
     ProgressBar bar("calibrate");
     const auto observations = tools::collect_speckles(dataset, params, std::ref(bar));

@@ -55,6 +55,7 @@ void add_eval_command(CLI::App& app) {
     if (!o->dataset.empty()) {
       if (!o->figure.empty()) io::check_output_file(o->figure, {o->dataset, o->result}, o->overwrite);
       const io::Dataset dataset = io::Dataset::open(o->dataset);
+      io::require_depth_frames(dataset, "eval");
       io::check_result_pair(dataset, o->result, o->force_pair);
       tools::SuiteResult r;
       r.row.id = r.row.label = o->dataset;

@@ -25,13 +25,21 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--compression", o->compression, "Chunk compression: none, zstd or lz4")
       ->check(CLI::IsMember({"none", "zstd", "lz4"}))
       ->capture_default_str();
-  cmd->add_option("--depth-topic", o->topics.depth, "sensor_msgs/Image topic of the depth")->capture_default_str();
-  cmd->add_option("--camera-info-topic", o->topics.camera_info, "sensor_msgs/CameraInfo topic")->capture_default_str();
-  cmd->add_option("--range-topic", o->topics.range, "sensor_msgs/Range topic")->capture_default_str();
+  cmd->add_option("--depth-topic", o->topics.depth, "sensor_msgs/Image topic of the depth (default: the bag's, for an imported dataset)")->capture_default_str();
+  cmd->add_option("--camera-info-topic", o->topics.camera_info, "sensor_msgs/CameraInfo topic (default: the bag's, for an imported dataset)")->capture_default_str();
+  cmd->add_option("--range-topic", o->topics.range, "sensor_msgs/Range topic (default: the bag's, for an imported dataset)")->capture_default_str();
   cmd->add_option("--amplitude-topic", o->topics.amplitude,
                   "sensor_msgs/Image (mono16) topic of the amplitude, when the dataset has an amplitude column")
       ->capture_default_str();
-  cmd->callback([o] {
+  cmd->callback([o, cmd] {
+    // A topic not given is the bag's for an imported dataset (its dataset.yaml `bag:`), else the default.
+    const std::pair<const char*, std::string*> named[] = {{"--depth-topic", &o->topics.depth},
+                                                          {"--camera-info-topic", &o->topics.camera_info},
+                                                          {"--range-topic", &o->topics.range},
+                                                          {"--amplitude-topic", &o->topics.amplitude}};
+    for (const auto& [option, topic] : named) {
+      if (cmd->count(option) == 0) topic->clear();
+    }
     io::check_output_file(o->mcap, {o->dataset, o->result}, o->overwrite, ros::written_by_glassfuse);
     ProgressBar bar("export");
     const auto s = ros::export_dataset_mcap(o->dataset, o->result, o->mcap, ros::parse_mcap_compression(o->compression),

@@ -1,4 +1,5 @@
-// `glassfuse import BAG --out DATASET --depth TOPIC --range TOPIC [--camera-info TOPIC] [--pose TOPIC] [--amplitude TOPIC]`
+// `glassfuse import BAG --out DATASET [--depth TOPIC] [--range TOPIC] [--camera-info TOPIC] [--pose TOPIC]
+// [--pose-frame F [--world-frame W]] [--amplitude TOPIC]`
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -43,11 +44,25 @@ void add_import_command(CLI::App& app) {
   cmd->add_option("bag", o->import.bag, "ROS 1 .bag, rosbag2 .db3 or .mcap file (or a rosbag2 folder of one such file)")->required();
   cmd->add_option("--out", o->import.out, "Dataset folder to create (must not exist; appears only when complete)")->required();
   cmd->add_option("--depth", o->import.depth_topic,
-                  "Depth topic: sensor_msgs/Image 16UC1/mono16 (mm) or 32FC1 (m, NaN = none), or CompressedImage '16UC1; compressedDepth'")
-      ->required();
+                  "Depth topic: sensor_msgs/Image 16UC1/mono16 (mm) or 32FC1 (m, NaN = none), or CompressedImage "
+                  "'16UC1; compressedDepth'. Without it, --range makes a sonar-only dataset (no camera, no frames)");
   cmd->add_option("--range", o->import.range_topic, "Sonar topic: sensor_msgs/Range (without it the dataset has no sonar readings)");
   cmd->add_option("--camera-info", o->import.camera_info_topic, "sensor_msgs/CameraInfo topic (its K gives the intrinsics)");
-  cmd->add_option("--pose", o->import.pose_topic, "geometry_msgs/PoseStamped topic, written to DATASET/poses.csv");
+  cmd->add_option("--pose", o->import.pose_topic,
+                  "geometry_msgs/PoseStamped topic (the camera's pose as given) or nav_msgs/Odometry topic (the pose of "
+                  "its child_frame_id in its header.frame_id, composed with tf under --pose-frame), written to DATASET/poses.csv");
+  cmd->add_option("--pose-frame", o->import.pose_frame,
+                  "Poses from tf: the camera's optical frame (x right, y down, z forward), composed from --world-frame "
+                  "through every /tf, /tf_static (and Odometry) link as tf2 does");
+  cmd->add_option("--world-frame", o->import.world_frame,
+                  "The frame poses are in (with --pose-frame; default: the root of --pose-frame's tree, or the Odometry's header.frame_id)");
+  cmd->add_option("--tf-topic", o->import.tf_topic, "tf2_msgs/TFMessage topic of the moving links")->capture_default_str();
+  cmd->add_option("--tf-static-topic", o->import.tf_static_topic, "tf2_msgs/TFMessage topic of the static links")
+      ->capture_default_str();
+  cmd->add_option("--tf-tolerance", o->import.tf_tolerance_s,
+                  "Seconds a moving link's first/last transform is used before/after it (between two it is interpolated)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--amplitude", o->import.amplitude_topic,
                   "Amplitude / IR topic: sensor_msgs/Image mono16 or 16UC1, paired with the depth by header stamp, "
                   "written to the dataset's amplitude column");
@@ -64,7 +79,12 @@ void add_import_command(CLI::App& app) {
       throw CLI::ValidationError("--end", "must be after --start");
     }
     if (!o->intrinsics.empty()) o->import.intrinsics = parse_intrinsics(o->intrinsics);
-    if (o->import.camera_info_topic.empty() && !o->import.intrinsics) {
+    if (o->import.depth_topic.empty()) {
+      if (o->import.range_topic.empty()) throw CLI::ValidationError("import", "give --depth TOPIC, or --range TOPIC for a sonar-only dataset");
+      if (!o->import.camera_info_topic.empty() || o->import.intrinsics || !o->import.amplitude_topic.empty()) {
+        throw CLI::ValidationError("import", "--camera-info, --intrinsics and --amplitude need --depth");
+      }
+    } else if (o->import.camera_info_topic.empty() && !o->import.intrinsics) {
       throw CLI::ValidationError("import", "give --camera-info TOPIC or --intrinsics fx,fy,cx,cy");
     }
     o->import.stamps = o->stamps == "bag" ? ros::StampSource::bag : ros::StampSource::header;

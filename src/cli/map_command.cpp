@@ -57,6 +57,7 @@ void add_map_command(CLI::App& app) {
     if (!invalid.empty()) throw CLI::ValidationError("map", invalid);
     if (!(o->build.max_pose_age_s > 0)) throw CLI::ValidationError("map", "--max-pose-age must be > 0");
     const io::Dataset dataset = io::Dataset::open(o->dataset);
+    io::require_depth_frames(dataset, "map");
     if (dataset.poses().empty()) throw io::DatasetError(o->dataset + ": no poses.csv (a map needs the camera's poses)");
     const PipelineParameters params = o->parameters.resolve();
     if (!o->result.empty()) io::check_result_pair(dataset, o->result, o->force_pair);

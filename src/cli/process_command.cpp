@@ -37,6 +37,7 @@ void add_process_command(CLI::App& app) {
     PipelineParameters params = o->parameters.resolve();
     if (!o->prior_map.empty()) params = apply_parameters(params, {{"map.prior_file", o->prior_map}});
     const io::Dataset dataset = io::Dataset::open(o->dataset);
+    io::require_depth_frames(dataset, "process");
     // Every input is valid before the output folder is touched.
     std::vector<std::string> inputs{o->dataset, o->parameters.config};
     if (!params.map.prior_file.empty()) {

@@ -35,6 +35,7 @@ void add_replay_command(CLI::App& app) {
     install_stop_handler();  // Ctrl-C works from the start, also while waiting for a subscriber
     o->replay.stop = &stop_requested();
     const io::Dataset dataset = io::Dataset::open(o->dataset);
+    io::require_depth_frames(dataset, "replay");
     dds::Participant participant(o->dds.transport("glassfuse_replay"));
     o->replay.depth_topic = o->dds.topic(o->replay.depth_topic);
     o->replay.range_topic = o->dds.topic(o->replay.range_topic);

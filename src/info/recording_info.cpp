@@ -197,13 +197,31 @@ std::string dataset_text(const DatasetSummary& s) {
   std::ostringstream o;
   o << folder_head(s.path, "dataset", s.made_by, s.frames);
   if (s.frames.count > 0) o << ", index " << s.first_index << " to " << s.last_index;
-  o << "\n"
-    << "camera:    " << s.info.width << "x" << s.info.height << " px, fx " << fixed(s.info.intrinsics.fx, 2) << " fy "
-    << fixed(s.info.intrinsics.fy, 2) << " cx " << fixed(s.info.intrinsics.cx, 2) << " cy " << fixed(s.info.intrinsics.cy, 2)
-    << " px, depth unit " << s.info.depth_scale * 1000 << " mm\n"
-    << "sonar:     " << span_text(s.sonar, "readings") << "\n"
-    << "           limits " << fixed(s.info.sonar_min_range, 2) << " to " << fixed(s.info.sonar_max_range, 2)
-    << " m, field of view " << fixed(s.info.sonar_field_of_view, 2) << " rad; ";
+  o << "\n";
+  if (s.info.has_camera()) {
+    o << "camera:    " << s.info.width << "x" << s.info.height << " px, fx " << fixed(s.info.intrinsics.fx, 2) << " fy "
+      << fixed(s.info.intrinsics.fy, 2) << " cx " << fixed(s.info.intrinsics.cx, 2) << " cy " << fixed(s.info.intrinsics.cy, 2)
+      << " px, depth unit " << s.info.depth_scale * 1000 << " mm\n";
+  } else {
+    o << "camera:    none (a sonar-only dataset)\n";
+  }
+  if (!s.info.bag.empty()) {
+    o << "bag:       " << s.info.bag.file;
+    for (const auto& [name, stream] : {std::pair<const char*, const io::BagStream*>{"depth", &s.info.bag.depth},
+                                       {"camera_info", &s.info.bag.camera_info}, {"amplitude", &s.info.bag.amplitude},
+                                       {"range", &s.info.bag.range}, {"pose", &s.info.bag.pose}}) {
+      if (stream->present()) o << ", " << name << " " << stream->topic << " (frame " << stream->frame_id << ")";
+    }
+    o << "\n";
+  }
+  o << "sonar:     " << span_text(s.sonar, "readings") << "\n"
+    << "           limits ";
+  if (s.info.sonar_limits_known) {
+    o << fixed(s.info.sonar_min_range, 2) << " to " << fixed(s.info.sonar_max_range, 2) << " m, field of view "
+      << fixed(s.info.sonar_field_of_view, 2) << " rad; ";
+  } else {
+    o << "not stated (no sonar: section in dataset.yaml); ";
+  }
   if (s.sonar_echoes > 0) {
     o << s.sonar_echoes << " echoes " << fixed(s.nearest_echo_m, 3) << " to " << fixed(s.farthest_echo_m, 3) << " m, ";
   } else {

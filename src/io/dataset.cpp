@@ -221,19 +221,21 @@ Dataset Dataset::open(const std::string& dir) {
   if (!root.IsMap()) throw DatasetError(meta + ": expected a map of keys");
   if (required<std::string>(root, "format", meta) != "glassfuse-dataset") throw DatasetError(meta + ": format is not 'glassfuse-dataset'");
   if (required<int>(root, "version", meta) != 1) throw DatasetError(meta + ": only version 1 is understood");
-  const YAML::Node camera = root["camera"];
-  if (!camera || !camera.IsMap()) throw DatasetError(meta + ": missing map 'camera'");
-  d.info_.width = required<int>(camera, "width", meta);
-  d.info_.height = required<int>(camera, "height", meta);
-  if (d.info_.width <= 0 || d.info_.height <= 0) throw DatasetError(meta + ": camera width and height must be > 0");
-  if (const std::string problem = image_size_problem(static_cast<uint64_t>(d.info_.width), static_cast<uint64_t>(d.info_.height));
-      !problem.empty()) {
-    throw DatasetError(meta + ": camera " + problem);
+  // `camera:` may be absent only in a dataset without frames (a sonar-only import), checked below.
+  if (const YAML::Node camera = root["camera"]) {
+    if (!camera.IsMap()) throw DatasetError(meta + ": missing map 'camera'");
+    d.info_.width = required<int>(camera, "width", meta);
+    d.info_.height = required<int>(camera, "height", meta);
+    if (d.info_.width <= 0 || d.info_.height <= 0) throw DatasetError(meta + ": camera width and height must be > 0");
+    if (const std::string problem = image_size_problem(static_cast<uint64_t>(d.info_.width), static_cast<uint64_t>(d.info_.height));
+        !problem.empty()) {
+      throw DatasetError(meta + ": camera " + problem);
+    }
+    d.info_.intrinsics.fx = required_number(camera, "fx", meta, true);
+    d.info_.intrinsics.fy = required_number(camera, "fy", meta, true);
+    d.info_.intrinsics.cx = required_number(camera, "cx", meta, false);
+    d.info_.intrinsics.cy = required_number(camera, "cy", meta, false);
   }
-  d.info_.intrinsics.fx = required_number(camera, "fx", meta, true);
-  d.info_.intrinsics.fy = required_number(camera, "fy", meta, true);
-  d.info_.intrinsics.cx = required_number(camera, "cx", meta, false);
-  d.info_.intrinsics.cy = required_number(camera, "cy", meta, false);
   d.info_.depth_scale = required_number(root, "depth_scale", meta, true);
   if (const YAML::Node sonar = root["sonar"]) {
     if (!sonar.IsMap()) throw DatasetError(meta + ": 'sonar' must be a map");
@@ -243,7 +245,10 @@ Dataset Dataset::open(const std::string& dir) {
     if (d.info_.sonar_min_range < 0 || d.info_.sonar_min_range >= d.info_.sonar_max_range) {
       throw DatasetError(meta + ": sonar needs 0 <= min_range < max_range");
     }
+  } else {
+    d.info_.sonar_limits_known = false;
   }
+  if (const YAML::Node bag = root["bag"]) d.info_.bag = parse_bag_origin(bag, meta);
 
   CsvReader frames(fixed_file(dir, "frames.csv"), {"index", "stamp_ns", "depth", "gt_mask"});
   std::vector<std::string> f;
@@ -252,6 +257,7 @@ Dataset Dataset::open(const std::string& dir) {
   const size_t amplitude_column = frames.column("amplitude");
   std::unordered_map<int64_t, int64_t> seen;  // index -> position, to refuse duplicates
   while (frames.next(f)) {
+    if (!d.info_.has_camera()) throw DatasetError(meta + ": missing map 'camera' (frames.csv has frames)");
     DatasetFrame frame;
     frame.index = frames.index(f[0]);
     frame.stamp_ns = frames.integer(f[1], "stamp_ns");
@@ -351,23 +357,58 @@ SonarReading Dataset::sonar_reading(const SonarRow& row) const {
   return r;
 }
 
-DatasetWriter::DatasetWriter(const std::string& dir, const DatasetInfo& info) : dir_(dir) {
-  // gt/ and gt_depth/ appear with their first image: a recording without truth has none (empty
-  // folders read as "truth missing").
-  fs::create_directories(fs::path(dir) / "depth");
+void require_depth_frames(const Dataset& dataset, const std::string& command) {
+  if (!dataset.frames().empty()) return;
+  throw DatasetError(dataset.dir() + ": no depth frames" +
+                     (dataset.info().has_camera() ? std::string() : std::string(" and no camera (a sonar-only dataset)")) +
+                     ": nothing for " + command + " to do");
+}
+
+namespace {
+
+std::string dataset_yaml(const DatasetInfo& info) {
   std::ostringstream meta;
   meta.precision(10);
-  meta << "format: glassfuse-dataset\nversion: 1\n"
-       << "camera: {width: " << info.width << ", height: " << info.height << ", fx: " << info.intrinsics.fx
-       << ", fy: " << info.intrinsics.fy << ", cx: " << info.intrinsics.cx << ", cy: " << info.intrinsics.cy << "}\n"
-       << "depth_scale: " << info.depth_scale << "\n"
-       << "sonar: {min_range: " << info.sonar_min_range << ", max_range: " << info.sonar_max_range
-       << ", field_of_view: " << info.sonar_field_of_view << "}\n";
+  meta << "format: glassfuse-dataset\nversion: 1\n";
+  if (info.has_camera()) {
+    meta << "camera: {width: " << info.width << ", height: " << info.height << ", fx: " << info.intrinsics.fx
+         << ", fy: " << info.intrinsics.fy << ", cx: " << info.intrinsics.cx << ", cy: " << info.intrinsics.cy << "}\n";
+  }
+  meta << "depth_scale: " << info.depth_scale << "\n";
+  if (info.sonar_limits_known) {
+    meta << "sonar: {min_range: " << info.sonar_min_range << ", max_range: " << info.sonar_max_range
+         << ", field_of_view: " << info.sonar_field_of_view << "}\n";
+  }
+  if (!info.bag.empty()) {
+    YAML::Emitter bag;
+    bag << YAML::BeginMap;
+    emit_bag_origin(bag, info.bag);
+    bag << YAML::EndMap;
+    meta << bag.c_str() << "\n";
+  }
+  return meta.str();
+}
+
+void write_dataset_yaml(const std::string& dir, const DatasetInfo& info) {
   try {
-    write_file_atomically((fs::path(dir) / "dataset.yaml").string(), meta.str());
+    write_file_atomically((fs::path(dir) / "dataset.yaml").string(), dataset_yaml(info));
   } catch (const std::runtime_error& e) {
     throw DatasetError(e.what());
   }
+}
+
+}  // namespace
+
+DatasetWriter::DatasetWriter(const std::string& dir, const DatasetInfo& info) : dir_(dir), info_(info) {
+  // depth/, gt/ and gt_depth/ appear with their first image: a recording without truth has none
+  // (empty folders read as "truth missing"), a sonar-only import no depth/.
+  fs::create_directories(dir);
+  write_dataset_yaml(dir, info);
+}
+
+void DatasetWriter::set_bag(const BagOrigin& bag) {
+  info_.bag = bag;
+  rewrite_info_ = true;
 }
 
 void DatasetWriter::add_frame(int64_t index, int64_t stamp_ns, const cv::Mat& depth_mm, const cv::Mat& gt_mask,
@@ -380,6 +421,7 @@ void DatasetWriter::add_frame(int64_t index, int64_t stamp_ns, const cv::Mat& de
   f.index = index;
   f.stamp_ns = stamp_ns;
   f.depth = "depth/" + frame_file(index);
+  if (frames_.empty()) fs::create_directories(fs::path(dir_) / "depth");
   write_png((fs::path(dir_) / f.depth).string(), depth_mm);
   if (!gt_mask.empty()) {
     f.gt_mask = "gt/" + frame_file(index);
@@ -433,6 +475,7 @@ void DatasetWriter::close() {
     write_file_atomically((fs::path(dir_) / "sonar.csv").string(), sonar.str());
     if (!poses_text.empty()) write_file_atomically((fs::path(dir_) / "poses.csv").string(), poses_text);
     write_file_atomically((fs::path(dir_) / "frames.csv").string(), frames.str());
+    if (rewrite_info_) write_file_atomically((fs::path(dir_) / "dataset.yaml").string(), dataset_yaml(info_));
   } catch (const std::runtime_error& e) {
     throw DatasetError(e.what());
   }

@@ -13,7 +13,8 @@ target_link_libraries(glassfuse_ros_messages PUBLIC glassfuse_core glassfuse_ros
 glassfuse_strict(glassfuse_ros_messages)
 glassfuse_fuzz_coverage(glassfuse_ros_messages)
 add_library(glassfuse_ros STATIC bag_reader.cpp ros1_bag_reader.cpp rosbag2_sqlite_reader.cpp mcap_reader.cpp chunk_decompress.cpp
-  bag_import.cpp mcap_writer.cpp ros2_definitions.cpp dataset_export.cpp)
+  bag_import.cpp mcap_writer.cpp ros2_definitions.cpp dataset_export.cpp
+  transform_messages.cpp transform_tree.cpp)
 target_link_libraries(glassfuse_ros PUBLIC glassfuse_io glassfuse_ros_messages PRIVATE PkgConfig::ROS_DEPS BZip2::BZip2 ZLIB::ZLIB Threads::Threads)
 glassfuse_strict(glassfuse_ros)
 glassfuse_fuzz_coverage(glassfuse_ros)  # the bag readers and the chunk decompressor

@@ -15,6 +15,7 @@
 #include "glassfuse/io/safe_paths.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
 #include "glassfuse/ros/conversion.hpp"
+#include "glassfuse/ros/transform_tree.hpp"
 
 namespace glassfuse::ros {
 
@@ -27,6 +28,9 @@ constexpr char kCompressedImage[] = "sensor_msgs/msg/CompressedImage";
 constexpr char kCameraInfo[] = "sensor_msgs/msg/CameraInfo";
 constexpr char kRange[] = "sensor_msgs/msg/Range";
 constexpr char kPoseStamped[] = "geometry_msgs/msg/PoseStamped";
+constexpr char kOdometry[] = "nav_msgs/msg/Odometry";
+constexpr char kTfMessage[] = "tf2_msgs/msg/TFMessage";
+constexpr char kOldTfMessage[] = "tf/msg/tfMessage";  // ROS 1's tf, the same layout
 
 std::string topic_list(const std::vector<TopicInfo>& topics) {
   std::string out;
@@ -53,6 +57,15 @@ const TopicInfo* find_topic(BagReader& bag, const std::string& name, const char*
     throw BagError(bag.damage() + "; the part before it has no topic '" + name + "' (" + option + "), only:" + topic_list(bag.topics()));
   }
   throw BagError(bag.path() + ": topic '" + name + "' (" + option + ") is not in the bag; it has:" + topic_list(bag.topics()));
+}
+
+// An optional topic: nullptr when the bag does not have it, a BagError when it has another type.
+const TopicInfo* find_optional_topic(BagReader& bag, const std::string& name, const char* option,
+                                     std::initializer_list<const char*> types) {
+  for (const auto& t : bag.topics()) {
+    if (t.name == name) return find_topic(bag, name, option, types);
+  }
+  return nullptr;
 }
 
 // A temporary folder beside the target, renamed onto it on commit() and removed otherwise, so the
@@ -105,20 +118,38 @@ class Importer {
 
   ImportSummary run() {
     s_.format = bag_.format();
+    info_.bag.file = fs::path(o_.bag).filename().string();
     depth_ = find_topic(bag_, o_.depth_topic, "--depth", {kImage, kCompressedImage});
     range_ = find_topic(bag_, o_.range_topic, "--range", {kRange});
     info_topic_ = find_topic(bag_, o_.camera_info_topic, "--camera-info", {kCameraInfo});
-    pose_ = find_topic(bag_, o_.pose_topic, "--pose", {kPoseStamped});
+    pose_ = find_topic(bag_, o_.pose_topic, "--pose", {kPoseStamped, kOdometry});
     amplitude_ = find_topic(bag_, o_.amplitude_topic, "--amplitude", {kImage});
-    if (o_.intrinsics) {
+    s_.sonar_only = depth_ == nullptr;
+    if (s_.sonar_only) {
+      if (range_ == nullptr) throw BagError(bag_.path() + ": give --depth TOPIC, or --range TOPIC for a sonar-only dataset");
+      if (info_topic_ || amplitude_ || o_.intrinsics) {
+        throw BagError(bag_.path() + ": --camera-info, --intrinsics and --amplitude need --depth");
+      }
+    } else if (o_.intrinsics) {
       s_.intrinsics = *o_.intrinsics;
     } else if (info_topic_ == nullptr) {
       throw BagError(bag_.path() + ": no intrinsics: give --camera-info TOPIC or --intrinsics fx,fy,cx,cy");
     }
-    if (pose_) {
-      poses_.open(staging_.path() / "poses.csv");
-      poses_ << "stamp_ns,x,y,z,qx,qy,qz,qw\n";
-      poses_.precision(9);
+    use_tree_ = !o_.pose_frame.empty() || !o_.world_frame.empty() || (pose_ && pose_->type == kOdometry);
+    if (pose_ && pose_->type == kPoseStamped && use_tree_) {
+      throw BagError(bag_.path() + ": --pose " + pose_->name + " is a PoseStamped, which names no child frame: "
+                     "--pose-frame/--world-frame take poses from /tf or an Odometry topic");
+    }
+    if (!o_.pose_frame.empty() || !o_.world_frame.empty()) {
+      tf_ = find_optional_topic(bag_, o_.tf_topic, "--tf-topic", {kTfMessage, kOldTfMessage});
+      tf_static_ = find_optional_topic(bag_, o_.tf_static_topic, "--tf-static-topic", {kTfMessage, kOldTfMessage});
+      if (tf_ == nullptr && tf_static_ == nullptr && pose_ == nullptr) {
+        throw BagError(bag_.path() + ": --pose-frame/--world-frame: the bag has neither " + o_.tf_topic + " nor " +
+                       o_.tf_static_topic + "; it has:" + topic_list(bag_.topics()));
+      }
+      if (pose_ == nullptr && o_.pose_frame.empty()) {
+        throw BagError(bag_.path() + ": --world-frame needs --pose-frame (the camera's frame) or an Odometry --pose");
+      }
     }
 
     BagMessage m;
@@ -130,7 +161,8 @@ class Importer {
         throw BagError(std::string(e.what()) + where_we_were());
       }
       if (!first_log_ns_) first_log_ns_ = m.log_time_ns;
-      if (outside_window(m.log_time_ns)) {
+      // /tf_static is latched, published once at the start: it holds for any window.
+      if (m.topic != tf_static_ && outside_window(m.log_time_ns)) {
         ++s_.outside_window;
         continue;
       }
@@ -148,6 +180,8 @@ class Importer {
           on_pose(m);
         } else if (topic == amplitude_) {
           on_amplitude(m);
+        } else if (topic == tf_ || topic == tf_static_) {
+          on_tf(m, topic == tf_static_);
         }
       } catch (const MessageError& e) {
         throw BagError(bag_.path() + ": " + topic->name + " message #" + std::to_string(index) + " (" + topic->type +
@@ -186,6 +220,7 @@ class Importer {
       stamp = stamp_of(image.header(), m);
       header_stamp = to_nanoseconds(image.header().stamp());
       if (s_.depth_encoding.empty()) s_.depth_encoding = image.encoding();
+      note_stream(info_.bag.depth, m, image.header());
     } else {
       sensor_msgs::msg::CompressedImage image;
       decode(m.data, m.topic->serialization, image);
@@ -193,6 +228,7 @@ class Importer {
       stamp = stamp_of(image.header(), m);
       header_stamp = to_nanoseconds(image.header().stamp());
       if (s_.depth_encoding.empty()) s_.depth_encoding = image.format();
+      note_stream(info_.bag.depth, m, image.header());
     }
     if (s_.width == 0) {
       s_.width = mm.cols;
@@ -238,6 +274,7 @@ class Importer {
     sensor_msgs::msg::Image image;
     decode(m.data, m.topic->serialization, image);
     cv::Mat amplitude = amplitude_of(image);
+    note_stream(info_.bag.amplitude, m, image.header());
     const int64_t header_stamp = to_nanoseconds(image.header().stamp());
     for (UnpairedFrame& u : unpaired_) {
       if (u.header_stamp_ns == header_stamp) {
@@ -286,6 +323,13 @@ class Importer {
     sensor_msgs::msg::Range r;
     decode(m.data, m.topic->serialization, r);
     const int64_t stamp = stamp_of(r.header(), m);
+    note_stream(info_.bag.range, m, r.header());
+    if (!info_.bag.radiation_type) info_.bag.radiation_type = r.radiation_type();
+    if (have_range_limits_ && (r.min_range() != static_cast<float>(info_.sonar_min_range) ||
+                               r.max_range() != static_cast<float>(info_.sonar_max_range) ||
+                               r.field_of_view() != static_cast<float>(info_.sonar_field_of_view))) {
+      ++s_.sonar_limits_differ;  // the first message's limits stay the dataset's (counted, said)
+    }
     if (!have_range_limits_) {
       if (!(std::isfinite(r.min_range()) && std::isfinite(r.max_range()) && r.min_range() < r.max_range())) {
         throw MessageError("min_range " + std::to_string(r.min_range()) + " and max_range " + std::to_string(r.max_range()) +
@@ -311,9 +355,17 @@ class Importer {
 
   void on_camera_info(const BagMessage& m) {
     ++s_.camera_infos;
-    if (have_intrinsics()) return;
+    if (have_intrinsics()) {
+      if (!info_.bag.camera_info.present()) {
+        sensor_msgs::msg::CameraInfo info;
+        decode(m.data, m.topic->serialization, info);
+        note_stream(info_.bag.camera_info, m, info.header());
+      }
+      return;
+    }
     sensor_msgs::msg::CameraInfo info;
     decode(m.data, m.topic->serialization, info);
+    note_stream(info_.bag.camera_info, m, info.header());
     s_.intrinsics = intrinsics_of(info);
     s_.intrinsics_from_camera_info = true;
     camera_info_size_ = {static_cast<int>(info.width()), static_cast<int>(info.height())};
@@ -321,13 +373,99 @@ class Importer {
   }
 
   void on_pose(const BagMessage& m) {
+    if (pose_->type == kOdometry) {
+      FrameTransform t = decode_odometry(m.data, m.topic->serialization);
+      if (!info_.bag.pose.present()) info_.bag.pose = {m.topic->name, t.parent};
+      if (odometry_parent_.empty()) {
+        odometry_parent_ = t.parent;  // the defaults of --world-frame and --pose-frame
+        odometry_child_ = t.child;
+      }
+      add_transform(t, m, false);
+      return;
+    }
     geometry_msgs::msg::PoseStamped pose;
     decode(m.data, m.topic->serialization, pose);
+    note_stream(info_.bag.pose, m, pose.header());
     const auto& p = pose.pose().position();
     const auto& q = pose.pose().orientation();
-    poses_ << stamp_of(pose.header(), m) << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << q.x() << ',' << q.y()
-           << ',' << q.z() << ',' << q.w() << '\n';
-    ++s_.poses;
+    CameraPose c;
+    c.stamp_ns = stamp_of(pose.header(), m);
+    c.position = {p.x(), p.y(), p.z()};
+    c.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+    if (!valid_pose(c)) {
+      ++s_.poses_refused;  // process would refuse the whole poses.csv for it
+      return;
+    }
+    c.orientation.normalize();
+    poses_.push_back(c);
+  }
+
+  void on_tf(const BagMessage& m, bool is_static) {
+    for (FrameTransform& t : decode_tf_message(m.data, m.topic->serialization)) add_transform(t, m, is_static);
+  }
+
+  // A link of the tree at the stamp the dataset uses (the header's, or with --stamps bag the
+  // message's receive time). A dynamic link stamped 0 (an unstamped publisher) is counted, not used.
+  void add_transform(FrameTransform& t, const BagMessage& m, bool is_static) {
+    ++s_.transforms;
+    if (o_.stamps == StampSource::bag) t.stamp_ns = m.log_time_ns;
+    if (!is_static && t.stamp_ns == 0) {
+      ++s_.transforms_refused;
+      return;
+    }
+    const uint64_t before = tree_.refused();
+    try {
+      tree_.add(t, is_static);
+    } catch (const TransformError& e) {
+      throw MessageError(e.what());
+    }
+    s_.transforms_refused += tree_.refused() - before;
+  }
+
+  // The stream's topic and first header.frame_id, kept in dataset.yaml's `bag:` for export.
+  static void note_stream(io::BagStream& stream, const BagMessage& m, const std_msgs::msg::Header& header) {
+    if (stream.present()) return;
+    stream.topic = m.topic->name;
+    stream.frame_id = header.frame_id();
+  }
+
+  // The poses of the tree's chain, at every stamp a dynamic link of it has (where the chain moves);
+  // a chain of static links only holds one pose, written at each frame's (or sonar reading's) stamp.
+  void resolve_tree_poses() {
+    const std::string frame = o_.pose_frame.empty() ? odometry_child_ : o_.pose_frame;
+    const std::string world = o_.world_frame.empty() && o_.pose_frame.empty() ? odometry_parent_ : o_.world_frame;
+    std::vector<TransformTree::Link> chain;
+    try {
+      if (frame.empty()) throw TransformError("no Odometry message, so no child frame to take poses of");
+      chain = tree_.chain(world, frame);
+    } catch (const TransformError& e) {
+      throw BagError(bag_.path() + ": poses: " + e.what());
+    }
+    const std::string chain_world = chain.empty() ? frame : chain.front().up ? chain.front().child : chain.front().parent;
+    s_.pose_chain = chain_world;
+    for (const auto& link : chain) s_.pose_chain += " -> " + (link.up ? link.parent : link.child);
+    if (chain.empty()) s_.pose_chain += " (the world frame itself)";
+    if (!info_.bag.pose.present()) info_.bag.pose = {tf_ ? tf_->name : tf_static_ ? tf_static_->name : o_.pose_topic, chain_world};
+    std::vector<int64_t> stamps = tree_.stamps(chain);
+    if (stamps.empty()) {
+      for (const auto& f : written_stamps_) stamps.push_back(f);
+      if (stamps.empty()) {
+        for (const auto& r : sonar_) stamps.push_back(r.stamp_ns);
+      }
+    }
+    const auto tolerance = static_cast<int64_t>(o_.tf_tolerance_s * 1e9);
+    for (const int64_t stamp : stamps) {
+      const std::optional<CameraPose> pose = tree_.pose_at(chain, stamp, tolerance);
+      if (pose) {
+        poses_.push_back(*pose);
+      } else {
+        ++s_.poses_unresolved;
+      }
+    }
+    if (poses_.empty()) {
+      throw BagError(bag_.path() + ": poses: no stamp at which every link of " + s_.pose_chain + " has a value (" +
+                     std::to_string(s_.poses_unresolved) + " tried; --tf-tolerance " + std::to_string(o_.tf_tolerance_s) + " s)");
+    }
   }
 
   bool outside_window(int64_t log_ns) const {
@@ -339,7 +477,8 @@ class Importer {
 
   // The dataset's yaml needs the image size, intrinsics and sonar limits: frames wait for all three.
   void open_writer_when_ready() {
-    if (writer_ || s_.width == 0 || !have_intrinsics() || (range_ != nullptr && !have_range_limits_)) return;
+    if (writer_ || (range_ != nullptr && !have_range_limits_)) return;
+    if (!s_.sonar_only && (s_.width == 0 || !have_intrinsics())) return;
     if (camera_info_size_.first > 0 && (camera_info_size_.first != s_.width || camera_info_size_.second != s_.height)) {
       throw MessageError("CameraInfo is " + std::to_string(camera_info_size_.first) + "x" +
                          std::to_string(camera_info_size_.second) + ", the depth images " + std::to_string(s_.width) + "x" +
@@ -349,6 +488,7 @@ class Importer {
     info_.height = s_.height;
     info_.intrinsics = s_.intrinsics;
     info_.depth_scale = 0.001;
+    info_.sonar_limits_known = range_ != nullptr;  // no Range, no limits: none are made up
     writer_ = std::make_unique<io::DatasetWriter>(staging_.path().string(), info_);
     for (auto& f : pending_) write_frame(f);
     pending_.clear();
@@ -359,6 +499,7 @@ class Importer {
     writer_->add_frame(static_cast<int>(s_.frames), stamp, frame.depth_mm, cv::Mat(), cv::Mat(), frame.amplitude);
     if (!frame.amplitude.empty()) ++s_.frames_with_amplitude;
     if (s_.frames == 0) s_.first_stamp_ns = stamp;
+    written_stamps_.push_back(stamp);
     s_.last_stamp_ns = stamp;
     ++s_.frames;
   }
@@ -367,21 +508,27 @@ class Importer {
     const auto none_on = [&](const TopicInfo* t) {
       return BagError(bag_.path() + ": no message on " + t->name + " (" + t->type + ")");
     };
-    if (counts_[depth_] == 0) throw none_on(depth_);
+    if (depth_ && counts_[depth_] == 0) throw none_on(depth_);
     if (range_ && counts_[range_] == 0) throw none_on(range_);
-    if (!have_intrinsics()) throw none_on(info_topic_);
+    if (depth_ && !have_intrinsics()) throw none_on(info_topic_);
     if (range_ && !have_range_limits_) throw BagError(bag_.path() + ": no usable reading on " + range_->name);
     release_paired(true);
     s_.amplitude_unmatched += amplitudes_.size();
     open_writer_when_ready();
     for (const auto& r : sonar_) writer_->add_sonar(r.stamp_ns, r.range_m);
-    writer_->close();
-    if (pose_) {
-      poses_.close();
-      if (!poses_) throw io::DatasetError((staging_.path() / "poses.csv").string() + ": cannot write");
+    if (s_.sonar_only && !sonar_.empty()) {
+      s_.first_stamp_ns = sonar_.front().stamp_ns;
+      s_.last_stamp_ns = sonar_.back().stamp_ns;
     }
+    if (use_tree_) resolve_tree_poses();
+    // poses.csv must not go back in time; a bag's poses come in receive order.
+    std::stable_sort(poses_.begin(), poses_.end(), [](const CameraPose& a, const CameraPose& b) { return a.stamp_ns < b.stamp_ns; });
+    for (const auto& p : poses_) writer_->add_pose(p);
+    s_.poses = poses_.size();
+    writer_->set_bag(info_.bag);  // streams noted after the writer opened (a pose topic, the range's type)
+    writer_->close();
     for (const auto& t : bag_.topics()) {
-      if (&t != depth_ && &t != range_ && &t != info_topic_ && &t != pose_ && &t != amplitude_) {
+      if (&t != depth_ && &t != range_ && &t != info_topic_ && &t != pose_ && &t != amplitude_ && &t != tf_ && &t != tf_static_) {
         const auto it = counts_.find(&t);
         s_.ignored.push_back({t.name, t.type, it == counts_.end() ? 0 : it->second});
       }
@@ -395,6 +542,12 @@ class Importer {
   ImportSummary s_;
   io::DatasetInfo info_;
   const TopicInfo *depth_ = nullptr, *range_ = nullptr, *info_topic_ = nullptr, *pose_ = nullptr, *amplitude_ = nullptr;
+  const TopicInfo *tf_ = nullptr, *tf_static_ = nullptr;
+  bool use_tree_ = false;  // poses from the transform tree (tf, Odometry), not PoseStamped as given
+  TransformTree tree_;
+  std::string odometry_parent_, odometry_child_;
+  std::vector<CameraPose> poses_;
+  std::vector<int64_t> written_stamps_;
   const TopicInfo* last_topic_ = nullptr;
   std::map<const TopicInfo*, uint64_t> counts_;
   std::pair<int, int> camera_info_size_{0, 0};
@@ -406,7 +559,6 @@ class Importer {
   size_t pending_bytes_ = 0;
   std::vector<io::SonarRow> sonar_;
   std::unique_ptr<io::DatasetWriter> writer_;
-  std::ofstream poses_;
 };
 
 }  // namespace
@@ -424,17 +576,29 @@ ImportSummary import_bag(const ImportOptions& options) {
 
 std::string describe(const ImportSummary& s) {
   std::ostringstream out;
-  out << "read a " << s.format << ": " << s.frames << " depth frames " << s.width << "x" << s.height << " ("
-      << s.depth_encoding << "), " << s.sonar << " sonar readings";
+  out << "read a " << s.format << ": ";
+  if (!s.sonar_only) out << s.frames << " depth frames " << s.width << "x" << s.height << " (" << s.depth_encoding << "), ";
+  out << s.sonar << " sonar readings";
   if (s.poses) out << ", " << s.poses << " poses";
   out << "\n";
+  if (s.sonar_only) out << "sonar-only: no --depth, so no camera and no frames (process/eval/replay/map refuse it)\n";
+  if (!s.pose_chain.empty()) {
+    out << "poses of " << s.pose_chain << " from " << s.transforms << " transforms (" << s.transforms_refused
+        << " refused: not finite, not unit, unstamped), " << s.poses_unresolved << " stamps without every link (no pose)\n";
+  }
+  if (s.poses_refused) out << "poses: " << s.poses_refused << " not finite or not a unit quaternion, not written\n";
+  if (s.sonar_limits_differ) {
+    out << "sonar: " << s.sonar_limits_differ << " Range messages with other min_range/max_range/field_of_view than the first's (the first's kept)\n";
+  }
   if (s.frames_with_amplitude || s.amplitude_unmatched) {
     out << "amplitude: " << s.frames_with_amplitude << " of " << s.frames << " frames with the amplitude of their stamp, "
         << s.amplitude_unmatched << " amplitude images matched no depth image (not written)\n";
   }
-  out << "intrinsics fx " << s.intrinsics.fx << " fy " << s.intrinsics.fy << " cx " << s.intrinsics.cx << " cy "
+  if (!s.sonar_only) {
+    out << "intrinsics fx " << s.intrinsics.fx << " fy " << s.intrinsics.fy << " cx " << s.intrinsics.cx << " cy "
       << s.intrinsics.cy << (s.intrinsics_from_camera_info ? " from CameraInfo" : " from --intrinsics") << " ("
       << s.camera_infos << " CameraInfo messages)\n";
+  }
   out << "stamps " << s.first_stamp_ns << " .. " << s.last_stamp_ns << " ns ("
       << (s.last_stamp_ns - s.first_stamp_ns) / 1e9 << " s)\n";
   if (s.sonar_no_echo || s.sonar_skipped) {

@@ -11,12 +11,48 @@ namespace glassfuse::ros {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The names export writes (issue 28): a topic the caller left empty is the bag's when the dataset
+// was imported (dataset.yaml `bag:`), else glassfuse's default; each stream's frame_id is the bag's.
+struct ExportNames {
+  Ros2Topics topics;
+  std::string depth_frame, camera_info_frame, amplitude_frame, range_frame;
+  uint8_t radiation_type = sensor_msgs::msg::Range_Constants::ULTRASOUND;
+};
+
+ExportNames export_names(const Ros2Topics& given, const io::BagOrigin& bag) {
+  const Ros2Topics defaults;
+  ExportNames n;
+  n.topics = given;
+  const auto pick = [](std::string& topic, const io::BagStream& stream, const std::string& fallback) {
+    if (topic.empty()) topic = stream.present() ? stream.topic : fallback;
+  };
+  pick(n.topics.depth, bag.depth, defaults.depth);
+  pick(n.topics.camera_info, bag.camera_info, defaults.camera_info);
+  pick(n.topics.amplitude, bag.amplitude, defaults.amplitude);
+  pick(n.topics.range, bag.range, defaults.range);
+  const auto frame = [](const io::BagStream& stream, const std::string& fallback) {
+    return stream.present() ? stream.frame_id : fallback;
+  };
+  n.depth_frame = frame(bag.depth, given.frame_id);
+  n.camera_info_frame = frame(bag.camera_info, n.depth_frame);  // a driver's CameraInfo shares its image's frame
+  n.amplitude_frame = frame(bag.amplitude, n.depth_frame);
+  n.range_frame = frame(bag.range, given.sonar_frame_id);
+  if (bag.radiation_type) n.radiation_type = *bag.radiation_type;
+  return n;
+}
+
+}  // namespace
+
 ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::string& result_dir,
-                                  const std::string& mcap_path, McapCompression compression, const Ros2Topics& topics,
+                                  const std::string& mcap_path, McapCompression compression, const Ros2Topics& given_topics,
                                   const std::function<void(size_t, size_t)>& progress, bool force_pair) {
   const io::Dataset dataset = io::Dataset::open(dataset_dir);
   if (!result_dir.empty()) io::check_result_pair(dataset, result_dir, force_pair);
   const io::DatasetInfo& info = dataset.info();
+  const ExportNames names = export_names(given_topics, info.bag);
+  const Ros2Topics& topics = names.topics;
   std::map<int, io::ResultFrame> results;
   if (!result_dir.empty()) {
     for (const auto& r : io::read_result(result_dir)) results[r.index] = r;
@@ -44,8 +80,9 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
   while (f < frames.size() || r < sonar.size()) {
     if (r < sonar.size() && (f == frames.size() || sonar[r].stamp_ns < frames[f].stamp_ns)) {
       const auto stamp = static_cast<uint64_t>(sonar[r].stamp_ns);
-      mcap.write(range, stamp, stamp,
-                 encode_cdr(range_message(dataset.sonar_reading(sonar[r]), info.sonar_field_of_view, topics.sonar_frame_id)));
+      sensor_msgs::msg::Range message = range_message(dataset.sonar_reading(sonar[r]), info.sonar_field_of_view, names.range_frame);
+      message.radiation_type(names.radiation_type);
+      mcap.write(range, stamp, stamp, encode_cdr(message));
       ++r;
       ++s.sonar;
       continue;
@@ -59,16 +96,16 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
       raw.convertTo(mm, CV_16UC1, 1000.0);
       raw = mm;
     }
-    mcap.write(depth, stamp, stamp, encode_cdr(image_message(raw, frame.stamp_ns, topics.frame_id)));
+    mcap.write(depth, stamp, stamp, encode_cdr(image_message(raw, frame.stamp_ns, names.depth_frame)));
     const cv::Mat amplitude_image = dataset.load_amplitude(f);
     if (!amplitude_image.empty()) {
-      sensor_msgs::msg::Image image = image_message(amplitude_image, frame.stamp_ns, topics.frame_id);
+      sensor_msgs::msg::Image image = image_message(amplitude_image, frame.stamp_ns, names.amplitude_frame);
       image.encoding("mono16");  // what ToF drivers call their amplitude / IR image
       mcap.write(amplitude, stamp, stamp, encode_cdr(image));
       ++s.amplitude;
     }
     mcap.write(camera_info, stamp, stamp,
-               encode_cdr(camera_info_message(info.width, info.height, info.intrinsics, frame.stamp_ns, topics.frame_id)));
+               encode_cdr(camera_info_message(info.width, info.height, info.intrinsics, frame.stamp_ns, names.camera_info_frame)));
     const auto result = results.find(frame.index);
     if (result != results.end()) {
       const cv::Mat fused_mm = cv::imread((fs::path(result_dir) / result->second.fused).string(), cv::IMREAD_UNCHANGED);
@@ -76,8 +113,8 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
       if (fused_mm.type() != CV_16UC1 || glass.type() != CV_8UC1) {
         throw io::DatasetError(result_dir + ": frame " + std::to_string(frame.index) + " has unreadable fused/mask PNGs");
       }
-      mcap.write(fused, stamp, stamp, encode_cdr(image_message(fused_mm, frame.stamp_ns, topics.frame_id)));
-      mcap.write(mask, stamp, stamp, encode_cdr(image_message(glass, frame.stamp_ns, topics.frame_id)));
+      mcap.write(fused, stamp, stamp, encode_cdr(image_message(fused_mm, frame.stamp_ns, names.depth_frame)));
+      mcap.write(mask, stamp, stamp, encode_cdr(image_message(glass, frame.stamp_ns, names.depth_frame)));
       ++s.results;
     }
     ++f;

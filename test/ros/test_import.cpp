@@ -14,6 +14,7 @@
 #include "glassfuse/ros/mcap_writer.hpp"
 #include "glassfuse/sim/simulator.hpp"
 #include "glassfuse/tools/offline.hpp"
+#include "import_test_support.hpp"
 #include "ros_test_data.hpp"
 
 namespace glassfuse::ros {
@@ -22,30 +23,9 @@ namespace {
 namespace fs = std::filesystem;
 using test::ros_data;
 
-constexpr char kSpotDepth[] = "/spot/depth/frontleft/image";
-
-ImportOptions spot_options(const fs::path& dir) {
-  ImportOptions o;
-  o.bag = ros_data("spot_depth_raw.bag");
-  o.out = (dir / "dataset").string();
-  o.depth_topic = kSpotDepth;
-  o.intrinsics = CameraIntrinsics{212.0, 212.0, 212.0, 120.0};
-  return o;
-}
-
-// The import fails with a BagError containing `expected`, and leaves no dataset and no staging folder.
-void expect_refused(const ImportOptions& o, const std::string& expected) {
-  try {
-    import_bag(o);
-    ADD_FAILURE() << "imported; expected the error '" << expected << "'";
-  } catch (const BagError& e) {
-    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-  }
-  EXPECT_FALSE(fs::exists(o.out)) << "a half-written dataset was left at " << o.out;
-  for (const auto& entry : fs::directory_iterator(fs::path(o.out).parent_path())) {
-    EXPECT_EQ(entry.path().filename().string().find(".import-"), std::string::npos) << entry.path();
-  }
-}
+using test::kSpotDepth;
+using test::spot_options;
+using test::expect_refused;
 
 TEST(Import, SpotRos1BagBecomesAOneFrameDataset) {
   const auto dir = test::scratch_dir("spot");

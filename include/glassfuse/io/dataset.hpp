@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "glassfuse/depth_image.hpp"
+#include "glassfuse/io/bag_origin.hpp"
 #include "glassfuse/map/camera_pose.hpp"
 
 namespace glassfuse::io {
@@ -20,10 +21,15 @@ class DatasetError : public std::runtime_error {
 };
 
 struct DatasetInfo {
-  int width = 0, height = 0;
+  int width = 0, height = 0;   // 0 x 0: no camera (a sonar-only dataset has no `camera:` and no frames)
   CameraIntrinsics intrinsics;
   double depth_scale = 0.001;  // metres per unit of the depth PNGs
   double sonar_min_range = 0.15, sonar_max_range = 6.45, sonar_field_of_view = 0.35;
+  // False: dataset.yaml has no `sonar:` (no sonar was recorded), and the limits above are only the
+  // defaults a reader falls back to; DatasetWriter then writes no `sonar:` key.
+  bool sonar_limits_known = true;
+  BagOrigin bag;  // optional `bag:` (an imported dataset): topics, frame ids, radiation type
+  bool has_camera() const { return width > 0; }
 };
 
 struct DatasetFrame {
@@ -70,6 +76,10 @@ class Dataset {
   std::vector<CameraPose> poses_;
 };
 
+// Refuses (DatasetError) a dataset without depth frames for `command` (process, eval, replay, map,
+// calibrate-speckle): a sonar-only import has nothing for them (docs/dataset.md).
+void require_depth_frames(const Dataset& dataset, const std::string& command);
+
 // Writes a dataset folder as frames arrive.
 class DatasetWriter {
  public:
@@ -80,10 +90,14 @@ class DatasetWriter {
                  const cv::Mat& amplitude = cv::Mat());
   void add_sonar(int64_t stamp_ns, double range_m);
   void add_pose(const CameraPose& pose);
+  // The bag's names, known in full only at the end of an import: close() rewrites dataset.yaml with them.
+  void set_bag(const BagOrigin& bag);
   void close();  // writes frames.csv and sonar.csv, and poses.csv if there are poses
 
  private:
   std::string dir_;
+  DatasetInfo info_;
+  bool rewrite_info_ = false;
   std::vector<DatasetFrame> frames_;
   std::vector<SonarRow> sonar_;
   std::vector<CameraPose> poses_;

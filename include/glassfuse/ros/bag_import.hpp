@@ -15,10 +15,21 @@ enum class StampSource { header, bag };
 struct ImportOptions {
   std::string bag;                 // a file, or a rosbag2 folder of one storage file
   std::string out;                 // the dataset folder to create; must not exist
-  std::string depth_topic;         // sensor_msgs/Image (16UC1, mono16, 32FC1) or CompressedImage (compressedDepth)
+  // sensor_msgs/Image (16UC1, mono16, 32FC1) or CompressedImage (compressedDepth); optional when
+  // range_topic is given: then a sonar-only dataset (no camera, no frames; docs/dataset.md)
+  std::string depth_topic;
   std::string range_topic;         // sensor_msgs/Range; optional (a dataset without sonar.csv rows)
   std::string camera_info_topic;   // sensor_msgs/CameraInfo; optional when `intrinsics` is given
-  std::string pose_topic;          // geometry_msgs/PoseStamped; optional, writes poses.csv
+  // geometry_msgs/PoseStamped (the camera's pose as given) or nav_msgs/Odometry (the pose of its
+  // child_frame_id in its header.frame_id, a link of the transform tree below); optional
+  std::string pose_topic;
+  // Poses from tf (docs/ros.md, "Poses"): the pose of `pose_frame` (the camera's optical frame) in
+  // `world_frame` ("" = the root of pose_frame's tree), composed through every link of tf_topic,
+  // tf_static_topic and an Odometry pose_topic. Either one given reads the two tf topics.
+  std::string pose_frame, world_frame;
+  std::string tf_topic = "/tf", tf_static_topic = "/tf_static";  // tf2_msgs/TFMessage; either may be absent
+  // A dynamic link's end sample is used up to this far before its first / after its last stamp.
+  double tf_tolerance_s = 0.1;
   // sensor_msgs/Image mono16 / 16UC1, the ToF's amplitude (IR intensity); optional, written to the
   // dataset's amplitude column, each paired with the depth image of the same header stamp.
   std::string amplitude_topic;
@@ -43,11 +54,20 @@ struct TopicCount {
 
 struct ImportSummary {
   std::string format;               // "ROS 1 bag", "rosbag2 sqlite3", "MCAP"
+  bool sonar_only = false;          // no --depth: no camera, no frames
   int width = 0, height = 0;
   std::string depth_encoding;
   CameraIntrinsics intrinsics;
   bool intrinsics_from_camera_info = false;
   uint64_t frames = 0, sonar = 0, poses = 0, camera_infos = 0;
+  // Poses: from tf / Odometry, the chain used ("odom -> base_link -> camera"), the transforms read,
+  // those refused (not finite, not a unit quaternion, no frame, stamp 0), and the stamps at which
+  // some link had no value (no pose written there). PoseStamped poses refused as not finite / not unit.
+  std::string pose_chain;
+  uint64_t transforms = 0, transforms_refused = 0, poses_unresolved = 0, poses_refused = 0;
+  // Range messages whose min_range/max_range/field_of_view differ from the first one's (the first's
+  // are the dataset's sonar limits).
+  uint64_t sonar_limits_differ = 0;
   // --amplitude: frames written with their amplitude; amplitude images no depth image of their
   // header stamp took (within the next kAmplitudeLookahead depth frames), not written.
   uint64_t frames_with_amplitude = 0, amplitude_unmatched = 0;

@@ -4,7 +4,10 @@
 // sensor_msgs/Image mono16 on its own topic, sonar as sensor_msgs/Range, and the
 // result's fused depth and mask. Log times are the dataset's stamps, so `glassfuse import` gives
 // the dataset back. A result naming another dataset (RESULT/dataset_id) is refused unless
-// `force_pair`.
+// `force_pair`. A topic of `topics` that is empty is named as in the bag the dataset was imported
+// from (dataset.yaml `bag:`), else by Ros2Topics' default; every stream's header.frame_id and the
+// Range's radiation_type are the bag's when the dataset has them (a round trip import -> export
+// keeps them), else `topics.frame_id` / `sonar_frame_id` and ULTRASOUND.
 #include <functional>
 #include <string>
 
