@@ -3,7 +3,9 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <thread>
+#include <unordered_set>
 
 #include "commands.hpp"
 #include "dds_options.hpp"
@@ -12,18 +14,59 @@
 #include "glassfuse/dds_tools/fused_recorder.hpp"
 #include "glassfuse/dds_tools/map_recorder.hpp"
 #include "glassfuse/dds_tools/mcap_recorder.hpp"
+#include "glassfuse/io/dataset.hpp"
+#include "glassfuse/io/dataset_id.hpp"
 #include "glassfuse/io/output_rule.hpp"
 #include "glassfuse/ros/mcap_writer.hpp"
 #include "ros2_options.hpp"
 
 namespace glassfuse::cli {
 
+namespace {
+
+// record --dataset DS: the recording names DS (RESULT/dataset_id) only if every row's seq, which
+// replay sets to the dataset index, is a frame index of DS; otherwise it names none and says why.
+// The id is not on the wire: DS is the user's word, checked as far as the rows allow.
+struct RecordedDataset {
+  std::string dir, id;
+  std::unordered_set<int64_t> indices;
+};
+
+RecordedDataset recorded_dataset(const std::string& dir) {
+  const io::Dataset dataset = io::Dataset::open(dir);
+  io::require_depth_frames(dataset, "record --dataset");
+  RecordedDataset out{dir, io::dataset_id(dataset), {}};
+  for (const auto& f : dataset.frames()) out.indices.insert(f.index);
+  return out;
+}
+
+// Writes DIR/dataset_id when every row belongs to the dataset; returns the rows that do not.
+size_t name_recorded_dataset(const std::string& result_dir, const RecordedDataset& dataset) {
+  size_t foreign = 0;
+  int64_t first_foreign = -1;
+  for (const io::ResultFrame& row : io::read_result(result_dir)) {
+    if (row.seq < 0 || dataset.indices.count(row.seq) == 0) {
+      if (foreign++ == 0) first_foreign = row.seq;
+    }
+  }
+  if (foreign == 0) {
+    io::write_dataset_id(result_dir, dataset.id);
+    std::cout << "named dataset " << dataset.dir << " (" << dataset.id << ") in " << result_dir << "/" << io::kDatasetIdFile << "\n";
+  } else {
+    std::cerr << "record: " << foreign << " frames have a seq that is no frame index of " << dataset.dir << " (the first: "
+              << first_foreign << "): this is not a recording of it, so " << result_dir << " names no dataset\n";
+  }
+  return foreign;
+}
+
+}  // namespace
+
 void add_record_command(CLI::App& app) {
   struct Options {
     DdsOptions dds;
     Ros2Options ros2;
     std::string dir, topic = ComponentParameters{}.fused_topic, map_topic = ComponentParameters{}.map_topic;
-    std::string mcap, mcap_compression = "zstd";
+    std::string mcap, mcap_compression = "zstd", dataset;
     std::string depth_topic = ComponentParameters{}.depth_topic, range_topic = ComponentParameters{}.range_topic;
     int count = 0;
     double duration_s = 0, idle_s = 0;
@@ -45,6 +88,10 @@ void add_record_command(CLI::App& app) {
   cmd->add_flag("--compressed", o->compressed,
                 "Record the compressed radio-link stream (CompressedFusedDepth on " +
                     ComponentParameters{}.compressed_topic + " unless --topic is given)");
+  cmd->add_option("--dataset", o->dataset,
+                  "The dataset being replayed: DIR then names it (DIR/dataset_id) if every frame's seq is one of its "
+                  "indices, so eval/export/map check the recording against their --dataset like a processed result")
+      ->check(CLI::ExistingDirectory);
   cmd->add_flag("--no-loss-lines", o->quiet_loss, "No once-a-second received/missing/late line while recording");
   cmd->add_option("--map-topic", o->map_topic, "GlassMap topic; the newest map is kept as DIR/map.yaml")
       ->capture_default_str();
@@ -59,13 +106,22 @@ void add_record_command(CLI::App& app) {
       throw CLI::ValidationError("record", "--compressed records DIR from the radio link; --mcap records the raw topics: use one");
     }
     const auto ros2 = o->ros2.selected(o->dds.node_namespace);
+    std::optional<RecordedDataset> dataset;
+    if (!o->dataset.empty()) {
+      if (o->dir.empty()) throw CLI::ValidationError("--dataset", "names the dataset of the result folder DIR: give DIR");
+      if (ros2) throw CLI::ValidationError("--dataset", "needs glassfuse's own stream: ROS 2 messages carry no seq to check");
+      dataset = recorded_dataset(o->dataset);  // a malformed dataset is refused before DIR exists
+    }
     if (ros2 && (o->compressed || o->topic != ComponentParameters{}.fused_topic)) {
       throw CLI::ValidationError("record", "--ros2 records the ROS 2 topics (names by --ros2-fused, --ros2-mask, "
                                            "--ros2-detections); --compressed and --topic are for glassfuse's own");
     }
     // The folder is sealed when recording ends; a failure before the first frame removes it.
     std::unique_ptr<io::OutputFolder> output;
-    if (!o->dir.empty()) output = std::make_unique<io::OutputFolder>(o->dir, std::vector<std::string>{}, o->overwrite);
+    if (!o->dir.empty()) {
+      const std::vector<std::string> inputs = o->dataset.empty() ? std::vector<std::string>{} : std::vector<std::string>{o->dataset};
+      output = std::make_unique<io::OutputFolder>(o->dir, inputs, o->overwrite);
+    }
     if (!o->mcap.empty()) {
       io::check_output_file(o->mcap, o->dir.empty() ? std::vector<std::string>{} : std::vector<std::string>{o->dir}, o->overwrite,
                             ros::written_by_glassfuse);
@@ -118,8 +174,10 @@ void add_record_command(CLI::App& app) {
       if (o->duration_s > 0 && now - start >= std::chrono::duration<double>(o->duration_s)) break;
       if (o->idle_s > 0 && n > 0 && now - last_change >= std::chrono::duration<double>(o->idle_s)) break;
     }
+    size_t foreign = 0;
     if (folder) {
       folder->close();
+      if (dataset) foreign = name_recorded_dataset(o->dir, *dataset);
       std::cout << "recorded " << folder->recorded() << " frames into " << o->dir << " (" << folder->refused()
                 << " malformed refused, " << folder->not_written() << " not_written; " << folder->runs() << "); "
                 << map_recorder->received() << " map updates kept as map.yaml\n"
@@ -141,6 +199,7 @@ void add_record_command(CLI::App& app) {
                 << folder->not_written_reason() << ")\n";
       throw CLI::RuntimeError(1);
     }
+    if (foreign > 0) throw CLI::RuntimeError(1);
   });
 }
 

@@ -2,6 +2,7 @@
 // moments always leaves a folder `glassfuse eval` reads; SIGHUP and SIGQUIT close it like SIGINT;
 // a second writer or a sequence restart never overwrites a file.
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,6 +22,7 @@
 #include "glassfuse/dds_tools/fused_recorder.hpp"
 #include "glassfuse/dds_tools/run_tracker.hpp"
 #include "glassfuse/io/dataset.hpp"
+#include "glassfuse/io/dataset_id.hpp"
 #include "dds_tools/small_dataset.hpp"
 #include "support/spawn.hpp"
 
@@ -33,6 +35,7 @@ using namespace std::chrono_literals;
 // This file's own; ctest runs its tests in parallel, so each test that publishes has its own.
 constexpr int kDomain = 137;
 constexpr int kSignalDomain = 141;
+constexpr int kRecordDatasetDomain = 143;  // record --dataset
 constexpr int kWidth = kSmallWidth, kHeight = kSmallHeight;
 const char* const kTopic = "glassfuse/fused_depth";
 
@@ -275,6 +278,63 @@ TEST(RunTracker, NumbersRunsByWriterAndRestart) {
   dds_tools::RunTracker one;
   one.run_of(5, "a");
   EXPECT_EQ(one.summary(), "1 run");
+}
+
+
+// Issue 27's leftover: a recording named no dataset, so eval/export/map scored it against any.
+// `record --dataset D` names D when every row's seq is a frame index of D; a recording of D paired
+// with another dataset (same stamps, another depth image) is then refused unless --force-pair,
+// and a recording whose seqs D does not have names none and exits 1.
+TEST_F(RecordingSafety, ARecordingNamesItsDatasetAndAnotherIsRefusedUnlessForcePair) {
+  std::vector<int64_t> stamps(400);
+  for (size_t i = 0; i < stamps.size(); ++i) stamps[i] = static_cast<int64_t>(i) * 5000000;
+  const std::string other = make_small_dataset(*root_ / "other_flight", stamps);
+  cv::imwrite(other + "/depth/000001.png", cv::Mat(kHeight, kWidth, CV_16UC1, cv::Scalar(900)));
+  const std::string tiny = make_small_dataset(*root_ / "tiny_flight", {0, 5000000, 10000000});
+  dds::Participant node_side(loopback_options(kRecordDatasetDomain));
+  // As replay + node would: seqs first_seq, first_seq + 1, ... once the recorder listens.
+  const auto record = [&](const std::string& name, const std::string& dataset, uint64_t first_seq, int& exit_code) {
+    const fs::path dir = *root_ / name;
+    const std::string log = (*root_ / (name + ".log")).string();
+    const pid_t pid = spawn_process({GLASSFUSE_CLI, "record", dir.string(), "--localhost", "--domain",
+                                     std::to_string(kRecordDatasetDomain), "--dataset", dataset, "--count", "20", "--duration", "20"},
+                                    log);
+    dds::Writer<msg::FusedDepth, msg::FusedDepthPubSubType> node(node_side, kTopic, "fused_writer");
+    if (node.wait_for_readers(1, 20s)) {
+      for (uint64_t seq = first_seq; seq < first_seq + 40; ++seq) {
+        node.write(fused_message(seq));
+        std::this_thread::sleep_for(5ms);
+      }
+    }
+    int status = 0;
+    exit_code = -1;
+    if (pid >= 0 && wait_or_stop(pid, 30s, status) && WIFEXITED(status)) exit_code = WEXITSTATUS(status);
+    return std::make_pair(dir, slurp(log));
+  };
+  int code = -1;
+  const auto [recorded, said] = record("of_dataset", *dataset_, 0, code);
+  ASSERT_EQ(code, 0) << said;
+  EXPECT_EQ(io::read_dataset_id(recorded.string()), io::dataset_id(io::Dataset::open(*dataset_))) << said;
+  EXPECT_NE(io::read_dataset_id(recorded.string()), io::dataset_id(io::Dataset::open(other)));
+  const std::string log = (*root_ / "paired.log").string();
+  const auto eval = [&](const std::string& dataset, bool force) {
+    std::vector<std::string> args{GLASSFUSE_CLI, "eval", "--dataset", dataset, "--result", recorded.string(), "--missing-as-empty"};
+    if (force) args.emplace_back("--force-pair");
+    const pid_t pid = spawn_process(args, log);
+    int status = 0;
+    if (pid < 0 || !wait_or_stop(pid, 30s, status) || !WIFEXITED(status)) return -1;
+    return WEXITSTATUS(status);
+  };
+  EXPECT_EQ(eval(other, false), 1);
+  EXPECT_NE(slurp(log).find("was made from dataset"), std::string::npos) << slurp(log);
+  EXPECT_EQ(eval(other, true), 0) << slurp(log);
+  EXPECT_EQ(eval(*dataset_, false), 0) << slurp(log);
+
+  // Seqs 10..49: none of them is a frame of the 3-frame flight.
+  const auto [foreign, foreign_said] = record("not_of_tiny", tiny, 10, code);
+  EXPECT_EQ(code, 1) << foreign_said;
+  EXPECT_EQ(io::read_dataset_id(foreign.string()), "");
+  EXPECT_NE(foreign_said.find("is not a recording of it"), std::string::npos) << foreign_said;
 }
 
 }  // namespace
