@@ -14,7 +14,9 @@
 #include "glassfuse/io/dataset.hpp"
 #include "glassfuse/ros/bag_import.hpp"
 #include "glassfuse/ros/bag_reader.hpp"
+#include "glassfuse/ros/conversion.hpp"
 #include "glassfuse/ros/dataset_export.hpp"
+#include "glassfuse/ros/mcap_writer.hpp"
 #include "glassfuse/ros/messages.hpp"
 #include "glassfuse/ros/transform_tree.hpp"
 #include "import_test_support.hpp"
@@ -285,6 +287,56 @@ TEST(ImportPoses, BadFramesAndMessagesAreRefusedWithTheirName) {
   o = webots_options(dir, "no_depth_no_range");
   o.range_topic.clear();
   test::expect_refused(o, "give --depth TOPIC, or --range TOPIC for a sonar-only dataset");
+}
+
+// PoseStamped as given: a pose off unit length is skipped and counted (process would refuse the
+// whole poses.csv for it), poses received out of stamp order are written in order, and
+// --pose-frame does not go with it (it names no child frame).
+TEST(ImportPoses, PoseStampedIsCheckedSortedAndNotMixedWithTf) {
+  const auto dir = test::scratch_dir("pose_stamped");
+  const std::string file = (dir / "poses.mcap").string();
+  {
+    McapWriter w(file, McapCompression::none);
+    const uint16_t range = w.add_ros2_channel("/sonar", "sensor_msgs/msg/Range");
+    const uint16_t pose = w.add_ros2_channel("/p", "geometry_msgs/msg/PoseStamped");
+    const int64_t stamps[] = {3 * kSecond, 1 * kSecond, 2 * kSecond};
+    const double qw[] = {1.0, 1.0, 2.0};  // the third is 100 % off unit length
+    for (int i = 0; i < 3; ++i) {
+      SonarReading r;
+      r.range_m = 1.0 + i;
+      r.stamp_ns = (i + 1) * kSecond;
+      r.min_range_m = 0.2;
+      r.max_range_m = 4.0;
+      w.write(range, static_cast<uint64_t>(r.stamp_ns), static_cast<uint64_t>(r.stamp_ns), encode_cdr(range_message(r, 0.5, "sonar_link")));
+      geometry_msgs::msg::PoseStamped p;
+      p.header().stamp(to_time(stamps[i]));
+      p.header().frame_id("map");
+      p.pose().position().x(static_cast<double>(i));
+      p.pose().orientation().w(qw[i]);
+      w.write(pose, static_cast<uint64_t>(r.stamp_ns), static_cast<uint64_t>(r.stamp_ns), encode_cdr(p));
+    }
+    w.close();
+  }
+  ImportOptions o;
+  o.bag = file;
+  o.out = (dir / "ds").string();
+  o.range_topic = "/sonar";
+  o.pose_topic = "/p";
+  const ImportSummary s = import_bag(o);
+  EXPECT_EQ(s.poses, 2u);
+  EXPECT_EQ(s.poses_refused, 1u);
+  const io::Dataset d = io::Dataset::open(o.out);
+  ASSERT_EQ(d.poses().size(), 2u);
+  EXPECT_EQ(d.poses()[0].stamp_ns, 1 * kSecond);
+  EXPECT_EQ(d.poses()[0].position.x(), 1.0);
+  EXPECT_EQ(d.poses()[1].stamp_ns, 3 * kSecond);
+  EXPECT_NEAR(d.info().sonar_max_range, 4.0, 1e-6);
+  EXPECT_EQ(d.info().bag.range.frame_id, "sonar_link");
+  EXPECT_EQ(d.info().bag.pose.frame_id, "map");
+  ImportOptions framed = o;
+  framed.out = (dir / "framed").string();
+  framed.pose_frame = "camera";
+  test::expect_refused(framed, "--pose /p is a PoseStamped, which names no child frame");
 }
 
 TEST(ImportPoses, ASonarOnlyDatasetIsRefusedByWhatNeedsFrames) {
