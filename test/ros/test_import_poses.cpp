@@ -195,6 +195,7 @@ TEST(ImportPoses, SonarOnlyWebotsBagWithTheCameraPosesFromTf) {
   o.world_frame = "odom";
   const ImportSummary s = import_bag(o);
   EXPECT_TRUE(s.sonar_only);
+  EXPECT_EQ(s.sonar_limits_differ, 0u);
   EXPECT_EQ(s.pose_chain, "odom -> base_link -> camera");
   const io::Dataset d = io::Dataset::open(o.out);
   EXPECT_FALSE(d.info().has_camera());
@@ -291,7 +292,7 @@ TEST(ImportPoses, BadFramesAndMessagesAreRefusedWithTheirName) {
 
 // PoseStamped as given: a pose off unit length is skipped and counted (process would refuse the
 // whole poses.csv for it), poses received out of stamp order are written in order, and
-// --pose-frame does not go with it (it names no child frame).
+// --pose-frame does not go with it (it names no child frame). Range limits that change are counted.
 TEST(ImportPoses, PoseStampedIsCheckedSortedAndNotMixedWithTf) {
   const auto dir = test::scratch_dir("pose_stamped");
   const std::string file = (dir / "poses.mcap").string();
@@ -306,7 +307,7 @@ TEST(ImportPoses, PoseStampedIsCheckedSortedAndNotMixedWithTf) {
       r.range_m = 1.0 + i;
       r.stamp_ns = (i + 1) * kSecond;
       r.min_range_m = 0.2;
-      r.max_range_m = 4.0;
+      r.max_range_m = i == 2 ? 5.0 : 4.0;  // a driver that changed its limits: counted, the first's kept
       w.write(range, static_cast<uint64_t>(r.stamp_ns), static_cast<uint64_t>(r.stamp_ns), encode_cdr(range_message(r, 0.5, "sonar_link")));
       geometry_msgs::msg::PoseStamped p;
       p.header().stamp(to_time(stamps[i]));
@@ -331,6 +332,7 @@ TEST(ImportPoses, PoseStampedIsCheckedSortedAndNotMixedWithTf) {
   EXPECT_EQ(d.poses()[0].position.x(), 1.0);
   EXPECT_EQ(d.poses()[1].stamp_ns, 3 * kSecond);
   EXPECT_NEAR(d.info().sonar_max_range, 4.0, 1e-6);
+  EXPECT_EQ(s.sonar_limits_differ, 1u);
   EXPECT_EQ(d.info().bag.range.frame_id, "sonar_link");
   EXPECT_EQ(d.info().bag.pose.frame_id, "map");
   ImportOptions framed = o;
