@@ -1,8 +1,11 @@
 // `glassfuse export DATASET --mcap FILE [--result RESULT]`: a dataset (and its result) as an MCAP file.
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
+#include "glassfuse/dds_tools/scene_conversion.hpp"
 #include "glassfuse/io/output_rule.hpp"
+#include "glassfuse/occupancy/occupancy_map.hpp"
 #include "glassfuse/ros/dataset_export.hpp"
 #include "progress.hpp"
 
@@ -10,7 +13,7 @@ namespace glassfuse::cli {
 
 void add_export_command(CLI::App& app) {
   struct Options {
-    std::string dataset, result, mcap, compression = "zstd";
+    std::string dataset, result, mcap, compression = "zstd", occupancy;
     bool overwrite = false, force_pair = false;
     ros::Ros2Topics topics;
   };
@@ -20,8 +23,11 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--mcap", o->mcap, "MCAP file to write (must not exist, see --overwrite)")->required();
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing MCAP file that glassfuse wrote (never another file)");
   cmd->add_flag("--force-pair", o->force_pair, "Use a result that names another dataset (RESULT/dataset_id) anyway");
-  cmd->add_option("--result", o->result, "Result folder of `process` or `record` to add as fused depth and mask")
+  cmd->add_option("--result", o->result, "Result folder of `process` or `record` to add: fused depth, mask, detections and its map.yaml as the pane map")
       ->check(CLI::ExistingDirectory);
+  cmd->add_option("--occupancy", o->occupancy,
+                  "OctoMap .bt file (e.g. `map --out`'s fused.bt) to add as /glassfuse/octomap and occupied-voxel markers")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--compression", o->compression, "Chunk compression: none, zstd or lz4")
       ->check(CLI::IsMember({"none", "zstd", "lz4"}))
       ->capture_default_str();
@@ -41,11 +47,20 @@ void add_export_command(CLI::App& app) {
       if (cmd->count(option) == 0) topic->clear();
     }
     io::check_output_file(o->mcap, {o->dataset, o->result}, o->overwrite, ros::written_by_glassfuse);
+    std::optional<ros::ExportOccupancy> occupancy;
+    if (!o->occupancy.empty()) {  // read whole before anything is written: a bad .bt makes no MCAP file
+      occupancy::BtFile bt = occupancy::read_bt_file(o->occupancy);
+      occupancy.emplace();
+      occupancy->voxels = dds_tools::scene_voxels(bt.binary_data, bt.resolution);
+      occupancy->binary_data = std::move(bt.binary_data);
+      occupancy->resolution = bt.resolution;
+    }
     ProgressBar bar("export");
     const auto s = ros::export_dataset_mcap(o->dataset, o->result, o->mcap, ros::parse_mcap_compression(o->compression),
-                                            o->topics, std::ref(bar), o->force_pair);
+                                            o->topics, std::ref(bar), o->force_pair, occupancy ? &*occupancy : nullptr);
     std::cout << "exported " << s.frames << " frames, " << s.sonar << " sonar readings, " << s.results << " results, "
-              << s.amplitude << " amplitude images ("
+              << s.amplitude << " amplitude images, " << s.poses << " poses, " << s.detections << " detections, "
+              << s.panes << " map panes, " << s.voxels << " occupied voxels ("
               << s.messages << " messages) -> " << o->mcap << "\n";
   });
 }
