@@ -17,6 +17,40 @@ namespace glassfuse::ros {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The names export writes (issue 28): a topic the caller left empty is the bag's when the dataset
+// was imported (dataset.yaml `bag:`), else glassfuse's default; each stream's frame_id is the bag's.
+struct ExportNames {
+  Ros2Topics topics;
+  std::string depth_frame, camera_info_frame, amplitude_frame, range_frame;
+  uint8_t radiation_type = sensor_msgs::msg::Range_Constants::ULTRASOUND;
+};
+
+ExportNames export_names(const Ros2Topics& given, const io::BagOrigin& bag) {
+  const Ros2Topics defaults;
+  ExportNames n;
+  n.topics = given;
+  const auto pick = [](std::string& topic, const io::BagStream& stream, const std::string& fallback) {
+    if (topic.empty()) topic = stream.present() ? stream.topic : fallback;
+  };
+  pick(n.topics.depth, bag.depth, defaults.depth);
+  pick(n.topics.camera_info, bag.camera_info, defaults.camera_info);
+  pick(n.topics.amplitude, bag.amplitude, defaults.amplitude);
+  pick(n.topics.range, bag.range, defaults.range);
+  const auto frame = [](const io::BagStream& stream, const std::string& fallback) {
+    return stream.present() ? stream.frame_id : fallback;
+  };
+  n.depth_frame = frame(bag.depth, given.frame_id);
+  n.camera_info_frame = frame(bag.camera_info, n.depth_frame);  // a driver's CameraInfo shares its image's frame
+  n.amplitude_frame = frame(bag.amplitude, n.depth_frame);
+  n.range_frame = frame(bag.range, given.sonar_frame_id);
+  if (bag.radiation_type) n.radiation_type = *bag.radiation_type;
+  return n;
+}
+
+}  // namespace
+
 scene::SceneNames scene_names(const Ros2Topics& topics) {
   scene::SceneNames names;
   names.detections = topics.detections;
@@ -86,12 +120,14 @@ void export_scene(McapWriter& mcap, const scene::SceneMessage& m) {
 }  // namespace
 
 ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::string& result_dir,
-                                  const std::string& mcap_path, McapCompression compression, const Ros2Topics& topics,
+                                  const std::string& mcap_path, McapCompression compression, const Ros2Topics& given_topics,
                                   const std::function<void(size_t, size_t)>& progress, bool force_pair,
                                   const ExportOccupancy* occupancy) {
   const io::Dataset dataset = io::Dataset::open(dataset_dir);
   if (!result_dir.empty()) io::check_result_pair(dataset, result_dir, force_pair);
   const io::DatasetInfo& info = dataset.info();
+  const ExportNames bag_names = export_names(given_topics, info.bag);
+  const Ros2Topics& topics = bag_names.topics;
   std::map<int, io::ResultFrame> results;
   if (!result_dir.empty()) {
     for (const auto& r : io::read_result(result_dir)) results[r.index] = r;
@@ -100,7 +136,9 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
   if (!result_dir.empty() && fs::exists(fs::path(result_dir) / "map.yaml")) {
     map = io::read_map_file((fs::path(result_dir) / "map.yaml").string());
   }
-  const scene::SceneNames names = scene_names(topics);
+  scene::SceneNames names = scene_names(topics);
+  names.camera_frame = bag_names.depth_frame;  // the scene's camera is the images' frame, the cone the Range's
+  names.sonar_frame = bag_names.range_frame;
   // Every channel is declared with its first message (McapWriter::write(topic, type, ...)): a
   // dataset without sonar, amplitude, poses or a result declares none of their channels.
   McapWriter mcap(mcap_path, compression);
@@ -122,8 +160,9 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
     if (r < sonar.size() && sonar[r].stamp_ns < next_frame) {
       const auto stamp = static_cast<uint64_t>(sonar[r].stamp_ns);
       const SonarReading reading = dataset.sonar_reading(sonar[r]);
-      mcap.write(topics.range, "sensor_msgs/msg/Range", stamp, stamp,
-                 encode_cdr(range_message(reading, info.sonar_field_of_view, topics.sonar_frame_id)));
+      sensor_msgs::msg::Range message = range_message(reading, info.sonar_field_of_view, bag_names.range_frame);
+      message.radiation_type(bag_names.radiation_type);
+      mcap.write(topics.range, "sensor_msgs/msg/Range", stamp, stamp, encode_cdr(message));
       export_scene(mcap, scene::sonar_cone_message(reading.stamp_ns, reading.range_m, info.sonar_field_of_view,
                                                    reading.max_range_m, names));
       ++r;
@@ -139,16 +178,16 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
       raw.convertTo(mm, CV_16UC1, 1000.0);
       raw = mm;
     }
-    mcap.write(topics.depth, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image_message(raw, frame.stamp_ns, topics.frame_id)));
+    mcap.write(topics.depth, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image_message(raw, frame.stamp_ns, bag_names.depth_frame)));
     const cv::Mat amplitude_image = dataset.load_amplitude(f);
     if (!amplitude_image.empty()) {
-      sensor_msgs::msg::Image image = image_message(amplitude_image, frame.stamp_ns, topics.frame_id);
+      sensor_msgs::msg::Image image = image_message(amplitude_image, frame.stamp_ns, bag_names.amplitude_frame);
       image.encoding("mono16");  // what ToF drivers call their amplitude / IR image
       mcap.write(topics.amplitude, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image));
       ++s.amplitude;
     }
     mcap.write(topics.camera_info, "sensor_msgs/msg/CameraInfo", stamp, stamp,
-               encode_cdr(camera_info_message(info.width, info.height, info.intrinsics, frame.stamp_ns, topics.frame_id)));
+               encode_cdr(camera_info_message(info.width, info.height, info.intrinsics, frame.stamp_ns, bag_names.camera_info_frame)));
     const auto result = results.find(frame.index);
     if (result != results.end()) {
       const cv::Mat fused_mm = cv::imread((fs::path(result_dir) / result->second.fused).string(), cv::IMREAD_UNCHANGED);
@@ -163,8 +202,8 @@ ExportSummary export_dataset_mcap(const std::string& dataset_dir, const std::str
           throw io::DatasetError(result_dir + ": frame " + std::to_string(frame.index) + " has an unreadable source PNG");
         }
       }
-      mcap.write(topics.fused, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image_message(fused_mm, frame.stamp_ns, topics.frame_id)));
-      mcap.write(topics.mask, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image_message(glass, frame.stamp_ns, topics.frame_id)));
+      mcap.write(topics.fused, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image_message(fused_mm, frame.stamp_ns, bag_names.depth_frame)));
+      mcap.write(topics.mask, "sensor_msgs/msg/Image", stamp, stamp, encode_cdr(image_message(glass, frame.stamp_ns, bag_names.depth_frame)));
       const scene::FrameDetections detections =
           export_detections(result->second, fused_mm, glass, source, info.depth_scale, frame.stamp_ns);
       export_scene(mcap, scene::detections_message(detections, names));
