@@ -16,6 +16,11 @@ long long EmptySpaceCheck::sum(const cv::Rect& r) const {
          integral_.at<int>(y0, x0);
 }
 
+double EmptySpaceCheck::fill_of(const cv::Rect& rect) const {
+  const cv::Rect clipped = rect & cv::Rect(0, 0, integral_.cols - 1, integral_.rows - 1);
+  return clipped.area() > 0 ? static_cast<double>(sum(clipped)) / clipped.area() : 1.0;
+}
+
 double EmptySpaceCheck::filled_ratio(const cv::Rect& bbox) const {
   const cv::Rect image(0, 0, integral_.cols - 1, integral_.rows - 1);
   const int w = std::max(1, static_cast<int>(std::lround(bbox.width * params_.cell_scale)));

@@ -195,6 +195,9 @@ std::vector<Entry> build_table() {
   t.push_back(field("reprojection.enclosed_returns", &P::reprojection, &ReprojectionParams::enclosed_returns, 0, 1,
                     "Returns the filled region encloses, on the pane's plane or at the speckle's range (its "
                     "scattered halo), are glass too (false: the paper fills empty pixels only)"));
+  t.push_back(field("reprojection.enclosed_max_fill", &P::reprojection, &ReprojectionParams::enclosed_max_fill, 0.0, 1.0,
+                    "An enclosed return is glass only where at most this share of its 5x5 neighbourhood returns "
+                    "(a halo is sparse; a band or sticker on the pane is a surface)"));
   t.push_back(field("map.enabled", &P::map, &MapParams::enabled, 0, 1,
                     "Remember confirmed panes in the world frame (needs poses) and fill them in later frames"));
   t.push_back(field("map.confirm_count", &P::map, &MapParams::confirm_count, 1, 100,

@@ -517,7 +517,8 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
 uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& box, double speckle_range_m,
                                          const CameraIntrinsics& intrinsics, PixelBounds& bounds) {
   if (box.empty()) return 0;
-  // Enclosed: glass on both sides along its row and along its column. A frame, a mullion or a
+  // Enclosed: glass on both sides along its row and along its column; sparse: a scattered return,
+  // not a surface. A frame, a mullion or a
   // transom reaches the region's edge on one axis at least, so it stays out; the halo's scattered
   // returns, and whatever lies on the pane inside it, are taken.
   column_first_.assign(static_cast<size_t>(box.width), box.br().y);
@@ -555,6 +556,7 @@ uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& 
       const float path = z[x] * std::sqrt(1.f + ray_x * ray_x + ray_y * ray_y);
       // On the pane's plane, or at the speckle's own range: light the lens scattered from it.
       if (!(pane_z > 0.f) || (std::abs(z[x] - pane_z) > band && std::abs(path - range) > band)) continue;
+      if (empty_space_.fill_of(cv::Rect(x - 2, y - 2, 5, 5)) > params_.reprojection.enclosed_max_fill) continue;
       m[x] = 255;
       f[x] = pane_z;
       ++taken;

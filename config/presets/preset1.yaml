@@ -72,6 +72,7 @@ glassfuse:
       gradient_gain: 1.0  # paper mode only
       max_depth_m: 10.0  # m
       enclosed_returns: true  # returns enclosed by the fill on the pane or at the speckle's range are glass
+      enclosed_max_fill: 0.5  # ...where at most this share of their 5x5 neighbourhood returns (sparse)
     map:  # the pane map (docs/map.md); the same in every preset
       enabled: true  # needs poses; without them nothing changes
       confirm_count: 3  # observations before a pane is drawn

@@ -20,6 +20,8 @@ class EmptySpaceCheck {
   // Filled pixels / total pixels over the 8 rectangles, clipped to the image; 1 if none fit.
   double filled_ratio(const cv::Rect& bbox) const;
   bool passes(double ratio) const { return ratio < params_.threshold; }
+  // Filled pixels / total pixels of one rectangle, clipped to the image; 1 if it lies outside.
+  double fill_of(const cv::Rect& rect) const;
 
  private:
   long long sum(const cv::Rect& r) const;

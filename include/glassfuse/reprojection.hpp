@@ -22,6 +22,9 @@ struct ReprojectionParams {
   // Returns the filled region encloses on the pane's plane or at the speckle's range (its halo)
   // are glass too (docs/pipeline.md, "8. Fill"); false: only empty pixels are filled (the paper).
   bool enclosed_returns = true;
+  // ...and sparse: at most this share of its 5x5 neighbourhood returns (a halo's scattered returns
+  // are sparse; a band, a sticker or an object on the pane is a solid surface and is not glass).
+  double enclosed_max_fill = 0.5;
 };
 
 // The pane through the speckle's 3D point, perpendicular to the speckle's ray.

@@ -57,7 +57,8 @@ TEST(Pipeline, ConfirmsTheSpeckleOnTheSecondFrameAndFillsThePane) {
 }
 
 // A blooming speckle's scattered light: sparse returns across the pane at the speckle's own range
-// (a sphere about the camera), and a box held 0.5 m in front of the pane inside it.
+// (a sphere about the camera); a box held 0.5 m in front of the pane inside it, and a solid band
+// on the pane's plane that does not reach the frame (a manifestation band): neither is glass.
 TEST(Pipeline, ReturnsEnclosedOnThePaneOrAtTheSpecklesRangeAreGlassAndOthersAreNot) {
   const auto& k = vga_intrinsics();
   const cv::Point2f speckle(330.f, 230.f);
@@ -65,7 +66,10 @@ TEST(Pipeline, ReturnsEnclosedOnThePaneOrAtTheSpecklesRangeAreGlassAndOthersAreN
   const double speckle_range = 2.0 * ray_norm(speckle.x, speckle.y);
   cv::Mat depth = framed_pane(kPane, 2.0f);
   const cv::Rect box(160, 300, 24, 24);
-  auto is_halo = [&](int x, int y) { return std::hypot(x - speckle.x, y - speckle.y) >= 40 && !box.contains({x, y}); };
+  const cv::Rect band(kPane.x + 20, 380, kPane.width - 40, 10);
+  auto is_halo = [&](int x, int y) {
+    return std::hypot(x - speckle.x, y - speckle.y) >= 40 && !box.contains({x, y}) && !band.contains({x, y});
+  };
   int halo = 0;
   for (int y = kPane.y + 3; y < kPane.br().y - 3; y += 7) {
     for (int x = kPane.x + 3; x < kPane.br().x - 3; x += 7) {
@@ -75,10 +79,18 @@ TEST(Pipeline, ReturnsEnclosedOnThePaneOrAtTheSpecklesRangeAreGlassAndOthersAreN
     }
   }
   depth(box).setTo(1.5f);
+  const double xs = (speckle.x - k.cx) / k.fx, ys = (speckle.y - k.cy) / k.fy;
+  for (int y = band.y; y < band.br().y; ++y) {
+    for (int x = band.x; x < band.br().x; ++x) {
+      const double on_plane = 2.0 * (1 + xs * xs + ys * ys) / (1 + xs * (x - k.cx) / k.fx + ys * (y - k.cy) / k.fy);
+      depth.at<float>(y, x) = static_cast<float>(on_plane);
+    }
+  }
   draw_speckle(depth, speckle, 16.f, 2.0f, 5.f);
   cv::Mat truth(depth.size(), CV_8UC1, cv::Scalar(0));
   truth(kPane).setTo(255);
   truth(box).setTo(0);
+  truth(band).setTo(0);
 
   for (const bool enclosed : {true, false}) {
     PipelineParameters params;
@@ -93,12 +105,15 @@ TEST(Pipeline, ReturnsEnclosedOnThePaneOrAtTheSpecklesRangeAreGlassAndOthersAreN
       }
     }
     EXPECT_EQ(cv::countNonZero(r.mask(box)), 0) << "a box in front of the pane is not glass";
+    // A solid band on the pane is a surface, not glass: at most its corners, where the 5x5
+    // neighbourhood is less than half band, look sparse.
+    EXPECT_LE(cv::countNonZero(r.mask(band)), 16);
     const cv::Mat outside = r.mask.clone();
     outside(kPane).setTo(0);
     EXPECT_EQ(cv::countNonZero(outside), 0) << "the frame and the wall are not glass";
     if (enclosed) {
       EXPECT_EQ(halo_in_mask, halo);
-      EXPECT_EQ(cv::countNonZero(r.mask ^ truth), 0);
+      EXPECT_LE(cv::countNonZero(r.mask ^ truth), 16);
     } else {
       EXPECT_EQ(halo_in_mask, 0) << "the paper fills empty pixels only";
       // The halo's returns, and a few rim pixels of the speckle outside its measured box.
