@@ -41,68 +41,81 @@ void BinaryClosing::set_radius(int radius) {
   radius_ = radius;
 }
 
-GLASSFUSE_SIMD_CLONES void BinaryClosing::filter(const cv::Mat& in, bool erode, MatBuffer& buffer, cv::Mat& out) {
-  // Row spans first: rows_[w] is `in` dilated (eroded) along x by [-w, w], grown one pixel at a
+// The passes run on contiguous w x h buffers, each as one loop over the whole patch rather than a
+// short loop per row (a patch is ~85 px wide: per-row loops spent much of their time in set-up and
+// scalar tails). A pass along x reads across row ends, so each row's two end pixels are then
+// written by the per-row rule; a pass over the kernel's rows is a shift by whole rows.
+GLASSFUSE_SIMD_CLONES void BinaryClosing::filter(const uint8_t* in, int w, int h, bool erode, uint8_t* __restrict out) {
+  // Row spans first: rows_[s] is `in` dilated (eroded) along x by [-s, s], grown one pixel at a
   // time; then each output row combines the 2r+1 rows under the kernel, each by its own span.
-  // Byte-wise OR / AND over whole rows, which the compiler vectorises.
-  const int w = in.cols, h = in.rows;
+  // Byte-wise OR / AND, which the compiler vectorises.
+  const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
   // Grown, never shrunk: a smaller radius must not free the buffers a larger one will need again.
-  if (rows_.size() < static_cast<size_t>(radius_) + 1) {
-    rows_.resize(static_cast<size_t>(radius_) + 1);
-    row_buffers_.resize(rows_.size());
+  if (rows_.size() < static_cast<size_t>(radius_) + 1) rows_.resize(static_cast<size_t>(radius_) + 1);
+  for (auto& row : rows_) {
+    if (row.size() < n) row.resize(n);
   }
-  rows_[0] = row_buffers_[0].view(in.size(), CV_8UC1);
-  for (int y = 0; y < h; ++y) {
-    const uint8_t* src = in.ptr<uint8_t>(y);
-    uint8_t* dst = rows_[0].ptr<uint8_t>(y);
-    for (int x = 0; x < w; ++x) dst[x] = src[x] != 0 ? 255 : 0;
+  {
+    uint8_t* __restrict dst = rows_[0].data();
+    for (size_t i = 0; i < n; ++i) dst[i] = in[i] != 0 ? 255 : 0;
   }
   for (int span = 1; span <= radius_; ++span) {
-    const cv::Mat& narrower = rows_[static_cast<size_t>(span) - 1];
-    cv::Mat& wider = rows_[static_cast<size_t>(span)];
-    wider = row_buffers_[static_cast<size_t>(span)].view(in.size(), CV_8UC1);
-    for (int y = 0; y < h; ++y) {
-      const uint8_t* n = narrower.ptr<uint8_t>(y);
-      uint8_t* o = wider.ptr<uint8_t>(y);
-      if (erode) {  // outside the patch is empty, so the end pixels erode away
-        o[0] = 0;
-        for (int x = 1; x + 1 < w; ++x) o[x] = n[x - 1] & n[x] & n[x + 1];
-        if (w > 1) o[w - 1] = 0;
+    const uint8_t* __restrict nr = rows_[static_cast<size_t>(span) - 1].data();
+    uint8_t* __restrict o = rows_[static_cast<size_t>(span)].data();
+    if (n >= 3) {
+      if (erode) {
+        for (size_t i = 1; i + 1 < n; ++i) o[i] = nr[i - 1] & nr[i] & nr[i + 1];
       } else {
-        if (w == 1) {
-          o[0] = n[0];
-          continue;
-        }
-        o[0] = n[0] | n[1];
-        for (int x = 1; x + 1 < w; ++x) o[x] = n[x - 1] | n[x] | n[x + 1];
-        o[w - 1] = n[w - 2] | n[w - 1];
+        for (size_t i = 1; i + 1 < n; ++i) o[i] = nr[i - 1] | nr[i] | nr[i + 1];
+      }
+    }
+    for (int y = 0; y < h; ++y) {  // each row's ends: outside the patch is empty
+      const size_t a = static_cast<size_t>(y) * static_cast<size_t>(w), b = a + static_cast<size_t>(w) - 1;
+      if (erode) {  // the end pixels erode away
+        o[a] = 0;
+        o[b] = 0;
+      } else if (w == 1) {
+        o[a] = nr[a];
+      } else {
+        o[a] = nr[a] | nr[a + 1];
+        o[b] = nr[b - 1] | nr[b];
       }
     }
   }
-  out = buffer.view(in.size(), CV_8UC1);
-  for (int y = 0; y < h; ++y) {
-    uint8_t* o = out.ptr<uint8_t>(y);
-    if (erode) {
-      // The erosion is empty where the kernel reaches outside the patch: in the rows within the
-      // radius of its top and bottom, and (the centre row's span is the whole radius) in the
-      // columns within the radius of its sides. Only the pixels between are combined.
-      std::fill(o, o + w, 0);
-      const int x0 = radius_, x1 = w - radius_;
-      if (y < radius_ || y + radius_ >= h || x1 <= x0) continue;
-      std::fill(o + x0, o + x1, 255);
-      for (int row = 0; row <= 2 * radius_; ++row) {
-        const uint8_t* r = rows_[static_cast<size_t>(half_width_[static_cast<size_t>(row)])].ptr<uint8_t>(y + row - radius_);
-        for (int x = x0; x < x1; ++x) o[x] &= r[x];
-      }
-      continue;
-    }
-    std::fill(o, o + w, 0);
+  std::memset(out, 0, n);
+  const size_t width = static_cast<size_t>(w);
+  if (erode) {
+    // The erosion is empty where the kernel reaches outside the patch: in the rows within the
+    // radius of its top and bottom, and (the centre row's span is the whole radius) in the
+    // columns within the radius of its sides. Rows [r, h - r) are combined whole, then those
+    // columns cleared.
+    const int x0 = radius_, x1 = w - radius_;
+    if (x1 <= x0 || h <= 2 * radius_) return;
+    const size_t first = static_cast<size_t>(radius_) * width, last = static_cast<size_t>(h - radius_) * width;
+    std::memset(out + first, 255, last - first);
     for (int row = 0; row <= 2 * radius_; ++row) {
-      const int yy = y + row - radius_;
-      if (yy < 0 || yy >= h) continue;  // outside the patch is empty
-      const uint8_t* r = rows_[static_cast<size_t>(half_width_[static_cast<size_t>(row)])].ptr<uint8_t>(yy);
-      for (int x = 0; x < w; ++x) o[x] |= r[x];
+      // Output pixel i reads pixel i + (row - r) w of the kernel row's image (within it: i >= r w).
+      const uint8_t* __restrict r = rows_[static_cast<size_t>(half_width_[static_cast<size_t>(row)])].data() +
+                                    (first + static_cast<size_t>(row) * width - static_cast<size_t>(radius_) * width);
+      uint8_t* __restrict o = out + first;
+      for (size_t i = 0; i < last - first; ++i) o[i] &= r[i];
     }
+    for (int y = radius_; y < h - radius_; ++y) {
+      uint8_t* o = out + static_cast<size_t>(y) * width;
+      std::memset(o, 0, static_cast<size_t>(x0));
+      std::memset(o + x1, 0, static_cast<size_t>(w - x1));
+    }
+    return;
+  }
+  for (int row = 0; row <= 2 * radius_; ++row) {
+    const int dy = row - radius_;
+    // Output rows whose row y + dy lies in the patch; outside the patch is empty.
+    const int y0 = std::max(0, -dy), y1 = std::min(h, h - dy);
+    if (y1 <= y0) continue;
+    const uint8_t* __restrict r = rows_[static_cast<size_t>(half_width_[static_cast<size_t>(row)])].data() +
+                                  static_cast<size_t>(y0 + dy) * width;
+    uint8_t* __restrict o = out + static_cast<size_t>(y0) * width;
+    for (size_t i = 0; i < static_cast<size_t>(y1 - y0) * width; ++i) o[i] |= r[i];
   }
 }
 
@@ -127,9 +140,21 @@ const cv::Mat& BinaryClosing::apply(const cv::Mat& in, int radius) {
   if (x1 < 0) return closed_;
   const cv::Rect box = cv::Rect(x0 - radius, y0 - radius, x1 - x0 + 1 + 2 * radius, y1 - y0 + 1 + 2 * radius) &
                        cv::Rect(0, 0, in.cols, in.rows);
-  filter(in(box), false, dilated_buffer_, dilated_);
-  filter(dilated_, true, box_buffer_, closed_box_);
-  closed_box_.copyTo(closed_(box));
+  // The box's pixels into one contiguous buffer, dilated, then eroded.
+  const size_t n = static_cast<size_t>(box.area());
+  if (input_.size() < n) input_.resize(n);
+  if (dilated_.size() < n) dilated_.resize(n);
+  if (eroded_.size() < n) eroded_.resize(n);
+  for (int y = 0; y < box.height; ++y) {
+    std::memcpy(input_.data() + static_cast<size_t>(y) * box.width, in.ptr<uint8_t>(box.y + y) + box.x,
+                static_cast<size_t>(box.width));
+  }
+  filter(input_.data(), box.width, box.height, false, dilated_.data());
+  filter(dilated_.data(), box.width, box.height, true, eroded_.data());
+  for (int y = 0; y < box.height; ++y) {
+    std::memcpy(closed_.ptr<uint8_t>(box.y + y) + box.x, eroded_.data() + static_cast<size_t>(y) * box.width,
+                static_cast<size_t>(box.width));
+  }
   return closed_;
 }
 

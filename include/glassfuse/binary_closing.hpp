@@ -3,6 +3,7 @@
 // cv::morphologyEx(MORPH_CLOSE, getStructuringElement(MORPH_ELLIPSE, 2r+1), BORDER_CONSTANT, 0)
 // computes it: pixels outside the patch count as empty in both steps. Our own so that no call
 // allocates once the buffers have grown (OpenCV builds a filter engine on every call).
+#include <cstdint>
 #include <vector>
 #include <opencv2/core.hpp>
 
@@ -18,14 +19,16 @@ class BinaryClosing {
 
  private:
   void set_radius(int radius);
-  // Writes the dilation (erode false) or erosion of `in` into `out`.
-  void filter(const cv::Mat& in, bool erode, MatBuffer& buffer, cv::Mat& out);
+  // Writes the dilation (erode false) or erosion of the contiguous w x h image `in` into `out`.
+  void filter(const uint8_t* in, int w, int h, bool erode, uint8_t* out);
   int radius_ = -1;
   std::vector<int> half_width_;  // per kernel row (dy = row - radius), the span's half width
-  std::vector<MatBuffer> row_buffers_;
-  std::vector<cv::Mat> rows_;    // per half width w, the patch filtered along x by [-w, w]
-  MatBuffer dilated_buffer_, box_buffer_, closed_buffer_;
-  cv::Mat dilated_, closed_box_, closed_;
+  // Contiguous w x h buffers (rows back to back), grown, never shrunk: per half width s the
+  // image filtered along x by [-s, s]; the box's input, its dilation and its erosion.
+  std::vector<std::vector<uint8_t>> rows_;
+  std::vector<uint8_t> input_, dilated_, eroded_;
+  MatBuffer closed_buffer_;
+  cv::Mat closed_;
 };
 
 }  // namespace glassfuse
