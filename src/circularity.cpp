@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace glassfuse {
 
@@ -98,17 +99,21 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   // Centroid and depth over everything inside the outer contour (the saturated core included).
   const cv::Mat& filled = contours_.fill(chosen);
   const cv::Rect local_box = contours_.bounding_box(chosen);
-  double sum_x = 0, sum_y = 0, sum_depth = 0;
+  // The coordinates' sums in integers (exact, as their sums in doubles were: far below 2^53), so
+  // that only the depth's sum is a chain of double additions, in the same order as before.
+  int64_t sum_xi = 0, sum_yi = 0;
+  double sum_depth = 0;
   int inside = 0, returns = 0, cores = 0;
   for (int y = local_box.y; y < local_box.br().y; ++y) {
     const uint8_t* in = filled.ptr<uint8_t>(y);
     const uint8_t* ret = binary_.ptr<uint8_t>(y);
     const float* depth = metric.ptr<float>(patch.y + y) + patch.x;
+    int row_inside = 0;
+    int64_t row_x = 0;
     for (int x = local_box.x; x < local_box.br().x; ++x) {
       if (in[x] == 0) continue;
-      ++inside;
-      sum_x += x;
-      sum_y += y;
+      ++row_inside;
+      row_x += x;
       if (ret[x] != 0 && depth[x] > 0.f) {
         sum_depth += depth[x];
         ++returns;
@@ -116,7 +121,11 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
         ++cores;
       }
     }
+    inside += row_inside;
+    sum_xi += row_x;
+    sum_yi += static_cast<int64_t>(y) * row_inside;
   }
+  const double sum_x = static_cast<double>(sum_xi), sum_y = static_cast<double>(sum_yi);
   if (returns == 0) return blob;
   blob.found = true;
   blob.bbox = local_box + patch.tl();
