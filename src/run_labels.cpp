@@ -5,23 +5,6 @@
 
 namespace glassfuse {
 
-static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the word scan reads pixel x + i from byte i");
-
-int next_of_kind(const uint8_t* row, int x, int end, bool nonzero) {
-  constexpr uint64_t kLow = 0x0101010101010101ull, kHigh = 0x8080808080808080ull;
-  while (x + 8 <= end) {
-    uint64_t word;
-    std::memcpy(&word, row + x, sizeof word);
-    // A set bit marks a byte of the kind looked for; the lowest one is exact in both cases (the
-    // zero-byte test can only misflag bytes above a true zero byte).
-    const uint64_t probe = nonzero ? word : ((word - kLow) & ~word & kHigh);
-    if (probe != 0) return x + __builtin_ctzll(probe) / 8;
-    x += 8;
-  }
-  while (x < end && (row[x] != 0) != nonzero) ++x;
-  return x;
-}
-
 int RunLabels::find(int run) {
   while (parent_[static_cast<size_t>(run)] != run) {
     parent_[static_cast<size_t>(run)] = parent_[static_cast<size_t>(parent_[static_cast<size_t>(run)])];

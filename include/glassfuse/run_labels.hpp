@@ -4,14 +4,31 @@
 // far cheaper than labelling pixels, and the buffers are kept: a frame allocates only when it has
 // more runs than any frame before it (cv::connectedComponents builds its tables on every call).
 #include <cstdint>
+#include <cstring>
 #include <vector>
 #include <opencv2/core.hpp>
 
 namespace glassfuse {
 
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the word scan reads pixel x + i from byte i");
+
 // The first x in [x, end) where (row[x] != 0) == nonzero, else end. Eight pixels at a time: most
-// words of a mask lie inside one run and are skipped whole.
-int next_of_kind(const uint8_t* row, int x, int end, bool nonzero);
+// words of a mask lie inside one run and are skipped whole. Inline: the run labelling, the closing
+// and the detector call it once per run, and short runs made the call itself a large share.
+inline int next_of_kind(const uint8_t* row, int x, int end, bool nonzero) {
+  constexpr uint64_t kLow = 0x0101010101010101ull, kHigh = 0x8080808080808080ull;
+  while (x + 8 <= end) {
+    uint64_t word;
+    std::memcpy(&word, row + x, sizeof word);
+    // A set bit marks a byte of the kind looked for; the lowest one is exact in both cases (the
+    // zero-byte test can only misflag bytes above a true zero byte).
+    const uint64_t probe = nonzero ? word : ((word - kLow) & ~word & kHigh);
+    if (probe != 0) return x + __builtin_ctzll(probe) / 8;
+    x += 8;
+  }
+  while (x < end && (row[x] != 0) != nonzero) ++x;
+  return x;
+}
 
 class RunLabels {
  public:
