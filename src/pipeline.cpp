@@ -27,14 +27,21 @@ double micros_since(Clock::time_point& mark) {
 // The row loops below read their bounds into locals and mark their pointers __restrict: a store
 // through a byte pointer may alias anything, so GCC would otherwise reload `cols` from the Mat on
 // every pixel and not vectorise the loop (a scalar loop at 0.2 ms per frame for the validity map).
+// Returns whether any pixel has a return: the metres are never negative nor NaN, so this is
+// cv::countNonZero(metric) > 0 without a second pass over the frame.
 template <class T>
-void to_metres(const cv::Mat& raw, cv::Mat& metric) {
+bool to_metres(const cv::Mat& raw, cv::Mat& metric) {
   const int cols = raw.cols;
+  int any = 0;
   for (int y = 0; y < raw.rows; ++y) {
     const T* __restrict in = raw.ptr<T>(y);
     float* __restrict out = metric.ptr<float>(y);
-    for (int x = 0; x < cols; ++x) out[x] = DepthTraits<T>::to_metres(in[x]);
+    for (int x = 0; x < cols; ++x) {
+      out[x] = DepthTraits<T>::to_metres(in[x]);
+      any |= out[x] > 0.f;
+    }
   }
+  return any != 0;
 }
 
 template <class T>
@@ -180,9 +187,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
 
   const cv::Mat& raw = frame.depth;
   metric_.create(raw.size(), CV_32FC1);
-  if (raw.type() == CV_16UC1) to_metres<uint16_t>(raw, metric_);
-  else to_metres<float>(raw, metric_);
-  r.valid_pixels = cv::countNonZero(metric_) > 0;
+  r.valid_pixels = raw.type() == CV_16UC1 ? to_metres<uint16_t>(raw, metric_) : to_metres<float>(raw, metric_);
   r.timings.convert_us = micros_since(mark);
 
   r.sonar = assess_sonar(sonar, frame.stamp_ns, params_.sonar);
