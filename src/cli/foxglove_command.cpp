@@ -5,7 +5,6 @@
 
 #include "commands.hpp"
 #include "dds_options.hpp"
-#include "glassfuse/dds/participant.hpp"
 #include "glassfuse/dds_tools/foxglove_bridge.hpp"
 
 namespace glassfuse::cli {
@@ -38,7 +37,6 @@ void add_foxglove_command(CLI::App& app) {
   cmd->add_option("--duration", o->duration_s, "Stop after this many seconds (0: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([o] {
-    dds::Participant participant(o->dds.transport("glassfuse_foxglove"));
     foxglove::ServerOptions server;
     server.address = o->address;
     server.port = static_cast<uint16_t>(o->port);
@@ -46,13 +44,14 @@ void add_foxglove_command(CLI::App& app) {
     server.queue.data_messages = o->queue_messages;
     server.metadata = {{"domain", std::to_string(o->dds.domain)}, {"stream", o->raw ? "raw" : "compressed"}};
     dds_tools::FoxgloveBridgeOptions bridge_options;
+    bridge_options.transport = o->dds.transport("glassfuse_foxglove");
     bridge_options.raw = o->raw;
     bridge_options.node = o->node;
     bridge_options.node_namespace = o->dds.node_namespace;
     bridge_options.parameter_timeout = std::chrono::milliseconds(static_cast<int>(o->parameter_timeout_s * 1000));
     std::unique_ptr<dds_tools::FoxgloveBridge> bridge;
     try {
-      bridge = std::make_unique<dds_tools::FoxgloveBridge>(participant, server, bridge_options);
+      bridge = std::make_unique<dds_tools::FoxgloveBridge>(server, bridge_options);
     } catch (const foxglove::ServerError& e) {
       std::fprintf(stderr, "foxglove: %s\n", e.what());
       throw CLI::RuntimeError(1);
@@ -61,15 +60,16 @@ void add_foxglove_command(CLI::App& app) {
                 o->dds.domain, o->raw ? "raw" : "compressed");
     std::fflush(stdout);
     install_stop_handler();
+    // The bridge's worker publishes its status once a second; this thread only waits.
     const auto start = std::chrono::steady_clock::now();
-    while (!wait_for_stop(std::chrono::seconds(1))) {
-      bridge->publish_status();
+    while (!wait_for_stop(std::chrono::milliseconds(200))) {
       if (o->duration_s > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(o->duration_s)) break;
     }
     const auto c = bridge->counts();
-    std::printf("foxglove: %llu frames from DDS (%s), %llu clients, %llu messages dropped for slow clients, "
-                "%llu bad client requests\n",
+    std::printf("foxglove: %llu frames from DDS (%s), %llu superseded, %llu other samples dropped, %llu clients, "
+                "%llu messages dropped for slow clients, %llu bad client requests\n",
                 static_cast<unsigned long long>(c.frames), dds_tools::describe_loss(c.loss).c_str(),
+                static_cast<unsigned long long>(c.superseded), static_cast<unsigned long long>(c.queue_dropped),
                 static_cast<unsigned long long>(c.server.clients_connected),
                 static_cast<unsigned long long>(c.server.dropped),
                 static_cast<unsigned long long>(c.server.bad_requests));

@@ -10,10 +10,12 @@
 #include "GlassMapPubSubTypes.h"
 #include "ParameterPubSubTypes.h"
 #include "PoseStampedPubSubTypes.h"
+#include "glassfuse/components/compressed_conversion.hpp"
 #include "glassfuse/components/map_messages.hpp"
 #include "glassfuse/components/message_conversion.hpp"
 #include "glassfuse/components/parameter_client.hpp"
 #include "glassfuse/components/parameter_messages.hpp"
+#include "glassfuse/components/process_skeleton.hpp"
 #include "glassfuse/dds/error.hpp"
 #include "glassfuse/dds/reader.hpp"
 #include "glassfuse/dds_tools/fused_subscription.hpp"
@@ -63,6 +65,23 @@ foxglove::ParameterValue bridge_value(const ParameterValue& v) {
   return std::visit([](const auto& x) -> foxglove::ParameterValue { return x; }, v);
 }
 
+// One fused frame as DDS delivered it: compressed (decoded on the worker) or raw.
+struct BridgeFrame {
+  bool compressed = false;
+  msg::CompressedFusedDepth packed;
+  msg::FusedDepth fused;
+};
+
+// One sample for the worker, in arrival order. A kFrame only says a frame waits in the frames'
+// hand-off (newest wins); the others carry their sample, which is never superseded.
+struct BridgeInput {
+  enum class Kind { kNone, kFrame, kPose, kMap, kDiagnostics, kEvent } kind = Kind::kNone;
+  msg::PoseStamped pose;
+  msg::GlassMap map;
+  msg::Diagnostics diagnostics;
+  msg::ParameterEvent event;
+};
+
 }  // namespace
 
 struct FoxgloveBridge::Impl {
@@ -71,9 +90,11 @@ struct FoxgloveBridge::Impl {
   using DiagnosticsReader = dds::Reader<msg::Diagnostics, msg::DiagnosticsPubSubType>;
   using EventReader = dds::Reader<msg::ParameterEvent, msg::ParameterEventPubSubType>;
 
-  Impl(dds::Participant& participant, foxglove::ServerOptions server_options, const FoxgloveBridgeOptions& o)
+  Impl(foxglove::ServerOptions server_options, const FoxgloveBridgeOptions& o)
       : options(o),
-        node(fully_qualified_node_name("", o.node)) {
+        node(fully_qualified_node_name("", o.node)),
+        process_participant(o.participant, o.transport) {
+    dds::Participant& participant = *process_participant;
     // Under DDS-Security a `ground` enclave is not granted the parameter service nor the node's
     // inputs (docs/security.md): the bridge then serves without them and says so, once.
     try {
@@ -108,40 +129,140 @@ struct FoxgloveBridge::Impl {
         {{"frames", {{"type", "integer"}}}, {"missing", {{"type", "integer"}}}, {"late", {{"type", "integer"}}},
          {"undecodable", {{"type", "integer"}}}, {"latency_ms", {{"type", "number"}}}, {"clients", {{"type", "array"}}}}));
 
+    // The worker: every sample in arrival order, the bridge's status once a second. It serves no
+    // parameters of its own (the node's go through ParameterClient on the server's thread).
+    WorkerHooks<BridgeInput> hooks;
+    hooks.process = [this](BridgeInput& in) { process(in); };
+    hooks.diagnostics_period = [] { return std::chrono::steady_clock::duration(std::chrono::seconds(1)); };
+    hooks.diagnostics = [this] { publish_status(); };
+    hooks.thread_name = "gf_foxglove";
+    worker = std::make_unique<ProcessWorker<BridgeInput>>(std::move(hooks), kFoxgloveBridgeQueue);
+
     auto topic = [&](const std::string& name) { return namespaced_topic(o.node_namespace, name); };
     if (parameters) {
       try {
         events = std::make_unique<EventReader>(participant, topic(o.topics.parameter_events_topic), "service_reader",
-                                               [this](msg::ParameterEvent&& e) { on_event(e); });
+                                               [this](msg::ParameterEvent&& e) {
+                                                 offer(BridgeInput::Kind::kEvent, &BridgeInput::event, e);
+                                               });
       } catch (const dds::DdsError& e) {
         std::fprintf(stderr, "foxglove: no parameter updates (%s)\n", e.what());
       }
     }
     diagnostics = std::make_unique<DiagnosticsReader>(participant, topic(o.topics.diagnostics_topic), "service_reader",
-                                                      [this](msg::Diagnostics&& d) { on_diagnostics(d); });
+                                                      [this](msg::Diagnostics&& d) {
+                                                        offer(BridgeInput::Kind::kDiagnostics, &BridgeInput::diagnostics, d);
+                                                      });
     map = std::make_unique<MapReader>(participant, topic(o.topics.map_topic), "map_reader",
-                                      [this](msg::GlassMap&& m) { on_map(m); });
+                                      [this](msg::GlassMap&& m) { offer(BridgeInput::Kind::kMap, &BridgeInput::map, m); });
     try {
       pose = std::make_unique<PoseReader>(participant, topic(o.topics.pose_topic), "pose_reader",
-                                          [this](msg::PoseStamped&& p) { on_pose(p); });
+                                          [this](msg::PoseStamped&& p) {
+                                            offer(BridgeInput::Kind::kPose, &BridgeInput::pose, p);
+                                          });
     } catch (const dds::DdsError& e) {
       std::fprintf(stderr, "foxglove: no camera pose (%s)\n", e.what());
       server->remove_channel(pose_channel);  // not advertised: a channel that can never carry anything
       server->remove_channel(tf_channel);
     }
     FusedSubscriptionOptions source{topic(o.raw ? o.topics.fused_topic : o.topics.compressed_topic), !o.raw, false};
+    // The listener only counts and hands the frame over; decoding and encoding run on the worker.
     fused = std::make_unique<FusedSubscription>(
-        participant, source, [this](msg::FusedDepth&& f, size_t, const std::string&) { on_fused(f); });
+        participant, source,
+        [this](msg::FusedDepth&& f, size_t, const std::string&) {
+          BridgeFrame frame;
+          std::swap(frame.fused, f);
+          offer_frame(frame);
+        },
+        [this](msg::CompressedFusedDepth&& c, const std::string&) {
+          BridgeFrame frame;
+          frame.compressed = true;
+          std::swap(frame.packed, c);
+          offer_frame(frame);
+        });
+    subscribed.store(true, std::memory_order_release);
   }
 
   ~Impl() {
-    // Readers first: no callback publishes into a server that is going away.
-    fused.reset();
+    // Readers first, then the worker, so nothing publishes into a server that is going away. The
+    // fused subscription goes after the worker, whose status reads its counts; a frame it offers
+    // meanwhile only waits in the stopped worker's hand-off.
     pose.reset();
     map.reset();
     diagnostics.reset();
     events.reset();
+    worker->stop();
+    fused.reset();
     server.reset();
+  }
+
+  // --- DDS listener threads: count, hand over, wake the worker. ---
+
+  void offer_frame(BridgeFrame& frame) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++counts.frames;
+      if (frames.push(frame)) ++counts.superseded;  // the worker had not taken the one before: the newest wins
+    }
+    BridgeInput token;
+    token.kind = BridgeInput::Kind::kFrame;
+    offer_input(token);
+  }
+
+  template <class Message>
+  void offer(BridgeInput::Kind kind, Message BridgeInput::*slot, Message& message) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      switch (kind) {
+        case BridgeInput::Kind::kPose: ++counts.poses; break;
+        case BridgeInput::Kind::kMap: ++counts.maps; break;
+        case BridgeInput::Kind::kDiagnostics: ++counts.diagnostics; break;
+        default: break;
+      }
+    }
+    BridgeInput input;
+    input.kind = kind;
+    std::swap(input.*slot, message);
+    offer_input(input);
+  }
+
+  // A full queue gives up its oldest sample: counted unless it was a frame's token (the frame itself
+  // stays in the frames' hand-off and goes out with the next token).
+  void offer_input(BridgeInput& input) {
+    if (worker->offer(input) && input.kind != BridgeInput::Kind::kFrame) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (counts.queue_dropped++ == 0) std::fprintf(stderr, "foxglove: worker queue full, oldest sample dropped\n");
+    }
+  }
+
+  // --- The worker thread. ---
+
+  bool decode(BridgeFrame& frame) {
+    std::string reason;
+    if (decompressor.decompress(frame.packed, frame.fused, reason)) return true;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (counts.undecodable++ == 0) std::fprintf(stderr, "compressed frame seq %llu refused: %s\n",
+                                                static_cast<unsigned long long>(frame.packed.header().seq()), reason.c_str());
+    return false;
+  }
+
+  void process(BridgeInput& in) {
+    switch (in.kind) {
+      case BridgeInput::Kind::kFrame: {
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!frames.pop(working_frame)) return;  // taken with an earlier token already
+        }
+        if (working_frame.compressed && !decode(working_frame)) return;
+        on_fused(working_frame.fused);
+        break;
+      }
+      case BridgeInput::Kind::kPose: on_pose(in.pose); break;
+      case BridgeInput::Kind::kMap: on_map(in.map); break;
+      case BridgeInput::Kind::kDiagnostics: on_diagnostics(in.diagnostics); break;
+      case BridgeInput::Kind::kEvent: on_event(in.event); break;
+      case BridgeInput::Kind::kNone: break;
+    }
   }
 
   std::vector<foxglove::Parameter> get(std::vector<std::string> names) {
@@ -205,10 +326,9 @@ struct FoxgloveBridge::Impl {
         static_cast<double>(msg_conversion::wall_clock_ns() - static_cast<int64_t>(stamp)) * 1e-6;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      ++counts.frames;
       last_latency_ms = latency_ms;
     }
-    // Listener thread only: the kept messages reuse their buffers frame after frame.
+    // Worker thread only: the kept messages reuse their buffers frame after frame.
     if (server->has_subscribers(fused_channel)) {
       ros::fill_fused_depth_image(f, fused_image);
       fused_image.header().frame_id(options.channels.frame_id);
@@ -232,10 +352,6 @@ struct FoxgloveBridge::Impl {
   }
 
   void on_pose(const msg::PoseStamped& p) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      ++counts.poses;
-    }
     const auto stamp = static_cast<uint64_t>(msg_conversion::to_nanoseconds(p.header().stamp()));
     if (server->has_subscribers(pose_channel)) publish_cdr(pose_channel, stamp, ros::encode_cdr(ros::pose_of(p)));
     if (server->has_subscribers(tf_channel)) {
@@ -250,10 +366,6 @@ struct FoxgloveBridge::Impl {
   }
 
   void on_map(const msg::GlassMap& m) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      ++counts.maps;
-    }
     const auto map_stamp = msg_conversion::to_nanoseconds(m.header().stamp());
     if (server->has_subscribers(pane_markers_channel)) {
       publish_cdr(pane_markers_channel, static_cast<uint64_t>(map_stamp),
@@ -272,10 +384,6 @@ struct FoxgloveBridge::Impl {
   }
 
   void on_diagnostics(const msg::Diagnostics& d) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      ++counts.diagnostics;
-    }
     if (server->has_subscribers(diagnostic_array_channel)) {
       scene::SceneDiagnostic node_status;
       node_status.name = d.node();
@@ -317,8 +425,10 @@ struct FoxgloveBridge::Impl {
       std::lock_guard<std::mutex> lock(mutex);
       c = counts;
     }
-    c.loss = fused->loss();
-    c.undecodable = fused->undecodable();
+    if (subscribed.load(std::memory_order_acquire)) {  // the worker's first status may come before it
+      c.loss = fused->loss();
+      c.undecodable += fused->undecodable();
+    }
     c.server = server->totals();
     return c;
   }
@@ -337,11 +447,13 @@ struct FoxgloveBridge::Impl {
     publish_json(status_channel, static_cast<uint64_t>(msg_conversion::wall_clock_ns()),
                  {{"frames", c.frames}, {"missing", c.loss.missing}, {"late", c.loss.late},
                   {"undecodable", c.undecodable}, {"latency_ms", bridge_number(latency)},
-                  {"clients_dropped", c.server.dropped}, {"clients", clients}});
+                  {"clients_dropped", c.server.dropped}, {"superseded", c.superseded},
+                  {"queue_dropped", c.queue_dropped}, {"clients", clients}});
   }
 
   FoxgloveBridgeOptions options;
   std::string node;
+  ProcessParticipant process_participant;  // first: every DDS entity below is made from it
   std::unique_ptr<ParameterClient> parameters;  // used by the server's parameter thread: outlives the server
   std::unique_ptr<foxglove::Server> server;
   foxglove::ChannelId fused_channel = 0, mask_channel = 0, pose_channel = 0, map_channel = 0,
@@ -349,25 +461,27 @@ struct FoxgloveBridge::Impl {
                       pane_markers_channel = 0, sonar_channel = 0, diagnostic_array_channel = 0;
   mutable std::mutex mutex;
   FoxgloveBridgeCounts counts;  // under mutex
-  double last_latency_ms = NAN;
-  sensor_msgs::msg::Image fused_image, mask_image;  // fused listener thread only
+  double last_latency_ms = NAN;  // under mutex
+  Handoff<BridgeFrame> frames{1};  // under mutex: newest wins
+  BridgeFrame working_frame;  // worker thread only
+  msg_conversion::FusedDecompressor decompressor;  // worker thread only
+  sensor_msgs::msg::Image fused_image, mask_image;  // worker thread only
+  std::unique_ptr<ProcessWorker<BridgeInput>> worker;  // before the readers, which offer to it
   std::unique_ptr<EventReader> events;
   std::unique_ptr<DiagnosticsReader> diagnostics;
   std::unique_ptr<MapReader> map;
   std::unique_ptr<PoseReader> pose;
   std::unique_ptr<FusedSubscription> fused;
+  std::atomic<bool> subscribed{false};  // `fused` is made (the worker's status reads it)
 };
 
-FoxgloveBridge::FoxgloveBridge(dds::Participant& participant, foxglove::ServerOptions server,
-                               const FoxgloveBridgeOptions& options)
-    : impl_(std::make_unique<Impl>(participant, std::move(server), options)) {}
+FoxgloveBridge::FoxgloveBridge(foxglove::ServerOptions server, const FoxgloveBridgeOptions& options)
+    : impl_(std::make_unique<Impl>(std::move(server), options)) {}
 
 FoxgloveBridge::~FoxgloveBridge() = default;
 
 uint16_t FoxgloveBridge::port() const { return impl_->server->port(); }
 
 FoxgloveBridgeCounts FoxgloveBridge::counts() const { return impl_->snapshot(); }
-
-void FoxgloveBridge::publish_status() { impl_->publish_status(); }
 
 }  // namespace glassfuse::dds_tools

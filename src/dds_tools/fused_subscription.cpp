@@ -19,8 +19,9 @@ struct FusedSubscription::Impl {
   using ImageReader = dds::Reader<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
   using DetectionsReader = dds::Reader<glassfuse_msgs::msg::GlassDetections, glassfuse_msgs::msg::GlassDetectionsPubSubType>;
 
-  Impl(dds::Participant& participant, const FusedSubscriptionOptions& options, Callback on_frame)
-      : callback(std::move(on_frame)) {
+  Impl(dds::Participant& participant, const FusedSubscriptionOptions& options, Callback on_frame,
+       CompressedCallback on_compressed_message)
+      : callback(std::move(on_frame)), compressed_callback(std::move(on_compressed_message)) {
     if (options.ros2) {
       const auto& t = *options.ros2;
       const std::string& ns = options.node_namespace;
@@ -68,8 +69,12 @@ struct FusedSubscription::Impl {
     if (callback) callback(std::move(m), bytes, guid);
   }
 
-  void on_compressed(const msg::CompressedFusedDepth& m, const std::string& guid) {
+  void on_compressed(msg::CompressedFusedDepth& m, const std::string& guid) {
     count(m.publish_seq());
+    if (compressed_callback) {
+      compressed_callback(std::move(m), guid);
+      return;
+    }
     std::string reason;
     msg::FusedDepth fused;
     if (!decompressor.decompress(m, fused, reason)) {
@@ -103,6 +108,7 @@ struct FusedSubscription::Impl {
   }
 
   Callback callback;
+  CompressedCallback compressed_callback;  // set: compressed messages go out undecoded
   ros::FusedJoin join;      // under mutex
   std::string ros2_writer;  // under mutex: the detections' writer GUID
   msg_conversion::FusedDecompressor decompressor;  // listener thread only
@@ -118,8 +124,8 @@ struct FusedSubscription::Impl {
 };
 
 FusedSubscription::FusedSubscription(dds::Participant& participant, const FusedSubscriptionOptions& options,
-                                     Callback on_frame)
-    : impl_(std::make_unique<Impl>(participant, options, std::move(on_frame))) {}
+                                     Callback on_frame, CompressedCallback on_compressed)
+    : impl_(std::make_unique<Impl>(participant, options, std::move(on_frame), std::move(on_compressed))) {}
 
 FusedSubscription::~FusedSubscription() = default;
 

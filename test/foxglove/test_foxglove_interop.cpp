@@ -150,13 +150,16 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
   ASSERT_EQ(get.wait_exit(std::chrono::seconds(30)), 0) << get.output();
   EXPECT_NE(get.output().find("speckle.r_in = 12"), std::string::npos) << get.output();
 
-  // The stalled client lost frames; the reading one got every frame the bridge took from DDS.
+  // The stalled client lost frames; the reading one got every frame the bridge took from DDS, less
+  // those a newer frame superseded before the bridge's worker took them (newest wins), and the
+  // bridge's worker dropped no pose, map or diagnostics.
   const std::string bridge_out = bridge.output();
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(bridge_out, m, std::regex(R"(foxglove: (\d+) frames from DDS .* (\d+) messages dropped for slow clients)")))
+  ASSERT_TRUE(std::regex_search(bridge_out, m, std::regex(R"(foxglove: (\d+) frames from DDS .*, (\d+) superseded, (\d+) other samples dropped, .* (\d+) messages dropped for slow clients)")))
       << bridge_out;
-  EXPECT_EQ(channels["/glassfuse/fused_depth"]["count"].get<int>(), std::stoi(m[1])) << bridge_out;
-  EXPECT_GT(std::stoi(m[2]), 0) << bridge_out;
+  EXPECT_EQ(channels["/glassfuse/fused_depth"]["count"].get<int>(), std::stoi(m[1]) - std::stoi(m[2])) << bridge_out;
+  EXPECT_EQ(std::stoi(m[3]), 0) << bridge_out;
+  EXPECT_GT(std::stoi(m[4]), 0) << bridge_out;
   node.stop(std::chrono::seconds(10));
 }
 

@@ -24,10 +24,14 @@
 //   ...the process's readers, whose callbacks call worker->offer(sample) and count what it returns...
 //   ~: readers first, then worker->stop(), then the writers (members declared in that order).
 //
-// The bridge, a ground-station subscriber that serves no parameters of its own, takes
-// ProcessParticipant, ProcessServices without a table (its own Diagnostics), ProcessWorker with
-// only `diagnostics` hooks (and `after` for its own periodic work), and one Handoff per WebSocket
-// client (capacity > 1, oldest dropped and counted), guarded by that client's mutex.
+// The Foxglove bridge (src/dds_tools/foxglove_bridge.cpp), a ground-station subscriber that serves
+// no parameters and writes nothing on DDS, takes ProcessParticipant and a ProcessWorker without
+// `serve`: its input is every sample in arrival order (capacity kFoxgloveBridgeQueue, oldest
+// dropped and counted, so poses, maps and diagnostics are not superseded), the fused frames
+// themselves wait in a Handoff of capacity 1 (newest wins, counted) under the bridge's mutex, and
+// the `diagnostics` hook publishes its status on its WebSocket channel once a second. No
+// ProcessServices: its status is no DDS Diagnostics. Its per-client queues are the WebSocket
+// server's own (src/foxglove).
 #include <pthread.h>
 
 #include <algorithm>

@@ -5,11 +5,15 @@
 // diagnostics and the bridge's own loss counts (JSON); the `parameters` capability maps to the
 // node's parameter service (ParameterClient) and its change events. Wiring only: every message
 // is converted by the existing ROS 2 encoders.
+// Built on the process skeleton (components/process_skeleton.hpp): its participant is a
+// ProcessParticipant; the DDS listeners only hand samples to a ProcessWorker, whose thread decodes
+// the compressed frames, encodes every channel and, once a second, publishes the bridge's status.
 #include <chrono>
 #include <memory>
 #include <string>
 
 #include "glassfuse/components/node_parameters.hpp"
+#include "glassfuse/dds/transport_options.hpp"
 #include "glassfuse/dds_tools/seq_gap_counter.hpp"
 #include "glassfuse/foxglove/server.hpp"
 #include "glassfuse/ros/ros2_topics.hpp"
@@ -22,6 +26,8 @@ class Participant;
 namespace glassfuse::dds_tools {
 
 struct FoxgloveBridgeOptions {
+  dds::Participant* participant = nullptr;  // the caller's (not owned); null: an own one from `transport`
+  dds::TransportOptions transport;
   bool raw = false;                  // the raw FusedDepth topic (best effort) instead of the compressed one
   ComponentParameters topics;        // the node's topic names (namespace applied by node_namespace)
   std::string node_namespace;
@@ -37,21 +43,26 @@ struct FoxgloveBridgeCounts {
   uint64_t frames = 0;               // fused frames received from DDS
   uint64_t poses = 0, maps = 0, diagnostics = 0;
   uint64_t poses_refused = 0;        // not finite or not a unit quaternion: no transform sent
+  uint64_t superseded = 0;           // fused frames replaced by a newer one before the worker took them
+  uint64_t queue_dropped = 0;        // poses, maps, diagnostics, parameter events dropped: the worker's
+                                     // queue (kFoxgloveBridgeQueue) was full
   SeqGapTotals loss;                 // fused frames missing on the DDS side
   size_t undecodable = 0;            // compressed frames that did not decode
   foxglove::ServerTotals server;     // clients and their drops
 };
 
+// The samples (other than frames, newest wins) waiting for the worker at most: more than ten
+// seconds of poses, maps and diagnostics at 10 Hz, so only a worker stalled that long drops one.
+constexpr size_t kFoxgloveBridgeQueue = 256;
+
 class FoxgloveBridge {
  public:
-  // Throws dds::DdsError (readers) or foxglove::ServerError (address in use).
-  FoxgloveBridge(dds::Participant& participant, foxglove::ServerOptions server, const FoxgloveBridgeOptions& options);
-  ~FoxgloveBridge();  // DDS readers first, then the server, then the parameter client
+  // Throws dds::DdsError (participant, readers) or foxglove::ServerError (address in use).
+  FoxgloveBridge(foxglove::ServerOptions server, const FoxgloveBridgeOptions& options);
+  ~FoxgloveBridge();  // DDS readers first, then the worker, then the server, then the parameter client
 
   uint16_t port() const;
   FoxgloveBridgeCounts counts() const;
-  // Once a second from the owner's loop: the loss counts as a message on /glassfuse/bridge.
-  void publish_status();
 
  private:
   struct Impl;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "CompressedFusedDepth.h"
 #include "FusedDepth.h"
 #include "glassfuse/dds_tools/seq_gap_counter.hpp"
 #include "glassfuse/ros/ros2_topics.hpp"
@@ -35,8 +36,13 @@ class FusedSubscription {
   // sending writer's GUID (to tell two publishers, or a restarted one, apart).
   using Callback = std::function<void(msg::FusedDepth&& fused, size_t wire_bytes, const std::string& writer_guid)>;
 
+  // Compressed topic only, when given instead of `on_frame`: the message as it came (its loss counted,
+  // not decoded: undecodable() stays 0), for a caller that decodes it on a thread of its own.
+  using CompressedCallback = std::function<void(msg::CompressedFusedDepth&& compressed, const std::string& writer_guid)>;
+
   // Throws dds::DdsError if the reader cannot be made.
-  FusedSubscription(dds::Participant& participant, const FusedSubscriptionOptions& options, Callback on_frame);
+  FusedSubscription(dds::Participant& participant, const FusedSubscriptionOptions& options, Callback on_frame,
+                    CompressedCallback on_compressed = nullptr);
   ~FusedSubscription();  // no callback runs after this
 
   SeqGapTotals loss() const;
