@@ -2,6 +2,7 @@
 // decoding to exactly the raw frame, decimated without gaps, its parameters checked; and the
 // publisher thread: a subscriber that joins and leaves costs the others no frame.
 #include "component_fixture.hpp"
+#include "glassfuse/components/compressed_conversion.hpp"
 #include "glassfuse/dds_tools/fused_subscription.hpp"
 
 namespace glassfuse::test {
@@ -64,6 +65,40 @@ TEST_F(RemoteStreamTest, PublishedOnlyWhileSubscribedAndDecodesToTheRawFrameExac
   EXPECT_EQ(d.remote_out, 5u);
   EXPECT_EQ(d.remote_readers, 1);
   EXPECT_EQ(remote->loss().missing, 0u);
+}
+
+// For a subscriber that decodes on a thread of its own (the Foxglove bridge's worker): the message as
+// it came, its loss still counted, no decoded frame from the listener, and the bytes decode to the raw frame.
+TEST_F(RemoteStreamTest, TheUndecodedCallbackGetsTheCompressedMessageWithItsLossCounted) {
+  start(165);
+  std::atomic<int> decoded_on_listener{0};
+  Inbox<msg::CompressedFusedDepth> packed;
+  remote = std::make_unique<dds_tools::FusedSubscription>(
+      *peer, dds_tools::FusedSubscriptionOptions{node->parameters().component.compressed_topic, true, true},
+      [&](msg::FusedDepth&&, size_t, const std::string&) { decoded_on_listener.fetch_add(1); },
+      [&](msg::CompressedFusedDepth&& c, const std::string&) { packed.push(std::move(c)); });
+  ASSERT_TRUE(remote->wait_for_publisher(5s));
+  std::this_thread::sleep_for(200ms);
+  const cv::Mat depth = pane_frame_mm();
+  for (int i = 0; i < 4; ++i) send_paced(depth, (i + 1) * kFramePeriodNs, i);
+  ASSERT_EQ(fused.wait_for(4, 3s), 4u);
+  ASSERT_EQ(packed.wait_for(4, 3s), 4u);
+  const auto raw = fused.messages();
+  const auto got = packed.messages();
+  msg_conversion::FusedDecompressor decompressor;
+  for (size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].publish_seq(), got[0].publish_seq() + k) << "the remote sequence has no gap";
+    msg::FusedDepth out;
+    std::string reason;
+    ASSERT_TRUE(decompressor.decompress(got[k], out, reason)) << reason;
+    EXPECT_EQ(out.header().seq(), raw[k].header().seq());
+    EXPECT_EQ(out.depth(), raw[k].depth());
+    EXPECT_EQ(out.glass_mask(), raw[k].glass_mask());
+  }
+  EXPECT_EQ(decoded_on_listener.load(), 0);
+  EXPECT_EQ(remote->loss().received, 4u);
+  EXPECT_EQ(remote->loss().missing, 0u);
+  EXPECT_EQ(remote->undecodable(), 0u);
 }
 
 TEST_F(RemoteStreamTest, EveryNthDecimatesAndLeavesNoGapInTheRemoteSequence) {
