@@ -523,18 +523,19 @@ uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& 
                                          const CameraIntrinsics& intrinsics, PixelBounds& bounds) {
   if (box.empty()) return 0;
   // Enclosed: glass on both sides along its row and along its column; sparse: a scattered return,
-  // not a surface. A frame, a mullion or a
-  // transom reaches the region's edge on one axis at least, so it stays out; the halo's scattered
-  // returns, and whatever lies on the pane inside it, are taken.
-  column_first_.assign(static_cast<size_t>(box.width), box.br().y);
-  column_last_.assign(static_cast<size_t>(box.width), box.y - 1);
-  for (int y = box.y; y < box.br().y; ++y) {
-    const uint8_t* m = result_.mask.ptr<uint8_t>(y);
-    for (int i = 0; i < box.width; ++i) {
-      if (m[box.x + i] == 0) continue;
-      column_first_[static_cast<size_t>(i)] = std::min(column_first_[static_cast<size_t>(i)], y);
-      column_last_[static_cast<size_t>(i)] = y;
-    }
+  // not a surface. A frame, a mullion or a transom reaches the region's edge along one axis at
+  // least, so it stays out; the halo's scattered returns, and whatever lies on the pane inside it,
+  // are taken. Each column's first and last glass row, scanned in from both ends (the region is
+  // dense, so the scans stop at once).
+  column_first_.resize(static_cast<size_t>(box.width));
+  column_last_.resize(static_cast<size_t>(box.width));
+  for (int i = 0; i < box.width; ++i) {
+    const int x = box.x + i;
+    int first = box.y, last = box.br().y - 1;
+    while (first <= last && result_.mask.at<uint8_t>(first, x) == 0) ++first;
+    while (last > first && result_.mask.at<uint8_t>(last, x) == 0) --last;
+    column_first_[static_cast<size_t>(i)] = first;
+    column_last_[static_cast<size_t>(i)] = last;
   }
   const float band = static_cast<float>(params_.circularity.depth_band_m);
   const float range = static_cast<float>(speckle_range_m);
@@ -543,20 +544,15 @@ uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& 
     uint8_t* m = result_.mask.ptr<uint8_t>(y);
     const float* z = metric_.ptr<float>(y);
     float* f = fill_.ptr<float>(y);
-    int first = box.br().x, last = box.x - 1;
-    for (int x = box.x; x < box.br().x; ++x) {
-      if (m[x] != 0) {
-        first = std::min(first, x);
-        last = x;
-      }
-    }
-    if (last - first < 2) continue;
-    pane.span(y, first, last + 1, span_depth_.data());
+    int first = box.x, last = box.br().x - 1;
+    while (first <= last && m[first] == 0) ++first;
+    while (last > first && m[last] == 0) --last;
     const float ray_y = static_cast<float>((y - intrinsics.cy) / intrinsics.fy);
     for (int x = first + 1; x < last; ++x) {
+      if (m[x] != 0 || !(z[x] > 0.f)) continue;
       const size_t column = static_cast<size_t>(x - box.x);
-      if (m[x] != 0 || !(z[x] > 0.f) || y <= column_first_[column] || y >= column_last_[column]) continue;
-      const float pane_z = span_depth_[static_cast<size_t>(x - first)];
+      if (y <= column_first_[column] || y >= column_last_[column]) continue;
+      const float pane_z = pane.at(x, y);
       const float ray_x = static_cast<float>((x - intrinsics.cx) / intrinsics.fx);
       const float path = z[x] * std::sqrt(1.f + ray_x * ray_x + ray_y * ray_y);
       // On the pane's plane, or at the speckle's own range: light the lens scattered from it.

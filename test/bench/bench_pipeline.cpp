@@ -95,6 +95,16 @@ void BM_PipelineScaleMode(benchmark::State& state) { run_scale_mode(state, false
 // range(2): the blobs measured per frame (16 before 2026-12-22, 64 since), side by side.
 void BM_PipelineBudget(benchmark::State& state) { run_scale_mode(state, true); }
 
+// The fill's enclosed returns (docs/pipeline.md, section 8) off (range(1) 0, the paper's fill) and
+// on (1, the default), side by side on each frame kind with its preset.
+void BM_PipelineEnclosedReturns(benchmark::State& state) {
+  const BenchFrame& kind = frame_kind(static_cast<int>(state.range(0)));
+  PipelineParameters params = make_preset(kind.preset);
+  params.reprojection.enclosed_returns = state.range(1) != 0;
+  state.SetLabel(kind.kind + std::string(params.reprojection.enclosed_returns ? " enclosed returns" : " paper fill"));
+  run_pipeline(state, kind, params);
+}
+
 // Disk and ring responses in the ROI, the project's way (exact, per-row prefix sums).
 void BM_Scoring(benchmark::State& state) {
   const BenchFrame& kind = frame_kind(static_cast<int>(state.range(0)));
@@ -153,6 +163,7 @@ void BM_EmptyRegions(benchmark::State& state) {
 BENCHMARK(BM_Pipeline) GLASSFUSE_KINDS;
 // The scale modes side by side on the same frames (docs/performance.md).
 BENCHMARK(BM_PipelineScaleMode)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PipelineEnclosedReturns)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PipelineBudget)->ArgsProduct({{0, 1, 2}, {1, 2}, {16, 64}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Scoring) GLASSFUSE_KINDS;
 BENCHMARK(BM_ScoringFilter2D) GLASSFUSE_KINDS;
