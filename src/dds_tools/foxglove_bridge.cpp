@@ -65,6 +65,12 @@ foxglove::ParameterValue bridge_value(const ParameterValue& v) {
   return std::visit([](const auto& x) -> foxglove::ParameterValue { return x; }, v);
 }
 
+}  // namespace
+
+// Named, not anonymous: they are members' types of FoxgloveBridge::Impl, which has linkage (GCC's
+// -Wsubobject-linkage refuses the anonymous ones when a unity build joins this file with others).
+namespace foxglove_bridge_detail {
+
 // One fused frame as DDS delivered it: compressed (decoded on the worker) or raw.
 struct BridgeFrame {
   bool compressed = false;
@@ -82,9 +88,11 @@ struct BridgeInput {
   msg::ParameterEvent event;
 };
 
-}  // namespace
+}  // namespace foxglove_bridge_detail
 
 struct FoxgloveBridge::Impl {
+  using BridgeFrame = foxglove_bridge_detail::BridgeFrame;
+  using BridgeInput = foxglove_bridge_detail::BridgeInput;
   using PoseReader = dds::Reader<msg::PoseStamped, msg::PoseStampedPubSubType>;
   using MapReader = dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>;
   using DiagnosticsReader = dds::Reader<msg::Diagnostics, msg::DiagnosticsPubSubType>;
