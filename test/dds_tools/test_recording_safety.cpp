@@ -312,7 +312,10 @@ TEST_F(RecordingSafety, ARecordingNamesItsDatasetAndAnotherIsRefusedUnlessForceP
     return std::make_pair(dir, slurp(log));
   };
   int code = -1;
-  const auto [recorded, said] = record("of_dataset", *dataset_, 0, code);
+  // Not a structured binding: C++17 lambdas (the eval below) cannot capture one, and clang refuses.
+  const auto recording = record("of_dataset", *dataset_, 0, code);
+  const auto& recorded = recording.first;
+  const std::string& said = recording.second;
   ASSERT_EQ(code, 0) << said;
   EXPECT_EQ(io::read_dataset_id(recorded.string()), io::dataset_id(io::Dataset::open(*dataset_))) << said;
   EXPECT_NE(io::read_dataset_id(recorded.string()), io::dataset_id(io::Dataset::open(other)));
