@@ -37,9 +37,10 @@ int interop_free_port() {
   return ntohs(addr.sin_port);
 }
 
+// 300 s: under CI's ASan build, two tests at once, simulating 140 frames took more than 120 s.
 int interop_run(const std::vector<std::string>& args, const std::string& log) {
   test::ChildProcess p(args, log);
-  return p.wait_exit(std::chrono::seconds(120));
+  return p.wait_exit(std::chrono::seconds(300));
 }
 
 TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAndSetsAParameter) {
@@ -47,8 +48,9 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string sim = (dir / "sim").string(), res = (dir / "res").string();
+  // 90 frames: a window of 50 complete ones that starts within the first 30, with slack.
   ASSERT_EQ(interop_run({GLASSFUSE_CLI, "simulate", std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/vicon_handheld.yaml",
-                         "--out", sim}, (dir / "simulate.log").string()), 0);
+                         "--frames", "90", "--out", sim}, (dir / "simulate.log").string()), 0);
   ASSERT_EQ(interop_run({GLASSFUSE_CLI, "process", sim, "--out", res}, (dir / "process.log").string()), 0);
 
   const std::string domain = std::to_string(kInteropDomain);
