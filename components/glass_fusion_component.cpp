@@ -123,7 +123,8 @@ struct GlassFusionComponent::Impl {
                              [this](uint32_t width, uint32_t height, size_t bytes) {
                                return refuse_too_large(width, height, bytes);
                              },
-                             [this](const std::string& reason) { count_rejected(reason.c_str()); }});
+                             [this](const std::string& reason) { count_rejected(reason.c_str()); }},
+          options.ros2_amplitude_wait);
       return;
     }
     range_reader = std::make_unique<RangeReader>(*participant, topic(c.range_topic), "range_reader",

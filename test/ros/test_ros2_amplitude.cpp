@@ -138,6 +138,9 @@ TEST(Ros2Wire, TheNodePairsDepthAndAmplitudeByStampAndGoesOnWithoutOneThatNeverC
   GlassFusionOptions options;
   options.participant = &onboard;
   options.ros2 = ros::Ros2Topics{};
+  // Longer than the 20 ms default: on CI's loaded machine the amplitude written 50 ms before its
+  // depth reached the node more than 20 ms after it. What is tested is the pairing, not the wait.
+  options.ros2_amplitude_wait = 1s;
   GlassFusionComponent node(options);
   using ImageWriter = dds::Writer<sensor_msgs::msg::Image, sensor_msgs::msg::ImagePubSubType>;
   ImageWriter camera(camera_side, "rt/tof/depth/image_raw", "ros2_sensor_writer");

@@ -3,6 +3,7 @@
 // own worker thread (newest frame wins), publishes FusedDepth, Diagnostics and parameter events,
 // and serves parameter requests. It wires DDS to the pipeline; the algorithm stays in the library.
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <map>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "glassfuse/components/node_parameters.hpp"
+#include "glassfuse/components/ros2_wire.hpp"
 #include "glassfuse/dds/transport_options.hpp"
 #include "glassfuse/parameter_table.hpp"
 #include "glassfuse/ros/ros2_topics.hpp"
@@ -43,6 +45,8 @@ struct GlassFusionOptions {
   // glassfuse_msgs/GlassDetections; parameters, diagnostics, the compressed stream and the map stay
   // on glassfuse's topics, for its own tools.
   std::optional<ros::Ros2Topics> ros2;
+  // The ROS 2 wire: how long a depth image waits for its amplitude image (docs/ros2.md).
+  std::chrono::nanoseconds ros2_amplitude_wait = kAmplitudeWait;
 };
 
 using Counters = std::map<std::string, uint64_t>;
