@@ -198,6 +198,9 @@ std::vector<Entry> build_table() {
   t.push_back(field("reprojection.enclosed_max_fill", &P::reprojection, &ReprojectionParams::enclosed_max_fill, 0.0, 1.0,
                     "An enclosed return is glass only where at most this share of its 5x5 neighbourhood returns "
                     "(a halo is sparse; a band or sticker on the pane is a surface)"));
+  t.push_back(field("reprojection.halo_radius_factor", &P::reprojection, &ReprojectionParams::halo_radius_factor, 0.0, 20.0,
+                    "Within this many blob radii of the speckle, an enclosed return at the speckle's range is its "
+                    "halo however dense (0 = the sparse rule everywhere)"));
   t.push_back(field("map.enabled", &P::map, &MapParams::enabled, 0, 1,
                     "Remember confirmed panes in the world frame (needs poses) and fill them in later frames"));
   t.push_back(field("map.confirm_count", &P::map, &MapParams::confirm_count, 1, 100,

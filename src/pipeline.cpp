@@ -513,13 +513,17 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
     const double speckle_range =
         detection.depth_m * std::hypot((detection.pixel.x - intrinsics.cx) / intrinsics.fx,
                                        (detection.pixel.y - intrinsics.cy) / intrinsics.fy, 1.0);
-    filled += take_enclosed_returns(pane, taken_box, speckle_range, intrinsics, bounds);
+    // The halo's disc: the blob's equivalent radius (its area takes in a saturated core) times the factor.
+    const double halo_radius =
+        blob != nullptr ? params_.reprojection.halo_radius_factor * std::sqrt(blob->area_px / M_PI) : 0.0;
+    filled += take_enclosed_returns(pane, taken_box, speckle_range, detection.pixel, halo_radius, intrinsics, bounds);
   }
   out.filled_pixels = filled;
   out.region = bounds.rect();
 }
 
 uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& box, double speckle_range_m,
+                                         cv::Point2f speckle, double halo_radius_px,
                                          const CameraIntrinsics& intrinsics, PixelBounds& bounds) {
   if (box.empty()) return 0;
   // Enclosed: glass on both sides along its row and along its column; sparse: a scattered return,
@@ -539,6 +543,7 @@ uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& 
   }
   const float band = static_cast<float>(params_.circularity.depth_band_m);
   const float range = static_cast<float>(speckle_range_m);
+  const float halo_radius_sq = static_cast<float>(halo_radius_px * halo_radius_px);
   uint32_t taken = 0;
   for (int y = box.y; y < box.br().y; ++y) {
     uint8_t* m = result_.mask.ptr<uint8_t>(y);
@@ -556,8 +561,12 @@ uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& 
       const float ray_x = static_cast<float>((x - intrinsics.cx) / intrinsics.fx);
       const float path = z[x] * std::sqrt(1.f + ray_x * ray_x + ray_y * ray_y);
       // On the pane's plane, or at the speckle's own range: light the lens scattered from it.
-      if (!(pane_z > 0.f) || (std::abs(z[x] - pane_z) > band && std::abs(path - range) > band)) continue;
-      if (empty_space_.fill_of(cv::Rect(x - 2, y - 2, 5, 5)) > params_.reprojection.enclosed_max_fill) continue;
+      if (!(pane_z > 0.f)) continue;
+      const bool at_range = std::abs(path - range) <= band;
+      if (std::abs(z[x] - pane_z) > band && !at_range) continue;
+      const float dx = static_cast<float>(x) - speckle.x, dy = static_cast<float>(y) - speckle.y;
+      const bool in_halo = at_range && dx * dx + dy * dy <= halo_radius_sq;
+      if (!in_halo && empty_space_.fill_of(cv::Rect(x - 2, y - 2, 5, 5)) > params_.reprojection.enclosed_max_fill) continue;
       m[x] = 255;
       f[x] = pane_z;
       ++taken;

@@ -73,6 +73,7 @@ glassfuse:
       max_depth_m: 10.0  # m
       enclosed_returns: true  # returns enclosed by the fill on the pane or at the speckle's range are glass
       enclosed_max_fill: 0.5  # ...where at most this share of their 5x5 neighbourhood returns (sparse)
+      halo_radius_factor: 4.0  # ...or, at the speckle's range, within this many blob radii of it (its halo)
     map:  # the pane map (docs/map.md); the same in every preset
       enabled: true  # needs poses; without them nothing changes
       confirm_count: 3  # observations before a pane is drawn

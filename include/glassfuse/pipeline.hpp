@@ -107,8 +107,10 @@ class Pipeline {
                    GlassDetection& out);
   // Returns that the filled region encloses and that lie on the pane, or carry the speckle's own
   // path length (its halo): the pane is there too. Returns how many pixels it took.
+  // Within `halo_radius_px` of the speckle, those at its range are taken however dense.
   uint32_t take_enclosed_returns(const PaneDepth& pane, const cv::Rect& box, double speckle_range_m,
-                                 const CameraIntrinsics& intrinsics, PixelBounds& bounds);
+                                 cv::Point2f speckle, double halo_radius_px, const CameraIntrinsics& intrinsics,
+                                 PixelBounds& bounds);
   void write_fused(const cv::Mat& raw);
   // Stage 4 for a disk/ring pair, and for a saturated core (the disk about it); both then judge_shape.
   int patch_radius(int kernel_radius) const;

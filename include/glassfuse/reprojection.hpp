@@ -25,6 +25,10 @@ struct ReprojectionParams {
   // ...and sparse: at most this share of its 5x5 neighbourhood returns (a halo's scattered returns
   // are sparse; a band, a sticker or an object on the pane is a solid surface and is not glass).
   double enclosed_max_fill = 0.5;
+  // ...except within this many blob radii of the speckle's centre, where an enclosed return at the
+  // speckle's own range is its halo however dense: a lens's scatter falls off with the distance
+  // from the strong return, so next to it the halo is a solid ring. 0 = sparse everywhere.
+  double halo_radius_factor = 4.0;
 };
 
 // The pane through the speckle's 3D point, perpendicular to the speckle's ray.

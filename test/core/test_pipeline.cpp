@@ -123,6 +123,56 @@ TEST(Pipeline, ReturnsEnclosedOnThePaneOrAtTheSpecklesRangeAreGlassAndOthersAreN
   }
 }
 
+// A strong return's halo is solid next to it (a lens's scatter falls off with the distance): a
+// dense ring at the speckle's range within reprojection.halo_radius_factor blob radii is glass; the
+// same ring farther out is a surface at that range (a band, a sticker) and stays out.
+TEST(Pipeline, ADenseHaloNextToTheSpeckleIsGlassAndTheSameRingFartherOutIsNot) {
+  const auto& k = vga_intrinsics();
+  const cv::Point2f speckle(330.f, 230.f);
+  auto ray_norm = [&](double x, double y) { return std::hypot((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0); };
+  const double speckle_range = 2.0 * ray_norm(speckle.x, speckle.y);
+  auto ring_at = [&](double inner, double outer) {
+    cv::Mat depth = framed_pane(kPane, 2.0f);
+    cv::Mat ring(depth.size(), CV_8UC1, cv::Scalar(0));
+    for (int y = kPane.y; y < kPane.br().y; ++y) {
+      for (int x = kPane.x; x < kPane.br().x; ++x) {
+        const double r = std::hypot(x - speckle.x, y - speckle.y);
+        // 70 % of the pixels return, in diagonal streaks: a solid halo by the sparse rule (5x5 fill
+        // 0.7 > 0.5), with the gaps through which the empty region holding the speckle reaches on.
+        if (r < inner || r >= outer || (x + 2 * y) % 10 >= 7) continue;
+        depth.at<float>(y, x) = static_cast<float>(speckle_range / ray_norm(x, y));
+        ring.at<uint8_t>(y, x) = 255;
+      }
+    }
+    draw_speckle(depth, speckle, 16.f, 2.0f, 5.f);
+    return std::make_pair(depth, ring);
+  };
+  // The blob's radius is ~16 px: 4 radii reach ~64 px.
+  const auto [near_depth, near_ring] = ring_at(30, 40);
+  const auto [far_depth, far_ring] = ring_at(80, 90);
+  int far_taken_without = -1;
+  for (const double factor : {0.0, 4.0}) {
+    PipelineParameters params;
+    params.reprojection.halo_radius_factor = factor;
+    Pipeline near_pipeline(params), far_pipeline(params);
+    const PipelineResult& near = near_pipeline.process(frame_of(near_depth, 0), sonar_at(2.0, 0));
+    ASSERT_EQ(near.detections.size(), 1u) << factor;
+    const int near_taken = cv::countNonZero(near.mask & near_ring);
+    const PipelineResult& far = far_pipeline.process(frame_of(far_depth, 0), sonar_at(2.0, 0));
+    ASSERT_EQ(far.detections.size(), 1u) << factor;
+    const int far_taken = cv::countNonZero(far.mask & far_ring);
+    // The sparse rule alone takes only the streaks' edges (their 5x5 fill is under half).
+    EXPECT_LE(far_taken, cv::countNonZero(far_ring) / 5) << factor << ": a solid ring 5 radii out is a surface";
+    if (factor > 0) {
+      EXPECT_EQ(near_taken, cv::countNonZero(near_ring)) << "the solid halo next to the speckle is glass";
+      EXPECT_EQ(far_taken, far_taken_without) << "beyond the halo's disc the factor changes nothing";
+    } else {
+      EXPECT_LE(near_taken, cv::countNonZero(near_ring) / 5) << "the sparse rule alone leaves most of a solid ring";
+      far_taken_without = far_taken;
+    }
+  }
+}
+
 TEST(Pipeline, SixteenBitInputGivesSixteenBitOutputInMillimetres) {
   cv::Mat depth = framed_pane(kPane, 1.5f);
   draw_speckle(depth, {320.f, 240.f}, 16.f, 1.5f, 5.f);
