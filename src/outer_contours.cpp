@@ -24,8 +24,9 @@ void OuterContours::find(const cv::Mat& binary) {
     uint8_t* __restrict out = padded_.ptr<uint8_t>(y + 1) + 1;
     for (int x = 0; x < cols; ++x) out[x] = in[x] != 0 ? 1 : 0;
   }
-  blobs_.label(padded_, true, RunLabels::Connectivity::kEight);
-  background_.label(padded_, false, RunLabels::Connectivity::kFour);
+  bits_.set(padded_);  // both labellings read the patch from its bits
+  blobs_.label(bits_, true, RunLabels::Connectivity::kEight);
+  background_.label(bits_, false, RunLabels::Connectivity::kFour);
   blob_owner_.assign(static_cast<size_t>(blobs_.count()) + 1, -1);
   background_owner_.assign(static_cast<size_t>(background_.count()) + 1, -1);
   contour_blob_.clear();

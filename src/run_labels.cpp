@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace glassfuse {
 
@@ -27,12 +30,95 @@ void RunLabels::label(const cv::Mat& mask, bool nonzero, Connectivity connectivi
     }
   }
   row_first_run_[static_cast<size_t>(mask.rows)] = static_cast<int>(runs_.size());
+  join(mask.rows, connectivity);
+}
 
+namespace {
+
+// Sixteen pixels' bytes (pixel x + i at p[i]) to sixteen bits (pixel x + i in bit i).
+inline uint64_t run_labels_nonzero_bits16(const uint8_t* p) {
+#if defined(__SSE2__)
+  const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+  return static_cast<uint16_t>(~_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_setzero_si128())));
+#else
+  // Each byte folded onto its lowest bit, then one multiplication gathers the lowest bits into the
+  // top byte (byte i's bit, times byte 7 - i of the constant, lands on bit 56 + i; no other
+  // product reaches the top byte nor carries into it: their positions 8 i + 7 j + 7 are distinct).
+  uint64_t bits = 0;
+  for (int half = 0; half < 2; ++half) {
+    uint64_t word;
+    std::memcpy(&word, p + 8 * half, sizeof word);
+    word |= word >> 4;
+    word |= word >> 2;
+    word |= word >> 1;
+    bits |= (((word & 0x0101010101010101ull) * 0x0102040810204080ull) >> 56) << (8 * half);
+  }
+  return bits;
+#endif
+}
+
+}  // namespace
+
+void RowBits::set(const cv::Mat& mask) {
+  CV_Assert(mask.type() == CV_8UC1);
+  rows_ = mask.rows;
+  cols_ = mask.cols;
+  words_ = (mask.cols + 63) / 64;
+  const size_t needed = static_cast<size_t>(rows_) * static_cast<size_t>(words_);
+  if (bits_.size() < needed) bits_.resize(needed);
+  for (int y = 0; y < rows_; ++y) {
+    const uint8_t* in = mask.ptr<uint8_t>(y);
+    uint64_t* out = bits_.data() + static_cast<size_t>(y) * static_cast<size_t>(words_);
+    for (int w = 0; w < words_; ++w) out[w] = 0;
+    int x = 0;
+    for (; x + 16 <= cols_; x += 16) out[x / 64] |= run_labels_nonzero_bits16(in + x) << (x % 64);
+    if (x < cols_ && cols_ >= 16) {
+      // The row's last 16 pixels, shifted down to the ones not yet read: no read past the row.
+      const int left = cols_ - x;
+      out[x / 64] |= (run_labels_nonzero_bits16(in + cols_ - 16) >> (16 - left)) << (x % 64);
+    } else {
+      for (; x < cols_; ++x) out[x / 64] |= static_cast<uint64_t>(in[x] != 0) << (x % 64);
+    }
+  }
+}
+
+void RunLabels::label(const RowBits& mask, bool nonzero, Connectivity connectivity) {
+  runs_.clear();
+  row_first_run_.resize(static_cast<size_t>(mask.rows()) + 1);
+  const int words = mask.words_per_row();
+  // The bits past the row's end are not pixels: cleared, whichever kind is labelled.
+  const uint64_t last_valid = mask.cols() % 64 == 0 ? ~0ull : (1ull << (mask.cols() % 64)) - 1;
+  for (int y = 0; y < mask.rows(); ++y) {
+    row_first_run_[static_cast<size_t>(y)] = static_cast<int>(runs_.size());
+    const uint64_t* row = mask.row(y);
+    size_t open = runs_.size();  // the first run of the row not yet given its end
+    uint64_t before = 0;         // the pixel before the word's first one, in bit 0
+    for (int w = 0; w < words; ++w) {
+      uint64_t bits = nonzero ? row[w] : ~row[w];
+      if (w == words - 1) bits &= last_valid;
+      const uint64_t shifted = (bits << 1) | before;  // bit i: pixel i - 1 of the kind
+      // A run starts where a pixel of the kind follows one that is not, and ends (exclusive)
+      // where a pixel not of the kind follows one that is; runs open and close in order.
+      for (uint64_t starts = bits & ~shifted; starts != 0; starts &= starts - 1) {
+        runs_.push_back({y, w * 64 + __builtin_ctzll(starts), mask.cols(), 0});
+      }
+      for (uint64_t ends = ~bits & shifted; ends != 0; ends &= ends - 1) {
+        runs_[open++].x1 = w * 64 + __builtin_ctzll(ends);
+      }
+      before = bits >> 63;
+    }
+    // A run reaching the row's end keeps x1 = cols, as pushed.
+  }
+  row_first_run_[static_cast<size_t>(mask.rows())] = static_cast<int>(runs_.size());
+  join(mask.rows(), connectivity);
+}
+
+void RunLabels::join(int rows, Connectivity connectivity) {
   // Runs touch across rows when their columns overlap (4-connectivity) or also meet at a corner (8).
   const int reach = connectivity == Connectivity::kEight ? 1 : 0;
   parent_.resize(runs_.size());
   for (size_t i = 0; i < runs_.size(); ++i) parent_[i] = static_cast<int>(i);
-  for (int y = 1; y < mask.rows; ++y) {
+  for (int y = 1; y < rows; ++y) {
     int above = row_begin(y - 1);
     const int above_end = row_begin(y);
     for (int r = row_begin(y); r < row_begin(y + 1); ++r) {

@@ -44,6 +44,7 @@ class OuterContours {
   MatBuffer padded_buffer_, filled_buffer_;
   cv::Mat padded_;                          // the patch with a one-pixel empty border, values 0/1
   cv::Mat filled_;
+  RowBits bits_;                            // padded_ as bits
   RunLabels blobs_, background_;
   std::vector<int> contour_blob_;            // per contour, its blob's label
   std::vector<int> contour_begin_{0};        // per contour, its first point; one past the last

@@ -30,6 +30,23 @@ inline int next_of_kind(const uint8_t* row, int x, int end, bool nonzero) {
   return x;
 }
 
+// A binary image as bits: bit x % 64 of word x / 64 of row y is set where pixel (x, y) is non-zero.
+// A patch's two labellings (its blobs and its background, OuterContours) read their runs off the
+// same bits, so the patch's bytes are read once rather than once per labelling, and a run's ends
+// come from one count of trailing zeros per run rather than a scan.
+class RowBits {
+ public:
+  void set(const cv::Mat& mask);  // CV_8UC1
+  int rows() const { return rows_; }
+  int cols() const { return cols_; }
+  const uint64_t* row(int y) const { return bits_.data() + static_cast<size_t>(y) * static_cast<size_t>(words_); }
+  int words_per_row() const { return words_; }
+
+ private:
+  std::vector<uint64_t> bits_;  // grown, never shrunk
+  int rows_ = 0, cols_ = 0, words_ = 0;
+};
+
 class RunLabels {
  public:
   struct Run {
@@ -40,6 +57,8 @@ class RunLabels {
 
   // Labels the pixels of `mask` (CV_8UC1) that are non-zero (`nonzero` true) or zero (false).
   void label(const cv::Mat& mask, bool nonzero, Connectivity connectivity);
+  // The same labels (the same runs, in the same order) from the image's bits.
+  void label(const RowBits& mask, bool nonzero, Connectivity connectivity);
 
   const std::vector<Run>& runs() const { return runs_; }
   int count() const { return count_ - 1; }  // components; labels run from 1 to count()
@@ -54,6 +73,7 @@ class RunLabels {
 
  private:
   int find(int run);
+  void join(int rows, Connectivity connectivity);  // unites the runs of `rows` rows and numbers them
   std::vector<Run> runs_;
   std::vector<int> row_first_run_;  // per row, and one past the last row
   std::vector<int> parent_;         // union-find over runs

@@ -1,11 +1,13 @@
 // The run-based labelling of empty regions against cv::connectedComponents (4-connectivity): the
-// same partition of the empty pixels, the same numbering, and the same boxes after the NMS.
+// same partition of the empty pixels, the same numbering, and the same boxes after the NMS; the
+// labelling from an image's bits against the labelling from its bytes.
 #include <gtest/gtest.h>
 
 #include <map>
 #include <opencv2/imgproc.hpp>
 
 #include "glassfuse/empty_regions.hpp"
+#include "glassfuse/run_labels.hpp"
 
 namespace glassfuse {
 namespace {
@@ -53,6 +55,42 @@ TEST(EmptyRegions, LabelsEqualConnectedComponentsOnRandomMaps) {
     }
   }
   EXPECT_GT(compared, 1000);  // the maps really had many components
+}
+
+// The labelling from an image's bits (OuterContours labels each patch so) gives the runs and labels
+// of the byte scan: each kind, each connectivity, widths about the 64-bit words' ends, any non-zero
+// byte counted as set, rows of a view into a larger image; the bits reused at a smaller size.
+TEST(RunLabels, BitsGiveTheByteScansRunsAndLabels) {
+  cv::RNG rng(20261224);
+  RowBits bits;
+  int runs = 0;
+  for (const int width : {200, 1, 7, 8, 9, 63, 64, 65, 87, 127, 128, 129, 181}) {
+    for (const double p : {0.0, 0.1, 0.5, 0.9, 1.0}) {
+      cv::Mat large = random_validity(rng, {width + 3, 41}, p);
+      large.setTo(cv::Scalar(rng.uniform(2, 256)), large != 0);  // any non-zero value is set
+      const cv::Mat mask = large(cv::Rect(2, 1, width, 39));
+      bits.set(mask);
+      for (const bool nonzero : {true, false}) {
+        for (const auto connectivity : {RunLabels::Connectivity::kFour, RunLabels::Connectivity::kEight}) {
+          RunLabels from_bytes, from_bits;
+          from_bytes.label(mask, nonzero, connectivity);
+          from_bits.label(bits, nonzero, connectivity);
+          ASSERT_EQ(from_bits.runs().size(), from_bytes.runs().size()) << "width " << width << " p " << p;
+          ASSERT_EQ(from_bits.count(), from_bytes.count());
+          for (size_t i = 0; i < from_bytes.runs().size(); ++i) {
+            const RunLabels::Run &a = from_bits.runs()[i], &b = from_bytes.runs()[i];
+            ASSERT_EQ(a.y, b.y);
+            ASSERT_EQ(a.x0, b.x0) << "width " << width << " run " << i;
+            ASSERT_EQ(a.x1, b.x1) << "width " << width << " run " << i;
+            ASSERT_EQ(a.label, b.label);
+          }
+          for (int y = 0; y <= mask.rows; ++y) ASSERT_EQ(from_bits.row_begin(y), from_bytes.row_begin(y));
+          runs += static_cast<int>(from_bytes.runs().size());
+        }
+      }
+    }
+  }
+  EXPECT_GT(runs, 10000);
 }
 
 TEST(EmptyRegions, ReusedSegmenterForgetsThePreviousFrame) {
