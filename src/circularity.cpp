@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdint>
 
+#include "glassfuse/run_labels.hpp"
+#include "glassfuse/simd_clones.hpp"
+
 namespace glassfuse {
 
 namespace {
@@ -23,6 +26,21 @@ int nearest_return_d2(const cv::Mat& metric, const cv::Rect& patch, int cx, int 
       }
     }
     if (least >= 0 || h == r) return least;
+  }
+}
+
+// One row of a blob's segmentation: 255 where the return lies within `band` of `reference` or
+// (`saturated` non-null) the core is saturated, else 0. File-local so that it gets an AVX2 build
+// (twice SSE2's lanes): the loop over the patches' rows was half of measure()'s own time. The
+// same comparisons in every build, so the same bytes.
+GLASSFUSE_SIMD_CLONES void circularity_segment_row(const float* __restrict row, const uint8_t* __restrict saturated,
+                                                   int width, float reference, float band, uint8_t* __restrict out) {
+  for (int x = 0; x < width; ++x) {
+    const bool in_band = (row[x] > 0.f) & (std::abs(row[x] - reference) <= band);
+    out[x] = static_cast<uint8_t>(-static_cast<int>(in_band));  // 255 or 0, branch-free
+  }
+  if (saturated != nullptr) {
+    for (int x = 0; x < width; ++x) out[x] = saturated[x] != 0 ? uint8_t{255} : out[x];
   }
 }
 
@@ -59,19 +77,11 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   // is background.
   const float band = static_cast<float>(params_.depth_band_m);
   binary_ = binary_buffer_.view(patch.size(), CV_8UC1);
-  const int width = patch.width;  // a local: the byte rows may alias the Mat's fields
   const bool cored = !core.empty();
   for (int y = 0; y < patch.height; ++y) {
-    const float* row = metric.ptr<float>(patch.y + y) + patch.x;
-    const uint8_t* saturated = cored ? core.ptr<uint8_t>(patch.y + y) + patch.x : nullptr;
-    uint8_t* out = binary_.ptr<uint8_t>(y);
-    for (int x = 0; x < width; ++x) {
-      const bool in_band = (row[x] > 0.f) & (std::abs(row[x] - reference) <= band);
-      out[x] = static_cast<uint8_t>(-static_cast<int>(in_band));  // 255 or 0, branch-free
-    }
-    if (cored) {
-      for (int x = 0; x < width; ++x) out[x] = saturated[x] != 0 ? uint8_t{255} : out[x];
-    }
+    circularity_segment_row(metric.ptr<float>(patch.y + y) + patch.x,
+                            cored ? core.ptr<uint8_t>(patch.y + y) + patch.x : nullptr, patch.width, reference, band,
+                            binary_.ptr<uint8_t>(y));
   }
   // The outline is read at the blob's own scale: a closing of `close_radius` (a fraction of the
   // kernel that found it) fills the pixel-sized notches that low-SNR dropouts cut into a rim, which
@@ -108,18 +118,25 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
     const uint8_t* in = filled.ptr<uint8_t>(y);
     const uint8_t* ret = binary_.ptr<uint8_t>(y);
     const float* depth = metric.ptr<float>(patch.y + y) + patch.x;
+    const uint8_t* saturated = cored ? core.ptr<uint8_t>(patch.y + y) + patch.x : nullptr;
     int row_inside = 0;
     int64_t row_x = 0;
-    for (int x = local_box.x; x < local_box.br().x; ++x) {
-      if (in[x] == 0) continue;
-      ++row_inside;
-      row_x += x;
-      if (ret[x] != 0 && depth[x] > 0.f) {
-        sum_depth += depth[x];
-        ++returns;
-      } else if (cored && core.at<uint8_t>(patch.y + y, patch.x + x) != 0) {
-        ++cores;
+    // Run by run of the filled outline (skipping what lies outside it eight pixels at a time), the
+    // pixels of each run in order: the depth's sum adds the same values in the same order.
+    const int x_end = local_box.br().x;
+    for (int x0 = next_of_kind(in, local_box.x, x_end, true); x0 < x_end;) {
+      const int x1 = next_of_kind(in, x0, x_end, false);
+      row_inside += x1 - x0;
+      row_x += static_cast<int64_t>(x0 + x1 - 1) * (x1 - x0) / 2;
+      for (int x = x0; x < x1; ++x) {
+        if (ret[x] != 0 && depth[x] > 0.f) {
+          sum_depth += depth[x];
+          ++returns;
+        } else if (cored && saturated[x] != 0) {
+          ++cores;
+        }
       }
+      x0 = next_of_kind(in, x1, x_end, true);
     }
     inside += row_inside;
     sum_xi += row_x;
