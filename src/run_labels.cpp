@@ -126,10 +126,16 @@ void RunLabels::join(int rows, Connectivity connectivity) {
       while (above < above_end && runs_[static_cast<size_t>(above)].x1 + reach <= run.x0) ++above;
       // Every run above that touches this one; the last of them may also touch the next run here,
       // so `above` stays on it.
+      // Only this run's own turn unites it, so it is its own root until then, and the root it
+      // joins is then known without a search: one find per run above, not two.
+      int rr = r;
       for (int a = above; a < above_end && runs_[static_cast<size_t>(a)].x0 < run.x1 + reach; ++a) {
-        const int ra = find(a), rr = find(r);
+        const int ra = find(a);
         // The smaller index stays the root: each component's root is its first run.
-        if (ra != rr) parent_[static_cast<size_t>(std::max(ra, rr))] = std::min(ra, rr);
+        if (ra != rr) {
+          parent_[static_cast<size_t>(std::max(ra, rr))] = std::min(ra, rr);
+          rr = std::min(ra, rr);
+        }
       }
     }
   }
