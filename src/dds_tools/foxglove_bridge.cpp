@@ -1,5 +1,6 @@
 #include "glassfuse/dds_tools/foxglove_bridge.hpp"
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,7 @@
 
 #include "DiagnosticsPubSubTypes.h"
 #include "GlassMapPubSubTypes.h"
+#include "OctomapBinaryPubSubTypes.h"
 #include "ParameterPubSubTypes.h"
 #include "PoseStampedPubSubTypes.h"
 #include "glassfuse/components/compressed_conversion.hpp"
@@ -74,6 +76,8 @@ namespace foxglove_bridge_detail {
 // One fused frame as DDS delivered it: compressed (decoded on the worker) or raw.
 struct BridgeFrame {
   bool compressed = false;
+  int64_t published_ns = 0;  // the node's DataWriter's source_timestamp (0: not known)
+  int64_t received_ns = 0;   // the bridge's listener had it (wall clock)
   msg::CompressedFusedDepth packed;
   msg::FusedDepth fused;
 };
@@ -81,9 +85,10 @@ struct BridgeFrame {
 // One sample for the worker, in arrival order. A kFrame only says a frame waits in the frames'
 // hand-off (newest wins); the others carry their sample, which is never superseded.
 struct BridgeInput {
-  enum class Kind { kNone, kFrame, kPose, kMap, kDiagnostics, kEvent } kind = Kind::kNone;
+  enum class Kind { kNone, kFrame, kPose, kMap, kDiagnostics, kEvent, kOctomap } kind = Kind::kNone;
   msg::PoseStamped pose;
   msg::GlassMap map;
+  msg::OctomapBinary octomap;
   msg::Diagnostics diagnostics;
   msg::ParameterEvent event;
 };
@@ -97,6 +102,7 @@ struct FoxgloveBridge::Impl {
   using MapReader = dds::Reader<msg::GlassMap, msg::GlassMapPubSubType>;
   using DiagnosticsReader = dds::Reader<msg::Diagnostics, msg::DiagnosticsPubSubType>;
   using EventReader = dds::Reader<msg::ParameterEvent, msg::ParameterEventPubSubType>;
+  using OctomapReader = dds::Reader<msg::OctomapBinary, msg::OctomapBinaryPubSubType>;
 
   Impl(foxglove::ServerOptions server_options, const FoxgloveBridgeOptions& o)
       : options(o),
@@ -135,7 +141,13 @@ struct FoxgloveBridge::Impl {
     status_channel = server->add_channel(bridge_json_channel(
         "/glassfuse/bridge", "glassfuse.BridgeStatus",
         {{"frames", {{"type", "integer"}}}, {"missing", {{"type", "integer"}}}, {"late", {{"type", "integer"}}},
-         {"undecodable", {{"type", "integer"}}}, {"latency_ms", {{"type", "number"}}}, {"clients", {{"type", "array"}}}}));
+         {"undecodable", {{"type", "integer"}}}, {"latency_ms", {{"type", "number"}}}, {"occupancy_maps", {{"type", "integer"}}},
+         {"clients", {{"type", "array"}}}}));
+
+    timing_channel = server->add_channel(bridge_json_channel(
+        "/glassfuse/bridge/frames", "glassfuse.BridgeFrameTiming",
+        {{"header", {{"type", "object"}}}, {"published_ms", {{"type", "number"}}}, {"received_ms", {{"type", "number"}}},
+         {"taken_ms", {{"type", "number"}}}, {"depth_queued_ms", {{"type", "number"}}}, {"queued_ms", {{"type", "number"}}}}));
 
     // The worker: every sample in arrival order, the bridge's status once a second. It serves no
     // parameters of its own (the node's go through ParameterClient on the server's thread).
@@ -173,17 +185,29 @@ struct FoxgloveBridge::Impl {
       server->remove_channel(pose_channel);  // not advertised: a channel that can never carry anything
       server->remove_channel(tf_channel);
     }
+    // The mapper's octree (transient local: the newest one also when the mapper ran before the
+    // bridge). Its channels are advertised with the first map: without a mapper there are none.
+    try {
+      octomap = std::make_unique<OctomapReader>(participant, topic(o.octomap_topic), "octomap_reader",
+                                                [this](msg::OctomapBinary&& m) {
+                                                  offer(BridgeInput::Kind::kOctomap, &BridgeInput::octomap, m);
+                                                });
+    } catch (const dds::DdsError& e) {
+      std::fprintf(stderr, "foxglove: no occupancy map (%s)\n", e.what());
+    }
     FusedSubscriptionOptions source{topic(o.raw ? o.topics.fused_topic : o.topics.compressed_topic), !o.raw, false};
     // The listener only counts and hands the frame over; decoding and encoding run on the worker.
     fused = std::make_unique<FusedSubscription>(
         participant, source,
         [this](msg::FusedDepth&& f, size_t, const std::string&) {
           BridgeFrame frame;
+          stamp_arrival(frame);
           std::swap(frame.fused, f);
           offer_frame(frame);
         },
         [this](msg::CompressedFusedDepth&& c, const std::string&) {
           BridgeFrame frame;
+          stamp_arrival(frame);
           frame.compressed = true;
           std::swap(frame.packed, c);
           offer_frame(frame);
@@ -197,6 +221,7 @@ struct FoxgloveBridge::Impl {
     // meanwhile only waits in the stopped worker's hand-off.
     pose.reset();
     map.reset();
+    octomap.reset();
     diagnostics.reset();
     events.reset();
     worker->stop();
@@ -205,6 +230,13 @@ struct FoxgloveBridge::Impl {
   }
 
   // --- DDS listener threads: count, hand over, wake the worker. ---
+
+  // When the node wrote the frame and when it came: the per-frame timing channel's first two
+  // points. A frame delivered while the subscription is still being made has no writer time.
+  void stamp_arrival(BridgeFrame& frame) {
+    frame.received_ns = msg_conversion::wall_clock_ns();
+    if (subscribed.load(std::memory_order_acquire)) frame.published_ns = fused->source_timestamp_ns();
+  }
 
   void offer_frame(BridgeFrame& frame) {
     {
@@ -225,6 +257,7 @@ struct FoxgloveBridge::Impl {
         case BridgeInput::Kind::kPose: ++counts.poses; break;
         case BridgeInput::Kind::kMap: ++counts.maps; break;
         case BridgeInput::Kind::kDiagnostics: ++counts.diagnostics; break;
+        case BridgeInput::Kind::kOctomap: ++counts.octomaps; break;
         default: break;
       }
     }
@@ -261,14 +294,17 @@ struct FoxgloveBridge::Impl {
           std::lock_guard<std::mutex> lock(mutex);
           if (!frames.pop(working_frame)) return;  // taken with an earlier token already
         }
+        const int64_t taken_ns = msg_conversion::wall_clock_ns();
         if (working_frame.compressed && !decode(working_frame)) return;
         on_fused(working_frame.fused);
+        publish_timing(working_frame, taken_ns);
         break;
       }
       case BridgeInput::Kind::kPose: on_pose(in.pose); break;
       case BridgeInput::Kind::kMap: on_map(in.map); break;
       case BridgeInput::Kind::kDiagnostics: on_diagnostics(in.diagnostics); break;
       case BridgeInput::Kind::kEvent: on_event(in.event); break;
+      case BridgeInput::Kind::kOctomap: on_octomap(in.octomap); break;
       case BridgeInput::Kind::kNone: break;
     }
   }
@@ -342,6 +378,7 @@ struct FoxgloveBridge::Impl {
       fused_image.header().frame_id(options.channels.frame_id);
       publish_cdr(fused_channel, stamp, ros::encode_cdr(fused_image));
     }
+    depth_queued_ns = msg_conversion::wall_clock_ns();
     if (server->has_subscribers(mask_channel)) {
       ros::fill_glass_mask_image(f, mask_image);
       mask_image.header().frame_id(options.channels.frame_id);
@@ -357,6 +394,24 @@ struct FoxgloveBridge::Impl {
                                             options.sonar_max_range, options.scene)
                       .cdr);
     }
+  }
+
+  // Where a frame's time went, per frame, in ms after its stamp (the sensor's time): the node wrote
+  // it, the bridge's listener had it, the worker took it, its depth image was queued to the clients,
+  // all its channels were. A client subtracts `published_ms` from its own receipt (same clock):
+  // node publish -> client, without the replay -> node hop and the node's processing.
+  void publish_timing(const BridgeFrame& frame, int64_t taken_ns) {
+    if (!server->has_subscribers(timing_channel)) return;
+    const int64_t stamp = msg_conversion::to_nanoseconds(frame.fused.header().stamp());
+    auto after = [stamp](int64_t t) { return t > 0 ? json(static_cast<double>(t - stamp) * 1e-6) : json(nullptr); };
+    const auto& s = frame.fused.header().stamp();
+    publish_json(timing_channel, static_cast<uint64_t>(stamp),
+                 {{"header", {{"stamp", {{"sec", s.sec()}, {"nanosec", s.nanosec()}}}, {"seq", frame.fused.header().seq()}}},
+                  {"published_ms", after(frame.published_ns)},
+                  {"received_ms", after(frame.received_ns)},
+                  {"taken_ms", after(taken_ns)},
+                  {"depth_queued_ms", after(depth_queued_ns)},
+                  {"queued_ms", after(msg_conversion::wall_clock_ns())}});
   }
 
   void on_pose(const msg::PoseStamped& p) {
@@ -389,6 +444,44 @@ struct FoxgloveBridge::Impl {
     }
     publish_json(map_channel, static_cast<uint64_t>(msg_conversion::to_nanoseconds(m.header().stamp())),
                  {{"seq", m.header().seq()}, {"revision", m.revision()}, {"panes", panes}});
+  }
+
+  // The octree as record --mcap writes it: octomap_msgs/Octomap and its occupied voxels as a
+  // CUBE_LIST. Both channels appear with the first map that reads; data that does not read as an
+  // octree is counted, not sent.
+  void on_octomap(const msg::OctomapBinary& o) {
+    const std::string data(o.data().begin(), o.data().end());
+    std::vector<scene::SceneVoxel> voxels;
+    try {
+      voxels = scene_voxels(data, o.resolution());
+    } catch (const std::invalid_argument& e) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (counts.octomaps_refused++ == 0) std::fprintf(stderr, "foxglove: occupancy map seq %llu refused: %s\n",
+                                                       static_cast<unsigned long long>(o.header().seq()), e.what());
+      return;
+    }
+    if (!occupancy_advertised) {
+      occupancy_channel = server->add_channel(bridge_scene_channel(options.scene.occupancy, "visualization_msgs/msg/MarkerArray"));
+      octree_channel = server->add_channel(bridge_scene_channel(options.scene.octomap, "octomap_msgs/msg/Octomap"));
+      occupancy_advertised = true;
+    }
+    const int64_t t = msg_conversion::to_nanoseconds(o.header().stamp());
+    occupancy_pending = {scene::occupancy_markers_message(voxels, o.resolution(), t, options.scene),
+                         scene::octomap_message(data, o.resolution(), t, options.scene)};
+    occupancy_unsent = {true, true};
+    send_occupancy();
+  }
+
+  // The mapper writes a map only when it changed (at most once a second): the newest one waits
+  // here until its channel has a subscriber (a client subscribes after the advertisement that the
+  // first map brought), so a viewer sees the map without waiting for the next change.
+  void send_occupancy() {
+    const foxglove::ChannelId ids[2] = {occupancy_channel, octree_channel};
+    for (size_t i = 0; i < 2; ++i) {
+      if (!occupancy_unsent[i] || !server->has_subscribers(ids[i])) continue;
+      publish_cdr(ids[i], static_cast<uint64_t>(occupancy_pending[i].stamp_ns), occupancy_pending[i].cdr);
+      occupancy_unsent[i] = false;
+    }
   }
 
   void on_diagnostics(const msg::Diagnostics& d) {
@@ -442,6 +535,7 @@ struct FoxgloveBridge::Impl {
   }
 
   void publish_status() {
+    if (occupancy_advertised) send_occupancy();
     const auto c = snapshot();
     json clients = json::array();
     for (const auto& s : server->clients()) {
@@ -456,7 +550,8 @@ struct FoxgloveBridge::Impl {
                  {{"frames", c.frames}, {"missing", c.loss.missing}, {"late", c.loss.late},
                   {"undecodable", c.undecodable}, {"latency_ms", bridge_number(latency)},
                   {"clients_dropped", c.server.dropped}, {"superseded", c.superseded},
-                  {"queue_dropped", c.queue_dropped}, {"clients", clients}});
+                  {"queue_dropped", c.queue_dropped}, {"occupancy_maps", c.octomaps},
+                  {"occupancy_refused", c.octomaps_refused}, {"clients", clients}});
   }
 
   FoxgloveBridgeOptions options;
@@ -466,18 +561,24 @@ struct FoxgloveBridge::Impl {
   std::unique_ptr<foxglove::Server> server;
   foxglove::ChannelId fused_channel = 0, mask_channel = 0, pose_channel = 0, map_channel = 0,
                       diagnostics_channel = 0, status_channel = 0, detections_channel = 0, tf_channel = 0,
-                      pane_markers_channel = 0, sonar_channel = 0, diagnostic_array_channel = 0;
+                      pane_markers_channel = 0, sonar_channel = 0, diagnostic_array_channel = 0, timing_channel = 0;
   mutable std::mutex mutex;
   FoxgloveBridgeCounts counts;  // under mutex
   double last_latency_ms = NAN;  // under mutex
   Handoff<BridgeFrame> frames{1};  // under mutex: newest wins
   BridgeFrame working_frame;  // worker thread only
+  bool occupancy_advertised = false;  // worker thread only, as the four below
+  foxglove::ChannelId occupancy_channel = 0, octree_channel = 0;
+  std::array<scene::SceneMessage, 2> occupancy_pending;  // the newest map's markers and octree
+  std::array<bool, 2> occupancy_unsent{{false, false}};
+  int64_t depth_queued_ns = 0;  // worker thread only: the current frame's depth image went to the clients
   msg_conversion::FusedDecompressor decompressor;  // worker thread only
   sensor_msgs::msg::Image fused_image, mask_image;  // worker thread only
   std::unique_ptr<ProcessWorker<BridgeInput>> worker;  // before the readers, which offer to it
   std::unique_ptr<EventReader> events;
   std::unique_ptr<DiagnosticsReader> diagnostics;
   std::unique_ptr<MapReader> map;
+  std::unique_ptr<OctomapReader> octomap;
   std::unique_ptr<PoseReader> pose;
   std::unique_ptr<FusedSubscription> fused;
   std::atomic<bool> subscribed{false};  // `fused` is made (the worker's status reads it)

@@ -144,6 +144,11 @@ size_t FusedSubscription::undecodable() const {
   return impl_->undecodable;
 }
 
+int64_t FusedSubscription::source_timestamp_ns() const {
+  if (impl_->raw) return impl_->raw->source_timestamp_ns();
+  return impl_->compressed ? impl_->compressed->source_timestamp_ns() : 0;
+}
+
 bool FusedSubscription::wait_for_publisher(std::chrono::milliseconds timeout) const {
   if (impl_->ros2_detections) {
     return impl_->ros2_depth->wait_for_writers(1, timeout) && impl_->ros2_mask->wait_for_writers(1, timeout) &&

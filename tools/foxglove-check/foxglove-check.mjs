@@ -35,6 +35,11 @@ const stamps = {}; // topic -> [header stamp ns as string]
 const latencies = []; // ms, per fused frame
 const latencyByStamp = new Map(); // stamp -> ms, to subtract the node's processing (from the detections)
 const processingByStamp = new Map(); // stamp -> ms
+const timingByStamp = new Map(); // stamp -> the bridge's /glassfuse/bridge/frames message
+// The wall clock in ms with sub-ms resolution (Date.now() has whole ms): the bridge's and the node's
+// times are on the same machine's clock.
+const nowMs = () => performance.timeOrigin + performance.now();
+const stampMs = (stamp) => Number(BigInt(stamp) / 1000n) / 1000;
 
 function decoderFor(channel) {
   if (channel.encoding === "cdr" && channel.schemaEncoding === "ros2msg") {
@@ -76,6 +81,23 @@ function finish(code) {
   after.sort((a, b) => a - b);
   const q = (x) => (after.length ? after[Math.min(after.length - 1, Math.floor(x * after.length))] : null);
   summary.afterProcessingMs = { count: after.length, p50: q(0.5), p99: q(0.99), max: after.at(-1) ?? null };
+  // From the bridge's per-frame times (ms after the stamp): node publish -> this client, and its parts.
+  const stats = (values) => {
+    const v = values.filter((x) => typeof x === "number" && Number.isFinite(x)).sort((a, b) => a - b);
+    const at = (x) => (v.length ? v[Math.min(v.length - 1, Math.floor(x * v.length))] : null);
+    return { count: v.length, p50: at(0.5), p99: at(0.99), max: v.at(-1) ?? null };
+  };
+  const timed = [...latencyByStamp].filter(([s]) => timingByStamp.has(s)).map(([s, ms]) => [timingByStamp.get(s), ms]);
+  const part = (f) => stats(timed.map(([t, ms]) => f(t, ms)));
+  const gap = (a, b) => (t) => (t[a] == null || t[b] == null ? null : t[b] - t[a]);
+  summary.nodePublishMs = {
+    toClient: part((t, ms) => (t.published_ms == null ? null : ms - t.published_ms)),
+    ddsToBridge: part(gap("published_ms", "received_ms")),
+    handoff: part(gap("received_ms", "taken_ms")),
+    decodeEncode: part(gap("taken_ms", "depth_queued_ms")),
+    websocket: part((t, ms) => (t.depth_queued_ms == null ? null : ms - t.depth_queued_ms)),
+    stampToPublish: part((t) => t.published_ms),
+  };
   // uint64 fields decode as BigInt, which JSON has no spelling for: a number.
   console.log(JSON.stringify(summary, (k, v) => (typeof v === "bigint" ? Number(v) : v)));
   process.exit(code);
@@ -140,10 +162,11 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
     if (stamp) (stamps[r.entry.topic] ??= []).push(stamp);
     // Latency from the frame's stamp (the sensor's publish time on the wall clock) to this client.
     if (stamp && r.entry.topic === "/glassfuse/fused_depth") {
-      const ms = Number(BigInt(Date.now()) * 1000000n - BigInt(stamp)) / 1e6;
+      const ms = nowMs() - stampMs(stamp);
       latencies.push(ms);
       latencyByStamp.set(stamp, ms);
     }
+    if (stamp && r.entry.topic === "/glassfuse/bridge/frames") timingByStamp.set(stamp, message);
     if (stamp && r.entry.topic === "/glassfuse/detections") processingByStamp.set(stamp, message.processing_us / 1000);
     // Keep the last message, images without their pixels.
     if (message && typeof message === "object" && "data" in message && message.data?.length > 64) {

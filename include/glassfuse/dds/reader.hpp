@@ -47,6 +47,10 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   int matched() const { return matched_.load(); }
   unsigned long long lost() const { return lost_.load(); }  // samples the middleware reports lost
   unsigned long long rejected() const { return rejected_.load(); }  // refused for lack of resources
+  // The writer's source_timestamp (wall clock, ns) of the sample being handed to the callback: its
+  // DataWriter's write() time, to measure publish -> receipt on one machine's clock. Listener
+  // thread only, from within the callback.
+  int64_t source_timestamp_ns() const { return source_timestamp_ns_; }
 
   bool wait_for_writers(int count, std::chrono::milliseconds timeout) const {
     const auto until = std::chrono::steady_clock::now() + timeout;
@@ -69,6 +73,8 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      source_timestamp_ns_ = static_cast<int64_t>(info.source_timestamp.seconds()) * 1000000000LL +
+                             static_cast<int64_t>(info.source_timestamp.nanosec());
       if (on_message_) on_message_(std::move(scratch_));
       if (on_sourced_) {
         std::ostringstream guid;
@@ -100,6 +106,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   std::function<void()> on_deadline_missed_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   Message scratch_;
+  int64_t source_timestamp_ns_ = 0;  // listener thread only
   std::atomic<int> matched_{0};
   std::atomic<unsigned long long> lost_{0};
   std::atomic<unsigned long long> rejected_{0};

@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "glassfuse/components/mapper_parameters.hpp"
 #include "glassfuse/components/node_parameters.hpp"
 #include "glassfuse/dds/transport_options.hpp"
 #include "glassfuse/dds_tools/seq_gap_counter.hpp"
@@ -30,6 +31,7 @@ struct FoxgloveBridgeOptions {
   dds::TransportOptions transport;
   bool raw = false;                  // the raw FusedDepth topic (best effort) instead of the compressed one
   ComponentParameters topics;        // the node's topic names (namespace applied by node_namespace)
+  std::string octomap_topic = MapperParameters{}.octomap_topic;  // the mapper's OctomapBinary
   std::string node_namespace;
   std::string node = "/glassfuse";   // the parameter service's node
   std::chrono::milliseconds parameter_timeout{3000};
@@ -42,6 +44,8 @@ struct FoxgloveBridgeOptions {
 struct FoxgloveBridgeCounts {
   uint64_t frames = 0;               // fused frames received from DDS
   uint64_t poses = 0, maps = 0, diagnostics = 0;
+  uint64_t octomaps = 0;             // the mapper's occupancy maps received
+  uint64_t octomaps_refused = 0;     // not readable as an octree: not sent
   uint64_t poses_refused = 0;        // not finite or not a unit quaternion: no transform sent
   uint64_t superseded = 0;           // fused frames replaced by a newer one before the worker took them
   uint64_t queue_dropped = 0;        // poses, maps, diagnostics, parameter events dropped: the worker's

@@ -50,6 +50,9 @@ class FusedSubscription {
   size_t undecodable() const;  // compressed messages that did not decode (corrupt, unknown format);
                                // ROS 2 frames whose three parts did not fit together
   bool wait_for_publisher(std::chrono::milliseconds timeout) const;
+  // The node's publish time (its DataWriter's source_timestamp, wall clock ns) of the frame being
+  // handed to a callback: call from within the callback only. 0 on the ROS 2 wire (three samples).
+  int64_t source_timestamp_ns() const;
 
  private:
   struct Impl;
