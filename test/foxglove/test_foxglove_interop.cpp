@@ -1,6 +1,6 @@
 // `glassfuse foxglove` against an independent client (tools/foxglove-check: @foxglove/ws-protocol
 // with @foxglove/rosmsg2-serialization, installed by scripts/install-deps), fed by a replayed
-// flight: the node, the bridge and the replay as processes on loopback DDS (domain 187), the
+// flight: the node, the bridge and the replay as processes on loopback DDS (domains 187, 189), the
 // WebSocket on 127.0.0.1. A second client subscribes to everything and never reads.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -14,6 +14,7 @@
 #include <regex>
 #include <set>
 
+#include "glassfuse/occupancy/occupancy_parameters.hpp"
 #include "glassfuse/io/map_file.hpp"
 #include "support/child_process.hpp"
 
@@ -23,6 +24,7 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 constexpr int kInteropDomain = 187;
+constexpr int kInteropRawDomain = 189;
 
 // A port nothing listens on now (the kernel's choice for port 0, released again).
 int interop_free_port() {
@@ -35,6 +37,47 @@ int interop_free_port() {
   ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
   ::close(fd);
   return ntohs(addr.sin_port);
+}
+
+// The channels every bridge advertises (compressed or raw stream), with their encoding and schema.
+const std::map<std::string, std::pair<std::string, std::string>>& interop_channels() {
+  static const std::map<std::string, std::pair<std::string, std::string>> channels = {
+      {"/glassfuse/fused_depth", {"cdr", "sensor_msgs/msg/Image"}},
+      {"/glassfuse/glass_mask", {"cdr", "sensor_msgs/msg/Image"}},
+      {"/tof/pose", {"cdr", "geometry_msgs/msg/PoseStamped"}},
+      {"/glassfuse/pane_map/json", {"json", "glassfuse.GlassMap"}},
+      {"/glassfuse/diagnostics", {"json", "glassfuse.Diagnostics"}},
+      {"/glassfuse/bridge", {"json", "glassfuse.BridgeStatus"}},
+      {"/glassfuse/bridge/frames", {"json", "glassfuse.BridgeFrameTiming"}},
+      {"/glassfuse/detections", {"cdr", "glassfuse_msgs/msg/GlassDetections"}},
+      {"/tf", {"cdr", "tf2_msgs/msg/TFMessage"}},
+      {"/glassfuse/pane_map", {"cdr", "visualization_msgs/msg/MarkerArray"}},
+      {"/sonar/cone", {"cdr", "visualization_msgs/msg/Marker"}},
+      {"/diagnostics", {"cdr", "diagnostic_msgs/msg/DiagnosticArray"}}};
+  return channels;
+}
+
+// Each expected channel advertised with its schema, at least one message, none undecodable.
+void interop_expect_channels(const json& channels, const std::map<std::string, std::pair<std::string, std::string>>& expected) {
+  for (const auto& [topic, e] : expected) {
+    ASSERT_TRUE(channels.contains(topic)) << topic << " not advertised: " << channels.dump();
+    EXPECT_EQ(channels[topic]["encoding"], e.first) << topic;
+    EXPECT_EQ(channels[topic]["schemaName"], e.second) << topic;
+    EXPECT_EQ(channels[topic]["decodeErrors"], 0) << topic;
+    EXPECT_GT(channels[topic]["count"].get<int>(), 0) << topic;
+  }
+}
+
+// The checker prints one JSON line last.
+json interop_summary(const std::string& out) {
+  return json::parse(out.substr(out.rfind("\n{") == std::string::npos ? 0 : out.rfind("\n{") + 1));
+}
+
+// The bridge's last line: frames from DDS, superseded, other samples dropped, slow-client drops.
+std::smatch interop_bridge_counts(const std::string& bridge_out) {
+  std::smatch m;
+  std::regex_search(bridge_out, m, std::regex(R"(foxglove: (\d+) frames from DDS .*, (\d+) superseded, (\d+) other samples dropped, .* (\d+) messages dropped for slow clients)"));
+  return m;
 }
 
 // 300 s: under CI's ASan build, two tests at once, simulating 140 frames took more than 120 s.
@@ -68,33 +111,19 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
   ASSERT_EQ(check.wait_exit(std::chrono::seconds(100)), 0) << check.output();
   ASSERT_EQ(bridge.stop(std::chrono::seconds(10)), 0) << bridge.output();
 
-  // The checker prints one JSON line last.
-  const std::string out = check.output();
-  const json summary = json::parse(out.substr(out.rfind("\n{") == std::string::npos ? 0 : out.rfind("\n{") + 1));
+  const json summary = interop_summary(check.output());
   EXPECT_TRUE(summary["errors"].empty()) << summary["errors"].dump();
   EXPECT_EQ(summary["serverInfo"]["capabilities"], json::array({"parameters", "parametersSubscribe"}));
 
   // Every advertised channel, its schema, and every message of it decoded.
   const auto& channels = summary["channels"];
-  const std::map<std::string, std::pair<std::string, std::string>> expected = {
-      {"/glassfuse/fused_depth", {"cdr", "sensor_msgs/msg/Image"}},
-      {"/glassfuse/glass_mask", {"cdr", "sensor_msgs/msg/Image"}},
-      {"/tof/pose", {"cdr", "geometry_msgs/msg/PoseStamped"}},
-      {"/glassfuse/pane_map/json", {"json", "glassfuse.GlassMap"}},
-      {"/glassfuse/diagnostics", {"json", "glassfuse.Diagnostics"}},
-      {"/glassfuse/bridge", {"json", "glassfuse.BridgeStatus"}},
-      {"/glassfuse/detections", {"cdr", "glassfuse_msgs/msg/GlassDetections"}},
-      {"/tf", {"cdr", "tf2_msgs/msg/TFMessage"}},
-      {"/glassfuse/pane_map", {"cdr", "visualization_msgs/msg/MarkerArray"}},
-      {"/sonar/cone", {"cdr", "visualization_msgs/msg/Marker"}},
-      {"/diagnostics", {"cdr", "diagnostic_msgs/msg/DiagnosticArray"}}};
-  for (const auto& [topic, e] : expected) {
-    ASSERT_TRUE(channels.contains(topic)) << topic << " not advertised: " << channels.dump();
-    EXPECT_EQ(channels[topic]["encoding"], e.first) << topic;
-    EXPECT_EQ(channels[topic]["schemaName"], e.second) << topic;
-    EXPECT_EQ(channels[topic]["decodeErrors"], 0) << topic;
-    EXPECT_GT(channels[topic]["count"].get<int>(), 0) << topic;
-  }
+  interop_expect_channels(channels, interop_channels());
+  // No mapper ran: no occupancy channels.
+  EXPECT_FALSE(channels.contains("/glassfuse/occupancy")) << channels.dump();
+  EXPECT_FALSE(channels.contains("/glassfuse/octomap")) << channels.dump();
+  // Node publish -> client from the writer's time the bridge sent per frame: every frame has it.
+  EXPECT_GE(summary["nodePublishMs"]["toClient"]["count"].get<int>(), 50) << summary["nodePublishMs"].dump();
+  EXPECT_GT(summary["nodePublishMs"]["toClient"]["p50"].get<double>(), 0) << summary["nodePublishMs"].dump();
   // 50 consecutive frames at least, each with its mask, detections, pose and exactly one transform of
   // the same stamp.
   const auto& stamps = summary["stamps"];
@@ -156,12 +185,79 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
   // those a newer frame superseded before the bridge's worker took them (newest wins), and the
   // bridge's worker dropped no pose, map or diagnostics.
   const std::string bridge_out = bridge.output();
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(bridge_out, m, std::regex(R"(foxglove: (\d+) frames from DDS .*, (\d+) superseded, (\d+) other samples dropped, .* (\d+) messages dropped for slow clients)")))
-      << bridge_out;
+  const std::smatch m = interop_bridge_counts(bridge_out);
+  ASSERT_FALSE(m.empty()) << bridge_out;
   EXPECT_EQ(channels["/glassfuse/fused_depth"]["count"].get<int>(), std::stoi(m[1]) - std::stoi(m[2])) << bridge_out;
   EXPECT_EQ(std::stoi(m[3]), 0) << bridge_out;
   EXPECT_GT(std::stoi(m[4]), 0) << bridge_out;
+  node.stop(std::chrono::seconds(10));
+}
+
+// The raw FusedDepth stream (--raw) and a mapper: the same channels as on the compressed stream,
+// every frame the bridge took from DDS delivered, and the mapper's occupancy on the channels record
+// --mcap writes it to (/glassfuse/occupancy, /glassfuse/octomap), advertised once a map came.
+TEST(FoxgloveInterop, TheRawStreamCarriesTheSameChannelsAndAMappersOccupancyIsServed) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "foxglove_interop_raw";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string sim = (dir / "sim").string();
+  ASSERT_EQ(interop_run({GLASSFUSE_CLI, "simulate", std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/vicon_handheld.yaml",
+                         "--frames", "60", "--out", sim}, (dir / "simulate.log").string()), 0);
+  const std::string domain = std::to_string(kInteropRawDomain);
+  const std::string port = std::to_string(interop_free_port());
+  test::ChildProcess node({GLASSFUSE_CLI, "node", "--localhost", "--domain", domain}, (dir / "node.log").string());
+  ASSERT_TRUE(node.wait_for_output("node /glassfuse on domain", std::chrono::seconds(20))) << node.output();
+  test::ChildProcess mapper({GLASSFUSE_CLI, "mapper", "--localhost", "--domain", domain}, (dir / "mapper.log").string());
+  ASSERT_TRUE(mapper.wait_for_output("on domain", std::chrono::seconds(20))) << mapper.output();
+  test::ChildProcess bridge({GLASSFUSE_CLI, "foxglove", "--raw", "--localhost", "--domain", domain, "--port", port},
+                            (dir / "bridge.log").string());
+  ASSERT_TRUE(bridge.wait_for_output("serving ws://127.0.0.1:" + port + " (domain " + domain + ", raw stream)",
+                                     std::chrono::seconds(20))) << bridge.output();
+  test::ChildProcess check({GLASSFUSE_NODE, GLASSFUSE_FOXGLOVE_CHECK, "ws://127.0.0.1:" + port, "--frames", "30",
+                            "--timeout", "100"},
+                           (dir / "check.log").string());
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // DDS discovery: node, mapper, bridge, replay
+  ASSERT_EQ(interop_run({GLASSFUSE_CLI, "replay", sim, "--localhost", "--domain", domain}, (dir / "replay.log").string()), 0);
+  ASSERT_EQ(check.wait_exit(std::chrono::seconds(100)), 0) << check.output();
+  ASSERT_EQ(bridge.stop(std::chrono::seconds(10)), 0) << bridge.output();
+
+  const json summary = interop_summary(check.output());
+  EXPECT_TRUE(summary["errors"].empty()) << summary["errors"].dump();
+  EXPECT_EQ(summary["serverInfo"]["metadata"]["stream"], "raw");
+  const auto& channels = summary["channels"];
+  auto expected = interop_channels();
+  expected["/glassfuse/occupancy"] = {"cdr", "visualization_msgs/msg/MarkerArray"};
+  expected["/glassfuse/octomap"] = {"cdr", "octomap_msgs/msg/Octomap"};
+  interop_expect_channels(channels, expected);
+  const std::string bridge_out = bridge.output();
+  const std::smatch m = interop_bridge_counts(bridge_out);
+  ASSERT_FALSE(m.empty()) << bridge_out;
+  EXPECT_EQ(channels["/glassfuse/fused_depth"]["count"].get<int>(), std::stoi(m[1]) - std::stoi(m[2])) << bridge_out;
+  EXPECT_GE(channels["/glassfuse/fused_depth"]["count"].get<int>(), 30);
+  EXPECT_EQ(channels["/glassfuse/fused_depth"]["last"]["encoding"], "16UC1");
+
+  // The occupancy as the layout's 3D panel draws it: DELETEALL, then one CUBE_LIST of voxels of
+  // the mapper's (default) resolution in the world frame; and the octree as octomap_msgs has it.
+  const double resolution = occupancy::OccupancyParams{}.resolution_m;
+  const json markers = channels["/glassfuse/occupancy"]["last"]["markers"];
+  ASSERT_EQ(markers.size(), 2u) << markers.dump().substr(0, 2000);
+  EXPECT_EQ(markers[0]["action"], 3);  // DELETEALL
+  EXPECT_EQ(markers[1]["type"], 6);    // CUBE_LIST
+  EXPECT_EQ(markers[1]["header"]["frame_id"], "world");
+  EXPECT_DOUBLE_EQ(markers[1]["scale"]["x"].get<double>(), resolution);
+  EXPECT_GT(markers[1]["points"].size(), 100u);
+  EXPECT_EQ(markers[1]["points"].size(), markers[1]["colors"].size());
+  const json octree = channels["/glassfuse/octomap"]["last"];
+  EXPECT_EQ(octree["id"], "OcTree");
+  EXPECT_EQ(octree["binary"], true);
+  EXPECT_DOUBLE_EQ(octree["resolution"].get<double>(), resolution);
+  EXPECT_EQ(octree["header"]["frame_id"], "world");
+  // The octree's stamp is a frame's of the flight: the map was live, not from an earlier run.
+  const std::vector<std::string> fused = summary["stamps"]["/glassfuse/fused_depth"];
+  const std::vector<std::string> octree_stamps = summary["stamps"]["/glassfuse/octomap"];
+  ASSERT_FALSE(octree_stamps.empty());
+  EXPECT_NE(std::find(fused.begin(), fused.end(), octree_stamps.back()), fused.end()) << octree_stamps.back();
+  mapper.stop(std::chrono::seconds(10));
   node.stop(std::chrono::seconds(10));
 }
 
