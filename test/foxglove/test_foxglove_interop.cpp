@@ -1,6 +1,6 @@
 // `glassfuse foxglove` against an independent client (tools/foxglove-check: @foxglove/ws-protocol
 // with @foxglove/rosmsg2-serialization, installed by scripts/install-deps), fed by a replayed
-// flight: the node, the bridge and the replay as processes on loopback DDS (domains 187, 189), the
+// flight: the node, the bridge and the replay as processes on loopback DDS (domains 187, 189, 194), the
 // WebSocket on 127.0.0.1. A second client subscribes to everything and never reads.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -25,6 +25,7 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 constexpr int kInteropDomain = 187;
 constexpr int kInteropRawDomain = 189;
+constexpr int kInteropSecureDomain = 194;
 
 // A port nothing listens on now (the kernel's choice for port 0, released again).
 int interop_free_port() {
@@ -258,6 +259,82 @@ TEST(FoxgloveInterop, TheRawStreamCarriesTheSameChannelsAndAMappersOccupancyIsSe
   ASSERT_FALSE(octree_stamps.empty());
   EXPECT_NE(std::find(fused.begin(), fused.end(), octree_stamps.back()), fused.end()) << octree_stamps.back();
   mapper.stop(std::chrono::seconds(10));
+  node.stop(std::chrono::seconds(10));
+}
+
+// DDS-Security (docs/security.md): the bridge's parameters capability follows its enclave's role.
+// A `ground` bridge is granted no parameter service: it offers no parameters capability, a client's
+// get and set come back as error statuses, and the node's value stays; an `operator` bridge sets it.
+// No frames: the node runs secured without sensors, the parameters are the point.
+TEST(FoxgloveInterop, UnderDdsSecurityAGroundBridgeRefusesParameterSetsAndAnOperatorBridgeSetsThem) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "foxglove_interop_secure";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string ks = (dir / "keystore").string();
+  ASSERT_EQ(interop_run({GLASSFUSE_CLI, "security", "create-keystore", ks}, (dir / "keystore.log").string()), 0);
+  for (const auto& [enclave, role] : std::vector<std::pair<std::string, std::string>>{
+           {"/onboard", "onboard"}, {"/ground", "ground"}, {"/operator", "operator"}}) {
+    ASSERT_EQ(interop_run({GLASSFUSE_CLI, "security", "create-enclave", ks, enclave, "--role", role},
+                          (dir / "enclave.log").string()), 0) << enclave;
+  }
+  const std::string domain = std::to_string(kInteropSecureDomain);
+  auto secured = [&](std::vector<std::string> args, const std::string& enclave) {
+    args.insert(args.end(), {"--localhost", "--domain", domain, "--keystore", ks, "--enclave", enclave});
+    return args;
+  };
+  test::ChildProcess node(secured({GLASSFUSE_CLI, "node"}, "/onboard"), (dir / "node.log").string());
+  ASSERT_TRUE(node.wait_for_output("node /glassfuse on domain", std::chrono::seconds(20))) << node.output();
+  auto param_get = [&]() {
+    // 20 s: a secured discovery on this loaded 2-core machine took more than param's default 5 s once.
+    test::ChildProcess get(secured({GLASSFUSE_CLI, "param", "get", "speckle.r_in", "--timeout", "20"}, "/operator"),
+                           (dir / "param.log").string());
+    EXPECT_EQ(get.wait_exit(std::chrono::seconds(30)), 0) << get.output();
+    return get.output();
+  };
+  const std::string before = param_get();
+  ASSERT_EQ(before.find("speckle.r_in = 12"), std::string::npos) << before;
+  ASSERT_NE(before.find("speckle.r_in = "), std::string::npos) << before;
+
+  // One bridge and one client setting speckle.r_in=12; the client's summary and the bridge's output.
+  auto bridge_and_set = [&](const std::string& enclave) {
+    const std::string port = std::to_string(interop_free_port());
+    test::ChildProcess bridge(secured({GLASSFUSE_CLI, "foxglove", "--port", port}, enclave),
+                              (dir / ("bridge" + enclave.substr(1) + ".log")).string());
+    EXPECT_TRUE(bridge.wait_for_output("serving ws://127.0.0.1:" + port, std::chrono::seconds(30))) << bridge.output();
+    std::this_thread::sleep_for(std::chrono::seconds(3));  // the secured matches with the node (handshakes)
+    test::ChildProcess check({GLASSFUSE_NODE, GLASSFUSE_FOXGLOVE_CHECK, "ws://127.0.0.1:" + port, "--frames", "0",
+                              "--idle", "1", "--set", "speckle.r_in=12", "--timeout", "60"},
+                             (dir / ("check" + enclave.substr(1) + ".log")).string());
+    EXPECT_EQ(check.wait_exit(std::chrono::seconds(90)), 0) << check.output();
+    EXPECT_EQ(bridge.stop(std::chrono::seconds(10)), 0) << bridge.output();
+    return std::pair{interop_summary(check.output()), bridge.output()};
+  };
+
+  const auto [ground, ground_out] = bridge_and_set("/ground");
+  EXPECT_TRUE(ground["errors"].empty()) << ground["errors"].dump();
+  EXPECT_EQ(ground["serverInfo"]["capabilities"], json::array()) << ground["serverInfo"].dump();
+  EXPECT_NE(ground_out.find("foxglove: no parameters capability ("), std::string::npos) << ground_out;
+  EXPECT_NE(ground_out.find("foxglove: no camera pose ("), std::string::npos) << ground_out;
+  EXPECT_FALSE(ground["channels"].contains("/tof/pose")) << ground["channels"].dump();
+  EXPECT_FALSE(ground["channels"].contains("/tf")) << ground["channels"].dump();
+  EXPECT_TRUE(ground["channels"].contains("/glassfuse/fused_depth")) << ground["channels"].dump();
+  std::set<std::string> refusals;
+  for (const auto& st : ground["statuses"]) {
+    if (st["level"] == 2) refusals.insert(st["message"].get<std::string>());
+  }
+  EXPECT_EQ(refusals, (std::set<std::string>{"getParameters: this server has no parameters capability",
+                                             "setParameters: this server has no parameters capability"}))
+      << ground["statuses"].dump();
+  EXPECT_FALSE(ground["parameters"].contains("set")) << ground["parameters"].dump();
+  const std::string after_ground = param_get();
+  EXPECT_EQ(after_ground, before) << "the ground bridge changed the node's value";
+
+  const auto [op, op_out] = bridge_and_set("/operator");
+  EXPECT_TRUE(op["errors"].empty()) << op["errors"].dump();
+  EXPECT_EQ(op["serverInfo"]["capabilities"], json::array({"parameters", "parametersSubscribe"}));
+  EXPECT_EQ(op["parameters"]["set"][0]["name"], "speckle.r_in") << op.dump().substr(0, 2000);
+  EXPECT_EQ(op["parameters"]["set"][0]["value"], 12);
+  EXPECT_NE(param_get().find("speckle.r_in = 12"), std::string::npos);
   node.stop(std::chrono::seconds(10));
 }
 

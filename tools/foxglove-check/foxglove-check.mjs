@@ -124,7 +124,14 @@ setInterval(() => {
 client.on("serverInfo", (info) => {
   summary.serverInfo = info;
 });
-client.on("status", (s) => summary.statuses.push(s));
+// An error status while a parameter request waits is its refusal (a server without the parameters
+// capability answers so): a refused get still tries the set, a refused set ends the round trip.
+client.on("status", (s) => {
+  summary.statuses.push(s);
+  if (s.level !== 2) return;
+  if (parameterStep === "waiting-before") sendSet();
+  else if (parameterStep === "waiting-set") parameterStep = "done";
+});
 client.on("error", (e) => summary.errors.push(`client error: ${e?.message ?? e}`));
 client.on("close", () => {
   if (!finished) {
@@ -181,11 +188,15 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
   }
   if (r.entry.topic === "/glassfuse/fused_depth") maybeDone();
 });
+function sendSet() {
+  const value = Number.isNaN(Number(setValueText)) ? setValueText : Number(setValueText);
+  client.setParameters([{ name: setName, value }], "set");
+  parameterStep = "waiting-set";
+}
 client.on("parameterValues", ({ parameters, id }) => {
   summary.parameters[id ?? "update"] = parameters;
   if (id === "before") {
-    const value = Number.isNaN(Number(setValueText)) ? setValueText : Number(setValueText);
-    client.setParameters([{ name: setName, value }], "set");
+    sendSet();
   } else if (id === "set") {
     parameterStep = "done";
     maybeDone();
