@@ -118,7 +118,7 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
 
   // Every advertised channel, its schema, and every message of it decoded.
   const auto& channels = summary["channels"];
-  interop_expect_channels(channels, interop_channels());
+  ASSERT_NO_FATAL_FAILURE(interop_expect_channels(channels, interop_channels()));
   // No mapper ran: no occupancy channels.
   EXPECT_FALSE(channels.contains("/glassfuse/occupancy")) << channels.dump();
   EXPECT_FALSE(channels.contains("/glassfuse/octomap")) << channels.dump();
@@ -196,7 +196,8 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
 
 // The raw FusedDepth stream (--raw) and a mapper: the same channels as on the compressed stream,
 // every frame the bridge took from DDS delivered, and the mapper's occupancy on the channels record
-// --mcap writes it to (/glassfuse/occupancy, /glassfuse/octomap), advertised once a map came.
+// --mcap writes it to (/glassfuse/occupancy, /glassfuse/octomap), advertised once a map came, so
+// docs/foxglove/layout.json finds every topic it shows.
 TEST(FoxgloveInterop, TheRawStreamCarriesTheSameChannelsAndAMappersOccupancyIsServed) {
   const fs::path dir = fs::path(::testing::TempDir()) / "foxglove_interop_raw";
   fs::remove_all(dir);
@@ -214,8 +215,9 @@ TEST(FoxgloveInterop, TheRawStreamCarriesTheSameChannelsAndAMappersOccupancyIsSe
                             (dir / "bridge.log").string());
   ASSERT_TRUE(bridge.wait_for_output("serving ws://127.0.0.1:" + port + " (domain " + domain + ", raw stream)",
                                      std::chrono::seconds(20))) << bridge.output();
+  const std::string layout = (fs::path(GLASSFUSE_FOXGLOVE_CHECK).parent_path() / "../../docs/foxglove/layout.json").string();
   test::ChildProcess check({GLASSFUSE_NODE, GLASSFUSE_FOXGLOVE_CHECK, "ws://127.0.0.1:" + port, "--frames", "30",
-                            "--timeout", "100"},
+                            "--timeout", "100", "--layout", layout},
                            (dir / "check.log").string());
   std::this_thread::sleep_for(std::chrono::seconds(3));  // DDS discovery: node, mapper, bridge, replay
   ASSERT_EQ(interop_run({GLASSFUSE_CLI, "replay", sim, "--localhost", "--domain", domain}, (dir / "replay.log").string()), 0);
@@ -229,7 +231,7 @@ TEST(FoxgloveInterop, TheRawStreamCarriesTheSameChannelsAndAMappersOccupancyIsSe
   auto expected = interop_channels();
   expected["/glassfuse/occupancy"] = {"cdr", "visualization_msgs/msg/MarkerArray"};
   expected["/glassfuse/octomap"] = {"cdr", "octomap_msgs/msg/Octomap"};
-  interop_expect_channels(channels, expected);
+  ASSERT_NO_FATAL_FAILURE(interop_expect_channels(channels, expected));
   const std::string bridge_out = bridge.output();
   const std::smatch m = interop_bridge_counts(bridge_out);
   ASSERT_FALSE(m.empty()) << bridge_out;
@@ -258,6 +260,9 @@ TEST(FoxgloveInterop, TheRawStreamCarriesTheSameChannelsAndAMappersOccupancyIsSe
   const std::vector<std::string> octree_stamps = summary["stamps"]["/glassfuse/octomap"];
   ASSERT_FALSE(octree_stamps.empty());
   EXPECT_NE(std::find(fused.begin(), fused.end(), octree_stamps.back()), fused.end()) << octree_stamps.back();
+  // docs/foxglove/layout.json opens the live bridge: every topic its panels read is advertised.
+  EXPECT_EQ(summary["layout"]["missing"], json::array()) << summary["layout"].dump();
+  EXPECT_GE(summary["layout"]["topics"].size(), 6u) << summary["layout"].dump();
   mapper.stop(std::chrono::seconds(10));
   node.stop(std::chrono::seconds(10));
 }

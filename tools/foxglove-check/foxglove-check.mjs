@@ -7,10 +7,13 @@
 // summary on stdout for the C++ test to judge.
 //
 // Usage: foxglove-check.mjs URL [--frames N] [--idle S] [--timeout S] [--set NAME=VALUE] [--stalled-client]
+//                            [--layout LAYOUT]   (LAYOUT: which of its panels' topics were advertised)
 import wsProtocol from "@foxglove/ws-protocol";
 import { parse } from "@foxglove/rosmsg";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
 import WebSocket from "ws";
+import { readFileSync } from "node:fs";
+import { layoutTopics } from "./layout-topics.mjs";
 
 const { FoxgloveClient } = wsProtocol;
 
@@ -24,6 +27,7 @@ const frames = Number(option("--frames", "50"));
 const timeoutS = Number(option("--timeout", "60"));
 const setArg = option("--set", undefined);
 const stalled = args.includes("--stalled-client");
+const layoutPath = option("--layout", undefined);
 if (!url) {
   console.error("usage: foxglove-check.mjs URL [--frames N] [--timeout S] [--set NAME=VALUE] [--stalled-client]");
   process.exit(2);
@@ -72,6 +76,11 @@ function finish(code) {
   if (finished) return;
   finished = true;
   summary.stamps = stamps;
+  if (layoutPath) {
+    const wanted = layoutTopics(JSON.parse(readFileSync(layoutPath, "utf8")));
+    const topics = [...wanted.keys()].sort().map((t) => ({ topic: t, panel: wanted.get(t), schema: summary.channels[t]?.schemaName ?? null }));
+    summary.layout = { topics, missing: topics.filter((t) => t.schema === null).map((t) => t.topic) };
+  }
   const sorted = [...latencies].sort((a, b) => a - b);
   const at = (q) => (sorted.length ? sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))] : null);
   summary.latencyMs = { count: sorted.length, p50: at(0.5), p99: at(0.99), max: sorted.at(-1) ?? null };
@@ -160,6 +169,7 @@ client.on("advertise", (channels) => {
   }
 });
 client.on("message", ({ subscriptionId, timestamp, data }) => {
+  const receivedMs = nowMs(); // the receipt, before this client's own decoding
   const r = readers.get(subscriptionId);
   if (!r) return summary.errors.push(`message for unknown subscription ${subscriptionId}`);
   try {
@@ -169,7 +179,7 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
     if (stamp) (stamps[r.entry.topic] ??= []).push(stamp);
     // Latency from the frame's stamp (the sensor's publish time on the wall clock) to this client.
     if (stamp && r.entry.topic === "/glassfuse/fused_depth") {
-      const ms = nowMs() - stampMs(stamp);
+      const ms = receivedMs - stampMs(stamp);
       latencies.push(ms);
       latencyByStamp.set(stamp, ms);
     }

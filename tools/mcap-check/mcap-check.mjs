@@ -13,6 +13,7 @@ import lz4 from "@foxglove/wasm-lz4";
 import zstd from "@foxglove/wasm-zstd";
 import { createHash } from "node:crypto";
 import { readFileSync, writeFileSync } from "node:fs";
+import { layoutTopics } from "../foxglove-check/layout-topics.mjs";
 
 await lz4.isLoaded;
 await zstd.isLoaded;
@@ -80,17 +81,9 @@ async function read(path) {
   for (const s of seen) console.log(JSON.stringify(s));
 }
 
-// The topics a layout's panels read: 3D panels' `topics`, Image panels' `imageMode.imageTopic`, Plot
-// paths up to the first "." (message paths are "/topic.field[:].field").
+// The topics a layout's panels read (layout-topics.mjs), each with the file's schema for it.
 async function layout(layoutPath, path) {
-  const config = JSON.parse(readFileSync(layoutPath, "utf8"));
-  const wanted = new Map();
-  for (const [id, panel] of Object.entries(config.configById)) {
-    const kind = id.split("!")[0];
-    if (kind === "3D") for (const t of Object.keys(panel.topics ?? {})) wanted.set(t, id);
-    if (panel.imageMode?.imageTopic) wanted.set(panel.imageMode.imageTopic, id);
-    if (kind === "Plot") for (const p of panel.paths ?? []) wanted.set(p.value.split(".")[0], id);
-  }
+  const wanted = layoutTopics(JSON.parse(readFileSync(layoutPath, "utf8")));
   const bytes = readFileSync(path);
   const readable = { size: async () => BigInt(bytes.length), read: async (offset, size) => bytes.subarray(Number(offset), Number(offset + size)) };
   const indexed = await McapIndexedReader.Initialize({ readable, decompressHandlers });
