@@ -2,7 +2,8 @@
 // The ground station's Foxglove bridge (docs/foxglove.md): subscribes to the node's DDS topics and
 // republishes them on a Foxglove WebSocket server (src/foxglove) as channels Foxglove renders: the
 // fused depth and the glass mask as sensor_msgs/Image (CDR), the camera pose, the node's
-// diagnostics and the bridge's own loss counts (JSON); the `parameters` capability maps to the
+// diagnostics and the bridge's own loss counts (JSON), each frame's node-publish and bridge times
+// (JSON), the scene channels and, while a mapper runs, its occupancy; the `parameters` capability maps to the
 // node's parameter service (ParameterClient) and its change events. Wiring only: every message
 // is converted by the existing ROS 2 encoders.
 // Built on the process skeleton (components/process_skeleton.hpp): its participant is a
