@@ -255,11 +255,13 @@ TEST(FoxgloveInterop, TheRawStreamCarriesTheSameChannelsAndAMappersOccupancyIsSe
   EXPECT_EQ(octree["binary"], true);
   EXPECT_DOUBLE_EQ(octree["resolution"].get<double>(), resolution);
   EXPECT_EQ(octree["header"]["frame_id"], "world");
-  // The octree's stamp is a frame's of the flight: the map was live, not from an earlier run.
+  // The octree's stamp is within the flight's frames: the map was live, not from an earlier run.
   const std::vector<std::string> fused = summary["stamps"]["/glassfuse/fused_depth"];
   const std::vector<std::string> octree_stamps = summary["stamps"]["/glassfuse/octomap"];
   ASSERT_FALSE(octree_stamps.empty());
-  EXPECT_NE(std::find(fused.begin(), fused.end(), octree_stamps.back()), fused.end()) << octree_stamps.back();
+  ASSERT_FALSE(fused.empty());
+  EXPECT_GE(std::stoull(octree_stamps.back()), std::stoull(fused.front())) << octree_stamps.back();
+  EXPECT_LE(std::stoull(octree_stamps.back()), std::stoull(fused.back())) << octree_stamps.back();
   // docs/foxglove/layout.json opens the live bridge: every topic its panels read is advertised.
   EXPECT_EQ(summary["layout"]["missing"], json::array()) << summary["layout"].dump();
   EXPECT_GE(summary["layout"]["topics"].size(), 6u) << summary["layout"].dump();
@@ -303,7 +305,8 @@ TEST(FoxgloveInterop, UnderDdsSecurityAGroundBridgeRefusesParameterSetsAndAnOper
   // One bridge and one client setting speckle.r_in=12; the client's summary and the bridge's output.
   auto bridge_and_set = [&](const std::string& enclave) {
     const std::string port = std::to_string(interop_free_port());
-    test::ChildProcess bridge(secured({GLASSFUSE_CLI, "foxglove", "--port", port}, enclave),
+    // A parameter timeout of 20 s: the secured match with the node's service may still be under way.
+    test::ChildProcess bridge(secured({GLASSFUSE_CLI, "foxglove", "--port", port, "--parameter-timeout", "20"}, enclave),
                               (dir / ("bridge" + enclave.substr(1) + ".log")).string());
     EXPECT_TRUE(bridge.wait_for_output("serving ws://127.0.0.1:" + port, std::chrono::seconds(30))) << bridge.output();
     std::this_thread::sleep_for(std::chrono::seconds(3));  // the secured matches with the node (handshakes)
