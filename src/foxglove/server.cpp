@@ -321,6 +321,12 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>(std::move(o
   if (ec) throw ServerError("WebSocket server: " + ec.message());
   ws.set_reuse_addr(true);
   ws.set_max_message_size(kServerMaxClientMessage);
+  // No Nagle: a frame's last partial TCP segment would otherwise wait for the client's ACK of the
+  // ones before it (a delayed ACK: up to 40 ms on Linux), a viewer wants it now.
+  ws.set_socket_init_handler([](Hdl, asio::ip::tcp::socket& s) {
+    std::error_code ignored;  // a socket that refuses the option is served as it is
+    s.set_option(asio::ip::tcp::no_delay(true), ignored);
+  });
   ws.set_validate_handler([impl](Hdl h) { return impl->validate(h); });
   ws.set_open_handler([impl](Hdl h) { impl->on_open(h); });
   ws.set_close_handler([impl](Hdl h) { impl->on_close(h); });
