@@ -7,10 +7,13 @@
 // summary on stdout for the C++ test to judge.
 //
 // Usage: foxglove-check.mjs URL [--frames N] [--idle S] [--timeout S] [--set NAME=VALUE] [--stalled-client]
+//                            [--layout LAYOUT]   (LAYOUT: which of its panels' topics were advertised)
 import wsProtocol from "@foxglove/ws-protocol";
 import { parse } from "@foxglove/rosmsg";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
 import WebSocket from "ws";
+import { readFileSync } from "node:fs";
+import { layoutTopics } from "./layout-topics.mjs";
 
 const { FoxgloveClient } = wsProtocol;
 
@@ -24,6 +27,7 @@ const frames = Number(option("--frames", "50"));
 const timeoutS = Number(option("--timeout", "60"));
 const setArg = option("--set", undefined);
 const stalled = args.includes("--stalled-client");
+const layoutPath = option("--layout", undefined);
 if (!url) {
   console.error("usage: foxglove-check.mjs URL [--frames N] [--timeout S] [--set NAME=VALUE] [--stalled-client]");
   process.exit(2);
@@ -35,6 +39,11 @@ const stamps = {}; // topic -> [header stamp ns as string]
 const latencies = []; // ms, per fused frame
 const latencyByStamp = new Map(); // stamp -> ms, to subtract the node's processing (from the detections)
 const processingByStamp = new Map(); // stamp -> ms
+const timingByStamp = new Map(); // stamp -> the bridge's /glassfuse/bridge/frames message
+// The wall clock in ms with sub-ms resolution (Date.now() has whole ms): the bridge's and the node's
+// times are on the same machine's clock.
+const nowMs = () => performance.timeOrigin + performance.now();
+const stampMs = (stamp) => Number(BigInt(stamp) / 1000n) / 1000;
 
 function decoderFor(channel) {
   if (channel.encoding === "cdr" && channel.schemaEncoding === "ros2msg") {
@@ -67,6 +76,11 @@ function finish(code) {
   if (finished) return;
   finished = true;
   summary.stamps = stamps;
+  if (layoutPath) {
+    const wanted = layoutTopics(JSON.parse(readFileSync(layoutPath, "utf8")));
+    const topics = [...wanted.keys()].sort().map((t) => ({ topic: t, panel: wanted.get(t), schema: summary.channels[t]?.schemaName ?? null }));
+    summary.layout = { topics, missing: topics.filter((t) => t.schema === null).map((t) => t.topic) };
+  }
   const sorted = [...latencies].sort((a, b) => a - b);
   const at = (q) => (sorted.length ? sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))] : null);
   summary.latencyMs = { count: sorted.length, p50: at(0.5), p99: at(0.99), max: sorted.at(-1) ?? null };
@@ -76,6 +90,23 @@ function finish(code) {
   after.sort((a, b) => a - b);
   const q = (x) => (after.length ? after[Math.min(after.length - 1, Math.floor(x * after.length))] : null);
   summary.afterProcessingMs = { count: after.length, p50: q(0.5), p99: q(0.99), max: after.at(-1) ?? null };
+  // From the bridge's per-frame times (ms after the stamp): node publish -> this client, and its parts.
+  const stats = (values) => {
+    const v = values.filter((x) => typeof x === "number" && Number.isFinite(x)).sort((a, b) => a - b);
+    const at = (x) => (v.length ? v[Math.min(v.length - 1, Math.floor(x * v.length))] : null);
+    return { count: v.length, p50: at(0.5), p99: at(0.99), max: v.at(-1) ?? null };
+  };
+  const timed = [...latencyByStamp].filter(([s]) => timingByStamp.has(s)).map(([s, ms]) => [timingByStamp.get(s), ms]);
+  const part = (f) => stats(timed.map(([t, ms]) => f(t, ms)));
+  const gap = (a, b) => (t) => (t[a] == null || t[b] == null ? null : t[b] - t[a]);
+  summary.nodePublishMs = {
+    toClient: part((t, ms) => (t.published_ms == null ? null : ms - t.published_ms)),
+    ddsToBridge: part(gap("published_ms", "received_ms")),
+    handoff: part(gap("received_ms", "taken_ms")),
+    decodeEncode: part(gap("taken_ms", "depth_queued_ms")),
+    websocket: part((t, ms) => (t.depth_queued_ms == null ? null : ms - t.depth_queued_ms)),
+    stampToPublish: part((t) => t.published_ms),
+  };
   // uint64 fields decode as BigInt, which JSON has no spelling for: a number.
   console.log(JSON.stringify(summary, (k, v) => (typeof v === "bigint" ? Number(v) : v)));
   process.exit(code);
@@ -102,7 +133,14 @@ setInterval(() => {
 client.on("serverInfo", (info) => {
   summary.serverInfo = info;
 });
-client.on("status", (s) => summary.statuses.push(s));
+// An error status while a parameter request waits is its refusal (a server without the parameters
+// capability answers so): a refused get still tries the set, a refused set ends the round trip.
+client.on("status", (s) => {
+  summary.statuses.push(s);
+  if (s.level !== 2) return;
+  if (parameterStep === "waiting-before") sendSet();
+  else if (parameterStep === "waiting-set") parameterStep = "done";
+});
 client.on("error", (e) => summary.errors.push(`client error: ${e?.message ?? e}`));
 client.on("close", () => {
   if (!finished) {
@@ -131,6 +169,7 @@ client.on("advertise", (channels) => {
   }
 });
 client.on("message", ({ subscriptionId, timestamp, data }) => {
+  const receivedMs = nowMs(); // the receipt, before this client's own decoding
   const r = readers.get(subscriptionId);
   if (!r) return summary.errors.push(`message for unknown subscription ${subscriptionId}`);
   try {
@@ -140,10 +179,11 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
     if (stamp) (stamps[r.entry.topic] ??= []).push(stamp);
     // Latency from the frame's stamp (the sensor's publish time on the wall clock) to this client.
     if (stamp && r.entry.topic === "/glassfuse/fused_depth") {
-      const ms = Number(BigInt(Date.now()) * 1000000n - BigInt(stamp)) / 1e6;
+      const ms = receivedMs - stampMs(stamp);
       latencies.push(ms);
       latencyByStamp.set(stamp, ms);
     }
+    if (stamp && r.entry.topic === "/glassfuse/bridge/frames") timingByStamp.set(stamp, message);
     if (stamp && r.entry.topic === "/glassfuse/detections") processingByStamp.set(stamp, message.processing_us / 1000);
     // Keep the last message, images without their pixels.
     if (message && typeof message === "object" && "data" in message && message.data?.length > 64) {
@@ -158,11 +198,15 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
   }
   if (r.entry.topic === "/glassfuse/fused_depth") maybeDone();
 });
+function sendSet() {
+  const value = Number.isNaN(Number(setValueText)) ? setValueText : Number(setValueText);
+  client.setParameters([{ name: setName, value }], "set");
+  parameterStep = "waiting-set";
+}
 client.on("parameterValues", ({ parameters, id }) => {
   summary.parameters[id ?? "update"] = parameters;
   if (id === "before") {
-    const value = Number.isNaN(Number(setValueText)) ? setValueText : Number(setValueText);
-    client.setParameters([{ name: setName, value }], "set");
+    sendSet();
   } else if (id === "set") {
     parameterStep = "done";
     maybeDone();
