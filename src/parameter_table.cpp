@@ -231,6 +231,14 @@ std::vector<Entry> build_table() {
                     "A tentative pane not seen again for this long is forgotten, s"));
   t.push_back(field("map.max_weight", &P::map, &MapParams::max_weight, 1.0, 1e6,
                     "Cap on a pane's observation weight, so it keeps following slow pose drift"));
+  t.push_back(field("map.parallax_min_deg", &P::map, &MapParams::parallax_min_deg, 0.0, 45.0,
+                    "The parallax test: once a pane's speckles were seen from viewpoints this far apart "
+                    "(the angle at its first spot), a speckle whose world direction turned by more than half "
+                    "that angle is a diffuse thing at a fixed place, not a specular spot; two such refute the "
+                    "pane (0 = off), deg"));
+  t.push_back(field("map.parallax_drift_deg_per_m", &P::map, &MapParams::parallax_drift_deg_per_m, 0.0, 90.0,
+                    "The parallax test's allowance for odometry's orientation drift: a diffuse vote needs this much "
+                    "more turn per metre between the two viewpoints, deg/m"));
   t.push_back(field("map.sonar_half_angle_deg", &P::map, &MapParams::sonar_half_angle_deg, 0.0, 45.0,
                     "The sonar's beam half-angle: a pane facing it within this and filling the beam that a fresh "
                     "echo passes by more than map.depth_margin_m + 5 % is not drawn and counts against it, and a "

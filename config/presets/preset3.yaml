@@ -89,6 +89,8 @@ glassfuse:
       max_panes: 64
       tentative_max_age_s: 5.0  # s
       max_weight: 20.0
+      parallax_min_deg: 2.0  # deg; the parallax test (specular spot or diffuse thing); 0 = off
+      parallax_drift_deg_per_m: 1.0  # deg/m; the odometry's orientation drift it allows for
       sonar_half_angle_deg: 10.0  # the sonar check (MB1020 beam); 0 = off
       fill_openings: true  # openings a confirmed pane's wall encloses are glass too
       opening_rim_fraction: 0.75  # of the rim, and of the columns above and below: the wall

@@ -167,7 +167,7 @@ rows:
      preset: preset3, modes: close_modes, sensor: {model: physical}}
   - {id: physical_shelving, table: close range, label: "Open shelving, physical (FP frames)", scenario: shelving_no_glass.yaml,
      preset: preset3, modes: close_modes, sensor: {model: physical},
-     expected_failure: "from depth alone: items floating at the sonar's range are speckle-sized islands (60/60); with the amplitude image they are not specular (0/60)"}
+     expected_failure: "multi mode from depth alone: items floating at the sonar's range are speckle-sized islands in every frame (60/60); fixed and sonar modes 11-12/60 (the map's parallax test refutes the panes they made); with the amplitude image they are not specular (0/60)"}
   - {id: physical_pole, table: close range, label: "Pole in open air, physical (FP frames)", scenario: pole_open_air.yaml,
      preset: preset3, modes: close_modes, sensor: {model: physical}}
 

@@ -208,6 +208,7 @@ void MapStage::observe(const PipelineResult& result, const CameraIntrinsics& k, 
     o.offset = d.plane.offset + o.normal.dot(pose.position);
     o.outline = outline_;
     o.stamp_ns = stamp_ns;
+    o.viewpoint = pose.position;
     const uint32_t id = map_.integrate(o);
     if (id != 0) observed_ids_.push_back(id);
     ++stats_.observations;

@@ -120,12 +120,19 @@ uint32_t PaneMap::integrate(const PaneObservation& observation) {
   for (const auto& x : o.outline) centre += x;
   centre /= static_cast<double>(o.outline.size());
 
+  // A speckle where a refuted pane's diffuse thing stands is that thing again: it turns with the
+  // viewpoint, so the normal gates would soon start a new pane of it.
+  if (MapPane* thing = refuted_at(o)) {
+    merge(*thing, o);
+    ++counters_.absorbed;
+    return thing->id;
+  }
   // The nearest pane (by plane distance of the observation's centre) within all three gates.
   const double cos_gate = std::cos(params_.angle_gate_deg * kDegrees);
   MapPane* best = nullptr;
   double best_distance = std::numeric_limits<double>::infinity();
   for (MapPane& pane : panes_) {
-    if (std::abs(pane.normal.dot(o.normal)) < cos_gate) continue;
+    if (pane.refuted || std::abs(pane.normal.dot(o.normal)) < cos_gate) continue;
     const double distance = std::abs(pane.normal.dot(centre) - pane.offset);
     if (distance > params_.distance_gate_m || distance >= best_distance) continue;
     Box2 pane_box, observation_box;
@@ -152,6 +159,7 @@ uint32_t PaneMap::integrate(const PaneObservation& observation) {
   pane.weight = 1;
   pane.observations = 1;
   pane.first_seen_ns = pane.last_seen_ns = o.stamp_ns;
+  vote_parallax(pane, o);  // the first speckle with a viewpoint is the reference
   pane.confirmed = params_.confirm_count <= 1;
   if (pane.confirmed) {
     ++counters_.confirmed;
@@ -182,9 +190,62 @@ void PaneMap::merge(MapPane& pane, const PaneObservation& o) {
   pane.last_seen_ns = std::max(pane.last_seen_ns, o.stamp_ns);
   if (o.speckle) pane.contradictions = 0;  // a speckle on it is the strongest evidence there is
   ++counters_.merged;
-  if (!pane.confirmed && static_cast<int>(pane.observations) >= params_.confirm_count) {
+  vote_parallax(pane, o);
+  if (!pane.confirmed && !pane.refuted && static_cast<int>(pane.observations) >= params_.confirm_count) {
     pane.confirmed = true;
     ++counters_.confirmed;
+    ++revision_;
+  }
+}
+
+MapPane* PaneMap::refuted_at(const PaneObservation& o) {
+  if (!o.has_viewpoint()) return nullptr;
+  const Eigen::Vector3d spot = o.spot();
+  MapPane* nearest = nullptr;
+  double nearest_distance = params_.distance_gate_m;
+  for (MapPane& pane : panes_) {
+    if (!pane.refuted) continue;
+    const double distance = (pane.reference_spot - spot).norm();
+    if (distance <= nearest_distance) {
+      nearest = &pane;
+      nearest_distance = distance;
+    }
+  }
+  return nearest;
+}
+
+void PaneMap::vote_parallax(MapPane& pane, const PaneObservation& o) {
+  if (params_.parallax_min_deg <= 0 || !o.has_viewpoint()) return;
+  const auto take_as_reference = [&] {
+    pane.has_reference = true;
+    pane.reference_viewpoint = o.viewpoint;
+    pane.reference_spot = o.spot();
+    pane.reference_normal = o.normal;
+  };
+  if (!pane.has_reference) {
+    take_as_reference();
+    return;
+  }
+  // The angle the two viewpoints subtend at the first spot: what a thing standing there turns by.
+  const Eigen::Vector3d from_first = pane.reference_viewpoint - pane.reference_spot;
+  const Eigen::Vector3d from_this = o.viewpoint - pane.reference_spot;
+  const double subtended = std::atan2(from_first.cross(from_this).norm(), from_first.dot(from_this));
+  if (!(subtended >= params_.parallax_min_deg * kDegrees)) return;
+  // A specular spot's direction is the pane's normal whatever the viewpoint: it does not turn.
+  const double turned = std::acos(std::clamp(std::abs(o.normal.dot(pane.reference_normal)), 0.0, 1.0));
+  // Odometry's orientation drifts with the distance flown: between two viewpoints the poses may
+  // disagree by that much, which a pane's unturned normal then seems to have turned.
+  const double drift = params_.parallax_drift_deg_per_m * kDegrees * (o.viewpoint - pane.reference_viewpoint).norm();
+  (turned > subtended / 2 + drift ? pane.diffuse_votes : pane.specular_votes) += 1;
+  // Every sighting past the minimum votes against the same reference, so a thing seen for a few
+  // frames gets its votes; past 4x the minimum this sighting becomes the reference, so a vote's
+  // baseline, and the odometry's drift over it, stays short.
+  if (subtended >= 4 * params_.parallax_min_deg * kDegrees) take_as_reference();
+  if (pane.refuted || pane.diffuse_votes < 2 || pane.diffuse_votes <= pane.specular_votes) return;
+  pane.refuted = true;
+  ++counters_.refuted_parallax;
+  if (pane.confirmed) {
+    pane.confirmed = false;
     ++revision_;
   }
 }

@@ -21,6 +21,18 @@ struct MapParams {
   int max_panes = 64;              // panes kept; a new one beyond this evicts the stalest tentative one
   double tentative_max_age_s = 5.0;  // a tentative pane not seen again for this long is forgotten
   double max_weight = 20.0;        // observation weight cap: a pane keeps adapting to slow pose drift
+  // The parallax test (docs/map.md, "Specular or diffuse"): a specular spot lies where the camera's
+  // ray meets the pane at normal incidence, so from another viewpoint its direction in the world
+  // stays the pane's normal; a diffuse thing stays at its place, so its direction turns by the
+  // angle the two viewpoints subtend at it. Once the viewpoints of a pane's speckles subtend at
+  // least this at its first spot, each later speckle votes: its direction turned by more than half
+  // that angle is a diffuse thing's. Two such votes, outnumbering the specular ones, refute the
+  // pane: never drawn again, it absorbs the thing's later sightings. 0 = off.
+  double parallax_min_deg = 2.0;
+  // ...and a diffuse vote needs the direction to have turned by that half plus this per metre
+  // between the two viewpoints: the odometry's orientation drift (1 deg/m: a poor visual-inertial
+  // odometry; good ones drift a tenth of that).
+  double parallax_drift_deg_per_m = 1.0;
   // The sonar's beam half-angle (MB1020: about 10 deg) for the sonar check: a pane that faces the
   // sensor within this angle and fills its whole beam echoes at most at its distance along the
   // axis; a fresh reading (moved to the frame's stamp by the camera's velocity) beyond that by

@@ -6,6 +6,7 @@
 // map.drop_count of them in a row drop it. No DDS, no I/O: the node and the offline tools share it.
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "glassfuse/map/map_parameters.hpp"
@@ -25,6 +26,13 @@ struct MapPane {
   int contradictions = 0;                // consecutive contradicting frames
   bool confirmed = false;
   bool prior = false;                    // loaded from a map of an earlier flight (load_prior)
+  // The parallax test (MapParams::parallax_min_deg): the first speckle's viewpoint, spot and
+  // normal, and the later speckles' votes.
+  bool has_reference = false;
+  Eigen::Vector3d reference_viewpoint = Eigen::Vector3d::Zero(), reference_spot = Eigen::Vector3d::Zero();
+  Eigen::Vector3d reference_normal = Eigen::Vector3d::UnitZ();
+  int specular_votes = 0, diffuse_votes = 0;
+  bool refuted = false;                  // a diffuse thing: never confirmed or drawn again
 
   Eigen::Vector3d vertex(size_t i) const { return origin + polygon[i].x() * axis_u + polygon[i].y() * axis_v; }
   std::vector<Eigen::Vector3d> outline_world() const;
@@ -43,6 +51,11 @@ struct PaneObservation {
   // false: an opening in a known pane's wall (wall_openings.hpp), not a speckle. It counts towards
   // map.confirm_count like a speckle but does not clear what the depth and sonar said against a pane.
   bool speckle = true;
+  // The camera's position (world) when a speckle was seen; NaN: unknown (no parallax test). The
+  // spot, where the camera's ray meets the plane at normal incidence, follows from it.
+  Eigen::Vector3d viewpoint = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  bool has_viewpoint() const { return speckle && viewpoint.allFinite(); }
+  Eigen::Vector3d spot() const { return viewpoint - (normal.dot(viewpoint) - offset) * normal; }
 };
 
 // A confirmed pane of an earlier flight's map (map.yaml), as io::read_map_file checked it: unit
@@ -62,6 +75,8 @@ struct PaneMapCounters {
   uint64_t prior_loaded = 0, prior_dropped = 0;  // prior panes loaded, and of them dropped by contradiction
   uint64_t heard_past = 0;                        // frames whose sonar echo came from beyond a pane
   uint64_t opening_observations = 0;              // observations that were openings in a known wall
+  uint64_t refuted_parallax = 0;                  // panes the parallax test found diffuse
+  uint64_t absorbed = 0;                          // speckles at a refuted pane's spot, absorbed by it
 };
 
 class PaneMap {
@@ -98,6 +113,10 @@ class PaneMap {
  private:
   MapPane* find_mutable(uint32_t id);
   void merge(MapPane& pane, const PaneObservation& observation);
+  // The parallax test's vote of one speckle observation on `pane` (MapParams::parallax_min_deg).
+  void vote_parallax(MapPane& pane, const PaneObservation& observation);
+  // The refuted pane whose diffuse thing stands within map.distance_gate_m of the observation's spot.
+  MapPane* refuted_at(const PaneObservation& observation);
   void make_room();
 
   MapParams params_;

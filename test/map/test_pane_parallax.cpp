@@ -1,0 +1,139 @@
+// The pane map's parallax test (MapParams::parallax_min_deg, docs/map.md "Specular or diffuse"):
+// a specular spot's direction in the world is its pane's normal from every viewpoint; a diffuse
+// thing's direction turns with the viewpoint. Geometry by hand: world frame, metres.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "glassfuse/map/pane_map.hpp"
+
+namespace glassfuse {
+namespace {
+
+constexpr int64_t kFrameNs = 100'000'000;  // 10 Hz
+
+// A speckle seen from `viewpoint` at world point `spot`: its plane is normal to the ray, as the
+// pipeline's pane_from_speckle makes it, with a 20 cm square outline about the spot.
+PaneObservation parallax_sighting(const Eigen::Vector3d& viewpoint, const Eigen::Vector3d& spot, int frame) {
+  PaneObservation o;
+  o.normal = (viewpoint - spot).normalized();
+  o.offset = o.normal.dot(spot);
+  Eigen::Vector3d u, v;
+  plane_axes(o.normal, u, v);
+  for (double a : {-0.1, 0.1}) {
+    for (double b : {-0.1, 0.1}) o.outline.push_back(spot + a * u + b * v);
+  }
+  o.stamp_ns = frame * kFrameNs;
+  o.viewpoint = viewpoint;
+  return o;
+}
+
+// The shelving row's approach: 7 cm a frame along z, 20 frames.
+Eigen::Vector3d approach(int frame) { return {0, 0, 0.07 * frame}; }
+// A slide of 3 cm a frame sideways, 3 m before a pane facing -z.
+Eigen::Vector3d slide(int frame) { return {0.03 * frame, 0, 0}; }
+
+TEST(PaneParallax, AThingAtAFixedPlaceIsRefutedAndAbsorbsItsLaterSightings) {
+  PaneMap map;
+  const Eigen::Vector3d item(0.5, 0, 3);  // an item on a shelf, 0.5 m beside the approach
+  uint32_t id = 0;
+  int refuted_at = -1;
+  for (int frame = 0; frame < 20; ++frame) {
+    const uint32_t got = map.integrate(parallax_sighting(approach(frame), item, frame));
+    if (frame == 0) id = got;
+    EXPECT_EQ(got, id) << "frame " << frame;  // one pane, then the refuted thing, throughout
+    if (refuted_at < 0 && map.find(id)->refuted) refuted_at = frame;
+  }
+  const MapPane& thing = *map.find(id);
+  EXPECT_TRUE(thing.refuted);
+  EXPECT_FALSE(thing.confirmed);
+  // Confirmed at 3 sightings, while the viewpoints still subtend under 2 deg; refuted once two
+  // sightings from far enough turned as a thing does (the 2 deg come at frame 8).
+  EXPECT_GE(refuted_at, 8);
+  EXPECT_LE(refuted_at, 10);
+  EXPECT_EQ(thing.specular_votes, 0);
+  EXPECT_EQ(map.counters().refuted_parallax, 1u);
+  EXPECT_EQ(map.counters().absorbed, static_cast<uint64_t>(19 - refuted_at));
+  EXPECT_EQ(map.confirmed_count(), 0u);
+}
+
+TEST(PaneParallax, APaneSeenFromASlideKeepsItsNormalAndStaysConfirmed) {
+  PaneMap map;
+  // The spot is the foot of the perpendicular from each viewpoint: it slides with the camera. The
+  // normal wobbles by 0.3 deg (odometry, the spot's centroid).
+  uint32_t id = 0;
+  for (int frame = 0; frame < 20; ++frame) {
+    const Eigen::Vector3d c = slide(frame);
+    PaneObservation o = parallax_sighting(c, {c.x(), c.y(), 3}, frame);
+    o.normal = Eigen::AngleAxisd((frame % 2 ? 0.3 : -0.3) * M_PI / 180, Eigen::Vector3d::UnitY()) * o.normal;
+    o.offset = o.normal.dot(Eigen::Vector3d(c.x(), c.y(), 3));
+    const uint32_t got = map.integrate(o);
+    if (frame == 0) id = got;
+    EXPECT_EQ(got, id) << "frame " << frame;
+  }
+  const MapPane& pane = *map.find(id);
+  EXPECT_TRUE(pane.confirmed);
+  EXPECT_FALSE(pane.refuted);
+  // 0.6 m at 3 m subtends 11 deg: every sighting past ~0.1 m of slide voted (the reference moving
+  // on once 8 deg away), all specular.
+  EXPECT_GE(pane.specular_votes, 12);
+  EXPECT_EQ(pane.diffuse_votes, 0);
+}
+
+TEST(PaneParallax, AnApproachAlongThePanesNormalDecidesNothing) {
+  // Head-on, the foot of the perpendicular does not move: a pane and a thing at the foot look
+  // alike, and the test keeps out of it.
+  PaneMap map;
+  uint32_t id = 0;
+  for (int frame = 0; frame < 20; ++frame) {
+    id = map.integrate(parallax_sighting(approach(frame), {0, 0, 3}, frame));
+  }
+  EXPECT_TRUE(map.find(id)->confirmed);
+  EXPECT_EQ(map.find(id)->specular_votes + map.find(id)->diffuse_votes, 0);
+}
+
+TEST(PaneParallax, OdometrysDriftOnAMostlyHeadOnPathDoesNotRefuteAPane) {
+  // 10 cm a frame towards a pane 3 m ahead, 5 mm a frame sideways; the odometry's yaw drifts 1 deg
+  // per metre flown, so the pane's normal, seen through the poses, turns with the distance: at
+  // 1.5 m flown the viewpoints subtend ~2.9 deg at the first spot and the normal seems turned by
+  // 1.5 deg, more than half of that.
+  auto fly = [](const MapParams& params) {
+    PaneMap map(params);
+    uint32_t id = 0;
+    for (int frame = 0; frame < 25; ++frame) {
+      const Eigen::Vector3d c(0.005 * frame, 0, 0.1 * frame);
+      const Eigen::Vector3d foot(c.x(), c.y(), 3);
+      PaneObservation o = parallax_sighting(c, foot, frame);
+      const double yaw_error = 1.0 * M_PI / 180 * c.norm();
+      o.normal = Eigen::AngleAxisd(yaw_error, Eigen::Vector3d::UnitY()) * o.normal;
+      o.offset = o.normal.dot(foot);
+      id = map.integrate(o);
+    }
+    return map.find(id) != nullptr && !map.find(id)->refuted && map.find(id)->confirmed;
+  };
+  EXPECT_TRUE(fly(MapParams{})) << "1 deg/m allowed for (the default)";
+  MapParams no_allowance;
+  no_allowance.parallax_drift_deg_per_m = 0;
+  EXPECT_FALSE(fly(no_allowance)) << "without the allowance the drift reads as parallax";
+}
+
+TEST(PaneParallax, OffOrWithoutViewpointsTheThingIsAPaneAsBefore) {
+  MapParams off;
+  off.parallax_min_deg = 0;
+  PaneMap without_test(off), without_viewpoints;
+  const Eigen::Vector3d item(0.5, 0, 3);
+  for (int frame = 0; frame < 20; ++frame) {
+    PaneObservation o = parallax_sighting(approach(frame), item, frame);
+    without_test.integrate(o);
+    o.viewpoint = Eigen::Vector3d::Constant(std::nan(""));
+    without_viewpoints.integrate(o);
+  }
+  for (const PaneMap* map : {&without_test, &without_viewpoints}) {
+    EXPECT_EQ(map->counters().refuted_parallax, 0u);
+    EXPECT_GE(map->confirmed_count(), 1u);
+  }
+}
+
+}  // namespace
+}  // namespace glassfuse
