@@ -11,7 +11,7 @@
 namespace glassfuse {
 namespace {
 
-constexpr int64_t kFrameNs = 100'000'000;  // 10 Hz
+constexpr int64_t kParallaxFrameNs = 100'000'000;  // 10 Hz
 
 // A speckle seen from `viewpoint` at world point `spot`: its plane is normal to the ray, as the
 // pipeline's pane_from_speckle makes it, with a 20 cm square outline about the spot.
@@ -24,15 +24,15 @@ PaneObservation parallax_sighting(const Eigen::Vector3d& viewpoint, const Eigen:
   for (double a : {-0.1, 0.1}) {
     for (double b : {-0.1, 0.1}) o.outline.push_back(spot + a * u + b * v);
   }
-  o.stamp_ns = frame * kFrameNs;
+  o.stamp_ns = frame * kParallaxFrameNs;
   o.viewpoint = viewpoint;
   return o;
 }
 
 // The shelving row's approach: 7 cm a frame along z, 20 frames.
-Eigen::Vector3d approach(int frame) { return {0, 0, 0.07 * frame}; }
+Eigen::Vector3d parallax_approach(int frame) { return {0, 0, 0.07 * frame}; }
 // A slide of 3 cm a frame sideways, 3 m before a pane facing -z.
-Eigen::Vector3d slide(int frame) { return {0.03 * frame, 0, 0}; }
+Eigen::Vector3d parallax_slide(int frame) { return {0.03 * frame, 0, 0}; }
 
 TEST(PaneParallax, AThingAtAFixedPlaceIsRefutedAndAbsorbsItsLaterSightings) {
   PaneMap map;
@@ -40,7 +40,7 @@ TEST(PaneParallax, AThingAtAFixedPlaceIsRefutedAndAbsorbsItsLaterSightings) {
   uint32_t id = 0;
   int refuted_at = -1;
   for (int frame = 0; frame < 20; ++frame) {
-    const uint32_t got = map.integrate(parallax_sighting(approach(frame), item, frame));
+    const uint32_t got = map.integrate(parallax_sighting(parallax_approach(frame), item, frame));
     if (frame == 0) id = got;
     EXPECT_EQ(got, id) << "frame " << frame;  // one pane, then the refuted thing, throughout
     if (refuted_at < 0 && map.find(id)->refuted) refuted_at = frame;
@@ -64,7 +64,7 @@ TEST(PaneParallax, APaneSeenFromASlideKeepsItsNormalAndStaysConfirmed) {
   // normal wobbles by 0.3 deg (odometry, the spot's centroid).
   uint32_t id = 0;
   for (int frame = 0; frame < 20; ++frame) {
-    const Eigen::Vector3d c = slide(frame);
+    const Eigen::Vector3d c = parallax_slide(frame);
     PaneObservation o = parallax_sighting(c, {c.x(), c.y(), 3}, frame);
     o.normal = Eigen::AngleAxisd((frame % 2 ? 0.3 : -0.3) * M_PI / 180, Eigen::Vector3d::UnitY()) * o.normal;
     o.offset = o.normal.dot(Eigen::Vector3d(c.x(), c.y(), 3));
@@ -87,7 +87,7 @@ TEST(PaneParallax, AnApproachAlongThePanesNormalDecidesNothing) {
   PaneMap map;
   uint32_t id = 0;
   for (int frame = 0; frame < 20; ++frame) {
-    id = map.integrate(parallax_sighting(approach(frame), {0, 0, 3}, frame));
+    id = map.integrate(parallax_sighting(parallax_approach(frame), {0, 0, 3}, frame));
   }
   EXPECT_TRUE(map.find(id)->confirmed);
   EXPECT_EQ(map.find(id)->specular_votes + map.find(id)->diffuse_votes, 0);
@@ -124,7 +124,7 @@ TEST(PaneParallax, OffOrWithoutViewpointsTheThingIsAPaneAsBefore) {
   PaneMap without_test(off), without_viewpoints;
   const Eigen::Vector3d item(0.5, 0, 3);
   for (int frame = 0; frame < 20; ++frame) {
-    PaneObservation o = parallax_sighting(approach(frame), item, frame);
+    PaneObservation o = parallax_sighting(parallax_approach(frame), item, frame);
     without_test.integrate(o);
     o.viewpoint = Eigen::Vector3d::Constant(std::nan(""));
     without_viewpoints.integrate(o);
