@@ -52,7 +52,7 @@ if(GLASSFUSE_NODE_JS)
   glassfuse_strict(test_foxglove_interop)
   target_include_directories(test_foxglove_interop PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_foxglove_interop PRIVATE GLASSFUSE_CONFIG_DIR="${GLASSFUSE_CONFIG_DIR}")
-  gtest_discover_tests(test_foxglove_interop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 900 ENVIRONMENT "TEST_TMPDIR=${GLASSFUSE_TEST_TMPDIR}")
+  gtest_discover_tests(test_foxglove_interop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 1500 ENVIRONMENT "TEST_TMPDIR=${GLASSFUSE_TEST_TMPDIR}")
   target_compile_definitions(test_foxglove_interop PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>" GLASSFUSE_NODE="${GLASSFUSE_NODE_JS}"
     GLASSFUSE_FOXGLOVE_CHECK="${PROJECT_SOURCE_DIR}/tools/foxglove-check/foxglove-check.mjs")
   add_dependencies(test_foxglove_interop glassfuse)

@@ -81,10 +81,11 @@ std::smatch interop_bridge_counts(const std::string& bridge_out) {
   return m;
 }
 
-// 300 s: under CI's ASan build, two tests at once, simulating 140 frames took more than 120 s.
+// 600 s: under CI's ASan build, with the other interop test simulating beside it, simulating 90
+// frames took more than 300 s (60 frames: ~200 s); 4 s in the plain build.
 int interop_run(const std::vector<std::string>& args, const std::string& log) {
   test::ChildProcess p(args, log);
-  return p.wait_exit(std::chrono::seconds(300));
+  return p.wait_exit(std::chrono::seconds(600));
 }
 
 TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAndSetsAParameter) {
