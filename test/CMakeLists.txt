@@ -46,13 +46,13 @@ target_compile_definitions(test_foxglove PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CP
 find_program(GLASSFUSE_NODE_JS node)
 if(GLASSFUSE_NODE_JS)
   # Its own timeout: it simulates and processes a 90-frame flight before the live part (~70 s here,
-  # several times that under CI's ASan build).
+  # several times that under CI's ASan build; one at a time, so that two simulations do not share the cores).
   add_executable(test_foxglove_interop foxglove/test_foxglove_interop.cpp)
   target_link_libraries(test_foxglove_interop PRIVATE glassfuse_io nlohmann_json::nlohmann_json GTest::gtest_main GTest::gtest)
   glassfuse_strict(test_foxglove_interop)
   target_include_directories(test_foxglove_interop PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_foxglove_interop PRIVATE GLASSFUSE_CONFIG_DIR="${GLASSFUSE_CONFIG_DIR}")
-  gtest_discover_tests(test_foxglove_interop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 1500 ENVIRONMENT "TEST_TMPDIR=${GLASSFUSE_TEST_TMPDIR}")
+  gtest_discover_tests(test_foxglove_interop DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 1500 RESOURCE_LOCK foxglove_interop ENVIRONMENT "TEST_TMPDIR=${GLASSFUSE_TEST_TMPDIR}")
   target_compile_definitions(test_foxglove_interop PRIVATE GLASSFUSE_CLI="$<TARGET_FILE:glassfuse>" GLASSFUSE_NODE="${GLASSFUSE_NODE_JS}"
     GLASSFUSE_FOXGLOVE_CHECK="${PROJECT_SOURCE_DIR}/tools/foxglove-check/foxglove-check.mjs")
   add_dependencies(test_foxglove_interop glassfuse)
