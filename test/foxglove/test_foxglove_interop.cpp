@@ -81,6 +81,14 @@ std::smatch interop_bridge_counts(const std::string& bridge_out) {
   return m;
 }
 
+// The test's own folder under the test temp dir, emptied of an earlier run's files.
+fs::path interop_fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
 // 600 s: under CI's ASan build, with the other interop test simulating beside it, simulating 90
 // frames took more than 300 s (60 frames: ~200 s); 4 s in the plain build.
 int interop_run(const std::vector<std::string>& args, const std::string& log) {
@@ -89,9 +97,7 @@ int interop_run(const std::vector<std::string>& args, const std::string& log) {
 }
 
 TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAndSetsAParameter) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "foxglove_interop";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = interop_fresh_dir("foxglove_interop");
   const std::string sim = (dir / "sim").string(), res = (dir / "res").string();
   // 90 frames: a window of 50 complete ones that starts within the first 30, with slack.
   ASSERT_EQ(interop_run({GLASSFUSE_CLI, "simulate", std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/vicon_handheld.yaml",
@@ -200,9 +206,7 @@ TEST(FoxgloveInterop, AnIndependentClientDecodesEveryChannelOfAReplayedFlightAnd
 // --mcap writes it to (/glassfuse/occupancy, /glassfuse/octomap), advertised once a map came, so
 // docs/foxglove/layout.json finds every topic it shows.
 TEST(FoxgloveInterop, TheRawStreamCarriesTheSameChannelsAndAMappersOccupancyIsServed) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "foxglove_interop_raw";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = interop_fresh_dir("foxglove_interop_raw");
   const std::string sim = (dir / "sim").string();
   ASSERT_EQ(interop_run({GLASSFUSE_CLI, "simulate", std::string(GLASSFUSE_CONFIG_DIR) + "/scenarios/vicon_handheld.yaml",
                          "--frames", "60", "--out", sim}, (dir / "simulate.log").string()), 0);
@@ -275,9 +279,7 @@ TEST(FoxgloveInterop, TheRawStreamCarriesTheSameChannelsAndAMappersOccupancyIsSe
 // get and set come back as error statuses, and the node's value stays; an `operator` bridge sets it.
 // No frames: the node runs secured without sensors, the parameters are the point.
 TEST(FoxgloveInterop, UnderDdsSecurityAGroundBridgeRefusesParameterSetsAndAnOperatorBridgeSetsThem) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "foxglove_interop_secure";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = interop_fresh_dir("foxglove_interop_secure");
   const std::string ks = (dir / "keystore").string();
   ASSERT_EQ(interop_run({GLASSFUSE_CLI, "security", "create-keystore", ks}, (dir / "keystore.log").string()), 0);
   for (const auto& [enclave, role] : std::vector<std::pair<std::string, std::string>>{
