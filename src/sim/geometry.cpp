@@ -1,7 +1,9 @@
 #include "glassfuse/sim/geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace glassfuse::sim {
 
@@ -23,6 +25,16 @@ SceneGeometry::SceneGeometry(const std::vector<SceneObject>& objects) {
     p.axes = rotation(object.yaw_deg, object.pitch_deg);
     p.min_corner = object.centre - object.size / 2;
     p.max_corner = object.centre + object.size / 2;
+    for (int a = 0; a < 3; ++a) {
+      p.right[a] = p.axes(a, 0);
+      p.down[a] = p.axes(a, 1);
+      p.normal[a] = p.axes(a, 2);
+      p.centre[a] = object.centre[a];
+      p.min_c[a] = p.min_corner[a];
+      p.max_c[a] = p.max_corner[a];
+    }
+    p.half_size[0] = object.size.x() / 2;
+    p.half_size[1] = object.size.y() / 2;
     primitives_.push_back(p);
   }
 }
@@ -45,26 +57,36 @@ bool SceneGeometry::on_sticker(int index, const Eigen::Vector2d& l) const {
   return false;
 }
 
-bool SceneGeometry::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
+namespace {
+// Forced inline: the sanitizer build does not inline it by itself, and it runs ~10 times per pixel.
+__attribute__((always_inline)) inline double geometry_dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+}  // namespace
+
+bool SceneGeometry::intersect(const Eigen::Vector3d& origin_vec, const Eigen::Vector3d& direction_vec, double t_min,
                               bool skip_glass, Hit& hit) const {
+  const double origin[3] = {origin_vec.x(), origin_vec.y(), origin_vec.z()};
+  const double direction[3] = {direction_vec.x(), direction_vec.y(), direction_vec.z()};
   hit.object = -1;
   double best = std::numeric_limits<double>::infinity();
+  int best_axis = 0;
+  double best_local[2] = {0, 0};
   for (size_t i = 0; i < primitives_.size(); ++i) {
     const Primitive& p = primitives_[i];
     if (skip_glass && p.object.material == Material::kGlass) continue;
     if (p.object.kind == SceneObject::Kind::kRectangle) {
-      const Eigen::Vector3d n = p.axes.col(2);
-      const double denominator = n.dot(direction);
+      const double denominator = geometry_dot(p.normal, direction);
       if (std::abs(denominator) < 1e-12) continue;
-      const double t = n.dot(p.object.centre - origin) / denominator;
+      const double to_centre[3] = {p.centre[0] - origin[0], p.centre[1] - origin[1], p.centre[2] - origin[2]};
+      const double t = geometry_dot(p.normal, to_centre) / denominator;
       if (t <= t_min || t >= best) continue;
-      const Eigen::Vector2d l = local(static_cast<int>(i), origin + t * direction);
-      if (!inside(static_cast<int>(i), l)) continue;
+      double offset[3];
+      for (int a = 0; a < 3; ++a) offset[a] = (origin[a] + t * direction[a]) - p.centre[a];
+      const double lx = geometry_dot(p.right, offset), ly = geometry_dot(p.down, offset);
+      if (!(std::abs(lx) <= p.half_size[0] && std::abs(ly) <= p.half_size[1])) continue;
       best = t;
-      hit.t = t;
       hit.object = static_cast<int>(i);
-      hit.normal = n;
-      hit.sticker = p.object.material == Material::kGlass && on_sticker(static_cast<int>(i), l);
+      best_local[0] = lx;
+      best_local[1] = ly;
     } else {
       // Slabs.
       double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
@@ -72,11 +94,11 @@ bool SceneGeometry::intersect(const Eigen::Vector3d& origin, const Eigen::Vector
       bool miss = false;
       for (int a = 0; a < 3 && !miss; ++a) {
         if (std::abs(direction[a]) < 1e-12) {
-          miss = origin[a] < p.min_corner[a] || origin[a] > p.max_corner[a];
+          miss = origin[a] < p.min_c[a] || origin[a] > p.max_c[a];
           continue;
         }
-        double near = (p.min_corner[a] - origin[a]) / direction[a];
-        double far = (p.max_corner[a] - origin[a]) / direction[a];
+        double near = (p.min_c[a] - origin[a]) / direction[a];
+        double far = (p.max_c[a] - origin[a]) / direction[a];
         if (near > far) std::swap(near, far);
         if (near > t0) {
           t0 = near;
@@ -87,14 +109,24 @@ bool SceneGeometry::intersect(const Eigen::Vector3d& origin, const Eigen::Vector
       }
       if (miss || t0 <= t_min || t0 >= best) continue;
       best = t0;
-      hit.t = t0;
       hit.object = static_cast<int>(i);
-      hit.normal = Eigen::Vector3d::Zero();
-      hit.normal[axis0] = 1.0;
-      hit.sticker = false;
+      best_axis = axis0;
     }
   }
-  return hit.object >= 0 && std::isfinite(best);
+  if (hit.object < 0 || !std::isfinite(best)) return false;
+  // The winner's normal and sticker once, not for every nearer-so-far object.
+  const Primitive& p = primitives_[static_cast<size_t>(hit.object)];
+  hit.t = best;
+  if (p.object.kind == SceneObject::Kind::kRectangle) {
+    hit.normal = p.axes.col(2);
+    hit.sticker = p.object.material == Material::kGlass &&
+                  on_sticker(hit.object, Eigen::Vector2d(best_local[0], best_local[1]));
+  } else {
+    hit.normal = Eigen::Vector3d::Zero();
+    hit.normal[best_axis] = 1.0;
+    hit.sticker = false;
+  }
+  return true;
 }
 
 }  // namespace glassfuse::sim

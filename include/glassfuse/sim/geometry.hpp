@@ -21,6 +21,9 @@ struct Primitive {
   SceneObject object;
   Eigen::Matrix3d axes;         // columns: right, down, normal (rectangles)
   Eigen::Vector3d min_corner, max_corner;  // boxes
+  // The same frame as plain doubles for the ray loop: every pixel tests every object, and
+  // without inlining (sanitizer builds) Eigen's expression templates cost ~20x there.
+  double right[3], down[3], normal[3], centre[3], half_size[2], min_c[3], max_c[3];
 };
 
 class SceneGeometry {
