@@ -262,7 +262,7 @@ struct GlassFusionComponent::Impl {
       pipeline.process(*check.view, reading);
       // The map draws into the pipeline's own result: no copy of the images when a pane is in view.
       map_stage.apply_in_place(pipeline.last_result(), pipeline.filtered_metres(), check.view->intrinsics,
-                               check.view->stamp_ns, pose);
+                               check.view->stamp_ns, pose, pipeline.unfiltered_metres());
       result = &pipeline.last_result();
     } catch (const InputError& e) {
       count_rejected(input_error_name(e.code()));

@@ -166,6 +166,7 @@ double Pipeline::speckle_offset_x(const CameraIntrinsics&) const { return last_s
 
 const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::optional<SonarReading>& sonar) {
   check_input(frame);
+  unfiltered_current_ = false;
   auto mark = Clock::now();
   const auto start = mark;
   PipelineResult& r = result_;
@@ -313,6 +314,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       // The sonar filter only zeroes pixels: when it removed none, metric_ is the unfiltered frame.
       if (!unfiltered_ready && r.filtered_pixels > 0) {
         unfiltered_ready = true;
+        unfiltered_current_ = true;
         unfiltered_.create(raw.size(), CV_32FC1);
         if (raw.type() == CV_16UC1) to_metres<uint16_t>(raw, unfiltered_);
         else to_metres<float>(raw, unfiltered_);

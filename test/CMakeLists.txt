@@ -32,7 +32,7 @@ glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_scenario_file.
 target_include_directories(test_io PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 glassfuse_test(test_occupancy SOURCES occupancy/test_occupancy_map.cpp occupancy/test_map_metric.cpp
   LIBS glassfuse_tools GTest::gtest_main)
-glassfuse_test(test_map SOURCES map/test_camera_motion.cpp map/test_pane_map.cpp map/test_pane_parallax.cpp map/test_map_stage.cpp map/test_map_fill.cpp map/test_prior_map.cpp map/test_wall_openings.cpp LIBS glassfuse_tools GTest::gtest_main)
+glassfuse_test(test_map SOURCES map/test_camera_motion.cpp map/test_pane_map.cpp map/test_pane_parallax.cpp map/test_map_retraction.cpp map/test_map_stage.cpp map/test_map_fill.cpp map/test_prior_map.cpp map/test_wall_openings.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_offline SOURCES tools/test_offline_regression.cpp tools/test_eval_bins.cpp tools/test_close_range.cpp
   tools/test_eval_figure.cpp LIBS glassfuse_tools GTest::gtest_main)
 glassfuse_test(test_simulator SOURCES sim/test_speckle_model.cpp sim/test_camera_roll.cpp sim/test_tof_sensor.cpp LIBS glassfuse_io GTest::gtest_main)

@@ -89,6 +89,9 @@ class Pipeline {
   // The last frame's depth in metres after the sonar filter (CV_32FC1, 0 = no return): what later
   // stages (the pane map) judge returns by. Valid until the next call.
   const cv::Mat& filtered_metres() const { return metric_; }
+  // The same before the sonar filter, on a frame with a speckle detection (where the pane map may
+  // take a detection back and restore what it filled); elsewhere filtered_metres().
+  const cv::Mat& unfiltered_metres() const { return unfiltered_current_ ? unfiltered_ : metric_; }
   // The last frame's result, writable: for a later stage that adds to it in place (the pane map,
   // MapStage::apply_in_place) instead of copying it. The next call overwrites it as always.
   PipelineResult& last_result() { return result_; }
@@ -140,6 +143,7 @@ class Pipeline {
   cv::Mat amplitude_;  // this frame's amplitude image when it is used, else empty (a header, not a copy)
   std::vector<uint16_t> blob_amplitudes_;  // a blob's returns' amplitudes, for their median
   cv::Mat unfiltered_; // CV_32FC1 metres before the sonar filter, on frames with a confirmed speckle
+  bool unfiltered_current_ = false;  // unfiltered_ is this frame's
   cv::Mat occupied_;   // CV_8UC1 1 where a pixel bounds the pane (plane_cut.hpp)
   cv::Mat fill_;       // CV_32FC1 fill depth where mask_ is set
   std::vector<float> span_depth_;  // the pane's depth along one run of a region

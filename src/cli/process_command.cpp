@@ -81,7 +81,8 @@ void add_process_command(CLI::App& app) {
                 << summary.prior_panes_loaded << " loaded from the prior map, " << summary.prior_panes_dropped
                 << " of them dropped), " << summary.opening_observations << " observations from wall openings ("
                 << summary.openings_heard_through << " openings the sonar heard through, " << summary.panes_heard_past
-                << " panes not drawn where it heard past them), median "
+                << " panes not drawn where it heard past them), " << summary.panes_refuted
+                << " found diffuse by parallax (" << summary.detections_retracted << " detections taken back), median "
                 << summary.median_map_us
                 << " us/frame\n";
     }

@@ -175,6 +175,7 @@ void MapStage::set_parameters(const MapParams& params) {
 void MapStage::observe(const PipelineResult& result, const CameraIntrinsics& k, const CameraPose& pose,
                        int64_t stamp_ns) {
   observed_ids_.clear();
+  retracted_.clear();
   const Eigen::Matrix3d rotation = pose.orientation.toRotationMatrix();
   for (const GlassDetection& d : result.detections) {
     if (d.source != DetectionSource::kSpeckle || d.region.empty()) continue;
@@ -211,6 +212,9 @@ void MapStage::observe(const PipelineResult& result, const CameraIntrinsics& k, 
     o.viewpoint = pose.position;
     const uint32_t id = map_.integrate(o);
     if (id != 0) observed_ids_.push_back(id);
+    // A diffuse thing's sighting (the pane it joined is refuted): the pipeline's fill is false glass.
+    const MapPane* pane = id != 0 ? map_.find(id) : nullptr;
+    if (pane != nullptr && pane->refuted) retracted_.push_back(static_cast<size_t>(&d - result.detections.data()));
     ++stats_.observations;
   }
 }
@@ -542,19 +546,55 @@ void MapStage::fill_openings(const PipelineResult& result, PipelineResult*& targ
 
 const PipelineResult& MapStage::apply(const PipelineResult& result, const cv::Mat& filtered_metres,
                                       const CameraIntrinsics& intrinsics, int64_t stamp_ns,
-                                      const std::optional<CameraPose>& pose) {
-  return *run(result, nullptr, filtered_metres, intrinsics, stamp_ns, pose);
+                                      const std::optional<CameraPose>& pose, const cv::Mat& unfiltered_metres) {
+  return *run(result, nullptr, filtered_metres, intrinsics, stamp_ns, pose, unfiltered_metres);
 }
 
 void MapStage::apply_in_place(PipelineResult& result, const cv::Mat& filtered_metres,
                               const CameraIntrinsics& intrinsics, int64_t stamp_ns,
-                              const std::optional<CameraPose>& pose) {
-  run(result, &result, filtered_metres, intrinsics, stamp_ns, pose);
+                              const std::optional<CameraPose>& pose, const cv::Mat& unfiltered_metres) {
+  run(result, &result, filtered_metres, intrinsics, stamp_ns, pose, unfiltered_metres);
+}
+
+namespace {
+template <class T>
+void restore_depth(const cv::Mat& raw_metres, int x, int y, cv::Mat& fused) {
+  fused.at<T>(y, x) = encode_depth(raw_metres.at<float>(y, x), T());
+}
+}  // namespace
+
+void MapStage::retract(PipelineResult& target, const cv::Mat& raw_metres) {
+  std::vector<GlassDetection>& detections = target.detections;
+  const auto retracted = [&](size_t i) { return std::find(retracted_.begin(), retracted_.end(), i) != retracted_.end(); };
+  for (size_t i : retracted_) {
+    const cv::Rect box = detections[i].region;
+    for (int y = box.y; y < box.br().y; ++y) {
+      uint8_t* m = target.mask.ptr<uint8_t>(y);
+      for (int x = box.x; x < box.br().x; ++x) {
+        if (m[x] == 0) continue;
+        // A pixel another (kept) detection's region holds may be its glass: it stays.
+        bool kept_elsewhere = false;
+        for (size_t j = 0; j < detections.size() && !kept_elsewhere; ++j) {
+          kept_elsewhere = j != i && !retracted(j) && detections[j].region.contains(cv::Point(x, y));
+        }
+        if (kept_elsewhere) continue;
+        m[x] = 0;
+        if (target.fused.type() == CV_16UC1) restore_depth<uint16_t>(raw_metres, x, y, target.fused);
+        else restore_depth<float>(raw_metres, x, y, target.fused);
+        ++stats_.retracted_pixels;
+      }
+    }
+  }
+  // Highest index first, so the lower ones stay where they are.
+  std::sort(retracted_.rbegin(), retracted_.rend());
+  for (size_t i : retracted_) detections.erase(detections.begin() + static_cast<std::ptrdiff_t>(i));
+  stats_.detections_retracted = static_cast<int>(retracted_.size());
 }
 
 const PipelineResult* MapStage::run(const PipelineResult& result, PipelineResult* target,
                                     const cv::Mat& filtered_metres, const CameraIntrinsics& intrinsics,
-                                    int64_t stamp_ns, const std::optional<CameraPose>& pose) {
+                                    int64_t stamp_ns, const std::optional<CameraPose>& pose,
+                                    const cv::Mat& unfiltered_metres) {
   const auto start = std::chrono::steady_clock::now();
   stats_ = {};
   if (!params_.enabled) return &result;
@@ -571,6 +611,14 @@ const PipelineResult* MapStage::run(const PipelineResult& result, PipelineResult
   camera_velocity_ = motion_.update(*pose, stamp_ns);
   // Reads the speckle detections and their mask: before anything is drawn into `target`.
   observe(result, intrinsics, *pose, stamp_ns);
+  if (!retracted_.empty()) {
+    const bool raw_fits = unfiltered_metres.type() == CV_32FC1 && unfiltered_metres.size() == result.mask.size();
+    if (target == nullptr) {
+      copy_result(result, out_);
+      target = &out_;
+    }
+    retract(*target, raw_fits ? unfiltered_metres : filtered_metres);
+  }
 
   const Eigen::Matrix3d world_to_camera = pose->orientation.toRotationMatrix().transpose();
   View view;

@@ -38,7 +38,8 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
     }
     const PipelineResult& speckle = pipeline.process(frame, feed.sonar_at(frame.stamp_ns));
     const auto pose = poses.at(frame.stamp_ns, static_cast<int64_t>(params.map.max_pose_age_s * 1e9));
-    const PipelineResult& result = map.apply(speckle, pipeline.filtered_metres(), frame.intrinsics, frame.stamp_ns, pose);
+    const PipelineResult& result = map.apply(speckle, pipeline.filtered_metres(), frame.intrinsics, frame.stamp_ns, pose,
+                                             pipeline.unfiltered_metres());
     const bool mapped = map.last_frame().status == MapFrameStatus::kUsed;
     if (mapped) {
       // Which fill each glass pixel came from, for the figures: 1 speckle, 2 map.
@@ -46,10 +47,12 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
       source.setTo(0);
       source.setTo(2, result.mask);
       source.setTo(1, speckle.mask);
+      source.setTo(0, result.mask == 0);  // a detection the map took back is no fill at all
       summary.frames_with_pose += 1;
       summary.frames_map_filled += map.last_frame().filled_pixels > 0 ? 1 : 0;
       summary.openings_heard_through += static_cast<uint64_t>(map.last_frame().openings_heard_through);
       summary.panes_heard_past += static_cast<uint64_t>(map.last_frame().panes_heard_past);
+      summary.detections_retracted += static_cast<uint64_t>(map.last_frame().detections_retracted);
       map_us.push_back(map.last_frame().elapsed_us);
     }
     cv::Mat fused_png = result.fused;
@@ -81,6 +84,7 @@ ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& ou
   }
   summary.panes_confirmed = map.map().confirmed_count();
   summary.opening_observations = map.map().counters().opening_observations;
+  summary.panes_refuted = map.map().counters().refuted_parallax;
   summary.prior_panes_loaded = map.map().counters().prior_loaded;
   summary.prior_panes_dropped = map.map().counters().prior_dropped;
   return summary;

@@ -34,6 +34,8 @@ struct MapFrameStats {
   int openings = 0;          // openings found in the walls of confirmed panes (each also observed)
   int openings_heard_through = 0;  // enclosed openings not filled: the sonar's echo came from beyond them
   int panes_heard_past = 0;  // confirmed panes in view not drawn: the sonar, facing them, heard beyond
+  int detections_retracted = 0;  // speckle detections of a refuted pane's diffuse thing, taken back
+  uint32_t retracted_pixels = 0;  // pixels those detections had filled, no longer glass
   uint32_t filled_pixels = 0;  // pixels the map added to the mask
   double elapsed_us = 0;
 };
@@ -48,14 +50,18 @@ class MapStage {
   // the frame's stamp (nullopt: missing or stale). Returns `result` itself when the map is off, has
   // no pose or adds nothing; otherwise the stage's own copy with the map's fill, valid until the
   // next call. Throws InputError if the metric image does not match the result's size.
+  // A speckle detection at a refuted pane's spot (a diffuse thing, docs/map.md) is taken back: its
+  // pixels leave the mask and get `unfiltered_metres` (Pipeline::unfiltered_metres() of the frame)
+  // again; without it, filtered_metres (then a return the sonar filter removed stays "none").
   const PipelineResult& apply(const PipelineResult& result, const cv::Mat& filtered_metres,
                               const CameraIntrinsics& intrinsics, int64_t stamp_ns,
-                              const std::optional<CameraPose>& pose);
+                              const std::optional<CameraPose>& pose, const cv::Mat& unfiltered_metres = cv::Mat());
   // The same fill written into `result` itself: no copy of the images (0.9 MB at VGA) whenever a
   // pane is in view. For a caller that has no further use for the speckle-only result (the node,
   // on Pipeline::last_result()). Same errors as apply(); `result` is untouched when it throws.
   void apply_in_place(PipelineResult& result, const cv::Mat& filtered_metres, const CameraIntrinsics& intrinsics,
-                      int64_t stamp_ns, const std::optional<CameraPose>& pose);
+                      int64_t stamp_ns, const std::optional<CameraPose>& pose,
+                      const cv::Mat& unfiltered_metres = cv::Mat());
 
   const MapFrameStats& last_frame() const { return stats_; }
   const PaneMap& map() const { return map_; }
@@ -72,7 +78,10 @@ class MapStage {
   struct View;  // a pane transformed into the frame
   // Both paths: draws into `target`, or (null) into a copy of `result` made when a pane is in view.
   const PipelineResult* run(const PipelineResult& result, PipelineResult* target, const cv::Mat& filtered_metres,
-                            const CameraIntrinsics& intrinsics, int64_t stamp_ns, const std::optional<CameraPose>& pose);
+                            const CameraIntrinsics& intrinsics, int64_t stamp_ns, const std::optional<CameraPose>& pose,
+                            const cv::Mat& unfiltered_metres);
+  // Takes the detections in retracted_ out of `target`: mask cleared, depth from `raw_metres`.
+  void retract(PipelineResult& target, const cv::Mat& raw_metres);
   void observe(const PipelineResult& result, const CameraIntrinsics& k, const CameraPose& pose, int64_t stamp_ns);
   bool project(const MapPane& pane, const Eigen::Matrix3d& world_to_camera, const Eigen::Vector3d& position,
                const CameraIntrinsics& k, cv::Size size, View& view) const;
@@ -112,6 +121,7 @@ class MapStage {
   PipelineResult out_;
   const cv::Mat* metric_ = nullptr;
   std::vector<uint32_t> observed_ids_;
+  std::vector<size_t> retracted_;  // this frame's detections (indices) of refuted panes' things
   std::vector<Eigen::Vector3d> outline_;
   std::vector<Eigen::Vector2d> polygon_px_;
   std::vector<float> row_depth_;    // draw's scratch: one row span's depths

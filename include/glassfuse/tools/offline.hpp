@@ -32,6 +32,8 @@ struct ProcessSummary {
   uint64_t opening_observations = 0;  // map observations that were openings in a known wall (docs/map.md)
   uint64_t openings_heard_through = 0;  // enclosed openings left unfilled: the sonar heard beyond them
   uint64_t panes_heard_past = 0;        // frames x confirmed panes not drawn: the sonar heard beyond them
+  uint64_t panes_refuted = 0;           // found diffuse by the parallax test (docs/map.md)
+  uint64_t detections_retracted = 0;    // speckle detections of a refuted pane's thing, taken back
   size_t prior_panes_loaded = 0;    // from map.prior_file
   size_t prior_panes_dropped = 0;   // ...of which contradicted and dropped during the flight
 };
