@@ -239,6 +239,10 @@ std::vector<Entry> build_table() {
   t.push_back(field("map.parallax_drift_deg_per_m", &P::map, &MapParams::parallax_drift_deg_per_m, 0.0, 90.0,
                     "The parallax test's allowance for odometry's orientation drift: a diffuse vote needs this much "
                     "more turn per metre between the two viewpoints, deg/m"));
+  t.push_back(field("map.parallax_horizon_m", &P::map, &MapParams::parallax_horizon_m, 0.0, 100.0,
+                    "A pane waits for the parallax test's vote before it is confirmed while, at the rate its speckles' "
+                    "viewpoints have subtended angle so far, map.parallax_min_deg would come within this much flight "
+                    "(0 = no wait), m"));
   t.push_back(field("map.sonar_half_angle_deg", &P::map, &MapParams::sonar_half_angle_deg, 0.0, 45.0,
                     "The sonar's beam half-angle: a pane facing it within this and filling the beam that a fresh "
                     "echo passes by more than map.depth_margin_m + 5 % is not drawn and counts against it, and a "

@@ -191,10 +191,13 @@ void PaneMap::merge(MapPane& pane, const PaneObservation& o) {
   if (o.speckle) pane.contradictions = 0;  // a speckle on it is the strongest evidence there is
   ++counters_.merged;
   vote_parallax(pane, o);
-  if (!pane.confirmed && !pane.refuted && static_cast<int>(pane.observations) >= params_.confirm_count) {
+  if (!pane.confirmed && !pane.refuted && static_cast<int>(pane.observations) >= params_.confirm_count &&
+      parallax_allows_confirmation(pane)) {
     pane.confirmed = true;
     ++counters_.confirmed;
     ++revision_;
+  } else if (!pane.confirmed && !pane.refuted && static_cast<int>(pane.observations) >= params_.confirm_count) {
+    ++counters_.awaited_parallax;
   }
 }
 
@@ -214,6 +217,20 @@ MapPane* PaneMap::refuted_at(const PaneObservation& o) {
   return nearest;
 }
 
+bool PaneMap::parallax_allows_confirmation(const MapPane& pane) const {
+  if (params_.parallax_min_deg <= 0 || params_.parallax_horizon_m <= 0 || !pane.has_reference || pane.prior) return true;
+  if (pane.diffuse_votes > pane.specular_votes) return false;
+  if (pane.specular_votes > 0) return true;  // it has spoken: specular
+  // No vote yet. A camera that has not moved (a hover: the jitter of a few centimetres) gives the
+  // test nothing to go on, and one flying along the pane's normal subtends (next to) nothing at
+  // the spot: at the rate its flight has subtended so far, would the minimum come within the
+  // horizon? Then the vote is coming: wait for it, up to 3 x confirm_count sightings.
+  constexpr double kHoverM = 0.05;
+  if (pane.baseline_m < kHoverM || static_cast<int>(pane.observations) >= 3 * params_.confirm_count) return true;
+  const double within_horizon = pane.subtended_rad / pane.baseline_m * params_.parallax_horizon_m;
+  return within_horizon < params_.parallax_min_deg * kDegrees;
+}
+
 void PaneMap::vote_parallax(MapPane& pane, const PaneObservation& o) {
   if (params_.parallax_min_deg <= 0 || !o.has_viewpoint()) return;
   const auto take_as_reference = [&] {
@@ -230,17 +247,28 @@ void PaneMap::vote_parallax(MapPane& pane, const PaneObservation& o) {
   const Eigen::Vector3d from_first = pane.reference_viewpoint - pane.reference_spot;
   const Eigen::Vector3d from_this = o.viewpoint - pane.reference_spot;
   const double subtended = std::atan2(from_first.cross(from_this).norm(), from_first.dot(from_this));
+  pane.baseline_m = (o.viewpoint - pane.reference_viewpoint).norm();
+  pane.subtended_rad = subtended;
   if (!(subtended >= params_.parallax_min_deg * kDegrees)) return;
   // A specular spot's direction is the pane's normal whatever the viewpoint: it does not turn.
   const double turned = std::acos(std::clamp(std::abs(o.normal.dot(pane.reference_normal)), 0.0, 1.0));
   // Odometry's orientation drifts with the distance flown: between two viewpoints the poses may
   // disagree by that much, which a pane's unturned normal then seems to have turned.
   const double drift = params_.parallax_drift_deg_per_m * kDegrees * (o.viewpoint - pane.reference_viewpoint).norm();
-  (turned > subtended / 2 + drift ? pane.diffuse_votes : pane.specular_votes) += 1;
+  // Where the drift reaches half the angle, a pane's normal may seem turned as far as a thing's
+  // would: the two cannot be told apart, and the sighting does not vote.
+  if (drift < subtended / 2) (turned > subtended / 2 + drift ? pane.diffuse_votes : pane.specular_votes) += 1;
   // Every sighting past the minimum votes against the same reference, so a thing seen for a few
   // frames gets its votes; past 4x the minimum this sighting becomes the reference, so a vote's
   // baseline, and the odometry's drift over it, stays short.
   if (subtended >= 4 * params_.parallax_min_deg * kDegrees) take_as_reference();
+  // More diffuse votes than specular ones: not drawn until a specular vote evens them (merge
+  // confirms it again then); two that outnumber them refute it.
+  if (pane.confirmed && !pane.refuted && pane.diffuse_votes > pane.specular_votes) {
+    pane.confirmed = false;
+    ++counters_.suspended_parallax;
+    ++revision_;
+  }
   if (pane.refuted || pane.diffuse_votes < 2 || pane.diffuse_votes <= pane.specular_votes) return;
   pane.refuted = true;
   ++counters_.refuted_parallax;

@@ -43,19 +43,41 @@ TEST(PaneParallax, AThingAtAFixedPlaceIsRefutedAndAbsorbsItsLaterSightings) {
     const uint32_t got = map.integrate(parallax_sighting(parallax_approach(frame), item, frame));
     if (frame == 0) id = got;
     EXPECT_EQ(got, id) << "frame " << frame;  // one pane, then the refuted thing, throughout
+    // Its vote is coming (the camera moves across its line of sight): never confirmed before it.
+    EXPECT_FALSE(map.find(id)->confirmed) << "frame " << frame;
     if (refuted_at < 0 && map.find(id)->refuted) refuted_at = frame;
   }
   const MapPane& thing = *map.find(id);
   EXPECT_TRUE(thing.refuted);
   EXPECT_FALSE(thing.confirmed);
-  // Confirmed at 3 sightings, while the viewpoints still subtend under 2 deg; refuted once two
-  // sightings from far enough turned as a thing does (the 2 deg come at frame 8).
+  // Refuted once two sightings from far enough turned as a thing does (the 2 deg come at frame 8).
   EXPECT_GE(refuted_at, 8);
   EXPECT_LE(refuted_at, 10);
   EXPECT_EQ(thing.specular_votes, 0);
   EXPECT_EQ(map.counters().refuted_parallax, 1u);
   EXPECT_EQ(map.counters().absorbed, static_cast<uint64_t>(19 - refuted_at));
   EXPECT_EQ(map.confirmed_count(), 0u);
+}
+
+TEST(PaneParallax, AThingIsConfirmedBeforeItsVoteOnlyWithoutTheWaitAndAHoveredPaneAtOnce) {
+  const Eigen::Vector3d item(0.5, 0, 3);
+  MapParams no_wait;
+  no_wait.parallax_horizon_m = 0;
+  PaneMap waiting, not_waiting(no_wait);
+  for (int frame = 0; frame < 3; ++frame) {
+    waiting.integrate(parallax_sighting(parallax_approach(frame), item, frame));
+    not_waiting.integrate(parallax_sighting(parallax_approach(frame), item, frame));
+  }
+  // 14 cm flown across the line of sight, 0.4 deg subtended: the vote is still to come.
+  EXPECT_EQ(waiting.confirmed_count(), 0u);
+  EXPECT_EQ(waiting.counters().awaited_parallax, 1u);
+  EXPECT_EQ(not_waiting.confirmed_count(), 1u);
+  // A hover (1 cm of jitter) gives the test nothing: confirm_count sightings confirm, as before.
+  PaneMap hovering;
+  for (int frame = 0; frame < 3; ++frame) {
+    hovering.integrate(parallax_sighting({0.01 * (frame % 2), 0, 0}, {0, 0, 3}, frame));
+  }
+  EXPECT_EQ(hovering.confirmed_count(), 1u);
 }
 
 TEST(PaneParallax, APaneSeenFromASlideKeepsItsNormalAndStaysConfirmed) {

@@ -33,6 +33,13 @@ struct MapParams {
   // between the two viewpoints: the odometry's orientation drift (1 deg/m: a poor visual-inertial
   // odometry; good ones drift a tenth of that).
   double parallax_drift_deg_per_m = 1.0;
+  // A pane is confirmed once the test has spoken (specular votes at least the diffuse ones) or
+  // cannot speak: the camera hovers (its viewpoints within 5 cm), or flies so nearly along the
+  // pane's normal that at the rate its viewpoints have subtended angle at the spot so far the
+  // minimum would not come within this much flight, or it was seen 3 x confirm_count times. Until
+  // then its confirm_count sightings wait: a thing confirmed before its first vote would be drawn
+  // in every frame after its last sighting. 0 = confirmed at confirm_count, as without the test.
+  double parallax_horizon_m = 1.0;
   // The sonar's beam half-angle (MB1020: about 10 deg) for the sonar check: a pane that faces the
   // sensor within this angle and fills its whole beam echoes at most at its distance along the
   // axis; a fresh reading (moved to the frame's stamp by the camera's velocity) beyond that by

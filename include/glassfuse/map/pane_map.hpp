@@ -32,6 +32,8 @@ struct MapPane {
   Eigen::Vector3d reference_viewpoint = Eigen::Vector3d::Zero(), reference_spot = Eigen::Vector3d::Zero();
   Eigen::Vector3d reference_normal = Eigen::Vector3d::UnitZ();
   int specular_votes = 0, diffuse_votes = 0;
+  double baseline_m = 0;                 // the last sighting's viewpoint from the reference's, m
+  double subtended_rad = 0;              // ...and the angle the two subtend at the reference spot
   bool refuted = false;                  // a diffuse thing: never confirmed or drawn again
 
   Eigen::Vector3d vertex(size_t i) const { return origin + polygon[i].x() * axis_u + polygon[i].y() * axis_v; }
@@ -76,6 +78,8 @@ struct PaneMapCounters {
   uint64_t heard_past = 0;                        // frames whose sonar echo came from beyond a pane
   uint64_t opening_observations = 0;              // observations that were openings in a known wall
   uint64_t refuted_parallax = 0;                  // panes the parallax test found diffuse
+  uint64_t suspended_parallax = 0;                // confirmed panes un-drawn by a diffuse majority
+  uint64_t awaited_parallax = 0;                  // merges that did not confirm a pane: its vote was due
   uint64_t absorbed = 0;                          // speckles at a refuted pane's spot, absorbed by it
 };
 
@@ -115,6 +119,8 @@ class PaneMap {
   void merge(MapPane& pane, const PaneObservation& observation);
   // The parallax test's vote of one speckle observation on `pane` (MapParams::parallax_min_deg).
   void vote_parallax(MapPane& pane, const PaneObservation& observation);
+  // MapParams::parallax_horizon_m: whether the test has spoken for `pane`, or cannot.
+  bool parallax_allows_confirmation(const MapPane& pane) const;
   // The refuted pane whose diffuse thing stands within map.distance_gate_m of the observation's spot.
   MapPane* refuted_at(const PaneObservation& observation);
   void make_room();
