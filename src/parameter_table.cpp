@@ -201,6 +201,13 @@ std::vector<Entry> build_table() {
   t.push_back(field("reprojection.halo_radius_factor", &P::reprojection, &ReprojectionParams::halo_radius_factor, 0.0, 20.0,
                     "Within this many blob radii of the speckle, an enclosed return at the speckle's range is its "
                     "halo however dense (0 = the sparse rule everywhere)"));
+  t.push_back(field("reprojection.edge_spill_ratio", &P::reprojection, &ReprojectionParams::edge_spill_ratio, 0.0, 1.0,
+                    "With the amplitude image: a return beside the fill, on the pane's plane, below this share of the "
+                    "brightest return of its surface within 3 px is a mixed pixel mostly of glass (0 = off)"));
+  t.push_back(field("reprojection.scatter_amplitude_ratio", &P::reprojection, &ReprojectionParams::scatter_amplitude_ratio,
+                    0.0, 1.0,
+                    "With the amplitude image: an enclosed return below this share of the fill's bounding returns' "
+                    "amplitude (median) is stray light and glass; a return nearer than the pane keeps its depth (0 = off)"));
   t.push_back(field("map.enabled", &P::map, &MapParams::enabled, 0, 1,
                     "Remember confirmed panes in the world frame (needs poses) and fill them in later frames"));
   t.push_back(field("map.confirm_count", &P::map, &MapParams::confirm_count, 1, 100,

@@ -141,6 +141,7 @@ void Pipeline::set_parameters(const PipelineParameters& params) {
   observation_candidate_.reserve(budget);
   ranked_.reserve(SpeckleDetector::kMaxPairs);
   blob_amplitudes_.reserve(64 * 1024);  // a blob's box of up to 256 x 256 returns without a reallocation
+  spilled_.reserve(16 * 1024);  // a pane's rim of mixed pixels at close range, without a reallocation
 }
 
 void Pipeline::reset() {
@@ -510,6 +511,8 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
       }
     }
   }
+  // The mixed pixels at the pane's edge first: then the returns that bound the fill are its frame's.
+  if (!amplitude_.empty() && params_.reprojection.edge_spill_ratio > 0) filled += take_spilled_edge(pane, bounds);
   if (params_.reprojection.enclosed_returns) {
     const cv::Rect taken_box = bounds.rect();
     const double speckle_range =
@@ -520,8 +523,88 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
         blob != nullptr ? params_.reprojection.halo_radius_factor * std::sqrt(blob->area_px / M_PI) : 0.0;
     filled += take_enclosed_returns(pane, taken_box, speckle_range, detection.pixel, halo_radius, intrinsics, bounds);
   }
+
   out.filled_pixels = filled;
   out.region = bounds.rect();
+}
+
+uint32_t Pipeline::take_spilled_edge(const PaneDepth& pane, PixelBounds& bounds) {
+  constexpr int kPasses = 2;     // the core blur's reach, px
+  constexpr int kReference = 3;  // the surface's own light is looked for this far, px
+  const float band = static_cast<float>(params_.circularity.depth_band_m);
+  const float ratio = static_cast<float>(params_.reprojection.edge_spill_ratio);
+  const cv::Rect image(0, 0, metric_.cols, metric_.rows);
+  uint32_t taken = 0;
+  for (int pass = 0; pass < kPasses; ++pass) {
+    const cv::Rect box = bounds.rect();
+    if (box.empty()) break;
+    // One pixel inside the image's border, so each has its four neighbours.
+    const cv::Rect scan = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) & cv::Rect(1, 1, image.width - 2, image.height - 2);
+    spilled_.clear();
+    for (int y = scan.y; y < scan.br().y; ++y) {
+      const uint8_t* m = result_.mask.ptr<uint8_t>(y);
+      const uint8_t* above = result_.mask.ptr<uint8_t>(y - 1);
+      const uint8_t* below = result_.mask.ptr<uint8_t>(y + 1);
+      const float* z = metric_.ptr<float>(y);
+      const uint16_t* a = amplitude_.ptr<uint16_t>(y);
+      for (int x = scan.x; x < scan.br().x; ++x) {
+        if (m[x] != 0 || !(z[x] > 0.f) || (m[x - 1] | m[x + 1] | above[x] | below[x]) == 0) continue;
+        const float pane_z = pane.at(x, y);
+        if (!(pane_z > 0.f) || std::abs(z[x] - pane_z) > band) continue;
+        // The brightest return of the same surface nearby, not glass itself.
+        const cv::Rect window = cv::Rect(x - kReference, y - kReference, 2 * kReference + 1, 2 * kReference + 1) & image;
+        uint16_t brightest = 0;
+        for (int v = window.y; v < window.br().y; ++v) {
+          const uint8_t* mv = result_.mask.ptr<uint8_t>(v);
+          const float* zv = metric_.ptr<float>(v);
+          const uint16_t* av = amplitude_.ptr<uint16_t>(v);
+          for (int u = window.x; u < window.br().x; ++u) {
+            if (mv[u] == 0 && zv[u] > 0.f && std::abs(zv[u] - z[x]) <= band) brightest = std::max(brightest, av[u]);
+          }
+        }
+        if (static_cast<float>(a[x]) < ratio * static_cast<float>(brightest)) spilled_.emplace_back(x, y);
+      }
+    }
+    if (spilled_.empty()) break;
+    // Taken after the pass, so a pass reaches one pixel farther out.
+    for (const cv::Point& p : spilled_) {
+      result_.mask.at<uint8_t>(p) = 255;
+      fill_.at<float>(p) = pane.at(p.x, p.y);
+      bounds.add(p.x, p.y);
+      ++taken;
+    }
+  }
+  return taken;
+}
+
+float Pipeline::bounding_amplitude(const PaneDepth& pane, const cv::Rect& box) {
+  // Just outside the fill at each end of each row and each column: its frame (not the returns it
+  // encloses, which may be stray light themselves).
+  const float band = static_cast<float>(params_.circularity.depth_band_m);
+  const cv::Rect image(0, 0, metric_.cols, metric_.rows);
+  blob_amplitudes_.clear();
+  auto take = [&](int x, int y) {
+    if (!image.contains(cv::Point(x, y))) return;
+    const float z = metric_.at<float>(y, x);
+    const float pane_z = pane.at(x, y);
+    if (z > 0.f && pane_z > 0.f && std::abs(z - pane_z) <= band) blob_amplitudes_.push_back(amplitude_.at<uint16_t>(y, x));
+  };
+  for (int y = box.y; y < box.br().y; ++y) {
+    const uint8_t* m = result_.mask.ptr<uint8_t>(y);
+    int first = box.x, last = box.br().x - 1;
+    while (first <= last && m[first] == 0) ++first;
+    while (last >= first && m[last] == 0) --last;
+    if (first > last) continue;
+    take(first - 1, y);
+    take(last + 1, y);
+  }
+  for (int i = 0; i < box.width; ++i) {
+    const int first = column_first_[static_cast<size_t>(i)], last = column_last_[static_cast<size_t>(i)];
+    if (first > last || result_.mask.at<uint8_t>(first, box.x + i) == 0) continue;
+    take(box.x + i, first - 1);
+    take(box.x + i, last + 1);
+  }
+  return blob_amplitudes_.empty() ? 0.f : static_cast<float>(median_in_place(blob_amplitudes_));
 }
 
 uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& box, double speckle_range_m,
@@ -546,6 +629,10 @@ uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& 
   const float band = static_cast<float>(params_.circularity.depth_band_m);
   const float range = static_cast<float>(speckle_range_m);
   const float halo_radius_sq = static_cast<float>(halo_radius_px * halo_radius_px);
+  // Stray light: below this amplitude a return is no surface (0: no amplitude, or the rule off).
+  const bool stray_rule = !amplitude_.empty() && params_.reprojection.scatter_amplitude_ratio > 0;
+  const float stray_below =
+      stray_rule ? static_cast<float>(params_.reprojection.scatter_amplitude_ratio) * bounding_amplitude(pane, box) : 0.f;
   uint32_t taken = 0;
   for (int y = box.y; y < box.br().y; ++y) {
     uint8_t* m = result_.mask.ptr<uint8_t>(y);
@@ -555,11 +642,19 @@ uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& 
     while (first <= last && m[first] == 0) ++first;
     while (last > first && m[last] == 0) --last;
     const float ray_y = static_cast<float>((y - intrinsics.cy) / intrinsics.fy);
+    const uint16_t* a = stray_rule ? amplitude_.ptr<uint16_t>(y) : nullptr;
     for (int x = first + 1; x < last; ++x) {
       if (m[x] != 0 || !(z[x] > 0.f)) continue;
       const size_t column = static_cast<size_t>(x - box.x);
       if (y <= column_first_[column] || y >= column_last_[column]) continue;
       const float pane_z = pane.at(x, y);
+      if (a != nullptr && pane_z > 0.f && static_cast<float>(a[x]) < stray_below) {
+        m[x] = 255;
+        f[x] = z[x] < pane_z - band ? z[x] : pane_z;  // never farther than it was measured
+        ++taken;
+        bounds.add(x, y);
+        continue;
+      }
       const float ray_x = static_cast<float>((x - intrinsics.cx) / intrinsics.fx);
       const float path = z[x] * std::sqrt(1.f + ray_x * ray_x + ray_y * ray_y);
       // On the pane's plane, or at the speckle's own range: light the lens scattered from it.

@@ -74,6 +74,8 @@ glassfuse:
       enclosed_returns: true  # returns enclosed by the fill on the pane or at the speckle's range are glass
       enclosed_max_fill: 0.5  # ...where at most this share of their 5x5 neighbourhood returns (sparse)
       halo_radius_factor: 4.0  # ...or, at the speckle's range, within this many blob radii of it (its halo)
+      edge_spill_ratio: 0.5  # with amplitude: a return beside the fill below this share of its surface's is a mixed pixel, glass
+      scatter_amplitude_ratio: 0.1  # with amplitude: an enclosed return below this share of the frame's is stray light, glass
     map:  # the pane map (docs/map.md); the same in every preset
       enabled: true  # needs poses; without them nothing changes
       confirm_count: 3  # observations before a pane is drawn

@@ -50,7 +50,8 @@ rows:
      preset: preset3}
   # A third probe (2026-12-22, helper-30): expected to fail (docs/results.md, "A third probe").
   - {id: shelving_no_glass, table: mapping, label: "No glass: open shelving, small items", scenario: shelving_no_glass.yaml,
-     preset: preset3}
+     preset: preset3,
+     expected_failure: "items floating at the sonar's range are speckle-sized islands: the speckle stage's own detections in 31 of 60 frames without the map (about 20 once the map takes back those of refuted things; no amplitude in this radius-law row), and a pane made of items that is confirmed before its vote (sightings of several items merged, or one near the approach line) is drawn in about 25 more (45/60)"}
   # The pane map started from a prior map (docs/map.md, "A prior map"): the final map.yaml of an
   # earlier flight (prior_from, flown first from scratch) as map.prior_file. Each Vicon flight starts
   # from the OTHER flight's map: the same room and world frame (simulated poses are exact), another
@@ -166,8 +167,7 @@ rows:
   - {id: physical_no_glass_room, table: close range, label: "No glass room, physical (FP frames)", scenario: no_glass_room.yaml,
      preset: preset3, modes: close_modes, sensor: {model: physical}}
   - {id: physical_shelving, table: close range, label: "Open shelving, physical (FP frames)", scenario: shelving_no_glass.yaml,
-     preset: preset3, modes: close_modes, sensor: {model: physical},
-     expected_failure: "multi mode from depth alone: items floating at the sonar's range are speckle-sized islands in every frame (60/60); fixed and sonar modes 11-12/60 (the map's parallax test refutes the panes they made); with the amplitude image they are not specular (0/60)"}
+     preset: preset3, modes: close_modes, sensor: {model: physical}}
   - {id: physical_pole, table: close range, label: "Pole in open air, physical (FP frames)", scenario: pole_open_air.yaml,
      preset: preset3, modes: close_modes, sensor: {model: physical}}
 

@@ -111,6 +111,10 @@ class Pipeline {
   // Returns that the filled region encloses and that lie on the pane, or carry the speckle's own
   // path length (its halo): the pane is there too. Returns how many pixels it took.
   // Within `halo_radius_px` of the speckle, those at its range are taken however dense.
+  // ReprojectionParams::edge_spill_ratio: the mixed pixels at the fill's edge (amplitude only).
+  uint32_t take_spilled_edge(const PaneDepth& pane, PixelBounds& bounds);
+  // The median amplitude of the returns on the pane's plane next to the fill: its frame's light.
+  float bounding_amplitude(const PaneDepth& pane, const cv::Rect& box);
   uint32_t take_enclosed_returns(const PaneDepth& pane, const cv::Rect& box, double speckle_range_m,
                                  cv::Point2f speckle, double halo_radius_px, const CameraIntrinsics& intrinsics,
                                  PixelBounds& bounds);
@@ -141,13 +145,14 @@ class Pipeline {
   cv::Mat detection_valid_;  // valid_ with the saturated cores set (what the kernels read)
   cv::Mat core_;       // CV_8UC1 1 at core pixels (SpeckleCores)
   cv::Mat amplitude_;  // this frame's amplitude image when it is used, else empty (a header, not a copy)
-  std::vector<uint16_t> blob_amplitudes_;  // a blob's returns' amplitudes, for their median
+  std::vector<uint16_t> blob_amplitudes_;  // amplitudes for a median: a blob's returns, a fill's frame
   cv::Mat unfiltered_; // CV_32FC1 metres before the sonar filter, on frames with a confirmed speckle
   bool unfiltered_current_ = false;  // unfiltered_ is this frame's
   cv::Mat occupied_;   // CV_8UC1 1 where a pixel bounds the pane (plane_cut.hpp)
   cv::Mat fill_;       // CV_32FC1 fill depth where mask_ is set
   std::vector<float> span_depth_;  // the pane's depth along one run of a region
   std::vector<int> column_first_, column_last_;  // a filled box's rows of glass, per column
+  std::vector<cv::Point> spilled_;                 // take_spilled_edge's pixels of one pass
   std::vector<TrackObservation> observations_;
   std::vector<int> observation_candidate_;
   std::vector<std::pair<double, size_t>> ranked_;  // (isolation, pair index)

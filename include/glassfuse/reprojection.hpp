@@ -29,6 +29,21 @@ struct ReprojectionParams {
   // speckle's own range is its halo however dense: a lens's scatter falls off with the distance
   // from the strong return, so next to it the halo is a solid ring. 0 = sparse everywhere.
   double halo_radius_factor = 4.0;
+  // With the amplitude image: a return next to the fill, on the pane's plane, whose amplitude is
+  // below this share of the brightest return of its surface within 3 px is a mixed pixel mostly
+  // of glass: the lens's core blur spilled its neighbour's light into it, and a pixel gets less
+  // than half a surface's light when less than half of its footprint is that surface. Up to 2 px
+  // out from the fill (the core blur's reach). 0 = off.
+  double edge_spill_ratio = 0.5;
+  // With the amplitude image: an enclosed return below this share of the amplitude of the returns
+  // that bound the fill (the pane's frame, median) is stray light, not a surface, whatever its
+  // depth or density: a surface before the pane, lit by the same illuminator from nearer, returns
+  // at least its albedo's share of the frame's light, and the lens's scatter carries a few per cent
+  // of a return into its surroundings, mixed there with the rest of the scene's glare, which pulls
+  // the depth nearer. Glass in the mask; the fused depth keeps a return nearer than the pane (the
+  // fill never moves a return away from the camera: a surface darker than a tenth of the frame
+  // would otherwise be hidden). 0 = off.
+  double scatter_amplitude_ratio = 0.1;
 };
 
 // The pane through the speckle's 3D point, perpendicular to the speckle's ray.
