@@ -5,6 +5,9 @@
 #include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "glassfuse/mat_buffer.hpp"
 #include "glassfuse/run_labels.hpp"
@@ -426,6 +429,92 @@ cv::Point2f SpeckleDetector::plateau_centre(const Peak& peak) {
   // on it: the plateau's centroid is the speckle's centre, where any one of its maxima is not.
   // The plateau is flood-filled (4-connected, within r_B of the peak), so an edge peak's one-pixel
   // plateau costs O(1) rather than a scan of the whole (2 r_B + 1)^2 window.
+  // The centroid's sums are integers (exact in double whatever the order they are added in), so
+  // any fill that finds the same pixels gives the same bits: the disk's rows as bits when the disk
+  // is at most 64 px wide (every kernel of the bank, and the paper's r_B = 21), else by spans.
+  if (2 * params_.r_bright + 1 <= 64) return plateau_centre_by_bits(peak);
+  return plateau_centre_by_spans(peak);
+}
+
+namespace {
+
+// Bit i set where row[i] >= level, for i in [0, n), n <= 64. SSE2 compares four at a time (the
+// same comparison as the scalar one: responses are never NaN).
+uint64_t plateau_row_bits(const float* row, int n, float level) {
+  uint64_t bits = 0;
+  int i = 0;
+#if defined(__SSE2__)
+  const __m128 threshold = _mm_set1_ps(level);
+  for (; i + 4 <= n; i += 4) {
+    bits |= static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpge_ps(_mm_loadu_ps(row + i), threshold))) << i;
+  }
+#endif
+  for (; i < n; ++i) bits |= static_cast<uint64_t>(row[i] >= level) << i;
+  return bits;
+}
+
+}  // namespace
+
+cv::Point2f SpeckleDetector::plateau_centre_by_bits(const Peak& peak) {
+  // Row j of the disk (image row py - r + j) as bits: bit i is column px - r + i, set where the
+  // pixel lies in the disk and the ROI and its response is at the plateau's level. A row's bits
+  // are read when the fill first reaches it. A popped seed's run is the run of set bits around it
+  // (two bit counts); the rows above and below take one seed per run of their unvisited plateau
+  // bits under it. The same pixels as the span fill (the 4-connected plateau within the disk).
+  const float level = peak.score - 1e-6f;
+  const int r = params_.r_bright;
+  const int px = peak.x - roi_.x, py = peak.y - roi_.y;
+  const int x_left = px - r;
+  const std::vector<int>& widths = half_widths_[0];
+  uint64_t known = 0;  // bit j: row j's plateau bits are in plateau_bits_[j]
+  auto row_bits = [&](int j) {
+    if ((known >> j & 1) == 0) {
+      known |= 1ull << j;
+      const int y = py - r + j, w = widths[static_cast<size_t>(std::abs(j - r))];
+      const int begin = std::max(0, px - w), end = std::min(roi_.width - 1, px + w);
+      plateau_bits_[static_cast<size_t>(j)] =
+          end >= begin ? plateau_row_bits(disk_response_.ptr<float>(y) + begin, end - begin + 1, level) << (begin - x_left) : 0;
+      plateau_seen_[static_cast<size_t>(j)] = 0;
+    }
+    return plateau_bits_[static_cast<size_t>(j)];
+  };
+  const int j_first = std::max(0, r - py), j_last = std::min(2 * r, roi_.height - 1 - py + r);
+  row_bits(r);
+  plateau_bits_[static_cast<size_t>(r)] |= 1ull << r;  // the seed is taken whatever its response
+  double sx = 0, sy = 0;
+  int64_t n = 0;
+  flood_.clear();
+  flood_.push_back({r, r});  // (bit, row)
+  while (!flood_.empty()) {
+    const cv::Point seed = flood_.back();
+    flood_.pop_back();
+    const size_t j = static_cast<size_t>(seed.y);
+    const int b = seed.x;
+    if ((plateau_seen_[j] >> b & 1) != 0) continue;
+    const uint64_t m = plateau_bits_[j];
+    // Bit 63 is never set (2 r <= 62), so neither complement below is zero.
+    const int up = __builtin_ctzll(~(m >> b));          // set bits from b upwards, b included
+    const int down = __builtin_clzll(~(m << (63 - b)));  // set bits from b downwards, b included
+    const int lo = b - down + 1, hi = b + up - 1;
+    const uint64_t run = (~0ull >> (63 - hi)) & (~0ull << lo);
+    plateau_seen_[j] |= run;
+    const int x0 = x_left + lo, x1 = x_left + hi, y = py - r + seed.y;
+    const int64_t span = x1 - x0 + 1;
+    sx += static_cast<double>(span * (x0 + x1) / 2);
+    sy += static_cast<double>(span * y);
+    n += span;
+    for (const int next : {seed.y - 1, seed.y + 1}) {
+      if (next < j_first || next > j_last) continue;
+      const uint64_t open = row_bits(next) & ~plateau_seen_[static_cast<size_t>(next)] & run;
+      for (uint64_t starts = open & ~(open << 1); starts != 0; starts &= starts - 1) {
+        flood_.push_back({__builtin_ctzll(starts), next});
+      }
+    }
+  }
+  return {static_cast<float>(sx / n) + static_cast<float>(roi_.x), static_cast<float>(sy / n) + static_cast<float>(roi_.y)};
+}
+
+cv::Point2f SpeckleDetector::plateau_centre_by_spans(const Peak& peak) {
   const float level = peak.score - 1e-6f;
   const int r = params_.r_bright;
   const int px = peak.x - roi_.x, py = peak.y - roi_.y;

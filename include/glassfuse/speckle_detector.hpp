@@ -87,6 +87,8 @@ class SpeckleDetector {
   void find_peaks(const cv::Mat& response, std::vector<Peak>& peaks);
   void window_max(const cv::Mat& in, cv::Mat& out);
   cv::Point2f plateau_centre(const Peak& peak);
+  cv::Point2f plateau_centre_by_bits(const Peak& peak);   // a disk at most 64 px wide
+  cv::Point2f plateau_centre_by_spans(const Peak& peak);  // any disk
 
   SpeckleParams params_;
   int cell_weight_ = 1;
@@ -105,6 +107,7 @@ class SpeckleDetector {
   cv::Mat visited_;                  // CV_32SC1: plateau flood-fill marks, by generation
   int visit_generation_ = 0;
   std::vector<cv::Point> flood_;
+  uint64_t plateau_bits_[64] = {}, plateau_seen_[64] = {};  // plateau_centre_by_bits: per disk row
   std::vector<uint8_t> peak_marks_;  // one row of find_peaks
   std::vector<float> padded_row_;     // window_max's horizontal pass
   std::vector<Peak> disk_peaks_, ring_peaks_;

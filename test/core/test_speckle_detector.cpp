@@ -239,6 +239,35 @@ TEST(SpeckleDetector, PairsEqualAPlainReferenceOnImagesWithManyPeaks) {
   }
 }
 
+// The plateau centres exactly (same bits) as the plain per-pixel fill gives them: the disk's rows
+// as bits for a disk up to 64 px wide, by spans beyond (r_B 32 and 40). Bars give long plateaus that
+// the disk clips, and wind through several rows; rows at the ROI's sides clip the disk too.
+TEST(SpeckleDetector, PlateauCentresEqualThePerPixelFillExactly) {
+  std::mt19937 random(47);
+  size_t pairs = 0;
+  for (const int r : {6, 8, 21, 31, 32, 40}) {
+    cv::Mat valid(240, 320, CV_8UC1, cv::Scalar(0));
+    draw_clutter(valid, random, 60, 30, 200, 1);
+    SpeckleParams p;
+    p.r_bright = r;
+    p.r_out = r;
+    p.r_in = r / 2;
+    p.peak_radius = 2;
+    const cv::Rect roi(r % 2 == 0 ? 0 : 17, 9, 300, 231);
+    SpeckleDetector detector(p), exact(p);
+    const std::vector<SpeckleCandidate> found = detector.detect(valid, roi);
+    exact.compute_responses(valid, roi);
+    const std::vector<SpeckleCandidate> expected = reference_pairs(exact.disk_response(), exact.ring_response(), p, roi);
+    ASSERT_EQ(found.size(), expected.size()) << "r_B " << r;
+    ASSERT_GT(expected.size(), 4u) << "r_B " << r << ": the image should give many pairs";
+    for (size_t i = 0; i < found.size(); ++i) {
+      EXPECT_EQ(found[i].pixel, expected[i].pixel) << "r_B " << r << " pair " << i;
+    }
+    pairs += expected.size();
+  }
+  EXPECT_GT(pairs, 150u);
+}
+
 // detect() scores only where the score window can be reached: the stand-ins it leaves on solid
 // wall and empty space must not change a pair. Walls and empty space cut by clutter whose edges
 // give peaks right beside them, patches filled near score_min and score_max, ROIs over the image's
