@@ -35,17 +35,21 @@ int SpeckleCores::find(const cv::Mat& valid, const cv::Mat& metric, const cv::Ma
   blobs_.clear();
   if (!params_.enabled || roi.empty()) return 0;
   // With an amplitude image the sensor says which pixels saturated; without one the geometry must.
-  const int cores = !amplitude.empty() ? from_amplitude(metric, amplitude, roi, core)
-                    : sonar_range_m     ? enclosed_holes(valid, metric, roi, *sonar_range_m, max_radius_px, core)
+  // `written`: a box inside the ROI that holds every core pixel written, so that what follows
+  // reads only that box (outside it the core is 0 and the map is `valid`).
+  cv::Rect written;
+  const int cores = !amplitude.empty() ? from_amplitude(metric, amplitude, roi, core, written)
+                    : sonar_range_m     ? enclosed_holes(valid, metric, roi, *sonar_range_m, max_radius_px, core, written)
                                         : 0;
   if (cores > 0) {
     // By hand, not setTo with a mask: that allocates a buffer on every call (the pipeline allocates nothing per frame).
-    for (int y = roi.y; y < roi.br().y; ++y) {
-      const uint8_t* c = core.ptr<uint8_t>(y);
-      uint8_t* v = detection_valid.ptr<uint8_t>(y);
-      for (int x = roi.x; x < roi.br().x; ++x) v[x] = c[x] != 0 ? uint8_t{1} : v[x];
+    const int x0 = written.x, x1 = written.br().x;  // locals, and __restrict: a byte store may alias anything
+    for (int y = written.y; y < written.br().y; ++y) {
+      const uint8_t* __restrict c = core.ptr<uint8_t>(y);
+      uint8_t* __restrict v = detection_valid.ptr<uint8_t>(y);
+      for (int x = x0; x < x1; ++x) v[x] = c[x] != 0 ? uint8_t{1} : v[x];
     }
-    collect_blobs(core, roi);
+    collect_blobs(core, roi, written);
   }
   return cores;
 }
@@ -56,14 +60,21 @@ bool CoreBlob::round() const {
   return area >= 0.6 * M_PI * (longer / 2.0) * (longer / 2.0);
 }
 
-void SpeckleCores::collect_blobs(const cv::Mat& core, const cv::Rect& roi) {
-  core_labels_.label(core(roi), true, RunLabels::Connectivity::kEight);
+// `box` (inside `roi`) holds every core pixel: only it is labelled (the labels, and their raster
+// order, do not depend on it). The sums are taken in ROI coordinates as before, so the centroids
+// have the same bits.
+void SpeckleCores::collect_blobs(const cv::Mat& core, const cv::Rect& roi, const cv::Rect& box) {
+  core_labels_.label(core(box), true, RunLabels::Connectivity::kEight);
+  const int dx = box.x - roi.x, dy = box.y - roi.y;
   const size_t n = static_cast<size_t>(core_labels_.count()) + 1;
   area_.assign(n, 0);
   sum_x_.assign(n, 0.0);
   sum_y_.assign(n, 0.0);
   boxes_.assign(n, cv::Rect());
-  for (const RunLabels::Run& run : core_labels_.runs()) {
+  for (RunLabels::Run run : core_labels_.runs()) {
+    run.x0 += dx;
+    run.x1 += dx;
+    run.y += dy;
     const size_t l = static_cast<size_t>(run.label);
     const int length = run.x1 - run.x0;
     const cv::Rect span(run.x0 + roi.x, run.y + roi.y, length, 1);
@@ -80,10 +91,12 @@ void SpeckleCores::collect_blobs(const cv::Mat& core, const cv::Rect& roi) {
   std::sort(blobs_.begin(), blobs_.end(), [](const CoreBlob& a, const CoreBlob& b) { return a.area > b.area; });
 }
 
-int SpeckleCores::from_amplitude(const cv::Mat& metric, const cv::Mat& amplitude, const cv::Rect& roi, cv::Mat& core) {
+int SpeckleCores::from_amplitude(const cv::Mat& metric, const cv::Mat& amplitude, const cv::Rect& roi, cv::Mat& core,
+                                 cv::Rect& written) {
   const uint16_t level = saturation_level(params_);
-  int count = 0;
+  int count = 0, y_first = roi.br().y, y_last = roi.y - 1;  // the rows with a core pixel
   for (int y = roi.y; y < roi.br().y; ++y) {
+    const int before = count;
     const uint16_t* a = amplitude.ptr<uint16_t>(y);
     const float* m = metric.ptr<float>(y);
     uint8_t* c = core.ptr<uint8_t>(y);
@@ -92,14 +105,21 @@ int SpeckleCores::from_amplitude(const cv::Mat& metric, const cv::Mat& amplitude
       c[x] = saturated;
       count += saturated;
     }
+    if (count > before) {
+      y_first = std::min(y_first, y);
+      y_last = y;
+    }
   }
+  written = count > 0 ? cv::Rect(roi.x, y_first, roi.width, y_last - y_first + 1) : cv::Rect();
   return count;
 }
 
 int SpeckleCores::enclosed_holes(const cv::Mat& valid, const cv::Mat& metric, const cv::Rect& roi, double sonar_range_m,
-                                 double max_radius_px, cv::Mat& core) {
+                                 double max_radius_px, cv::Mat& core, cv::Rect& written) {
   const cv::Mat window = valid(roi);
-  holes_.label(window, false, RunLabels::Connectivity::kFour);
+  // From the window's bits: the same runs and labels as the byte scan (RunLabels), fewer steps.
+  holes_bits_.set(window);
+  holes_.label(holes_bits_, false, RunLabels::Connectivity::kFour);
   const int n = holes_.count();
   if (n == 0) return 0;
   area_.assign(static_cast<size_t>(n) + 1, 0);
@@ -128,13 +148,18 @@ int SpeckleCores::enclosed_holes(const cv::Mat& valid, const cv::Mat& metric, co
     accepted_[l] = !open_[l] && area_[l] <= max_area && std::abs(median - sonar_range_m) <= params_.rim_agreement_m;
     i = j;
   }
-  int count = 0;
+  int count = 0, x_first = roi.width, x_end = 0, y_first = roi.height, y_last = -1;
   for (const RunLabels::Run& run : holes_.runs()) {
     if (!accepted_[static_cast<size_t>(run.label)]) continue;
     uint8_t* c = core.ptr<uint8_t>(roi.y + run.y) + roi.x;
     std::fill(c + run.x0, c + run.x1, uint8_t{1});
     count += run.x1 - run.x0;
+    x_first = std::min(x_first, run.x0);
+    x_end = std::max(x_end, run.x1);
+    y_first = std::min(y_first, run.y);
+    y_last = std::max(y_last, run.y);
   }
+  written = count > 0 ? cv::Rect(roi.x + x_first, roi.y + y_first, x_end - x_first, y_last - y_first + 1) : cv::Rect();
   return count;
 }
 

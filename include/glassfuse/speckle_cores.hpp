@@ -80,13 +80,16 @@ class SpeckleCores {
            std::optional<double> sonar_range_m, double max_radius_px, cv::Mat& detection_valid, cv::Mat& core);
 
  private:
-  int from_amplitude(const cv::Mat& metric, const cv::Mat& amplitude, const cv::Rect& roi, cv::Mat& core);
+  // Both return the core pixels written and a box inside `roi` that holds them all (`written`).
+  int from_amplitude(const cv::Mat& metric, const cv::Mat& amplitude, const cv::Rect& roi, cv::Mat& core,
+                     cv::Rect& written);
   int enclosed_holes(const cv::Mat& valid, const cv::Mat& metric, const cv::Rect& roi, double sonar_range_m,
-                     double max_radius_px, cv::Mat& core);
+                     double max_radius_px, cv::Mat& core, cv::Rect& written);
 
-  void collect_blobs(const cv::Mat& core, const cv::Rect& roi);
+  void collect_blobs(const cv::Mat& core, const cv::Rect& roi, const cv::Rect& box);
 
   CoreParams params_;
+  RowBits holes_bits_;  // the ROI's returns as bits, for the holes' labelling
   RunLabels holes_, core_labels_;
   std::vector<CoreBlob> blobs_;
   std::vector<double> sum_x_, sum_y_;

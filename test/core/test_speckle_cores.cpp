@@ -2,6 +2,10 @@
 // the amplitude image; a hole that is not a pane's core; a halo that joins the pane's frame.
 #include <gtest/gtest.h>
 
+#include <random>
+#include <tuple>
+#include <opencv2/imgproc.hpp>
+
 #include "core/frame_sequence.hpp"
 #include "glassfuse/pipeline.hpp"
 #include "glassfuse/speckle_cores.hpp"
@@ -155,6 +159,83 @@ TEST(SpeckleCores, HoleLargerThanTheSpeckleIsNoCore) {
   const PipelineResult& r = fly(pipeline, depth, cv::Mat(), d);
   EXPECT_EQ(r.core_pixels, 0);
   EXPECT_TRUE(r.detections.empty());
+}
+
+// find() reads back only the box that holds the cores it wrote: its blobs (each core's area, box
+// and centroid, to the bit), the detection map and the core image must be what a plain pass over
+// the whole ROI gives. Many cores of every size, some at the box's edges, both ways of finding
+// them, ROIs off the image's origin.
+TEST(SpeckleCores, BlobsAndMapsEqualAPlainPassOverTheRoi) {
+  std::mt19937 random(5);
+  for (int trial = 0; trial < 6; ++trial) {
+    const bool with_amplitude = trial % 2 == 0;
+    cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(1.0f));  // a wall at the sonar's range
+    cv::Mat amplitude(depth.size(), CV_16UC1, cv::Scalar(1000));
+    for (int i = 0; i < 40; ++i) {
+      const cv::Point c(static_cast<int>(20 + random() % 280), static_cast<int>(20 + random() % 200));
+      const int radius = static_cast<int>(1 + random() % 6);
+      cv::circle(depth, c, radius, cv::Scalar(0.f), cv::FILLED);
+      if (random() % 4 != 0) cv::circle(amplitude, c, radius, cv::Scalar(65535), cv::FILLED);
+    }
+    cv::Mat valid;
+    cv::compare(depth, 0.f, valid, cv::CMP_GT);
+    valid /= 255;
+    const cv::Rect roi(7 * trial + 3, 5 * trial + 2, 250, 180);
+    SpeckleCores cores;
+    cv::Mat detection_valid, core;
+    const int found = cores.find(valid, depth, with_amplitude ? amplitude : cv::Mat(), roi, 1.0, 0.0, detection_valid, core);
+    const std::string what = "trial " + std::to_string(trial);
+    ASSERT_GT(found, 100) << what;
+    // The maps: the cores inside the ROI, the returns elsewhere.
+    cv::Mat expected_valid = valid.clone();
+    int core_pixels = 0;
+    for (int y = 0; y < valid.rows; ++y) {
+      for (int x = 0; x < valid.cols; ++x) {
+        if (core.at<uint8_t>(y, x) == 0) continue;
+        ASSERT_TRUE(roi.contains({x, y})) << what;
+        expected_valid.at<uint8_t>(y, x) = 1;
+        ++core_pixels;
+      }
+    }
+    EXPECT_EQ(core_pixels, found) << what;
+    EXPECT_EQ(cv::norm(detection_valid, expected_valid, cv::NORM_INF), 0.0) << what;
+    // The blobs: 8-connected cores of the ROI, their sums pixel by pixel in ROI coordinates.
+    cv::Mat labels;
+    const int n = cv::connectedComponents(core(roi), labels, 8, CV_32S);
+    std::vector<double> sx(static_cast<size_t>(n), 0.0), sy(static_cast<size_t>(n), 0.0);
+    std::vector<int> area(static_cast<size_t>(n), 0);
+    std::vector<cv::Rect> box(static_cast<size_t>(n));
+    for (int y = 0; y < roi.height; ++y) {
+      for (int x = 0; x < roi.width; ++x) {
+        const size_t l = static_cast<size_t>(labels.at<int>(y, x));
+        if (l == 0) continue;
+        sx[l] += x;
+        sy[l] += y;
+        ++area[l];
+        const cv::Rect pixel(x + roi.x, y + roi.y, 1, 1);
+        box[l] = box[l].empty() ? pixel : (box[l] | pixel);
+      }
+    }
+    std::vector<CoreBlob> expected;
+    for (size_t l = 1; l < static_cast<size_t>(n); ++l) {
+      if (area[l] < CoreParams{}.min_pixels) continue;
+      expected.push_back({cv::Point2f(static_cast<float>(sx[l] / area[l] + roi.x), static_cast<float>(sy[l] / area[l] + roi.y)),
+                          area[l], box[l]});
+    }
+    std::vector<CoreBlob> got = cores.blobs();
+    ASSERT_GT(expected.size(), 10u) << what;
+    ASSERT_EQ(got.size(), expected.size()) << what;
+    auto order = [](const CoreBlob& a, const CoreBlob& b) {
+      return std::tie(a.area, a.centroid.x, a.centroid.y) < std::tie(b.area, b.centroid.x, b.centroid.y);
+    };
+    std::sort(got.begin(), got.end(), order);
+    std::sort(expected.begin(), expected.end(), order);
+    for (size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].area, expected[i].area) << what << " blob " << i;
+      EXPECT_EQ(got[i].box, expected[i].box) << what << " blob " << i;
+      EXPECT_EQ(got[i].centroid, expected[i].centroid) << what << " blob " << i;
+    }
+  }
 }
 
 }  // namespace
