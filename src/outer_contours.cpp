@@ -16,15 +16,7 @@ constexpr int kDy[8] = {0, -1, -1, -1, 0, 1, 1, 1};
 
 void OuterContours::find(const cv::Mat& binary) {
   CV_Assert(binary.type() == CV_8UC1);
-  padded_ = padded_buffer_.view({binary.cols + 2, binary.rows + 2}, CV_8UC1);
-  set_zero(padded_);
-  const int cols = binary.cols;  // a local: a byte store could alias the Mat's own field
-  for (int y = 0; y < binary.rows; ++y) {
-    const uint8_t* __restrict in = binary.ptr<uint8_t>(y);
-    uint8_t* __restrict out = padded_.ptr<uint8_t>(y + 1) + 1;
-    for (int x = 0; x < cols; ++x) out[x] = in[x] != 0 ? 1 : 0;
-  }
-  bits_.set(padded_);  // both labellings read the patch from its bits
+  bits_.set_padded(binary);  // both labellings and the trace read the patch from its bits
   blobs_.label(bits_, true, RunLabels::Connectivity::kEight);
   background_.label(bits_, false, RunLabels::Connectivity::kFour);
   blob_owner_.assign(static_cast<size_t>(blobs_.count()) + 1, -1);
@@ -69,9 +61,7 @@ int OuterContours::owner_of_background(int part) const {
 // pixel search counterclockwise from the one after the pixel it was entered from. Stop on coming
 // back to the start pixel about to step to that first neighbour again.
 void OuterContours::trace(int x0, int y0) {
-  const uint8_t* image = padded_.data;
-  const size_t step = padded_.step;
-  auto set = [&](int x, int y) { return image[static_cast<size_t>(y) * step + static_cast<size_t>(x)] != 0; };
+  auto set = [&](int x, int y) { return bits_.test(x, y); };
   int s = 4;
   do {
     s = (s - 1) & 7;
@@ -178,7 +168,7 @@ cv::Rect OuterContours::bounding_box(int contour) const {
 
 const cv::Mat& OuterContours::fill(int contour) {
   const int owner = contour_blob_[static_cast<size_t>(contour)];
-  filled_ = filled_buffer_.view({padded_.cols - 2, padded_.rows - 2}, CV_8UC1);
+  filled_ = filled_buffer_.view({bits_.cols() - 2, bits_.rows() - 2}, CV_8UC1);
   set_zero(filled_);
   auto paint = [&](const RunLabels::Run& run) {
     uint8_t* row = filled_.ptr<uint8_t>(run.y - 1);

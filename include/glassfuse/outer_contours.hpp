@@ -41,10 +41,9 @@ class OuterContours {
   void for_each_edge(int contour, EdgeFn&& edge) const;  // edge(a, b) for each edge of the closed polygon
   int owner_of_blob(int blob) const;        // the outermost blob around blob `blob` (itself if outer)
   int owner_of_background(int part) const;  // the same for a background part; 0 = the outside
-  MatBuffer padded_buffer_, filled_buffer_;
-  cv::Mat padded_;                          // the patch with a one-pixel empty border, values 0/1
+  MatBuffer filled_buffer_;
   cv::Mat filled_;
-  RowBits bits_;                            // padded_ as bits
+  RowBits bits_;                            // the patch inside a one-pixel empty border, as bits
   RunLabels blobs_, background_;
   std::vector<int> contour_blob_;            // per contour, its blob's label
   std::vector<int> contour_begin_{0};        // per contour, its first point; one past the last

@@ -37,6 +37,10 @@ inline int next_of_kind(const uint8_t* row, int x, int end, bool nonzero) {
 class RowBits {
  public:
   void set(const cv::Mat& mask);  // CV_8UC1
+  // `mask` (CV_8UC1) inside a one-pixel empty border: (rows + 2) x (cols + 2) bits, pixel (x, y)
+  // at bit (x + 1, y + 1). The same bits as set() of the padded copy, without the copy.
+  void set_padded(const cv::Mat& mask);
+  bool test(int x, int y) const { return (row(y)[x >> 6] >> (x & 63) & 1) != 0; }
   int rows() const { return rows_; }
   int cols() const { return cols_; }
   const uint64_t* row(int y) const { return bits_.data() + static_cast<size_t>(y) * static_cast<size_t>(words_); }

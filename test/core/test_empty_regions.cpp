@@ -93,6 +93,37 @@ TEST(RunLabels, BitsGiveTheByteScansRunsAndLabels) {
   EXPECT_GT(runs, 10000);
 }
 
+// set_padded (OuterContours' patches) gives the bits of the copy inside a one-pixel empty border:
+// widths about the words' ends (a 16-pixel group split across two words), views, reuse at a
+// smaller size after a larger one.
+TEST(RowBits, PaddedBitsEqualTheBitsOfThePaddedCopy) {
+  cv::RNG rng(20261225);
+  RowBits padded, reference;
+  int checked = 0;
+  for (const int width : {200, 1, 7, 15, 16, 17, 47, 48, 49, 61, 62, 63, 64, 65, 87, 111, 126, 127, 128, 129, 181}) {
+    for (const double p : {0.1, 0.5, 1.0}) {
+      cv::Mat large = random_validity(rng, {width + 3, 41}, p);
+      large.setTo(cv::Scalar(rng.uniform(2, 256)), large != 0);
+      const cv::Mat mask = large(cv::Rect(2, 1, width, 39));
+      cv::Mat copy(mask.rows + 2, mask.cols + 2, CV_8UC1, cv::Scalar(0));
+      mask.copyTo(copy(cv::Rect(1, 1, mask.cols, mask.rows)));
+      padded.set_padded(mask);
+      reference.set(copy);
+      ASSERT_EQ(padded.rows(), reference.rows());
+      ASSERT_EQ(padded.cols(), reference.cols());
+      ASSERT_EQ(padded.words_per_row(), reference.words_per_row());
+      for (int y = 0; y < reference.rows(); ++y) {
+        for (int w = 0; w < reference.words_per_row(); ++w) {
+          ASSERT_EQ(padded.row(y)[w], reference.row(y)[w]) << "width " << width << " row " << y << " word " << w;
+        }
+        for (int x = 0; x < reference.cols(); ++x) ASSERT_EQ(padded.test(x, y), copy.at<uint8_t>(y, x) != 0);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 2000);
+}
+
 TEST(EmptyRegions, ReusedSegmenterForgetsThePreviousFrame) {
   cv::RNG rng(7);
   EmptyRegionSegmenter reused;
