@@ -91,10 +91,12 @@ void RowBits::set_padded(const cv::Mat& mask) {
   if (bits_.size() < needed) bits_.resize(needed);
   std::fill(bits_.begin(), bits_.begin() + static_cast<std::ptrdiff_t>(needed), 0ull);
   const int cols = mask.cols;
-  // Sixteen pixels' bits go to bit x + 1 on: into one word, or split across two.
-  auto put = [](uint64_t* out, int bit, uint64_t bits16) {
+  // Sixteen pixels' bits go to bit x + 1 on: into one word, or split across two (a row's last
+  // group may reach no second word: its bits past the row are zero).
+  const int words = words_;
+  auto put = [words](uint64_t* out, int bit, uint64_t bits16) {
     out[bit / 64] |= bits16 << (bit % 64);
-    if (bit % 64 > 48) out[bit / 64 + 1] |= bits16 >> (64 - bit % 64);
+    if (bit % 64 > 48 && bit / 64 + 1 < words) out[bit / 64 + 1] |= bits16 >> (64 - bit % 64);
   };
   for (int y = 0; y < mask.rows; ++y) {
     const uint8_t* in = mask.ptr<uint8_t>(y);
