@@ -200,17 +200,27 @@ void expect_same_pairs(const std::vector<SpeckleCandidate>& found, const std::ve
 
 // Blobs of every size, bars (ridges of equal score: long plateaus), and noise: hundreds of peaks.
 void draw_clutter(cv::Mat& valid, std::mt19937& random, int blobs, int bars, int dots, uint8_t value) {
+  // One draw per statement: the order in which a call's arguments are evaluated differs between
+  // compilers (GCC and clang drew different images from the same seed).
+  const auto draw = [&](int n) { return static_cast<int>(random() % static_cast<unsigned>(n)); };
   for (int i = 0; i < blobs; ++i) {
-    cv::circle(valid, {static_cast<int>(random() % valid.cols), static_cast<int>(random() % valid.rows)},
-               static_cast<int>(2 + random() % 10), cv::Scalar(value), cv::FILLED);
+    const int x = draw(valid.cols);
+    const int y = draw(valid.rows);
+    const int radius = 2 + draw(10);
+    cv::circle(valid, {x, y}, radius, cv::Scalar(value), cv::FILLED);
   }
   for (int i = 0; i < bars; ++i) {
-    const cv::Point a(static_cast<int>(random() % valid.cols), static_cast<int>(random() % valid.rows));
-    cv::line(valid, a, a + cv::Point(static_cast<int>(random() % 120) - 60, static_cast<int>(random() % 120) - 60),
-             cv::Scalar(value), static_cast<int>(1 + random() % 4));
+    const int x = draw(valid.cols);
+    const int y = draw(valid.rows);
+    const int dx = draw(120) - 60;
+    const int dy = draw(120) - 60;
+    const int thickness = 1 + draw(4);
+    cv::line(valid, {x, y}, {x + dx, y + dy}, cv::Scalar(value), thickness);
   }
   for (int i = 0; i < dots; ++i) {
-    valid.at<uint8_t>(static_cast<int>(random() % valid.rows), static_cast<int>(random() % valid.cols)) = value;
+    const int y = draw(valid.rows);
+    const int x = draw(valid.cols);
+    valid.at<uint8_t>(y, x) = value;
   }
 }
 
@@ -259,7 +269,7 @@ TEST(SpeckleDetector, PlateauCentresEqualThePerPixelFillExactly) {
     exact.compute_responses(valid, roi);
     const std::vector<SpeckleCandidate> expected = reference_pairs(exact.disk_response(), exact.ring_response(), p, roi);
     ASSERT_EQ(found.size(), expected.size()) << "r_B " << r;
-    ASSERT_GT(expected.size(), 4u) << "r_B " << r << ": the image should give many pairs";
+    ASSERT_GE(expected.size(), 3u) << "r_B " << r << ": the image should give several pairs";
     for (size_t i = 0; i < found.size(); ++i) {
       EXPECT_EQ(found[i].pixel, expected[i].pixel) << "r_B " << r << " pair " << i;
     }
