@@ -565,19 +565,21 @@ void restore_depth(const cv::Mat& raw_metres, int x, int y, cv::Mat& fused) {
 
 void MapStage::retract(PipelineResult& target, const cv::Mat& raw_metres) {
   std::vector<GlassDetection>& detections = target.detections;
-  const auto retracted = [&](size_t i) { return std::find(retracted_.begin(), retracted_.end(), i) != retracted_.end(); };
+  // Highest index first, so erasing one leaves the lower ones where they are.
+  std::sort(retracted_.rbegin(), retracted_.rend());
+  // A pixel a kept detection's region holds may be its glass: it stays.
+  kept_regions_.clear();
+  for (size_t j = 0; j < detections.size(); ++j) {
+    if (std::find(retracted_.begin(), retracted_.end(), j) == retracted_.end()) kept_regions_.push_back(detections[j].region);
+  }
   for (size_t i : retracted_) {
     const cv::Rect box = detections[i].region;
     for (int y = box.y; y < box.br().y; ++y) {
       uint8_t* m = target.mask.ptr<uint8_t>(y);
       for (int x = box.x; x < box.br().x; ++x) {
         if (m[x] == 0) continue;
-        // A pixel another (kept) detection's region holds may be its glass: it stays.
-        bool kept_elsewhere = false;
-        for (size_t j = 0; j < detections.size() && !kept_elsewhere; ++j) {
-          kept_elsewhere = j != i && !retracted(j) && detections[j].region.contains(cv::Point(x, y));
-        }
-        if (kept_elsewhere) continue;
+        const cv::Point p(x, y);
+        if (std::any_of(kept_regions_.begin(), kept_regions_.end(), [&](const cv::Rect& r) { return r.contains(p); })) continue;
         m[x] = 0;
         if (target.fused.type() == CV_16UC1) restore_depth<uint16_t>(raw_metres, x, y, target.fused);
         else restore_depth<float>(raw_metres, x, y, target.fused);
@@ -585,8 +587,6 @@ void MapStage::retract(PipelineResult& target, const cv::Mat& raw_metres) {
       }
     }
   }
-  // Highest index first, so the lower ones stay where they are.
-  std::sort(retracted_.rbegin(), retracted_.rend());
   for (size_t i : retracted_) detections.erase(detections.begin() + static_cast<std::ptrdiff_t>(i));
   stats_.detections_retracted = static_cast<int>(retracted_.size());
 }

@@ -191,12 +191,12 @@ void PaneMap::merge(MapPane& pane, const PaneObservation& o) {
   if (o.speckle) pane.contradictions = 0;  // a speckle on it is the strongest evidence there is
   ++counters_.merged;
   vote_parallax(pane, o);
-  if (!pane.confirmed && !pane.refuted && static_cast<int>(pane.observations) >= params_.confirm_count &&
-      parallax_allows_confirmation(pane)) {
+  const bool due = !pane.confirmed && !pane.refuted && static_cast<int>(pane.observations) >= params_.confirm_count;
+  if (due && parallax_allows_confirmation(pane)) {
     pane.confirmed = true;
     ++counters_.confirmed;
     ++revision_;
-  } else if (!pane.confirmed && !pane.refuted && static_cast<int>(pane.observations) >= params_.confirm_count) {
+  } else if (due) {
     ++counters_.awaited_parallax;
   }
 }

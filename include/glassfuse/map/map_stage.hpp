@@ -122,6 +122,7 @@ class MapStage {
   const cv::Mat* metric_ = nullptr;
   std::vector<uint32_t> observed_ids_;
   std::vector<size_t> retracted_;  // this frame's detections (indices) of refuted panes' things
+  std::vector<cv::Rect> kept_regions_;  // retract's scratch: the regions of the detections kept
   std::vector<Eigen::Vector3d> outline_;
   std::vector<Eigen::Vector2d> polygon_px_;
   std::vector<float> row_depth_;    // draw's scratch: one row span's depths
