@@ -250,6 +250,10 @@ std::vector<Entry> build_table() {
                     "A pane waits for the parallax test's vote before it is confirmed while, at the rate its speckles' "
                     "viewpoints have subtended angle so far, map.parallax_min_deg would come within this much flight "
                     "(0 = no wait), m"));
+  t.push_back(field("map.parallax_position_noise_m", &P::map, &MapParams::parallax_position_noise_m, 0.0, 1.0,
+                    "The poses' frame-to-frame position noise: map.parallax_horizon_m reads the rate of subtended angle "
+                    "only from viewpoints far enough apart that this noise moves it by at most half the rate it tells "
+                    "apart (0 = from any baseline past a hover's 5 cm), m"));
   t.push_back(field("map.sonar_half_angle_deg", &P::map, &MapParams::sonar_half_angle_deg, 0.0, 45.0,
                     "The sonar's beam half-angle: a pane facing it within this and filling the beam that a fresh "
                     "echo passes by more than map.depth_margin_m + 5 % is not drawn and counts against it, and a "

@@ -175,6 +175,7 @@ void MapStage::set_parameters(const MapParams& params) {
 void MapStage::observe(const PipelineResult& result, const CameraIntrinsics& k, const CameraPose& pose,
                        int64_t stamp_ns) {
   observed_ids_.clear();
+  sightings_.clear();
   retracted_.clear();
   const Eigen::Matrix3d rotation = pose.orientation.toRotationMatrix();
   for (const GlassDetection& d : result.detections) {
@@ -211,11 +212,17 @@ void MapStage::observe(const PipelineResult& result, const CameraIntrinsics& k, 
     o.stamp_ns = stamp_ns;
     o.viewpoint = pose.position;
     const uint32_t id = map_.integrate(o);
-    if (id != 0) observed_ids_.push_back(id);
-    // A diffuse thing's sighting (the pane it joined is refuted): the pipeline's fill is false glass.
-    const MapPane* pane = id != 0 ? map_.find(id) : nullptr;
-    if (pane != nullptr && pane->refuted) retracted_.push_back(static_cast<size_t>(&d - result.detections.data()));
+    if (id != 0) {
+      observed_ids_.push_back(id);
+      sightings_.emplace_back(static_cast<size_t>(&d - result.detections.data()), id);
+    }
     ++stats_.observations;
+  }
+  // A diffuse thing's sightings (the test's word on the pane they joined, once the whole frame has
+  // voted): the pipeline's fill is false glass, as the map's own drawing of it is suspended.
+  for (const auto& [index, id] : sightings_) {
+    const MapPane* pane = map_.find(id);
+    if (pane != nullptr && pane->looks_diffuse()) retracted_.push_back(index);
   }
 }
 

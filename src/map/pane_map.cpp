@@ -158,6 +158,7 @@ uint32_t PaneMap::integrate(const PaneObservation& observation) {
   }
   pane.weight = 1;
   pane.observations = 1;
+  pane.frames_seen = 1;
   pane.first_seen_ns = pane.last_seen_ns = o.stamp_ns;
   vote_parallax(pane, o);  // the first speckle with a viewpoint is the reference
   pane.confirmed = params_.confirm_count <= 1;
@@ -187,6 +188,7 @@ void PaneMap::merge(MapPane& pane, const PaneObservation& o) {
   if (updated.polygon.size() >= 3) pane = updated;
   pane.weight += 1.0;
   pane.observations += 1;
+  if (o.stamp_ns != pane.last_seen_ns) pane.frames_seen += 1;
   pane.last_seen_ns = std::max(pane.last_seen_ns, o.stamp_ns);
   if (o.speckle) pane.contradictions = 0;  // a speckle on it is the strongest evidence there is
   ++counters_.merged;
@@ -224,12 +226,45 @@ bool PaneMap::parallax_allows_confirmation(const MapPane& pane) const {
   // No vote yet. A camera that has not moved (a hover: the jitter of a few centimetres) gives the
   // test nothing to go on, and one flying along the pane's normal subtends (next to) nothing at
   // the spot: at the rate its flight has subtended so far, would the minimum come within the
-  // horizon? Then the vote is coming: wait for it, up to 3 x confirm_count sightings.
+  // horizon? Then the vote is coming: wait for it, up to 3 x confirm_count frames (frames, not
+  // sightings: several things merged into one pane give it several sightings a frame).
   constexpr double kHoverM = 0.05;
-  if (pane.baseline_m < kHoverM || static_cast<int>(pane.observations) >= 3 * params_.confirm_count) return true;
+  if (pane.baseline_m < kHoverM || static_cast<int>(pane.frames_seen) >= 3 * params_.confirm_count) return true;
+  const double minimum = params_.parallax_min_deg * kDegrees;
+  // The rate is read only from a baseline that the poses' noise cannot fake: the noise turns the
+  // subtended angle by up to noise / d, which must be at most half the rate the horizon tells apart.
+  const double spot_distance = std::max(1e-3, (pane.reference_viewpoint - pane.reference_spot).norm());
+  const double least_baseline = 2 * params_.parallax_position_noise_m * params_.parallax_horizon_m / (spot_distance * minimum);
+  if (pane.baseline_m < least_baseline) return false;
   const double within_horizon = pane.subtended_rad / pane.baseline_m * params_.parallax_horizon_m;
-  return within_horizon < params_.parallax_min_deg * kDegrees;
+  return within_horizon < minimum;
 }
+
+namespace {
+// One pair of sightings of a pane: the angle their viewpoints subtend at the earlier one's spot
+// (what a thing standing there turns by), how far the later one's direction turned, and the
+// odometry's orientation drift over their baseline (the poses may disagree by that much, which a
+// pane's unturned normal then seems to have turned).
+struct ParallaxPair {
+  double subtended = 0, turned = 0, drift = 0;
+  // Past the minimum, and the drift short of half the angle: where it reaches it, a pane's normal
+  // may seem turned as far as a thing's would, and the two cannot be told apart.
+  bool votes = false;
+  double margin() const { return subtended / 2 - drift; }
+};
+
+ParallaxPair parallax_pair(const Eigen::Vector3d& viewpoint, const Eigen::Vector3d& spot, const Eigen::Vector3d& normal,
+                           const PaneObservation& later, const MapParams& params) {
+  ParallaxPair pair;
+  const Eigen::Vector3d from_earlier = viewpoint - spot, from_later = later.viewpoint - spot;
+  pair.subtended = std::atan2(from_earlier.cross(from_later).norm(), from_earlier.dot(from_later));
+  // A specular spot's direction is the pane's normal whatever the viewpoint: it does not turn.
+  pair.turned = std::acos(std::clamp(std::abs(later.normal.dot(normal)), 0.0, 1.0));
+  pair.drift = params.parallax_drift_deg_per_m * kDegrees * (later.viewpoint - viewpoint).norm();
+  pair.votes = pair.subtended >= params.parallax_min_deg * kDegrees && pair.drift < pair.subtended / 2;
+  return pair;
+}
+}  // namespace
 
 void PaneMap::vote_parallax(MapPane& pane, const PaneObservation& o) {
   if (params_.parallax_min_deg <= 0 || !o.has_viewpoint()) return;
@@ -239,32 +274,41 @@ void PaneMap::vote_parallax(MapPane& pane, const PaneObservation& o) {
     pane.reference_spot = o.spot();
     pane.reference_normal = o.normal;
   };
+  // The first sighting of each frame joins the recent ones (several in one frame share a viewpoint).
+  const auto remember = [&] {
+    const int last = (pane.recent_count + MapPane::kRecentSightings - 1) % MapPane::kRecentSightings;
+    if (pane.recent_count > 0 && pane.recent[last].stamp_ns == o.stamp_ns) return;
+    pane.recent[pane.recent_count % MapPane::kRecentSightings] = {o.viewpoint, o.spot(), o.normal, o.stamp_ns};
+    ++pane.recent_count;
+  };
   if (!pane.has_reference) {
     take_as_reference();
+    remember();
     return;
   }
-  // The angle the two viewpoints subtend at the first spot: what a thing standing there turns by.
-  const Eigen::Vector3d from_first = pane.reference_viewpoint - pane.reference_spot;
-  const Eigen::Vector3d from_this = o.viewpoint - pane.reference_spot;
-  const double subtended = std::atan2(from_first.cross(from_this).norm(), from_first.dot(from_this));
+  const ParallaxPair first = parallax_pair(pane.reference_viewpoint, pane.reference_spot, pane.reference_normal, o, params_);
   pane.baseline_m = (o.viewpoint - pane.reference_viewpoint).norm();
-  pane.subtended_rad = subtended;
-  if (!(subtended >= params_.parallax_min_deg * kDegrees)) return;
-  // A specular spot's direction is the pane's normal whatever the viewpoint: it does not turn.
-  const double turned = std::acos(std::clamp(std::abs(o.normal.dot(pane.reference_normal)), 0.0, 1.0));
-  // Odometry's orientation drifts with the distance flown: between two viewpoints the poses may
-  // disagree by that much, which a pane's unturned normal then seems to have turned.
-  const double drift = params_.parallax_drift_deg_per_m * kDegrees * (o.viewpoint - pane.reference_viewpoint).norm();
-  // Where the drift reaches half the angle, a pane's normal may seem turned as far as a thing's
-  // would: the two cannot be told apart, and the sighting does not vote.
-  if (drift < subtended / 2) (turned > subtended / 2 + drift ? pane.diffuse_votes : pane.specular_votes) += 1;
+  pane.subtended_rad = first.subtended;
   // Every sighting past the minimum votes against the same reference, so a thing seen for a few
-  // frames gets its votes; past 4x the minimum this sighting becomes the reference, so a vote's
-  // baseline, and the odometry's drift over it, stays short.
-  if (subtended >= 4 * params_.parallax_min_deg * kDegrees) take_as_reference();
+  // frames gets its votes. Where that pair cannot vote (too little angle yet, or a baseline so long
+  // that the drift allowance swallows it: an approach along the line of sight, then a turn away
+  // from it), the recent sighting whose pair with this one tells the two apart best votes instead.
+  ParallaxPair vote = first;
+  const int stored = std::min(pane.recent_count, MapPane::kRecentSightings);
+  for (int k = 0; !first.votes && k < stored; ++k) {
+    const MapPane::Sighting& r = pane.recent[static_cast<size_t>(k)];
+    if (r.stamp_ns == o.stamp_ns) continue;
+    const ParallaxPair pair = parallax_pair(r.viewpoint, r.spot, r.normal, o, params_);
+    if (pair.votes && (!vote.votes || pair.margin() > vote.margin())) vote = pair;
+  }
+  remember();
+  if (vote.votes) (vote.turned > vote.subtended / 2 + vote.drift ? pane.diffuse_votes : pane.specular_votes) += 1;
+  // Past 4x the minimum this sighting becomes the reference, so a vote's baseline, and the
+  // odometry's drift over it, stays short.
+  if (first.subtended >= 4 * params_.parallax_min_deg * kDegrees) take_as_reference();
   // More diffuse votes than specular ones: not drawn until a specular vote evens them (merge
   // confirms it again then); two that outnumber them refute it.
-  if (pane.confirmed && !pane.refuted && pane.diffuse_votes > pane.specular_votes) {
+  if (pane.confirmed && pane.looks_diffuse()) {
     pane.confirmed = false;
     ++counters_.suspended_parallax;
     ++revision_;

@@ -83,6 +83,49 @@ TEST(MapRetraction, AThingsSightingsAfterItsRefutationLeaveTheMaskWithTheirRawDe
   EXPECT_LE(first_retracted, 11);
 }
 
+TEST(MapRetraction, ASightingIsJudgedByTheWholeFramesVotesAndOneDiffuseVoteSuspends) {
+  // Each frame holds two detections of the thing (two kernels' boxes on it). In the frame of its
+  // first votes, the first sighting votes before the second: it is taken back too, as is a
+  // sighting of a pane with one diffuse vote and none specular (not drawn by the map either).
+  MapStage stage;
+  const CameraIntrinsics k = test::vga_intrinsics();
+  int first_voted = -1;
+  for (int frame = 0; frame < 20; ++frame) {
+    RetractFrame f = retract_frame(retract_viewpoint(frame), kRetractItem, frame);
+    GlassDetection again = f.result.detections.front();
+    again.region = cv::Rect(f.box.x + 2, f.box.y + 2, f.box.width - 4, f.box.height - 4);
+    f.result.detections.push_back(again);
+    stage.apply(f.result, f.filtered, k, f.pose.stamp_ns, f.pose, f.unfiltered);
+    const PaneMap& map = stage.map();
+    const int diffuse = map.panes().empty() ? 0 : map.panes().front().diffuse_votes;
+    if (diffuse == 0) {
+      EXPECT_EQ(stage.last_frame().detections_retracted, 0) << "frame " << frame;
+      continue;
+    }
+    if (first_voted < 0) first_voted = frame;
+    EXPECT_EQ(stage.last_frame().detections_retracted, 2) << "frame " << frame;
+    EXPECT_EQ(stage.last_frame().retracted_pixels, static_cast<uint32_t>(f.box.area())) << "frame " << frame;
+  }
+  EXPECT_GE(first_voted, 8);
+  EXPECT_LE(first_voted, 11);
+}
+
+TEST(MapRetraction, ADiffuseMajorityBeforeTheRefutationIsTakenBack) {
+  // One sighting a frame: the frame of the first diffuse vote (1 against 0) already takes it back.
+  MapStage stage;
+  const CameraIntrinsics k = test::vga_intrinsics();
+  bool saw_suspended = false;
+  for (int frame = 0; frame < 20; ++frame) {
+    RetractFrame f = retract_frame(retract_viewpoint(frame), kRetractItem, frame);
+    stage.apply(f.result, f.filtered, k, f.pose.stamp_ns, f.pose, f.unfiltered);
+    const MapPane& pane = stage.map().panes().front();
+    if (pane.refuted || pane.diffuse_votes == 0) continue;
+    saw_suspended = true;
+    EXPECT_EQ(stage.last_frame().detections_retracted, 1) << "frame " << frame << ": diffuse 1, specular 0";
+  }
+  EXPECT_TRUE(saw_suspended);
+}
+
 TEST(MapRetraction, InPlaceAndWithoutTheRawFrameTheFilteredReturnsAreRestored) {
   MapStage stage;
   const CameraIntrinsics k = test::vga_intrinsics();

@@ -80,6 +80,78 @@ TEST(PaneParallax, AThingIsConfirmedBeforeItsVoteOnlyWithoutTheWaitAndAHoveredPa
   EXPECT_EQ(hovering.confirmed_count(), 1u);
 }
 
+TEST(PaneParallax, ARateReadFromABaselineThePosesNoiseCanFakeWaits) {
+  // 7 cm flown towards a thing 0.5 m beside the approach, 3 m ahead, with 1.2 cm of sideways jitter
+  // that keeps the viewpoints on the thing's line of sight: 0 deg subtended, so the rate says no
+  // vote would come. From 7 cm that rate is noise (1 cm of jitter is 0.2 deg at 3 m); it is read
+  // from 19 cm on (2 x 1 cm x 1 m / (3 m x 2 deg)).
+  const Eigen::Vector3d item(0.5, 0, 3);
+  auto on_the_line = [&](double z) { return Eigen::Vector3d(item.x() / item.z() * z, 0, z); };
+  MapParams trusting;
+  trusting.parallax_position_noise_m = 0;
+  PaneMap careful, credulous(trusting);
+  for (int frame = 0; frame < 3; ++frame) {
+    careful.integrate(parallax_sighting(on_the_line(0.035 * frame), item, frame));
+    credulous.integrate(parallax_sighting(on_the_line(0.035 * frame), item, frame));
+  }
+  EXPECT_EQ(careful.confirmed_count(), 0u);
+  EXPECT_EQ(careful.counters().awaited_parallax, 1u);
+  EXPECT_EQ(credulous.confirmed_count(), 1u) << "read from any baseline past 5 cm, the jitter's rate confirms it";
+}
+
+TEST(PaneParallax, TheWaitIsBoundedInFramesNotInSightings) {
+  // Two things merged into one pane give it two sightings a frame. Flying 6 cm a frame towards a
+  // thing 0.5 m beside the approach, 2 deg would take 11 frames: the wait ends at 3 x confirm_count
+  // = 9 frames (18 sightings), not at 9 sightings (frame 4).
+  MapParams params;
+  params.parallax_position_noise_m = 0;  // the bound alone
+  PaneMap map(params);
+  const Eigen::Vector3d item(0.5, 0, 3);
+  uint32_t id = 0;
+  int confirmed_at = -1;
+  for (int frame = 0; frame < 12 && confirmed_at < 0; ++frame) {
+    const Eigen::Vector3d c(0, 0, 0.06 * frame);
+    for (int twice = 0; twice < 2; ++twice) id = map.integrate(parallax_sighting(c, item, frame));
+    if (map.find(id)->confirmed) confirmed_at = frame;
+  }
+  EXPECT_EQ(map.find(id)->frames_seen, 9u);
+  EXPECT_EQ(map.find(id)->observations, 18u);
+  EXPECT_EQ(confirmed_at, 8);
+  EXPECT_EQ(map.find(id)->specular_votes + map.find(id)->diffuse_votes, 0);
+}
+
+// The shelving row's flight by hand: 1.4 m along z towards a thing 3 deg off the line, then a
+// 3 cm-a-frame slide sideways at 1.8 m from it.
+Eigen::Vector3d parallax_approach_then_slide(int frame) {
+  return frame <= 14 ? Eigen::Vector3d(0, 0, 0.1 * frame) : Eigen::Vector3d(0.03 * (frame - 14), 0, 1.4);
+}
+
+TEST(PaneParallax, WhereTheReferencesBaselineIsTooLongARecentSightingVotes) {
+  // Against the first viewpoint the slide's sightings subtend 2-4 deg, but over ~1.4 m of
+  // baseline, whose 1.4 deg of drift allowance reaches half of that: that pair cannot vote. A
+  // sighting a few frames back, 9-30 cm away, can (drift 0.1-0.3 deg).
+  const Eigen::Vector3d thing(0.16, 0, 3.2);
+  PaneMap map;
+  uint32_t id = 0;
+  int refuted_at = -1;
+  for (int frame = 0; frame < 30 && refuted_at < 0; ++frame) {
+    id = map.integrate(parallax_sighting(parallax_approach_then_slide(frame), thing, frame));
+    if (map.find(id)->refuted) refuted_at = frame;
+  }
+  EXPECT_GE(refuted_at, 15) << "not during the approach: it stands 3 deg off the line of flight";
+  EXPECT_LE(refuted_at, 19) << "within 15 cm of the slide";
+  // The same slide seen by a pane (its spot the foot of the perpendicular) votes specular.
+  PaneMap pane_map;
+  for (int frame = 0; frame < 25; ++frame) {
+    const Eigen::Vector3d c = parallax_approach_then_slide(frame);
+    id = pane_map.integrate(parallax_sighting(c, {c.x(), c.y(), 3.2}, frame));
+  }
+  EXPECT_FALSE(pane_map.find(id)->refuted);
+  EXPECT_TRUE(pane_map.find(id)->confirmed);
+  EXPECT_EQ(pane_map.find(id)->diffuse_votes, 0);
+  EXPECT_GE(pane_map.find(id)->specular_votes, 5);
+}
+
 TEST(PaneParallax, APaneSeenFromASlideKeepsItsNormalAndStaysConfirmed) {
   PaneMap map;
   // The spot is the foot of the perpendicular from each viewpoint: it slides with the camera. The

@@ -5,6 +5,7 @@
 // contradicts a pane (returns well in front of it across much of its view) count against it, and
 // map.drop_count of them in a row drop it. No DDS, no I/O: the node and the offline tools share it.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -22,6 +23,7 @@ struct MapPane {
   std::vector<Eigen::Vector2d> polygon;  // convex outline (a, b), m, counter-clockwise
   double weight = 0;                     // merged observation weight (capped at map.max_weight)
   uint32_t observations = 0;
+  uint32_t frames_seen = 0;              // the frames (stamps) those observations came in
   int64_t first_seen_ns = 0, last_seen_ns = 0;
   int contradictions = 0;                // consecutive contradicting frames
   bool confirmed = false;
@@ -31,10 +33,21 @@ struct MapPane {
   bool has_reference = false;
   Eigen::Vector3d reference_viewpoint = Eigen::Vector3d::Zero(), reference_spot = Eigen::Vector3d::Zero();
   Eigen::Vector3d reference_normal = Eigen::Vector3d::UnitZ();
+  // The last few sightings from distinct frames: a pair with a short baseline votes where the
+  // reference's baseline is too long (the drift allowance grows with it) or subtends too little.
+  struct Sighting {
+    Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero(), spot = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();
+    int64_t stamp_ns = 0;
+  };
+  static constexpr int kRecentSightings = 4;
+  std::array<Sighting, kRecentSightings> recent{};
+  int recent_count = 0;                  // sightings stored so far (the ring holds the last kRecentSightings)
   int specular_votes = 0, diffuse_votes = 0;
   double baseline_m = 0;                 // the last sighting's viewpoint from the reference's, m
   double subtended_rad = 0;              // ...and the angle the two subtend at the reference spot
   bool refuted = false;                  // a diffuse thing: never confirmed or drawn again
+  // The test's word so far: a diffuse thing (refuted, or more diffuse votes than specular ones).
+  bool looks_diffuse() const { return refuted || diffuse_votes > specular_votes; }
 
   Eigen::Vector3d vertex(size_t i) const { return origin + polygon[i].x() * axis_u + polygon[i].y() * axis_v; }
   std::vector<Eigen::Vector3d> outline_world() const;
