@@ -99,6 +99,16 @@ bool inside_measured_island(const std::vector<CandidateRecord>& measured, const 
   return false;
 }
 
+// Two blobs of one speckle: the same box, or a centre within the other's radius (a pane has one
+// normal, so one specular spot; a kernel pair beside a saturated core measures the core's halo
+// again, at another mean depth, and its plane would cut another region).
+bool same_speckle(const SpeckleBlob& kept, const SpeckleBlob& blob) {
+  if (kept.bbox == blob.bbox) return true;
+  const cv::Point2f d = kept.centroid - blob.centroid;
+  const double reach = std::max(speckle_radius_px(kept), speckle_radius_px(blob));
+  return d.x * d.x + d.y * d.y <= reach * reach;
+}
+
 }  // namespace
 
 const char* candidate_outcome_name(CandidateOutcome outcome) {
@@ -251,7 +261,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
       // Two candidates on one blob are one observation (the skip below does not catch a larger
       // kernel measuring, after a smaller one, the same blob: its measure is kept, not merged).
       bool duplicate = false;
-      for (int index : observation_candidate_) duplicate = duplicate || r.candidates[static_cast<size_t>(index)].blob.bbox == record.blob.bbox;
+      for (int index : observation_candidate_) duplicate = duplicate || same_speckle(r.candidates[static_cast<size_t>(index)].blob, record.blob);
       if (record.outcome == CandidateOutcome::kTentative && !duplicate) {
         // The sonar measures the nearest surface in its cone. A specular speckle lies on the pane's
         // normal through the camera, so the pane's distance (|offset| of its plane) is the speckle's.

@@ -27,8 +27,10 @@ Approach simulate(const std::string& name, const std::string& sensor_yaml) {
   return {io::Dataset::open((dir / "dataset").string()), dir};
 }
 
-tools::BinnedScores score(const Approach& a, bool amplitude, const std::string& tag, bool cores = true) {
+tools::BinnedScores score(const Approach& a, bool amplitude, const std::string& tag, bool cores = true,
+                          ScaleMode mode = ScaleMode::kSonar) {
   PipelineParameters params = make_preset("preset3");
+  params.speckle.scale_mode = mode;
   params.cores.use_amplitude = amplitude;
   params.cores.enabled = cores;
   const std::string result = (a.dir / tag).string();
@@ -75,6 +77,24 @@ TEST(CloseRange, TheAmplitudePathAndTheDepthPathAgreeOnACleanApproach) {
     EXPECT_NEAR(depth.bins[b].scores.precision, amplitude.bins[b].scores.precision, 0.01) << "bin " << depth.bins[b].low;
     EXPECT_NEAR(depth.bins[b].scores.miou, amplitude.bins[b].scores.miou, 0.01) << "bin " << depth.bins[b].low;
   }
+}
+
+TEST(CloseRange, TheTenDegreePaneKeepsItsPrecisionInFixedModeFromDepthAlone) {
+  // Fixed mode's one kernel (r_B 21) pairs beside the saturated core of the pane's speckle and
+  // measured the core's halo again, 8 cm nearer: a second detection of one speckle, whose plane
+  // cut a region that leaked into the open air, and the pane map kept that outline (precision
+  // 27-64 % past 1.5 m, measured 2026-12-25). One pane has one specular spot: a blob centred within
+  // another's radius is that speckle again.
+  const Approach a = simulate("close_angled_10_physical.yaml", "");
+  const tools::BinnedScores binned = score(a, false, "fixed", true, ScaleMode::kFixed);
+  int bins = 0;
+  for (const auto& bin : binned.bins) {
+    if (bin.low < 0.5 - 1e-9 || bin.high > 3.5 + 1e-9 || bin.frames.empty()) continue;
+    ++bins;
+    EXPECT_GE(bin.scores.recall, 0.85) << "bin " << bin.low << "-" << bin.high;
+    EXPECT_GE(bin.scores.precision, 0.95) << "bin " << bin.low << "-" << bin.high;
+  }
+  EXPECT_GE(bins, 6);
 }
 
 }  // namespace
