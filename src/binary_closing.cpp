@@ -119,11 +119,9 @@ GLASSFUSE_SIMD_CLONES void BinaryClosing::filter(const uint8_t* in, int w, int h
   }
 }
 
-const cv::Mat& BinaryClosing::apply(const cv::Mat& in, int radius) {
+bool BinaryClosing::close_box(const cv::Mat& in, int radius, cv::Rect& box) {
   CV_Assert(in.type() == CV_8UC1 && radius >= 0);
   set_radius(radius);
-  closed_ = closed_buffer_.view(in.size(), CV_8UC1);
-  set_zero(closed_);
   // Only the set pixels' box grown by the radius can change: outside it the dilation is empty, so
   // is the closing, and the erosion inside reads the empty rim exactly as the whole patch's would.
   int x0 = in.cols, x1 = -1, y0 = in.rows, y1 = -1;
@@ -137,9 +135,9 @@ const cv::Mat& BinaryClosing::apply(const cv::Mat& in, int radius) {
     y0 = std::min(y0, y);
     y1 = y;
   }
-  if (x1 < 0) return closed_;
-  const cv::Rect box = cv::Rect(x0 - radius, y0 - radius, x1 - x0 + 1 + 2 * radius, y1 - y0 + 1 + 2 * radius) &
-                       cv::Rect(0, 0, in.cols, in.rows);
+  if (x1 < 0) return false;
+  box = cv::Rect(x0 - radius, y0 - radius, x1 - x0 + 1 + 2 * radius, y1 - y0 + 1 + 2 * radius) &
+        cv::Rect(0, 0, in.cols, in.rows);
   // The box's pixels into one contiguous buffer, dilated, then eroded.
   const size_t n = static_cast<size_t>(box.area());
   if (input_.size() < n) input_.resize(n);
@@ -151,11 +149,29 @@ const cv::Mat& BinaryClosing::apply(const cv::Mat& in, int radius) {
   }
   filter(input_.data(), box.width, box.height, false, dilated_.data());
   filter(dilated_.data(), box.width, box.height, true, eroded_.data());
+  return true;
+}
+
+const cv::Mat& BinaryClosing::apply(const cv::Mat& in, int radius) {
+  closed_ = closed_buffer_.view(in.size(), CV_8UC1);
+  set_zero(closed_);
+  cv::Rect box;
+  if (!close_box(in, radius, box)) return closed_;
   for (int y = 0; y < box.height; ++y) {
     std::memcpy(closed_.ptr<uint8_t>(box.y + y) + box.x, eroded_.data() + static_cast<size_t>(y) * box.width,
                 static_cast<size_t>(box.width));
   }
   return closed_;
+}
+
+const RowBits& BinaryClosing::apply_padded(const cv::Mat& in, int radius) {
+  closed_bits_.reset(in.rows + 2, in.cols + 2);
+  cv::Rect box;
+  if (!close_box(in, radius, box)) return closed_bits_;
+  for (int y = 0; y < box.height; ++y) {
+    closed_bits_.put(box.x + 1, box.y + y + 1, eroded_.data() + static_cast<size_t>(y) * box.width, box.width);
+  }
+  return closed_bits_;
 }
 
 }  // namespace glassfuse

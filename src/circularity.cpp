@@ -86,7 +86,12 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   // The outline is read at the blob's own scale: a closing of `close_radius` (a fraction of the
   // kernel that found it) fills the pixel-sized notches that low-SNR dropouts cut into a rim, which
   // would otherwise lengthen the perimeter of a large speckle far more than that of a small one.
-  contours_.find(close_radius > 0 ? closing_.apply(binary_, close_radius) : binary_);
+  // The closing hands the contours its bits (the patch's byte image is not rebuilt for them).
+  if (close_radius > 0) {
+    contours_.find(closing_.apply_padded(binary_, close_radius));
+  } else {
+    contours_.find(binary_);
+  }
 
   // The contour that encloses the candidate, else the one closest to it.
   const cv::Point2f local(candidate.x - static_cast<float>(patch.x), candidate.y - static_cast<float>(patch.y));
@@ -107,41 +112,31 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   if (perimeter <= 0 || area <= 0) return blob;
 
   // Centroid and depth over everything inside the outer contour (the saturated core included).
-  const cv::Mat& filled = contours_.fill(chosen);
   const cv::Rect local_box = contours_.bounding_box(chosen);
   // The coordinates' sums in integers (exact, as their sums in doubles were: far below 2^53), so
   // that only the depth's sum is a chain of double additions, in the same order as before.
   int64_t sum_xi = 0, sum_yi = 0;
   double sum_depth = 0;
   int inside = 0, returns = 0, cores = 0;
-  for (int y = local_box.y; y < local_box.br().y; ++y) {
-    const uint8_t* in = filled.ptr<uint8_t>(y);
+  // Run by run of the filled outline, straight from the labels (no filled image), the rows in
+  // order and each row's runs and pixels in x order: the depth's sum adds the same values in the
+  // same order as a scan of the filled image did.
+  contours_.for_each_filled_run(chosen, [&](int y, int x0, int x1) {
     const uint8_t* ret = binary_.ptr<uint8_t>(y);
     const float* depth = metric.ptr<float>(patch.y + y) + patch.x;
     const uint8_t* saturated = cored ? core.ptr<uint8_t>(patch.y + y) + patch.x : nullptr;
-    int row_inside = 0;
-    int64_t row_x = 0;
-    // Run by run of the filled outline (skipping what lies outside it eight pixels at a time), the
-    // pixels of each run in order: the depth's sum adds the same values in the same order.
-    const int x_end = local_box.br().x;
-    for (int x0 = next_of_kind(in, local_box.x, x_end, true); x0 < x_end;) {
-      const int x1 = next_of_kind(in, x0, x_end, false);
-      row_inside += x1 - x0;
-      row_x += static_cast<int64_t>(x0 + x1 - 1) * (x1 - x0) / 2;
-      for (int x = x0; x < x1; ++x) {
-        if (ret[x] != 0 && depth[x] > 0.f) {
-          sum_depth += depth[x];
-          ++returns;
-        } else if (cored && saturated[x] != 0) {
-          ++cores;
-        }
+    inside += x1 - x0;
+    sum_xi += static_cast<int64_t>(x0 + x1 - 1) * (x1 - x0) / 2;
+    sum_yi += static_cast<int64_t>(y) * (x1 - x0);
+    for (int x = x0; x < x1; ++x) {
+      if (ret[x] != 0 && depth[x] > 0.f) {
+        sum_depth += depth[x];
+        ++returns;
+      } else if (cored && saturated[x] != 0) {
+        ++cores;
       }
-      x0 = next_of_kind(in, x1, x_end, true);
     }
-    inside += row_inside;
-    sum_xi += row_x;
-    sum_yi += static_cast<int64_t>(y) * row_inside;
-  }
+  });
   const double sum_x = static_cast<double>(sum_xi), sum_y = static_cast<double>(sum_yi);
   if (returns == 0) return blob;
   blob.found = true;

@@ -16,9 +16,19 @@ constexpr int kDy[8] = {0, -1, -1, -1, 0, 1, 1, 1};
 
 void OuterContours::find(const cv::Mat& binary) {
   CV_Assert(binary.type() == CV_8UC1);
-  bits_.set_padded(binary);  // both labellings and the trace read the patch from its bits
-  blobs_.label(bits_, true, RunLabels::Connectivity::kEight);
-  background_.label(bits_, false, RunLabels::Connectivity::kFour);
+  own_bits_.set_padded(binary);  // both labellings and the trace read the patch from its bits
+  padded_ = nullptr;
+  label_and_trace();
+}
+
+void OuterContours::find(const RowBits& padded) {
+  padded_ = &padded;
+  label_and_trace();
+}
+
+void OuterContours::label_and_trace() {
+  blobs_.label(bits(), true, RunLabels::Connectivity::kEight);
+  background_.label(bits(), false, RunLabels::Connectivity::kFour);
   blob_owner_.assign(static_cast<size_t>(blobs_.count()) + 1, -1);
   background_owner_.assign(static_cast<size_t>(background_.count()) + 1, -1);
   contour_blob_.clear();
@@ -61,7 +71,8 @@ int OuterContours::owner_of_background(int part) const {
 // pixel search counterclockwise from the one after the pixel it was entered from. Stop on coming
 // back to the start pixel about to step to that first neighbour again.
 void OuterContours::trace(int x0, int y0) {
-  auto set = [&](int x, int y) { return bits_.test(x, y); };
+  const RowBits& bits = this->bits();
+  auto set = [&](int x, int y) { return bits.test(x, y); };
   int s = 4;
   do {
     s = (s - 1) & 7;
@@ -168,7 +179,7 @@ cv::Rect OuterContours::bounding_box(int contour) const {
 
 const cv::Mat& OuterContours::fill(int contour) {
   const int owner = contour_blob_[static_cast<size_t>(contour)];
-  filled_ = filled_buffer_.view({bits_.cols() - 2, bits_.rows() - 2}, CV_8UC1);
+  filled_ = filled_buffer_.view({bits().cols() - 2, bits().rows() - 2}, CV_8UC1);
   set_zero(filled_);
   auto paint = [&](const RunLabels::Run& run) {
     uint8_t* row = filled_.ptr<uint8_t>(run.y - 1);

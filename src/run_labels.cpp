@@ -59,6 +59,15 @@ inline uint64_t run_labels_nonzero_bits16(const uint8_t* p) {
 
 }  // namespace
 
+void RowBits::reset(int rows, int cols) {
+  rows_ = rows;
+  cols_ = cols;
+  words_ = (cols + 63) / 64;
+  const size_t needed = static_cast<size_t>(rows_) * static_cast<size_t>(words_);
+  if (bits_.size() < needed) bits_.resize(needed);
+  std::fill(bits_.begin(), bits_.begin() + static_cast<std::ptrdiff_t>(needed), 0ull);
+}
+
 void RowBits::set(const cv::Mat& mask) {
   CV_Assert(mask.type() == CV_8UC1);
   rows_ = mask.rows;
@@ -84,31 +93,26 @@ void RowBits::set(const cv::Mat& mask) {
 
 void RowBits::set_padded(const cv::Mat& mask) {
   CV_Assert(mask.type() == CV_8UC1);
-  rows_ = mask.rows + 2;
-  cols_ = mask.cols + 2;
-  words_ = (cols_ + 63) / 64;
-  const size_t needed = static_cast<size_t>(rows_) * static_cast<size_t>(words_);
-  if (bits_.size() < needed) bits_.resize(needed);
-  std::fill(bits_.begin(), bits_.begin() + static_cast<std::ptrdiff_t>(needed), 0ull);
-  const int cols = mask.cols;
-  // Sixteen pixels' bits go to bit x + 1 on: into one word, or split across two (a row's last
+  reset(mask.rows + 2, mask.cols + 2);
+  for (int y = 0; y < mask.rows; ++y) put(1, y + 1, mask.ptr<uint8_t>(y), mask.cols);
+}
+
+void RowBits::put(int x, int y, const uint8_t* in, int n) {
+  uint64_t* out = bits_.data() + static_cast<size_t>(y) * static_cast<size_t>(words_);
+  // Sixteen pixels' bits go to bit x + i on: into one word, or split across two (a row's last
   // group may reach no second word: its bits past the row are zero).
   const int words = words_;
-  auto put = [words](uint64_t* out, int bit, uint64_t bits16) {
+  auto put16 = [out, words](int bit, uint64_t bits16) {
     out[bit / 64] |= bits16 << (bit % 64);
     if (bit % 64 > 48 && bit / 64 + 1 < words) out[bit / 64 + 1] |= bits16 >> (64 - bit % 64);
   };
-  for (int y = 0; y < mask.rows; ++y) {
-    const uint8_t* in = mask.ptr<uint8_t>(y);
-    uint64_t* out = bits_.data() + static_cast<size_t>(y + 1) * static_cast<size_t>(words_);
-    int x = 0;
-    for (; x + 16 <= cols; x += 16) put(out, x + 1, run_labels_nonzero_bits16(in + x));
-    if (x < cols && cols >= 16) {
-      // The row's last 16 pixels, shifted down to the ones not yet read: no read past the row.
-      put(out, x + 1, run_labels_nonzero_bits16(in + cols - 16) >> (16 - (cols - x)));
-    } else {
-      for (; x < cols; ++x) out[(x + 1) / 64] |= static_cast<uint64_t>(in[x] != 0) << ((x + 1) % 64);
-    }
+  int i = 0;
+  for (; i + 16 <= n; i += 16) put16(x + i, run_labels_nonzero_bits16(in + i));
+  if (i < n && n >= 16) {
+    // The last 16 pixels, shifted down to the ones not yet read: no read past the row.
+    put16(x + i, run_labels_nonzero_bits16(in + n - 16) >> (16 - (n - i)));
+  } else {
+    for (; i < n; ++i) out[(x + i) / 64] |= static_cast<uint64_t>(in[i] != 0) << ((x + i) % 64);
   }
 }
 

@@ -40,6 +40,11 @@ class RowBits {
   // `mask` (CV_8UC1) inside a one-pixel empty border: (rows + 2) x (cols + 2) bits, pixel (x, y)
   // at bit (x + 1, y + 1). The same bits as set() of the padded copy, without the copy.
   void set_padded(const cv::Mat& mask);
+  // rows x cols bits, all clear, to be written by put().
+  void reset(int rows, int cols);
+  // Sets the bits of pixels (x + i, y), i < n, whose byte bytes[i] is non-zero (the others are
+  // left as they are); the pixels must lie in the image.
+  void put(int x, int y, const uint8_t* bytes, int n);
   bool test(int x, int y) const { return (row(y)[x >> 6] >> (x & 63) & 1) != 0; }
   int rows() const { return rows_; }
   int cols() const { return cols_; }

@@ -47,6 +47,35 @@ TEST(BinaryClosing, EqualsMorphologyExWithAnEllipse) {
   }
 }
 
+// The closing handed over as padded bits (the circularity check's path) against the bits of the
+// byte closing's padded copy, bit for bit: patch widths about the 64-bit words' ends (a box's
+// 16-pixel group split across two words), radii 0 to 7, reuse at a smaller size after a larger one.
+TEST(BinaryClosing, PaddedBitsEqualTheBitsOfTheClosing) {
+  cv::RNG rng(20261225);
+  BinaryClosing on_bits, on_bytes;
+  RowBits expected;
+  int compared = 0;
+  for (const int width : {1, 2, 3, 9, 61, 62, 63, 64, 65, 85, 126, 127, 128, 129, 181}) {
+    for (int trial = 0; trial < 12; ++trial) {
+      const cv::Mat shapes = random_patch(rng, std::max(width, 40), trial % 3 == 0 ? 0.3 : 0.05);
+      const cv::Mat patch = shapes(cv::Rect(0, 0, width, rng.uniform(1, shapes.rows + 1))).clone();
+      const int radius = trial % 8;
+      const RowBits& ours = on_bits.apply_padded(patch, radius);
+      expected.set_padded(on_bytes.apply(patch, radius));
+      ASSERT_EQ(ours.rows(), expected.rows());
+      ASSERT_EQ(ours.cols(), expected.cols());
+      for (int y = 0; y < expected.rows(); ++y) {
+        for (int w = 0; w < expected.words_per_row(); ++w) {
+          ASSERT_EQ(ours.row(y)[w], expected.row(y)[w]) << "width " << width << " rows " << patch.rows << " radius "
+                                                         << radius << " row " << y << " word " << w;
+        }
+      }
+      compared += cv::countNonZero(patch) > 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(compared, 150);
+}
+
 bool same_points(std::vector<cv::Point> a, std::vector<cv::Point> b) {
   auto order = [](const cv::Point& p, const cv::Point& q) { return p.y != q.y ? p.y < q.y : p.x < q.x; };
   std::sort(a.begin(), a.end(), order);
@@ -87,6 +116,19 @@ TEST(OuterContours, EqualFindContoursAndItsMeasures) {
       const cv::Mat& filled = ours.fill(i);
       cv::drawContours(drawn, reference, match, cv::Scalar(255), cv::FILLED);
       ASSERT_EQ(cv::countNonZero(filled != drawn), 0) << "trial " << trial << ", contour " << i;
+      // The filled outline's runs (the circularity check's centroid loop): the same pixels, each
+      // once, the rows in order and each row's runs in x order.
+      cv::Mat painted(patch.size(), CV_8UC1, cv::Scalar(0));
+      int last_y = -1, last_x1 = 0;
+      bool in_order = true;
+      ours.for_each_filled_run(i, [&](int y, int x0, int x1) {
+        in_order = in_order && x0 < x1 && (y > last_y || (y == last_y && x0 >= last_x1));
+        last_y = y;
+        last_x1 = x1;
+        for (int x = x0; x < x1; ++x) painted.at<uint8_t>(y, x) += 255;
+      });
+      ASSERT_TRUE(in_order) << "trial " << trial << ", contour " << i;
+      ASSERT_EQ(cv::countNonZero(painted != drawn), 0) << "trial " << trial << ", contour " << i;
       ++contours_compared;
     }
   }
