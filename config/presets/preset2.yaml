@@ -94,7 +94,7 @@ glassfuse:
       parallax_min_deg: 2.0  # deg; the parallax test (specular spot or diffuse thing); 0 = off
       parallax_drift_deg_per_m: 1.0  # deg/m; the odometry's orientation drift it allows for
       parallax_horizon_m: 1.0  # m; a pane waits for its parallax vote if it would come within this much flight; 0 = no wait
-      parallax_position_noise_m: 0.01  # m; the poses' jitter: the wait's rate is read from baselines it cannot fake
+      parallax_position_noise_m: 0.005  # m; the poses' jitter: the wait's rate is read from baselines it cannot fake
       sonar_half_angle_deg: 10.0  # the sonar check (MB1020 beam); 0 = off
       fill_openings: true  # openings a confirmed pane's wall encloses are glass too
       opening_rim_fraction: 0.75  # of the rim, and of the columns above and below: the wall

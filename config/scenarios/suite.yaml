@@ -48,10 +48,11 @@ rows:
      preset: preset3}
   - {id: partition_with_bands, table: mapping, label: "Partition, manifestation bands", scenario: partition_with_bands.yaml,
      preset: preset3}
-  # A third probe (2026-12-22, helper-30): expected to fail (docs/results.md, "A third probe").
+  # A third probe (2026-12-22, helper-30): 60/60 false frames before issue 25, now within its 30/60
+  # (docs/results.md, "The parallax test"): what is left is the speckle stage's own detections of
+  # items before their first parallax vote.
   - {id: shelving_no_glass, table: mapping, label: "No glass: open shelving, small items", scenario: shelving_no_glass.yaml,
-     preset: preset3,
-     expected_failure: "items floating at the sonar's range are speckle-sized islands: the speckle stage's own detections in 31 of 60 frames without the map (about 20 once the map takes back those of refuted things; no amplitude in this radius-law row), and a pane made of items that is confirmed before its vote (sightings of several items merged, or one near the approach line) is drawn in about 25 more (45/60)"}
+     preset: preset3}
   # The pane map started from a prior map (docs/map.md, "A prior map"): the final map.yaml of an
   # earlier flight (prior_from, flown first from scratch) as map.prior_file. Each Vicon flight starts
   # from the OTHER flight's map: the same room and world frame (simulated poses are exact), another

@@ -84,7 +84,7 @@ TEST(PaneParallax, ARateReadFromABaselineThePosesNoiseCanFakeWaits) {
   // 7 cm flown towards a thing 0.5 m beside the approach, 3 m ahead, with 1.2 cm of sideways jitter
   // that keeps the viewpoints on the thing's line of sight: 0 deg subtended, so the rate says no
   // vote would come. From 7 cm that rate is noise (1 cm of jitter is 0.2 deg at 3 m); it is read
-  // from 19 cm on (2 x 1 cm x 1 m / (3 m x 2 deg)).
+  // from 10 cm on (2 x 5 mm x 1 m / (3 m x 2 deg)).
   const Eigen::Vector3d item(0.5, 0, 3);
   auto on_the_line = [&](double z) { return Eigen::Vector3d(item.x() / item.z() * z, 0, z); };
   MapParams trusting;

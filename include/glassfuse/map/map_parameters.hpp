@@ -40,12 +40,12 @@ struct MapParams {
   // Until then its confirm_count sightings wait: a thing confirmed before its first vote would be
   // drawn in every frame after its last sighting. 0 = confirmed at confirm_count, as without the test.
   double parallax_horizon_m = 1.0;
-  // The poses' frame-to-frame position noise (1 cm: a visual-inertial odometry's jitter; motion
-  // capture is a tenth of it). It moves the angle subtended at a spot d away by up to noise / d, so
-  // the rate that the horizon's rule extrapolates is read only from a baseline long enough that
-  // this error is at most half the rate the rule tells apart: 2 noise horizon / (d min_deg); until
-  // then the pane waits (at 3 m: 19 cm of flight; at 1.5 m: 38 cm).
-  double parallax_position_noise_m = 0.01;
+  // The viewpoints' position noise about the course flown (5 mm: a visual-inertial odometry's
+  // frame-to-frame noise, a few mm, plus the airframe's wobble). It moves the angle subtended at a
+  // spot d away by up to noise / d, so the rate that the horizon's rule extrapolates is read only
+  // from a baseline long enough that this error is at most half the rate the rule tells apart:
+  // 2 noise horizon / (d min_deg); until then the pane waits (at 3 m: 10 cm of flight; at 1.5 m: 19 cm).
+  double parallax_position_noise_m = 0.005;
   // The sonar's beam half-angle (MB1020: about 10 deg) for the sonar check: a pane that faces the
   // sensor within this angle and fills its whole beam echoes at most at its distance along the
   // axis; a fresh reading (moved to the frame's stamp by the camera's velocity) beyond that by
