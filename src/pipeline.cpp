@@ -6,6 +6,7 @@
 
 #include "glassfuse/errors.hpp"
 #include "glassfuse/mat_buffer.hpp"
+#include "glassfuse/mask_row_span.hpp"
 #include "glassfuse/median.hpp"
 #include "glassfuse/pixel_bounds.hpp"
 #include "glassfuse/roi.hpp"
@@ -84,6 +85,13 @@ GLASSFUSE_SIMD_CLONES int take_run(const float* __restrict z, int x0, int x1, ui
   return taken;
 }
 
+// The point lies within the blob's speckle radius of its centroid.
+bool within_speckle(const SpeckleBlob& blob, cv::Point2f point) {
+  const cv::Point2f d = point - blob.centroid;
+  const double r = speckle_radius_px(blob);
+  return d.x * d.x + d.y * d.y <= r * r;
+}
+
 // The pair lies within an island a kernel at least its size has measured: the same blob again. Only
 // an island (a blob that ends inside its patch) is round enough for its radius to say where it is,
 // and only a larger kernel's measure stands for a smaller one's (a small kernel's patch and closing
@@ -92,9 +100,7 @@ bool inside_measured_island(const std::vector<CandidateRecord>& measured, const 
   for (const CandidateRecord& m : measured) {
     // A cored speckle's disk was measured about its core, whatever kernel would have found it.
     if (!m.blob.found || m.blob.runs_out_of_patch || (!m.from_core && m.kernel_radius < pair.kernel_radius)) continue;
-    const cv::Point2f d = pair.pixel - m.blob.centroid;
-    const double r = speckle_radius_px(m.blob);
-    if (d.x * d.x + d.y * d.y <= r * r) return true;
+    if (within_speckle(m.blob, pair.pixel)) return true;
   }
   return false;
 }
@@ -103,10 +109,7 @@ bool inside_measured_island(const std::vector<CandidateRecord>& measured, const 
 // normal, so one specular spot; a kernel pair beside a saturated core measures the core's halo
 // again, at another mean depth, and its plane would cut another region).
 bool same_speckle(const SpeckleBlob& kept, const SpeckleBlob& blob) {
-  if (kept.bbox == blob.bbox) return true;
-  const cv::Point2f d = kept.centroid - blob.centroid;
-  const double reach = std::max(speckle_radius_px(kept), speckle_radius_px(blob));
-  return d.x * d.x + d.y * d.y <= reach * reach;
+  return kept.bbox == blob.bbox || within_speckle(kept, blob.centroid) || within_speckle(blob, kept.centroid);
 }
 
 }  // namespace
@@ -600,11 +603,8 @@ float Pipeline::bounding_amplitude(const PaneDepth& pane, const cv::Rect& box) {
     if (z > 0.f && pane_z > 0.f && std::abs(z - pane_z) <= band) blob_amplitudes_.push_back(amplitude_.at<uint16_t>(y, x));
   };
   for (int y = box.y; y < box.br().y; ++y) {
-    const uint8_t* m = result_.mask.ptr<uint8_t>(y);
-    int first = box.x, last = box.br().x - 1;
-    while (first <= last && m[first] == 0) ++first;
-    while (last >= first && m[last] == 0) --last;
-    if (first > last) continue;
+    int first = 0, last = 0;
+    if (!mask_row_span(result_.mask.ptr<uint8_t>(y), box.x, box.br().x, first, last)) continue;
     take(first - 1, y);
     take(last + 1, y);
   }
@@ -648,9 +648,8 @@ uint32_t Pipeline::take_enclosed_returns(const PaneDepth& pane, const cv::Rect& 
     uint8_t* m = result_.mask.ptr<uint8_t>(y);
     const float* z = metric_.ptr<float>(y);
     float* f = fill_.ptr<float>(y);
-    int first = box.x, last = box.br().x - 1;
-    while (first <= last && m[first] == 0) ++first;
-    while (last > first && m[last] == 0) --last;
+    int first = 0, last = 0;
+    mask_row_span(m, box.x, box.br().x, first, last);  // none: the loop below runs over nothing
     const float ray_y = static_cast<float>((y - intrinsics.cy) / intrinsics.fy);
     const uint16_t* a = stray_rule ? amplitude_.ptr<uint16_t>(y) : nullptr;
     for (int x = first + 1; x < last; ++x) {

@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "glassfuse/errors.hpp"
+#include "glassfuse/mask_row_span.hpp"
 #include "glassfuse/pixel_bounds.hpp"
 #include "glassfuse/simd_clones.hpp"
 
@@ -174,7 +175,6 @@ void MapStage::set_parameters(const MapParams& params) {
 
 void MapStage::observe(const PipelineResult& result, const CameraIntrinsics& k, const CameraPose& pose,
                        int64_t stamp_ns) {
-  observed_ids_.clear();
   sightings_.clear();
   retracted_.clear();
   const Eigen::Matrix3d rotation = pose.orientation.toRotationMatrix();
@@ -188,15 +188,9 @@ void MapStage::observe(const PipelineResult& result, const CameraIntrinsics& k, 
       const int row = d.region.y + (d.region.height - 1) * i / kOutlineRows;
       if (row == previous_row) continue;
       previous_row = row;
-      const uint8_t* m = result.mask.ptr<uint8_t>(row);
-      int first = -1, last = -1;
-      for (int x = d.region.x; x < d.region.br().x; ++x) {
-        if (m[x] == 0) continue;
-        if (first < 0) first = x;
-        last = x;
-      }
+      int first = 0, last = 0;
+      if (!mask_row_span(result.mask.ptr<uint8_t>(row), d.region.x, d.region.br().x, first, last)) continue;
       for (int x : {first, last}) {
-        if (x < 0) continue;
         const Eigen::Vector3d ray = pixel_ray(x, row, k);
         const double denominator = d.plane.normal.dot(ray);
         if (std::abs(denominator) < 1e-6) continue;
@@ -212,10 +206,7 @@ void MapStage::observe(const PipelineResult& result, const CameraIntrinsics& k, 
     o.stamp_ns = stamp_ns;
     o.viewpoint = pose.position;
     const uint32_t id = map_.integrate(o);
-    if (id != 0) {
-      observed_ids_.push_back(id);
-      sightings_.emplace_back(static_cast<size_t>(&d - result.detections.data()), id);
-    }
+    if (id != 0) sightings_.emplace_back(static_cast<size_t>(&d - result.detections.data()), id);
     ++stats_.observations;
   }
   // A diffuse thing's sightings (the test's word on the pane they joined, once the whole frame has
@@ -639,7 +630,7 @@ const PipelineResult* MapStage::run(const PipelineResult& result, PipelineResult
     // A pane with a speckle on it this frame is not judged by the same frame. One the sonar hears
     // past, facing it with its whole beam inside, is not there, at least where the beam is: it is
     // not drawn in this frame either (an open window learnt from its frame, a pane taken out).
-    const bool observed = std::find(observed_ids_.begin(), observed_ids_.end(), pane.id) != observed_ids_.end();
+    const bool observed = std::any_of(sightings_.begin(), sightings_.end(), [&](const auto& s) { return s.second == pane.id; });
     const bool heard = !observed && heard_past(view, result, intrinsics);
     GlassDetection detection;
     int drawn = 0, blocked = 0;

@@ -210,7 +210,7 @@ MapPane* PaneMap::refuted_at(const PaneObservation& o) {
   double nearest_distance = params_.distance_gate_m;
   for (MapPane& pane : panes_) {
     if (!pane.refuted) continue;
-    const double distance = (pane.reference_spot - spot).norm();
+    const double distance = (pane.reference.spot - spot).norm();
     if (distance <= nearest_distance) {
       nearest = &pane;
       nearest_distance = distance;
@@ -233,7 +233,7 @@ bool PaneMap::parallax_allows_confirmation(const MapPane& pane) const {
   const double minimum = params_.parallax_min_deg * kDegrees;
   // The rate is read only from a baseline that the poses' noise cannot fake: the noise turns the
   // subtended angle by up to noise / d, which must be at most half the rate the horizon tells apart.
-  const double spot_distance = std::max(1e-3, (pane.reference_viewpoint - pane.reference_spot).norm());
+  const double spot_distance = std::max(1e-3, (pane.reference.viewpoint - pane.reference.spot).norm());
   const double least_baseline = 2 * params_.parallax_position_noise_m * params_.parallax_horizon_m / (spot_distance * minimum);
   if (pane.baseline_m < least_baseline) return false;
   const double within_horizon = pane.subtended_rad / pane.baseline_m * params_.parallax_horizon_m;
@@ -253,14 +253,13 @@ struct ParallaxPair {
   double margin() const { return subtended / 2 - drift; }
 };
 
-ParallaxPair parallax_pair(const Eigen::Vector3d& viewpoint, const Eigen::Vector3d& spot, const Eigen::Vector3d& normal,
-                           const PaneObservation& later, const MapParams& params) {
+ParallaxPair parallax_pair(const MapPane::Sighting& earlier, const PaneObservation& later, const MapParams& params) {
   ParallaxPair pair;
-  const Eigen::Vector3d from_earlier = viewpoint - spot, from_later = later.viewpoint - spot;
+  const Eigen::Vector3d from_earlier = earlier.viewpoint - earlier.spot, from_later = later.viewpoint - earlier.spot;
   pair.subtended = std::atan2(from_earlier.cross(from_later).norm(), from_earlier.dot(from_later));
   // A specular spot's direction is the pane's normal whatever the viewpoint: it does not turn.
-  pair.turned = std::acos(std::clamp(std::abs(later.normal.dot(normal)), 0.0, 1.0));
-  pair.drift = params.parallax_drift_deg_per_m * kDegrees * (later.viewpoint - viewpoint).norm();
+  pair.turned = std::acos(std::clamp(std::abs(later.normal.dot(earlier.normal)), 0.0, 1.0));
+  pair.drift = params.parallax_drift_deg_per_m * kDegrees * (later.viewpoint - earlier.viewpoint).norm();
   pair.votes = pair.subtended >= params.parallax_min_deg * kDegrees && pair.drift < pair.subtended / 2;
   return pair;
 }
@@ -268,17 +267,16 @@ ParallaxPair parallax_pair(const Eigen::Vector3d& viewpoint, const Eigen::Vector
 
 void PaneMap::vote_parallax(MapPane& pane, const PaneObservation& o) {
   if (params_.parallax_min_deg <= 0 || !o.has_viewpoint()) return;
+  const MapPane::Sighting sighting{o.viewpoint, o.spot(), o.normal, o.stamp_ns};
   const auto take_as_reference = [&] {
     pane.has_reference = true;
-    pane.reference_viewpoint = o.viewpoint;
-    pane.reference_spot = o.spot();
-    pane.reference_normal = o.normal;
+    pane.reference = sighting;
   };
   // The first sighting of each frame joins the recent ones (several in one frame share a viewpoint).
   const auto remember = [&] {
     const int last = (pane.recent_count + MapPane::kRecentSightings - 1) % MapPane::kRecentSightings;
     if (pane.recent_count > 0 && pane.recent[last].stamp_ns == o.stamp_ns) return;
-    pane.recent[pane.recent_count % MapPane::kRecentSightings] = {o.viewpoint, o.spot(), o.normal, o.stamp_ns};
+    pane.recent[pane.recent_count % MapPane::kRecentSightings] = sighting;
     ++pane.recent_count;
   };
   if (!pane.has_reference) {
@@ -286,8 +284,8 @@ void PaneMap::vote_parallax(MapPane& pane, const PaneObservation& o) {
     remember();
     return;
   }
-  const ParallaxPair first = parallax_pair(pane.reference_viewpoint, pane.reference_spot, pane.reference_normal, o, params_);
-  pane.baseline_m = (o.viewpoint - pane.reference_viewpoint).norm();
+  const ParallaxPair first = parallax_pair(pane.reference, o, params_);
+  pane.baseline_m = (o.viewpoint - pane.reference.viewpoint).norm();
   pane.subtended_rad = first.subtended;
   // Every sighting past the minimum votes against the same reference, so a thing seen for a few
   // frames gets its votes. Where that pair cannot vote (too little angle yet, or a baseline so long
@@ -298,7 +296,7 @@ void PaneMap::vote_parallax(MapPane& pane, const PaneObservation& o) {
   for (int k = 0; !first.votes && k < stored; ++k) {
     const MapPane::Sighting& r = pane.recent[static_cast<size_t>(k)];
     if (r.stamp_ns == o.stamp_ns) continue;
-    const ParallaxPair pair = parallax_pair(r.viewpoint, r.spot, r.normal, o, params_);
+    const ParallaxPair pair = parallax_pair(r, o, params_);
     if (pair.votes && (!vote.votes || pair.margin() > vote.margin())) vote = pair;
   }
   remember();

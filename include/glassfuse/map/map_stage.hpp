@@ -120,8 +120,7 @@ class MapStage {
   MapFrameStats stats_;
   PipelineResult out_;
   const cv::Mat* metric_ = nullptr;
-  std::vector<uint32_t> observed_ids_;
-  std::vector<std::pair<size_t, uint32_t>> sightings_;  // this frame's detections (indices) and the panes they joined
+  std::vector<std::pair<size_t, uint32_t>> sightings_;  // this frame's detections (indices) and the panes they joined (observed)
   std::vector<size_t> retracted_;  // this frame's detections (indices) of things the test finds diffuse
   std::vector<cv::Rect> kept_regions_;  // retract's scratch: the regions of the detections kept
   std::vector<Eigen::Vector3d> outline_;

@@ -28,17 +28,16 @@ struct MapPane {
   int contradictions = 0;                // consecutive contradicting frames
   bool confirmed = false;
   bool prior = false;                    // loaded from a map of an earlier flight (load_prior)
-  // The parallax test (MapParams::parallax_min_deg): the first speckle's viewpoint, spot and
-  // normal, and the later speckles' votes.
-  bool has_reference = false;
-  Eigen::Vector3d reference_viewpoint = Eigen::Vector3d::Zero(), reference_spot = Eigen::Vector3d::Zero();
-  Eigen::Vector3d reference_normal = Eigen::Vector3d::UnitZ();
-  // The last few sightings from distinct frames: a pair with a short baseline votes where the
-  // reference's baseline is too long (the drift allowance grows with it) or subtends too little.
+  // The parallax test (MapParams::parallax_min_deg): one speckle's viewpoint, spot and normal.
   struct Sighting {
     Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero(), spot = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();
     int64_t stamp_ns = 0;
   };
+  // The first speckle's (the reference), and the later speckles' votes.
+  bool has_reference = false;
+  Sighting reference;
+  // The last few sightings from distinct frames: a pair with a short baseline votes where the
+  // reference's baseline is too long (the drift allowance grows with it) or subtends too little.
   static constexpr int kRecentSightings = 4;
   std::array<Sighting, kRecentSightings> recent{};
   int recent_count = 0;                  // sightings stored so far (the ring holds the last kRecentSightings)
