@@ -46,6 +46,26 @@ GLASSFUSE_SIMD_CLONES void circularity_segment_row(const float* __restrict row, 
 
 }  // namespace
 
+// The blob whose outer outline is sure to be chosen for the point, without tracing any: one that
+// holds all four pixels around it, one of them a return of the segmentation itself. The outline
+// passes through its pixels' centres and steps diagonally only past an empty pixel, so the square
+// between four set pixels lies inside (or on) it; the outer outlines' insides are disjoint, so
+// every other outline is farther (a negative distance). If that blob lies in another's hole, the
+// outer one holds the point and its box holds this one's. With the return, the outline's returns
+// are not empty. 0 if no such blob.
+int CircularityCheck::blob_holding(cv::Point2f local) const {
+  const int x = static_cast<int>(std::floor(local.x)), y = static_cast<int>(std::floor(local.y));
+  if (x < 0 || y < 0 || x + 1 >= binary_.cols || y + 1 >= binary_.rows) return 0;
+  const int held = contours_.blob_at(x, y);
+  if (held == 0 || contours_.blob_at(x + 1, y) != held || contours_.blob_at(x, y + 1) != held ||
+      contours_.blob_at(x + 1, y + 1) != held) {
+    return 0;
+  }
+  const uint8_t* top = binary_.ptr<uint8_t>(y);
+  const uint8_t* bottom = binary_.ptr<uint8_t>(y + 1);
+  return (top[x] | top[x + 1] | bottom[x] | bottom[x + 1]) != 0 ? held : 0;
+}
+
 SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius,
                                       int close_radius, const cv::Mat& core) {
   CV_Assert(metric.type() == CV_32FC1);
@@ -88,13 +108,38 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   // would otherwise lengthen the perimeter of a large speckle far more than that of a small one.
   // The closing hands the contours its bits (the patch's byte image is not rebuilt for them).
   if (close_radius > 0) {
-    contours_.find(closing_.apply_padded(binary_, close_radius));
+    contours_.label_blobs(closing_.apply_padded(binary_, close_radius));
   } else {
-    contours_.find(binary_);
+    contours_.label_blobs(binary_);
   }
+  const cv::Point2f local(candidate.x - static_cast<float>(patch.x), candidate.y - static_cast<float>(patch.y));
+  // The image's own edges do not count: a speckle there is clipped by the sensor, not joined. The
+  // closing's erosion treats the outside as empty, so it pulls an outline up to its radius back
+  // from the patch's side.
+  const int edge = std::max(0, close_radius) + 1;
+  auto runs_out = [&](const cv::Rect& box) {
+    return (box.x < edge && patch.x > 0) || (box.y < edge && patch.y > 0) ||
+           (box.br().x > patch.width - edge && patch.br().x < metric.cols) ||
+           (box.br().y > patch.height - edge && patch.br().y < metric.rows);
+  };
+  if (!measure_refused_ && !cored) {
+    const int held = blob_holding(local);
+    if (held > 0) {
+      const cv::Rect box = contours_.blob_box(held);
+      if (runs_out(box)) {
+        blob.found = true;
+        blob.runs_out_of_patch = true;
+        blob.outline_measured = false;
+        blob.bbox = box + patch.tl();
+        blob.centroid = candidate;
+        blob.depth_m = reference;
+        return blob;
+      }
+    }
+  }
+  contours_.trace_outer();
 
   // The contour that encloses the candidate, else the one closest to it.
-  const cv::Point2f local(candidate.x - static_cast<float>(patch.x), candidate.y - static_cast<float>(patch.y));
   int chosen = -1;
   double chosen_distance = -1e18;
   for (int i = 0; i < contours_.count(); ++i) {
@@ -147,13 +192,7 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   blob.area_px = static_cast<float>(area);
   blob.core_pixels = cores;
   blob.circularity = static_cast<float>(4.0 * M_PI * area / (perimeter * perimeter));
-  // The image's own edges do not count: a speckle there is clipped by the sensor, not joined. The
-  // closing's erosion treats the outside as empty, so it pulls an outline up to its radius back
-  // from the patch's side.
-  const int edge = std::max(0, close_radius) + 1;
-  blob.runs_out_of_patch = (local_box.x < edge && patch.x > 0) || (local_box.y < edge && patch.y > 0) ||
-                           (local_box.br().x > patch.width - edge && patch.br().x < metric.cols) ||
-                           (local_box.br().y > patch.height - edge && patch.br().y < metric.rows);
+  blob.runs_out_of_patch = runs_out(local_box);
   return blob;
 }
 

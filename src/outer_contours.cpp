@@ -15,19 +15,42 @@ constexpr int kDy[8] = {0, -1, -1, -1, 0, 1, 1, 1};
 }  // namespace
 
 void OuterContours::find(const cv::Mat& binary) {
-  CV_Assert(binary.type() == CV_8UC1);
-  own_bits_.set_padded(binary);  // both labellings and the trace read the patch from its bits
-  padded_ = nullptr;
-  label_and_trace();
+  label_blobs(binary);
+  trace_outer();
 }
 
 void OuterContours::find(const RowBits& padded) {
-  padded_ = &padded;
-  label_and_trace();
+  label_blobs(padded);
+  trace_outer();
 }
 
-void OuterContours::label_and_trace() {
+void OuterContours::label_blobs(const cv::Mat& binary) {
+  CV_Assert(binary.type() == CV_8UC1);
+  own_bits_.set_padded(binary);  // both labellings and the trace read the patch from its bits
+  padded_ = nullptr;
   blobs_.label(bits(), true, RunLabels::Connectivity::kEight);
+}
+
+void OuterContours::label_blobs(const RowBits& padded) {
+  padded_ = &padded;
+  blobs_.label(bits(), true, RunLabels::Connectivity::kEight);
+}
+
+cv::Rect OuterContours::blob_box(int blob) const {
+  int x0 = std::numeric_limits<int>::max(), y0 = x0, x1 = -1, y1 = -1;
+  // Its first run is its top row's (raster order): the runs before it are not its.
+  const std::vector<RunLabels::Run>& runs = blobs_.runs();
+  for (size_t r = static_cast<size_t>(blobs_.first_run(blob)); r < runs.size(); ++r) {
+    if (runs[r].label != blob) continue;
+    x0 = std::min(x0, runs[r].x0);
+    x1 = std::max(x1, runs[r].x1);
+    y0 = std::min(y0, runs[r].y);
+    y1 = std::max(y1, runs[r].y);
+  }
+  return {x0 - 1, y0 - 1, x1 - x0, y1 - y0 + 1};  // padded coordinates to the patch's
+}
+
+void OuterContours::trace_outer() {
   background_.label(bits(), false, RunLabels::Connectivity::kFour);
   blob_owner_.assign(static_cast<size_t>(blobs_.count()) + 1, -1);
   background_owner_.assign(static_cast<size_t>(background_.count()) + 1, -1);

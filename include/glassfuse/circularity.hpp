@@ -29,6 +29,9 @@ struct SpeckleBlob {
   // glass), clipped round by the patch, not a speckle floating in empty space.
   bool runs_out_of_patch = false;
   bool found = false;         // false: no blob around the candidate
+  // false: refused as running out of its patch before its outline was traced (centroid = the
+  // candidate, depth = the reference return's, no area nor circularity); see measure().
+  bool outline_measured = true;
 };
 
 class CircularityCheck {
@@ -42,6 +45,10 @@ class CircularityCheck {
   // (they have none); its depth comes from its returns alone.
   SpeckleBlob measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius = 0, int close_radius = 0,
                       const cv::Mat& core = cv::Mat());
+  // measure() refuses a blob that runs out of its patch before tracing its outline (the outcome is
+  // the same, docs/performance.md); on, it measures every blob in full, for a listing of the
+  // refused blobs' sizes and roundness (process --explain).
+  void set_measure_refused_blobs(bool on) { measure_refused_ = on; }
   bool passes(const SpeckleBlob& blob) const { return blob.found && blob.circularity >= params_.threshold; }
 
   // 4 pi A / P^2 of the blob's pixels (returns within the band of `depth_m`, and core pixels)
@@ -51,7 +58,9 @@ class CircularityCheck {
                           float depth_m);
 
  private:
+  int blob_holding(cv::Point2f local) const;
   CircularityParams params_;
+  bool measure_refused_ = false;
   MatBuffer binary_buffer_;
   cv::Mat binary_;  // the patch's returns within the depth band: 255, else 0
   BinaryClosing closing_;

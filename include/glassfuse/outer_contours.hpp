@@ -23,6 +23,15 @@ class OuterContours {
   // The same from the patch's bits inside a one-pixel empty border (RowBits::set_padded's
   // layout), which must stay unchanged until the contours' last use.
   void find(const RowBits& padded);
+  // find() in two halves, for a caller that may not need the outlines: label_blobs() labels the
+  // blobs only (blob_at and blob_box then work), trace_outer() the rest (every other member).
+  void label_blobs(const cv::Mat& binary);
+  void label_blobs(const RowBits& padded);
+  void trace_outer();
+  // The blob (1..) pixel (x, y) of the patch belongs to, 0 if none.
+  int blob_at(int x, int y) const { return blobs_.label_at(x + 1, y + 1); }
+  // The blob's pixels' bounding box (patch coordinates): its outer contour's box, if it is outer.
+  cv::Rect blob_box(int blob) const;
 
   int count() const { return static_cast<int>(contour_begin_.size()) - 1; }
   // The contour's points (patch coordinates), in tracing order.
@@ -44,7 +53,6 @@ class OuterContours {
   void for_each_filled_run(int contour, RunFn&& run) const;
 
  private:
-  void label_and_trace();                   // the find()s' common part, on bits()
   const RowBits& bits() const { return padded_ != nullptr ? *padded_ : own_bits_; }
   void trace(int x0, int y0);
   template <class EdgeFn>

@@ -13,6 +13,8 @@ namespace glassfuse::tools {
 ProcessSummary process_dataset(const io::Dataset& dataset, const std::string& out_dir, const PipelineParameters& params,
                                const Progress& progress, const FrameObserver& observe) {
   Pipeline pipeline(params);
+  // An observer reads the candidates (process --explain): their blobs measured in full.
+  pipeline.set_measure_refused_blobs(static_cast<bool>(observe));
   MapStage map(params.map);
   // The prior is read before the output folder exists: a bad file leaves nothing behind.
   if (!params.map.prior_file.empty()) {

@@ -232,6 +232,7 @@ TEST(CircularityCheck, EqualsTheOpenCvReferenceOnRandomDepthPatches) {
     }
     CircularityParams params;
     CircularityCheck ours(params);
+    ours.set_measure_refused_blobs(true);  // the reference traces every outline
     for (int c = 0; c < 8; ++c) {
       const cv::Point2f candidate(rng.uniform(-5.f, size.width + 5.f), rng.uniform(-5.f, size.height + 5.f));
       const int radius = rng.uniform(4, 60), close = rng.uniform(0, 5);
@@ -248,6 +249,74 @@ TEST(CircularityCheck, EqualsTheOpenCvReferenceOnRandomDepthPatches) {
     }
   }
   EXPECT_GT(found, 300);
+}
+
+TEST(CircularityCheck, ABlobRefusedBeforeItsOutlineIsTracedIsRefusedByTheFullMeasureToo) {
+  // Random depth as above, but with bars and bands across the patches (a pane's frame, a pole) as
+  // well as speckle-like blobs, candidates on them, in their holes and beside them: where the quick
+  // check refuses a blob as running out of its patch, the full measure does too, and every other
+  // blob is measured the same to the bit.
+  cv::RNG rng(11);
+  int refused_quickly = 0, refused_in_full = 0, measured = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const cv::Size size(rng.uniform(40, 220), rng.uniform(40, 180));
+    cv::Mat metric(size, CV_32FC1, cv::Scalar(0));
+    for (int k = rng.uniform(1, 6); k > 0; --k) {
+      const float depth = static_cast<float>(rng.uniform(0.5, 3.0));
+      cv::Mat shape;
+      if (rng.uniform(0, 2) == 0) {
+        shape = random_patch(rng, rng.uniform(5, 80), 0.05);
+      } else {  // a bar, with dropouts, maybe with a bite out of it
+        const bool across = rng.uniform(0, 2) == 0;
+        const int length = rng.uniform(20, 240), width = rng.uniform(1, 30);
+        shape = cv::Mat(across ? width : length, across ? length : width, CV_8UC1, cv::Scalar(255));
+        if (rng.uniform(0, 2) == 0) cv::circle(shape, {rng.uniform(0, shape.cols), rng.uniform(0, shape.rows)}, rng.uniform(1, 12), cv::Scalar(0), cv::FILLED);
+        cv::Mat flips(shape.size(), CV_32FC1);
+        rng.fill(flips, cv::RNG::UNIFORM, 0.0, 1.0);
+        shape.setTo(cv::Scalar(0), flips < 0.03);
+      }
+      const cv::Point at(rng.uniform(-20, size.width), rng.uniform(-20, size.height));
+      const cv::Rect where = cv::Rect(at, shape.size()) & cv::Rect({0, 0}, size);
+      if (where.empty()) continue;
+      cv::Mat noise(where.size(), CV_32FC1);
+      rng.fill(noise, cv::RNG::NORMAL, 0.0, 0.03);
+      cv::Mat layer = noise + depth;
+      layer.copyTo(metric(where), shape(where - at));
+    }
+    CircularityCheck quick, full;
+    full.set_measure_refused_blobs(true);
+    for (int c = 0; c < 12; ++c) {
+      // Half the candidates on a return (as the kernels' candidates mostly are), at pixel centres,
+      // on pixel edges or anywhere between.
+      cv::Point2f candidate(rng.uniform(-5.f, size.width + 5.f), rng.uniform(-5.f, size.height + 5.f));
+      if (rng.uniform(0, 3) == 0) candidate = cv::Point2f(std::round(candidate.x), std::round(candidate.y) + 0.5f * rng.uniform(0, 2));
+      const int radius = rng.uniform(4, 60), close = rng.uniform(0, 5);
+      const SpeckleBlob a = quick.measure(metric, candidate, radius, close);
+      const SpeckleBlob b = full.measure(metric, candidate, radius, close);
+      ASSERT_TRUE(b.outline_measured);
+      ASSERT_EQ(a.found, b.found) << "trial " << trial << ", candidate " << c;
+      ASSERT_EQ(a.runs_out_of_patch, b.runs_out_of_patch) << "trial " << trial << ", candidate " << c;
+      if (!a.found) continue;
+      refused_in_full += b.runs_out_of_patch ? 1 : 0;
+      if (!a.outline_measured) {
+        ++refused_quickly;
+        EXPECT_TRUE(b.bbox.contains(a.bbox.tl()) && b.bbox.contains(a.bbox.br() - cv::Point(1, 1)));
+        continue;
+      }
+      ++measured;
+      EXPECT_EQ(a.bbox, b.bbox);
+      EXPECT_EQ(a.centroid, b.centroid);
+      EXPECT_EQ(a.depth_m, b.depth_m);
+      EXPECT_EQ(a.area_px, b.area_px);
+      EXPECT_EQ(a.circularity, b.circularity);
+    }
+  }
+  // Both paths are exercised: here 118 of the 344 refused blobs are refused quickly (the random
+  // candidates mostly miss the returns; the kernels' rarely do), and many blobs measured in full.
+  EXPECT_GT(refused_quickly, 50);
+  EXPECT_GT(measured, 300);
+  RecordProperty("refused_quickly", refused_quickly);
+  RecordProperty("refused_in_full", refused_in_full);
 }
 
 TEST(CircularityCheck, EquallyNearBlobsAreChosenAsOpenCvChoosesThem) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/frame_sequence.hpp"
+#include "core/synthetic.hpp"
 #include "glassfuse/circularity.hpp"
 #include "glassfuse/pipeline.hpp"
 
@@ -25,6 +26,7 @@ cv::Mat pole_from(int top_v, int x = 311) {
 
 TEST(SpeckleIsland, APolesTopRunsOutOfItsPatchAnIsolatedDiskDoesNot) {
   CircularityCheck check;
+  check.set_measure_refused_blobs(true);  // the pole's top's roundness too
   const SpeckleBlob top = check.measure(pole_from(361), {325.5f, 385.5f}, 48, 2);
   ASSERT_TRUE(top.found);
   EXPECT_GT(top.circularity, 0.5f) << "clipped by the patch, the pole's top is round enough to pass";
@@ -57,6 +59,7 @@ TEST(SpeckleIsland, APolesTopInOpenAirIsNoPaneButASpeckleThereIs) {
 
   // The pole's top 130 px below the centre (found by r_B 32, C 0.60 in its patch: round enough).
   Pipeline pipeline(params);
+  pipeline.set_measure_refused_blobs(true);  // the refused blobs' roundness, below
   const PipelineResult& r = process_frames(pipeline, pole_from(370), 3, kNoEchoM);
   EXPECT_TRUE(r.detections.empty());
   EXPECT_EQ(cv::countNonZero(r.mask), 0);
@@ -77,6 +80,35 @@ TEST(SpeckleIsland, ABannerAcrossThePatchIsNoPane) {
   EXPECT_TRUE(r.detections.empty());
   EXPECT_EQ(cv::countNonZero(r.mask), 0);
   EXPECT_GT(count_outcomes(r, CandidateOutcome::kNotIsland), 0);
+}
+
+TEST(SpeckleIsland, RefusingBeforeTracingChangesNoOutcome) {
+  // A framed pane with its speckle (the frame's bars give many candidates that run out of their
+  // patches), the pole and the banner: every candidate's fate and the masks are the same whether
+  // the refused blobs are measured in full or not, and the quick refusal was taken.
+  cv::Mat pane = framed_pane({170, 110, 300, 260});
+  draw_speckle(pane, {322.f, 241.f}, 13.f, 2.0f);
+  cv::Mat banner(480, 640, CV_32FC1, cv::Scalar(0.f));
+  banner(cv::Rect(140, 222, 361, 36)).setTo(2.0f);
+  for (const cv::Mat& scene : {pane, pole_from(370), banner}) {
+    for (const char* preset : {"preset1", "preset3"}) {
+      Pipeline quick(make_preset(preset)), full(make_preset(preset));
+      full.set_measure_refused_blobs(true);
+      const PipelineResult& a = process_frames(quick, scene, 3, 2.0);
+      const PipelineResult& b = process_frames(full, scene, 3, 2.0);
+      ASSERT_EQ(a.candidates.size(), b.candidates.size()) << preset;
+      int refused_quickly = 0;
+      for (size_t i = 0; i < a.candidates.size(); ++i) {
+        EXPECT_EQ(a.candidates[i].outcome, b.candidates[i].outcome) << preset << ", candidate " << i;
+        EXPECT_EQ(a.candidates[i].pixel, b.candidates[i].pixel);
+        refused_quickly += a.candidates[i].blob.outline_measured ? 0 : 1;
+        EXPECT_TRUE(b.candidates[i].blob.outline_measured);
+      }
+      EXPECT_EQ(a.detections.size(), b.detections.size());
+      EXPECT_EQ(cv::countNonZero(a.mask != b.mask), 0);
+      EXPECT_GT(refused_quickly, 0) << preset << ": the quick refusal was never taken, the test proves nothing";
+    }
+  }
 }
 
 }  // namespace
