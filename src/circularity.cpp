@@ -66,6 +66,26 @@ int CircularityCheck::blob_holding(cv::Point2f local) const {
   return (top[x] | top[x + 1] | bottom[x] | bottom[x + 1]) != 0 ? held : 0;
 }
 
+// The rows of a blob's segmentation, each written when first asked for.
+void CircularityCheck::segment_rows_on_demand(const cv::Mat& metric, const cv::Mat& core, const cv::Rect& patch,
+                                              float reference, float band) {
+  binary_ = binary_buffer_.view(patch.size(), CV_8UC1);
+  row_segmented_.assign(static_cast<size_t>(patch.height), 0);
+  segment_ = {&metric, core.empty() ? nullptr : &core, patch, reference, band};
+}
+
+const uint8_t* CircularityCheck::segmented_row(int y) {
+  uint8_t* out = binary_.ptr<uint8_t>(y);
+  if (row_segmented_[static_cast<size_t>(y)] == 0) {
+    row_segmented_[static_cast<size_t>(y)] = 1;
+    const cv::Rect& patch = segment_.patch;
+    circularity_segment_row(segment_.metric->ptr<float>(patch.y + y) + patch.x,
+                            segment_.core != nullptr ? segment_.core->ptr<uint8_t>(patch.y + y) + patch.x : nullptr,
+                            patch.width, segment_.reference, segment_.band, out);
+  }
+  return out;
+}
+
 SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius,
                                       int close_radius, const cv::Mat& core) {
   CV_Assert(metric.type() == CV_32FC1);
@@ -93,25 +113,8 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
     }
   }
 
-  // Segment: returns within the depth band of the blob, and the saturated core; everything else
-  // is background.
   const float band = static_cast<float>(params_.depth_band_m);
-  binary_ = binary_buffer_.view(patch.size(), CV_8UC1);
   const bool cored = !core.empty();
-  for (int y = 0; y < patch.height; ++y) {
-    circularity_segment_row(metric.ptr<float>(patch.y + y) + patch.x,
-                            cored ? core.ptr<uint8_t>(patch.y + y) + patch.x : nullptr, patch.width, reference, band,
-                            binary_.ptr<uint8_t>(y));
-  }
-  // The outline is read at the blob's own scale: a closing of `close_radius` (a fraction of the
-  // kernel that found it) fills the pixel-sized notches that low-SNR dropouts cut into a rim, which
-  // would otherwise lengthen the perimeter of a large speckle far more than that of a small one.
-  // The closing hands the contours its bits (the patch's byte image is not rebuilt for them).
-  if (close_radius > 0) {
-    contours_.label_blobs(closing_.apply_padded(binary_, close_radius));
-  } else {
-    contours_.label_blobs(binary_);
-  }
   const cv::Point2f local(candidate.x - static_cast<float>(patch.x), candidate.y - static_cast<float>(patch.y));
   // The image's own edges do not count: a speckle there is clipped by the sensor, not joined. The
   // closing's erosion treats the outside as empty, so it pulls an outline up to its radius back
@@ -122,19 +125,53 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
            (box.br().x > patch.width - edge && patch.br().x < metric.cols) ||
            (box.br().y > patch.height - edge && patch.br().y < metric.rows);
   };
+  auto refused = [&](const cv::Rect& seen) {
+    blob.found = true;
+    blob.runs_out_of_patch = true;
+    blob.outline_measured = false;
+    blob.bbox = seen + patch.tl();
+    blob.centroid = candidate;
+    blob.depth_m = reference;
+    return blob;
+  };
+  // The patch is segmented row by row, as the quick refusal's flood reaches its rows: most such
+  // blobs reach a side within half the patch's rows, and the rest is then never segmented.
+  segment_rows_on_demand(metric, core, patch, reference, band);
   if (!measure_refused_ && !cored) {
+    // Before the closing: it keeps every segmented pixel at least its radius inside the patch
+    // (its kernel fits there), so the returns there that join the four around the candidate are
+    // part of the closed blob that holds them (blob_holding, below), and their reaching the
+    // innermost column or row the closing can leave set is that blob's running out.
+    const int inset = std::max(0, close_radius);
+    const cv::Rect inner(inset, inset, patch.width - 2 * inset, patch.height - 2 * inset);
+    const int x = static_cast<int>(std::floor(local.x)), y = static_cast<int>(std::floor(local.y));
+    auto row_of = [&](int row) { return segmented_row(row); };
+    const uint8_t* top = inner.contains({x, y}) && inner.contains({x + 1, y + 1}) ? row_of(y) : nullptr;
+    const uint8_t* bottom = top != nullptr ? row_of(y + 1) : nullptr;
+    if (top != nullptr && top[x] != 0 && top[x + 1] != 0 && bottom[x] != 0 && bottom[x + 1] != 0) {
+      const SpanFlood::Sides sides{patch.x > 0, patch.y > 0, patch.br().x < metric.cols, patch.br().y < metric.rows};
+      cv::Rect seen;
+      if (flood_.reaches(inner, {x, y}, sides, seen, row_of)) return refused(seen);
+    }
+  }
+  // Segment: returns within the depth band of the blob, and the saturated core; everything else
+  // is background (the rows the flood did not reach).
+  for (int y = 0; y < patch.height; ++y) segmented_row(y);
+  // The outline is read at the blob's own scale: a closing of `close_radius` (a fraction of the
+  // kernel that found it) fills the pixel-sized notches that low-SNR dropouts cut into a rim, which
+  // would otherwise lengthen the perimeter of a large speckle far more than that of a small one.
+  // The closing hands the contours its bits (the patch's byte image is not rebuilt for them).
+  if (close_radius > 0) {
+    contours_.label_blobs(closing_.apply_padded(binary_, close_radius));
+  } else {
+    contours_.label_blobs(binary_);
+  }
+  if (!measure_refused_ && !cored) {
+    // After the closing (its dropouts filled): the closed blob's own box.
     const int held = blob_holding(local);
     if (held > 0) {
       const cv::Rect box = contours_.blob_box(held);
-      if (runs_out(box)) {
-        blob.found = true;
-        blob.runs_out_of_patch = true;
-        blob.outline_measured = false;
-        blob.bbox = box + patch.tl();
-        blob.centroid = candidate;
-        blob.depth_m = reference;
-        return blob;
-      }
+      if (runs_out(box)) return refused(box);
     }
   }
   contours_.trace_outer();

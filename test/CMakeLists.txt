@@ -24,7 +24,7 @@ glassfuse_test(test_core
   SOURCES core/test_speckle_detector.cpp core/test_speckle_scales.cpp core/test_verification.cpp core/test_tracker.cpp
           core/test_reprojection.cpp core/test_sonar_filter.cpp core/test_pipeline.cpp core/test_fill_amplitude.cpp core/test_parameters.cpp
           core/test_speckle_incidence.cpp core/test_speckle_size.cpp core/test_speckle_island.cpp core/test_speckle_budget.cpp core/test_speckle_cores.cpp core/test_empty_regions.cpp
-          core/test_outer_contours.cpp core/test_depth_image.cpp core/test_roi.cpp core/test_median.cpp core/test_nearest_name.cpp
+          core/test_outer_contours.cpp core/test_span_flood.cpp core/test_depth_image.cpp core/test_roi.cpp core/test_median.cpp core/test_nearest_name.cpp
   LIBS glassfuse_core GTest::gtest_main)
 glassfuse_test(test_io SOURCES io/test_parameter_file.cpp io/test_scenario_file.cpp io/test_dataset.cpp io/test_input_limits.cpp io/test_output_safety.cpp
           io/test_dataset_amplitude.cpp

@@ -7,6 +7,7 @@
 #include "glassfuse/binary_closing.hpp"
 #include "glassfuse/mat_buffer.hpp"
 #include "glassfuse/outer_contours.hpp"
+#include "glassfuse/span_flood.hpp"
 
 namespace glassfuse {
 
@@ -29,8 +30,9 @@ struct SpeckleBlob {
   // glass), clipped round by the patch, not a speckle floating in empty space.
   bool runs_out_of_patch = false;
   bool found = false;         // false: no blob around the candidate
-  // false: refused as running out of its patch before its outline was traced (centroid = the
-  // candidate, depth = the reference return's, no area nor circularity); see measure().
+  // false: refused as running out of its patch before its outline was traced: no area nor
+  // circularity, the centroid is the candidate, the depth the reference return's, the box the
+  // part of the blob seen (see measure()).
   bool outline_measured = true;
 };
 
@@ -59,12 +61,24 @@ class CircularityCheck {
 
  private:
   int blob_holding(cv::Point2f local) const;
+  void segment_rows_on_demand(const cv::Mat& metric, const cv::Mat& core, const cv::Rect& patch, float reference,
+                              float band);
+  const uint8_t* segmented_row(int y);
+  struct Segmentation {
+    const cv::Mat* metric = nullptr;
+    const cv::Mat* core = nullptr;  // null: no saturated core
+    cv::Rect patch;
+    float reference = 0, band = 0;
+  };
+  Segmentation segment_;                // what segmented_row() segments
+  std::vector<uint8_t> row_segmented_;  // per patch row: binary_'s row written
   CircularityParams params_;
   bool measure_refused_ = false;
   MatBuffer binary_buffer_;
   cv::Mat binary_;  // the patch's returns within the depth band: 255, else 0
   BinaryClosing closing_;
   OuterContours contours_;
+  SpanFlood flood_;
 };
 
 }  // namespace glassfuse
