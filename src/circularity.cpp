@@ -151,7 +151,10 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
     if (top != nullptr && top[x] != 0 && top[x + 1] != 0 && bottom[x] != 0 && bottom[x + 1] != 0) {
       const SpanFlood::Sides sides{patch.x > 0, patch.y > 0, patch.br().x < metric.cols, patch.br().y < metric.rows};
       cv::Rect seen;
-      if (flood_.reaches(inner, {x, y}, sides, seen, row_of)) return refused(seen);
+      if (flood_.reaches(inner, {x, y}, sides, seen, row_of)) {
+        ++quick_refusals_.before_closing;
+        return refused(seen);
+      }
     }
   }
   // Segment: returns within the depth band of the blob, and the saturated core; everything else
@@ -171,7 +174,10 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
     const int held = blob_holding(local);
     if (held > 0) {
       const cv::Rect box = contours_.blob_box(held);
-      if (runs_out(box)) return refused(box);
+      if (runs_out(box)) {
+        ++quick_refusals_.after_closing;
+        return refused(box);
+      }
     }
   }
   contours_.trace_outer();

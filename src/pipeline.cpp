@@ -359,7 +359,7 @@ const PipelineResult& Pipeline::process(const DepthFrameView& frame, const std::
     detection.hits = track.hits;
     detection.circularity = record.blob.circularity;
     detection.empty_ratio = record.empty_ratio;
-    fill_region(detection, region, frame.intrinsics, detection);
+    fill_region(detection, record.blob, region, frame.intrinsics, detection);
     r.detections.push_back(detection);
     if (r.detections.size() == 1) {
       last_speckle_x_ = (detection.pixel.x - frame.intrinsics.cx) / frame.intrinsics.fx;
@@ -478,8 +478,8 @@ void Pipeline::judge_surroundings(CandidateRecord& record, const CameraIntrinsic
   record.outcome = empty_space_.passes(record.empty_ratio) ? CandidateOutcome::kTentative : CandidateOutcome::kNotEmpty;
 }
 
-void Pipeline::fill_region(const GlassDetection& detection, int region, const CameraIntrinsics& intrinsics,
-                           GlassDetection& out) {
+void Pipeline::fill_region(const GlassDetection& detection, const SpeckleBlob& speckle, int region,
+                           const CameraIntrinsics& intrinsics, GlassDetection& out) {
   const PaneDepth pane(detection.pixel, detection.depth_m, intrinsics, params_.reprojection);
   uint32_t filled = 0;
   PixelBounds bounds;
@@ -517,16 +517,12 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
     if (first >= 0) bounds.add_span(y, first, last);
   }
   // The speckle itself lies on the pane: its returns and its saturated core.
-  const SpeckleBlob* blob = nullptr;
-  for (const auto& c : result_.candidates) {
-    if (c.blob.found && c.blob.centroid == detection.pixel) blob = &c.blob;
-  }
-  if (blob != nullptr) {
+  {
     const float band = static_cast<float>(params_.circularity.depth_band_m);
-    for (int y = blob->bbox.y; y < blob->bbox.br().y; ++y) {
-      for (int x = blob->bbox.x; x < blob->bbox.br().x; ++x) {
+    for (int y = speckle.bbox.y; y < speckle.bbox.br().y; ++y) {
+      for (int x = speckle.bbox.x; x < speckle.bbox.br().x; ++x) {
         const float d = metric_.at<float>(y, x);
-        if (d <= 0.f || std::abs(d - blob->depth_m) <= band) mark_glass(x, y);
+        if (d <= 0.f || std::abs(d - speckle.depth_m) <= band) mark_glass(x, y);
       }
     }
   }
@@ -539,7 +535,7 @@ void Pipeline::fill_region(const GlassDetection& detection, int region, const Ca
                                        (detection.pixel.y - intrinsics.cy) / intrinsics.fy, 1.0);
     // The halo's disc: the blob's equivalent radius (its area takes in a saturated core) times the factor.
     const double halo_radius =
-        blob != nullptr ? params_.reprojection.halo_radius_factor * std::sqrt(blob->area_px / M_PI) : 0.0;
+        params_.reprojection.halo_radius_factor * std::sqrt(speckle.area_px / M_PI);
     filled += take_enclosed_returns(pane, taken_box, speckle_range, detection.pixel, halo_radius, intrinsics, bounds);
   }
 

@@ -51,6 +51,11 @@ class CircularityCheck {
   // the same, docs/performance.md); on, it measures every blob in full, for a listing of the
   // refused blobs' sizes and roundness (process --explain).
   void set_measure_refused_blobs(bool on) { measure_refused_ = on; }
+  // How many blobs measure() has refused so, by where: before the closing (the flood) and after it.
+  struct QuickRefusals {
+    uint64_t before_closing = 0, after_closing = 0;
+  };
+  const QuickRefusals& quick_refusals() const { return quick_refusals_; }
   bool passes(const SpeckleBlob& blob) const { return blob.found && blob.circularity >= params_.threshold; }
 
   // 4 pi A / P^2 of the blob's pixels (returns within the band of `depth_m`, and core pixels)
@@ -74,6 +79,7 @@ class CircularityCheck {
   std::vector<uint8_t> row_segmented_;  // per patch row: binary_'s row written
   CircularityParams params_;
   bool measure_refused_ = false;
+  QuickRefusals quick_refusals_;
   MatBuffer binary_buffer_;
   cv::Mat binary_;  // the patch's returns within the depth band: 255, else 0
   BinaryClosing closing_;

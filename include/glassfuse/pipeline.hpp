@@ -110,8 +110,9 @@ class Pipeline {
   void check_input(const DepthFrameView& frame) const;
   void convert_to_metres(const cv::Mat& depth);
   double speckle_offset_x(const CameraIntrinsics& intrinsics) const;
-  void fill_region(const GlassDetection& detection, int region, const CameraIntrinsics& intrinsics,
-                   GlassDetection& out);
+  // `speckle`: the confirmed candidate's blob (detection.pixel is its centroid).
+  void fill_region(const GlassDetection& detection, const SpeckleBlob& speckle, int region,
+                   const CameraIntrinsics& intrinsics, GlassDetection& out);
   // Returns that the filled region encloses and that lie on the pane, or carry the speckle's own
   // path length (its halo): the pane is there too. Returns how many pixels it took.
   // Within `halo_radius_px` of the speckle, those at its range are taken however dense.

@@ -257,6 +257,8 @@ TEST(CircularityCheck, ABlobRefusedBeforeItsOutlineIsTracedIsRefusedByTheFullMea
   // check refuses a blob as running out of its patch, the full measure does too, and every other
   // blob is measured the same to the bit.
   cv::RNG rng(11);
+  CircularityCheck quick, full;
+  full.set_measure_refused_blobs(true);
   int refused_quickly = 0, refused_in_full = 0, measured = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const cv::Size size(rng.uniform(40, 220), rng.uniform(40, 180));
@@ -273,7 +275,9 @@ TEST(CircularityCheck, ABlobRefusedBeforeItsOutlineIsTracedIsRefusedByTheFullMea
         if (rng.uniform(0, 2) == 0) cv::circle(shape, {rng.uniform(0, shape.cols), rng.uniform(0, shape.rows)}, rng.uniform(1, 12), cv::Scalar(0), cv::FILLED);
         cv::Mat flips(shape.size(), CV_32FC1);
         rng.fill(flips, cv::RNG::UNIFORM, 0.0, 1.0);
-        shape.setTo(cv::Scalar(0), flips < 0.03);
+        // Sparse dropouts, or dense ones that break the bar's raw returns apart and that only the
+        // closing joins (the refusal after it).
+        shape.setTo(cv::Scalar(0), flips < (rng.uniform(0, 2) == 0 ? 0.03 : 0.3));
       }
       const cv::Point at(rng.uniform(-20, size.width), rng.uniform(-20, size.height));
       const cv::Rect where = cv::Rect(at, shape.size()) & cv::Rect({0, 0}, size);
@@ -283,11 +287,9 @@ TEST(CircularityCheck, ABlobRefusedBeforeItsOutlineIsTracedIsRefusedByTheFullMea
       cv::Mat layer = noise + depth;
       layer.copyTo(metric(where), shape(where - at));
     }
-    CircularityCheck quick, full;
-    full.set_measure_refused_blobs(true);
     for (int c = 0; c < 12; ++c) {
-      // Half the candidates on a return (as the kernels' candidates mostly are), at pixel centres,
-      // on pixel edges or anywhere between.
+      // Anywhere in and about the patch; a third of them snapped to pixel centres or to the edge
+      // between two rows (an outline through the point, a point on the four pixels' square).
       cv::Point2f candidate(rng.uniform(-5.f, size.width + 5.f), rng.uniform(-5.f, size.height + 5.f));
       if (rng.uniform(0, 3) == 0) candidate = cv::Point2f(std::round(candidate.x), std::round(candidate.y) + 0.5f * rng.uniform(0, 2));
       const int radius = rng.uniform(4, 60), close = rng.uniform(0, 5);
@@ -311,12 +313,39 @@ TEST(CircularityCheck, ABlobRefusedBeforeItsOutlineIsTracedIsRefusedByTheFullMea
       EXPECT_EQ(a.circularity, b.circularity);
     }
   }
-  // Both paths are exercised: here 118 of the 344 refused blobs are refused quickly (the random
-  // candidates mostly miss the returns; the kernels' rarely do), and many blobs measured in full.
+  // Both quick paths and the full one are exercised (the random candidates mostly miss the
+  // returns; the kernels' rarely do).
   EXPECT_GT(refused_quickly, 50);
+  EXPECT_GT(quick.quick_refusals().before_closing, 20u);
+  EXPECT_GT(quick.quick_refusals().after_closing, 20u) << "the refusal after the closing is never taken";
   EXPECT_GT(measured, 300);
   RecordProperty("refused_quickly", refused_quickly);
   RecordProperty("refused_in_full", refused_in_full);
+}
+
+TEST(CircularityCheck, ABlobWithASaturatedCoreIsAlwaysMeasuredInFull) {
+  // A bar running out of its patch with a saturated core under the candidate, and one whose core
+  // lies beside it: a cored blob's depth and outline come from its returns and its core, so it is
+  // never refused quickly (Pipeline::judge_cored reads its measures).
+  cv::Mat metric(120, 160, CV_32FC1, cv::Scalar(0.f));
+  metric(cv::Rect(0, 50, 160, 20)).setTo(2.0f);
+  cv::Mat core(metric.size(), CV_8UC1, cv::Scalar(0));
+  core(cv::Rect(76, 56, 8, 8)).setTo(1);
+  metric.setTo(0.f, core);
+  CircularityCheck check;
+  const SpeckleBlob cored = check.measure(metric, {80.f, 60.f}, 40, 2, core);
+  ASSERT_TRUE(cored.found);
+  EXPECT_TRUE(cored.outline_measured);
+  EXPECT_TRUE(cored.runs_out_of_patch);
+  EXPECT_GT(cored.area_px, 0.f);
+  const SpeckleBlob beside = check.measure(metric, {40.f, 60.f}, 40, 2, core);
+  ASSERT_TRUE(beside.found);
+  EXPECT_TRUE(beside.outline_measured);
+  EXPECT_EQ(check.quick_refusals().before_closing + check.quick_refusals().after_closing, 0u);
+  // The control: the same bar without a core is refused quickly.
+  const SpeckleBlob plain = check.measure(metric, {40.f, 60.f}, 40, 2);
+  EXPECT_TRUE(plain.runs_out_of_patch);
+  EXPECT_FALSE(plain.outline_measured);
 }
 
 TEST(CircularityCheck, EquallyNearBlobsAreChosenAsOpenCvChoosesThem) {
