@@ -48,10 +48,10 @@ class CircularityCheck {
   SpeckleBlob measure(const cv::Mat& metric, cv::Point2f candidate, int patch_radius = 0, int close_radius = 0,
                       const cv::Mat& core = cv::Mat());
   // measure() refuses a blob that runs out of its patch before tracing its outline (the outcome is
-  // the same, docs/performance.md); on, it measures every blob in full, for a listing of the
-  // refused blobs' sizes and roundness (process --explain).
+  // the same: docs/pipeline.md, "Refused before its outline is traced"); on, it measures every
+  // blob in full, for a listing of the refused blobs' sizes and roundness (process --explain).
   void set_measure_refused_blobs(bool on) { measure_refused_ = on; }
-  // How many blobs measure() has refused so, by where: before the closing (the flood) and after it.
+  // How many blobs measure() has refused quickly, by where: before the closing (the flood) and after it.
   struct QuickRefusals {
     uint64_t before_closing = 0, after_closing = 0;
   };

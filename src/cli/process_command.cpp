@@ -32,7 +32,7 @@ void add_process_command(CLI::App& app) {
   cmd->add_option("--prior-map", o->prior_map,
                   "Start the pane map from this map.yaml of an earlier flight (record's or process's; sets "
                   "map.prior_file, docs/map.md)");
-  cmd->add_flag("--explain", o->explain, "Print every frame's sonar status and speckle candidates with their fate");
+  cmd->add_flag("--explain", o->explain, "Print every frame's sonar status and speckle candidates with their fate (each blob measured in full, also those refused as not islands: a little slower, the same outputs)");
   cmd->callback([o] {
     PipelineParameters params = o->parameters.resolve();
     if (!o->prior_map.empty()) params = apply_parameters(params, {{"map.prior_file", o->prior_map}});
