@@ -186,9 +186,11 @@ TEST_F(CliUsage, EchoTimeoutAfterAStreamThatEndedExitsZero) {
   // Nothing at all: a failure (wrong domain, topic or transport).
   Outcome o = run({"echo", "--localhost", "--domain", domain, "--timeout", "1"});
   EXPECT_EQ(o.exit_code, 1) << o.output;
-  // A replay's three frames, then silence: the stream ended, echo succeeds.
+  // A replay's three frames, then silence: the stream ended, echo succeeds. Echo's timeout also
+  // bounds the wait for the first message, which includes the node's start and both discoveries:
+  // 6 s was too short under the sanitizers with another test beside it (CI, 2026-12-25).
   const fs::path echo_log = root_ / "echo.log";
-  const pid_t echo = spawn_process({GLASSFUSE_CLI, "echo", "--localhost", "--domain", domain, "--timeout", "6"},
+  const pid_t echo = spawn_process({GLASSFUSE_CLI, "echo", "--localhost", "--domain", domain, "--timeout", "12"},
                                    echo_log.string());
   ASSERT_GT(echo, 0);
   // The replay publishes DepthFrame; echo reads FusedDepth: a node between them.
@@ -198,7 +200,7 @@ TEST_F(CliUsage, EchoTimeoutAfterAStreamThatEndedExitsZero) {
   const Outcome replay = run({"replay", dataset_, "--localhost", "--domain", domain, "--wait", "15"});
   EXPECT_EQ(replay.exit_code, 0) << replay.output;
   int status = -1;
-  for (int i = 0; i < 400 && ::waitpid(echo, &status, WNOHANG) == 0; ++i) ::usleep(50000);  // <= 20 s
+  for (int i = 0; i < 700 && ::waitpid(echo, &status, WNOHANG) == 0; ++i) ::usleep(50000);  // <= 35 s
   if (!WIFEXITED(status)) terminate_then_kill(echo, &status);
   terminate_then_kill(node);
   std::stringstream said;
