@@ -47,14 +47,14 @@ GLASSFUSE_SIMD_CLONES void circularity_segment_row(const float* __restrict row, 
 }  // namespace
 
 // The blob whose outer outline is sure to be chosen for the point, without tracing any: one that
-// holds all four pixels around it, one of them a return of the segmentation itself. The outline
-// passes through its pixels' centres and steps diagonally only past an empty pixel, so the square
-// between four set pixels lies inside (or on) it; the outer outlines' insides are disjoint, so
-// every other outline is farther (a negative distance). If that blob lies in another's hole, the
-// outer one holds the point and its box holds this one's. With the return, the outline's returns
-// are not empty. 0 if no such blob.
-int CircularityCheck::blob_holding(cv::Point2f local) const {
-  const int x = static_cast<int>(std::floor(local.x)), y = static_cast<int>(std::floor(local.y));
+// holds all four pixels from `corner` (the point's pixel) to corner + (1, 1), one of them a return
+// of the segmentation itself. The outline passes through its pixels' centres and steps diagonally
+// only past an empty pixel, so the square between four set pixels lies inside (or on) it; the outer
+// outlines' insides are disjoint, so every other outline is farther (a negative distance). If that
+// blob lies in another's hole, the outer one holds the point and its box holds this one's. With the
+// return, the outline's returns are not empty. 0 if no such blob.
+int CircularityCheck::blob_holding(cv::Point corner) const {
+  const int x = corner.x, y = corner.y;
   if (x < 0 || y < 0 || x + 1 >= binary_.cols || y + 1 >= binary_.rows) return 0;
   const int held = contours_.blob_at(x, y);
   if (held == 0 || contours_.blob_at(x + 1, y) != held || contours_.blob_at(x, y + 1) != held ||
@@ -116,14 +116,18 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   const float band = static_cast<float>(params_.depth_band_m);
   const bool cored = !core.empty();
   const cv::Point2f local(candidate.x - static_cast<float>(patch.x), candidate.y - static_cast<float>(patch.y));
+  // The pixel the candidate lies in (patch coordinates): both quick refusals start from the four
+  // pixels from it to corner + (1, 1).
+  const cv::Point corner(static_cast<int>(std::floor(local.x)), static_cast<int>(std::floor(local.y)));
   // The image's own edges do not count: a speckle there is clipped by the sensor, not joined. The
   // closing's erosion treats the outside as empty, so it pulls an outline up to its radius back
   // from the patch's side.
+  const SpanFlood::Sides inside_image{patch.x > 0, patch.y > 0, patch.br().x < metric.cols, patch.br().y < metric.rows};
   const int edge = std::max(0, close_radius) + 1;
   auto runs_out = [&](const cv::Rect& box) {
-    return (box.x < edge && patch.x > 0) || (box.y < edge && patch.y > 0) ||
-           (box.br().x > patch.width - edge && patch.br().x < metric.cols) ||
-           (box.br().y > patch.height - edge && patch.br().y < metric.rows);
+    return (inside_image.left && box.x < edge) || (inside_image.top && box.y < edge) ||
+           (inside_image.right && box.br().x > patch.width - edge) ||
+           (inside_image.bottom && box.br().y > patch.height - edge);
   };
   auto refused = [&](const cv::Rect& seen) {
     blob.found = true;
@@ -144,14 +148,13 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
     // innermost column or row the closing can leave set is that blob's running out.
     const int inset = std::max(0, close_radius);
     const cv::Rect inner(inset, inset, patch.width - 2 * inset, patch.height - 2 * inset);
-    const int x = static_cast<int>(std::floor(local.x)), y = static_cast<int>(std::floor(local.y));
+    const int x = corner.x, y = corner.y;
     auto row_of = [&](int row) { return segmented_row(row); };
-    const uint8_t* top = inner.contains({x, y}) && inner.contains({x + 1, y + 1}) ? row_of(y) : nullptr;
+    const uint8_t* top = inner.contains(corner) && inner.contains(corner + cv::Point(1, 1)) ? row_of(y) : nullptr;
     const uint8_t* bottom = top != nullptr ? row_of(y + 1) : nullptr;
     if (top != nullptr && top[x] != 0 && top[x + 1] != 0 && bottom[x] != 0 && bottom[x + 1] != 0) {
-      const SpanFlood::Sides sides{patch.x > 0, patch.y > 0, patch.br().x < metric.cols, patch.br().y < metric.rows};
       cv::Rect seen;
-      if (flood_.reaches(inner, {x, y}, sides, seen, row_of)) {
+      if (flood_.reaches(inner, corner, inside_image, seen, row_of)) {
         ++quick_refusals_.before_closing;
         return refused(seen);
       }
@@ -171,7 +174,7 @@ SpeckleBlob CircularityCheck::measure(const cv::Mat& metric, cv::Point2f candida
   }
   if (!measure_refused_ && !cored) {
     // After the closing (its dropouts filled): the closed blob's own box.
-    const int held = blob_holding(local);
+    const int held = blob_holding(corner);
     if (held > 0) {
       const cv::Rect box = contours_.blob_box(held);
       if (runs_out(box)) {

@@ -141,8 +141,9 @@ void Pipeline::set_parameters(const PipelineParameters& params) {
   params_ = params;
   detector_ = ScaledSpeckleDetector(params.speckle);
   cores_ = SpeckleCores(params.cores);
+  const bool measure_refused = circularity_.measures_refused_blobs();  // a setting of the pipeline's, kept
   circularity_ = CircularityCheck(params.circularity);
-  circularity_.set_measure_refused_blobs(measure_refused_blobs_);
+  circularity_.set_measure_refused_blobs(measure_refused);
   empty_space_ = EmptySpaceCheck(params.empty_space);
   tracker_.set_params(params.tracker);
   regions_ = EmptyRegionSegmenter(params.regions);
@@ -156,11 +157,6 @@ void Pipeline::set_parameters(const PipelineParameters& params) {
   ranked_.reserve(SpeckleDetector::kMaxPairs);
   blob_amplitudes_.reserve(64 * 1024);  // a blob's box of up to 256 x 256 returns without a reallocation
   spilled_.reserve(16 * 1024);  // a pane's rim of mixed pixels at close range, without a reallocation
-}
-
-void Pipeline::set_measure_refused_blobs(bool on) {
-  measure_refused_blobs_ = on;
-  circularity_.set_measure_refused_blobs(on);
 }
 
 void Pipeline::reset() {

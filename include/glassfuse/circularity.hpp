@@ -51,6 +51,7 @@ class CircularityCheck {
   // the same: docs/pipeline.md, "Refused before its outline is traced"); on, it measures every
   // blob in full, for a listing of the refused blobs' sizes and roundness (process --explain).
   void set_measure_refused_blobs(bool on) { measure_refused_ = on; }
+  bool measures_refused_blobs() const { return measure_refused_; }
   // How many blobs measure() has refused quickly, by where: before the closing (the flood) and after it.
   struct QuickRefusals {
     uint64_t before_closing = 0, after_closing = 0;
@@ -65,7 +66,7 @@ class CircularityCheck {
                           float depth_m);
 
  private:
-  int blob_holding(cv::Point2f local) const;
+  int blob_holding(cv::Point corner) const;
   void segment_rows_on_demand(const cv::Mat& metric, const cv::Mat& core, const cv::Rect& patch, float reference,
                               float band);
   const uint8_t* segmented_row(int y);

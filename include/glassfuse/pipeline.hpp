@@ -89,7 +89,7 @@ class Pipeline {
   // Measure every candidate's blob in full, also one refused as not an island before its outline
   // was traced (CircularityCheck::set_measure_refused_blobs): for a listing of the candidates'
   // radius and roundness. The outcomes, masks and depth are the same either way; only slower.
-  void set_measure_refused_blobs(bool on);
+  void set_measure_refused_blobs(bool on) { circularity_.set_measure_refused_blobs(on); }
   // The last frame's depth in metres after the sonar filter (CV_32FC1, 0 = no return): what later
   // stages (the pane map) judge returns by. Valid until the next call.
   const cv::Mat& filtered_metres() const { return metric_; }
@@ -153,7 +153,6 @@ class Pipeline {
   std::vector<uint16_t> blob_amplitudes_;  // amplitudes for a median: a blob's returns, a fill's frame
   cv::Mat unfiltered_; // CV_32FC1 metres before the sonar filter, on frames with a confirmed speckle
   bool unfiltered_current_ = false;  // unfiltered_ is this frame's
-  bool measure_refused_blobs_ = false;
   cv::Mat occupied_;   // CV_8UC1 1 where a pixel bounds the pane (plane_cut.hpp)
   cv::Mat fill_;       // CV_32FC1 fill depth where mask_ is set
   std::vector<float> span_depth_;  // the pane's depth along one run of a region
